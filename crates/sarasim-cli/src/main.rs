@@ -1,0 +1,5 @@
+//! `sarasim`: command-line front end of the sarasim flight-dynamics toolkit.
+
+fn main() -> std::process::ExitCode {
+    std::process::ExitCode::SUCCESS
+}

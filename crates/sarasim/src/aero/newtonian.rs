@@ -1,0 +1,1 @@
+//! Modified Newtonian aerodynamics of an axisymmetric profile, integrated over panels.

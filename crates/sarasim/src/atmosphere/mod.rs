@@ -1,0 +1,71 @@
+//! Atmosphere models: density, pressure, temperature, speed of sound and viscosity at a
+//! geometric altitude.
+//!
+//! - [`Exponential`]: the paper's eq 16, ρ = ρ* exp(−γ (H − H*)).
+//! - [`Us1976`]: the U.S. Standard Atmosphere 1976, 0 to 1000 km.
+//!
+//! [`AtmosphereModel`] is the enum the rest of the code holds (static dispatch).
+
+pub mod exponential;
+pub mod us1976;
+
+pub use exponential::Exponential;
+pub use us1976::Us1976;
+
+/// Air properties at one altitude.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AtmosphereState {
+    /// Density, kg/m³.
+    pub density_kg_m3: f64,
+    /// Pressure, Pa.
+    pub pressure_pa: f64,
+    /// Kinetic temperature, K.
+    pub temperature_k: f64,
+    /// Speed of sound, m/s.
+    pub sound_speed_m_s: f64,
+    /// Dynamic viscosity, Pa s.
+    pub viscosity_pa_s: f64,
+}
+
+/// An atmosphere model.
+pub trait Atmosphere {
+    /// All properties at geometric altitude `altitude_m`.
+    fn at(&self, altitude_m: f64) -> AtmosphereState;
+
+    /// Density only (the hot path of most phases), kg/m³.
+    fn density_kg_m3(&self, altitude_m: f64) -> f64 {
+        self.at(altitude_m).density_kg_m3
+    }
+}
+
+/// The atmosphere models sarasim offers.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AtmosphereModel {
+    /// No air at all (vacuum checks).
+    Vacuum,
+    /// The paper's exponential law, eq 16.
+    Exponential(Exponential),
+    /// U.S. Standard Atmosphere 1976.
+    Us1976(Us1976),
+}
+
+impl Atmosphere for AtmosphereModel {
+    fn at(&self, altitude_m: f64) -> AtmosphereState {
+        match self {
+            AtmosphereModel::Vacuum => AtmosphereState {
+                sound_speed_m_s: f64::INFINITY,
+                ..AtmosphereState::default()
+            },
+            AtmosphereModel::Exponential(m) => m.at(altitude_m),
+            AtmosphereModel::Us1976(m) => m.at(altitude_m),
+        }
+    }
+
+    fn density_kg_m3(&self, altitude_m: f64) -> f64 {
+        match self {
+            AtmosphereModel::Vacuum => 0.0,
+            AtmosphereModel::Exponential(m) => m.density_kg_m3(altitude_m),
+            AtmosphereModel::Us1976(m) => m.density_kg_m3(altitude_m),
+        }
+    }
+}

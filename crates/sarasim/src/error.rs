@@ -1,0 +1,46 @@
+//! Simulation errors: what failed, in which phase, at what time and state.
+
+use crate::ode::OdeError;
+use crate::phase::PhaseName;
+
+/// A simulation failure. The CLI maps it to exit code 1.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// The integrator failed (step-size underflow, non-finite derivative, too many steps).
+    #[error("{phase} phase: {source}")]
+    Integration {
+        /// The phase that was running.
+        phase: PhaseName,
+        /// The integrator's error, with time and state.
+        #[source]
+        source: OdeError,
+    },
+    /// The phase has no start state: it is not the first to run and no previous phase ran, and
+    /// the scenario gives no initial state for it.
+    #[error(
+        "{phase} phase: no start state (run the previous phase, or give [{phase}.initial] in the scenario)"
+    )]
+    NoStartState {
+        /// The phase.
+        phase: PhaseName,
+    },
+    /// The scenario does not configure the phase.
+    #[error("{phase} phase: the scenario has no [{phase}] section")]
+    NotConfigured {
+        /// The phase.
+        phase: PhaseName,
+    },
+    /// A model failure that is not the integrator's (e.g. a table lookup out of range with the
+    /// `error` policy, an end condition that cannot be reached).
+    #[error("{phase} phase at t = {time_s} s: {message} (state: {state})")]
+    Model {
+        /// The phase.
+        phase: PhaseName,
+        /// Phase or mission time of the failure, s.
+        time_s: f64,
+        /// What went wrong.
+        message: String,
+        /// The state at the failure, formatted.
+        state: String,
+    },
+}

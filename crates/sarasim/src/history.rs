@@ -1,0 +1,179 @@
+//! Time histories and scalar summaries: the common output of every flight phase.
+//!
+//! A [`History`] is a table of samples: one column per quantity, its name carrying the unit
+//! (`t_s`, `altitude_m`, `rate_rad_s`, `aoa_deg`, ...). A [`Summary`] is an ordered list of named
+//! scalar results (`omega_p_rad_s`, `v_splashdown_m_s`, ...).
+
+/// A table of time samples. Column names carry their unit (`t_s`, `altitude_m`).
+///
+/// Stored row-major in one `Vec<f64>` so that pushing a sample does not allocate once the
+/// capacity is reached (reserve with [`History::with_capacity`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct History {
+    columns: Vec<String>,
+    data: Vec<f64>,
+}
+
+impl History {
+    /// An empty history with the given column names.
+    pub fn new<S: AsRef<str>>(columns: &[S]) -> Self {
+        Self {
+            columns: columns.iter().map(|c| c.as_ref().to_owned()).collect(),
+            data: Vec::new(),
+        }
+    }
+
+    /// An empty history with room for `rows` samples.
+    pub fn with_capacity<S: AsRef<str>>(columns: &[S], rows: usize) -> Self {
+        let mut h = Self::new(columns);
+        h.data.reserve(rows * h.columns.len());
+        h
+    }
+
+    /// Column names, in order.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        if self.columns.is_empty() {
+            0
+        } else {
+            self.data.len() / self.columns.len()
+        }
+    }
+
+    /// True when there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Appends one sample. `row` must have one value per column (checked in debug builds;
+    /// a short row is padded with NaN, a long one truncated).
+    pub fn push(&mut self, row: &[f64]) {
+        let n = self.columns.len();
+        debug_assert_eq!(row.len(), n, "history row length");
+        for i in 0..n {
+            self.data.push(row.get(i).copied().unwrap_or(f64::NAN));
+        }
+    }
+
+    /// Sample `i` as a slice, one value per column.
+    pub fn row(&self, i: usize) -> Option<&[f64]> {
+        let n = self.columns.len();
+        self.data.get(i * n..(i + 1) * n)
+    }
+
+    /// Iterator over all samples.
+    pub fn rows(&self) -> impl Iterator<Item = &[f64]> {
+        self.data.chunks_exact(self.columns.len().max(1))
+    }
+
+    /// Index of the column named `name`.
+    pub fn column_index(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+
+    /// All values of the column named `name`, in time order.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let j = self.column_index(name)?;
+        Some(self.rows().map(|r| r[j]).collect())
+    }
+
+    /// The last sample.
+    pub fn last(&self) -> Option<&[f64]> {
+        self.len().checked_sub(1).and_then(|i| self.row(i))
+    }
+
+    /// Appends the rows of `other`, whose columns must be the same (returns false, and appends
+    /// nothing, when they differ).
+    pub fn append(&mut self, other: &History) -> bool {
+        if self.columns != other.columns {
+            return false;
+        }
+        self.data.extend_from_slice(&other.data);
+        true
+    }
+}
+
+/// One named scalar result of a phase. The key carries the unit (`v_rel_m_s`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SummaryEntry {
+    /// Key with unit suffix, e.g. `omega_p_rad_s`.
+    pub key: String,
+    /// The value in the unit the key names. NaN when the quantity is undefined for this run
+    /// (e.g. the time of an event that did not happen); writers print NaN as an empty cell /
+    /// JSON `null`.
+    pub value: f64,
+}
+
+/// Ordered named scalar results of a phase or a mission.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Summary {
+    entries: Vec<SummaryEntry>,
+}
+
+impl Summary {
+    /// An empty summary.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Sets `key` to `value`, replacing an earlier value of the same key in place.
+    pub fn set(&mut self, key: impl Into<String>, value: f64) {
+        let key = key.into();
+        if let Some(e) = self.entries.iter_mut().find(|e| e.key == key) {
+            e.value = value;
+        } else {
+            self.entries.push(SummaryEntry { key, value });
+        }
+    }
+
+    /// The value of `key`.
+    pub fn get(&self, key: &str) -> Option<f64> {
+        self.entries.iter().find(|e| e.key == key).map(|e| e.value)
+    }
+
+    /// Entries in insertion order.
+    pub fn entries(&self) -> &[SummaryEntry] {
+        &self.entries
+    }
+
+    /// Number of entries.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// True when empty.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn history_rows_and_columns_round_trip() {
+        let mut h = History::new(&["t_s", "altitude_m"]);
+        h.push(&[0.0, 10.0]);
+        h.push(&[1.0, 5.0]);
+        assert_eq!(h.len(), 2);
+        assert_eq!(h.column("altitude_m"), Some(vec![10.0, 5.0]));
+        assert_eq!(h.last(), Some(&[1.0, 5.0][..]));
+        assert_eq!(h.column("nope"), None);
+    }
+
+    #[test]
+    fn summary_set_replaces_in_place() {
+        let mut s = Summary::new();
+        s.set("a_m", 1.0);
+        s.set("b_s", 2.0);
+        s.set("a_m", 3.0);
+        assert_eq!(s.len(), 2);
+        assert_eq!(s.entries()[0].key, "a_m");
+        assert_eq!(s.get("a_m"), Some(3.0));
+    }
+}

@@ -1,0 +1,183 @@
+//! Ordinary differential equation integrators. Knows no physics.
+//!
+//! - [`integrate`]: Dormand-Prince 5(4) with adaptive steps, 5th-order dense output and event
+//!   location (module [`dopri5`]).
+//! - [`rk4::integrate_fixed`]: classical fixed-step RK4, for convergence studies.
+//!
+//! States are fixed-size arrays `[f64; N]`; no heap allocation happens per step (recorded
+//! events and errors are the only allocations).
+//!
+//! The right-hand side is a closure `FnMut(t, &y, &mut dydt)`. Events are functions g(t, y)
+//! whose sign changes mark something that happened (ground impact, a spring losing contact):
+//! the root is located on the dense output, and the earliest root inside a step wins.
+
+pub mod dopri5;
+pub mod rk4;
+
+pub use dopri5::integrate;
+
+/// Step-size control settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// Relative tolerance (per component, scaled by max(|y_old|, |y_new|)).
+    pub rtol: f64,
+    /// Absolute tolerance (per component).
+    pub atol: f64,
+    /// Initial step, s; `None` picks it with the Hairer-Wanner heuristic.
+    pub h_initial: Option<f64>,
+    /// Largest step allowed, s (`f64::INFINITY` for none).
+    pub h_max: f64,
+    /// Smallest step allowed before the integration fails with
+    /// [`OdeError::StepSizeUnderflow`], s.
+    pub h_min: f64,
+    /// Most steps (accepted + rejected) before failing with [`OdeError::TooManySteps`].
+    pub max_steps: usize,
+    /// Tolerance on event times, s.
+    pub event_tolerance_s: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-9,
+            atol: 1e-9,
+            h_initial: None,
+            h_max: f64::INFINITY,
+            h_min: 1e-12,
+            max_steps: 1_000_000,
+            event_tolerance_s: 1e-10,
+        }
+    }
+}
+
+/// Which sign changes of an event function count.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// From negative to positive.
+    Rising,
+    /// From positive to negative.
+    Falling,
+    /// Either way.
+    Both,
+}
+
+/// What happens when an event fires.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventAction {
+    /// Stop the integration at the event (the solution ends there).
+    Stop,
+    /// Record the event (time and state) and carry on.
+    Record,
+}
+
+/// An event function g(t, y) with its direction filter and action.
+pub struct Event<'a, const N: usize> {
+    /// Name reported back when the event fires.
+    pub name: &'static str,
+    /// The event function; a root of it is the event.
+    pub function: &'a dyn Fn(f64, &[f64; N]) -> f64,
+    /// Which crossings count.
+    pub direction: Direction,
+    /// Stop or record.
+    pub action: EventAction,
+}
+
+/// When the observer is called.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Output {
+    /// Never (only the final state is returned).
+    None,
+    /// At the start, after every accepted step, at every event and at the end.
+    EveryStep,
+    /// At t0, t0 + dt, t0 + 2 dt, ... (from the dense output), at every event and at the end.
+    Interval(f64),
+}
+
+/// A fired event.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EventHit<const N: usize> {
+    /// Index of the event in the slice passed to the integrator.
+    pub index: usize,
+    /// Its name.
+    pub name: &'static str,
+    /// Time of the root, s.
+    pub t: f64,
+    /// State at the root.
+    pub y: [f64; N],
+}
+
+/// Why the integration ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Termination {
+    /// The end time was reached exactly.
+    EndTime,
+    /// A [`EventAction::Stop`] event fired.
+    Event {
+        /// Index of the event in the slice passed to the integrator.
+        index: usize,
+        /// Its name.
+        name: &'static str,
+    },
+}
+
+/// Work counters.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: usize,
+    /// Accepted steps.
+    pub accepted_steps: usize,
+    /// Rejected steps.
+    pub rejected_steps: usize,
+}
+
+/// The end of an integration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Solution<const N: usize> {
+    /// Final time, s.
+    pub t: f64,
+    /// Final state.
+    pub y: [f64; N],
+    /// Why it ended.
+    pub termination: Termination,
+    /// Every event that fired (recorded ones and the stopping one), in time order.
+    pub events: Vec<EventHit<N>>,
+    /// Work counters.
+    pub stats: Stats,
+}
+
+/// An integration failure, with the time and state where it happened.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum OdeError {
+    /// The step size fell below `h_min`.
+    #[error("step size underflow (h = {h:e} s) at t = {t} s, state {state:?}")]
+    StepSizeUnderflow {
+        /// Time, s.
+        t: f64,
+        /// The step that was too small, s.
+        h: f64,
+        /// State at `t`.
+        state: Vec<f64>,
+    },
+    /// The right-hand side returned NaN or an infinity.
+    #[error("non-finite derivative at t = {t} s, state {state:?}")]
+    NonFiniteDerivative {
+        /// Time, s.
+        t: f64,
+        /// State at `t`.
+        state: Vec<f64>,
+    },
+    /// More than `max_steps` steps.
+    #[error("more than {steps} steps, stopped at t = {t} s, state {state:?}")]
+    TooManySteps {
+        /// Time, s.
+        t: f64,
+        /// The limit.
+        steps: usize,
+        /// State at `t`.
+        state: Vec<f64>,
+    },
+    /// The arguments are unusable (non-finite t0 or y0, tolerances ≤ 0, ...).
+    #[error("invalid integrator input: {0}")]
+    InvalidInput(String),
+}

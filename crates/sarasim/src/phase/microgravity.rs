@@ -1,0 +1,1 @@
+//! Residual acceleration in the experiment box (eq 12 and beyond).

@@ -1,0 +1,8 @@
+//! `[aero]`: the aero section of the scenario file.
+
+use serde::Deserialize;
+
+/// The `[aero]` table, in config units.
+#[derive(Clone, Debug, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct AeroConfig {}

@@ -1,0 +1,8 @@
+//! `[descent]`: the descent section of the scenario file.
+
+use serde::Deserialize;
+
+/// The `[descent]` table, in config units.
+#[derive(Clone, Debug, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct DescentConfig {}

@@ -1,0 +1,8 @@
+//! `[entry]`: the entry section of the scenario file.
+
+use serde::Deserialize;
+
+/// The `[entry]` table, in config units.
+#[derive(Clone, Debug, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct EntryConfig {}

@@ -1,0 +1,8 @@
+//! `[restrainer]`: the restrainer section of the scenario file.
+
+use serde::Deserialize;
+
+/// The `[restrainer]` table, in config units.
+#[derive(Clone, Debug, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct RestrainerConfig {}

@@ -1,0 +1,8 @@
+//! `[separation]`: the separation section of the scenario file.
+
+use serde::Deserialize;
+
+/// The `[separation]` table, in config units.
+#[derive(Clone, Debug, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SeparationConfig {}

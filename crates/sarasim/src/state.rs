@@ -1,0 +1,100 @@
+//! The flight state handed from one phase to the next.
+//!
+//! Planar flight in the vertical plane of the trajectory over a non-rotating Earth (spherical,
+//! or flat where a phase offers that option). Conventions, used by every phase:
+//! - `flight_path_angle_rad` (γ) is the angle of the velocity **above** the local horizontal:
+//!   positive while climbing, negative while descending. (The paper's eq 13 uses θ positive
+//!   below the horizontal; phases convert.)
+//! - `pitch_rad` (θ) is the angle of the platform's symmetry axis, nose direction, above the
+//!   local horizontal. The angle of attack is α = θ − γ, wrapped to (−π, π].
+//! - `pitch_rate_rad_s` is the inertial pitch rate of the platform, dθ/dt plus the rotation of
+//!   the local horizontal (the two differ by V cosγ/(R_E + h), negligible for the rates here but
+//!   kept consistent: phases document which they integrate).
+
+use std::fmt;
+
+/// State of the booster relative to the platform, kept while it can still matter (separation,
+/// restrainer, the start of the coast).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BoosterState {
+    /// Distance of the platform ahead of the booster along the separation axis, m (0 at the
+    /// joint before separation).
+    pub separation_distance_m: f64,
+    /// Rate of change of that distance, m/s (positive while opening).
+    pub separation_rate_m_s: f64,
+    /// Booster pitch attitude relative to the platform's initial axis, rad.
+    pub pitch_rad: f64,
+    /// Booster inertial pitch rate, rad/s.
+    pub pitch_rate_rad_s: f64,
+}
+
+/// State of the platform at a phase boundary.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FlightState {
+    /// Mission elapsed time since the start of the first phase that ran, s.
+    pub time_s: f64,
+    /// Geometric altitude above the reference sphere (sea level), m.
+    pub altitude_m: f64,
+    /// Ground distance along the great circle from the start point, m.
+    pub downrange_m: f64,
+    /// Horizontal distance normal to the trajectory plane (wind drift), m.
+    pub crossrange_m: f64,
+    /// Speed relative to the non-rotating Earth, m/s.
+    pub velocity_m_s: f64,
+    /// Flight-path angle γ above the local horizontal, rad (negative descending).
+    pub flight_path_angle_rad: f64,
+    /// Pitch attitude θ of the symmetry axis (nose direction) above the local horizontal, rad.
+    pub pitch_rad: f64,
+    /// Inertial pitch rate, rad/s.
+    pub pitch_rate_rad_s: f64,
+    /// The booster, while it is tracked.
+    pub booster: Option<BoosterState>,
+}
+
+impl FlightState {
+    /// Angle of attack α = θ − γ wrapped to (−π, π], rad.
+    pub fn angle_of_attack_rad(&self) -> f64 {
+        wrap_angle(self.pitch_rad - self.flight_path_angle_rad)
+    }
+}
+
+/// Wraps an angle to (−π, π].
+pub fn wrap_angle(a: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    let mut w = a.rem_euclid(two_pi);
+    if w > std::f64::consts::PI {
+        w -= two_pi;
+    }
+    w
+}
+
+impl fmt::Display for FlightState {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "t = {:.3} s, altitude = {:.1} m, downrange = {:.1} m, V = {:.3} m/s, \
+             gamma = {:.3} deg, pitch = {:.3} deg, rate = {:.5} rad/s",
+            self.time_s,
+            self.altitude_m,
+            self.downrange_m,
+            self.velocity_m_s,
+            self.flight_path_angle_rad.to_degrees(),
+            self.pitch_rad.to_degrees(),
+            self.pitch_rate_rad_s
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn wrap_angle_maps_into_half_open_interval() {
+        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(0.5) - 0.5).abs() < 1e-15);
+        assert!((wrap_angle(-0.5 - 2.0 * PI) + 0.5).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,35 @@
+//! Mass properties and geometry of the platform and the booster: plain data, SI units.
+
+/// The recoverable platform (capsule).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Platform {
+    /// Mass m_p, kg.
+    pub mass_kg: f64,
+    /// Pitch (transverse) moment of inertia about the CG, J_p, kg m².
+    pub pitch_inertia_kg_m2: f64,
+    /// Base (maximum) radius R, m; the paper's R = 0.5 m.
+    pub radius_m: f64,
+    /// Overall length along the axis, m.
+    pub length_m: f64,
+    /// Aerodynamic reference length l (the paper's l = 1.75 m), m.
+    pub reference_length_m: f64,
+    /// Aerodynamic reference area S (π R² unless set), m².
+    pub reference_area_m2: f64,
+    /// Distance of the CG from the nose along the axis, x_c, m.
+    pub cg_from_nose_m: f64,
+    /// Nose radius for stagnation-point heating, m.
+    pub nose_radius_m: f64,
+    /// Largest distance from the CG to the experiment equipment, l_m (eq 12), m.
+    pub experiment_distance_m: f64,
+}
+
+/// The last booster stage, from which the platform separates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Booster {
+    /// Mass m_b, kg.
+    pub mass_kg: f64,
+    /// Pitch moment of inertia about its CG, J_b, kg m².
+    pub pitch_inertia_kg_m2: f64,
+    /// Radius of the joint, m (the paper uses the platform's R).
+    pub radius_m: f64,
+}
