@@ -111,3 +111,21 @@ impl Aerodynamics {
         self.model.coefficients(alpha_rad, mach)
     }
 }
+
+impl Default for Aerodynamics {
+    /// The paper's SARA values: linear law with C_Nα = 1.25 /rad, x_cp − x_cg = 0.363 m,
+    /// l = 1.75 m, C_A0 = 0.5 (placeholder until the scenario sets it), no damping, on below
+    /// 100 km.
+    fn default() -> Self {
+        Self {
+            model: StaticModel::Linear(Linear {
+                normal_slope_per_rad: 1.25,
+                cp_behind_cg_m: 0.363,
+                reference_length_m: 1.75,
+                axial_vs_mach: vec![(0.0, 0.5)],
+            }),
+            damping: PitchDamping::None,
+            activation_altitude_m: 100e3,
+        }
+    }
+}
