@@ -1,1 +1,960 @@
 //! Tabulated aerodynamics: C_A, C_N, C_m on an (α, M) grid, bilinear interpolation.
+//!
+//! The table covers half the circle, α ∈ [0°, 180°] (the grid must start at 0° and end at
+//! 180°), and the other half follows from the symmetry of an axisymmetric body:
+//! C_A(−α) = C_A(α), C_N(−α) = −C_N(α), C_m(−α) = −C_m(α) (pitch damping, tabulated with the
+//! same machinery, is even in α). Any real α is first wrapped to (−π, π] and folded onto
+//! [0, π], so α never leaves the table. Mach can: the [`MachPolicy`] says whether a Mach number
+//! outside the grid is clamped to the nearest edge or is an error. The [`AeroModel`] impl
+//! always clamps (it cannot fail); [`Table::try_coefficients`] honours the policy and returns
+//! the error as a value, so a phase can stop with a clear message.
+//!
+//! Interpolation is bilinear in (α in degrees, M): within a cell
+//! f = (1−t)(1−u) f₀₀ + t(1−u) f₁₀ + (1−t)u f₀₁ + t u f₁₁, exact on bilinear data.
+//! Locating a cell is O(1) on a uniform axis and a binary search (O(log n)) otherwise; a lookup
+//! never allocates.
+//!
+//! CSV format (text, comma separated, one header line naming the columns in any order, then
+//! one row per grid node, rows in any order; blank lines and lines starting with `#` are
+//! ignored):
+//!
+//! ```text
+//! # SARA capsule, modified Newtonian
+//! alpha_deg,mach,c_a,c_n,c_m
+//! 0,2,0.41,0,0
+//! 5,2,0.40,0.11,-0.02
+//! ...
+//! ```
+//!
+//! | column | unit | meaning |
+//! |---|---|---|
+//! | `alpha_deg` | deg | angle of attack, 0 to 180 |
+//! | `mach` | – | Mach number, ≥ 0 |
+//! | `c_a` | – | axial force coefficient (positive towards the base) |
+//! | `c_n` | – | normal force coefficient |
+//! | `c_m` | – | pitching moment about the CG, positive nose-up |
+//!
+//! The distinct `alpha_deg` and `mach` values form the grid; every (α, M) pair must appear
+//! exactly once. A pitch-damping table has the columns `alpha_deg,mach,c_mq` (`c_mq` being the
+//! sum C_mq + C_mα̇ in the convention the scenario names). Units: α in degrees in files,
+//! radians in the API.
+
+use std::fmt;
+use std::io::{self, Read, Write};
+
+use super::{AeroCoefficients, AeroModel};
+
+/// What a lookup does with a Mach number outside the table's grid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum MachPolicy {
+    /// Use the value at the nearest Mach edge (constant extrapolation).
+    #[default]
+    Clamp,
+    /// [`Table::try_coefficients`] returns [`MachOutOfRange`].
+    Error,
+}
+
+/// A Mach number outside the grid of a table whose policy is [`MachPolicy::Error`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MachOutOfRange {
+    /// The Mach number asked for.
+    pub mach: f64,
+    /// Smallest Mach number of the grid.
+    pub min: f64,
+    /// Largest Mach number of the grid.
+    pub max: f64,
+}
+
+impl fmt::Display for MachOutOfRange {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "Mach {} is outside the aerodynamic table's range [{}, {}] (mach_policy = \"error\")",
+            self.mach, self.min, self.max
+        )
+    }
+}
+
+impl std::error::Error for MachOutOfRange {}
+
+/// A rejected table: where (line of the CSV text, 1-based, and column) and why.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TableError {
+    /// Line of the CSV text (1-based), when the problem is on one line.
+    pub line: Option<usize>,
+    /// Column name, when the problem is in one column.
+    pub column: Option<String>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl TableError {
+    fn new(line: Option<usize>, column: Option<&str>, message: impl Into<String>) -> Self {
+        Self {
+            line,
+            column: column.map(str::to_owned),
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for TableError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.line, &self.column) {
+            (Some(l), Some(c)) => write!(f, "line {l}, column `{c}`: {}", self.message),
+            (Some(l), None) => write!(f, "line {l}: {}", self.message),
+            (None, Some(c)) => write!(f, "column `{c}`: {}", self.message),
+            (None, None) => write!(f, "{}", self.message),
+        }
+    }
+}
+
+impl std::error::Error for TableError {}
+
+/// How a tabulated quantity extends to negative α.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Parity {
+    /// f(−α) = f(α) (C_A, pitch damping).
+    Even,
+    /// f(−α) = −f(α) (C_N, C_m).
+    Odd,
+}
+
+/// Largest |value| accepted for an odd quantity at α = 0° or 180°: an axisymmetric body has no
+/// normal force or moment there, and the odd extension would jump by twice the value.
+pub const ODD_AT_AXIS_TOLERANCE: f64 = 1e-4;
+
+/// Distinct grid values closer than this (deg or Mach) are rejected as a likely typo.
+pub const MIN_GRID_SPACING: f64 = 1e-6;
+
+/// One grid axis: strictly increasing, finite points; O(1) cell location when uniform.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    points: Vec<f64>,
+    /// (first point, 1 / spacing) when the points are uniformly spaced (to 1e-9 relative).
+    uniform: Option<(f64, f64)>,
+}
+
+impl Axis {
+    /// An axis from strictly increasing finite points (at least one). The error names the
+    /// index of the first offending point.
+    pub fn new(points: Vec<f64>) -> Result<Self, String> {
+        if points.is_empty() {
+            return Err("needs at least one point".into());
+        }
+        for (i, p) in points.iter().enumerate() {
+            if !p.is_finite() {
+                return Err(format!("point [{i}] is not finite ({p})"));
+            }
+        }
+        for (i, w) in points.windows(2).enumerate() {
+            if w[1] <= w[0] {
+                return Err(format!(
+                    "points must be strictly increasing: [{}] = {} follows [{i}] = {}",
+                    i + 1,
+                    w[1],
+                    w[0]
+                ));
+            }
+        }
+        let n = points.len();
+        let uniform = if n >= 2 {
+            let h = (points[n - 1] - points[0]) / (n - 1) as f64;
+            let is_uniform = points
+                .windows(2)
+                .all(|w| ((w[1] - w[0]) - h).abs() <= 1e-9 * h);
+            is_uniform.then(|| (points[0], 1.0 / h))
+        } else {
+            None
+        };
+        Ok(Self { points, uniform })
+    }
+
+    /// The grid points.
+    pub fn points(&self) -> &[f64] {
+        &self.points
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Always false (an axis has at least one point); for clippy's `len_without_is_empty`.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// First point.
+    pub fn first(&self) -> f64 {
+        self.points[0]
+    }
+
+    /// Last point.
+    pub fn last(&self) -> f64 {
+        self.points[self.points.len() - 1]
+    }
+
+    /// The cell `i` and fraction `t` ∈ [0, 1] with x = p[i] + t (p[i+1] − p[i]), x clamped to
+    /// the axis; `(0, 0.0)` on a one-point axis.
+    pub fn locate(&self, x: f64) -> (usize, f64) {
+        let p = &self.points;
+        let n = p.len();
+        if n < 2 {
+            return (0, 0.0);
+        }
+        if x.is_nan() || x <= p[0] {
+            return (0, 0.0);
+        }
+        if x >= p[n - 1] {
+            return (n - 2, 1.0);
+        }
+        let mut i = match self.uniform {
+            Some((x0, inv_h)) => (((x - x0) * inv_h) as usize).min(n - 2),
+            None => p.partition_point(|v| *v <= x).saturating_sub(1).min(n - 2),
+        };
+        // Rounding in the uniform estimate can land one cell off next to a node.
+        if x < p[i] && i > 0 {
+            i -= 1;
+        } else if x > p[i + 1] && i + 2 < n {
+            i += 1;
+        }
+        (i, (x - p[i]) / (p[i + 1] - p[i]))
+    }
+}
+
+/// Folds any angle onto [0, π]: returns (|α| after wrapping to (−π, π], sign of α).
+#[inline]
+pub fn fold_alpha(alpha_rad: f64) -> (f64, f64) {
+    let two_pi = std::f64::consts::TAU;
+    let a = alpha_rad.rem_euclid(two_pi);
+    if a > std::f64::consts::PI {
+        (two_pi - a, -1.0)
+    } else {
+        (a, 1.0)
+    }
+}
+
+/// K quantities on an (α ∈ [0°, 180°], M) grid with their α parities: the engine behind
+/// [`Table`] (K = 3) and [`super::DampingTable`] (K = 1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grid<const K: usize> {
+    alpha_deg: Axis,
+    mach: Axis,
+    /// values[j * n_alpha + i] at (alpha_deg[i], mach[j]).
+    values: Vec<[f64; K]>,
+    parity: [Parity; K],
+    names: [&'static str; K],
+    mach_policy: MachPolicy,
+}
+
+impl<const K: usize> Grid<K> {
+    /// A grid from its axes and values (Mach-major: `values[j * alpha_deg.len() + i]`).
+    /// Checks: α strictly increasing from 0 to 180, Mach strictly increasing and ≥ 0, every
+    /// value finite, odd quantities (near) zero at α = 0° and 180°.
+    pub fn new(
+        alpha_deg: Vec<f64>,
+        mach: Vec<f64>,
+        values: Vec<[f64; K]>,
+        parity: [Parity; K],
+        names: [&'static str; K],
+        mach_policy: MachPolicy,
+    ) -> Result<Self, TableError> {
+        let alpha =
+            Axis::new(alpha_deg).map_err(|m| TableError::new(None, Some("alpha_deg"), m))?;
+        let mach_axis = Axis::new(mach).map_err(|m| TableError::new(None, Some("mach"), m))?;
+        if alpha.len() < 2 || alpha.first().abs() > 1e-9 || (alpha.last() - 180.0).abs() > 1e-9 {
+            return Err(TableError::new(
+                None,
+                Some("alpha_deg"),
+                format!(
+                    "the grid must run from 0 to 180 deg (negative angles follow by symmetry); \
+                     got {} to {}",
+                    alpha.first(),
+                    alpha.last()
+                ),
+            ));
+        }
+        if mach_axis.first() < 0.0 {
+            return Err(TableError::new(
+                None,
+                Some("mach"),
+                format!("must be >= 0 (got {})", mach_axis.first()),
+            ));
+        }
+        let (na, nm) = (alpha.len(), mach_axis.len());
+        if values.len() != na * nm {
+            return Err(TableError::new(
+                None,
+                None,
+                format!(
+                    "{} values for a {na} x {nm} grid (expected {})",
+                    values.len(),
+                    na * nm
+                ),
+            ));
+        }
+        for (k, v) in values.iter().enumerate() {
+            let (i, j) = (k % na, k / na);
+            for q in 0..K {
+                if !v[q].is_finite() {
+                    return Err(TableError::new(
+                        None,
+                        Some(names[q]),
+                        format!(
+                            "not finite ({}) at alpha_deg = {}, mach = {}",
+                            v[q],
+                            alpha.points()[i],
+                            mach_axis.points()[j]
+                        ),
+                    ));
+                }
+                if parity[q] == Parity::Odd
+                    && (i == 0 || i == na - 1)
+                    && v[q].abs() > ODD_AT_AXIS_TOLERANCE
+                {
+                    return Err(TableError::new(
+                        None,
+                        Some(names[q]),
+                        format!(
+                            "must be 0 at alpha_deg = {} (axisymmetric body; the value for \
+                             negative angles is its mirror image), got {} at mach = {}",
+                            alpha.points()[i],
+                            v[q],
+                            mach_axis.points()[j]
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(Self {
+            alpha_deg: alpha,
+            mach: mach_axis,
+            values,
+            parity,
+            names,
+            mach_policy,
+        })
+    }
+
+    /// Parses CSV text with the columns `alpha_deg`, `mach` and `names` (see the module docs).
+    pub fn from_csv_str(
+        text: &str,
+        parity: [Parity; K],
+        names: [&'static str; K],
+    ) -> Result<Self, TableError> {
+        parse_csv(text, parity, names)
+    }
+
+    /// The α grid, degrees.
+    pub fn alpha_deg(&self) -> &[f64] {
+        self.alpha_deg.points()
+    }
+
+    /// The Mach grid.
+    pub fn mach(&self) -> &[f64] {
+        self.mach.points()
+    }
+
+    /// Value at grid node (alpha_deg[i], mach[j]).
+    pub fn node(&self, i: usize, j: usize) -> [f64; K] {
+        self.values[j * self.alpha_deg.len() + i]
+    }
+
+    /// Column names of the quantities.
+    pub fn names(&self) -> [&'static str; K] {
+        self.names
+    }
+
+    /// The out-of-range policy in Mach.
+    pub fn mach_policy(&self) -> MachPolicy {
+        self.mach_policy
+    }
+
+    /// Sets the out-of-range policy in Mach.
+    pub fn set_mach_policy(&mut self, policy: MachPolicy) {
+        self.mach_policy = policy;
+    }
+
+    /// Smallest and largest Mach number of the grid.
+    pub fn mach_range(&self) -> (f64, f64) {
+        (self.mach.first(), self.mach.last())
+    }
+
+    /// Ok when `mach` is inside the grid or the policy clamps.
+    pub fn check_mach(&self, mach: f64) -> Result<(), MachOutOfRange> {
+        let (min, max) = self.mach_range();
+        if self.mach_policy == MachPolicy::Error && !(mach >= min && mach <= max) {
+            return Err(MachOutOfRange { mach, min, max });
+        }
+        Ok(())
+    }
+
+    /// Bilinear interpolation at (α, M), α any real (wrapped and folded), M clamped.
+    #[inline]
+    pub fn interpolate(&self, alpha_rad: f64, mach: f64) -> [f64; K] {
+        let (a, sign) = fold_alpha(alpha_rad);
+        let (i, t) = self.alpha_deg.locate(a.to_degrees());
+        let na = self.alpha_deg.len();
+        let (j, u) = self.mach.locate(mach);
+        let mut out = [0.0; K];
+        if self.mach.len() == 1 {
+            let (v0, v1) = (&self.values[i], &self.values[i + 1]);
+            for q in 0..K {
+                out[q] = v0[q] + t * (v1[q] - v0[q]);
+            }
+        } else {
+            let (v00, v10) = (&self.values[j * na + i], &self.values[j * na + i + 1]);
+            let (v01, v11) = (
+                &self.values[(j + 1) * na + i],
+                &self.values[(j + 1) * na + i + 1],
+            );
+            for q in 0..K {
+                let lo = v00[q] + t * (v10[q] - v00[q]);
+                let hi = v01[q] + t * (v11[q] - v01[q]);
+                out[q] = lo + u * (hi - lo);
+            }
+        }
+        for (o, p) in out.iter_mut().zip(&self.parity) {
+            if *p == Parity::Odd {
+                *o *= sign;
+            }
+        }
+        out
+    }
+
+    /// Writes the grid as CSV text: `# `-prefixed `comments`, the header, then one row per
+    /// node (Mach-major). Numbers use Rust's shortest round-trip form, so reading the text back
+    /// gives the same table.
+    pub fn write_csv(&self, w: &mut dyn Write, comments: &[String]) -> io::Result<()> {
+        for c in comments {
+            for line in c.lines() {
+                writeln!(w, "# {line}")?;
+            }
+        }
+        write!(w, "alpha_deg,mach")?;
+        for n in self.names {
+            write!(w, ",{n}")?;
+        }
+        writeln!(w)?;
+        for (j, m) in self.mach.points().iter().enumerate() {
+            for (i, a) in self.alpha_deg.points().iter().enumerate() {
+                write!(w, "{a},{m}")?;
+                for v in self.node(i, j) {
+                    write!(w, ",{v}")?;
+                }
+                writeln!(w)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Parses the CSV text of a grid (see the module docs).
+fn parse_csv<const K: usize>(
+    text: &str,
+    parity: [Parity; K],
+    names: [&'static str; K],
+) -> Result<Grid<K>, TableError> {
+    let expected = || {
+        let mut s = String::from("alpha_deg, mach");
+        for n in names {
+            s.push_str(", ");
+            s.push_str(n);
+        }
+        s
+    };
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(k, l)| (k + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+    let (header_line, header) = lines
+        .next()
+        .ok_or_else(|| TableError::new(None, None, "no header line (the file is empty)"))?;
+    // Position of each field in the header: 0 = alpha, 1 = mach, 2.. = names.
+    let mut slot_of_field: Vec<usize> = Vec::new();
+    let mut seen = vec![false; K + 2];
+    for field in header.split(',') {
+        let f = field.trim();
+        let slot = if f == "alpha_deg" {
+            0
+        } else if f == "mach" {
+            1
+        } else if let Some(q) = names.iter().position(|n| *n == f) {
+            q + 2
+        } else {
+            return Err(TableError::new(
+                Some(header_line),
+                Some(f),
+                format!("unknown column (expected {})", expected()),
+            ));
+        };
+        if seen[slot] {
+            return Err(TableError::new(
+                Some(header_line),
+                Some(f),
+                "column appears twice",
+            ));
+        }
+        seen[slot] = true;
+        slot_of_field.push(slot);
+    }
+    let all_names: Vec<&str> = ["alpha_deg", "mach"].into_iter().chain(names).collect();
+    if let Some(missing) = seen.iter().position(|s| !s) {
+        return Err(TableError::new(
+            Some(header_line),
+            Some(all_names[missing]),
+            format!("missing column (expected {})", expected()),
+        ));
+    }
+
+    struct Row<const K: usize> {
+        line: usize,
+        alpha: f64,
+        mach: f64,
+        values: [f64; K],
+    }
+    let mut rows: Vec<Row<K>> = Vec::new();
+    for (line, l) in lines {
+        let fields: Vec<&str> = l.split(',').map(str::trim).collect();
+        if fields.len() != slot_of_field.len() {
+            return Err(TableError::new(
+                Some(line),
+                None,
+                format!(
+                    "{} fields, but the header has {} columns",
+                    fields.len(),
+                    slot_of_field.len()
+                ),
+            ));
+        }
+        let mut slots = vec![0.0; K + 2];
+        for (field, &slot) in fields.iter().zip(&slot_of_field) {
+            let col = all_names[slot];
+            let v: f64 = field.parse().map_err(|_| {
+                TableError::new(Some(line), Some(col), format!("not a number ('{field}')"))
+            })?;
+            if !v.is_finite() {
+                return Err(TableError::new(
+                    Some(line),
+                    Some(col),
+                    format!("must be finite (got {field})"),
+                ));
+            }
+            slots[slot] = v;
+        }
+        let (alpha, mach) = (slots[0], slots[1]);
+        if !(0.0..=180.0).contains(&alpha) {
+            return Err(TableError::new(
+                Some(line),
+                Some("alpha_deg"),
+                format!("must be in [0, 180] (got {alpha}); negative angles follow by symmetry"),
+            ));
+        }
+        if mach < 0.0 {
+            return Err(TableError::new(
+                Some(line),
+                Some("mach"),
+                format!("must be >= 0 (got {mach})"),
+            ));
+        }
+        let mut values = [0.0; K];
+        values.copy_from_slice(&slots[2..K + 2]);
+        rows.push(Row {
+            line,
+            alpha,
+            mach,
+            values,
+        });
+    }
+    if rows.is_empty() {
+        return Err(TableError::new(None, None, "no data rows"));
+    }
+
+    // The distinct values of each axis, sorted, with the line that introduced each.
+    let distinct = |key: &dyn Fn(&Row<K>) -> f64, col: &str| -> Result<Vec<f64>, TableError> {
+        let mut v: Vec<(f64, usize)> = rows.iter().map(|r| (key(r), r.line)).collect();
+        v.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        v.dedup_by(|b, a| a.0.total_cmp(&b.0).is_eq());
+        for w in v.windows(2) {
+            if w[1].0 - w[0].0 < MIN_GRID_SPACING {
+                return Err(TableError::new(
+                    Some(w[1].1),
+                    Some(col),
+                    format!(
+                        "{} and {} (line {}) are distinct grid values closer than {MIN_GRID_SPACING}: a typo?",
+                        w[1].0, w[0].0, w[0].1
+                    ),
+                ));
+            }
+        }
+        Ok(v.into_iter().map(|(x, _)| x).collect())
+    };
+    let alphas = distinct(&|r| r.alpha, "alpha_deg")?;
+    let machs = distinct(&|r| r.mach, "mach")?;
+    let (na, nm) = (alphas.len(), machs.len());
+    let mut filled: Vec<Option<usize>> = vec![None; na * nm];
+    let mut values = vec![[0.0; K]; na * nm];
+    for r in &rows {
+        let i = alphas.partition_point(|a| *a < r.alpha);
+        let j = machs.partition_point(|m| *m < r.mach);
+        let k = j * na + i;
+        if let Some(first) = filled[k] {
+            return Err(TableError::new(
+                Some(r.line),
+                None,
+                format!(
+                    "duplicates line {first} (alpha_deg = {}, mach = {})",
+                    r.alpha, r.mach
+                ),
+            ));
+        }
+        filled[k] = Some(r.line);
+        values[k] = r.values;
+    }
+    if let Some(k) = filled.iter().position(Option::is_none) {
+        return Err(TableError::new(
+            None,
+            None,
+            format!(
+                "incomplete grid: no row for alpha_deg = {}, mach = {} (every combination of \
+                 the {na} angles and {nm} Mach numbers must be given)",
+                alphas[k % na],
+                machs[k / na]
+            ),
+        ));
+    }
+    // Odd values at the axis, reported with their line.
+    for (q, p) in parity.iter().enumerate() {
+        if *p != Parity::Odd {
+            continue;
+        }
+        for j in 0..nm {
+            for i in [0, na - 1] {
+                let v = values[j * na + i][q];
+                if v.abs() > ODD_AT_AXIS_TOLERANCE {
+                    return Err(TableError::new(
+                        filled[j * na + i],
+                        Some(names[q]),
+                        format!(
+                            "must be 0 at alpha_deg = {} (axisymmetric body; the value for \
+                             negative angles is its mirror image), got {v}",
+                            alphas[i]
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    Grid::new(alphas, machs, values, parity, names, MachPolicy::Clamp)
+}
+
+/// Static aerodynamic coefficients C_A, C_N, C_m tabulated in (α ∈ [0°, 180°], M).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table {
+    grid: Grid<3>,
+}
+
+/// Column names of an aerodynamic table, after `alpha_deg` and `mach`.
+pub const AERO_COLUMNS: [&str; 3] = ["c_a", "c_n", "c_m"];
+const AERO_PARITY: [Parity; 3] = [Parity::Even, Parity::Odd, Parity::Odd];
+
+impl Table {
+    /// A table from its grid and coefficients, Mach-major (`values[j * alpha_deg.len() + i]`
+    /// at (alpha_deg[i], mach[j])). See [`Grid::new`] for the checks.
+    pub fn new(
+        alpha_deg: Vec<f64>,
+        mach: Vec<f64>,
+        values: &[AeroCoefficients],
+        mach_policy: MachPolicy,
+    ) -> Result<Self, TableError> {
+        let v = values
+            .iter()
+            .map(|c| [c.axial, c.normal, c.moment])
+            .collect();
+        Ok(Self {
+            grid: Grid::new(alpha_deg, mach, v, AERO_PARITY, AERO_COLUMNS, mach_policy)?,
+        })
+    }
+
+    /// Parses CSV text with the columns `alpha_deg,mach,c_a,c_n,c_m` (module docs). The policy
+    /// is [`MachPolicy::Clamp`]; change it with [`Table::with_mach_policy`].
+    pub fn from_csv_str(text: &str) -> Result<Self, TableError> {
+        Ok(Self {
+            grid: Grid::from_csv_str(text, AERO_PARITY, AERO_COLUMNS)?,
+        })
+    }
+
+    /// Reads CSV text from any reader (see [`Table::from_csv_str`]).
+    pub fn from_reader(mut reader: impl Read) -> Result<Self, TableError> {
+        let mut text = String::new();
+        reader
+            .read_to_string(&mut text)
+            .map_err(|e| TableError::new(None, None, format!("cannot read the table: {e}")))?;
+        Self::from_csv_str(&text)
+    }
+
+    /// The same table with another out-of-range policy.
+    pub fn with_mach_policy(mut self, policy: MachPolicy) -> Self {
+        self.grid.set_mach_policy(policy);
+        self
+    }
+
+    /// The underlying grid (axes, nodes, policy).
+    pub fn grid(&self) -> &Grid<3> {
+        &self.grid
+    }
+
+    /// Coefficients at node (alpha_deg[i], mach[j]).
+    pub fn node(&self, i: usize, j: usize) -> AeroCoefficients {
+        let [axial, normal, moment] = self.grid.node(i, j);
+        AeroCoefficients {
+            axial,
+            normal,
+            moment,
+        }
+    }
+
+    /// Coefficients at (α, M) under the table's Mach policy.
+    pub fn try_coefficients(
+        &self,
+        alpha_rad: f64,
+        mach: f64,
+    ) -> Result<AeroCoefficients, MachOutOfRange> {
+        self.grid.check_mach(mach)?;
+        Ok(self.coefficients(alpha_rad, mach))
+    }
+
+    /// Writes the table as CSV text (`alpha_deg,mach,c_a,c_n,c_m`) after `# ` comment lines.
+    pub fn write_csv(&self, w: &mut dyn Write, comments: &[String]) -> io::Result<()> {
+        self.grid.write_csv(w, comments)
+    }
+}
+
+impl AeroModel for Table {
+    /// Bilinear interpolation, Mach clamped to the grid whatever the policy.
+    #[inline]
+    fn coefficients(&self, alpha_rad: f64, mach: f64) -> AeroCoefficients {
+        let [axial, normal, moment] = self.grid.interpolate(alpha_rad, mach);
+        AeroCoefficients {
+            axial,
+            normal,
+            moment,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// Piecewise-bilinear data: bilinear in every cell of a grid that has a node at α = 90°.
+    fn tent(alpha_deg: f64) -> f64 {
+        if alpha_deg <= 90.0 {
+            alpha_deg / 90.0
+        } else {
+            (180.0 - alpha_deg) / 90.0
+        }
+    }
+    fn exact(alpha_deg: f64, mach: f64) -> AeroCoefficients {
+        AeroCoefficients {
+            axial: 1.0 + 0.01 * alpha_deg + 0.2 * mach - 0.003 * alpha_deg * mach,
+            normal: tent(alpha_deg) * (1.0 + 0.1 * mach),
+            moment: -0.5 * tent(alpha_deg) * (2.0 - 0.05 * mach),
+        }
+    }
+    const ALPHAS: [f64; 8] = [0.0, 10.0, 30.0, 45.0, 90.0, 120.0, 150.0, 180.0];
+    const MACHS: [f64; 4] = [0.5, 1.0, 3.0, 10.0];
+
+    fn csv_text() -> String {
+        let mut s = String::from("# test table\nmach, alpha_deg, c_m, c_a, c_n\n");
+        // Rows in a scrambled order: the parser must not care.
+        for a in ALPHAS.iter().rev() {
+            for m in MACHS {
+                let c = exact(*a, m);
+                s.push_str(&format!("{m},{a},{},{},{}\n", c.moment, c.axial, c.normal));
+            }
+        }
+        s
+    }
+
+    fn close(a: AeroCoefficients, b: AeroCoefficients, tol: f64) -> bool {
+        (a.axial - b.axial).abs() <= tol
+            && (a.normal - b.normal).abs() <= tol
+            && (a.moment - b.moment).abs() <= tol
+    }
+
+    #[test]
+    fn bilinear_interpolation_is_exact_on_bilinear_data() {
+        let t = Table::from_csv_str(&csv_text()).unwrap();
+        for k in 0..200 {
+            let a = 180.0 * ((k as f64 * 0.618_034) % 1.0);
+            let m = 0.5 + 9.5 * ((k as f64 * 0.414_214) % 1.0);
+            let got = t.coefficients(a.to_radians(), m);
+            assert!(close(got, exact(a, m), 1e-12), "a={a} m={m}: {got:?}");
+        }
+        // At the nodes too.
+        for a in ALPHAS {
+            for m in MACHS {
+                assert!(close(t.coefficients(a.to_radians(), m), exact(a, m), 1e-12));
+            }
+        }
+    }
+
+    #[test]
+    fn negative_alpha_mirrors_odd_coefficients() {
+        let t = Table::from_csv_str(&csv_text()).unwrap();
+        for a_deg in [3.0_f64, 37.0, 90.0, 133.0, 179.0] {
+            let p = t.coefficients(a_deg.to_radians(), 2.0);
+            let n = t.coefficients(-a_deg.to_radians(), 2.0);
+            assert!((p.axial - n.axial).abs() < 1e-12);
+            assert!((p.normal + n.normal).abs() < 1e-12);
+            assert!((p.moment + n.moment).abs() < 1e-12);
+            // Wrapping: α + 2π is α; 360° − α is −α.
+            let w = t.coefficients(a_deg.to_radians() + 2.0 * PI, 2.0);
+            assert!(close(w, p, 1e-12));
+            let r = t.coefficients((360.0 - a_deg).to_radians(), 2.0);
+            assert!(close(r, n, 1e-12));
+        }
+        // Continuity through ±180°.
+        let a = t.coefficients(PI - 1e-9, 2.0);
+        let b = t.coefficients(-PI + 1e-9, 2.0);
+        assert!(close(a, b, 1e-8));
+    }
+
+    #[test]
+    fn mach_outside_grid_clamps_or_errors_per_policy() {
+        let t = Table::from_csv_str(&csv_text()).unwrap();
+        let a = 0.3;
+        assert!(close(t.coefficients(a, 0.1), t.coefficients(a, 0.5), 0.0));
+        assert!(close(t.coefficients(a, 40.0), t.coefficients(a, 10.0), 0.0));
+        assert!(t.try_coefficients(a, 0.1).is_ok());
+        let strict = t.clone().with_mach_policy(MachPolicy::Error);
+        let e = strict.try_coefficients(a, 0.1).unwrap_err();
+        assert!((e.min - 0.5).abs() < 1e-15 && (e.max - 10.0).abs() < 1e-15);
+        assert!(e.to_string().contains("outside"));
+        assert!(strict.try_coefficients(a, 12.0).is_err());
+        assert!(strict.try_coefficients(a, f64::NAN).is_err());
+        assert!(strict.try_coefficients(a, 10.0).is_ok());
+        // The AeroModel impl still clamps.
+        assert!(close(
+            strict.coefficients(a, 0.1),
+            t.coefficients(a, 0.5),
+            0.0
+        ));
+    }
+
+    #[test]
+    fn csv_round_trip_preserves_the_table() {
+        let t = Table::from_csv_str(&csv_text()).unwrap();
+        let mut out = Vec::new();
+        t.write_csv(&mut out, &["made by a test".into()]).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        assert!(text.starts_with("# made by a test\nalpha_deg,mach,c_a,c_n,c_m\n"));
+        let back = Table::from_reader(text.as_bytes()).unwrap();
+        assert_eq!(back, t);
+    }
+
+    #[test]
+    fn single_mach_table_is_constant_in_mach() {
+        let text = "alpha_deg,mach,c_a,c_n,c_m\n0,2,1.0,0,0\n90,2,0.5,1.0,-0.2\n180,2,-1,0,0\n";
+        let t = Table::from_csv_str(text).unwrap();
+        let c = t.coefficients(45f64.to_radians(), 7.0);
+        assert!(close(
+            c,
+            AeroCoefficients {
+                axial: 0.75,
+                normal: 0.5,
+                moment: -0.1
+            },
+            1e-12
+        ));
+    }
+
+    fn err(text: &str) -> TableError {
+        Table::from_csv_str(text).unwrap_err()
+    }
+
+    #[test]
+    fn bad_tables_are_rejected_naming_line_and_column() {
+        let h = "alpha_deg,mach,c_a,c_n,c_m\n";
+        let e = err(&format!("{h}0,1,1,0,0\n90,1,x,1,0\n180,1,1,0,0\n"));
+        assert_eq!((e.line, e.column.as_deref()), (Some(3), Some("c_a")));
+        assert!(
+            e.to_string()
+                .starts_with("line 3, column `c_a`: not a number")
+        );
+        let e = err(&format!("{h}0,1,1,0,0\n90,1,1,NaN,0\n180,1,1,0,0\n"));
+        assert_eq!((e.line, e.column.as_deref()), (Some(3), Some("c_n")));
+        let e = err(&format!("{h}0,1,1,0,0\n190,1,1,0,0\n"));
+        assert_eq!((e.line, e.column.as_deref()), (Some(3), Some("alpha_deg")));
+        let e = err(&format!("{h}0,1,1,0,0\n180,-1,1,0,0\n"));
+        assert_eq!((e.line, e.column.as_deref()), (Some(3), Some("mach")));
+        let e = err(&format!("{h}0,1,1,0\n"));
+        assert_eq!(e.line, Some(2));
+        let e = err("alpha_deg,mach,c_a,c_n,c_x\n");
+        assert_eq!((e.line, e.column.as_deref()), (Some(1), Some("c_x")));
+        let e = err("alpha_deg,mach,c_a,c_n\n");
+        assert_eq!(e.column.as_deref(), Some("c_m"));
+        let e = err("alpha_deg,mach,c_a,c_n,c_n,c_m\n");
+        assert!(e.message.contains("twice"));
+        // Duplicate and missing nodes.
+        let e = err(&format!("{h}0,1,1,0,0\n180,1,1,0,0\n# c\n0,1,2,0,0\n"));
+        assert_eq!(e.line, Some(5));
+        assert!(e.message.contains("duplicates line 2"));
+        let e = err(&format!("{h}0,1,1,0,0\n180,1,1,0,0\n0,2,1,0,0\n"));
+        assert!(e.message.contains("alpha_deg = 180, mach = 2"));
+        // Grid not covering 0..180.
+        let e = err(&format!("{h}0,1,1,0,0\n90,1,1,0,0\n"));
+        assert!(e.message.contains("0 to 180"));
+        // Near-duplicate grid values.
+        let e = err(&format!(
+            "{h}0,1,1,0,0\n90,1,1,1,0\n90.0000000001,1,1,1,0\n180,1,1,0,0\n"
+        ));
+        assert_eq!(e.column.as_deref(), Some("alpha_deg"));
+        // Normal force at the axis.
+        let e = err(&format!("{h}0,1,1,0.1,0\n180,1,1,0,0\n"));
+        assert_eq!((e.line, e.column.as_deref()), (Some(2), Some("c_n")));
+        assert!(err("# only a comment\n").message.contains("no header"));
+    }
+
+    #[test]
+    fn programmatic_grid_must_be_monotonic() {
+        let z = AeroCoefficients::default();
+        let e = Table::new(
+            vec![0.0, 90.0, 45.0, 180.0],
+            vec![1.0],
+            &[z; 4],
+            MachPolicy::Clamp,
+        )
+        .unwrap_err();
+        assert_eq!(e.column.as_deref(), Some("alpha_deg"));
+        assert!(e.message.contains("strictly increasing"));
+        let e =
+            Table::new(vec![0.0, 180.0], vec![2.0, 1.0], &[z; 4], MachPolicy::Clamp).unwrap_err();
+        assert_eq!(e.column.as_deref(), Some("mach"));
+        let e = Table::new(vec![0.0, 180.0], vec![1.0], &[z; 3], MachPolicy::Clamp).unwrap_err();
+        assert!(e.message.contains("expected 2"));
+    }
+
+    #[test]
+    fn axis_locates_cells_on_uniform_and_irregular_grids() {
+        let u = Axis::new((0..=36).map(|k| 5.0 * k as f64).collect()).unwrap();
+        assert!(u.uniform.is_some());
+        let g = Axis::new(vec![0.0, 1.0, 3.0, 7.0]).unwrap();
+        assert!(g.uniform.is_none());
+        for k in 0..=1800 {
+            let x = k as f64 * 0.1;
+            let (i, t) = u.locate(x);
+            assert!((u.points()[i] + t * 5.0 - x).abs() < 1e-9 && (0.0..=1.0).contains(&t));
+        }
+        assert_eq!(g.locate(2.0), (1, 0.5));
+        assert_eq!(g.locate(-1.0), (0, 0.0));
+        assert_eq!(g.locate(9.0), (2, 1.0));
+        let (i, t) = g.locate(3.0);
+        let p = g.points();
+        assert!((p[i] + t * (p[i + 1] - p[i]) - 3.0).abs() < 1e-15);
+    }
+}
