@@ -8,7 +8,7 @@
 //! [aero.linear]                  # the paper's eq 17
 //! normal_slope_per_rad = 1.25
 //! cp_behind_cg_m = 0.363
-//! axial_vs_mach = [[0.0, 0.55], [0.8, 0.6], [1.2, 1.0], [5.0, 0.9]]
+//! axial_vs_mach = [[0.0, 0.55], [0.6, 0.55], [1.2, 0.95], [5.0, 0.62]]
 //!
 //! [aero.table]
 //! file = "sara_aero.csv"         # alpha_deg,mach,c_a,c_n,c_m; relative to the scenario file
@@ -118,11 +118,12 @@ fn default_cp_behind_cg() -> f64 {
 fn default_axial_vs_mach() -> Vec<[f64; 2]> {
     vec![
         [0.0, 0.55],
-        [0.8, 0.6],
-        [1.0, 0.8],
-        [1.2, 0.9],
-        [2.0, 0.9],
-        [5.0, 0.9],
+        [0.6, 0.55],
+        [1.0, 0.85],
+        [1.2, 0.95],
+        [2.0, 0.75],
+        [5.0, 0.62],
+        [10.0, 0.6],
     ]
 }
 fn default_gamma() -> f64 {
@@ -795,5 +796,62 @@ mod tests {
         let mut c = Checks::new();
         parse("model = \"table\"\n[table]\nfile = \"aero.csv\"").to_params("aero", &mut c);
         assert_eq!(c.issues()[0].path, "aero.table.file");
+    }
+
+    /// The `[aero]` section of `scenarios/sara.toml`, as the loader would hand it over.
+    fn sara_section() -> AeroConfig {
+        let file: toml::Table = toml::from_str(include_str!("../../../../scenarios/sara.toml"))
+            .expect("sara.toml parses as TOML");
+        file["aero"]
+            .clone()
+            .try_into()
+            .expect("[aero] matches AeroConfig")
+    }
+
+    #[test]
+    fn sara_scenario_c_a0_gives_the_papers_speed_at_6_km() {
+        // Terminal speed at 6 km (US76 ρ = 0.66011 kg/m³, a = 316.45 m/s) for the paper's
+        // 215 kg on S = π 0.5² m²: the paper's 120-140 m/s (section 2) pins subsonic C_A0.
+        let a = convert(&sara_section()).unwrap();
+        let (m, g, rho, s) = (215.0, 9.80665, 0.66011, std::f64::consts::PI * 0.25);
+        let mut v: f64 = 130.0;
+        for _ in 0..50 {
+            let cd = a.coefficients(0.0, v / 316.45).axial;
+            v = (2.0 * m * g / (rho * s * cd)).sqrt();
+        }
+        assert!((120.0..=140.0).contains(&v), "{v}");
+        assert_eq!(a.damping, PitchDamping::Constant(-0.1));
+        assert!((a.activation_altitude_m - 100e3).abs() < 1e-9);
+        // The same table is the built-in default of [aero.linear].
+        assert_eq!(
+            sara_section().linear.unwrap().axial_vs_mach,
+            default_axial_vs_mach()
+        );
+    }
+
+    #[test]
+    fn sara_newtonian_geometry_has_the_slope_and_drag_its_comments_claim() {
+        use crate::aero::AeroModel;
+        let mut cfg = sara_section();
+        cfg.model = AeroModelName::Newtonian;
+        let a = convert(&cfg).unwrap();
+        let StaticModel::Newtonian(n) = &a.model else {
+            panic!("not newtonian")
+        };
+        let h = 1e-3;
+        let c0 = n.model.coefficients(0.0, 7.0);
+        let c1 = n.model.coefficients(h, 7.0);
+        assert!((c0.axial - 0.56).abs() < 0.01, "C_A0 {}", c0.axial);
+        assert!(
+            (c1.normal / h - 1.26).abs() < 0.01,
+            "C_Nα {}",
+            c1.normal / h
+        );
+        // Centre of pressure from the nose: x_cg − C_m l / C_N (CG at 0.9 m here).
+        let xcp: f64 = 0.9 - c1.moment * 1.75 / c1.normal;
+        assert!((xcp - 0.56).abs() < 0.01, "x_cp {xcp}");
+        // The table the run uses agrees with the model between nodes to a few percent.
+        let (t, d) = (a.coefficients(0.3, 7.0), n.model.coefficients(0.3, 7.0));
+        assert!((t.normal - d.normal).abs() < 0.02 * d.normal.abs());
     }
 }
