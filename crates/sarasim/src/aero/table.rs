@@ -226,6 +226,14 @@ impl Axis {
 /// Folds any angle onto [0, π]: returns (|α| after wrapping to (−π, π], sign of α).
 #[inline]
 pub fn fold_alpha(alpha_rad: f64) -> (f64, f64) {
+    // Fast path: the planar model hands over angles already wrapped to (−π, π].
+    if alpha_rad.abs() <= std::f64::consts::PI {
+        return if alpha_rad < 0.0 {
+            (-alpha_rad, -1.0)
+        } else {
+            (alpha_rad, 1.0)
+        };
+    }
     let two_pi = std::f64::consts::TAU;
     let a = alpha_rad.rem_euclid(two_pi);
     if a > std::f64::consts::PI {
