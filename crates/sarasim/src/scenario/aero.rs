@@ -34,7 +34,9 @@
 use serde::Deserialize;
 
 use super::Checks;
-use crate::aero::newtonian::{CpMax, Newtonian, NewtonianTable, Profile, SphereCone};
+use crate::aero::newtonian::{
+    CpMax, Newtonian, NewtonianTable, Profile, SphereCone, uniform_alpha_deg,
+};
 use crate::aero::{
     Aerodynamics, DampingTable, Linear, MachPolicy, PitchDamping, RateConvention, StaticModel,
     Table,
@@ -104,6 +106,11 @@ pub enum CpMaxName {
     /// Cp_max = 2, classical Newtonian.
     Classical,
 }
+
+/// Largest panel count accepted for `nose_panels` and `meridian_panels`.
+pub const MAX_PANELS: usize = 4096;
+/// Largest number of Mach numbers accepted for a Newtonian tabulation.
+pub const MAX_MACH_POINTS: usize = 1000;
 
 fn default_activation_altitude_km() -> f64 {
     100.0
@@ -533,9 +540,8 @@ fn newtonian_params(
                 .is_none_or(|l| checks.positive(&format!("{path}.length_m"), l));
             match (rn, rb, delta, length_ok) {
                 (Some(rn), Some(rb), Some(d), true) => {
-                    if cfg.nose_panels == 0 {
-                        checks.push(format!("{path}.nose_panels"), "must be >= 1");
-                        None
+                    if !(1..=MAX_PANELS).contains(&cfg.nose_panels) {
+                        None // reported below
                     } else {
                         let g = SphereCone {
                             nose_radius_m: rn,
@@ -563,25 +569,44 @@ fn newtonian_params(
             CpMax::Modified { gamma: cfg.gamma }
         }
     };
-    if cfg.meridian_panels == 0 {
-        checks.push(format!("{path}.meridian_panels"), "must be >= 1");
-        ok = false;
+    // Upper bounds keep a typo from allocating or computing for minutes.
+    for (key, n) in [
+        ("nose_panels", cfg.nose_panels),
+        ("meridian_panels", cfg.meridian_panels),
+    ] {
+        if !(1..=MAX_PANELS).contains(&n) {
+            checks.push(
+                format!("{path}.{key}"),
+                format!("must be in [1, {MAX_PANELS}] (got {n})"),
+            );
+            ok = false;
+        }
     }
     let step = cfg.alpha_step_deg;
-    let n_alpha = if checks.in_range(&format!("{path}.alpha_step_deg"), step, 1e-3, 180.0) {
-        let n = (180.0 / step).round();
-        if (n * step - 180.0).abs() > 1e-9 * 180.0 {
+    let alpha = if checks.in_range(&format!("{path}.alpha_step_deg"), step, 0.1, 180.0) {
+        let a = uniform_alpha_deg(step);
+        if a.is_none() {
             checks.push(
                 format!("{path}.alpha_step_deg"),
                 format!("must divide 180 (got {step})"),
             );
             ok = false;
         }
-        n as usize
+        a
     } else {
         ok = false;
-        0
+        None
     };
+    if cfg.mach.len() > MAX_MACH_POINTS {
+        checks.push(
+            format!("{path}.mach"),
+            format!(
+                "at most {MAX_MACH_POINTS} Mach numbers (got {})",
+                cfg.mach.len()
+            ),
+        );
+        ok = false;
+    }
     if cfg.mach.is_empty() {
         checks.push(format!("{path}.mach"), "needs at least one Mach number");
         ok = false;
@@ -623,7 +648,7 @@ fn newtonian_params(
         cg_from_nose_m: cg,
         meridian_panels: cfg.meridian_panels,
     };
-    let alpha: Vec<f64> = (0..=n_alpha).map(|k| k as f64 * step).collect();
+    let alpha = alpha?;
     match NewtonianTable::new(model, &alpha, &cfg.mach, cfg.mach_policy.into()) {
         Ok(t) => Some(t),
         Err(e) => {
@@ -782,6 +807,33 @@ mod tests {
             ["aero.damping"]
         );
         assert_eq!(paths("model = \"newtonian\""), ["aero.newtonian"]);
+        let nt = "model = \"newtonian\"\n[newtonian]\nnose_radius_m = 0.3\n\
+                  cone_half_angle_deg = 20\nbase_radius_m = 0.5\n";
+        assert!(convert(&parse(nt)).is_ok());
+        assert_eq!(
+            paths(&format!(
+                "{nt}alpha_step_deg = 7\nmeridian_panels = 0\nmach = [2, 1]"
+            )),
+            [
+                "aero.newtonian.meridian_panels",
+                "aero.newtonian.alpha_step_deg",
+                "aero.newtonian.mach[1]"
+            ]
+        );
+        assert_eq!(
+            paths(&format!("{nt}length_m = 0.2")),
+            ["aero.newtonian"] // shorter than the forebody
+        );
+        assert_eq!(
+            paths(&format!("{nt}profile_m = [[0, 0], [1, 0.5]]")),
+            ["aero.newtonian.profile_m"]
+        );
+        assert_eq!(
+            paths("model = \"newtonian\"\n[newtonian]\nprofile_m = [[0, 0], [1, -0.5]]"),
+            ["aero.newtonian.profile_m"]
+        );
+        let cg_missing = parse(nt).to_params("aero", &mut Checks::new());
+        assert!(matches!(cg_missing.model, StaticModel::Linear(_)));
         assert!(toml::from_str::<AeroConfig>("model = \"cfd\"").is_err());
         assert!(toml::from_str::<AeroConfig>("[linear]\nslope = 1").is_err());
         assert!(toml::from_str::<AeroConfig>("[damping]\nvalue = 1\nconvention = \"x\"").is_err());
