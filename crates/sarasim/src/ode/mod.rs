@@ -12,6 +12,7 @@
 //! the root is located on the dense output, and the earliest root inside a step wins.
 
 pub mod dopri5;
+mod driver;
 pub mod rk4;
 
 pub use dopri5::integrate;
@@ -174,6 +175,16 @@ pub enum OdeError {
         t: f64,
         /// The limit.
         steps: usize,
+        /// State at `t`.
+        state: Vec<f64>,
+    },
+    /// An event function returned NaN or an infinity.
+    #[error("event function `{name}` is not finite at t = {t} s, state {state:?}")]
+    NonFiniteEvent {
+        /// The event's name.
+        name: &'static str,
+        /// Time, s.
+        t: f64,
         /// State at `t`.
         state: Vec<f64>,
     },
