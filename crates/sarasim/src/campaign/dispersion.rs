@@ -1,0 +1,310 @@
+//! Dispersions: which scenario keys a Monte Carlo campaign varies, and how.
+//!
+//! A dispersion names a scalar scenario key by its dotted path (`separation.offset_mm`,
+//! `separation.springs[3].force_scale`) or a whole array with `[*]`
+//! (`separation.springs[*].release_delay_ms`: every element drawn independently), in the key's
+//! own config unit, and a distribution about the key's nominal value (the value in the scenario
+//! file, or an explicit `nominal`).
+//!
+//! Distributions:
+//! - normal: nominal + mean_offset + σ z, z ~ N(0, 1);
+//! - truncated normal: the same, redrawn until inside [min, max] (absolute bounds);
+//! - uniform: in [min, max] (absolute) or nominal ± half_width;
+//! - choice: one of a fixed list of values, equally likely.
+//!
+//! Correlated pairs: a normal or truncated-normal dispersion may name an earlier scalar
+//! normal-family dispersion and a correlation ρ; its standard normal is
+//! z = ρ z_ref + √(1 − ρ²) ε (a Gaussian copula, exact for untruncated normals).
+//!
+//! Sampling is a pure function of the generator, so run i's draws depend on (seed, i) alone.
+
+use rand::Rng;
+use rand_distr::StandardNormal;
+
+/// A distribution, in the unit of the key it applies to.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Distribution {
+    /// nominal + mean_offset + σ z.
+    Normal {
+        /// Shift of the mean from the nominal value.
+        mean_offset: f64,
+        /// Standard deviation.
+        sigma: f64,
+    },
+    /// Normal redrawn until inside [min, max].
+    TruncatedNormal {
+        /// Shift of the mean from the nominal value.
+        mean_offset: f64,
+        /// Standard deviation of the parent normal.
+        sigma: f64,
+        /// Lower bound (absolute).
+        min: f64,
+        /// Upper bound (absolute).
+        max: f64,
+    },
+    /// Uniform in [min, max] (absolute).
+    Uniform {
+        /// Lower bound.
+        min: f64,
+        /// Upper bound.
+        max: f64,
+    },
+    /// Uniform in nominal ± half_width.
+    UniformAround {
+        /// Half width.
+        half_width: f64,
+    },
+    /// One of the values, equally likely.
+    Choice {
+        /// The values.
+        values: Vec<f64>,
+    },
+}
+
+/// One dispersed key.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dispersion {
+    /// Dotted key path; `[*]` once for "every element of this array, independently".
+    pub key: String,
+    /// The distribution.
+    pub distribution: Distribution,
+    /// Nominal value when the scenario file does not give the key.
+    pub nominal: Option<f64>,
+    /// Correlation with an earlier scalar dispersion: (its index in the list, ρ).
+    pub correlated_with: Option<(usize, f64)>,
+}
+
+/// Why a draw could not be made.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum DispersionError {
+    /// The key has no nominal value in the scenario and none was given.
+    #[error("dispersions: key '{0}' has no value in the scenario; give `nominal`")]
+    NoNominal(String),
+    /// A `[*]` key names something that is not an array in the scenario.
+    #[error("dispersions: '{0}' is not an array in the scenario")]
+    NotAnArray(String),
+    /// The truncation interval is practically never hit.
+    #[error(
+        "dispersions: '{0}': truncated normal rejected 10000 draws; check min/max against the mean and sigma"
+    )]
+    Truncation(String),
+}
+
+/// What the sampler needs to know of the scenario: nominal values and array lengths, by path.
+pub trait NominalSource {
+    /// The scalar at `path`, in config units, if the scenario gives it.
+    fn nominal(&self, path: &str) -> Option<f64>;
+    /// The length of the array at `path`, if it is one.
+    fn array_len(&self, path: &str) -> Option<usize>;
+}
+
+/// Draws one value for every (expanded) dispersed key, in list order (and index order within a
+/// `[*]` key). Returns (path, value) pairs to apply as overrides.
+pub fn sample<R: Rng + ?Sized>(
+    dispersions: &[Dispersion],
+    source: &dyn NominalSource,
+    rng: &mut R,
+) -> Result<Vec<(String, f64)>, DispersionError> {
+    let mut out = Vec::new();
+    // Standard normal of each scalar dispersion, for correlated partners.
+    let mut z_of: Vec<Option<f64>> = vec![None; dispersions.len()];
+    for (i, d) in dispersions.iter().enumerate() {
+        let keys = expand(&d.key, source)?;
+        let scalar = keys.len() == 1 && !d.key.contains("[*]");
+        for key in keys {
+            let nominal = source
+                .nominal(&key)
+                .or(d.nominal)
+                .ok_or_else(|| DispersionError::NoNominal(key.clone()))?;
+            let correlated = d
+                .correlated_with
+                .filter(|_| scalar)
+                .and_then(|(j, rho)| z_of.get(j).copied().flatten().map(|z| (z, rho)));
+            let normal = |rng: &mut R| -> f64 {
+                let e: f64 = rng.sample(StandardNormal);
+                match correlated {
+                    Some((zr, rho)) => rho * zr + (1.0 - rho * rho).max(0.0).sqrt() * e,
+                    None => e,
+                }
+            };
+            let value = match &d.distribution {
+                Distribution::Normal { mean_offset, sigma } => {
+                    let z = normal(rng);
+                    if scalar {
+                        z_of[i] = Some(z);
+                    }
+                    nominal + mean_offset + sigma * z
+                }
+                Distribution::TruncatedNormal {
+                    mean_offset,
+                    sigma,
+                    min,
+                    max,
+                } => {
+                    let mut got = None;
+                    for _ in 0..10_000 {
+                        let z = normal(rng);
+                        let x = nominal + mean_offset + sigma * z;
+                        if x >= *min && x <= *max {
+                            if scalar {
+                                z_of[i] = Some(z);
+                            }
+                            got = Some(x);
+                            break;
+                        }
+                    }
+                    got.ok_or_else(|| DispersionError::Truncation(key.clone()))?
+                }
+                Distribution::Uniform { min, max } => min + (max - min) * rng.random::<f64>(),
+                Distribution::UniformAround { half_width } => {
+                    nominal + half_width * (2.0 * rng.random::<f64>() - 1.0)
+                }
+                Distribution::Choice { values } => {
+                    if values.is_empty() {
+                        nominal
+                    } else {
+                        values[rng.random_range(0..values.len())]
+                    }
+                }
+            };
+            out.push((key, value));
+        }
+    }
+    Ok(out)
+}
+
+/// Expands a `prefix[*]suffix` key into one key per array element.
+fn expand(key: &str, source: &dyn NominalSource) -> Result<Vec<String>, DispersionError> {
+    match key.split_once("[*]") {
+        None => Ok(vec![key.to_owned()]),
+        Some((prefix, suffix)) => {
+            let n = source
+                .array_len(prefix)
+                .ok_or_else(|| DispersionError::NotAnArray(prefix.to_owned()))?;
+            Ok((0..n).map(|i| format!("{prefix}[{i}]{suffix}")).collect())
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::campaign::rng::run_rng;
+    use crate::campaign::stats::describe;
+
+    struct Fixed;
+    impl NominalSource for Fixed {
+        fn nominal(&self, path: &str) -> Option<f64> {
+            match path {
+                "a" => Some(10.0),
+                "b" => Some(0.0),
+                p if p.starts_with("s[") => Some(1.0),
+                _ => None,
+            }
+        }
+        fn array_len(&self, path: &str) -> Option<usize> {
+            (path == "s").then_some(3)
+        }
+    }
+
+    fn draws(ds: &[Dispersion], n: u64) -> Vec<Vec<(String, f64)>> {
+        (0..n)
+            .map(|i| sample(ds, &Fixed, &mut run_rng(1, i)).unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn normal_sample_mean_and_sigma_within_statistical_bounds() {
+        let ds = [Dispersion {
+            key: "a".into(),
+            distribution: Distribution::Normal {
+                mean_offset: 1.0,
+                sigma: 2.0,
+            },
+            nominal: None,
+            correlated_with: None,
+        }];
+        let n = 20_000;
+        let x: Vec<f64> = draws(&ds, n).iter().map(|r| r[0].1).collect();
+        let s = describe(&x).unwrap();
+        // Mean: standard error σ/√n = 0.0141; 5 standard errors. Sample σ: s.e. ≈ σ/√(2n).
+        assert!(
+            (s.mean - 11.0).abs() < 5.0 * 2.0 / (n as f64).sqrt(),
+            "{}",
+            s.mean
+        );
+        assert!(
+            (s.std - 2.0).abs() < 5.0 * 2.0 / (2.0 * n as f64).sqrt(),
+            "{}",
+            s.std
+        );
+    }
+
+    #[test]
+    fn star_keys_expand_per_element_and_truncation_holds() {
+        let ds = [Dispersion {
+            key: "s[*].f".into(),
+            distribution: Distribution::TruncatedNormal {
+                mean_offset: 0.0,
+                sigma: 0.05,
+                min: 0.95,
+                max: 1.05,
+            },
+            nominal: Some(1.0),
+            correlated_with: None,
+        }];
+        for run in draws(&ds, 200) {
+            assert_eq!(run.len(), 3);
+            assert_eq!(run[2].0, "s[2].f");
+            assert!(run.iter().all(|(_, v)| (0.95..=1.05).contains(v)));
+        }
+    }
+
+    #[test]
+    fn correlated_pair_has_the_requested_correlation() {
+        let ds = [
+            Dispersion {
+                key: "a".into(),
+                distribution: Distribution::Normal {
+                    mean_offset: 0.0,
+                    sigma: 1.0,
+                },
+                nominal: None,
+                correlated_with: None,
+            },
+            Dispersion {
+                key: "b".into(),
+                distribution: Distribution::Normal {
+                    mean_offset: 0.0,
+                    sigma: 3.0,
+                },
+                nominal: None,
+                correlated_with: Some((0, 0.8)),
+            },
+        ];
+        let n = 20_000;
+        let runs = draws(&ds, n);
+        let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+        for r in &runs {
+            let (x, y) = (r[0].1 - 10.0, r[1].1);
+            sxy += x * y;
+            sxx += x * x;
+            syy += y * y;
+        }
+        let rho = sxy / (sxx * syy).sqrt();
+        // s.e. of r ≈ (1 − ρ²)/√n = 0.0025
+        assert!((rho - 0.8).abs() < 0.015, "{rho}");
+    }
+
+    #[test]
+    fn missing_nominal_is_an_error_naming_the_key() {
+        let ds = [Dispersion {
+            key: "zz".into(),
+            distribution: Distribution::UniformAround { half_width: 1.0 },
+            nominal: None,
+            correlated_with: None,
+        }];
+        let e = sample(&ds, &Fixed, &mut run_rng(0, 0)).unwrap_err();
+        assert!(e.to_string().contains("zz"));
+    }
+}
