@@ -1,15 +1,27 @@
 //! Ordinary differential equation integrators. Knows no physics.
 //!
-//! - [`integrate`]: Dormand-Prince 5(4) with adaptive steps, 5th-order dense output and event
-//!   location (module [`dopri5`]).
-//! - [`rk4::integrate_fixed`]: classical fixed-step RK4, for convergence studies.
+//! - [`integrate`]: Dormand-Prince 5(4) (Dormand & Prince 1980) with adaptive steps (Hairer's
+//!   error norm, PI controller with β = 0.04, safety 0.9, step ratio in [0.2, 10], Hairer's
+//!   starting-step heuristic), Hairer's 4th-order continuous extension as dense output, and
+//!   event location (module [`dopri5`]). References: Hairer, Nørsett & Wanner, *Solving
+//!   Ordinary Differential Equations I* (2nd ed., 1993), §II.4-II.6.
+//! - [`rk4::integrate_fixed`]: classical fixed-step RK4 with the same events, for convergence
+//!   studies; [`dopri5::integrate_fixed_steps`] and [`dopri5::single_step`] for the same with
+//!   DOPRI5.
 //!
 //! States are fixed-size arrays `[f64; N]`; no heap allocation happens per step (recorded
-//! events and errors are the only allocations).
+//! events and errors are the only allocations; more than 16 event functions cost one
+//! allocation at the start).
 //!
 //! The right-hand side is a closure `FnMut(t, &y, &mut dydt)`. Events are functions g(t, y)
-//! whose sign changes mark something that happened (ground impact, a spring losing contact):
-//! the root is located on the dense output, and the earliest root inside a step wins.
+//! whose sign changes mark something that happened (ground impact, a spring losing contact).
+//! After each accepted step every g is evaluated at the step end; a sign change that passes
+//! the direction filter is located with Brent's method on the dense output to
+//! [`Options::event_tolerance_s`]. Roots are handled in time order: `Record` events are
+//! stored and integration continues from the step end, the earliest `Stop` event ends the
+//! solution exactly at its root. A g that is exactly zero at t0 does not fire at t0.
+//!
+//! Times are in seconds by convention only: the integrator knows no units.
 
 pub mod dopri5;
 mod driver;

@@ -1,0 +1,87 @@
+//! Integrator throughput on the harmonic oscillator y'' = −y: DOPRI5 over 1000 periods at
+//! rtol = atol = 1e-9 (with and without a never-firing event and per-step output), and
+//! fixed-step RK4. Criterion reports elements (= accepted steps) per second.
+
+// `criterion_group!` generates an undocumented public function.
+#![allow(missing_docs)]
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use sarasim::ode::{self, Direction, Event, EventAction, Options, Output, rk4};
+use std::hint::black_box;
+
+fn oscillator(_t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+    dy[0] = y[1];
+    dy[1] = -y[0];
+}
+
+const T_END: f64 = 2000.0 * std::f64::consts::PI;
+
+fn options() -> Options {
+    Options {
+        rtol: 1e-9,
+        atol: 1e-9,
+        ..Options::default()
+    }
+}
+
+fn dopri5(c: &mut Criterion) {
+    let far = |_t: f64, y: &[f64; 2]| y[0] - 10.0;
+    let events = [Event {
+        name: "never",
+        function: &far,
+        direction: Direction::Both,
+        action: EventAction::Stop,
+    }];
+    let mut group = c.benchmark_group("dopri5_oscillator_1000_periods_rtol1e-9");
+    for (label, evs, output) in [
+        ("plain", &events[..0], Output::None),
+        ("event_every_step_output", &events[..], Output::EveryStep),
+    ] {
+        let steps = ode::integrate(
+            oscillator,
+            0.0,
+            [1.0, 0.0],
+            T_END,
+            evs,
+            &options(),
+            output,
+            |_, _| {},
+        )
+        .map(|s| s.stats.accepted_steps)
+        .unwrap_or(1);
+        group.throughput(Throughput::Elements(steps as u64));
+        group.bench_function(label, |b| {
+            b.iter(|| {
+                let mut acc = 0.0;
+                let sol = ode::integrate(
+                    oscillator,
+                    0.0,
+                    black_box([1.0, 0.0]),
+                    T_END,
+                    evs,
+                    &options(),
+                    output,
+                    |t, _| acc += t,
+                );
+                black_box((sol.map(|s| s.y[0]).ok(), acc))
+            })
+        });
+    }
+    group.finish();
+}
+
+fn rk4_fixed(c: &mut Criterion) {
+    let n = 100_000;
+    let mut group = c.benchmark_group("rk4_oscillator_1000_periods");
+    group.throughput(Throughput::Elements(n as u64));
+    group.bench_function("100k_steps", |b| {
+        b.iter(|| {
+            let sol = rk4::integrate_fixed(oscillator, 0.0, black_box([1.0, 0.0]), T_END, n, &[]);
+            black_box(sol.map(|s| s.y[0]).ok())
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, dopri5, rk4_fixed);
+criterion_main!(benches);
