@@ -2,9 +2,7 @@
 //! versus tolerance, measured convergence orders, dense output order, event location,
 //! direction filters, output schedule and every error variant.
 
-use sarasim::ode::{
-    self, Direction, Event, EventAction, OdeError, Options, Output, Termination, dopri5, rk4,
-};
+use sarasim::ode::{self, Direction, Event, OdeError, Options, Output, Termination, dopri5, rk4};
 use std::f64::consts::PI;
 
 /// y'' = −y as y = [x, v]; exact x = cos t, v = −sin t from [1, 0].
@@ -48,32 +46,6 @@ fn slope(hs: &[f64], errs: &[f64]) -> f64 {
     let num: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
     let den: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
     num / den
-}
-
-fn stop_event<'a, const N: usize>(
-    name: &'static str,
-    function: &'a dyn Fn(f64, &[f64; N]) -> f64,
-    direction: Direction,
-) -> Event<'a, N> {
-    Event {
-        name,
-        function,
-        direction,
-        action: EventAction::Stop,
-    }
-}
-
-fn record_event<'a, const N: usize>(
-    name: &'static str,
-    function: &'a dyn Fn(f64, &[f64; N]) -> f64,
-    direction: Direction,
-) -> Event<'a, N> {
-    Event {
-        name,
-        function,
-        direction,
-        action: EventAction::Record,
-    }
 }
 
 #[test]
@@ -288,7 +260,7 @@ fn every_step_output_is_monotone_without_duplicates() {
 fn falling_body_impact_time_matches_sqrt_2h_over_g() {
     let h0 = 1000.0;
     let ground = |_t: f64, y: &[f64; 2]| y[0];
-    let events = [stop_event("ground", &ground, Direction::Falling)];
+    let events = [Event::stop("ground", &ground, Direction::Falling)];
     let expected = (2.0 * h0 / G).sqrt();
     // Default step selection, and with many short steps so the root is inside a later step.
     for h_max in [f64::INFINITY, 0.7] {
@@ -322,6 +294,24 @@ fn falling_body_impact_time_matches_sqrt_2h_over_g() {
         assert_eq!(sol.events.len(), 1);
         assert_eq!(sol.events[0].t.to_bits(), sol.t.to_bits());
     }
+    // Interval output stops at the impact: 0, 1, ..., 14 s, then the impact (14.28 s).
+    let mut times = Vec::new();
+    let sol = ode::integrate(
+        falling,
+        0.0,
+        [h0, 0.0],
+        100.0,
+        &events,
+        &Options::default(),
+        Output::Interval(1.0),
+        |t, _| times.push(t),
+    )
+    .unwrap();
+    assert_eq!(times.len(), 16, "{times:?}");
+    for (k, t) in times[..15].iter().enumerate() {
+        assert!((t - k as f64).abs() < 1e-12);
+    }
+    assert_eq!(times[15].to_bits(), sol.t.to_bits());
     // RK4, too.
     let sol = rk4::integrate_fixed(falling, 0.0, [h0, 0.0], 100.0, 37, &events).unwrap();
     assert!(
@@ -337,8 +327,8 @@ fn earlier_of_two_events_in_one_step_is_reported() {
     let late = |_t: f64, y: &[f64; 1]| y[0] - 0.7;
     let early = |_t: f64, y: &[f64; 1]| y[0] - 0.3;
     let events = [
-        stop_event("late", &late, Direction::Both),
-        stop_event("early", &early, Direction::Both),
+        Event::stop("late", &late, Direction::Both),
+        Event::stop("early", &early, Direction::Both),
     ];
     let options = Options {
         h_initial: Some(10.0),
@@ -370,8 +360,8 @@ fn earlier_of_two_events_in_one_step_is_reported() {
     let at_half = |_t: f64, y: &[f64; 2]| y[0] - 0.5; // cos t = 0.5 at π/3
     let at_03 = |_t: f64, y: &[f64; 2]| y[0] - 0.3; // cos t = 0.3 at acos(0.3)
     let events = [
-        stop_event("x=0.3", &at_03, Direction::Falling),
-        stop_event("x=0.5", &at_half, Direction::Falling),
+        Event::stop("x=0.3", &at_03, Direction::Falling),
+        Event::stop("x=0.5", &at_half, Direction::Falling),
     ];
     let sol = rk4::integrate_fixed(oscillator, 0.0, [1.0, 0.0], 1.5, 1, &events).unwrap();
     assert_eq!(
@@ -394,7 +384,7 @@ fn direction_filter_ignores_the_wrong_crossing() {
         (Direction::Falling, 0.5 * PI),
         (Direction::Both, 0.5 * PI),
     ] {
-        let events = [stop_event("x=0", &x, direction)];
+        let events = [Event::stop("x=0", &x, direction)];
         let sol = ode::integrate(
             oscillator,
             0.0,
@@ -425,8 +415,8 @@ fn record_events_are_recorded_at_the_right_times() {
     // Zeros of cos t at π/2 + kπ; rising ones only at 3π/2 + 2kπ.
     let x = |_t: f64, y: &[f64; 2]| y[0];
     let events = [
-        record_event("zero", &x, Direction::Both),
-        record_event("rising zero", &x, Direction::Rising),
+        Event::record("zero", &x, Direction::Both),
+        Event::record("rising zero", &x, Direction::Rising),
     ];
     let t_end = 10.0 * PI;
     let mut observed = Vec::new();
@@ -478,10 +468,10 @@ fn records_in_one_step_are_ordered_and_a_later_stop_still_stops() {
     let stop = |_t: f64, y: &[f64; 1]| y[0] - 0.6;
     let after = |_t: f64, y: &[f64; 1]| y[0] - 0.8;
     let events = [
-        record_event("a", &a, Direction::Rising),
-        stop_event("stop", &stop, Direction::Rising),
-        record_event("after", &after, Direction::Rising),
-        record_event("b", &b, Direction::Rising),
+        Event::record("a", &a, Direction::Rising),
+        Event::stop("stop", &stop, Direction::Rising),
+        Event::record("after", &after, Direction::Rising),
+        Event::record("b", &b, Direction::Rising),
     ];
     let options = Options {
         h_initial: Some(10.0),
@@ -513,7 +503,7 @@ fn records_in_one_step_are_ordered_and_a_later_stop_still_stops() {
 fn event_exactly_zero_at_start_does_not_fire_there() {
     // sin t starts at 0: the first crossing is at π.
     let x = |_t: f64, y: &[f64; 2]| y[0];
-    let events = [stop_event("x=0", &x, Direction::Both)];
+    let events = [Event::stop("x=0", &x, Direction::Both)];
     let sine = [0.0, 1.0];
     let sol = ode::integrate(
         oscillator,
@@ -564,7 +554,7 @@ fn backward_integration_returns_to_the_start() {
     assert!(times.windows(2).all(|w| w[1] < w[0]));
     // Events work backwards too: cos t = 0 at -π/2 going backwards from 3.
     let x = |_t: f64, y: &[f64; 2]| y[0];
-    let events = [stop_event("x=0", &x, Direction::Both)];
+    let events = [Event::stop("x=0", &x, Direction::Both)];
     let sol = ode::integrate(
         oscillator,
         t0,
@@ -598,6 +588,23 @@ fn zero_length_integration_returns_immediately() {
     assert_eq!(calls, 1);
     assert_eq!(sol.y.map(f64::to_bits), [1f64.to_bits(), 2f64.to_bits()]);
     assert_eq!(sol.stats.rhs_evaluations, 0);
+}
+
+#[test]
+fn span_shorter_than_h_min_is_integrated_not_an_underflow() {
+    let sol = ode::integrate(
+        oscillator,
+        1.0,
+        [1.0, 0.0],
+        1.0 + 1e-13,
+        &[],
+        &Options::default(),
+        Output::None,
+        |_, _| {},
+    )
+    .unwrap();
+    assert_eq!(sol.t.to_bits(), (1.0 + 1e-13f64).to_bits());
+    assert_eq!(sol.stats.accepted_steps, 1);
 }
 
 #[test]
@@ -676,6 +683,17 @@ fn non_finite_derivative_is_reported_with_time_and_state() {
         }
         other => panic!("{other:?}"),
     }
+    // With h_min = 0 the retries end at the resolution of t, still as NonFiniteDerivative.
+    let options = Options {
+        h_min: 0.0,
+        ..Options::default()
+    };
+    let err =
+        ode::integrate(rhs, 0.0, [0.0], 3.0, &[], &options, Output::None, |_, _| {}).unwrap_err();
+    assert!(
+        matches!(err, OdeError::NonFiniteDerivative { t, .. } if (t - 1.5).abs() < 1e-9),
+        "{err:?}"
+    );
     // NaN at the start fails at once, for both integrators.
     let nan = |_t: f64, _y: &[f64; 1], dy: &mut [f64; 1]| dy[0] = f64::NAN;
     let err = ode::integrate(
@@ -706,7 +724,7 @@ fn non_finite_derivative_is_reported_with_time_and_state() {
 #[test]
 fn non_finite_event_function_is_an_error() {
     let bad = |t: f64, _y: &[f64; 2]| if t > 1.0 { f64::NAN } else { 1.0 };
-    let events = [stop_event("bad", &bad, Direction::Both)];
+    let events = [Event::stop("bad", &bad, Direction::Both)];
     let err = ode::integrate(
         oscillator,
         0.0,
@@ -791,7 +809,7 @@ fn invalid_input_is_rejected_not_panicked() {
 fn stop_event_state_comes_from_dense_output_and_stats_count_the_step() {
     // Harmonic oscillator stopped at x = 0 (t = π/2): state (0, -1).
     let x = |_t: f64, y: &[f64; 2]| y[0];
-    let events = [stop_event("x=0", &x, Direction::Falling)];
+    let events = [Event::stop("x=0", &x, Direction::Falling)];
     let sol = ode::integrate(
         oscillator,
         0.0,

@@ -339,6 +339,12 @@ where
     (100.0 * h0).min(h1).min(options.h_max).min(span)
 }
 
+/// A step below `h_min`, or too small to change t in floating point (Hairer's test
+/// 0.1 |h| ≤ |t| ε).
+fn too_small(h: f64, t: f64, h_min: f64) -> bool {
+    h < h_min || 0.1 * h <= t.abs() * f64::EPSILON
+}
+
 fn check_options(options: &Options) -> Result<(), OdeError> {
     let pos = |v: f64| v > 0.0 && v.is_finite();
     if !pos(options.rtol) {
@@ -486,25 +492,26 @@ where
                 state: y.to_vec(),
             });
         }
-        if h < options.h_min || 0.1 * h <= t.abs() * f64::EPSILON {
-            return Err(OdeError::StepSizeUnderflow {
-                t,
-                h,
-                state: y.to_vec(),
-            });
-        }
         let remaining = (t_end - t).abs();
         let (h_step, last) = if remaining <= (1.01 * h).min(options.h_max) {
             (remaining, true)
         } else {
             (h, false)
         };
+        // A last step dictated by t_end may be short; any other step must not underflow.
+        if !last && too_small(h, t, options.h_min) {
+            return Err(OdeError::StepSizeUnderflow {
+                t,
+                h,
+                state: y.to_vec(),
+            });
+        }
         steps += 1;
         let hs = dir * h_step;
         let raw = match raw_step(&mut rhs, t, &y, &k1, hs, &mut stats) {
             Ok(raw) => Some(raw),
             Err(fail) => {
-                if NON_FINITE_SHRINK * h_step < options.h_min {
+                if too_small(NON_FINITE_SHRINK * h_step, t, options.h_min) {
                     return Err(OdeError::NonFiniteDerivative {
                         t: fail.t,
                         state: fail.y.to_vec(),

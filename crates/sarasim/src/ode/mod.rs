@@ -95,6 +95,36 @@ pub struct Event<'a, const N: usize> {
     pub action: EventAction,
 }
 
+impl<'a, const N: usize> Event<'a, N> {
+    /// An event that stops the integration at its first root in `direction`.
+    pub fn stop(
+        name: &'static str,
+        function: &'a dyn Fn(f64, &[f64; N]) -> f64,
+        direction: Direction,
+    ) -> Self {
+        Self {
+            name,
+            function,
+            direction,
+            action: EventAction::Stop,
+        }
+    }
+
+    /// An event whose roots in `direction` are recorded while the integration goes on.
+    pub fn record(
+        name: &'static str,
+        function: &'a dyn Fn(f64, &[f64; N]) -> f64,
+        direction: Direction,
+    ) -> Self {
+        Self {
+            name,
+            function,
+            direction,
+            action: EventAction::Record,
+        }
+    }
+}
+
 /// When the observer is called.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Output {
