@@ -1,8 +1,12 @@
-//! Atmosphere models: density, pressure, temperature, speed of sound and viscosity at a
-//! geometric altitude.
+//! Atmosphere models: density, pressure, temperature, speed of sound, viscosity and mean free
+//! path at a geometric altitude (m). SI units throughout.
 //!
-//! - [`Exponential`]: the paper's eq 16, ρ = ρ* exp(−γ (H − H*)).
-//! - [`Us1976`]: the U.S. Standard Atmosphere 1976, 0 to 1000 km.
+//! - [`Exponential`]: the paper's eq 16, ρ = ρ* exp(−γ (H − H*)), with an isothermal
+//!   temperature for the sound speed.
+//! - [`Us1976`]: the U.S. Standard Atmosphere 1976, −5 to 1000 km (documented extension
+//!   beyond both ends).
+//!
+//! Every model returns NaN in every field for a NaN altitude and never panics.
 //!
 //! [`AtmosphereModel`] is the enum the rest of the code holds (static dispatch).
 
@@ -25,6 +29,22 @@ pub struct AtmosphereState {
     pub sound_speed_m_s: f64,
     /// Dynamic viscosity, Pa s.
     pub viscosity_pa_s: f64,
+    /// Mean free path of the air molecules, m (for the Knudsen number Kn = λ/L).
+    pub mean_free_path_m: f64,
+}
+
+impl AtmosphereState {
+    /// Every field NaN (what the models return for a NaN altitude).
+    pub const fn nan() -> Self {
+        Self {
+            density_kg_m3: f64::NAN,
+            pressure_pa: f64::NAN,
+            temperature_k: f64::NAN,
+            sound_speed_m_s: f64::NAN,
+            viscosity_pa_s: f64::NAN,
+            mean_free_path_m: f64::NAN,
+        }
+    }
 }
 
 /// An atmosphere model.
@@ -54,6 +74,7 @@ impl Atmosphere for AtmosphereModel {
         match self {
             AtmosphereModel::Vacuum => AtmosphereState {
                 sound_speed_m_s: f64::INFINITY,
+                mean_free_path_m: f64::INFINITY,
                 ..AtmosphereState::default()
             },
             AtmosphereModel::Exponential(m) => m.at(altitude_m),
