@@ -6,6 +6,9 @@
 //! per second; ns/lookup = batch time / N.
 //! Run briefly: `cargo bench -p sarasim --bench atmosphere -- --warm-up-time 1 --measurement-time 3`.
 
+// criterion_group! generates an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use sarasim::atmosphere::{Atmosphere, AtmosphereModel, Exponential, Us1976};
 use std::hint::black_box;
