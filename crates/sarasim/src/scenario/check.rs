@@ -94,6 +94,22 @@ impl Checks {
         true
     }
 
+    /// The value must be finite, > 0 and at most `max` (a bound on what is physically sane for
+    /// the quantity, so that a unit slip such as grams for kilograms is caught).
+    pub fn positive_at_most(&mut self, path: &str, value: f64, max: f64) -> bool {
+        if !self.positive(path, value) {
+            return false;
+        }
+        if value > max {
+            self.push(
+                path,
+                format!("{value:e} is absurd for this quantity (limit {max:e})"),
+            );
+            return false;
+        }
+        true
+    }
+
     /// True when nothing was rejected.
     pub fn is_ok(&self) -> bool {
         self.issues.is_empty()

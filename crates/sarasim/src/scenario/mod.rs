@@ -8,12 +8,19 @@
 //! Each section's serde type lives in its own module and converts itself with
 //! `to_params(&self, path, &mut Checks)`, recording every rejected value as an [`Issue`] that
 //! names the key path.
+//!
+//! Entry point: [`load_str`] (text + `--set` [`Override`]s → [`Scenario`], or a
+//! [`ScenarioError`] whose [`Diagnostic`]s name the file, line, column and key path). The
+//! pipeline is described in [`load`].
 
 pub mod aero;
 pub mod check;
 pub mod coast;
 pub mod descent;
 pub mod entry;
+pub mod load;
+pub mod load_error;
+pub mod load_path;
 pub mod platform;
 pub mod restrainer;
 pub mod separation;
@@ -21,8 +28,13 @@ pub mod stabilization;
 pub mod state;
 
 pub use check::{Checks, Issue};
+pub use load::{Scenario, load_str};
+pub use load_error::{Diagnostic, Location, Origin, ScenarioError};
+pub use load_path::{KeyPath, KeyPathError, Override, OverrideError, Segment};
 
 use serde::Deserialize;
+
+use crate::mission::MissionSpec;
 
 /// The scenario file as written (config units). Every section but `platform` is optional; a
 /// phase runs only when its section is present.
@@ -67,4 +79,54 @@ pub struct ScenarioFile {
     /// Descent under parachutes (TRAJDIN).
     #[serde(default)]
     pub descent: Option<descent::DescentConfig>,
+}
+
+impl ScenarioFile {
+    /// Checks every section and converts the scenario to SI, recording every rejected value in
+    /// `checks` (the spec returned alongside is then not meant to be run).
+    pub fn to_spec(&self, checks: &mut Checks) -> MissionSpec {
+        let platform = self.platform.to_params("platform", checks);
+        let booster = self
+            .booster
+            .as_ref()
+            .map(|b| b.to_params("booster", platform.radius_m, checks));
+        if self.booster.is_none() {
+            for (section, present) in [
+                ("separation", self.separation.is_some()),
+                ("restrainer", self.restrainer.is_some()),
+            ] {
+                if present {
+                    checks.push(
+                        section,
+                        "needs the booster: add a [booster] table (mass_kg, pitch_inertia_kg_m2)",
+                    );
+                }
+            }
+        }
+        MissionSpec {
+            environment: self.environment.to_params("environment", checks),
+            integrator: self.integrator.to_params("integrator", checks),
+            aero: self.aero.as_ref().map(|c| c.to_params("aero", checks)),
+            separation: self
+                .separation
+                .as_ref()
+                .map(|c| c.to_params("separation", checks)),
+            restrainer: self
+                .restrainer
+                .as_ref()
+                .map(|c| c.to_params("restrainer", checks)),
+            coast: self.coast.as_ref().map(|c| c.to_params("coast", checks)),
+            entry: self.entry.as_ref().map(|c| c.to_params("entry", checks)),
+            stabilization: self
+                .stabilization
+                .as_ref()
+                .map(|c| c.to_params("stabilization", checks)),
+            descent: self
+                .descent
+                .as_ref()
+                .map(|c| c.to_params("descent", checks)),
+            platform,
+            booster,
+        }
+    }
 }

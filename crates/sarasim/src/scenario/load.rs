@@ -1,0 +1,442 @@
+//! The scenario loader: TOML text (+ `--set` overrides) → [`ScenarioFile`] → [`MissionSpec`],
+//! with every rejection located.
+//!
+//! Pipeline:
+//! 1. Parse the text into toml's span-preserving tree ([`toml::de::DeTable`]). Syntax errors,
+//!    duplicate keys included, come with a byte span.
+//! 2. Apply the overrides to that tree, in order: each VALUE is parsed as a TOML value (a bare
+//!    word falls back to a string), its spans are moved into the argument's own range of a
+//!    "virtual source" (file text, then every argument; [`SourceMap`]), and it is inserted at
+//!    its key path, creating missing tables on the way. Because the tree, not the text, is
+//!    edited, the file's spans stay valid and an override's spans point at the argument.
+//! 3. Deserialize [`ScenarioFile`] from the tree through `serde_path_to_error`: type errors,
+//!    unknown keys (every table is `deny_unknown_fields`) and missing keys get the key path
+//!    from serde_path_to_error and the span from toml (or, when toml has none, from looking
+//!    the path up in the tree).
+//! 4. Convert every section with `to_params(path, &mut Checks)`; each [`Issue`] is located by
+//!    looking its key path up in the tree (the deepest existing prefix when the key itself is
+//!    absent, i.e. its default was used). All issues are reported together.
+//!
+//! The loader reads no files: callers hand it the text (the CLI reads the file, and hashes the
+//! same bytes for provenance).
+
+use std::borrow::Cow;
+use std::ops::Range;
+
+use toml::Spanned;
+use toml::de::{DeTable, DeValue};
+
+use super::load_error::{Diagnostic, ScenarioError, SourceMap};
+use super::load_path::{KeyPath, Override, Segment};
+use super::{Checks, Issue, ScenarioFile};
+use crate::mission::MissionSpec;
+
+/// A loaded, validated scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// Where the text came from (a file name, or a label such as `<builtin sara>`).
+    pub origin: String,
+    /// The scenario as written, overrides applied (config units).
+    pub file: ScenarioFile,
+    /// The SI specification the phases run on.
+    pub spec: MissionSpec,
+    /// The overrides that were applied, in order.
+    pub overrides: Vec<Override>,
+}
+
+/// Loads a scenario from TOML `text`. `origin` names the text in error messages (usually the
+/// file path); `overrides` are applied on top of the file, in order, and validated exactly like
+/// it.
+pub fn load_str(
+    text: &str,
+    origin: &str,
+    overrides: &[Override],
+) -> Result<Scenario, ScenarioError> {
+    let map = SourceMap::new(origin, text, overrides);
+    let tree = parse_tree(text, overrides, &map)?;
+    let file = deserialize(tree.clone(), &map)?;
+    let mut checks = Checks::new();
+    let spec = file.to_spec(&mut checks);
+    if let Err(issues) = checks.finish(()) {
+        return Err(ScenarioError::Invalid(
+            issues
+                .iter()
+                .map(|issue| locate_issue(issue, &tree, &map))
+                .collect(),
+        ));
+    }
+    Ok(Scenario {
+        origin: origin.to_owned(),
+        file,
+        spec,
+        overrides: overrides.to_vec(),
+    })
+}
+
+/// Parses `text` and applies `overrides` to the span-preserving tree.
+fn parse_tree<'i>(
+    text: &'i str,
+    overrides: &'i [Override],
+    map: &SourceMap<'_>,
+) -> Result<Spanned<DeTable<'i>>, ScenarioError> {
+    let mut tree = DeTable::parse(text).map_err(|e| {
+        let mut message = e.message().trim().to_owned();
+        // toml says only "duplicate key"; name it.
+        if let Some(key) = e
+            .span()
+            .filter(|_| message.starts_with("duplicate key"))
+            .and_then(|s| text.get(s))
+        {
+            message = format!("{message} `{}`", key.trim());
+        }
+        ScenarioError::Syntax(Box::new(Diagnostic {
+            key_path: None,
+            message,
+            location: e.span().and_then(|s| map.locate(s)),
+            note: None,
+        }))
+    })?;
+    for (i, o) in overrides.iter().enumerate() {
+        let base = map.override_base(i);
+        let value_base = base + o.value_offset;
+        let key_span = base..base + o.value_offset.saturating_sub(1);
+        let value = parse_override_value(o.value()).map_err(|(message, span)| {
+            ScenarioError::Override(Box::new(Diagnostic {
+                key_path: Some(o.path.to_string()),
+                message,
+                location: map.locate(span.start + value_base..span.end + value_base),
+                note: None,
+            }))
+        })?;
+        let value = shifted(value, value_base);
+        set_path(tree.get_mut(), &o.path, value, &key_span).map_err(|message| {
+            ScenarioError::Override(Box::new(Diagnostic {
+                key_path: Some(o.path.to_string()),
+                message,
+                location: map.locate(key_span.clone()),
+                note: None,
+            }))
+        })?;
+    }
+    Ok(tree)
+}
+
+/// A `--set` VALUE as a TOML value; a bare word (`vacuum`, `power_law`, `my-run`) that is not
+/// valid TOML is taken as a string.
+fn parse_override_value(text: &str) -> Result<Spanned<DeValue<'_>>, (String, Range<usize>)> {
+    match DeValue::parse(text) {
+        Ok(v) => Ok(v),
+        Err(e) => {
+            let bare = text
+                .chars()
+                .next()
+                .is_some_and(|c| c.is_alphabetic() || c == '_')
+                && !text.trim().is_empty()
+                && text.trim() == text
+                && !text.contains(['"', '\'', '[', ']', '{', '}', '=', ',', '#', ' ', '\t']);
+            if bare {
+                Ok(Spanned::new(
+                    0..text.len(),
+                    DeValue::String(Cow::Borrowed(text)),
+                ))
+            } else {
+                Err((
+                    format!(
+                        "the value is not a TOML value ({}); quote strings with spaces or symbols",
+                        e.message().trim()
+                    ),
+                    e.span().unwrap_or(0..text.len()),
+                ))
+            }
+        }
+    }
+}
+
+/// Moves every span of `v` (keys included) by `by` bytes.
+fn shifted(v: Spanned<DeValue<'_>>, by: usize) -> Spanned<DeValue<'_>> {
+    let span = v.span();
+    let inner = match v.into_inner() {
+        DeValue::Array(mut a) => {
+            for e in a.iter_mut() {
+                let old = std::mem::replace(e, Spanned::new(0..0, DeValue::Boolean(false)));
+                *e = shifted(old, by);
+            }
+            DeValue::Array(a)
+        }
+        DeValue::Table(t) => {
+            let mut out = DeTable::new();
+            for (k, v) in t {
+                let ks = k.span();
+                out.insert(
+                    Spanned::new(ks.start + by..ks.end + by, k.into_inner()),
+                    shifted(v, by),
+                );
+            }
+            DeValue::Table(out)
+        }
+        other => other,
+    };
+    Spanned::new(span.start + by..span.end + by, inner)
+}
+
+fn type_name(v: &DeValue<'_>) -> &'static str {
+    match v {
+        DeValue::String(_) => "a string",
+        DeValue::Integer(_) => "an integer",
+        DeValue::Float(_) => "a float",
+        DeValue::Boolean(_) => "a boolean",
+        DeValue::Datetime(_) => "a datetime",
+        DeValue::Array(_) => "an array",
+        DeValue::Table(_) => "a table",
+    }
+}
+
+/// Sets `path` in `root` to `value`, creating missing tables on the way. Created keys and
+/// tables get `key_span` (the KEY part of the argument) so errors about them point there.
+fn set_path<'i>(
+    root: &mut DeTable<'i>,
+    path: &KeyPath,
+    value: Spanned<DeValue<'i>>,
+    key_span: &Range<usize>,
+) -> Result<(), String> {
+    let segs = path.segments();
+    let mut table: &mut DeTable<'i> = root;
+    let mut i = 0;
+    loop {
+        let Segment::Key(key) = &segs[i] else {
+            return Err(format!(
+                "`{}` is a table, not an array: it has no element [{}]",
+                path.prefix(i),
+                index_of(&segs[i])
+            ));
+        };
+        let spanned_key = || Spanned::new(key_span.clone(), Cow::Owned(key.clone()));
+        if i + 1 == segs.len() {
+            table.remove(key.as_str());
+            table.insert(spanned_key(), value);
+            return Ok(());
+        }
+        if !table.contains_key(key.as_str()) {
+            if let Segment::Index(n) = segs[i + 1] {
+                return Err(format!(
+                    "`{}` is not in the scenario, so it has no element [{n}] to set (write the \
+                     array in the file first)",
+                    path.prefix(i + 1)
+                ));
+            }
+            table.insert(
+                spanned_key(),
+                Spanned::new(key_span.clone(), DeValue::Table(DeTable::new())),
+            );
+        }
+        let Some(mut slot) = table.get_mut(key.as_str()) else {
+            return Err(format!("`{}` could not be created", path.prefix(i + 1)));
+        };
+        i += 1;
+        // Walk array indices.
+        while let Segment::Index(n) = segs[i] {
+            let len_here = match slot.get_ref() {
+                DeValue::Array(a) => a.len(),
+                other => {
+                    return Err(format!(
+                        "`{}` is {}, not an array: it has no element [{n}]",
+                        path.prefix(i),
+                        type_name(other)
+                    ));
+                }
+            };
+            if n >= len_here {
+                return Err(format!(
+                    "`{}` has {len_here} element(s), so index [{n}] is out of range (indices \
+                     start at 0)",
+                    path.prefix(i)
+                ));
+            }
+            let DeValue::Array(a) = slot.get_mut() else {
+                unreachable!("checked above");
+            };
+            if i + 1 == segs.len() {
+                a.as_mut()[n] = value;
+                return Ok(());
+            }
+            slot = &mut a.as_mut()[n];
+            i += 1;
+        }
+        match slot.get_mut() {
+            DeValue::Table(t) => table = t,
+            other => {
+                return Err(format!(
+                    "`{}` is {}, not a table: it has no key `{}`",
+                    path.prefix(i),
+                    type_name(other),
+                    match &segs[i] {
+                        Segment::Key(k) => k.as_str(),
+                        Segment::Index(_) => "",
+                    }
+                ));
+            }
+        }
+    }
+}
+
+fn index_of(s: &Segment) -> usize {
+    match s {
+        Segment::Index(n) => *n,
+        Segment::Key(_) => 0,
+    }
+}
+
+/// Looks `path` up in the tree: the number of segments found and the span of the deepest one.
+fn find_span(root: &Spanned<DeTable<'_>>, path: &KeyPath) -> (usize, Option<Range<usize>>) {
+    let mut current: Option<&Spanned<DeValue<'_>>> = None;
+    let mut span = None;
+    let mut found = 0;
+    for seg in path.segments() {
+        let next = match (current.map(|c| c.get_ref()), seg) {
+            (None, Segment::Key(k)) => root.get_ref().get(k.as_str()),
+            (Some(DeValue::Table(t)), Segment::Key(k)) => t.get(k.as_str()),
+            (Some(DeValue::Array(a)), Segment::Index(n)) => a.get(*n),
+            _ => None,
+        };
+        match next {
+            Some(v) => {
+                span = Some(v.span());
+                current = Some(v);
+                found += 1;
+            }
+            None => break,
+        }
+    }
+    (found, span)
+}
+
+/// Deserializes the tree, locating the first type error, unknown or missing key.
+fn deserialize(
+    tree: Spanned<DeTable<'_>>,
+    map: &SourceMap<'_>,
+) -> Result<ScenarioFile, ScenarioError> {
+    let lookup = tree.clone();
+    let de = toml::de::Deserializer::from(tree);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let mut path = e.path().to_string();
+        if path == "." {
+            path.clear();
+        }
+        let inner = e.inner();
+        let message = inner.message().trim().to_owned();
+        // serde reports a missing key at its table's path; name the key itself.
+        let mut note = None;
+        if let Some(field) = message
+            .strip_prefix("missing field `")
+            .and_then(|m| m.strip_suffix('`'))
+        {
+            path = if path.is_empty() {
+                field.to_owned()
+            } else {
+                format!("{path}.{field}")
+            };
+            note = Some("the key is required; see docs/scenario.md".to_owned());
+        }
+        let location = inner
+            .span()
+            .or_else(|| {
+                path.parse::<KeyPath>()
+                    .ok()
+                    .and_then(|p| find_span(&lookup, &p).1)
+            })
+            .and_then(|s| map.locate(s));
+        ScenarioError::Schema(Box::new(Diagnostic {
+            key_path: (!path.is_empty()).then_some(path),
+            message,
+            location,
+            note,
+        }))
+    })
+}
+
+/// Locates a semantic issue by its key path.
+fn locate_issue(issue: &Issue, tree: &Spanned<DeTable<'_>>, map: &SourceMap<'_>) -> Diagnostic {
+    let parsed = issue.path.parse::<KeyPath>().ok();
+    let (found, span, total) = match &parsed {
+        Some(p) => {
+            let (found, span) = find_span(tree, p);
+            (found, span, p.segments().len())
+        }
+        None => (0, None, 0),
+    };
+    let note = match &parsed {
+        Some(p) if found < total && found > 0 => Some(format!(
+            "`{}` is not in the scenario; pointing at `{}`",
+            issue.path,
+            p.prefix(found)
+        )),
+        Some(_) if found == 0 => Some(format!("`{}` is not in the scenario", issue.path)),
+        _ => None,
+    };
+    Diagnostic {
+        key_path: Some(issue.path.clone()),
+        message: issue.message.clone(),
+        location: span.and_then(|s| map.locate(s)),
+        note,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tree_with(
+        text: &'static str,
+        overrides: &'static [&'static str],
+    ) -> Result<toml::Table, String> {
+        let overrides: &'static [Override] = Box::leak(
+            overrides
+                .iter()
+                .map(|s| s.parse().unwrap())
+                .collect::<Vec<Override>>()
+                .into_boxed_slice(),
+        );
+        let map = SourceMap::new("t.toml", text, overrides);
+        match parse_tree(text, overrides, &map) {
+            Ok(tree) => serde::Deserialize::deserialize(toml::de::Deserializer::from(tree))
+                .map_err(|e: toml::de::Error| e.to_string()),
+            Err(e) => Err(e.to_string()),
+        }
+    }
+
+    #[test]
+    fn overrides_reach_into_arrays_of_tables_and_scalar_arrays() {
+        let text = "[[a.b]]\nc = 1\n[[a.b]]\nc = 2\n[x]\nv = [1, 2, 3]\n";
+        let v = tree_with(text, &["a.b[1].c=5", "x.v[2]=7.5", "x.w=\"s\""]).unwrap();
+        assert_eq!(v["a"]["b"][0]["c"].as_integer(), Some(1));
+        assert_eq!(v["a"]["b"][1]["c"].as_integer(), Some(5));
+        assert_eq!(v["x"]["v"][2].as_float(), Some(7.5));
+        assert_eq!(v["x"]["w"].as_str(), Some("s"));
+    }
+
+    #[test]
+    fn overrides_create_missing_tables_and_take_bare_words_as_strings() {
+        let v = tree_with("", &["p.q.r=vacuum", "p.n=-3", "p.t={ a = 1 }"]).unwrap();
+        assert_eq!(v["p"]["q"]["r"].as_str(), Some("vacuum"));
+        assert_eq!(v["p"]["n"].as_integer(), Some(-3));
+        assert_eq!(v["p"]["t"]["a"].as_integer(), Some(1));
+    }
+
+    #[test]
+    fn override_errors_name_the_path_and_the_argument() {
+        let text = "[[a.b]]\nc = 1\n";
+        let e = tree_with(text, &["a.b[3].c=1"]).unwrap_err();
+        assert!(
+            e.contains("`a.b` has 1 element(s)") && e.contains("--set argument 1"),
+            "{e}"
+        );
+        let e = tree_with(text, &["a.z[0]=1"]).unwrap_err();
+        assert!(e.contains("`a.z` is not in the scenario"), "{e}");
+        let e = tree_with(text, &["a.b.c=1"]).unwrap_err();
+        assert!(e.contains("`a.b` is an array, not a table"), "{e}");
+        let e = tree_with(text, &["a.b[0].c.d=1"]).unwrap_err();
+        assert!(e.contains("`a.b[0].c` is an integer, not a table"), "{e}");
+        let e = tree_with(text, &["a.b[0].c=1.2.3"]).unwrap_err();
+        assert!(e.contains("not a TOML value"), "{e}");
+    }
+}
