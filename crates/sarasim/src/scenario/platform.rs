@@ -438,11 +438,11 @@ impl AtmosphereTable {
                 checks.positive_at_most(&p("reference_density_kg_m3"), rho, 100.0);
                 checks.in_range(&p("reference_altitude_km"), h_ref_km, -10.0, 1000.0);
                 checks.positive_at_most(&p("scale_height_km"), h_s_km, 1000.0);
-                AtmosphereModel::Exponential(Exponential {
-                    reference_density_kg_m3: rho,
-                    reference_altitude_m: h_ref_km * 1e3,
-                    inverse_scale_height_1_m: 1.0 / (h_s_km * 1e3),
-                })
+                AtmosphereModel::Exponential(Exponential::new(
+                    rho,
+                    h_ref_km * 1e3,
+                    1.0 / (h_s_km * 1e3),
+                ))
             }
         }
     }
