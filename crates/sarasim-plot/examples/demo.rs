@@ -10,8 +10,8 @@ use std::fs;
 use std::path::PathBuf;
 
 use sarasim_plot::{
-    Bins, Chart, Colour, Ellipse, Figure, LegendPosition, PaperShape, Series, SeriesStyle, Span,
-    histogram, render_figure_png, render_figure_svg, render_png, render_svg, scatter_with_ellipse,
+    Bins, Chart, Colour, Ellipse, Figure, PaperShape, Series, SeriesStyle, Span, histogram,
+    render_figure_png, render_figure_svg, render_png, render_svg, scatter_with_ellipse,
 };
 
 /// Angle of attack of a damped oscillation: 25° initial amplitude, 1.6 s period, 6 s decay.
@@ -78,7 +78,6 @@ fn residual_acceleration() -> Chart {
     )
     .vline(30.0, "restrainer released")
     .paper(PaperShape::Line(vec![(180.0, 1.2e-6), (500.0, 1.2e-6)]))
-    .legend(LegendPosition::UpperRight)
 }
 
 /// Deterministic pseudo-normal samples (sum of 12 uniforms from a small LCG).

@@ -158,8 +158,10 @@ pub struct PaperMark {
 /// Where the legend goes, inside the plot area.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LegendPosition {
-    /// Upper right corner.
+    /// The corner that hides the least data (the default).
     #[default]
+    Auto,
+    /// Upper right corner.
     UpperRight,
     /// Upper left corner.
     UpperLeft,

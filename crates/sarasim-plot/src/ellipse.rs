@@ -10,7 +10,7 @@
 //! (For a bivariate normal, `k = 2.4477` encloses 95 % of the probability: `k² = −2 ln 0.05`.)
 
 use crate::PlotError;
-use crate::chart::{Chart, LegendPosition, Series, SeriesStyle};
+use crate::chart::{Chart, Series, SeriesStyle};
 use crate::palette::Colour;
 
 /// An ellipse in data units.
@@ -140,7 +140,6 @@ pub fn scatter_with_ellipse(
             Series::styled("centre", vec![ellipse.centre], SeriesStyle::Markers)
                 .with_colour(Colour::Vermillion),
         )
-        .legend(LegendPosition::UpperRight)
         .equal_aspect()
 }
 

@@ -433,10 +433,16 @@ where
     for mark in &chart.paper {
         if let PaperShape::Range(span) = mark.shape {
             if let Some(rect) = span_rect(span, xs, ys, xr, yr) {
-                ctx.draw_series([
-                    Rectangle::new([rect.0, rect.1], INK.mix(0.10).filled()),
-                    Rectangle::new([rect.0, rect.1], INK.mix(0.45).stroke_width(m.px(1.0))),
-                ])
+                ctx.draw_series(std::iter::once(Rectangle::new(
+                    [rect.0, rect.1],
+                    INK.mix(0.10).filled(),
+                )))
+                .map_err(backend_error)?;
+                ctx.draw_series(std::iter::once(outline(
+                    rect.0,
+                    rect.1,
+                    INK.mix(0.45).stroke_width(m.px(1.0)),
+                )))
                 .map_err(backend_error)?;
             }
         }
@@ -554,13 +560,13 @@ where
             SeriesStyle::Bars => {
                 let bars = bar_rects(&prepared.runs, xr, yr);
                 let edge = WHITE.stroke_width(m.px(1.0));
-                ctx.draw_series(bars.iter().flat_map(|&(a, b)| {
-                    [
-                        Rectangle::new([a, b], colour.mix(0.85).filled()),
-                        Rectangle::new([a, b], edge),
-                    ]
-                }))
+                ctx.draw_series(
+                    bars.iter()
+                        .map(|&(a, b)| Rectangle::new([a, b], colour.mix(0.85).filled())),
+                )
                 .map_err(backend_error)?;
+                ctx.draw_series(bars.iter().map(|&(a, b)| outline(a, b, edge)))
+                    .map_err(backend_error)?;
             }
             SeriesStyle::Line | SeriesStyle::Dashed => {}
         }
@@ -607,8 +613,9 @@ where
     }
 
     // Frame around the plot.
-    ctx.draw_series(std::iter::once(Rectangle::new(
-        [(xr.0, yr.0), (xr.1, yr.1)],
+    ctx.draw_series(std::iter::once(outline(
+        (xr.0, yr.0),
+        (xr.1, yr.1),
         INK.stroke_width(m.px(1.2)),
     )))
     .map_err(backend_error)?;
@@ -645,6 +652,30 @@ where
     }
 
     let position = match chart.legend {
+        LegendPosition::Auto if !legend.is_empty() => {
+            // Legend box size (pixels), as plotters lays it out: rows of text plus margins.
+            let label_font = m.font(13.0);
+            let text_w = legend
+                .iter()
+                .map(|(l, _)| text_width(l, &label_font))
+                .max()
+                .unwrap_or(0);
+            let box_w = f64::from(text_w) + 54.0 * m.s;
+            let box_h = legend.len() as f64 * 20.0 * m.s + 14.0 * m.s;
+            let fraction = (
+                (box_w / f64::from(plot_w.max(1))).min(1.0),
+                (box_h / f64::from(plot_h.max(1))).min(1.0),
+            );
+            Some(quietest_corner(
+                chart,
+                &series,
+                &paper_runs,
+                &x_axis,
+                &y_axis,
+                fraction,
+            ))
+        }
+        LegendPosition::Auto => None,
         LegendPosition::UpperRight => Some(SeriesLabelPosition::UpperRight),
         LegendPosition::UpperLeft => Some(SeriesLabelPosition::UpperLeft),
         LegendPosition::LowerRight => Some(SeriesLabelPosition::LowerRight),
@@ -669,6 +700,70 @@ where
             .map_err(backend_error)?;
     }
     Ok(())
+}
+
+/// The plot corner whose legend-sized box covers the fewest data (series vertices and points
+/// sampled along their segments, the paper's marks, reference-line labels); ties go to
+/// upper right, upper left, lower right, lower left in that order. `fraction` is the box
+/// size as a fraction of the plot width and height.
+fn quietest_corner(
+    chart: &Chart,
+    series: &[Prepared],
+    paper: &[Prepared],
+    x: &Axis,
+    y: &Axis,
+    fraction: (f64, f64),
+) -> SeriesLabelPosition {
+    // Corner boxes in normalised plot coordinates (0..1 on both axes, y up).
+    let (fw, fh) = fraction;
+    let corners = [
+        (
+            SeriesLabelPosition::UpperRight,
+            (1.0 - fw, 1.0),
+            (1.0 - fh, 1.0),
+        ),
+        (SeriesLabelPosition::UpperLeft, (0.0, fw), (1.0 - fh, 1.0)),
+        (SeriesLabelPosition::LowerRight, (1.0 - fw, 1.0), (0.0, fh)),
+        (SeriesLabelPosition::LowerLeft, (0.0, fw), (0.0, fh)),
+    ];
+    let mut counts = [0usize; 4];
+    let mut count = |px: f64, py: f64, weight: usize| {
+        let (u, v) = ((px - x.lo) / x.span(), (py - y.lo) / y.span());
+        for (i, (_, cu, cv)) in corners.iter().enumerate() {
+            if u >= cu.0 && u <= cu.1 && v >= cv.0 && v <= cv.1 {
+                counts[i] += weight;
+            }
+        }
+    };
+    for run in series.iter().chain(paper).flat_map(|p| &p.runs) {
+        if let [only] = run.as_slice() {
+            count(only.0, only.1, 1);
+        }
+        for pair in run.windows(2) {
+            for k in 0..8 {
+                let t = f64::from(k) / 8.0;
+                let p = (
+                    pair[0].0 + t * (pair[1].0 - pair[0].0),
+                    pair[0].1 + t * (pair[1].1 - pair[0].1),
+                );
+                count(p.0, p.1, 1);
+            }
+        }
+    }
+    // Labels of reference lines sit at the right end (horizontal) or the top (vertical).
+    let heavy = 1000;
+    for h in &chart.hlines {
+        if let Some(v) = to_axis(chart.y_scale, h.value) {
+            count(x.hi - 0.02 * x.span(), v, heavy);
+        }
+    }
+    for vline in &chart.vlines {
+        if let Some(v) = to_axis(chart.x_scale, vline.value) {
+            count(v, y.hi - 0.02 * y.span(), heavy);
+        }
+    }
+    let best = (0..4).min_by_key(|&i| counts[i]).unwrap_or(0);
+    corners[best].0.clone()
 }
 
 /// What a legend entry shows.
@@ -752,10 +847,7 @@ fn legend_entry<'a, DB: DrawingBackend + 'a>(
             anno.legend(move |(x, y)| {
                 EmptyElement::at((x, y))
                     + Rectangle::new([(0, -half), (len, half)], INK.mix(0.10).filled())
-                    + Rectangle::new(
-                        [(0, -half), (len, half)],
-                        INK.mix(0.45).stroke_width(thin_w),
-                    )
+                    + outline((0, -half), (len, half), INK.mix(0.45).stroke_width(thin_w))
             });
         }
         Sample::PaperPoint => {
@@ -784,6 +876,12 @@ fn legend_entry<'a, DB: DrawingBackend + 'a>(
             });
         }
     }
+}
+
+/// The outline of the rectangle with corners `a` and `b` as a closed path (plotters' SVG
+/// backend ignores the stroke width of rectangles, not of paths).
+fn outline<T: Copy>(a: (T, T), b: (T, T), style: ShapeStyle) -> PathElement<(T, T)> {
+    PathElement::new(vec![a, (b.0, a.1), b, (a.0, b.1), a], style)
 }
 
 /// Points of the runs inside the plot rectangle.

@@ -111,17 +111,29 @@ fn log_axis_places_reference_lines_one_decade_apart() {
     for text in ["1e-4 g", "1e-5 g", "10⁻⁷", "10⁻⁴", "10⁻²"] {
         assert!(svg.contains(text), "SVG lacks {text:?}");
     }
-    // The plot frame: the only unfilled rectangle stroked with the ink colour.
+    // The plot frame: the closed five-point path stroked with the ink colour.
+    let points_of = |line: &str| -> Vec<(f64, f64)> {
+        let pts = line
+            .split("points=\"")
+            .nth(1)
+            .and_then(|p| p.split('"').next())
+            .unwrap_or("");
+        pts.split_whitespace()
+            .filter_map(|p| {
+                let (x, y) = p.split_once(',')?;
+                Some((x.parse().ok()?, y.parse().ok()?))
+            })
+            .collect()
+    };
     let frame = svg
         .lines()
-        .find(|l| l.starts_with("<rect") && l.contains("fill=\"none\"") && l.contains("#222222"))
+        .filter(|l| l.starts_with("<polyline") && l.contains("stroke=\"#222222\""))
+        .map(points_of)
+        .find(|p| p.len() == 5 && p[0] == p[4])
         .expect("frame");
-    let attr = |line: &str, name: &str| -> f64 {
-        let start = line.find(&format!(" {name}=\"")).expect(name) + name.len() + 3;
-        line[start..].split('"').next().unwrap().parse().unwrap()
-    };
-    let (top, height) = (attr(frame, "y"), attr(frame, "height"));
-    let bottom = top + height;
+    let top = frame.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let bottom = frame.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+    let height = bottom - top;
     // Dashes of the reference lines (grey) are horizontal: collect their distinct y values.
     let mut levels: Vec<f64> = svg
         .lines()
