@@ -359,14 +359,9 @@ impl AeroConfig {
         ) {
             out.activation_altitude_m = self.activation_altitude_km * 1e3;
         }
-        let ref_ok = checks.positive(
-            &format!("{path}.(platform) reference_area_m2"),
-            ctx.reference_area_m2,
-        ) & checks.positive(
-            &format!("{path}.(platform) reference_length_m"),
-            ctx.reference_length_m,
-        );
-        if !ref_ok {
+        // Bad reference geometry is reported by `[platform]`; do not report it twice.
+        let usable = |v: f64| v.is_finite() && v > 0.0;
+        if !(usable(ctx.reference_area_m2) && usable(ctx.reference_length_m)) {
             return out;
         }
         match self.model {
@@ -623,7 +618,8 @@ fn newtonian_params(
     }
     let cg = match ctx.cg_from_nose_m {
         Some(cg) => {
-            ok &= checks.finite(&format!("{path}.(platform) cg_from_nose_m"), cg);
+            // A non-finite CG is reported by `[platform]`.
+            ok &= cg.is_finite();
             cg
         }
         None => {
