@@ -1,6 +1,10 @@
 //! The mission: the typed, SI specification of a flight, and the runner that chains the phases,
 //! handing each one's end state to the next.
 
+pub mod requirements;
+
+pub use requirements::Requirements;
+
 use crate::environment::Environment;
 use crate::error::SimError;
 use crate::ode;

@@ -42,6 +42,10 @@ pub struct Scenario {
     pub spec: MissionSpec,
     /// The overrides that were applied, in order.
     pub overrides: Vec<Override>,
+    /// The `[requirements]` limits (empty when the scenario sets none).
+    pub requirements: crate::mission::Requirements,
+    /// The `[[dispersions]]` of a Monte Carlo campaign (empty when none).
+    pub dispersions: Vec<crate::campaign::dispersion::Dispersion>,
 }
 
 /// Loads a scenario from TOML `text`. `origin` names the text in error messages (usually the
@@ -57,6 +61,16 @@ pub fn load_str(
     let file = deserialize(tree.clone(), &map)?;
     let mut checks = Checks::new();
     let spec = file.to_spec(&mut checks);
+    let requirements = file
+        .requirements
+        .as_ref()
+        .map(|r| r.to_params("requirements", &mut checks))
+        .unwrap_or_default();
+    let dispersions = file
+        .dispersions
+        .as_deref()
+        .map(|d| super::dispersions::to_params(d, "dispersions", &mut checks))
+        .unwrap_or_default();
     if let Err(issues) = checks.finish(()) {
         return Err(ScenarioError::Invalid(
             issues
@@ -70,6 +84,8 @@ pub fn load_str(
         file,
         spec,
         overrides: overrides.to_vec(),
+        requirements,
+        dispersions,
     })
 }
 

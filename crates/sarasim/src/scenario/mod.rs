@@ -17,11 +17,13 @@ pub mod aero;
 pub mod check;
 pub mod coast;
 pub mod descent;
+pub mod dispersions;
 pub mod entry;
 pub mod load;
 pub mod load_error;
 pub mod load_path;
 pub mod platform;
+pub mod requirements;
 pub mod restrainer;
 pub mod separation;
 pub mod stabilization;
@@ -79,6 +81,12 @@ pub struct ScenarioFile {
     /// Descent under parachutes (TRAJDIN).
     #[serde(default)]
     pub descent: Option<descent::DescentConfig>,
+    /// Limits the mission is checked against.
+    #[serde(default)]
+    pub requirements: Option<requirements::RequirementsConfig>,
+    /// What a Monte Carlo campaign varies.
+    #[serde(default)]
+    pub dispersions: Option<Vec<dispersions::DispersionConfig>>,
 }
 
 impl ScenarioFile {

@@ -1,0 +1,259 @@
+//! `[[dispersions]]`: the scenario keys a Monte Carlo campaign varies, and their distributions
+//! (see [`crate::campaign::dispersion`] for the sampling).
+//!
+//! ```toml
+//! [[dispersions]]
+//! key = "separation.offset_mm"        # any scalar key, in its own unit
+//! distribution = "normal"             # normal | truncated_normal | uniform | choice
+//! sigma = 5.0
+//!
+//! [[dispersions]]
+//! key = "separation.springs[*].force_scale"   # every element, independently
+//! distribution = "truncated_normal"
+//! sigma = 0.05
+//! min = 0.85
+//! max = 1.15
+//! ```
+
+use serde::Deserialize;
+
+use super::Checks;
+use super::load_path::KeyPath;
+use crate::campaign::dispersion::{Dispersion, Distribution};
+
+/// The kind of distribution.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum DistributionKind {
+    /// nominal + mean_offset + σ z.
+    Normal,
+    /// A normal redrawn until inside [min, max].
+    TruncatedNormal,
+    /// Uniform in [min, max], or nominal ± half_width.
+    Uniform,
+    /// One of `values`, equally likely.
+    Choice,
+}
+
+/// One `[[dispersions]]` entry, in the unit of the key it disperses.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DispersionConfig {
+    /// Dotted key path; `[*]` (once) for every element of an array.
+    pub key: String,
+    /// The distribution.
+    pub distribution: DistributionKind,
+    /// Standard deviation (normal, truncated_normal).
+    #[serde(default)]
+    pub sigma: Option<f64>,
+    /// Shift of the mean from the nominal value (normal, truncated_normal). Default 0.
+    #[serde(default)]
+    pub mean_offset: Option<f64>,
+    /// Lower bound, absolute (truncated_normal, uniform).
+    #[serde(default)]
+    pub min: Option<f64>,
+    /// Upper bound, absolute (truncated_normal, uniform).
+    #[serde(default)]
+    pub max: Option<f64>,
+    /// Half width about the nominal value (uniform, instead of min/max).
+    #[serde(default)]
+    pub half_width: Option<f64>,
+    /// The values (choice).
+    #[serde(default)]
+    pub values: Option<Vec<f64>>,
+    /// Nominal value, when the scenario file does not give the key (its default is used).
+    #[serde(default)]
+    pub nominal: Option<f64>,
+    /// Key of an earlier scalar normal or truncated-normal dispersion this one correlates with.
+    #[serde(default)]
+    pub correlated_with: Option<String>,
+    /// Correlation coefficient with `correlated_with`, in [−1, 1].
+    #[serde(default)]
+    pub correlation: Option<f64>,
+}
+
+/// Checks the `[[dispersions]]` array and converts it; `path` is `dispersions`.
+pub fn to_params(list: &[DispersionConfig], path: &str, checks: &mut Checks) -> Vec<Dispersion> {
+    let mut out: Vec<Dispersion> = Vec::with_capacity(list.len());
+    for (i, d) in list.iter().enumerate() {
+        let p = |k: &str| format!("{path}[{i}].{k}");
+        let stars = d.key.matches("[*]").count();
+        if stars > 1 {
+            checks.push(p("key"), "at most one `[*]` per key");
+        }
+        if d.key.replace("[*]", "[0]").parse::<KeyPath>().is_err() {
+            checks.push(
+                p("key"),
+                format!(
+                    "`{}` is not a dotted key path such as `separation.offset_mm`",
+                    d.key
+                ),
+            );
+        }
+        if let Some(n) = d.nominal {
+            checks.finite(&p("nominal"), n);
+        }
+        let need = |checks: &mut Checks, k: &str, v: Option<f64>| -> f64 {
+            match v {
+                Some(x) => {
+                    checks.finite(&p(k), x);
+                    x
+                }
+                None => {
+                    checks.push(
+                        p(k),
+                        format!("required for distribution {:?}", d.distribution),
+                    );
+                    f64::NAN
+                }
+            }
+        };
+        let distribution = match d.distribution {
+            DistributionKind::Normal => {
+                let sigma = need(checks, "sigma", d.sigma);
+                checks.non_negative(&p("sigma"), sigma);
+                Distribution::Normal {
+                    mean_offset: d.mean_offset.unwrap_or(0.0),
+                    sigma,
+                }
+            }
+            DistributionKind::TruncatedNormal => {
+                let sigma = need(checks, "sigma", d.sigma);
+                checks.positive(&p("sigma"), sigma);
+                let (min, max) = (need(checks, "min", d.min), need(checks, "max", d.max));
+                if min >= max {
+                    checks.push(p("max"), format!("must be > min ({min}) (got {max})"));
+                }
+                Distribution::TruncatedNormal {
+                    mean_offset: d.mean_offset.unwrap_or(0.0),
+                    sigma,
+                    min,
+                    max,
+                }
+            }
+            DistributionKind::Uniform => match (d.half_width, d.min, d.max) {
+                (Some(h), None, None) => {
+                    checks.positive(&p("half_width"), h);
+                    Distribution::UniformAround { half_width: h }
+                }
+                (None, Some(min), Some(max)) => {
+                    checks.finite(&p("min"), min);
+                    checks.finite(&p("max"), max);
+                    if min >= max {
+                        checks.push(p("max"), format!("must be > min ({min}) (got {max})"));
+                    }
+                    Distribution::Uniform { min, max }
+                }
+                _ => {
+                    checks.push(
+                        p("distribution"),
+                        "uniform needs either half_width, or both min and max",
+                    );
+                    Distribution::UniformAround { half_width: 0.0 }
+                }
+            },
+            DistributionKind::Choice => {
+                let values = d.values.clone().unwrap_or_default();
+                if values.is_empty() {
+                    checks.push(p("values"), "choice needs a non-empty list of values");
+                }
+                for (j, v) in values.iter().enumerate() {
+                    checks.finite(&format!("{path}[{i}].values[{j}]"), *v);
+                }
+                Distribution::Choice { values }
+            }
+        };
+        let correlated_with = match (&d.correlated_with, d.correlation) {
+            (None, None) => None,
+            (Some(other), Some(rho)) => {
+                checks.in_range(&p("correlation"), rho, -1.0, 1.0);
+                let normal_family = |x: &Distribution| {
+                    matches!(
+                        x,
+                        Distribution::Normal { .. } | Distribution::TruncatedNormal { .. }
+                    )
+                };
+                let partner = out.iter().position(|e| &e.key == other);
+                match partner {
+                    Some(j) if normal_family(&out[j].distribution) && !other.contains("[*]") => {
+                        if !normal_family(&distribution) || stars > 0 {
+                            checks.push(
+                                p("correlated_with"),
+                                "only a scalar normal or truncated_normal dispersion can be correlated",
+                            );
+                        }
+                        Some((j, rho))
+                    }
+                    _ => {
+                        checks.push(
+                            p("correlated_with"),
+                            format!(
+                                "`{other}` must be the key of an earlier scalar normal or truncated_normal dispersion"
+                            ),
+                        );
+                        None
+                    }
+                }
+            }
+            _ => {
+                checks.push(
+                    p("correlation"),
+                    "correlated_with and correlation go together",
+                );
+                None
+            }
+        };
+        out.push(Dispersion {
+            key: d.key.clone(),
+            distribution,
+            nominal: d.nominal,
+            correlated_with,
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scenario::load::load_str;
+
+    const SARA: &str = include_str!("../../../../scenarios/sara.toml");
+
+    fn with(extra: &str) -> Result<crate::scenario::load::Scenario, String> {
+        load_str(&format!("{SARA}\n{extra}"), "test.toml", &[]).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn dispersions_and_requirements_load() {
+        let s = with(
+            "[requirements]\nmax_splashdown_speed_m_s = 12.0\n\
+             [[dispersions]]\nkey = \"platform.mass_kg\"\ndistribution = \"normal\"\nsigma = 2.0\n\
+             [[dispersions]]\nkey = \"platform.pitch_inertia_kg_m2\"\ndistribution = \"normal\"\n\
+             sigma = 5.0\ncorrelated_with = \"platform.mass_kg\"\ncorrelation = 0.5\n",
+        )
+        .unwrap();
+        assert_eq!(s.dispersions.len(), 2);
+        assert_eq!(s.dispersions[1].correlated_with, Some((0, 0.5)));
+        assert_eq!(s.requirements.max_splashdown_speed_m_s, Some(12.0));
+    }
+
+    #[test]
+    fn bad_dispersions_name_the_entry_and_key() {
+        let e = with(
+            "[[dispersions]]\nkey = \"platform.mass_kg\"\ndistribution = \"truncated_normal\"\n\
+             sigma = 1.0\nmin = 5.0\nmax = 1.0\n",
+        )
+        .unwrap_err();
+        assert!(e.contains("dispersions[0].max"), "{e}");
+        let e = with("[[dispersions]]\nkey = \"a\"\ndistribution = \"normal\"\n").unwrap_err();
+        assert!(e.contains("dispersions[0].sigma"), "{e}");
+        let e = with(
+            "[[dispersions]]\nkey = \"a\"\ndistribution = \"normal\"\nsigma = 1.0\n\
+             correlated_with = \"b\"\ncorrelation = 0.5\n",
+        )
+        .unwrap_err();
+        assert!(e.contains("dispersions[0].correlated_with"), "{e}");
+        let e = with("[requirements]\nmax_g_m = -1.0\n").unwrap_err();
+        assert!(e.contains("requirements.max_g_m"), "{e}");
+    }
+}
