@@ -173,6 +173,26 @@ pub fn sample<R: Rng + ?Sized>(
     Ok(out)
 }
 
+/// The keys [`sample`] draws, in its order: every dispersion's key, `[*]` keys expanded to one
+/// key per array element. Fails as [`sample`] would on a `[*]` over a non-array, or on a key
+/// with no nominal value (neither in the scenario nor given). Run-independent: the input
+/// columns of a campaign.
+pub fn expand_keys(
+    dispersions: &[Dispersion],
+    source: &dyn NominalSource,
+) -> Result<Vec<String>, DispersionError> {
+    let mut keys = Vec::new();
+    for d in dispersions {
+        for key in expand(&d.key, source)? {
+            if source.nominal(&key).or(d.nominal).is_none() {
+                return Err(DispersionError::NoNominal(key));
+            }
+            keys.push(key);
+        }
+    }
+    Ok(keys)
+}
+
 /// Expands a `prefix[*]suffix` key into one key per array element.
 fn expand(key: &str, source: &dyn NominalSource) -> Result<Vec<String>, DispersionError> {
     match key.split_once("[*]") {

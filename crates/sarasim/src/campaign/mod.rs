@@ -5,8 +5,21 @@
 //! - [`dispersion`]: what varies and how it is drawn.
 //! - [`shard`]: which run indices a shard K/M owns.
 //! - [`stats`]: mean, σ, percentiles, Wilson intervals.
+//! - [`runner`]: the Monte Carlo runner (draw, load, fly; in parallel; failures are rows).
+//! - [`results`]: rows, the table with its consistent column set, CSV, merging shards, the
+//!   partial-file lines of an interrupted campaign.
+//! - [`requirements`]: requirement verdicts from the summary scalars.
+//! - [`report`]: the campaign's identity and its `stats.json` document.
 
 pub mod dispersion;
+pub mod report;
+pub mod requirements;
+pub mod results;
 pub mod rng;
+pub mod runner;
 pub mod shard;
 pub mod stats;
+
+pub use report::{CampaignInfo, CampaignStats, campaign_stats};
+pub use results::{ResultTable, RunRow, RunStatus};
+pub use runner::{Campaign, CampaignError, CampaignSpec, Hooks};
