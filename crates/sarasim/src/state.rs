@@ -26,6 +26,18 @@ pub struct BoosterState {
     pub pitch_rad: f64,
     /// Booster inertial pitch rate, rad/s.
     pub pitch_rate_rad_s: f64,
+    /// Platform pitch attitude relative to the same axis (its own axis before separation),
+    /// rad. With [`FlightState::pitch_rad`] it fixes the separation axis's direction.
+    pub platform_pitch_rad: f64,
+    /// Platform CG minus booster CG along the separation axis, m.
+    pub cg_offset_axial_m: f64,
+    /// Platform CG minus booster CG across the separation axis in the pitch plane, m, positive
+    /// on the side that a nose-up pitch moves forward (below the axis).
+    pub cg_offset_lateral_m: f64,
+    /// Rate of `cg_offset_axial_m`, m/s.
+    pub cg_rate_axial_m_s: f64,
+    /// Rate of `cg_offset_lateral_m`, m/s.
+    pub cg_rate_lateral_m_s: f64,
 }
 
 /// State of the platform at a phase boundary.

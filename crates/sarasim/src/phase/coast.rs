@@ -1,18 +1,475 @@
-//! The coast phase.
+//! The exo-atmospheric coast: point-mass flight of the platform from the end of separation (or
+//! the restrainer) through apogee down to the entry interface, with the microgravity it gives
+//! (the paper's section 5, eq 12).
+//!
+//! Equations (spherical non-rotating Earth, r = R_E + h, planar state of [`planar`]:
+//! `[x, h, u, w, θ, ω]` = downrange arc at sea level, altitude, horizontal and vertical (up)
+//! velocity, pitch of the nose axis above the local horizontal, inertial pitch rate):
+//! - dx/dt = u R_E / r, dh/dt = w
+//! - du/dt = −a_d u/V − u w / r
+//! - dw/dt = −a_d w/V − g(h) + u² / r, with g(h) = g0 (R/r)² (inverse square)
+//! - dθ/dt = ω − u / r (the local horizontal turns at u/r), dω/dt = 0 (free rotation: no
+//!   torque outside the atmosphere, so the inertial rate is constant)
+//!
+//! Drag a_d = ρ(h) V² C_D S / (2 m) with the US76 density (or whatever atmosphere the scenario
+//! chose), C_D ≈ 2 for a blunt body in free-molecular flow (`physics.md` §3), S the platform's
+//! reference area. The flat-Earth option drops the 1/r terms. Units SI.
+//!
+//! Events: apogee (w = 0, recorded), 100 km crossings (recorded), the microgravity thresholds
+//! 1e-4 g and 1e-5 g of [`microgravity`] (recorded, so the windows are exact), and the entry
+//! interface (h = `entry_altitude_m` descending, stops).
+//!
+//! [`PointMass`] holds the translational part; separation and restrainer integrate it
+//! alongside their rigid-body dynamics so that their end state sits on the trajectory.
 
+use crate::atmosphere::Atmosphere;
+use crate::environment::Environment;
 use crate::error::SimError;
+use crate::gravity::EarthShape;
+use crate::history::{History, Summary};
 use crate::mission::MissionSpec;
-use crate::phase::PhaseResult;
+use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
+use crate::phase::microgravity;
+use crate::phase::planar::{self, idx};
+use crate::phase::{PhaseName, PhaseResult};
 use crate::state::FlightState;
 
-/// Parameters of the coast phase, SI units.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct CoastParams {}
+/// Default drag coefficient: a blunt body in free-molecular flow (`physics.md` §3: 2–2.1).
+pub const DEFAULT_DRAG_COEFFICIENT: f64 = 2.0;
+/// Default entry-interface altitude, m.
+pub const DEFAULT_ENTRY_ALTITUDE_M: f64 = 100e3;
+/// Default longest coast, s (a sub-orbital arc to 1000 km lasts under 1000 s).
+pub const DEFAULT_MAX_DURATION_S: f64 = 7200.0;
+/// Default history interval, s.
+pub const DEFAULT_OUTPUT_INTERVAL_S: f64 = 1.0;
+/// The altitude of the `time_above_100km_s` figure, m (fixed: the key names it).
+pub const KARMAN_ALTITUDE_M: f64 = 100e3;
+/// The microgravity thresholds reported, in g0.
+pub const MICROGRAVITY_THRESHOLDS_G: [f64; 2] = [1e-4, 1e-5];
 
-/// Runs the coast phase from `start` (the previous phase's end state), or from the initial
-/// state of its own parameters when `start` is `None`.
-pub fn run(_spec: &MissionSpec, _start: Option<&FlightState>) -> Result<PhaseResult, SimError> {
-    Err(SimError::NotConfigured {
-        phase: crate::phase::PhaseName::Coast,
+/// Parameters of the coast phase, SI units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CoastParams {
+    /// Drag coefficient C_D on the platform's reference area.
+    pub drag_coefficient: f64,
+    /// Altitude of the entry interface where the coast ends (descending), m.
+    pub entry_altitude_m: f64,
+    /// Longest coast before the phase fails, s.
+    pub max_duration_s: f64,
+    /// History sampling interval, s.
+    pub output_interval_s: f64,
+    /// Start state when the coast runs first (`[coast.initial]`).
+    pub initial: Option<FlightState>,
+}
+
+impl Default for CoastParams {
+    fn default() -> Self {
+        Self {
+            drag_coefficient: DEFAULT_DRAG_COEFFICIENT,
+            entry_altitude_m: DEFAULT_ENTRY_ALTITUDE_M,
+            max_duration_s: DEFAULT_MAX_DURATION_S,
+            output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
+            initial: None,
+        }
+    }
+}
+
+/// The drag coefficient the exo-atmospheric phases use: the coast's when configured, else
+/// [`DEFAULT_DRAG_COEFFICIENT`].
+pub fn drag_coefficient(spec: &MissionSpec) -> f64 {
+    spec.coast
+        .as_ref()
+        .map_or(DEFAULT_DRAG_COEFFICIENT, |c| c.drag_coefficient)
+}
+
+/// Point-mass translational dynamics over the configured Earth, state `[x, h, u, w]` (the first
+/// four components of [`planar`]'s state).
+#[derive(Clone, Copy, Debug)]
+pub struct PointMass<'a> {
+    /// Atmosphere, gravity, Earth shape.
+    pub environment: &'a Environment,
+    /// C_D S / m, m²/kg (0 for no drag).
+    pub drag_area_per_mass_m2_kg: f64,
+}
+
+impl<'a> PointMass<'a> {
+    /// The platform's point mass: C_D S / m from the platform and `drag_coefficient`.
+    pub fn platform(spec: &'a MissionSpec, drag_coefficient: f64) -> Self {
+        Self {
+            environment: &spec.environment,
+            drag_area_per_mass_m2_kg: drag_coefficient * spec.platform.reference_area_m2
+                / spec.platform.mass_kg,
+        }
+    }
+
+    /// Drag deceleration at altitude `h_m` and speed `v_m_s`, m/s².
+    pub fn drag_m_s2(&self, h_m: f64, v_m_s: f64) -> f64 {
+        if self.drag_area_per_mass_m2_kg == 0.0 {
+            return 0.0;
+        }
+        0.5 * self.environment.atmosphere.density_kg_m3(h_m)
+            * v_m_s
+            * v_m_s
+            * self.drag_area_per_mass_m2_kg
+    }
+
+    /// 1/r for the kinematic terms (0 on a flat Earth), 1/m.
+    pub fn curvature_1_m(&self, h_m: f64) -> f64 {
+        match self.environment.shape {
+            EarthShape::Spherical => 1.0 / (self.environment.earth_radius_m + h_m),
+            EarthShape::Flat => 0.0,
+        }
+    }
+
+    /// Angle the local horizontal has turned (nose-down sense) at downrange `x_m`, rad:
+    /// x / R_E on a sphere, 0 when flat. A direction fixed in inertial space that makes the
+    /// angle β0 above the horizontal at x0 makes β0 − (turn(x) − turn(x0)) at x.
+    pub fn horizon_turn_rad(&self, x_m: f64) -> f64 {
+        match self.environment.shape {
+            EarthShape::Spherical => x_m / self.environment.earth_radius_m,
+            EarthShape::Flat => 0.0,
+        }
+    }
+
+    /// Writes d[x, h, u, w]/dt into `dy[..4]` for the state `y[..4]`, with an extra force per
+    /// unit mass `extra = (a_u, a_w)` in local horizontal/up components (spring or cord force
+    /// on the platform), m/s².
+    pub fn derivatives(&self, y: &[f64], extra: (f64, f64), dy: &mut [f64]) {
+        let (h, u, w) = (y[1], y[2], y[3]);
+        let v = u.hypot(w);
+        let drag = self.drag_m_s2(h, v);
+        let (du_d, dw_d) = if v > 0.0 {
+            (-drag * u / v, -drag * w / v)
+        } else {
+            (0.0, 0.0)
+        };
+        let curv = self.curvature_1_m(h);
+        let g = self.environment.gravity.accel_m_s2(h);
+        dy[0] = match self.environment.shape {
+            EarthShape::Spherical => u * self.environment.earth_radius_m * curv,
+            EarthShape::Flat => u,
+        };
+        dy[1] = w;
+        dy[2] = du_d + extra.0 - u * w * curv;
+        dy[3] = dw_d + extra.1 - g + u * u * curv;
+    }
+}
+
+/// Column names of the coast history.
+pub const HISTORY_COLUMNS: [&str; 11] = [
+    "t_s",
+    "altitude_m",
+    "downrange_m",
+    "velocity_m_s",
+    "flight_path_deg",
+    "pitch_deg",
+    "pitch_rate_rad_s",
+    "density_kg_m3",
+    "drag_g",
+    "g_m",
+    "g_residual",
+];
+
+/// Runs the coast phase from `start` (the previous phase's end state), or from
+/// `[coast.initial]` when `start` is `None`.
+pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResult, SimError> {
+    let phase = PhaseName::Coast;
+    let params = spec
+        .coast
+        .as_ref()
+        .ok_or(SimError::NotConfigured { phase })?;
+    let start = start
+        .copied()
+        .or(params.initial)
+        .ok_or(SimError::NoStartState { phase })?;
+    let model = PointMass::platform(spec, params.drag_coefficient);
+    let l_m = spec.platform.experiment_distance_m;
+    let omega = start.pitch_rate_rad_s;
+    let g_rotation = microgravity::g_m(l_m, omega);
+    let residual = |y: &[f64; planar::N]| -> (f64, f64, f64) {
+        let v = y[idx::U].hypot(y[idx::W]);
+        let drag = model.drag_m_s2(y[idx::H], v);
+        // Free rotation: dω/dt = 0, so the tangential term vanishes.
+        let r = microgravity::residual(l_m, y[idx::OMEGA], 0.0, drag);
+        (r.drag_g, r.centripetal_g, r.total_g)
+    };
+    let rhs = |_t: f64, y: &[f64; planar::N], dy: &mut [f64; planar::N]| {
+        model.derivatives(&y[..4], (0.0, 0.0), &mut dy[..4]);
+        dy[idx::THETA] = y[idx::OMEGA] - y[idx::U] * model.curvature_1_m(y[idx::H]);
+        dy[idx::OMEGA] = 0.0;
+    };
+    let h_entry = params.entry_altitude_m;
+    let apogee = |_t: f64, y: &[f64; planar::N]| y[idx::W];
+    let entry = |_t: f64, y: &[f64; planar::N]| y[idx::H] - h_entry;
+    let karman = |_t: f64, y: &[f64; planar::N]| y[idx::H] - KARMAN_ALTITUDE_M;
+    let mg4 = |_t: f64, y: &[f64; planar::N]| residual(y).2 - MICROGRAVITY_THRESHOLDS_G[0];
+    let mg5 = |_t: f64, y: &[f64; planar::N]| residual(y).2 - MICROGRAVITY_THRESHOLDS_G[1];
+    let events = [
+        Event {
+            name: "apogee",
+            function: &apogee,
+            direction: Direction::Falling,
+            action: EventAction::Record,
+        },
+        Event {
+            name: "entry_interface",
+            function: &entry,
+            direction: Direction::Falling,
+            action: EventAction::Stop,
+        },
+        Event {
+            name: "altitude_100km",
+            function: &karman,
+            direction: Direction::Both,
+            action: EventAction::Record,
+        },
+        Event {
+            name: "residual_1e-4_g",
+            function: &mg4,
+            direction: Direction::Both,
+            action: EventAction::Record,
+        },
+        Event {
+            name: "residual_1e-5_g",
+            function: &mg5,
+            direction: Direction::Both,
+            action: EventAction::Record,
+        },
+    ];
+    let mut warnings = Vec::new();
+    let y0 = planar::to_state(&start);
+    let t0 = start.time_s;
+    let rows = (params.max_duration_s.min(2000.0) / params.output_interval_s) as usize + 16;
+    let mut history = History::with_capacity(&HISTORY_COLUMNS, rows);
+    let observer = |t: f64, y: &[f64; planar::N]| {
+        let (drag_g, g_m, total) = residual(y);
+        history.push(&[
+            t,
+            y[idx::H],
+            y[idx::X],
+            y[idx::U].hypot(y[idx::W]),
+            y[idx::W].atan2(y[idx::U]).to_degrees(),
+            y[idx::THETA].to_degrees(),
+            y[idx::OMEGA],
+            spec.environment.atmosphere.density_kg_m3(y[idx::H]),
+            drag_g,
+            g_m,
+            total,
+        ]);
+    };
+    let sol = if y0[idx::H] <= h_entry && y0[idx::W] <= 0.0 {
+        warnings.push(format!(
+            "the coast starts at or below the entry interface ({:.1} km) while descending: \
+             nothing to integrate",
+            h_entry / 1e3
+        ));
+        ode::integrate(
+            rhs,
+            t0,
+            y0,
+            t0,
+            &[],
+            &spec.integrator,
+            Output::EveryStep,
+            observer,
+        )
+    } else {
+        ode::integrate(
+            rhs,
+            t0,
+            y0,
+            t0 + params.max_duration_s,
+            &events,
+            &spec.integrator,
+            Output::Interval(params.output_interval_s),
+            observer,
+        )
+    }
+    .map_err(|source| SimError::Integration { phase, source })?;
+    if matches!(sol.termination, Termination::EndTime) && sol.t > t0 {
+        return Err(SimError::Model {
+            phase,
+            time_s: sol.t,
+            message: format!(
+                "the platform did not come back to the entry interface ({:.1} km) within \
+                 coast.max_duration_s = {} s",
+                h_entry / 1e3,
+                params.max_duration_s
+            ),
+            state: planar::from_state(sol.t, &sol.y, &start).to_string(),
+        });
+    }
+    let end = planar::from_state(sol.t, &sol.y, &start);
+    let apogee_hit = sol.events.iter().find(|e| e.name == "apogee");
+    let (apogee_m, time_to_apogee_s) = match apogee_hit {
+        Some(e) => (e.y[idx::H], e.t - t0),
+        None => {
+            warnings.push(
+                "no apogee during the coast (it started descending): apogee figures are NaN"
+                    .to_owned(),
+            );
+            (f64::NAN, f64::NAN)
+        }
+    };
+    let column = |name: &str| history.column(name).unwrap_or_default();
+    let t = column("t_s");
+    let g_total = column("g_residual");
+    let mut summary = Summary::new();
+    summary.set("apogee_m", apogee_m);
+    summary.set("time_to_apogee_s", time_to_apogee_s);
+    summary.set(
+        "time_above_100km_s",
+        microgravity::time_above(&t, &column("altitude_m"), KARMAN_ALTITUDE_M),
+    );
+    summary.set("entry_velocity_m_s", end.velocity_m_s);
+    summary.set(
+        "entry_flight_path_deg",
+        end.flight_path_angle_rad.to_degrees(),
+    );
+    summary.set("g_m_rotation", g_rotation);
+    summary.set(
+        "g_residual_max",
+        g_total.iter().copied().fold(f64::NAN, f64::max),
+    );
+    summary.set(
+        "time_below_1e-4_g_s",
+        microgravity::time_below(&t, &g_total, MICROGRAVITY_THRESHOLDS_G[0]),
+    );
+    summary.set(
+        "time_below_1e-5_g_s",
+        microgravity::time_below(&t, &g_total, MICROGRAVITY_THRESHOLDS_G[1]),
+    );
+    if g_rotation >= MICROGRAVITY_THRESHOLDS_G[1] {
+        warnings.push(format!(
+            "the pitch rate alone gives G_m = {g_rotation:.2e} at l_m = {l_m} m (eq 12), above \
+             1e-5 g for the whole coast"
+        ));
+    }
+    Ok(PhaseResult {
+        phase,
+        history,
+        summary,
+        end: FlightState {
+            booster: None,
+            ..end
+        },
+        warnings,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::atmosphere::AtmosphereModel;
+    use crate::gravity::{EARTH_RADIUS_M, G0_M_S2, Gravity};
+    use crate::vehicle::Platform;
+
+    pub(crate) fn vacuum_spec() -> MissionSpec {
+        MissionSpec {
+            environment: Environment {
+                atmosphere: AtmosphereModel::Vacuum,
+                ..Environment::default()
+            },
+            platform: Platform {
+                mass_kg: 215.0,
+                pitch_inertia_kg_m2: 225.0,
+                radius_m: 0.5,
+                length_m: 1.75,
+                reference_length_m: 1.75,
+                reference_area_m2: std::f64::consts::PI * 0.25,
+                cg_from_nose_m: 0.875,
+                nose_radius_m: 0.25,
+                experiment_distance_m: 0.4,
+            },
+            booster: None,
+            integrator: ode::Options {
+                rtol: 1e-12,
+                atol: 1e-9,
+                ..ode::Options::default()
+            },
+            aero: None,
+            separation: None,
+            restrainer: None,
+            coast: Some(CoastParams::default()),
+            entry: None,
+            stabilization: None,
+            descent: None,
+        }
+    }
+
+    fn state(h_m: f64, v: f64, gamma_deg: f64, rate: f64) -> FlightState {
+        FlightState {
+            altitude_m: h_m,
+            velocity_m_s: v,
+            flight_path_angle_rad: gamma_deg.to_radians(),
+            pitch_rad: gamma_deg.to_radians(),
+            pitch_rate_rad_s: rate,
+            ..FlightState::default()
+        }
+    }
+
+    /// Vertical launch in vacuum over a spherical Earth: v²/2 = g0 R_E² (1/(R_E+h0) − 1/(R_E+h_a)).
+    #[test]
+    fn vacuum_vertical_apogee_matches_energy_solution() {
+        let spec = vacuum_spec();
+        let (h0, v0) = (125e3, 1544.5);
+        let r = run(&spec, Some(&state(h0, v0, 90.0, 0.0))).unwrap();
+        let mu = G0_M_S2 * EARTH_RADIUS_M * EARTH_RADIUS_M;
+        let r_a = 1.0 / (1.0 / (EARTH_RADIUS_M + h0) - v0 * v0 / (2.0 * mu));
+        let h_a = r_a - EARTH_RADIUS_M;
+        let apogee = r.summary.get("apogee_m").unwrap();
+        assert!((apogee - h_a).abs() < 1e-3, "apogee {apogee} vs {h_a}");
+        // Symmetric arc: entry speed from energy at 100 km.
+        let v_e = (v0 * v0
+            + 2.0 * mu * (1.0 / (EARTH_RADIUS_M + 100e3) - 1.0 / (EARTH_RADIUS_M + h0)))
+            .sqrt();
+        let v_end = r.summary.get("entry_velocity_m_s").unwrap();
+        assert!((v_end - v_e).abs() < 1e-5, "{v_end} vs {v_e}");
+    }
+
+    /// SARA reference (125 km, 1544.5 m/s, 80°) in vacuum: apogee from energy and angular
+    /// momentum conservation (the conic), and the rate carried unchanged.
+    #[test]
+    fn vacuum_inclined_apogee_matches_conic() {
+        let spec = vacuum_spec();
+        let (h0, v0, g0deg) = (125e3, 1544.5, 80.0_f64);
+        let r = run(&spec, Some(&state(h0, v0, g0deg, 0.0153))).unwrap();
+        let mu = G0_M_S2 * EARTH_RADIUS_M * EARTH_RADIUS_M;
+        let r0 = EARTH_RADIUS_M + h0;
+        let energy = 0.5 * v0 * v0 - mu / r0;
+        let hang = r0 * v0 * g0deg.to_radians().cos();
+        // At apogee v = hang/r: hang²/(2 r²) − mu/r = energy → quadratic in 1/r.
+        let (a, b, c) = (0.5 * hang * hang, -mu, -energy);
+        let inv_r = (-b + (b * b - 4.0 * a * c).sqrt()) / (2.0 * a);
+        let h_a = 1.0 / inv_r - EARTH_RADIUS_M;
+        let apogee = r.summary.get("apogee_m").unwrap();
+        assert!((apogee - h_a).abs() < 1e-3, "apogee {apogee} vs {h_a}");
+        assert!((r.end.pitch_rate_rad_s - 0.0153).abs() < 1e-15);
+        // The paper's SARA apogee is "about 250 km".
+        assert!((240e3..260e3).contains(&apogee), "{apogee}");
+        // No drag: the residual is the rotation alone, constant, so every threshold window is
+        // all or nothing.
+        let g = r.summary.get("g_m_rotation").unwrap();
+        assert!((g - 0.4 * 0.0153f64.powi(2) / G0_M_S2).abs() < 1e-18);
+        let duration = r.end.time_s;
+        assert!((r.summary.get("time_below_1e-5_g_s").unwrap() - duration).abs() < 1e-9);
+        assert!(r.summary.get("time_below_1e-4_g_s").unwrap() > 0.0);
+    }
+
+    /// With a constant gravity on a flat Earth the coast is the textbook parabola.
+    #[test]
+    fn flat_earth_constant_gravity_is_a_parabola() {
+        let mut spec = vacuum_spec();
+        spec.environment.shape = EarthShape::Flat;
+        spec.environment.gravity = Gravity::Constant { g_m_s2: 9.8 };
+        let (h0, v0, gam) = (125e3, 1500.0, 60.0_f64.to_radians());
+        let r = run(&spec, Some(&state(h0, v0, gam.to_degrees(), 0.01))).unwrap();
+        let w0 = v0 * gam.sin();
+        let apogee = h0 + w0 * w0 / (2.0 * 9.8);
+        assert!((r.summary.get("apogee_m").unwrap() - apogee).abs() < 1e-6);
+        assert!((r.summary.get("time_to_apogee_s").unwrap() - w0 / 9.8).abs() < 1e-8);
+        // Pitch integrates the constant rate (no horizon turn on a flat Earth).
+        let t = r.end.time_s;
+        assert!((r.end.pitch_rad - (gam + 0.01 * t)).abs() < 1e-8);
+    }
 }

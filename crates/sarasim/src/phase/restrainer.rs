@@ -1,18 +1,766 @@
-//! The restrainer phase.
+//! The restrainer: a tear cord between platform and booster that de-spins the platform after
+//! separation (the paper's RESTR, section 4, eqs 10-11).
+//!
+//! Frame, signs and the platform's trajectory are those of [`separation`]: a free-falling
+//! frame with x along the separation axis, attitudes positive nose-up from x, the platform's
+//! CG trajectory integrated alongside with the cord force on it.
+//!
+//! # Models
+//! - [`RestrainerModel::Paper`]: eq 10 with the equal and opposite force on the booster,
+//!   m_p ẍ_p = −F_R, m_b ẍ_b = +F_R, and eq 11 as a restoring torque,
+//!   J_p ω̇_p = −F_R l_R sin α_p (the paper writes +F_R l_R sin α_p; with α_p and ω_p of the same
+//!   sign in its own numbers, the torque that "reduces the platform rotation" must oppose α_p).
+//!   The booster's rotation is not in the paper's equations: ω_b stays constant. The cord acts
+//!   while it tears: while the relative separation increases and the torn length
+//!   (relative displacement since the start) is below l_R. The phase ends when the torn length
+//!   reaches l_R (release) or the relative velocity reaches zero (the cord has absorbed the
+//!   opening motion before being used up: warning).
+//! - [`RestrainerModel::Tether`]: the physical cord, attached at A on the platform and B on the
+//!   booster (body-fixed points), of free length L_f = L_0 + l_t (l_t the torn length, a state).
+//!   With L = |B − A| and extension e = L − L_f, the tension is elastic-perfectly-plastic:
+//!   0 when slack (e ≤ 0), k e while elastic (0 < k e < F_R), F_R while tearing (then
+//!   dl_t/dt = dL/dt, so e stays at F_R/k); tearing stops (elastic unloading) when dL/dt falls
+//!   to zero, and the cord is released when l_t reaches l_R (the phase ends there). The tension
+//!   acts along AB on both rigid bodies (planar, 3 degrees of freedom each) at A and B, with
+//!   their torques about each CG. Regime changes are integrator events that stop and restart
+//!   the integration, so no step crosses a kink. The phase also ends (with a warning) after
+//!   `max_duration_s` without release.
+//!
+//! The torque of the tether comes from the lever of A about the platform's CG (d_A sin of the
+//! angle between the platform axis and the cord) — not from the cord length l_R as in eq 11;
+//! `docs/models.md` discusses the difference.
+//!
+//! Units: SI, radians.
 
 use crate::error::SimError;
+use crate::history::{History, Summary};
 use crate::mission::MissionSpec;
-use crate::phase::PhaseResult;
-use crate::state::FlightState;
+use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
+use crate::phase::coast::{self, PointMass};
+use crate::phase::microgravity;
+use crate::phase::separation::idx as body;
+use crate::phase::{PhaseName, PhaseResult};
+use crate::state::{BoosterState, FlightState};
+
+/// Number of state components: 12 rigid-body ([`separation::idx`](crate::phase::separation::idx)
+/// layout), the torn length, 4 for the platform's trajectory.
+pub const N: usize = 17;
+
+/// Index of the state components beyond the rigid-body ones.
+pub mod idx {
+    /// Torn length l_t, m.
+    pub const TORN: usize = 12;
+    /// Platform trajectory: downrange, m.
+    pub const TX: usize = 13;
+    /// Platform trajectory: altitude, m.
+    pub const TH: usize = 14;
+    /// Platform trajectory: horizontal velocity, m/s.
+    pub const TU: usize = 15;
+    /// Platform trajectory: vertical velocity, m/s.
+    pub const TW: usize = 16;
+}
+
+/// Default cord tearing force F_R, N (the paper: 10 N).
+pub const DEFAULT_FORCE_N: f64 = 10.0;
+/// Default tear length l_R, m (the paper: 10 m).
+pub const DEFAULT_TEAR_LENGTH_M: f64 = 10.0;
+/// Default elastic stiffness of the cord, N/m (not in the paper: F_R / k = 2 mm of stretch at
+/// 10 N; the results barely depend on it as long as F_R / k ≪ l_R).
+pub const DEFAULT_STIFFNESS_N_M: f64 = 5000.0;
+/// Default longest restrainer phase, s.
+pub const DEFAULT_MAX_DURATION_S: f64 = 60.0;
+/// Default history interval, s.
+pub const DEFAULT_OUTPUT_INTERVAL_S: f64 = 0.02;
+/// Most regime changes before the phase fails.
+const MAX_SEGMENTS: usize = 100_000;
+
+/// Which restrainer model runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum RestrainerModel {
+    /// Eqs 10-11 as the paper writes them.
+    Paper,
+    /// The physical cord (default).
+    #[default]
+    Tether,
+}
+
+/// The relative state of platform and booster when the restrainer runs first
+/// (`[restrainer.initial]`), in the separation frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RelativeInitial {
+    /// Platform displacement along x since the bodies were mated, m.
+    pub x_p_m: f64,
+    /// Booster displacement along x since mated, m (negative: aft).
+    pub x_b_m: f64,
+    /// Platform velocity along x, m/s.
+    pub v_p_m_s: f64,
+    /// Booster velocity along x, m/s (negative: aft).
+    pub v_b_m_s: f64,
+    /// Platform attitude from x, rad.
+    pub alpha_p_rad: f64,
+    /// Booster attitude from x, rad.
+    pub alpha_b_rad: f64,
+    /// Platform pitch rate, rad/s.
+    pub omega_p_rad_s: f64,
+    /// Booster pitch rate, rad/s.
+    pub omega_b_rad_s: f64,
+    /// Axial distance of the CGs when mated, m; `None`: such that A and B coincide when mated.
+    pub mated_cg_distance_m: Option<f64>,
+}
+
+/// `[restrainer.initial]`: the platform's trajectory state and the relative state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RestrainerInitial {
+    /// The platform's trajectory state.
+    pub trajectory: FlightState,
+    /// Relative state of the bodies.
+    pub relative: RelativeInitial,
+}
 
 /// Parameters of the restrainer phase, SI units.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct RestrainerParams {}
+#[derive(Clone, Debug, PartialEq)]
+pub struct RestrainerParams {
+    /// Which model.
+    pub model: RestrainerModel,
+    /// Tearing force F_R, N.
+    pub force_n: f64,
+    /// Tear length l_R, m.
+    pub tear_length_m: f64,
+    /// Tether: elastic stiffness k, N/m.
+    pub stiffness_n_m: f64,
+    /// Tether: free length L_0 before tearing, m; `None`: |AB| at the start (taut, no tension).
+    pub free_length_m: Option<f64>,
+    /// Tether: A in platform body coordinates from its CG (along the axis, across), m; `None`:
+    /// the centre of the platform's base (joint) plane.
+    pub platform_attachment_m: Option<[f64; 2]>,
+    /// Tether: B in booster body coordinates from its CG, m; `None`: the centre of the booster's
+    /// front face.
+    pub booster_attachment_m: Option<[f64; 2]>,
+    /// Longest phase, s.
+    pub max_duration_s: f64,
+    /// History sampling interval, s.
+    pub output_interval_s: f64,
+    /// Start state when the restrainer runs first.
+    pub initial: Option<RestrainerInitial>,
+}
 
-/// Runs the restrainer phase from `start` (the previous phase's end state), or from the initial
-/// state of its own parameters when `start` is `None`.
-pub fn run(_spec: &MissionSpec, _start: Option<&FlightState>) -> Result<PhaseResult, SimError> {
-    Err(SimError::NotConfigured {
-        phase: crate::phase::PhaseName::Restrainer,
+impl Default for RestrainerParams {
+    fn default() -> Self {
+        Self {
+            model: RestrainerModel::default(),
+            force_n: DEFAULT_FORCE_N,
+            tear_length_m: DEFAULT_TEAR_LENGTH_M,
+            stiffness_n_m: DEFAULT_STIFFNESS_N_M,
+            free_length_m: None,
+            platform_attachment_m: None,
+            booster_attachment_m: None,
+            max_duration_s: DEFAULT_MAX_DURATION_S,
+            output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
+            initial: None,
+        }
+    }
+}
+
+/// State of the cord.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Regime {
+    /// No tension.
+    Slack,
+    /// Tension k e.
+    Elastic,
+    /// Tension F_R, the cord tears.
+    Tearing,
+}
+
+/// Column names of the restrainer history.
+pub const HISTORY_COLUMNS: [&str; 12] = [
+    "t_s",
+    "altitude_m",
+    "alpha_p_rad",
+    "omega_p_rad_s",
+    "alpha_b_rad",
+    "omega_b_rad_s",
+    "distance_m",
+    "relative_velocity_m_s",
+    "tension_n",
+    "torn_length_m",
+    "g_m",
+    "g_residual",
+];
+
+#[inline]
+fn rot(a: f64, b: f64, alpha: f64) -> (f64, f64) {
+    let (s, c) = alpha.sin_cos();
+    (a * c + b * s, -a * s + b * c)
+}
+
+#[inline]
+fn torque(f: (f64, f64), r: (f64, f64)) -> f64 {
+    f.0 * r.1 - f.1 * r.0
+}
+
+/// The restrainer dynamics with its parameters resolved.
+#[derive(Clone, Copy, Debug)]
+pub struct Model<'a> {
+    /// Which model.
+    pub kind: RestrainerModel,
+    /// Platform mass, kg.
+    pub m_p: f64,
+    /// Platform pitch inertia, kg m².
+    pub j_p: f64,
+    /// Booster mass, kg.
+    pub m_b: f64,
+    /// Booster pitch inertia, kg m².
+    pub j_b: f64,
+    /// F_R, N.
+    pub force_n: f64,
+    /// l_R, m.
+    pub tear_length_m: f64,
+    /// k, N/m.
+    pub stiffness_n_m: f64,
+    /// L_0, m.
+    pub free_length_m: f64,
+    /// A in platform body coordinates, m.
+    pub attach_p: (f64, f64),
+    /// B in booster body coordinates, m.
+    pub attach_b: (f64, f64),
+    /// Platform trajectory.
+    pub trajectory: PointMass<'a>,
+    /// Angle of x above the local horizontal at the start, rad.
+    pub beta0: f64,
+    /// Downrange at the start, m.
+    pub x0_downrange_m: f64,
+}
+
+/// Loads of the cord on the bodies.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Loads {
+    /// Force on the platform (the booster gets the opposite), frame components, N.
+    pub force_p: (f64, f64),
+    /// Torque on the platform, N m.
+    pub torque_p: f64,
+    /// Torque on the booster, N m.
+    pub torque_b: f64,
+    /// Cord tension (paper model: F_R), N.
+    pub tension_n: f64,
+    /// Rate of the torn length, m/s.
+    pub torn_rate_m_s: f64,
+}
+
+impl<'a> Model<'a> {
+    /// Points A, B (inertial), their offsets from the CGs, |AB| and the unit vector A → B.
+    #[allow(clippy::type_complexity)]
+    fn cord(&self, y: &[f64; N]) -> ((f64, f64), (f64, f64), f64, (f64, f64)) {
+        let ra = rot(self.attach_p.0, self.attach_p.1, y[body::AP]);
+        let rb = rot(self.attach_b.0, self.attach_b.1, y[body::AB]);
+        let d = (
+            y[body::XB] + rb.0 - y[body::XP] - ra.0,
+            y[body::YB] + rb.1 - y[body::YP] - ra.1,
+        );
+        let l = d.0.hypot(d.1);
+        let n = if l > 0.0 {
+            (d.0 / l, d.1 / l)
+        } else {
+            (-1.0, 0.0)
+        };
+        (ra, rb, l, n)
+    }
+
+    /// |AB|, m.
+    pub fn cord_distance(&self, y: &[f64; N]) -> f64 {
+        self.cord(y).2
+    }
+
+    /// d|AB|/dt, m/s.
+    pub fn cord_rate(&self, y: &[f64; N]) -> f64 {
+        let (ra, rb, _, n) = self.cord(y);
+        let va = (
+            y[body::VXP] + y[body::WP] * ra.1,
+            y[body::VYP] - y[body::WP] * ra.0,
+        );
+        let vb = (
+            y[body::VXB] + y[body::WB] * rb.1,
+            y[body::VYB] - y[body::WB] * rb.0,
+        );
+        (vb.0 - va.0) * n.0 + (vb.1 - va.1) * n.1
+    }
+
+    /// Extension e = |AB| − (L_0 + l_t), m.
+    pub fn extension(&self, y: &[f64; N]) -> f64 {
+        self.cord_distance(y) - (self.free_length_m + y[idx::TORN])
+    }
+
+    /// Relative velocity along x (platform minus booster), m/s.
+    pub fn relative_velocity(y: &[f64; N]) -> f64 {
+        y[body::VXP] - y[body::VXB]
+    }
+
+    /// The cord's loads in `regime` (paper model: `Tearing` means the cord acts).
+    pub fn loads(&self, regime: Regime, y: &[f64; N]) -> Loads {
+        match self.kind {
+            RestrainerModel::Paper => {
+                if regime != Regime::Tearing {
+                    return Loads::default();
+                }
+                Loads {
+                    force_p: (-self.force_n, 0.0),
+                    torque_p: -self.force_n * self.tear_length_m * y[body::AP].sin(),
+                    torque_b: 0.0,
+                    tension_n: self.force_n,
+                    torn_rate_m_s: Self::relative_velocity(y),
+                }
+            }
+            RestrainerModel::Tether => {
+                let (ra, rb, l, n) = self.cord(y);
+                let tension = match regime {
+                    Regime::Slack => 0.0,
+                    Regime::Elastic => self.stiffness_n_m * (l - self.free_length_m - y[idx::TORN]),
+                    Regime::Tearing => self.force_n,
+                };
+                let fp = (tension * n.0, tension * n.1);
+                Loads {
+                    force_p: fp,
+                    torque_p: torque(fp, ra),
+                    torque_b: torque((-fp.0, -fp.1), rb),
+                    tension_n: tension,
+                    torn_rate_m_s: if regime == Regime::Tearing {
+                        self.cord_rate(y)
+                    } else {
+                        0.0
+                    },
+                }
+            }
+        }
+    }
+
+    /// Angle of x above the local horizontal, rad.
+    pub fn axis_angle(&self, y: &[f64; N]) -> f64 {
+        self.beta0
+            - (self.trajectory.horizon_turn_rad(y[idx::TX])
+                - self.trajectory.horizon_turn_rad(self.x0_downrange_m))
+    }
+
+    /// dy/dt in `regime`.
+    pub fn derivatives(&self, regime: Regime, y: &[f64; N], dy: &mut [f64; N]) {
+        let l = self.loads(regime, y);
+        let f = l.force_p;
+        dy[body::XP] = y[body::VXP];
+        dy[body::YP] = y[body::VYP];
+        dy[body::VXP] = f.0 / self.m_p;
+        dy[body::VYP] = f.1 / self.m_p;
+        dy[body::AP] = y[body::WP];
+        dy[body::WP] = l.torque_p / self.j_p;
+        dy[body::XB] = y[body::VXB];
+        dy[body::YB] = y[body::VYB];
+        dy[body::VXB] = -f.0 / self.m_b;
+        dy[body::VYB] = -f.1 / self.m_b;
+        dy[body::AB] = y[body::WB];
+        dy[body::WB] = l.torque_b / self.j_b;
+        dy[idx::TORN] = l.torn_rate_m_s;
+        let (sb, cb) = self.axis_angle(y).sin_cos();
+        let extra = (
+            (f.0 * cb + f.1 * sb) / self.m_p,
+            (f.0 * sb - f.1 * cb) / self.m_p,
+        );
+        self.trajectory
+            .derivatives(&y[idx::TX..], extra, &mut dy[idx::TX..]);
+    }
+
+    /// Kinetic energy of the bodies in the frame, J.
+    pub fn kinetic_energy(&self, y: &[f64; N]) -> f64 {
+        0.5 * self.m_p * (y[body::VXP].powi(2) + y[body::VYP].powi(2))
+            + 0.5 * self.m_b * (y[body::VXB].powi(2) + y[body::VYB].powi(2))
+            + 0.5 * self.j_p * y[body::WP].powi(2)
+            + 0.5 * self.j_b * y[body::WB].powi(2)
+    }
+
+    /// Linear momentum (x, y), kg m/s.
+    pub fn momentum(&self, y: &[f64; N]) -> (f64, f64) {
+        (
+            self.m_p * y[body::VXP] + self.m_b * y[body::VXB],
+            self.m_p * y[body::VYP] + self.m_b * y[body::VYB],
+        )
+    }
+
+    /// Angular momentum about the frame origin, positive nose-up, kg m²/s.
+    pub fn angular_momentum(&self, y: &[f64; N]) -> f64 {
+        self.j_p * y[body::WP]
+            + self.j_b * y[body::WB]
+            + self.m_p * (y[body::VXP] * y[body::YP] - y[body::VYP] * y[body::XP])
+            + self.m_b * (y[body::VXB] * y[body::YB] - y[body::VYB] * y[body::XB])
+    }
+}
+
+/// What a restrainer run produced, beyond the phase result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// Start time, s.
+    pub t0: f64,
+    /// Start state.
+    pub y0: [f64; N],
+    /// End time, s.
+    pub t_end: f64,
+    /// End state.
+    pub y_end: [f64; N],
+    /// Why it ended: `"release"`, `"stall"` (paper model) or `"max_duration"`.
+    pub end_reason: &'static str,
+    /// Smallest |ω_p| met (samples and events), rad/s.
+    pub omega_p_min_rad_s: f64,
+    /// Work done by the cord tearing, ∫ F_R dl_t, J.
+    pub tear_work_j: f64,
+    /// Mated CG distance used for `separation_distance_m`, m.
+    pub mated_cg_distance_m: f64,
+    /// History.
+    pub history: History,
+}
+
+/// Sets up the model and the initial state.
+pub fn setup<'a>(
+    spec: &'a MissionSpec,
+    params: &RestrainerParams,
+    start: Option<&FlightState>,
+) -> Result<(Model<'a>, [f64; N], FlightState, f64), SimError> {
+    let phase = PhaseName::Restrainer;
+    let booster = spec.booster.as_ref().ok_or(SimError::Model {
+        phase,
+        time_s: start.map_or(0.0, |s| s.time_s),
+        message: "the restrainer needs the booster's mass properties ([booster])".to_owned(),
+        state: String::new(),
+    })?;
+    let p = &spec.platform;
+    let sep = spec.separation.as_ref();
+    let d_p = sep
+        .and_then(|s| s.platform_cg_to_joint_m)
+        .unwrap_or(p.length_m - p.cg_from_nose_m);
+    let d_b = sep.map_or(0.0, |s| s.booster_cg_to_joint_m);
+    let attach_p = params.platform_attachment_m.unwrap_or([-d_p, 0.0]);
+    let attach_b = params.booster_attachment_m.unwrap_or([d_b, 0.0]);
+    let mut y = [0.0; N];
+    let (trajectory, alpha_p, mated);
+    match (start, params.initial.as_ref()) {
+        (Some(s), _) => {
+            let b = s.booster.ok_or(SimError::Model {
+                phase,
+                time_s: s.time_s,
+                message: "the start state carries no booster: run the separation first, or \
+                          give [restrainer.initial]"
+                    .to_owned(),
+                state: s.to_string(),
+            })?;
+            y[body::XP] = b.cg_offset_axial_m;
+            y[body::YP] = b.cg_offset_lateral_m;
+            y[body::VXB] = -b.cg_rate_axial_m_s;
+            y[body::VYB] = -b.cg_rate_lateral_m_s;
+            y[body::AP] = b.platform_pitch_rad;
+            y[body::WP] = s.pitch_rate_rad_s;
+            y[body::AB] = b.pitch_rad;
+            y[body::WB] = b.pitch_rate_rad_s;
+            trajectory = *s;
+            alpha_p = b.platform_pitch_rad;
+            mated = b.cg_offset_axial_m - b.separation_distance_m;
+        }
+        (None, Some(init)) => {
+            let r = init.relative;
+            mated = r.mated_cg_distance_m.unwrap_or(attach_b[0] - attach_p[0]);
+            y[body::XP] = mated + r.x_p_m;
+            y[body::XB] = r.x_b_m;
+            y[body::VXP] = r.v_p_m_s;
+            y[body::VXB] = r.v_b_m_s;
+            y[body::AP] = r.alpha_p_rad;
+            y[body::WP] = r.omega_p_rad_s;
+            y[body::AB] = r.alpha_b_rad;
+            y[body::WB] = r.omega_b_rad_s;
+            trajectory = init.trajectory;
+            alpha_p = r.alpha_p_rad;
+        }
+        (None, None) => return Err(SimError::NoStartState { phase }),
+    }
+    let traj = crate::phase::planar::to_state(&trajectory);
+    y[idx::TX..].copy_from_slice(&traj[..4]);
+    let mut model = Model {
+        kind: params.model,
+        m_p: p.mass_kg,
+        j_p: p.pitch_inertia_kg_m2,
+        m_b: booster.mass_kg,
+        j_b: booster.pitch_inertia_kg_m2,
+        force_n: params.force_n,
+        tear_length_m: params.tear_length_m,
+        stiffness_n_m: params.stiffness_n_m,
+        free_length_m: 0.0,
+        attach_p: (attach_p[0], attach_p[1]),
+        attach_b: (attach_b[0], attach_b[1]),
+        trajectory: PointMass::platform(spec, coast::drag_coefficient(spec)),
+        beta0: trajectory.pitch_rad - alpha_p,
+        x0_downrange_m: trajectory.downrange_m,
+    };
+    model.free_length_m = params
+        .free_length_m
+        .unwrap_or_else(|| model.cord_distance(&y));
+    Ok((model, y, trajectory, mated))
+}
+
+/// Runs the restrainer phase from `start` (the separation's end state), or from
+/// `[restrainer.initial]` when `start` is `None`.
+pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResult, SimError> {
+    let phase = PhaseName::Restrainer;
+    let params = spec
+        .restrainer
+        .as_ref()
+        .ok_or(SimError::NotConfigured { phase })?;
+    let (model, y0, trajectory, mated) = setup(spec, params, start)?;
+    let l_m = spec.platform.experiment_distance_m;
+    let outcome = simulate(
+        &model,
+        params,
+        &spec.integrator,
+        y0,
+        trajectory.time_s,
+        mated,
+        l_m,
+    )?;
+    let y = &outcome.y_end;
+    let mut warnings = Vec::new();
+    match outcome.end_reason {
+        "stall" => warnings.push(format!(
+            "the cord stopped tearing after {:.3} m of {} m: the relative motion was absorbed \
+             before release, and the platform and booster now drift together",
+            y[idx::TORN],
+            model.tear_length_m
+        )),
+        "max_duration" => warnings.push(format!(
+            "the cord was not released within restrainer.max_duration_s = {} s (torn {:.3} m \
+             of {} m): the platform stays tethered to the booster",
+            params.max_duration_s,
+            y[idx::TORN],
+            model.tear_length_m
+        )),
+        _ => {}
+    }
+    let mut summary = Summary::new();
+    summary.set("omega_p_end_rad_s", y[body::WP]);
+    summary.set("omega_p_min_rad_s", outcome.omega_p_min_rad_s);
+    summary.set("torn_length_m", y[idx::TORN]);
+    summary.set("duration_s", outcome.t_end - outcome.t0);
+    summary.set("altitude_end_m", y[idx::TH]);
+    let (u, w) = (y[idx::TU], y[idx::TW]);
+    let end = FlightState {
+        time_s: outcome.t_end,
+        altitude_m: y[idx::TH],
+        downrange_m: y[idx::TX],
+        crossrange_m: trajectory.crossrange_m,
+        velocity_m_s: u.hypot(w),
+        flight_path_angle_rad: w.atan2(u),
+        pitch_rad: model.axis_angle(y) + y[body::AP],
+        pitch_rate_rad_s: y[body::WP],
+        booster: Some(BoosterState {
+            separation_distance_m: y[body::XP] - y[body::XB] - outcome.mated_cg_distance_m,
+            separation_rate_m_s: Model::relative_velocity(y),
+            pitch_rad: y[body::AB],
+            pitch_rate_rad_s: y[body::WB],
+            platform_pitch_rad: y[body::AP],
+            cg_offset_axial_m: y[body::XP] - y[body::XB],
+            cg_offset_lateral_m: y[body::YP] - y[body::YB],
+            cg_rate_axial_m_s: y[body::VXP] - y[body::VXB],
+            cg_rate_lateral_m_s: y[body::VYP] - y[body::VYB],
+        }),
+    };
+    Ok(PhaseResult {
+        phase,
+        history: outcome.history,
+        summary,
+        end,
+        warnings,
+    })
+}
+
+/// The regime the cord is in at `y`, from its extension and rate (tether), or whether it tears
+/// (paper).
+fn classify(model: &Model<'_>, y: &[f64; N]) -> Regime {
+    match model.kind {
+        RestrainerModel::Paper => {
+            if Model::relative_velocity(y) > 0.0 && y[idx::TORN] < model.tear_length_m {
+                Regime::Tearing
+            } else {
+                Regime::Slack
+            }
+        }
+        RestrainerModel::Tether => {
+            let e = model.extension(y);
+            if e > 0.0 && model.stiffness_n_m * e >= model.force_n {
+                Regime::Tearing
+            } else if e > 0.0 || (e == 0.0 && model.cord_rate(y) > 0.0) {
+                Regime::Elastic
+            } else {
+                Regime::Slack
+            }
+        }
+    }
+}
+
+/// The event loop: integrates regime by regime from (t0, y0) until release, stall (paper) or
+/// `params.max_duration_s`.
+pub fn simulate(
+    model: &Model<'_>,
+    params: &RestrainerParams,
+    options: &ode::Options,
+    y0: [f64; N],
+    t0: f64,
+    mated_cg_distance_m: f64,
+    experiment_distance_m: f64,
+) -> Result<Outcome, SimError> {
+    let phase = PhaseName::Restrainer;
+    let t_limit = t0 + params.max_duration_s;
+    let mut t = t0;
+    let mut y = y0;
+    let mut regime = classify(model, &y);
+    let rows = (params.max_duration_s / params.output_interval_s) as usize + 64;
+    let mut history = History::with_capacity(&HISTORY_COLUMNS, rows);
+    let mut omega_min = f64::INFINITY;
+    let mut tear_work = 0.0;
+    let end_reason;
+    let mut segments = 0;
+
+    let extension = |_t: f64, y: &[f64; N]| model.extension(y);
+    let k = model.stiffness_n_m;
+    let f_r = model.force_n;
+    let tear = move |_t: f64, y: &[f64; N]| k * model.extension(y) - f_r;
+    let unload = |_t: f64, y: &[f64; N]| model.cord_rate(y);
+    let l_r = model.tear_length_m;
+    let release = move |_t: f64, y: &[f64; N]| y[idx::TORN] - l_r;
+    let stall = |_t: f64, y: &[f64; N]| Model::relative_velocity(y);
+    let omega = |_t: f64, y: &[f64; N]| y[body::WP];
+
+    if model.kind == RestrainerModel::Paper && regime != Regime::Tearing {
+        end_reason = "stall";
+        omega_min = y[body::WP].abs();
+    } else {
+        loop {
+            segments += 1;
+            if segments > MAX_SEGMENTS {
+                return Err(SimError::Model {
+                    phase,
+                    time_s: t,
+                    message: format!("more than {MAX_SEGMENTS} cord regime changes"),
+                    state: format!("{y:?}"),
+                });
+            }
+            let reg = regime;
+            let omega_dot = move |_t: f64, y: &[f64; N]| model.loads(reg, y).torque_p;
+            let mut events: Vec<Event<'_, N>> = Vec::with_capacity(4);
+            let stop = |name, function, direction| Event {
+                name,
+                function,
+                direction,
+                action: EventAction::Stop,
+            };
+            match (model.kind, regime) {
+                (RestrainerModel::Paper, _) => {
+                    events.push(stop("release", &release, Direction::Rising));
+                    events.push(stop("stall", &stall, Direction::Falling));
+                }
+                (RestrainerModel::Tether, Regime::Slack) => {
+                    events.push(stop("taut", &extension, Direction::Rising));
+                }
+                (RestrainerModel::Tether, Regime::Elastic) => {
+                    events.push(stop("slack", &extension, Direction::Falling));
+                    events.push(stop("tear", &tear, Direction::Rising));
+                }
+                (RestrainerModel::Tether, Regime::Tearing) => {
+                    events.push(stop("unload", &unload, Direction::Falling));
+                    events.push(stop("release", &release, Direction::Rising));
+                }
+            }
+            events.push(Event {
+                name: "omega_p_zero",
+                function: &omega,
+                direction: Direction::Both,
+                action: EventAction::Record,
+            });
+            events.push(Event {
+                name: "omega_p_extremum",
+                function: &omega_dot,
+                direction: Direction::Both,
+                action: EventAction::Record,
+            });
+            let rhs = |_t: f64, y: &[f64; N], dy: &mut [f64; N]| model.derivatives(reg, y, dy);
+            let observer = |t: f64, y: &[f64; N]| {
+                omega_min = omega_min.min(y[body::WP].abs());
+                if history.last().is_some_and(|r| r[0] >= t) {
+                    return;
+                }
+                let l = model.loads(reg, y);
+                let v = y[idx::TU].hypot(y[idx::TW]);
+                let drag = model.trajectory.drag_m_s2(y[idx::TH], v);
+                let res = microgravity::residual(
+                    experiment_distance_m,
+                    y[body::WP],
+                    l.torque_p / model.j_p,
+                    drag,
+                );
+                history.push(&[
+                    t,
+                    y[idx::TH],
+                    y[body::AP],
+                    y[body::WP],
+                    y[body::AB],
+                    y[body::WB],
+                    (y[body::XP] - y[body::XB]).hypot(y[body::YP] - y[body::YB]),
+                    Model::relative_velocity(y),
+                    l.tension_n,
+                    y[idx::TORN],
+                    res.centripetal_g,
+                    res.total_g,
+                ]);
+            };
+            let torn_before = y[idx::TORN];
+            let sol = ode::integrate(
+                rhs,
+                t,
+                y,
+                t_limit,
+                &events,
+                options,
+                Output::Interval(params.output_interval_s),
+                observer,
+            )
+            .map_err(|source| SimError::Integration { phase, source })?;
+            t = sol.t;
+            y = sol.y;
+            if regime == Regime::Tearing {
+                tear_work += model.force_n * (y[idx::TORN] - torn_before);
+            }
+            let name = match sol.termination {
+                Termination::EndTime => {
+                    end_reason = "max_duration";
+                    break;
+                }
+                Termination::Event { name, .. } => name,
+            };
+            regime = match name {
+                "release" => {
+                    end_reason = "release";
+                    break;
+                }
+                "stall" => {
+                    end_reason = "stall";
+                    break;
+                }
+                "taut" | "unload" => Regime::Elastic,
+                "slack" => Regime::Slack,
+                "tear" => Regime::Tearing,
+                _ => classify(model, &y),
+            };
+        }
+    }
+    Ok(Outcome {
+        t0,
+        y0,
+        t_end: t,
+        y_end: y,
+        end_reason,
+        omega_p_min_rad_s: omega_min,
+        tear_work_j: tear_work,
+        mated_cg_distance_m,
+        history,
     })
 }

@@ -1,17 +1,97 @@
-//! `[coast]`: the coast section of the scenario file.
+//! `[coast]`: the coast section of the scenario file (exo-atmospheric flight to the entry
+//! interface, and its microgravity).
 
 use serde::Deserialize;
 
 use super::Checks;
+use super::state::InitialStateConfig;
+use crate::phase::coast::{
+    CoastParams, DEFAULT_DRAG_COEFFICIENT, DEFAULT_ENTRY_ALTITUDE_M, DEFAULT_MAX_DURATION_S,
+    DEFAULT_OUTPUT_INTERVAL_S,
+};
 
 /// The `[coast]` table, in config units.
-#[derive(Clone, Debug, Deserialize, PartialEq, Default)]
+#[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
-pub struct CoastConfig {}
+pub struct CoastConfig {
+    /// Drag coefficient on the platform's reference area (free-molecular blunt body ≈ 2).
+    #[serde(default = "default_cd")]
+    pub drag_coefficient: f64,
+    /// Entry-interface altitude where the coast ends, km.
+    #[serde(default = "default_entry_km")]
+    pub entry_altitude_km: f64,
+    /// Longest coast before the phase fails, s.
+    #[serde(default = "default_max_duration")]
+    pub max_duration_s: f64,
+    /// History sampling interval, s.
+    #[serde(default = "default_output_interval")]
+    pub output_interval_s: f64,
+    /// The start state when the coast runs first.
+    #[serde(default)]
+    pub initial: Option<InitialStateConfig>,
+}
+
+fn default_cd() -> f64 {
+    DEFAULT_DRAG_COEFFICIENT
+}
+fn default_entry_km() -> f64 {
+    DEFAULT_ENTRY_ALTITUDE_M / 1e3
+}
+fn default_max_duration() -> f64 {
+    DEFAULT_MAX_DURATION_S
+}
+fn default_output_interval() -> f64 {
+    DEFAULT_OUTPUT_INTERVAL_S
+}
+
+impl Default for CoastConfig {
+    fn default() -> Self {
+        Self {
+            drag_coefficient: DEFAULT_DRAG_COEFFICIENT,
+            entry_altitude_km: default_entry_km(),
+            max_duration_s: DEFAULT_MAX_DURATION_S,
+            output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
+            initial: None,
+        }
+    }
+}
 
 impl CoastConfig {
     /// Checks the table and converts it to SI parameters; `path` is its key path (`coast`).
-    pub fn to_params(&self, _path: &str, _checks: &mut Checks) -> crate::phase::coast::CoastParams {
-        crate::phase::coast::CoastParams::default()
+    pub fn to_params(&self, path: &str, checks: &mut Checks) -> CoastParams {
+        let p = |k: &str| format!("{path}.{k}");
+        checks.non_negative(&p("drag_coefficient"), self.drag_coefficient);
+        checks.in_range(&p("entry_altitude_km"), self.entry_altitude_km, 0.0, 1000.0);
+        checks.positive(&p("max_duration_s"), self.max_duration_s);
+        checks.positive(&p("output_interval_s"), self.output_interval_s);
+        CoastParams {
+            drag_coefficient: self.drag_coefficient,
+            entry_altitude_m: self.entry_altitude_km * 1e3,
+            max_duration_s: self.max_duration_s,
+            output_interval_s: self.output_interval_s,
+            initial: self
+                .initial
+                .as_ref()
+                .map(|i| i.to_state(&p("initial"), checks)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_and_units() {
+        let c: CoastConfig = toml::from_str("entry_altitude_km = 120").unwrap();
+        let mut checks = Checks::new();
+        let p = c.to_params("coast", &mut checks);
+        assert!(checks.is_ok());
+        assert!((p.entry_altitude_m - 120e3).abs() < 1e-9);
+        assert!((p.drag_coefficient - 2.0).abs() < 1e-15);
+        let c: CoastConfig = toml::from_str("drag_coefficient = -1").unwrap();
+        let mut checks = Checks::new();
+        c.to_params("coast", &mut checks);
+        assert_eq!(checks.issues()[0].path, "coast.drag_coefficient");
     }
 }
