@@ -440,7 +440,8 @@ mod tests {
         let hang = r0 * v0 * g0deg.to_radians().cos();
         // At apogee v = hang/r: hang²/(2 r²) − mu/r = energy → quadratic in 1/r.
         let (a, b, c) = (0.5 * hang * hang, -mu, -energy);
-        let inv_r = (-b + (b * b - 4.0 * a * c).sqrt()) / (2.0 * a);
+        // The smaller root in 1/r is the apogee (the larger, the perigee).
+        let inv_r = (-b - (b * b - 4.0 * a * c).sqrt()) / (2.0 * a);
         let h_a = 1.0 / inv_r - EARTH_RADIUS_M;
         let apogee = r.summary.get("apogee_m").unwrap();
         assert!((apogee - h_a).abs() < 1e-3, "apogee {apogee} vs {h_a}");

@@ -154,6 +154,6 @@ mod tests {
         // Crossing inside an interval: below 2.5 for t in (2.5, 7.5): 5 s.
         assert!((time_below(&t, &v, 2.5) - 5.0).abs() < 1e-12);
         assert!((time_above(&t, &v, 2.5) - 5.0).abs() < 1e-12);
-        assert_eq!(time_below(&t[..1], &v[..1], 2.0), 0.0);
+        assert!(time_below(&t[..1], &v[..1], 2.0).abs() < 1e-300);
     }
 }

@@ -49,9 +49,12 @@
 //!   released spring the whole time (no stop, no one-sided contact: a spring extended beyond
 //!   x_max pulls), gap from eq 9 in one frame, x_j = (x_p − x_b) + y_j sin(α_p − α_b) with
 //!   x_p(0) = R sin α0, x_b(0) = 0 (eq 7), constant levers y_j (eqs 3-4, no lateral motion).
-//!   Separation ends when the relative displacement of the two bodies since the start reaches
-//!   x_m (the paper's RESTR initial conditions x_p(0) = 12 mm, x_b(0) = 13 mm add up to
-//!   x_m = 25 mm). Linear and angular momentum are conserved; energy is not exactly, because
+//!   Separation ends when the relative displacement of the two bodies, x_p + x_b in eq 7's
+//!   positions (so counting the initial R sin α0), reaches x_m (the paper's RESTR initial
+//!   conditions x_p(0) = 12 mm, x_b(0) = 13 mm add up to x_m = 25 mm); for x0 ≥ 2 x_m it ends at
+//!   once. Counted from the start instead, the end would never come for x0 > 2 x_max − x_m
+//!   = 29 mm: the linear springs (pulling beyond x_max) hold the bodies in an oscillation about
+//!   x_p + x_b = x_max. Linear and angular momentum are conserved; energy is not exactly, because
 //!   the lever y_j is not the derivative of y_j sin(α_p − α_b) (error of order (α_p − α_b)²).
 //!
 //! Each spring can be released late (per-spring delay; the paper: the pyrotechnic actuators
@@ -813,8 +816,8 @@ pub fn simulate(
             Box::new(move |t: f64, _y: &[f64; N]| t - t_rel) as Box<_>
         })
         .collect();
-    let d0 = y0[idx::XP] - y0[idx::XB];
-    let paper_end = move |_t: f64, y: &[f64; N]| y[idx::XP] - y[idx::XB] - d0 - x_m;
+    // Paper model: x_p + x_b of eq 7 (x_p(0) = R sin α0, x_b(0) = 0) is X_p − X_b here.
+    let paper_end = move |_t: f64, y: &[f64; N]| y[idx::XP] - y[idx::XB] - x_m;
     let clearance = |_t: f64, y: &[f64; N]| model.clearance(y);
 
     let rows = if record {
@@ -864,6 +867,11 @@ pub fn simulate(
             }
         }
         if !pin_stop {
+            if paper_end(t, &y) >= 0.0 {
+                // x0 ≥ 2 x_m: the skew alone already opens the joint by x_m.
+                last_free = Some((t, y, history.len()));
+                break;
+            }
             events.push(Event {
                 name: "relative_displacement_x_m",
                 function: &paper_end,

@@ -1,0 +1,254 @@
+//! Restrainer (RESTR) physics: the paper model against its closed forms, the tether's
+//! momentum and energy bookkeeping, release at l_R, and the hand-over from separation.
+
+use sarasim::atmosphere::AtmosphereModel;
+use sarasim::environment::Environment;
+use sarasim::mission::MissionSpec;
+use sarasim::ode;
+use sarasim::phase::restrainer::{
+    self, RelativeInitial, RestrainerInitial, RestrainerModel, RestrainerParams, idx,
+};
+use sarasim::phase::separation::{self, SeparationParams, idx as body};
+use sarasim::state::FlightState;
+use sarasim::vehicle::{Booster, Platform};
+
+fn spec(params: RestrainerParams) -> MissionSpec {
+    MissionSpec {
+        environment: Environment {
+            atmosphere: AtmosphereModel::Vacuum,
+            ..Environment::default()
+        },
+        platform: Platform {
+            mass_kg: 215.0,
+            pitch_inertia_kg_m2: 225.0,
+            radius_m: 0.5,
+            length_m: 1.75,
+            reference_length_m: 1.75,
+            reference_area_m2: std::f64::consts::PI * 0.25,
+            cg_from_nose_m: 0.875,
+            nose_radius_m: 0.25,
+            experiment_distance_m: 0.4,
+        },
+        booster: Some(Booster {
+            mass_kg: 178.5,
+            pitch_inertia_kg_m2: 51.75,
+            radius_m: 0.5,
+        }),
+        integrator: ode::Options {
+            rtol: 1e-12,
+            atol: 1e-14,
+            ..ode::Options::default()
+        },
+        aero: None,
+        separation: None,
+        restrainer: Some(params),
+        coast: None,
+        entry: None,
+        stabilization: None,
+        descent: None,
+    }
+}
+
+/// The paper's section 4 initial conditions in the one-frame convention (booster values
+/// mirrored): ω_p 0.114, ω_b −0.48, v_p 0.3, v_b −0.32, α_p 0.038, α_b −0.018, x_p 12 mm,
+/// x_b −13 mm; trajectory 125 km, 1544.5 m/s, 80°.
+fn paper_initial() -> RestrainerInitial {
+    let gamma = 80f64.to_radians();
+    RestrainerInitial {
+        trajectory: FlightState {
+            altitude_m: 125e3,
+            velocity_m_s: 1544.5,
+            flight_path_angle_rad: gamma,
+            pitch_rad: gamma + 0.038,
+            pitch_rate_rad_s: 0.114,
+            ..FlightState::default()
+        },
+        relative: RelativeInitial {
+            x_p_m: 0.012,
+            x_b_m: -0.013,
+            v_p_m_s: 0.3,
+            v_b_m_s: -0.32,
+            alpha_p_rad: 0.038,
+            alpha_b_rad: -0.018,
+            omega_p_rad_s: 0.114,
+            omega_b_rad_s: -0.48,
+            mated_cg_distance_m: None,
+        },
+    }
+}
+
+fn params(model: RestrainerModel) -> RestrainerParams {
+    RestrainerParams {
+        model,
+        initial: Some(paper_initial()),
+        ..RestrainerParams::default()
+    }
+}
+
+fn simulate(spec: &MissionSpec) -> (restrainer::Model<'_>, restrainer::Outcome) {
+    let p = spec.restrainer.as_ref().unwrap();
+    let (model, y0, traj, mated) = restrainer::setup(spec, p, None).unwrap();
+    let out = restrainer::simulate(
+        &model,
+        p,
+        &spec.integrator,
+        y0,
+        traj.time_s,
+        mated,
+        spec.platform.experiment_distance_m,
+    )
+    .unwrap();
+    (model, out)
+}
+
+/// Paper model (eqs 10-11): constant opposite forces F_R stop the opening after
+/// v_rel0 / a_rel with a_rel = F_R (1/m_p + 1/m_b), having torn v_rel0² / (2 a_rel); during
+/// it the pendulum J ω̇ = −F_R l_R sin α keeps ½ J ω² − F_R l_R cos α.
+#[test]
+fn paper_model_matches_constant_force_closed_form_and_pendulum_energy() {
+    let s = spec(params(RestrainerModel::Paper));
+    let (model, out) = simulate(&s);
+    let y = &out.y_end;
+    let a = 10.0 * (1.0 / 215.0 + 1.0 / 178.5);
+    let v0 = 0.62;
+    assert_eq!(out.end_reason, "stall");
+    assert!(((out.t_end - out.t0) - v0 / a).abs() < 1e-9);
+    assert!((y[idx::TORN] - v0 * v0 / (2.0 * a)).abs() < 1e-9);
+    let energy = |y: &[f64; restrainer::N]| {
+        0.5 * model.j_p * y[body::WP].powi(2) - 10.0 * 10.0 * y[body::AP].cos()
+    };
+    let e0 = energy(&out.y0);
+    assert!((energy(y) - e0).abs() / e0.abs() < 1e-10);
+    // The booster turns freely (no torque in the paper's equations).
+    assert!((y[body::WB] + 0.48).abs() < 1e-15);
+    // Tear work F_R × torn length.
+    assert!((out.tear_work_j - 10.0 * y[idx::TORN]).abs() < 1e-9);
+}
+
+/// Tether: the cord forces are internal, equal and opposite along AB, so linear and angular
+/// momentum are conserved to 1e-9 relative; the kinetic energy lost equals the tearing work plus
+/// the elastic energy stored.
+#[test]
+fn tether_conserves_momentum_and_closes_the_energy_budget() {
+    let s = spec(RestrainerParams {
+        max_duration_s: 15.0,
+        ..params(RestrainerModel::Tether)
+    });
+    let (model, out) = simulate(&s);
+    let (y0, y) = (&out.y0, &out.y_end);
+    let (px0, py0) = model.momentum(y0);
+    let (px, py) = model.momentum(y);
+    let p_scale = model.m_p * 0.3;
+    assert!((px - px0).abs() / p_scale < 1e-9 && (py - py0).abs() / p_scale < 1e-9);
+    let (l0, l) = (model.angular_momentum(y0), model.angular_momentum(y));
+    assert!((l - l0).abs() / l0.abs() < 1e-9, "{l0} {l}");
+    let e = model.extension(y);
+    let elastic = if e > 0.0 {
+        0.5 * model.stiffness_n_m * e * e
+    } else {
+        0.0
+    };
+    let lost = model.kinetic_energy(y0) - model.kinetic_energy(y);
+    assert!(
+        (lost - out.tear_work_j - elastic).abs() / lost < 1e-9,
+        "lost {lost}, tear {} + elastic {elastic}",
+        out.tear_work_j
+    );
+    // 18.8 J of opening energy cannot tear 10 m at 10 N (100 J): not released.
+    assert_eq!(out.end_reason, "max_duration");
+    assert!(y[idx::TORN] < 10.0);
+}
+
+/// A weak, short cord is torn through and released: the torn length ends at l_R, the bodies
+/// keep opening, and the platform's rate has changed by the cord's torque only.
+#[test]
+fn tether_releases_at_the_tear_length() {
+    let s = spec(RestrainerParams {
+        force_n: 2.0,
+        tear_length_m: 2.0,
+        ..params(RestrainerModel::Tether)
+    });
+    let r = restrainer::run(&s, None).unwrap();
+    let torn = r.summary.get("torn_length_m").unwrap();
+    assert!((torn - 2.0).abs() < 1e-8, "{torn}");
+    let b = r.end.booster.unwrap();
+    assert!(b.cg_rate_axial_m_s > 0.0);
+    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    let keys: Vec<&str> = r.summary.entries().iter().map(|e| e.key.as_str()).collect();
+    assert_eq!(
+        keys,
+        [
+            "omega_p_end_rad_s",
+            "omega_p_min_rad_s",
+            "torn_length_m",
+            "duration_s",
+            "altitude_end_m"
+        ]
+    );
+    // The altitude comes from the trajectory: it rose from 125 km.
+    let h = r.summary.get("altitude_end_m").unwrap();
+    let t = r.summary.get("duration_s").unwrap();
+    assert!(
+        h > 125e3 + 1400.0 * t && h < 125e3 + 1530.0 * t,
+        "{h} after {t} s"
+    );
+}
+
+/// A cord pulling through the platform's CG, with everything aligned, exerts no torque.
+#[test]
+fn tether_through_the_cg_leaves_the_rate_unchanged() {
+    let mut init = paper_initial();
+    init.relative.alpha_p_rad = 0.0;
+    init.relative.alpha_b_rad = 0.0;
+    init.relative.omega_b_rad_s = 0.0;
+    init.trajectory.pitch_rad = init.trajectory.flight_path_angle_rad;
+    let s = spec(RestrainerParams {
+        platform_attachment_m: Some([0.0, 0.0]),
+        booster_attachment_m: Some([0.0, 0.0]),
+        max_duration_s: 5.0,
+        initial: Some(init),
+        ..params(RestrainerModel::Tether)
+    });
+    let (_, out) = simulate(&s);
+    // ω_p changes only through the CG line's lateral motion, which stays zero.
+    assert!((out.y_end[body::WP] - 0.114).abs() < 1e-12);
+    assert!(out.y_end[body::VXP] < 0.3);
+}
+
+/// The restrainer starts where the separation ended: same time, trajectory, rates, and the
+/// relative state carried by the booster fields.
+#[test]
+fn restrainer_starts_from_the_separation_end_state() {
+    let mut s = spec(RestrainerParams {
+        max_duration_s: 2.0,
+        ..RestrainerParams::default()
+    });
+    s.separation = Some(SeparationParams {
+        offset_m: 0.035,
+        ..SeparationParams::default()
+    });
+    let stack = FlightState {
+        altitude_m: 125e3,
+        velocity_m_s: 1544.5,
+        flight_path_angle_rad: 80f64.to_radians(),
+        pitch_rad: 80f64.to_radians(),
+        ..FlightState::default()
+    };
+    let sep = separation::run(&s, Some(&stack)).unwrap();
+    let p = s.restrainer.as_ref().unwrap();
+    let (model, y0, traj, _) = restrainer::setup(&s, p, Some(&sep.end)).unwrap();
+    assert!((traj.time_s - sep.end.time_s).abs() < 1e-15);
+    assert!((y0[body::WP] - sep.summary.get("omega_p_rad_s").unwrap()).abs() < 1e-15);
+    assert!((y0[body::WB] - sep.summary.get("omega_b_rad_s").unwrap()).abs() < 1e-15);
+    let v_rel = y0[body::VXP] - y0[body::VXB];
+    assert!((v_rel - sep.summary.get("v_rel_m_s").unwrap()).abs() < 1e-12);
+    assert!((y0[idx::TH] - sep.end.altitude_m).abs() < 1e-9);
+    // The axis direction is recovered: 80° less the turn of the local horizontal.
+    let turn = sep.end.downrange_m / s.environment.earth_radius_m;
+    assert!(turn > 1e-7);
+    assert!((model.beta0 - (80f64.to_radians() - turn)).abs() < 1e-12);
+    // Default free length: taut at the start.
+    assert!(model.extension(&y0).abs() < 1e-15);
+    let r = restrainer::run(&s, Some(&sep.end)).unwrap();
+    assert!(r.end.time_s > sep.end.time_s);
+}

@@ -1,0 +1,294 @@
+//! Separation (SEPAR) physics: conservation laws, the symmetric analytic solution, convergence
+//! against RK4, the skew geometry, the trajectory hand-over, and the paper model's end.
+
+use sarasim::atmosphere::AtmosphereModel;
+use sarasim::environment::Environment;
+use sarasim::gravity::{EarthShape, Gravity};
+use sarasim::mission::MissionSpec;
+use sarasim::ode;
+use sarasim::phase::separation::{
+    self, Integrator, Model, SeparationModel, SeparationParams, SpringParams, idx,
+};
+use sarasim::state::FlightState;
+use sarasim::vehicle::{Booster, Platform};
+
+/// The paper's section 3 values (R = 0.5 m, m_p = 215 kg, J_p = 225 kg m², m_b = 178.5 kg,
+/// J_b = 51.75 kg m²), vacuum, tight tolerances.
+fn spec(params: SeparationParams) -> MissionSpec {
+    MissionSpec {
+        environment: Environment {
+            atmosphere: AtmosphereModel::Vacuum,
+            ..Environment::default()
+        },
+        platform: Platform {
+            mass_kg: 215.0,
+            pitch_inertia_kg_m2: 225.0,
+            radius_m: 0.5,
+            length_m: 1.75,
+            reference_length_m: 1.75,
+            reference_area_m2: std::f64::consts::PI * 0.25,
+            cg_from_nose_m: 0.875,
+            nose_radius_m: 0.25,
+            experiment_distance_m: 0.4,
+        },
+        booster: Some(Booster {
+            mass_kg: 178.5,
+            pitch_inertia_kg_m2: 51.75,
+            radius_m: 0.5,
+        }),
+        integrator: ode::Options {
+            rtol: 1e-12,
+            atol: 1e-14,
+            ..ode::Options::default()
+        },
+        aero: None,
+        separation: Some(params),
+        restrainer: None,
+        coast: None,
+        entry: None,
+        stabilization: None,
+        descent: None,
+    }
+}
+
+fn stack() -> FlightState {
+    FlightState {
+        altitude_m: 125e3,
+        velocity_m_s: 1544.5,
+        flight_path_angle_rad: 80f64.to_radians(),
+        pitch_rad: 80f64.to_radians(),
+        ..FlightState::default()
+    }
+}
+
+fn params(model: SeparationModel, offset_mm: f64) -> SeparationParams {
+    SeparationParams {
+        model,
+        offset_m: offset_mm * 1e-3,
+        ..SeparationParams::default()
+    }
+}
+
+fn outcome(spec: &MissionSpec) -> (Model<'_>, separation::Outcome) {
+    let p = spec.separation.as_ref().unwrap();
+    let model = Model::new(spec, p, &stack()).unwrap();
+    let out = separation::simulate(
+        &model,
+        p,
+        &stack(),
+        Integrator::Adaptive(spec.integrator),
+        false,
+    )
+    .unwrap();
+    (model, out)
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
+}
+
+/// Linear momentum (both components), angular momentum and energy are conserved by the
+/// pin-stop model to 1e-9 relative, for a skewed start (x0 = 35 mm), a start with idle far
+/// springs (x0 = 60 mm) and dispersed springs (force scales and release delays).
+#[test]
+fn pin_stop_conserves_momentum_and_energy() {
+    let mut dispersed = params(SeparationModel::PinStop, 20.0);
+    for (j, s) in dispersed.springs.iter_mut().enumerate() {
+        *s = SpringParams {
+            force_scale: 1.0 + 0.05 * ((j as f64) * 1.7).sin(),
+            release_delay_s: 1e-3 * (j % 4) as f64,
+        };
+    }
+    for p in [
+        params(SeparationModel::PinStop, 35.0),
+        params(SeparationModel::PinStop, 60.0),
+        dispersed,
+    ] {
+        let spec = spec(p);
+        let (model, out) = outcome(&spec);
+        let y = &out.y_end;
+        let (px, py) = model.momentum(y);
+        let p_scale = model.m_p * y[idx::VXP].abs();
+        assert!(px.abs() / p_scale < 1e-9, "p_x {px} vs {p_scale}");
+        assert!(py.abs() / p_scale < 1e-9, "p_y {py}");
+        let l = model.angular_momentum(y);
+        let l_scale = model.j_p * y[idx::WP].abs();
+        assert!(l.abs() / l_scale < 1e-9, "L {l} vs {l_scale}");
+        let ke = model.kinetic_energy(y);
+        assert!(
+            rel(ke, out.spring_energy_j) < 1e-9,
+            "KE {ke} vs spring energy {}",
+            out.spring_energy_j
+        );
+        // The platform rotates: a skew gives a rate.
+        assert!(y[idx::WP].abs() > 1e-3);
+    }
+}
+
+/// The paper model conserves linear and angular momentum exactly (forces along x, torques
+/// ±ΣF y_j).
+#[test]
+fn paper_model_conserves_momentum() {
+    let spec = spec(params(SeparationModel::Paper, 35.0));
+    let (model, out) = outcome(&spec);
+    let y = &out.y_end;
+    let (px, py) = model.momentum(y);
+    assert!(px.abs() / (model.m_p * y[idx::VXP]) < 1e-9);
+    assert!(py.abs() < 1e-15);
+    let l = model.angular_momentum(y);
+    assert!(l.abs() / (model.j_p * y[idx::WP].abs()) < 1e-9);
+    // It ends when x_p + x_b (eq 7 positions, x_p(0) = R sin α0) reaches x_m = 25 mm.
+    let d = y[idx::XP] - y[idx::XB];
+    assert!((d - 0.025).abs() < 1e-9, "{d}");
+    assert!((out.y0[idx::XP] - 0.0175).abs() < 1e-15);
+}
+
+/// x0 = 0: all springs act alike, so no rotation; the relative motion is the harmonic
+/// μ ẍ = N F_max (1 − x/x_max) until x = x_m: v_rel = √(2E/μ) with
+/// E = N F_max (x_m − x_m²/(2 x_max)), separation time acos(1 − x_m/x_max)/Ω, Ω² = N F_max/(x_max μ).
+/// Both models give the same here.
+#[test]
+fn zero_offset_gives_analytic_velocity_time_and_no_rotation() {
+    for model_kind in [SeparationModel::PinStop, SeparationModel::Paper] {
+        let spec = spec(params(model_kind, 0.0));
+        let (model, out) = outcome(&spec);
+        let y = &out.y_end;
+        let (n, f, xmax, xm) = (12.0, 410.0, 0.027, 0.025);
+        let mu = model.m_p * model.m_b / (model.m_p + model.m_b);
+        let e = n * f * (xm - xm * xm / (2.0 * xmax));
+        let v_rel = (2.0 * e / mu).sqrt();
+        let omega = (n * f / (xmax * mu)).sqrt();
+        let t_sep = (1.0 - xm / xmax).acos() / omega;
+        let v = y[idx::VXP] - y[idx::VXB];
+        assert!(rel(v, v_rel) < 1e-9, "{model_kind:?}: v_rel {v} vs {v_rel}");
+        assert!(
+            ((out.t_end - out.t0) - t_sep).abs() < 1e-9,
+            "{model_kind:?}: t {} vs {t_sep}",
+            out.t_end - out.t0
+        );
+        assert!(y[idx::WP].abs() < 1e-12 && y[idx::WB].abs() < 1e-12);
+        assert!(y[idx::AP].abs() < 1e-12);
+        assert!(rel(out.spring_energy_j, e) < 1e-9);
+        // Impulse split: v_p = μ v_rel / m_p.
+        assert!(rel(y[idx::VXP], mu * v_rel / model.m_p) < 1e-9);
+        assert_eq!(out.springs_in_contact_start, 12);
+    }
+}
+
+/// Spring j starts extended by (R + y_j) sin α0 with α0 = asin(x0 / 2R): zero at the hinge
+/// (spring 1), x0 at the opposite side; both models.
+#[test]
+fn initial_extension_follows_the_skew_geometry() {
+    for model_kind in [SeparationModel::PinStop, SeparationModel::Paper] {
+        let spec = spec(params(model_kind, 40.0));
+        let p = spec.separation.as_ref().unwrap();
+        let model = Model::new(&spec, p, &stack()).unwrap();
+        let y0 = model.initial_bodies();
+        let a0 = (0.04f64 / 1.0).asin();
+        for j in 0..12 {
+            let yj = -0.5 * (std::f64::consts::TAU * j as f64 / 12.0).cos();
+            let expected = (0.5 + yj) * a0.sin();
+            assert!((model.gap(j, &y0) - expected).abs() < 1e-15, "{j}");
+        }
+        assert!(model.gap(0, &y0).abs() < 1e-15);
+        assert!((model.gap(6, &y0) - 0.04).abs() < 1e-15);
+    }
+}
+
+/// The adaptive result converges to the RK4 one: the RK4 error falls ~16x per halving of the
+/// step on average (order 4; steps of 8 ms to 0.5 ms against a contact of ~40 ms, restarted
+/// at every contact event), and the finest RK4 agrees to 1e-9 relative.
+#[test]
+fn adaptive_result_matches_rk4_convergence() {
+    let spec = spec(params(SeparationModel::PinStop, 35.0));
+    let p = spec.separation.as_ref().unwrap();
+    let model = Model::new(&spec, p, &stack()).unwrap();
+    let reference = separation::simulate(
+        &model,
+        p,
+        &stack(),
+        Integrator::Adaptive(spec.integrator),
+        false,
+    )
+    .unwrap();
+    let w_ref = reference.y_end[idx::WP];
+    let errors: Vec<f64> = [8e-3, 4e-3, 2e-3, 1e-3, 5e-4]
+        .iter()
+        .map(|h| {
+            let out =
+                separation::simulate(&model, p, &stack(), Integrator::Rk4 { step_s: *h }, false)
+                    .unwrap();
+            (out.y_end[idx::WP] - w_ref).abs()
+        })
+        .collect();
+    // Per-halving ratios scatter (errors of the segments between contact events partly cancel),
+    // so the order is taken over the four halvings.
+    assert!(errors.windows(2).all(|w| w[1] < w[0]), "{errors:?}");
+    let order = (errors[0] / errors[4]).log2() / 4.0;
+    assert!(order > 3.5, "mean order {order}, errors {errors:?}");
+    assert!(errors[4] / w_ref.abs() < 1e-9, "{errors:?}");
+}
+
+/// The end state sits on the trajectory with the ΔV along the axis added: on a flat Earth with
+/// constant gravity and no air the stack moves at V0 + g t, so the platform's velocity is that
+/// plus its frame velocity (axis e_x = (cos β, sin β), across e_y = (sin β, −cos β)).
+#[test]
+fn end_state_adds_the_separation_velocity_to_the_trajectory() {
+    let mut s = spec(params(SeparationModel::PinStop, 35.0));
+    s.environment.shape = EarthShape::Flat;
+    s.environment.gravity = Gravity::Constant { g_m_s2: 9.5 };
+    let r = separation::run(&s, Some(&stack())).unwrap();
+    let (model, out) = outcome(&s);
+    let y = &out.y_end;
+    let beta = 80f64.to_radians();
+    let t = out.t_end - out.t0;
+    let (u0, w0) = (1544.5 * beta.cos(), 1544.5 * beta.sin());
+    let u = u0 + y[idx::VXP] * beta.cos() + y[idx::VYP] * beta.sin();
+    let w = w0 - 9.5 * t + y[idx::VXP] * beta.sin() - y[idx::VYP] * beta.cos();
+    let e = &r.end;
+    assert!((e.velocity_m_s - u.hypot(w)).abs() < 1e-9);
+    assert!((e.flight_path_angle_rad - w.atan2(u)).abs() < 1e-12);
+    assert!((e.pitch_rad - (beta + y[idx::AP])).abs() < 1e-12);
+    assert!((e.pitch_rate_rad_s - y[idx::WP]).abs() < 1e-15);
+    let b = e.booster.expect("booster state");
+    assert!((b.pitch_rate_rad_s - y[idx::WB]).abs() < 1e-15);
+    assert!((b.platform_pitch_rad - y[idx::AP]).abs() < 1e-15);
+    assert!(b.separation_rate_m_s > 0.0);
+    assert!((r.summary.get("kinetic_energy_j").unwrap() - model.kinetic_energy(y)).abs() < 1e-9);
+    let keys = [
+        "omega_p_rad_s",
+        "omega_b_rad_s",
+        "v_p_m_s",
+        "v_b_m_s",
+        "v_rel_m_s",
+        "alpha_p_rad",
+        "alpha_b_rad",
+        "duration_s",
+        "spring_energy_j",
+        "kinetic_energy_j",
+        "springs_in_contact",
+    ];
+    let got: Vec<&str> = r.summary.entries().iter().map(|e| e.key.as_str()).collect();
+    assert_eq!(got, keys);
+    // The history ends at the end state.
+    let last = r.history.last().unwrap();
+    assert!((last[0] - e.time_s).abs() < 1e-12);
+}
+
+/// A spring released late pushes later: with the far half of the springs delayed by 20 ms
+/// (x0 = 0) the hinge side pushes first and the platform rotates; the energy bookkeeping still
+/// closes (a late pin that starts with a gap does no work on its way out).
+#[test]
+fn release_delays_make_torque_and_keep_the_bookkeeping() {
+    let mut p = params(SeparationModel::PinStop, 0.0);
+    for j in 4..9 {
+        p.springs[j].release_delay_s = 0.02;
+    }
+    let s = spec(p);
+    let (model, out) = outcome(&s);
+    let y = &out.y_end;
+    assert_eq!(out.springs_in_contact_start, 7);
+    // Springs 1-4 and 10-12 (y_j < 0 mostly) push first: negative torque.
+    assert!(y[idx::WP] < -1e-3, "{}", y[idx::WP]);
+    assert!(rel(model.kinetic_energy(y), out.spring_energy_j) < 1e-9);
+}
