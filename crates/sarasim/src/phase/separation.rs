@@ -740,6 +740,53 @@ pub fn summary(model: &Model<'_>, outcome: &Outcome) -> Summary {
     s
 }
 
+/// The observer of a segment: history rows and the smallest gap.
+struct Sampler<'m, 'a> {
+    model: &'m Model<'a>,
+    released: &'m [bool],
+    active: &'m [bool],
+    /// Initial x of the platform and booster CGs.
+    x0: (f64, f64),
+    history: &'m mut History,
+    min_gap: &'m mut f64,
+}
+
+impl Sampler<'_, '_> {
+    fn sample(&mut self, t: f64, y: &[f64; N]) {
+        let mut g_min = f64::INFINITY;
+        let mut count = 0.0;
+        let mut force = 0.0;
+        for j in 0..self.model.spring_count() {
+            let g = self.model.gap(j, y);
+            if self.released[j] {
+                g_min = g_min.min(g);
+            }
+            if self.active[j] {
+                count += 1.0;
+                force += self.model.spring_force(j, g);
+            }
+        }
+        *self.min_gap = self.min_gap.min(g_min);
+        if self.history.last().is_none_or(|r| r[0] < t) {
+            self.history.push(&[
+                t,
+                y[idx::TH],
+                y[idx::XP] - self.x0.0,
+                y[idx::XB] - self.x0.1,
+                y[idx::VXP],
+                y[idx::VXB],
+                y[idx::AP],
+                y[idx::WP],
+                y[idx::AB],
+                y[idx::WB],
+                g_min,
+                count,
+                force,
+            ]);
+        }
+    }
+}
+
 /// Integrates one segment with `integrator`.
 #[allow(clippy::too_many_arguments)]
 fn segment<F, O>(
@@ -893,46 +940,48 @@ pub fn simulate(
         }
         let active_now = &active;
         let rhs = |_t: f64, y: &[f64; N], dy: &mut [f64; N]| model.derivatives(active_now, y, dy);
-        let observer = |t: f64, y: &[f64; N]| {
-            let mut g_min = f64::INFINITY;
-            let mut count = 0.0;
-            let mut force = 0.0;
-            for j in 0..n {
-                let g = model.gap(j, y);
-                if released[j] {
-                    g_min = g_min.min(g);
-                }
-                if active_now[j] {
-                    count += 1.0;
-                    force += model.spring_force(j, g);
-                }
-            }
-            min_gap = min_gap.min(g_min);
-            if record && history.last().is_none_or(|r| r[0] < t) {
-                history.push(&[
-                    t,
-                    y[idx::TH],
-                    y[idx::XP] - y0[idx::XP],
-                    y[idx::XB] - y0[idx::XB],
-                    y[idx::VXP],
-                    y[idx::VXB],
-                    y[idx::AP],
-                    y[idx::WP],
-                    y[idx::AB],
-                    y[idx::WB],
-                    g_min,
-                    count,
-                    force,
-                ]);
-            }
+        let mut sampler = Sampler {
+            model,
+            released: &released,
+            active: active_now,
+            x0: (y0[idx::XP], y0[idx::XB]),
+            history: &mut history,
+            min_gap: &mut min_gap,
         };
-        let output = if record {
+        // The free-flight look-ahead is not recorded (it is discarded unless a spring touches
+        // again, and then it is integrated once more, recorded, to that touch).
+        let recorded = record && !all_free;
+        let output = if recorded {
             Output::Interval(params.output_interval_s)
         } else {
             Output::None
         };
-        let sol = segment(integrator, rhs, t, y, t_limit, &events, output, observer)
-            .map_err(|source| SimError::Integration { phase, source })?;
+        let mut sol = segment(
+            integrator,
+            rhs,
+            t,
+            y,
+            t_limit,
+            &events,
+            output,
+            |t, y: &[f64; N]| sampler.sample(t, y),
+        )
+        .map_err(|source| SimError::Integration { phase, source })?;
+        if record && all_free {
+            if let Termination::Event { name: "touch", .. } = sol.termination {
+                sol = segment(
+                    integrator,
+                    rhs,
+                    t,
+                    y,
+                    t_limit,
+                    &events,
+                    Output::Interval(params.output_interval_s),
+                    |t, y: &[f64; N]| sampler.sample(t, y),
+                )
+                .map_err(|source| SimError::Integration { phase, source })?;
+            }
+        }
         t = sol.t;
         y = sol.y;
         let name = match sol.termination {
