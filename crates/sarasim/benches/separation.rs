@@ -2,6 +2,9 @@
 //! history recorded) and the Fig 3 sweep, x0 = 0..60 mm in 2 mm steps (31 runs, library loop),
 //! for both models.
 
+// criterion_group! generates an undocumented public function.
+#![allow(missing_docs)]
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
