@@ -89,7 +89,8 @@ fn rel(a: f64, b: f64) -> f64 {
 
 /// Linear momentum (both components), angular momentum and energy are conserved by the
 /// pin-stop model to 1e-9 relative, for a skewed start (x0 = 35 mm), a start with idle far
-/// springs (x0 = 60 mm) and dispersed springs (force scales and release delays).
+/// springs (x0 = 60 mm), dispersed springs (force scales and release delays), and a light
+/// booster that brings springs back into contact.
 #[test]
 fn pin_stop_conserves_momentum_and_energy() {
     let mut dispersed = params(SeparationModel::PinStop, 20.0);
@@ -99,12 +100,16 @@ fn pin_stop_conserves_momentum_and_energy() {
             release_delay_s: 1e-3 * (j % 4) as f64,
         };
     }
-    for p in [
-        params(SeparationModel::PinStop, 35.0),
-        params(SeparationModel::PinStop, 60.0),
-        dispersed,
+    for (p, booster_inertia) in [
+        (params(SeparationModel::PinStop, 35.0), 51.75),
+        (params(SeparationModel::PinStop, 60.0), 51.75),
+        (dispersed, 51.75),
+        // A light booster spins fast enough for springs 2 and 12 to lose contact and touch
+        // again (re-contact), and for far pads to sweep past the face's rim.
+        (params(SeparationModel::PinStop, 35.0), 2.0),
     ] {
-        let spec = spec(p);
+        let mut spec = spec(p);
+        spec.booster.as_mut().unwrap().pitch_inertia_kg_m2 = booster_inertia;
         let (model, out) = outcome(&spec);
         let y = &out.y_end;
         let (px, py) = model.momentum(y);
@@ -122,6 +127,13 @@ fn pin_stop_conserves_momentum_and_energy() {
         );
         // The platform rotates: a skew gives a rate.
         assert!(y[idx::WP].abs() > 1e-3);
+        if booster_inertia < 10.0 {
+            let twice = (0..12)
+                .filter(|j| out.contacts.iter().filter(|c| c.spring == *j).count() >= 2)
+                .count();
+            assert!(twice >= 2, "re-contacts: {:?}", out.contacts);
+            assert!(out.rim_passes > 0);
+        }
     }
 }
 

@@ -262,9 +262,13 @@ pub struct Outcome {
     /// Contact intervals (pin-stop; the paper model's springs act over the whole phase and give
     /// one interval each from their release).
     pub contacts: Vec<ContactInterval>,
-    /// Smallest gap met at the history samples and events, m (negative: the pad went through
-    /// the booster face, i.e. the structures touched, which is not modelled).
+    /// Smallest gap of a released spring whose pad faces the booster face (within its rim),
+    /// met at the history samples and events, m (negative: the pad went through the booster
+    /// face, i.e. the structures touched, which is not modelled).
     pub min_gap_m: f64,
+    /// Times a pad came within x_m of the booster face's plane outside its rim (no contact
+    /// there; a pass near the rim edge would be an edge collision, which is not modelled).
+    pub rim_passes: usize,
     /// Integration segments (contact changes + 1).
     pub segments: usize,
     /// History (empty when not recorded).
@@ -682,6 +686,14 @@ pub fn result(model: &Model<'_>, start: &FlightState, outcome: Outcome) -> Phase
             -outcome.min_gap_m * 1e3
         ));
     }
+    if outcome.rim_passes > 0 {
+        warnings.push(format!(
+            "the booster turned so far that a spring pad passed its face plane beyond the rim \
+             {} time(s) before the bodies were out of reach: no contact there, but an edge \
+             collision near the rim is not modelled",
+            outcome.rim_passes
+        ));
+    }
     let v_rel = y[idx::VXP] - y[idx::VXB];
     if v_rel <= 0.0 {
         warnings.push(format!(
@@ -758,7 +770,9 @@ impl Sampler<'_, '_> {
         let mut force = 0.0;
         for j in 0..self.model.spring_count() {
             let g = self.model.gap(j, y);
-            if self.released[j] {
+            if self.released[j]
+                && self.model.pad_lateral_on_face(j, y).abs() <= self.model.booster_radius_m
+            {
                 g_min = g_min.min(g);
             }
             if self.active[j] {
@@ -836,6 +850,10 @@ pub fn simulate(
 
     let mut released: Vec<bool> = model.delay.iter().map(|d| *d <= 0.0).collect();
     let mut active = vec![false; n];
+    // Free springs whose pad went within x_m of the face plane beyond the face's rim: they
+    // watch for the gap rising back above x_m before a touch is possible again.
+    let mut outside = vec![false; n];
+    let mut rim_passes = 0;
     let mut on_gap = vec![0.0; n];
     let mut on_time = vec![t0; n];
     let mut contacts = Vec::new();
@@ -893,14 +911,17 @@ pub fn simulate(
         events.clear();
         for j in 0..n {
             if pin_stop && released[j] {
+                let (name, direction) = if active[j] {
+                    ("stop", Direction::Rising)
+                } else if outside[j] {
+                    ("leave", Direction::Rising)
+                } else {
+                    ("touch", Direction::Falling)
+                };
                 events.push(Event {
-                    name: if active[j] { "stop" } else { "touch" },
+                    name,
                     function: &*gap_fns[j],
-                    direction: if active[j] {
-                        Direction::Rising
-                    } else {
-                        Direction::Falling
-                    },
+                    direction,
                     action: EventAction::Stop,
                 });
             }
@@ -1047,9 +1068,24 @@ pub fn simulate(
                     active[j]
                 }
             };
+            if outside[j] {
+                // Beyond the rim: free until the gap is back above x_m.
+                if g > x_m - CONTACT_TOLERANCE_M && model.gap_rate(j, &y) >= 0.0 {
+                    outside[j] = false;
+                }
+                continue;
+            }
             // A pad beyond the rim of the booster face cannot touch it.
-            let want = want
-                && (active[j] || model.pad_lateral_on_face(j, &y).abs() <= model.booster_radius_m);
+            let want = if want
+                && !active[j]
+                && model.pad_lateral_on_face(j, &y).abs() > model.booster_radius_m
+            {
+                outside[j] = true;
+                rim_passes += 1;
+                false
+            } else {
+                want
+            };
             if want != active[j] {
                 if want {
                     went_on = true;
@@ -1094,6 +1130,7 @@ pub fn simulate(
         springs_in_contact_start,
         contacts,
         min_gap_m: min_gap,
+        rim_passes,
         segments,
         history,
     })
