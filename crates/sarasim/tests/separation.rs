@@ -304,3 +304,53 @@ fn release_delays_make_torque_and_keep_the_bookkeeping() {
     assert!(y[idx::WP] < -1e-3, "{}", y[idx::WP]);
     assert!(rel(model.kinetic_energy(y), out.spring_energy_j) < 1e-9);
 }
+
+/// The bundled `scenarios/sara.toml` runs separation → restrainer → coast, each phase starting
+/// where the previous ended, with the summary keys of the issue; a per-spring override reaches
+/// its spring.
+#[test]
+fn sara_scenario_runs_separation_restrainer_coast() {
+    use sarasim::mission;
+    use sarasim::phase::PhaseName;
+    use sarasim::scenario::{Override, load_str};
+    const SARA: &str = include_str!("../../../scenarios/sara.toml");
+    let o = [Override::new("separation.springs[3].force_scale", "0.95").unwrap()];
+    let spec = load_str(SARA, "sara.toml", &o).unwrap().spec;
+    let springs = &spec.separation.as_ref().unwrap().springs;
+    assert!((springs[3].force_scale - 0.95).abs() < 1e-15);
+    assert!((springs[2].force_scale - 1.0).abs() < 1e-15);
+    let phases = [
+        PhaseName::Separation,
+        PhaseName::Restrainer,
+        PhaseName::Coast,
+    ];
+    let m = mission::run(&spec, &phases).unwrap();
+    assert_eq!(m.phases.len(), 3);
+    for w in m.phases.windows(2) {
+        assert!((w[1].history.row(0).unwrap()[0] - w[0].end.time_s).abs() < 1e-9);
+    }
+    let coast = m.phase(PhaseName::Coast).unwrap();
+    for key in [
+        "apogee_m",
+        "time_to_apogee_s",
+        "time_above_100km_s",
+        "entry_velocity_m_s",
+        "entry_flight_path_deg",
+        "g_m_rotation",
+        "g_residual_max",
+        "time_below_1e-4_g_s",
+        "time_below_1e-5_g_s",
+    ] {
+        assert!(coast.summary.get(key).is_some_and(f64::is_finite), "{key}");
+    }
+    let apogee = coast.summary.get("apogee_m").unwrap();
+    assert!((245e3..255e3).contains(&apogee), "{apogee}");
+    assert!((coast.end.altitude_m - 100e3).abs() < 1e-3);
+    // The paper's cord cannot be torn through with this energy: the restrainer says so.
+    let r = m.phase(PhaseName::Restrainer).unwrap();
+    assert!(
+        r.warnings.iter().any(|w| w.contains("not released")),
+        "{:?}",
+        r.warnings
+    );
+}
