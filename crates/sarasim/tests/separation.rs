@@ -354,3 +354,21 @@ fn sara_scenario_runs_separation_restrainer_coast() {
         r.warnings
     );
 }
+
+/// The bundled `scenarios/sara-2015.toml` (290 kg, the later design) loads and flies
+/// separation → coast to its planned apogee of about 350 km.
+#[test]
+fn sara_2015_scenario_reaches_its_planned_apogee() {
+    use sarasim::mission;
+    use sarasim::phase::PhaseName;
+    use sarasim::scenario::load_str;
+    const SARA_2015: &str = include_str!("../../../scenarios/sara-2015.toml");
+    let spec = load_str(SARA_2015, "sara-2015.toml", &[]).unwrap().spec;
+    assert!((spec.platform.mass_kg - 290.0).abs() < 1e-12);
+    let m = mission::run(&spec, &[PhaseName::Separation, PhaseName::Coast]).unwrap();
+    let coast = m.phase(PhaseName::Coast).unwrap();
+    let apogee = coast.summary.get("apogee_m").unwrap();
+    assert!((345e3..355e3).contains(&apogee), "{apogee}");
+    let v = coast.summary.get("entry_velocity_m_s").unwrap();
+    assert!((2100.0..2300.0).contains(&v), "{v}");
+}
