@@ -372,3 +372,18 @@ fn sara_2015_scenario_reaches_its_planned_apogee() {
     let v = coast.summary.get("entry_velocity_m_s").unwrap();
     assert!((2100.0..2300.0).contains(&v), "{v}");
 }
+
+/// Paper model with x0 ≥ 2 x_m: the skew alone opens the joint by x_m, the phase ends at once
+/// with nothing pushed, and says why.
+#[test]
+fn paper_model_with_skew_beyond_twice_the_stroke_ends_at_once() {
+    let s = spec(params(SeparationModel::Paper, 55.0));
+    let r = separation::run(&s, Some(&stack())).unwrap();
+    assert!(r.summary.get("duration_s").unwrap().abs() < 1e-15);
+    assert!(r.summary.get("omega_p_rad_s").unwrap().abs() < 1e-15);
+    assert!(
+        r.warnings.iter().any(|w| w.contains("x0 ≥ 2 x_m")),
+        "{:?}",
+        r.warnings
+    );
+}

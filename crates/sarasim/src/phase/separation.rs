@@ -695,7 +695,14 @@ pub fn result(model: &Model<'_>, start: &FlightState, outcome: Outcome) -> Phase
         ));
     }
     let v_rel = y[idx::VXP] - y[idx::VXB];
-    if v_rel <= 0.0 {
+    if model.kind == SeparationModel::Paper && outcome.t_end <= outcome.t0 {
+        warnings.push(format!(
+            "paper model: the initial skew alone opens x_p + x_b = R sin α0 = {:.1} mm to the \
+             stroke x_m = {:.1} mm (x0 ≥ 2 x_m), so the separation ends at once with no push",
+            model.paper_xp0 * 1e3,
+            model.x_m * 1e3
+        ));
+    } else if v_rel <= 0.0 {
         warnings.push(format!(
             "the bodies are not opening at the end (relative velocity {v_rel:.3} m/s)"
         ));
