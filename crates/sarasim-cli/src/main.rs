@@ -1,5 +1,24 @@
-//! `sarasim`: command-line front end of the sarasim flight-dynamics toolkit.
+//! `sarasim`: command-line front end of the sarasim flight-dynamics toolkit. Thin: parse the
+//! arguments, run the command, print the error once and exit with its code (0 success,
+//! 2 usage or input error, 1 simulation or output failure).
 
-fn main() -> std::process::ExitCode {
-    std::process::ExitCode::SUCCESS
+use std::process::ExitCode;
+
+use clap::Parser;
+use sarasim_cli::cli::{Cli, Command};
+use sarasim_cli::commands;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(args) => commands::run::run(&args),
+        Command::Sweep(args) => commands::sweep::sweep(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
 }

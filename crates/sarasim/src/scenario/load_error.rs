@@ -23,6 +23,8 @@ pub enum Origin {
 pub struct Location {
     /// The file or `--set` argument.
     pub origin: Origin,
+    /// How the origin is named in messages: the file name, or `--set argument 2`.
+    pub label: String,
     /// Line, 1-based (always 1 for a `--set` argument).
     pub line: usize,
     /// Column, 1-based, in characters.
@@ -54,16 +56,19 @@ impl fmt::Display for Diagnostic {
         }
         if let Some(loc) = &self.location {
             let (label, text, caret_shift) = match &loc.origin {
-                Origin::File(name) => (
-                    format!("{name}:{}:{}", loc.line, loc.column),
+                Origin::File(_) => (
+                    format!("{}:{}:{}", loc.label, loc.line, loc.column),
                     loc.source_line.clone(),
                     0,
                 ),
-                Origin::Override(i) => (
-                    format!("--set argument {} (column {})", i + 1, loc.column),
-                    format!("--set {}", loc.source_line),
-                    "--set ".len(),
-                ),
+                Origin::Override(_) => {
+                    let flag = loc.label.split(' ').next().unwrap_or("--set");
+                    (
+                        format!("{} (column {})", loc.label, loc.column),
+                        format!("{flag} {}", loc.source_line),
+                        flag.chars().count() + 1,
+                    )
+                }
             };
             let gutter = match loc.origin {
                 Origin::File(_) => loc.line.to_string(),
@@ -148,8 +153,8 @@ impl ScenarioError {
 pub(crate) struct SourceMap<'a> {
     name: &'a str,
     text: &'a str,
-    /// Base offset and text of each `--set` argument.
-    overrides: Vec<(usize, &'a str)>,
+    /// Base offset, text and label (`--set argument 2`) of each override.
+    overrides: Vec<(usize, &'a str, String)>,
 }
 
 impl<'a> SourceMap<'a> {
@@ -158,8 +163,10 @@ impl<'a> SourceMap<'a> {
         // (start == text.len()) is never mistaken for the first byte of an argument.
         let mut base = text.len() + 1;
         let mut list = Vec::with_capacity(overrides.len());
-        for o in overrides {
-            list.push((base, o.raw.as_str()));
+        for (i, o) in overrides.iter().enumerate() {
+            // Numbered among the arguments of the same flag, as the user typed them.
+            let k = overrides[..i].iter().filter(|p| p.flag == o.flag).count() + 1;
+            list.push((base, o.raw.as_str(), format!("{} argument {k}", o.flag)));
             base += o.raw.len() + 1;
         }
         Self {
@@ -180,21 +187,34 @@ impl<'a> SourceMap<'a> {
                 self.text,
                 span,
                 Origin::File(self.name.to_owned()),
+                self.name.to_owned(),
                 true,
             ));
         }
-        let (i, (base, raw)) = self
+        let (i, (base, raw, label)) = self
             .overrides
             .iter()
             .enumerate()
             .rev()
-            .find(|(_, (base, _))| span.start >= *base)?;
+            .find(|(_, (base, _, _))| span.start >= *base)?;
         let local = span.start - base..span.end.saturating_sub(*base);
-        Some(locate_in(raw, local, Origin::Override(i), false))
+        Some(locate_in(
+            raw,
+            local,
+            Origin::Override(i),
+            label.clone(),
+            false,
+        ))
     }
 }
 
-fn locate_in(text: &str, span: Range<usize>, origin: Origin, multiline: bool) -> Location {
+fn locate_in(
+    text: &str,
+    span: Range<usize>,
+    origin: Origin,
+    label: String,
+    multiline: bool,
+) -> Location {
     let start = floor_char_boundary(text, span.start.min(text.len()));
     let end = floor_char_boundary(text, span.end.clamp(start, text.len()));
     let (line_start, line) = if multiline {
@@ -215,6 +235,7 @@ fn locate_in(text: &str, span: Range<usize>, origin: Origin, multiline: bool) ->
     let width = text[start..end.min(line_end).max(start)].chars().count();
     Location {
         origin,
+        label,
         line,
         column,
         source_line,

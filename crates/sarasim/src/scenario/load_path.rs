@@ -127,6 +127,8 @@ pub struct Override {
     pub raw: String,
     /// Byte offset of VALUE in `raw`.
     pub value_offset: usize,
+    /// The command-line flag it came from, for messages (`--set`; `--vary` for sweep points).
+    pub flag: String,
 }
 
 impl Override {
@@ -138,6 +140,12 @@ impl Override {
     /// An override from a path and a value text (as if given as `path=value`).
     pub fn new(path: &str, value: &str) -> Result<Self, OverrideError> {
         format!("{path}={value}").parse()
+    }
+
+    /// The same override, attributed to another command-line flag in messages.
+    pub fn with_flag(mut self, flag: &str) -> Self {
+        self.flag = flag.to_owned();
+        self
     }
 }
 
@@ -176,6 +184,7 @@ impl FromStr for Override {
             path,
             raw: s.to_owned(),
             value_offset: eq + 1,
+            flag: "--set".to_owned(),
         })
     }
 }

@@ -1,0 +1,154 @@
+//! Command-line definitions (clap derive). Values are parsed into library types here
+//! (`PhaseName`, `Override`, [`Vary`]), so a malformed argument is a usage error (exit 2)
+//! before any work starts.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+use sarasim::phase::PhaseName;
+use sarasim::scenario::Override;
+
+use crate::commands::sweep::Vary;
+
+const ABOUT: &str = "Flight dynamics of recoverable sub-orbital capsules (the SARA platform)";
+
+const LONG_ABOUT: &str = "\
+sarasim simulates the flight of a recoverable sub-orbital platform: separation from the booster \
+by spring pushers, a restrainer cord, the coast through apogee with its microgravity, \
+atmospheric entry, the stabilisation of the pitch oscillation and the descent under parachutes.
+
+A scenario is a TOML file (see docs/scenario.md); scenarios/sara.toml holds the SARA values of \
+the reference paper.
+
+Examples:
+  sarasim run scenarios/sara.toml
+  sarasim run scenarios/sara.toml --phase coast --out out
+  sarasim sweep scenarios/sara.toml --vary separation.offset_mm=0:60:5 --phase separation --out sweep
+
+Exit codes: 0 success, 2 usage or input error (bad arguments, unreadable or invalid scenario), \
+1 simulation failure (the message names the phase, time and state) or output failure.";
+
+/// The `sarasim` command line.
+#[derive(Debug, Parser)]
+#[command(name = "sarasim", version, about = ABOUT, long_about = LONG_ABOUT)]
+pub struct Cli {
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run the phases of a scenario and print their summary.
+    #[command(long_about = RUN_LONG_ABOUT)]
+    Run(RunArgs),
+    /// Run a scenario over a grid of values of one or more keys.
+    #[command(long_about = SWEEP_LONG_ABOUT)]
+    Sweep(SweepArgs),
+}
+
+const RUN_LONG_ABOUT: &str = "\
+Run the phases of a scenario and print their summary.
+
+Without --phase, every phase the scenario configures runs, in flight order (separation, \
+restrainer, coast, entry, stabilization, descent), each starting from the state the previous \
+one ended in. With --phase, only the named phases run (still in flight order); a phase whose \
+predecessor did not run starts from its own [<phase>.initial] state.
+
+With --out DIR, sarasim writes DIR/summary.json (one object per phase, keyed by phase name, \
+with its scalar results; NaN is null; plus a provenance object: sarasim version, scenario path \
+and SHA-256, overrides) and DIR/<phase>.csv (the time history; column names carry units: t_s, \
+altitude_m, ...). Files are replaced atomically.
+
+Examples:
+  sarasim run scenarios/sara.toml
+  sarasim run scenarios/sara.toml --phase coast --json
+  sarasim run scenarios/sara.toml --phase separ --set separation.offset_mm=35 --out out
+  sarasim run scenarios/sara.toml --set 'environment.wind={ model = \"constant\", speed_m_s = 5 }'";
+
+const SWEEP_LONG_ABOUT: &str = "\
+Run a scenario over a grid of values of one or more keys and tabulate every summary scalar.
+
+Each --vary KEY=START:STOP:STEP gives the values START, START+STEP, ... up to STOP (included \
+when the steps land on it). With several --vary the grid is their Cartesian product; the last \
+--vary changes fastest. Every point is validated like the scenario file; the points run in \
+parallel and the rows come out in grid order.
+
+The table (DIR/sweep.csv with --out, else standard output) has the varied keys first, then \
+every summary scalar as `phase.key`, then a `status` column: `ok`, or the error of a point \
+that failed (a failed point is a row, not the end of the sweep).
+
+Examples:
+  sarasim sweep scenarios/sara.toml --vary separation.offset_mm=0:60:5 --phase separation --out sweep
+  sarasim sweep scenarios/sara.toml --vary separation.offset_mm=0:60:10 --vary platform.mass_kg=200:300:50";
+
+/// Arguments of `sarasim run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// The scenario file (TOML).
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: PathBuf,
+    /// A phase to run (repeatable): separation, restrainer, coast, entry, stabilization,
+    /// descent, or the paper's program names separ, restr, stab, trajdin. Default: every
+    /// phase the scenario configures.
+    #[arg(long = "phase", value_name = "NAME")]
+    pub phases: Vec<PhaseName>,
+    /// Override a scenario key (repeatable), e.g. separation.offset_mm=35 or
+    /// descent.parachutes[1].cd=0.8. VALUE is a TOML value; a bare word is a string.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<Override>,
+    /// Write summary.json and one <phase>.csv per phase into DIR (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the summary as JSON on standard output instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `sarasim sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// The scenario file (TOML).
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: PathBuf,
+    /// A key and its values, KEY=START:STOP:STEP (repeatable; the grid is the product).
+    #[arg(long = "vary", value_name = "KEY=START:STOP:STEP", required = true)]
+    pub vary: Vec<Vary>,
+    /// Override a scenario key at every point (repeatable); --vary wins over --set.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<Override>,
+    /// A phase to run at every point (repeatable). Default: every configured phase.
+    #[arg(long = "phase", value_name = "NAME")]
+    pub phases: Vec<PhaseName>,
+    /// Write DIR/sweep.csv (created if missing) instead of printing the table.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn clap_definition_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn phase_aliases_and_overrides_parse() {
+        let cli = Cli::try_parse_from([
+            "sarasim", "run", "s.toml", "--phase", "separ", "--phase", "coast", "--set", "a.b=1",
+        ])
+        .unwrap();
+        let Command::Run(r) = cli.command else {
+            panic!("run")
+        };
+        assert_eq!(r.phases, [PhaseName::Separation, PhaseName::Coast]);
+        assert_eq!(r.set[0].path.to_string(), "a.b");
+        assert!(Cli::try_parse_from(["sarasim", "run", "s.toml", "--phase", "landing"]).is_err());
+        assert!(Cli::try_parse_from(["sarasim", "run", "s.toml", "--set", "nokey"]).is_err());
+        assert!(Cli::try_parse_from(["sarasim", "sweep", "s.toml"]).is_err());
+    }
+}

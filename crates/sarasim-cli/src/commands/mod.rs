@@ -1,0 +1,63 @@
+//! The subcommands, and what they share: choosing the phases to run and printing to standard
+//! output without panicking when the reader goes away (`sarasim run ... | head`).
+
+pub mod run;
+pub mod sweep;
+
+use std::io::{self, Write};
+
+use sarasim::mission::MissionSpec;
+use sarasim::phase::PhaseName;
+
+use crate::error::CliError;
+
+/// The phases to run: the requested ones in flight order (duplicates dropped), or every phase
+/// the scenario configures. Asking for a phase the scenario has no section for is an input
+/// error.
+pub fn select_phases(
+    spec: &MissionSpec,
+    requested: &[PhaseName],
+) -> Result<Vec<PhaseName>, CliError> {
+    if requested.is_empty() {
+        let all = spec.configured_phases();
+        if all.is_empty() {
+            return Err(CliError::Input(
+                "the scenario configures no phase (add a [separation], [coast], ... section)"
+                    .to_owned(),
+            ));
+        }
+        return Ok(all);
+    }
+    let mut phases = requested.to_vec();
+    phases.sort();
+    phases.dedup();
+    let missing: Vec<String> = phases
+        .iter()
+        .filter(|p| !spec.has_phase(**p))
+        .map(|p| format!("[{p}]"))
+        .collect();
+    if !missing.is_empty() {
+        return Err(CliError::Input(format!(
+            "the scenario has no {} section, so that phase cannot run (configured: {})",
+            missing.join(", "),
+            spec.configured_phases()
+                .iter()
+                .map(|p| p.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    Ok(phases)
+}
+
+/// Writes `text` to standard output; a closed pipe is not an error.
+pub fn print_stdout(text: &str) -> Result<(), CliError> {
+    let mut out = io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(CliError::Output(format!(
+            "cannot write to standard output: {e}"
+        ))),
+    }
+}

@@ -1,0 +1,105 @@
+//! Writing result files. Every file is written to a temporary file in the same directory and
+//! renamed over the target, so a reader never sees a half-written file and an interrupted run
+//! leaves the previous file intact (rename is atomic within one file system).
+
+use std::fs::{self, File};
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use sarasim::mission::MissionResult;
+
+use crate::error::CliError;
+use crate::report::{self, Provenance};
+
+/// Creates `dir` (and its parents) if missing.
+pub fn ensure_dir(dir: &Path) -> Result<(), CliError> {
+    fs::create_dir_all(dir).map_err(|e| {
+        CliError::Output(format!(
+            "cannot create output directory `{}`: {e}",
+            dir.display()
+        ))
+    })
+}
+
+/// Writes `path` atomically: `fill` writes the content into a buffered temporary file beside
+/// it, which is synced and renamed over `path`.
+pub fn write_atomic<F>(path: &Path, fill: F) -> Result<(), CliError>
+where
+    F: FnOnce(&mut dyn Write) -> io::Result<()>,
+{
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty());
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "output".to_owned());
+    let tmp_name = format!(
+        ".{name}.{}.{}.tmp",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    );
+    let tmp = match dir {
+        Some(d) => d.join(tmp_name),
+        None => PathBuf::from(tmp_name),
+    };
+    let result = (|| -> io::Result<()> {
+        let file = File::create_new(&tmp)?;
+        let mut w = BufWriter::new(file);
+        fill(&mut w)?;
+        let file = w.into_inner().map_err(|e| e.into_error())?;
+        file.sync_all()?;
+        fs::rename(&tmp, path)
+    })();
+    result.map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        CliError::Output(format!("cannot write `{}`: {e}", path.display()))
+    })
+}
+
+/// Writes `DIR/summary.json` and one `DIR/<phase>.csv` per phase; returns the paths written.
+pub fn write_run_outputs(
+    dir: &Path,
+    result: &MissionResult,
+    provenance: &Provenance,
+) -> Result<Vec<PathBuf>, CliError> {
+    ensure_dir(dir)?;
+    let mut written = Vec::new();
+    for r in &result.phases {
+        let path = dir.join(format!("{}.csv", r.phase));
+        write_atomic(&path, |w| report::write_history_csv(&r.history, w))?;
+        written.push(path);
+    }
+    let path = dir.join("summary.json");
+    let doc = report::summary_json(result, provenance);
+    write_atomic(&path, |w| {
+        serde_json::to_writer_pretty(&mut *w, &doc)?;
+        w.write_all(b"\n")
+    })?;
+    written.push(path);
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_the_file_and_leaves_no_temporary() {
+        let dir = std::env::temp_dir().join(format!("sarasim-out-{}", std::process::id()));
+        ensure_dir(&dir).unwrap();
+        let path = dir.join("a.txt");
+        write_atomic(&path, |w| w.write_all(b"one")).unwrap();
+        write_atomic(&path, |w| w.write_all(b"two")).unwrap();
+        assert_eq!(fs::read_to_string(&path).unwrap(), "two");
+        let err = write_atomic(&path, |_| Err(io::Error::other("boom"))).unwrap_err();
+        assert_eq!(err.exit_code(), 1);
+        assert_eq!(fs::read_to_string(&path).unwrap(), "two", "old file kept");
+        let names: Vec<_> = fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names.len(), 1, "{names:?}");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,257 @@
+//! Output formats, without file I/O: summaries as JSON values, histories and sweep tables as
+//! CSV into any `io::Write`. Shared by every subcommand that reports results.
+//!
+//! Conventions:
+//! - JSON: one object per phase keyed by phase name, in flight order, holding the phase's
+//!   summary scalars in the order the phase produced them (unit-suffixed keys); NaN and
+//!   infinities become `null`. A `provenance` object says what produced the numbers.
+//! - CSV: a header row of unit-suffixed column names, then one row per sample; numbers in the
+//!   shortest form that reads back to the same `f64`; NaN as an empty cell.
+
+use std::io::{self, Write};
+
+use sarasim::History;
+use sarasim::Summary;
+use sarasim::mission::MissionResult;
+use sarasim::scenario::Override;
+use serde_json::{Map, Value, json};
+
+use crate::input::ScenarioSource;
+
+/// Where a set of results came from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Provenance {
+    /// sarasim version.
+    pub version: String,
+    /// The scenario path as given.
+    pub scenario_path: String,
+    /// SHA-256 of the scenario file's bytes, hex.
+    pub scenario_sha256: String,
+    /// The `--set` overrides, as given, in order.
+    pub overrides: Vec<String>,
+}
+
+impl Provenance {
+    /// Provenance of results computed from `source` with `overrides`.
+    pub fn new(source: &ScenarioSource, overrides: &[Override]) -> Self {
+        Self {
+            version: env!("CARGO_PKG_VERSION").to_owned(),
+            scenario_path: source.name(),
+            scenario_sha256: source.sha256.clone(),
+            overrides: overrides.iter().map(|o| o.raw.clone()).collect(),
+        }
+    }
+
+    /// As a JSON object.
+    pub fn to_json(&self) -> Value {
+        json!({
+            "sarasim_version": self.version,
+            "scenario": self.scenario_path,
+            "scenario_sha256": self.scenario_sha256,
+            "overrides": self.overrides,
+        })
+    }
+}
+
+/// A finite number as JSON, anything else as `null`.
+pub fn number(v: f64) -> Value {
+    serde_json::Number::from_f64(v).map_or(Value::Null, Value::Number)
+}
+
+/// A summary as a JSON object, keys in the phase's order.
+pub fn summary_object(summary: &Summary) -> Map<String, Value> {
+    summary
+        .entries()
+        .iter()
+        .map(|e| (e.key.clone(), number(e.value)))
+        .collect()
+}
+
+/// The whole `summary.json` document: one object per phase that ran (flight order), the
+/// phases' warnings (`"phase: message"`) and the provenance.
+pub fn summary_json(result: &MissionResult, provenance: &Provenance) -> Value {
+    let mut doc = Map::new();
+    for r in &result.phases {
+        doc.insert(
+            r.phase.to_string(),
+            Value::Object(summary_object(&r.summary)),
+        );
+    }
+    let warnings: Vec<Value> = result
+        .phases
+        .iter()
+        .flat_map(|r| {
+            r.warnings
+                .iter()
+                .map(move |w| Value::from(format!("{}: {w}", r.phase)))
+        })
+        .collect();
+    doc.insert("warnings".to_owned(), Value::Array(warnings));
+    doc.insert("provenance".to_owned(), provenance.to_json());
+    Value::Object(doc)
+}
+
+/// A number for a CSV cell: the shortest text that reads back to the same `f64` (`{:?}`,
+/// which switches to exponent notation for very large and small magnitudes); NaN (and the
+/// infinities, which no summary should hold) as an empty cell.
+pub fn csv_number(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:?}")
+    } else {
+        String::new()
+    }
+}
+
+/// Writes `history` as CSV: its column names, then one row per sample.
+pub fn write_history_csv<W: Write>(history: &History, w: W) -> io::Result<()> {
+    let mut out = csv::Writer::from_writer(w);
+    out.write_record(history.columns())
+        .map_err(io::Error::other)?;
+    let mut cells: Vec<String> = Vec::with_capacity(history.columns().len());
+    for row in history.rows() {
+        cells.clear();
+        cells.extend(row.iter().map(|v| csv_number(*v)));
+        out.write_record(&cells).map_err(io::Error::other)?;
+    }
+    out.flush()
+}
+
+/// One point of a sweep: the values of the varied keys (as given to the loader) and what the
+/// run produced, or why it failed.
+#[derive(Clone, Debug)]
+pub struct SweepRow {
+    /// One value text per varied key.
+    pub values: Vec<String>,
+    /// The results, or the error message.
+    pub outcome: Result<MissionResult, String>,
+}
+
+/// The `phase.key` columns of every summary scalar over the successful rows, in the order
+/// they first appear.
+pub fn summary_columns(rows: &[SweepRow]) -> Vec<String> {
+    let mut cols: Vec<String> = Vec::new();
+    for row in rows {
+        if let Ok(result) = &row.outcome {
+            for r in &result.phases {
+                for e in r.summary.entries() {
+                    let name = format!("{}.{}", r.phase, e.key);
+                    if !cols.contains(&name) {
+                        cols.push(name);
+                    }
+                }
+            }
+        }
+    }
+    cols
+}
+
+/// Writes a sweep table: the varied keys, every summary scalar as `phase.key`, and `status`
+/// (`ok` or the error). A failed point has empty result cells.
+pub fn write_sweep_csv<W: Write>(keys: &[String], rows: &[SweepRow], w: W) -> io::Result<()> {
+    let cols = summary_columns(rows);
+    let mut out = csv::Writer::from_writer(w);
+    let header: Vec<&str> = keys
+        .iter()
+        .chain(cols.iter())
+        .map(String::as_str)
+        .chain(std::iter::once("status"))
+        .collect();
+    out.write_record(&header).map_err(io::Error::other)?;
+    for row in rows {
+        let mut cells: Vec<String> = row.values.clone();
+        match &row.outcome {
+            Ok(result) => {
+                for c in &cols {
+                    let (phase, key) = c.split_once('.').unwrap_or((c, ""));
+                    let v = result
+                        .phases
+                        .iter()
+                        .find(|r| r.phase.as_str() == phase)
+                        .and_then(|r| r.summary.get(key));
+                    cells.push(v.map_or(String::new(), csv_number));
+                }
+                cells.push("ok".to_owned());
+            }
+            Err(message) => {
+                cells.extend(cols.iter().map(|_| String::new()));
+                // One line per cell keeps the file friendly to line-oriented tools.
+                cells.push(message.replace('\n', " | "));
+            }
+        }
+        out.write_record(&cells).map_err(io::Error::other)?;
+    }
+    out.flush()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sarasim::FlightState;
+    use sarasim::phase::{PhaseName, PhaseResult};
+
+    fn result() -> MissionResult {
+        let mut h = History::new(&["t_s", "altitude_m"]);
+        h.push(&[0.0, 1e5]);
+        h.push(&[0.5, f64::NAN]);
+        let mut s = Summary::new();
+        s.set("apogee_m", 2.5e5);
+        s.set("time_missing_s", f64::NAN);
+        MissionResult {
+            phases: vec![PhaseResult {
+                phase: PhaseName::Coast,
+                history: h,
+                summary: s,
+                end: FlightState::default(),
+                warnings: vec!["booster near".into()],
+            }],
+        }
+    }
+
+    #[test]
+    fn summary_json_has_phases_nulls_and_provenance() {
+        let p = Provenance {
+            version: "9".into(),
+            scenario_path: "s.toml".into(),
+            scenario_sha256: "ab".into(),
+            overrides: vec!["a=1".into()],
+        };
+        let v = summary_json(&result(), &p);
+        assert_eq!(v["coast"]["apogee_m"].as_f64(), Some(2.5e5));
+        assert!(v["coast"]["time_missing_s"].is_null());
+        assert_eq!(v["warnings"][0], "coast: booster near");
+        assert_eq!(v["provenance"]["overrides"][0], "a=1");
+        let keys: Vec<_> = v.as_object().unwrap().keys().cloned().collect();
+        assert_eq!(keys, ["coast", "warnings", "provenance"]);
+    }
+
+    #[test]
+    fn history_csv_round_trips_and_blanks_nan() {
+        let mut buf = Vec::new();
+        write_history_csv(&result().phases[0].history, &mut buf).unwrap();
+        let text = String::from_utf8(buf).unwrap();
+        assert_eq!(text, "t_s,altitude_m\n0.0,100000.0\n0.5,\n");
+        assert_eq!(csv_number(0.1 + 0.2).parse::<f64>().unwrap(), 0.1 + 0.2);
+        assert_eq!(csv_number(1e-300), "1e-300");
+    }
+
+    #[test]
+    fn sweep_csv_keeps_failed_points_as_rows() {
+        let rows = vec![
+            SweepRow {
+                values: vec!["0".into()],
+                outcome: Ok(result()),
+            },
+            SweepRow {
+                values: vec!["5".into()],
+                outcome: Err("coast phase: bad, really\nbad".into()),
+            },
+        ];
+        let mut buf = Vec::new();
+        write_sweep_csv(&["x.y".into()], &rows, &mut buf).unwrap();
+        let text = String::from_utf8(buf).unwrap();
+        let lines: Vec<_> = text.lines().collect();
+        assert_eq!(lines[0], "x.y,coast.apogee_m,coast.time_missing_s,status");
+        assert_eq!(lines[1], "0,250000.0,,ok");
+        assert_eq!(lines[2], "5,,,\"coast phase: bad, really | bad\"");
+    }
+}
