@@ -230,7 +230,8 @@ mod tests {
         write_history_csv(&result().phases[0].history, &mut buf).unwrap();
         let text = String::from_utf8(buf).unwrap();
         assert_eq!(text, "t_s,altitude_m\n0.0,100000.0\n0.5,\n");
-        assert_eq!(csv_number(0.1 + 0.2).parse::<f64>().unwrap(), 0.1 + 0.2);
+        let x = 0.1 + 0.2;
+        assert_eq!(csv_number(x).parse::<f64>().unwrap().to_bits(), x.to_bits());
         assert_eq!(csv_number(1e-300), "1e-300");
     }
 

@@ -157,13 +157,11 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     // A key that is not in the schema, or a value of the wrong type, is wrong at every point:
     // report it once, as an input error, instead of a table of identical failures.
     if let Some(first) = points.first() {
-        match source.load(&point_overrides(&args.set, &args.vary, first)?) {
-            Err(
-                e @ (ScenarioError::Syntax(_)
-                | ScenarioError::Schema(_)
-                | ScenarioError::Override(_)),
-            ) => return Err(e.into()),
-            _ => {}
+        if let Err(
+            e @ (ScenarioError::Syntax(_) | ScenarioError::Schema(_) | ScenarioError::Override(_)),
+        ) = source.load(&point_overrides(&args.set, &args.vary, first)?)
+        {
+            return Err(e.into());
         }
     }
 

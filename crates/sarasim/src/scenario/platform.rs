@@ -235,8 +235,9 @@ pub enum AtmosphereKind {
 pub const DEFAULT_EXPONENTIAL_DENSITY_KG_M3: f64 = 2.31e-3;
 /// Default H* of the exponential atmosphere, km (the paper's "usually 45 km").
 pub const DEFAULT_EXPONENTIAL_ALTITUDE_KM: f64 = 45.0;
-/// Default scale height 1/γ of the exponential atmosphere, km (the same 20-80 km fit).
-pub const DEFAULT_EXPONENTIAL_SCALE_HEIGHT_KM: f64 = 7.31;
+/// Default scale height 1/γ of the exponential atmosphere, km: the same 20-80 km fit,
+/// γ = 0.1368 /km (H_s ≈ 7.31 km), so the defaults equal [`Exponential::paper_fit_20_80km`].
+pub const DEFAULT_EXPONENTIAL_SCALE_HEIGHT_KM: f64 = 1.0 / 0.1368;
 
 /// `environment.atmosphere`: a model name, or a table with `model` and its parameters.
 #[derive(Clone, Debug, Deserialize, PartialEq, Default)]
@@ -254,6 +255,10 @@ pub struct AtmosphereTable {
     /// Exponential: scale height H_s = 1/γ, km.
     #[serde(default)]
     pub scale_height_km: Option<f64>,
+    /// Exponential: constant temperature for pressure, speed of sound and viscosity, K
+    /// (default: the isothermal-hydrostatic g0 / (R γ)).
+    #[serde(default)]
+    pub temperature_k: Option<f64>,
 }
 
 /// `environment.atmosphere` as written: `"us1976"` or `{ model = "exponential", ... }`.
@@ -407,6 +412,7 @@ impl AtmosphereTable {
             ("reference_density_kg_m3", self.reference_density_kg_m3),
             ("reference_altitude_km", self.reference_altitude_km),
             ("scale_height_km", self.scale_height_km),
+            ("temperature_k", self.temperature_k),
         ];
         match self.model {
             AtmosphereKind::Us1976 | AtmosphereKind::Vacuum => {
@@ -438,11 +444,15 @@ impl AtmosphereTable {
                 checks.positive_at_most(&p("reference_density_kg_m3"), rho, 100.0);
                 checks.in_range(&p("reference_altitude_km"), h_ref_km, -10.0, 1000.0);
                 checks.positive_at_most(&p("scale_height_km"), h_s_km, 1000.0);
-                AtmosphereModel::Exponential(Exponential {
-                    reference_density_kg_m3: rho,
-                    reference_altitude_m: h_ref_km * 1e3,
-                    inverse_scale_height_1_m: 1.0 / (h_s_km * 1e3),
-                })
+                let model = Exponential::new(rho, h_ref_km * 1e3, 1.0 / (h_s_km * 1e3));
+                match self.temperature_k {
+                    Some(t) => {
+                        // Colder than 100 K or hotter than the thermosphere's 3000 K is a typo.
+                        checks.in_range(&p("temperature_k"), t, 100.0, 3000.0);
+                        AtmosphereModel::Exponential(model.with_temperature_k(t))
+                    }
+                    None => AtmosphereModel::Exponential(model),
+                }
             }
         }
     }
@@ -695,6 +705,23 @@ mod tests {
             other => panic!("{other:?}"),
         }
         assert!(c.is_ok());
+    }
+
+    #[test]
+    fn exponential_defaults_are_the_20_80_km_fit() {
+        let mut c = Checks::new();
+        let t = AtmosphereTable {
+            model: AtmosphereKind::Exponential,
+            ..AtmosphereTable::default()
+        };
+        let AtmosphereModel::Exponential(e) = t.to_params("environment.atmosphere", &mut c) else {
+            panic!("exponential expected");
+        };
+        let fit = Exponential::paper_fit_20_80km();
+        assert!((e.reference_density_kg_m3 - fit.reference_density_kg_m3).abs() < 1e-18);
+        assert!((e.reference_altitude_m - fit.reference_altitude_m).abs() < 1e-9);
+        assert!((e.inverse_scale_height_1_m / fit.inverse_scale_height_1_m - 1.0).abs() < 1e-14);
+        assert!((e.temperature_k / fit.temperature_k - 1.0).abs() < 1e-12);
     }
 
     #[test]
