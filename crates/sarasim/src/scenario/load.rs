@@ -73,6 +73,74 @@ pub fn load_str(
     })
 }
 
+/// A scenario document with the overrides applied, before schema validation: for reading
+/// values by key path (e.g. the nominal values a Monte Carlo dispersion perturbs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Document {
+    table: toml::Table,
+}
+
+impl Document {
+    /// Parses `text` and applies `overrides`; syntax and override errors as in [`load_str`].
+    pub fn parse(text: &str, origin: &str, overrides: &[Override]) -> Result<Self, ScenarioError> {
+        let map = SourceMap::new(origin, text, overrides);
+        let tree = parse_tree(text, overrides, &map)?;
+        let table = serde::Deserialize::deserialize(toml::de::Deserializer::from(tree)).map_err(
+            |e: toml::de::Error| {
+                ScenarioError::Syntax(Box::new(Diagnostic {
+                    key_path: None,
+                    message: e.message().trim().to_owned(),
+                    location: e.span().and_then(|s| map.locate(s)),
+                    note: None,
+                }))
+            },
+        )?;
+        Ok(Self { table })
+    }
+
+    /// The value at `path`, if the document has it.
+    pub fn get(&self, path: &KeyPath) -> Option<&toml::Value> {
+        let mut current: Option<&toml::Value> = None;
+        for seg in path.segments() {
+            current = match (current, seg) {
+                (None, Segment::Key(k)) => self.table.get(k.as_str()),
+                (Some(toml::Value::Table(t)), Segment::Key(k)) => t.get(k.as_str()),
+                (Some(toml::Value::Array(a)), Segment::Index(n)) => a.get(*n),
+                _ => None,
+            };
+            current?;
+        }
+        current
+    }
+
+    /// The number (integer or float) at the dotted `path`.
+    pub fn number(&self, path: &str) -> Option<f64> {
+        match self.get(&path.parse().ok()?)? {
+            toml::Value::Float(f) => Some(*f),
+            toml::Value::Integer(i) => Some(*i as f64),
+            _ => None,
+        }
+    }
+
+    /// The length of the array at the dotted `path`.
+    pub fn array_len(&self, path: &str) -> Option<usize> {
+        match self.get(&path.parse().ok()?)? {
+            toml::Value::Array(a) => Some(a.len()),
+            _ => None,
+        }
+    }
+}
+
+impl crate::campaign::dispersion::NominalSource for Document {
+    fn nominal(&self, path: &str) -> Option<f64> {
+        self.number(path)
+    }
+
+    fn array_len(&self, path: &str) -> Option<usize> {
+        Document::array_len(self, path)
+    }
+}
+
 /// Parses `text` and applies `overrides` to the span-preserving tree.
 fn parse_tree<'i>(
     text: &'i str,
@@ -402,6 +470,22 @@ mod tests {
                 .map_err(|e: toml::de::Error| e.to_string()),
             Err(e) => Err(e.to_string()),
         }
+    }
+
+    #[test]
+    fn document_reads_numbers_and_array_lengths_after_overrides() {
+        let text = "[a]\nx = 2\n[[a.s]]\nf = 1.5\n[[a.s]]\nf = 2.5\n";
+        let o: Vec<Override> = vec!["a.s[1].f=3.25".parse().unwrap()];
+        let d = Document::parse(text, "t.toml", &o).unwrap();
+        assert_eq!(d.number("a.x").map(f64::to_bits), Some(2f64.to_bits()));
+        assert_eq!(
+            d.number("a.s[1].f").map(f64::to_bits),
+            Some(3.25f64.to_bits())
+        );
+        assert_eq!(d.array_len("a.s"), Some(2));
+        assert_eq!(d.number("a.s"), None);
+        assert_eq!(d.number("a.nope"), None);
+        assert!(Document::parse("a = [", "t.toml", &[]).is_err());
     }
 
     #[test]
