@@ -140,6 +140,25 @@ fn point_overrides(
     Ok(list)
 }
 
+/// Runs one point. A panic inside a phase (a bug, never expected) becomes this point's
+/// status instead of ending the whole sweep.
+fn run_point(
+    spec: &sarasim::mission::MissionSpec,
+    phases: &[sarasim::phase::PhaseName],
+) -> Result<sarasim::mission::MissionResult, String> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        sarasim::mission::run(spec, phases).map_err(|e| e.to_string())
+    }))
+    .unwrap_or_else(|payload| {
+        let what = payload
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown".to_owned());
+        Err(format!("internal error (panic): {what}"))
+    })
+}
+
 /// Runs the sweep and writes (or prints) its table.
 pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     let total: f64 = args.vary.iter().map(|v| v.values.len() as f64).product();
@@ -182,7 +201,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
             let outcome = point_overrides(&args.set, &args.vary, point)
                 .map_err(|e| e.to_string())
                 .and_then(|ov| source.load(&ov).map_err(|e| e.to_string()))
-                .and_then(|s| sarasim::mission::run(&s.spec, &phases).map_err(|e| e.to_string()));
+                .and_then(|s| run_point(&s.spec, &phases));
             bar.inc(1);
             SweepRow {
                 values: point.clone(),
