@@ -8,6 +8,8 @@ use clap::{Args, Parser, Subcommand};
 use sarasim::phase::PhaseName;
 use sarasim::scenario::Override;
 
+use crate::commands::merge::{MERGE_LONG_ABOUT, MergeArgs};
+use crate::commands::montecarlo::{MONTECARLO_LONG_ABOUT, MontecarloArgs};
 use crate::commands::sweep::Vary;
 
 const ABOUT: &str = "Flight dynamics of recoverable sub-orbital capsules (the SARA platform)";
@@ -24,6 +26,7 @@ Examples:
   sarasim run scenarios/sara.toml
   sarasim run scenarios/sara.toml --phase coast --out out
   sarasim sweep scenarios/sara.toml --vary separation.offset_mm=0:60:5 --phase separation --out sweep
+  sarasim montecarlo scenarios/sara-mc.toml --runs 10000 --out mc
 
 Exit codes: 0 success, 2 usage or input error (bad arguments, unreadable or invalid scenario), \
 1 simulation failure (the message names the phase, time and state) or output failure.";
@@ -46,6 +49,12 @@ pub enum Command {
     /// Run a scenario over a grid of values of one or more keys.
     #[command(long_about = SWEEP_LONG_ABOUT)]
     Sweep(SweepArgs),
+    /// Run a Monte Carlo campaign over the scenario's dispersions.
+    #[command(long_about = MONTECARLO_LONG_ABOUT)]
+    Montecarlo(MontecarloArgs),
+    /// Join the outputs of the shards of a Monte Carlo campaign.
+    #[command(long_about = MERGE_LONG_ABOUT)]
+    Merge(MergeArgs),
 }
 
 const RUN_LONG_ABOUT: &str = "\

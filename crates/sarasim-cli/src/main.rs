@@ -13,6 +13,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => commands::run::run(&args),
         Command::Sweep(args) => commands::sweep::sweep(&args),
+        Command::Montecarlo(args) => commands::montecarlo::montecarlo(&args),
+        Command::Merge(args) => commands::merge::merge(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

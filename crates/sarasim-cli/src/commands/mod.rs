@@ -1,6 +1,9 @@
 //! The subcommands, and what they share: choosing the phases to run and printing to standard
 //! output without panicking when the reader goes away (`sarasim run ... | head`).
 
+pub mod campaign_output;
+pub mod merge;
+pub mod montecarlo;
 pub mod run;
 pub mod sweep;
 

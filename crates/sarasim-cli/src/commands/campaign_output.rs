@@ -1,0 +1,279 @@
+//! What `montecarlo` and `merge` both write: `runs.csv`, `stats.json`, the plots, and the
+//! statistics table they print.
+//!
+//! Plots (SVG, `DIR/plots/`), each drawn only when its columns are in the table:
+//! - `hist_<column>.svg`: histograms of the main outputs (G_m, pitch rate after separation,
+//!   lateral load, angle of attack at deployment, splashdown speed, apogee, landing range);
+//! - `landing.svg`: the landing points (downrange, crossrange of the mission's end state, km)
+//!   with their 95 % dispersion ellipse from the sample covariance (k = √χ²₂(0.95) = 2.4477);
+//! - `g_m_vs_offset.svg`: G_m of the coast against the drawn separation offset.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use sarasim::campaign::{CampaignStats, ResultTable};
+use sarasim_plot::{Bins, Chart, Ellipse, Series, SeriesStyle, histogram, scatter_with_ellipse};
+
+use crate::error::CliError;
+use crate::output::{ensure_dir, write_atomic};
+use crate::table::format_value;
+
+/// The results file.
+pub const RUNS_CSV: &str = "runs.csv";
+/// The statistics file.
+pub const STATS_JSON: &str = "stats.json";
+
+/// Writes `DIR/runs.csv`, `DIR/stats.json` and the plots; returns the paths written.
+pub fn write_campaign(
+    dir: &Path,
+    table: &ResultTable,
+    stats: &CampaignStats,
+) -> Result<Vec<PathBuf>, CliError> {
+    ensure_dir(dir)?;
+    let runs = dir.join(RUNS_CSV);
+    let csv = table.to_csv();
+    write_atomic(&runs, |w| w.write_all(csv.as_bytes()))?;
+    let stats_path = dir.join(STATS_JSON);
+    let json = stats_json(stats)?;
+    write_atomic(&stats_path, |w| w.write_all(json.as_bytes()))?;
+    let mut written = vec![runs, stats_path];
+    written.extend(write_plots(dir, table)?);
+    Ok(written)
+}
+
+/// `stats.json`'s text (pretty JSON and a final newline).
+pub fn stats_json(stats: &CampaignStats) -> Result<String, CliError> {
+    serde_json::to_string_pretty(stats)
+        .map(|s| s + "\n")
+        .map_err(|e| CliError::Output(format!("cannot format the statistics: {e}")))
+}
+
+/// The main outputs, histogrammed when present: (column, axis label).
+const HISTOGRAMS: [(&str, &str); 8] = [
+    (
+        "separation.omega_p_rad_s",
+        "platform pitch rate after separation (rad/s)",
+    ),
+    ("coast.g_m_rotation", "G_m = l_m ω²/g0 during the coast (g)"),
+    ("coast.apogee_m", "apogee (m)"),
+    (
+        "entry.max_lateral_g",
+        "largest lateral load factor in entry (g)",
+    ),
+    (
+        "stabilization.max_lateral_g",
+        "largest lateral load factor in stabilization (g)",
+    ),
+    (
+        "stabilization.aoa_amplitude_end_deg",
+        "angle-of-attack amplitude at deployment (deg)",
+    ),
+    ("descent.velocity_splashdown_m_s", "splashdown speed (m/s)"),
+    ("mission.end_downrange_m", "landing downrange (m)"),
+];
+
+/// χ²(2 dof) 95 % quantile, square-rooted: the 95 % ellipse of a bivariate normal.
+const K_95_2D: f64 = 2.447_746_830_680_816;
+
+fn finite_pairs(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
+    x.iter()
+        .zip(y)
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .map(|(a, b)| (*a, *b))
+        .collect()
+}
+
+/// A mean point and a 2 × 2 covariance matrix.
+type MeanCovariance = ((f64, f64), [[f64; 2]; 2]);
+
+/// Sample mean and covariance (n − 1) of points.
+fn covariance(points: &[(f64, f64)]) -> Option<MeanCovariance> {
+    if points.len() < 2 {
+        return None;
+    }
+    let n = points.len() as f64;
+    let mx = points.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = points.iter().map(|p| p.1).sum::<f64>() / n;
+    let (mut xx, mut xy, mut yy) = (0.0, 0.0, 0.0);
+    for (x, y) in points {
+        xx += (x - mx) * (x - mx);
+        xy += (x - mx) * (y - my);
+        yy += (y - my) * (y - my);
+    }
+    let d = n - 1.0;
+    Some(((mx, my), [[xx / d, xy / d], [xy / d, yy / d]]))
+}
+
+fn svg(path: &Path, chart: &Chart) -> Result<(), CliError> {
+    let text = sarasim_plot::render_svg(chart)
+        .map_err(|e| CliError::Output(format!("cannot draw {}: {e}", path.display())))?;
+    write_atomic(path, |w| w.write_all(text.as_bytes()))
+}
+
+/// Draws the plots that the table's columns allow into `DIR/plots/`.
+pub fn write_plots(dir: &Path, table: &ResultTable) -> Result<Vec<PathBuf>, CliError> {
+    let plots = dir.join("plots");
+    let mut written = Vec::new();
+    let col = |name: &str| table.ok_column(name);
+    let has_data = |v: &[f64]| v.iter().any(|x| x.is_finite());
+    for (name, label) in HISTOGRAMS {
+        let Some(values) = col(name).filter(|v| has_data(v)) else {
+            continue;
+        };
+        let Ok(chart) = histogram(name, label, &values, Bins::Auto) else {
+            continue;
+        };
+        ensure_dir(&plots)?;
+        let path = plots.join(format!("hist_{}.svg", name.replace('.', "_")));
+        svg(&path, &chart)?;
+        written.push(path);
+    }
+    if let (Some(x), Some(y)) = (
+        col("mission.end_downrange_m"),
+        col("mission.end_crossrange_m"),
+    ) {
+        let km: Vec<(f64, f64)> = finite_pairs(&x, &y)
+            .into_iter()
+            .map(|(a, b)| (a / 1000.0, b / 1000.0))
+            .collect();
+        let last_is_descent = table.outputs.iter().any(|c| c.starts_with("descent."));
+        if last_is_descent {
+            if let Some(e) =
+                covariance(&km).and_then(|(m, c)| Ellipse::from_covariance(m, c, K_95_2D).ok())
+            {
+                let chart = scatter_with_ellipse(
+                    "Landing points",
+                    "downrange (km)",
+                    "crossrange (km)",
+                    "runs",
+                    km,
+                    &e,
+                    "95 % ellipse",
+                );
+                ensure_dir(&plots)?;
+                let path = plots.join("landing.svg");
+                svg(&path, &chart)?;
+                written.push(path);
+            }
+        }
+    }
+    if let (Some(x), Some(y)) = (col("separation.offset_mm"), col("coast.g_m_rotation")) {
+        let pts = finite_pairs(&x, &y);
+        if !pts.is_empty() {
+            let chart = Chart::new(
+                "Microgravity against separation offset",
+                "separation offset x0 (mm)",
+                "G_m (g)",
+            )
+            .series(Series::styled("runs", pts, SeriesStyle::Markers))
+            .hline(1e-5, "1e-5 g");
+            ensure_dir(&plots)?;
+            let path = plots.join("g_m_vs_offset.svg");
+            svg(&path, &chart)?;
+            written.push(path);
+        }
+    }
+    Ok(written)
+}
+
+/// The printed statistics: run counts, then one line per input and output (count, mean, σ,
+/// min, percentiles, max), then the requirements with their 95 % intervals.
+pub fn stats_table(stats: &CampaignStats) -> String {
+    let mut s = String::new();
+    let r = &stats.runs;
+    let failed: usize = r.failed.iter().map(|(_, n)| n).sum();
+    let _ = write!(s, "{} runs: {} ok, {failed} failed", r.total, r.ok);
+    if failed > 0 {
+        let parts: Vec<String> = r.failed.iter().map(|(k, n)| format!("{n} {k}")).collect();
+        let _ = write!(s, " ({})", parts.join(", "));
+    }
+    s.push('\n');
+    let width = stats
+        .inputs
+        .iter()
+        .chain(&stats.outputs)
+        .map(|c| c.name.len())
+        .max()
+        .unwrap_or(0)
+        .max(6);
+    let f = |v: Option<f64>| v.map_or_else(|| "-".to_owned(), format_value);
+    for (title, list) in [("inputs", &stats.inputs), ("outputs", &stats.outputs)] {
+        if list.is_empty() {
+            continue;
+        }
+        let _ = writeln!(
+            s,
+            "\n{title:<width$}  {:>6} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",
+            "n", "mean", "std", "min", "p1", "p5", "p50", "p95", "p99", "max"
+        );
+        for c in list {
+            let _ = writeln!(
+                s,
+                "{:<width$}  {:>6} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",
+                c.name,
+                c.count,
+                f(c.mean),
+                f(c.std),
+                f(c.min),
+                f(c.p1),
+                f(c.p5),
+                f(c.p50),
+                f(c.p95),
+                f(c.p99),
+                f(c.max)
+            );
+        }
+    }
+    if !stats.requirements.is_empty() {
+        s.push_str("\nrequirements (probability of meeting, 95 % Wilson interval)\n");
+        for q in &stats.requirements {
+            if q.trials == 0 {
+                let _ = writeln!(
+                    s,
+                    "  {} <= {}: not evaluated (no ok run measured {})",
+                    q.name,
+                    format_value(q.limit),
+                    q.outputs.join(" or ")
+                );
+                continue;
+            }
+            let p = q
+                .probability
+                .map_or_else(|| "-".to_owned(), |p| format!("{p:.4}"));
+            let _ = writeln!(
+                s,
+                "  {} <= {}: {p} [{:.4}, {:.4}] ({}/{} runs; {})",
+                q.name,
+                format_value(q.limit),
+                q.lower_95,
+                q.upper_95,
+                q.successes,
+                q.trials,
+                q.outputs.join(", ")
+            );
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sample_covariance_matches_hand_computation() {
+        let (m, c) = covariance(&[(0.0, 0.0), (2.0, 2.0), (4.0, 1.0)]).unwrap();
+        assert!((m.0 - 2.0).abs() < 1e-15 && (m.1 - 1.0).abs() < 1e-15);
+        // deviations x: -2, 0, 2; y: -1, 1, 0 → xx = 8/2, xy = 2/2, yy = 2/2
+        assert!((c[0][0] - 4.0).abs() < 1e-15);
+        assert!((c[0][1] - 1.0).abs() < 1e-15 && (c[1][0] - 1.0).abs() < 1e-15);
+        assert!((c[1][1] - 1.0).abs() < 1e-15);
+        assert!(covariance(&[(1.0, 1.0)]).is_none());
+    }
+
+    #[test]
+    fn k_95_is_the_chi2_quantile() {
+        // P(χ²₂ ≤ k²) = 1 − exp(−k²/2) = 0.95
+        assert!((1.0 - (-K_95_2D * K_95_2D / 2.0).exp() - 0.95).abs() < 1e-12);
+    }
+}

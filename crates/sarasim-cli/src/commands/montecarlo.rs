@@ -1,0 +1,485 @@
+//! `sarasim montecarlo SCENARIO --runs N [--seed S] [--set KEY=VALUE]... [--phase NAME]...
+//! [--shard K/M|slurm] [--out DIR]`: a Monte Carlo campaign over the scenario's
+//! `[[dispersions]]`, in parallel, reproducible run by run, shardable, resumable.
+//!
+//! Resume: with `--out DIR`, every finished run is appended to `DIR/runs.partial.jsonl` (one
+//! JSON line per run, numbers as exact decimal strings; flushed every 64 runs or every
+//! second). Its first line records the campaign (scenario hash, overrides, phases, seed, N,
+//! shard). Started again with the same arguments, the command keeps the complete lines of
+//! that file (a line cut short by the interruption is dropped), runs only the missing
+//! indices, and writes the same `runs.csv` and `stats.json` as an uninterrupted run; the
+//! partial file is removed at the end. A partial file of another campaign is an error.
+
+use std::fs::{self, File, OpenOptions};
+use std::io::{BufWriter, IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use sarasim::campaign::report::RequirementInfo;
+use sarasim::campaign::results::{row_from_line, row_to_line};
+use sarasim::campaign::shard::Shard;
+use sarasim::campaign::{
+    Campaign, CampaignError, CampaignInfo, CampaignSpec, Hooks, ResultTable, RunRow, campaign_stats,
+};
+use sarasim::phase::PhaseName;
+use sarasim::scenario::Override;
+
+use crate::commands::campaign_output::{stats_table, write_campaign};
+use crate::commands::print_stdout;
+use crate::error::CliError;
+use crate::input::ScenarioSource;
+use crate::output::{ensure_dir, write_atomic};
+
+/// The partial results file of an interrupted campaign.
+pub const PARTIAL: &str = "runs.partial.jsonl";
+
+/// Rows buffered before the partial file is flushed.
+const FLUSH_ROWS: usize = 64;
+/// Longest time between flushes of the partial file.
+const FLUSH_INTERVAL: Duration = Duration::from_secs(1);
+
+/// Most runs one campaign may have.
+pub const MAX_RUNS: u64 = 100_000_000;
+
+pub(crate) const MONTECARLO_LONG_ABOUT: &str = "\
+Run a Monte Carlo campaign: N flights of the scenario, each with the values of its \
+[[dispersions]] drawn afresh (docs/scenario.md), in parallel.
+
+Run i draws from a random generator keyed by (seed, i) alone, so its row is the same whatever \
+the number of threads and however the runs are split into shards. A failed run (a drawn value \
+the scenario rejects, a phase that fails) is a row with its status, not the end of the campaign.
+
+With --out DIR it writes DIR/runs.csv (one row per run: index, drawn inputs, every summary \
+scalar as phase.key, the mission's end state, requirement verdicts req.<name>, status, error), \
+DIR/stats.json (mean, std, min, max, percentiles 1/5/50/95/99 of every input and output, and \
+for each [requirements] limit the probability of meeting it with a 95 % Wilson interval, over \
+the ok runs) and plots in DIR/plots/. The statistics table is printed in any case. A progress \
+bar is shown on a terminal.
+
+An interrupted campaign resumes: run the same command again and only the runs not yet written \
+(DIR/runs.partial.jsonl) are run.
+
+--shard K/M runs only the K-th of M contiguous blocks of the indices; `sarasim merge` joins the \
+shards' directories into the result of one run. --shard slurm takes K and M from a Slurm job \
+array (SLURM_ARRAY_TASK_ID, _MIN, _STEP, _COUNT). Threads: RAYON_NUM_THREADS (default: all \
+cores). See docs/cluster.md.
+
+Examples:
+  sarasim montecarlo scenarios/sara-mc.toml --runs 10000 --out mc
+  sarasim montecarlo scenarios/sara-mc.toml --runs 1000 --phase separation --phase restrainer --phase coast
+  sarasim montecarlo scenarios/sara-mc.toml --runs 10000 --shard 2/3 --out mc/shard2
+  sarasim montecarlo scenarios/sara-mc.toml --runs 500 --seed 7 --set platform.mass_kg=220 --out mc7";
+
+/// `--shard`: a fixed K/M, or `slurm` for the job array's task.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShardArg {
+    /// `K/M`.
+    Fixed(Shard),
+    /// From SLURM_ARRAY_TASK_* variables.
+    Slurm,
+}
+
+impl FromStr for ShardArg {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        if s.eq_ignore_ascii_case("slurm") {
+            return Ok(ShardArg::Slurm);
+        }
+        s.parse::<Shard>()
+            .map(ShardArg::Fixed)
+            .map_err(|e| format!("{e} (or `slurm` for a Slurm job array task)"))
+    }
+}
+
+impl ShardArg {
+    /// The shard, reading the Slurm variables through `env` for [`ShardArg::Slurm`]:
+    /// K = (SLURM_ARRAY_TASK_ID − MIN)/STEP + 1, M = SLURM_ARRAY_TASK_COUNT.
+    pub fn resolve(self, env: impl Fn(&str) -> Option<String>) -> Result<Shard, CliError> {
+        match self {
+            ShardArg::Fixed(s) => Ok(s),
+            ShardArg::Slurm => {
+                let var = |name: &str, default: Option<u64>| -> Result<u64, CliError> {
+                    match env(name) {
+                        Some(v) => v.trim().parse().map_err(|_| {
+                            CliError::Input(format!("--shard slurm: {name}=`{v}` is not a number"))
+                        }),
+                        None => default.ok_or_else(|| {
+                            CliError::Input(format!(
+                                "--shard slurm: {name} is not set (not inside a Slurm job array?)"
+                            ))
+                        }),
+                    }
+                };
+                let id = var("SLURM_ARRAY_TASK_ID", None)?;
+                let count = var("SLURM_ARRAY_TASK_COUNT", None)?;
+                let min = var("SLURM_ARRAY_TASK_MIN", Some(0))?;
+                let step = var("SLURM_ARRAY_TASK_STEP", Some(1))?.max(1);
+                let k = id.checked_sub(min).map(|d| d / step + 1);
+                match k {
+                    Some(index) if index >= 1 && index <= count => Ok(Shard { index, count }),
+                    _ => Err(CliError::Input(format!(
+                        "--shard slurm: task {id} (min {min}, step {step}) is not one of \
+                         {count} tasks"
+                    ))),
+                }
+            }
+        }
+    }
+}
+
+/// Arguments of `sarasim montecarlo`.
+#[derive(Debug, Args)]
+pub struct MontecarloArgs {
+    /// The scenario file (TOML), with its [[dispersions]] and [requirements].
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: PathBuf,
+    /// Number of runs N of the whole campaign (indices 0..N).
+    #[arg(long, value_name = "N")]
+    pub runs: u64,
+    /// The campaign seed: run i draws from a generator keyed by (seed, i).
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    /// Override a scenario key in every run (repeatable), before the draws.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<Override>,
+    /// A phase to run (repeatable). Default: every configured phase.
+    #[arg(long = "phase", value_name = "NAME")]
+    pub phases: Vec<PhaseName>,
+    /// Run only shard K of M (1-based), or `slurm` to take it from the job array task.
+    #[arg(long, value_name = "K/M")]
+    pub shard: Option<ShardArg>,
+    /// Write runs.csv, stats.json and plots/ into DIR (created if missing); resume from
+    /// DIR/runs.partial.jsonl if an earlier run of this campaign was interrupted.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+/// The campaign's identity record.
+pub fn campaign_info(source: &ScenarioSource, campaign: &Campaign, shard: Shard) -> CampaignInfo {
+    let spec = campaign.spec();
+    CampaignInfo {
+        sarasim_version: env!("CARGO_PKG_VERSION").to_owned(),
+        scenario: source.name(),
+        scenario_sha256: source.sha256.clone(),
+        overrides: spec.overrides.iter().map(|o| o.raw.clone()).collect(),
+        phases: campaign.phases().iter().map(|p| p.to_string()).collect(),
+        seed: spec.seed,
+        runs: spec.runs,
+        shard: shard.to_string(),
+        inputs: campaign.inputs().to_vec(),
+        requirements: campaign
+            .requirements()
+            .iter()
+            .map(RequirementInfo::from)
+            .collect(),
+    }
+}
+
+fn campaign_error(e: CampaignError) -> CliError {
+    CliError::Input(e.to_string())
+}
+
+/// The appending side of the partial file, shared by the worker threads.
+struct PartialWriter {
+    w: BufWriter<File>,
+    pending: usize,
+    last_flush: Instant,
+    error: Option<std::io::Error>,
+}
+
+impl PartialWriter {
+    fn push(&mut self, row: &RunRow) {
+        if self.error.is_some() {
+            return;
+        }
+        let mut line = row_to_line(row);
+        line.push('\n');
+        let r = self.w.write_all(line.as_bytes()).and_then(|()| {
+            self.pending += 1;
+            if self.pending >= FLUSH_ROWS || self.last_flush.elapsed() >= FLUSH_INTERVAL {
+                self.pending = 0;
+                self.last_flush = Instant::now();
+                self.w.flush()
+            } else {
+                Ok(())
+            }
+        });
+        if let Err(e) = r {
+            self.error = Some(e);
+        }
+    }
+}
+
+/// Reads the complete rows of an earlier, interrupted run of the same campaign from `path`
+/// (rows of this shard only, first occurrence of each index). `Ok(None)` when there is no
+/// partial file.
+pub fn read_partial(
+    path: &Path,
+    info: &CampaignInfo,
+    range: &std::ops::Range<u64>,
+) -> Result<Option<Vec<RunRow>>, CliError> {
+    let bytes = match fs::read(path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => {
+            return Err(CliError::Output(format!(
+                "cannot read `{}`: {e}",
+                path.display()
+            )));
+        }
+    };
+    // Only complete lines count: drop whatever follows the last line break.
+    let end = bytes.iter().rposition(|b| *b == b'\n').map_or(0, |i| i + 1);
+    let text = String::from_utf8_lossy(&bytes[..end]);
+    let mut lines = text.lines();
+    #[derive(serde::Deserialize)]
+    struct Header {
+        campaign: CampaignInfo,
+    }
+    let header: Option<Header> = lines.next().and_then(|l| serde_json::from_str(l).ok());
+    let Some(header) = header else {
+        if end == 0 {
+            // Interrupted before even the header was written.
+            return Ok(Some(Vec::new()));
+        }
+        return Err(CliError::Input(format!(
+            "`{}` is not a partial campaign file; remove it to start afresh",
+            path.display()
+        )));
+    };
+    if header.campaign.shard != info.shard || !header.campaign.same_campaign(info) {
+        let mut diff = info.differences(&header.campaign);
+        if header.campaign.shard != info.shard {
+            diff.push(format!(
+                "shard: {} vs {}",
+                info.shard, header.campaign.shard
+            ));
+        }
+        return Err(CliError::Input(format!(
+            "`{}` holds runs of a different campaign ({}); remove it or choose another --out",
+            path.display(),
+            diff.join("; ")
+        )));
+    }
+    let mut seen = std::collections::HashSet::new();
+    let rows = lines
+        .filter_map(row_from_line)
+        .filter(|r| range.contains(&r.index) && r.inputs.len() == info.inputs.len())
+        .filter(|r| seen.insert(r.index))
+        .collect();
+    Ok(Some(rows))
+}
+
+fn header_line(info: &CampaignInfo) -> Result<String, CliError> {
+    serde_json::to_string(&serde_json::json!({ "campaign": info }))
+        .map(|s| s + "\n")
+        .map_err(|e| CliError::Output(format!("cannot format the campaign record: {e}")))
+}
+
+/// Runs the campaign (or its shard), writes the files and prints the statistics.
+pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
+    if args.runs == 0 || args.runs > MAX_RUNS {
+        return Err(CliError::Input(format!(
+            "--runs must be 1 to {MAX_RUNS} (got {})",
+            args.runs
+        )));
+    }
+    let shard = match args.shard {
+        Some(s) => s.resolve(|k| std::env::var(k).ok())?,
+        None => Shard::WHOLE,
+    };
+    let source = ScenarioSource::read(&args.scenario)?;
+    let campaign = Campaign::new(CampaignSpec {
+        text: source.text.clone(),
+        origin: source.name(),
+        overrides: args.set.clone(),
+        phases: args.phases.clone(),
+        seed: args.seed,
+        runs: args.runs,
+    })
+    .map_err(campaign_error)?;
+    let info = campaign_info(&source, &campaign, shard);
+    let range = campaign.shard_range(shard);
+
+    // Resume from, and then append to, the partial file.
+    let mut done: Vec<RunRow> = Vec::new();
+    let mut writer: Option<Mutex<PartialWriter>> = None;
+    let partial_path = args.out.as_ref().map(|d| d.join(PARTIAL));
+    if let (Some(dir), Some(path)) = (&args.out, &partial_path) {
+        ensure_dir(dir)?;
+        if let Some(rows) = read_partial(path, &info, &range)? {
+            done = rows;
+            eprintln!(
+                "resuming: {} of {} runs of this campaign{} already done ({})",
+                done.len(),
+                range.end - range.start,
+                if shard == Shard::WHOLE {
+                    String::new()
+                } else {
+                    format!(" (shard {shard})")
+                },
+                path.display()
+            );
+        }
+        let header = header_line(&info)?;
+        let mut body = header;
+        for r in &done {
+            body.push_str(&row_to_line(r));
+            body.push('\n');
+        }
+        write_atomic(path, |w| w.write_all(body.as_bytes()))?;
+        let file = OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| CliError::Output(format!("cannot append to `{}`: {e}", path.display())))?;
+        writer = Some(Mutex::new(PartialWriter {
+            w: BufWriter::new(file),
+            pending: 0,
+            last_flush: Instant::now(),
+            error: None,
+        }));
+    }
+    let have: std::collections::HashSet<u64> = done.iter().map(|r| r.index).collect();
+    let todo: Vec<u64> = range.clone().filter(|i| !have.contains(i)).collect();
+
+    let bar = if std::io::stderr().is_terminal() {
+        let bar = ProgressBar::new(range.end - range.start);
+        if let Ok(style) = ProgressStyle::with_template(
+            "{spinner} montecarlo [{bar:30}] {pos}/{len} runs, {per_sec}, ETA {eta}",
+        ) {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar.set_position(done.len() as u64);
+        bar.reset_eta();
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+    let progress = |_: u64, _: u64| bar.inc(1);
+    let on_row = |row: &RunRow| {
+        if let Some(w) = &writer {
+            if let Ok(mut w) = w.lock() {
+                w.push(row);
+            }
+        }
+    };
+    let started = Instant::now();
+    let fresh = campaign.run_indices(
+        &todo,
+        Hooks {
+            progress: Some(&progress),
+            on_row: Some(&on_row),
+        },
+    );
+    let elapsed = started.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    if let Some(w) = writer {
+        let mut w = w
+            .into_inner()
+            .map_err(|_| CliError::Output("partial file writer poisoned".to_owned()))?;
+        let flushed = w.w.flush();
+        if let Some(e) = w.error.take().or(flushed.err()) {
+            return Err(CliError::Output(format!(
+                "cannot write `{}`: {e}",
+                partial_path
+                    .as_ref()
+                    .map_or_else(String::new, |p| p.display().to_string())
+            )));
+        }
+    }
+    let n_fresh = fresh.len();
+    done.extend(fresh);
+    let table = ResultTable::from_rows(campaign.inputs(), done);
+    let stats = campaign_stats(&info, &table);
+    if n_fresh > 0 {
+        eprintln!(
+            "{n_fresh} runs in {elapsed:.2} s ({:.0} runs/s, {} threads)",
+            n_fresh as f64 / elapsed.max(1e-9),
+            rayon::current_num_threads()
+        );
+    }
+    if let (Some(dir), Some(path)) = (&args.out, &partial_path) {
+        let written = write_campaign(dir, &table, &stats)?;
+        fs::remove_file(path)
+            .map_err(|e| CliError::Output(format!("cannot remove `{}`: {e}", path.display())))?;
+        eprintln!(
+            "wrote {}",
+            written
+                .iter()
+                .take(2)
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+                + &match written.len().saturating_sub(2) {
+                    0 => String::new(),
+                    n => format!(" and {n} plots in {}", dir.join("plots").display()),
+                }
+        );
+    }
+    let failed = stats.runs.total - stats.runs.ok;
+    if failed > 0 {
+        eprintln!(
+            "{failed} of {} runs failed (see the status and error columns)",
+            stats.runs.total
+        );
+    }
+    print_stdout(&stats_table(&stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn env<'a>(vars: &'a [(&'a str, &'a str)]) -> impl Fn(&str) -> Option<String> + 'a {
+        move |k| {
+            vars.iter()
+                .find(|(n, _)| *n == k)
+                .map(|(_, v)| (*v).to_owned())
+        }
+    }
+
+    #[test]
+    fn slurm_shard_is_one_based_from_the_task_id() {
+        let s = ShardArg::Slurm
+            .resolve(env(&[
+                ("SLURM_ARRAY_TASK_ID", "0"),
+                ("SLURM_ARRAY_TASK_COUNT", "3"),
+            ]))
+            .unwrap();
+        assert_eq!(s, Shard { index: 1, count: 3 });
+        // --array=1-4: ids 1..4, min 1
+        let s = ShardArg::Slurm
+            .resolve(env(&[
+                ("SLURM_ARRAY_TASK_ID", "4"),
+                ("SLURM_ARRAY_TASK_MIN", "1"),
+                ("SLURM_ARRAY_TASK_COUNT", "4"),
+            ]))
+            .unwrap();
+        assert_eq!(s, Shard { index: 4, count: 4 });
+        // --array=0-6:2: ids 0, 2, 4, 6
+        let s = ShardArg::Slurm
+            .resolve(env(&[
+                ("SLURM_ARRAY_TASK_ID", "6"),
+                ("SLURM_ARRAY_TASK_STEP", "2"),
+                ("SLURM_ARRAY_TASK_COUNT", "4"),
+            ]))
+            .unwrap();
+        assert_eq!(s, Shard { index: 4, count: 4 });
+        assert!(ShardArg::Slurm.resolve(env(&[])).is_err());
+        assert!(
+            ShardArg::Slurm
+                .resolve(env(&[
+                    ("SLURM_ARRAY_TASK_ID", "5"),
+                    ("SLURM_ARRAY_TASK_COUNT", "3")
+                ]))
+                .is_err()
+        );
+        assert_eq!("slurm".parse::<ShardArg>(), Ok(ShardArg::Slurm));
+        assert!("0/3".parse::<ShardArg>().is_err());
+    }
+}

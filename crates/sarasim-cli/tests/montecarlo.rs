@@ -1,0 +1,242 @@
+//! End-to-end tests of `sarasim montecarlo` and `sarasim merge` as plain processes: shards
+//! merged are byte-identical to one run, an interrupted campaign resumes without re-running
+//! what it wrote, shards of different campaigns are refused. Short campaigns of the
+//! separation phase keep the debug build quick.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use sarasim::campaign::results::row_to_line;
+use sarasim::campaign::{Campaign, CampaignSpec};
+use sarasim::phase::PhaseName;
+
+const SARA_MC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/sara-mc.toml");
+
+fn sarasim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sarasim"))
+        .args(args)
+        .output()
+        .expect("run sarasim")
+}
+
+fn ok(o: &Output) {
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "stdout:\n{}\nstderr:\n{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sarasim-mc-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+const RUNS: &str = "14";
+
+fn mc(out: &Path, extra: &[&str]) -> Output {
+    mc_seed(out, "11", extra)
+}
+
+fn mc_seed(out: &Path, seed: &str, extra: &[&str]) -> Output {
+    let out = out.display().to_string();
+    let mut args = vec![
+        "montecarlo",
+        SARA_MC,
+        "--runs",
+        RUNS,
+        "--seed",
+        seed,
+        "--phase",
+        "separation",
+        "--out",
+        &out,
+    ];
+    args.extend_from_slice(extra);
+    sarasim(&args)
+}
+
+#[test]
+fn three_shards_merged_are_byte_identical_to_one_run() {
+    let dir = scratch("shards");
+    let whole = dir.join("whole");
+    let o = mc(&whole, &[]);
+    ok(&o);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("14 runs: 14 ok, 0 failed"));
+    let mut shard_dirs = Vec::new();
+    for k in 1..=3 {
+        let d = dir.join(format!("shard{k}"));
+        ok(&mc(&d, &["--shard", &format!("{k}/3")]));
+        shard_dirs.push(d.display().to_string());
+    }
+    // Given out of order on purpose.
+    let merged = dir.join("merged");
+    let m = merged.display().to_string();
+    ok(&sarasim(&[
+        "merge",
+        &shard_dirs[2],
+        &shard_dirs[0],
+        &shard_dirs[1],
+        "--out",
+        &m,
+    ]));
+    let csv = read(&whole.join("runs.csv"));
+    assert_eq!(csv.lines().count(), 15);
+    assert_eq!(read(&merged.join("runs.csv")), csv);
+    assert_eq!(
+        read(&merged.join("stats.json")),
+        read(&whole.join("stats.json"))
+    );
+    // A shard holds only its block: 14 runs over 3 shards are 4, 5, 5 rows.
+    let shard2 = read(&Path::new(&shard_dirs[1]).join("runs.csv"));
+    assert_eq!(shard2.lines().count(), 6);
+    assert!(shard2.lines().nth(1).unwrap().starts_with("4,"));
+    // No partial file is left behind.
+    assert!(!whole.join("runs.partial.jsonl").exists());
+}
+
+#[test]
+fn merge_refuses_missing_shards_and_other_campaigns() {
+    let dir = scratch("refuse");
+    let (a, b, c) = (dir.join("a"), dir.join("b"), dir.join("c"));
+    ok(&mc(&a, &["--shard", "1/2"]));
+    ok(&mc_seed(&b, "12", &["--shard", "2/2"]));
+    ok(&mc(&c, &["--shard", "2/2"]));
+    let s = |p: &Path| p.display().to_string();
+    let out = s(&dir.join("m"));
+    let o = sarasim(&["merge", &s(&a), &s(&b), "--out", &out]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("not shards of the same campaign") && err.contains("seed"),
+        "{err}"
+    );
+    let o = sarasim(&["merge", &s(&a), "--out", &out]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("runs missing: 7..13"), "{err}");
+    let o = sarasim(&["merge", &s(&a), &s(&a), &s(&c), "--out", &out]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("more than once"));
+    ok(&sarasim(&["merge", &s(&a), &s(&c), "--out", &out]));
+}
+
+/// The rows a run of this campaign writes, computed through the library.
+fn library_rows(indices: &[u64]) -> Vec<String> {
+    let c = Campaign::new(CampaignSpec {
+        text: read(Path::new(SARA_MC)),
+        origin: SARA_MC.to_owned(),
+        overrides: vec![],
+        phases: vec![PhaseName::Separation],
+        seed: 11,
+        runs: RUNS.parse().unwrap(),
+    })
+    .unwrap();
+    c.run_indices(indices, Default::default())
+        .iter()
+        .map(row_to_line)
+        .collect()
+}
+
+/// The partial file's first line: the campaign record, as the finished run's stats.json has it.
+fn header(whole: &Path) -> String {
+    let stats: serde_json::Value = serde_json::from_str(&read(&whole.join("stats.json"))).unwrap();
+    serde_json::json!({ "campaign": stats["campaign"] }).to_string()
+}
+
+#[test]
+fn an_interrupted_campaign_resumes_without_rerunning_written_rows() {
+    let dir = scratch("resume");
+    let whole = dir.join("whole");
+    ok(&mc(&whole, &[]));
+    let header = header(&whole);
+
+    // Interrupted after runs 0, 3 and 5 were written, in the middle of writing run 9.
+    let resumed = dir.join("resumed");
+    std::fs::create_dir_all(&resumed).unwrap();
+    let lines = library_rows(&[0, 3, 5, 9]);
+    let cut = &lines[3][..lines[3].len() / 2];
+    let partial = format!("{header}\n{}\n{}\n{}\n{cut}", lines[0], lines[1], lines[2]);
+    std::fs::write(resumed.join("runs.partial.jsonl"), partial).unwrap();
+    let o = mc(&resumed, &[]);
+    ok(&o);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("resuming: 3 of 14 runs"), "{err}");
+    assert!(err.contains("11 runs in"), "{err}");
+    assert_eq!(
+        read(&resumed.join("runs.csv")),
+        read(&whole.join("runs.csv"))
+    );
+    assert_eq!(
+        read(&resumed.join("stats.json")),
+        read(&whole.join("stats.json"))
+    );
+    assert!(!resumed.join("runs.partial.jsonl").exists());
+
+    // A row already written is taken as it is, not run again: a doctored value survives.
+    let doctored_dir = dir.join("doctored");
+    std::fs::create_dir_all(&doctored_dir).unwrap();
+    let mut row: serde_json::Value = serde_json::from_str(&lines[1]).unwrap();
+    assert_eq!(row["outputs"][0][0], "separation.omega_p_rad_s");
+    row["outputs"][0][1] = "12345".into();
+    let doctored = row.to_string();
+    std::fs::write(
+        doctored_dir.join("runs.partial.jsonl"),
+        format!("{header}\n{doctored}\n"),
+    )
+    .unwrap();
+    ok(&mc(&doctored_dir, &[]));
+    let csv = read(&doctored_dir.join("runs.csv"));
+    let row3 = csv.lines().nth(4).unwrap();
+    assert!(row3.starts_with("3,") && row3.contains(",12345"), "{row3}");
+}
+
+#[test]
+fn a_partial_file_of_another_campaign_is_refused() {
+    let dir = scratch("foreign");
+    let whole = dir.join("whole");
+    ok(&mc(&whole, &[]));
+    let header = header(&whole);
+    let other = dir.join("other");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::write(other.join("runs.partial.jsonl"), format!("{header}\n")).unwrap();
+    let o = mc_seed(&other, "99", &[]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("different campaign") && err.contains("seed: 99 vs 11"),
+        "{err}"
+    );
+}
+
+#[test]
+fn montecarlo_help_has_examples_and_bad_arguments_exit_2() {
+    let o = sarasim(&["montecarlo", "--help"]);
+    ok(&o);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("Examples:"));
+    let o = sarasim(&["merge", "--help"]);
+    ok(&o);
+    for args in [
+        &["montecarlo", SARA_MC, "--runs", "0"][..],
+        &["montecarlo", SARA_MC, "--runs", "5", "--shard", "4/3"],
+        &[
+            "montecarlo",
+            SARA_MC,
+            "--runs",
+            "5",
+            "--set",
+            "platform.mass_kg=-1",
+        ],
+    ] {
+        let o = sarasim(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+    }
+}
