@@ -11,16 +11,28 @@
 //! - dh/dt = w
 //! - du/dt = F_x/m − u w / r
 //! - dw/dt = F_z/m − g(h) + u² / r
-//! - dθ/dt = ω − u / r            (the local horizontal turns at u/r)
+//! - dθ/dt = ω + u / r            (the local horizontal turns nose-down at u/r as the platform
+//!   moves downrange, so an inertially fixed axis rises against it)
 //! - dω/dt = M / J_p
 //!
 //! Aerodynamic force from the air-relative velocity v_a = (u − w_x(h), w), speed V_a, flight
 //! path γ_a = atan2(w, u − w_x), angle of attack α = θ − γ_a wrapped to (−π, π]:
 //! F = q S (−C_A b̂ + C_N n̂), b̂ = (cos θ, sin θ), n̂ = (−sin θ, cos θ), q = ½ ρ V_a²,
-//! M = q S l [C_m(α, M) + (C_mq + C_mα̇) ω l / V_a] (eq 18-19, paper convention Ω = ω l/V).
-//! These are the paper's eqs 13-15 and 18 with their typos corrected (eq 14 second order,
-//! eq 15 dθ/dt = +g cosθ/V; `physics.md` §9): with lift and the 1/r terms dropped they reduce
-//! to them exactly.
+//! M = q S l [C_m(α, M) + (C_mq + C_mα̇) ω l / V_a] (eqs 18-19, paper convention Ω = ω l/V;
+//! the damping sum multiplies the inertial pitch rate ω, the usual lumping of the C_mq θ̇ and
+//! C_mα̇ α̇ terms, which are equal on a straight path).
+//!
+//! In speed and path-angle form (flat Earth, no wind) these are
+//! - m dV/dt = −C_D q S − m g sin γ                  (eq 13 with θ_paper = −γ)
+//! - dγ/dt = C_L q S / (m V) − g cos γ / V           (eq 15 corrected: dθ_p/dt = +g cosθ_p / V)
+//! - J d²θ/dt² = q S l [C_m + (C_mq + C_mα̇) θ̇ l / V] (eqs 14 and 18; eq 14 is second order)
+//!
+//! so with zero lift and the 1/r terms dropped they reduce to the paper's eqs 13-15 and 18 with
+//! their typos corrected (`physics.md` §9), except that the paper writes eq 18 for α rather
+//! than θ, i.e. drops γ̈ (exact on its straight path).
+//!
+//! Air data (density, Mach, dynamic pressure) is evaluated at every altitude; the aerodynamic
+//! forces and moment act only below [`Aerodynamics::activation_altitude_m`].
 //!
 //! Extra loads (a parachute riser) are added through [`Loads`].
 
@@ -62,6 +74,9 @@ pub struct Loads {
 }
 
 /// Everything derived from a state that outputs need: air data, angles, aero loads.
+///
+/// Air data (density, Mach, dynamic pressure) is filled at every altitude; forces, moment and
+/// load factors are zero above the aerodynamic activation altitude.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Diagnostics {
     /// Air-relative speed, m/s.
@@ -120,24 +135,23 @@ impl<'a> PlanarModel<'a> {
             alpha_rad: alpha,
             ..Diagnostics::default()
         };
-        if h > self.aero.activation_altitude_m || v <= 0.0 {
-            return d;
-        }
         let air = self.environment.atmosphere.at(h);
-        let mach = if air.sound_speed_m_s > 0.0 {
+        d.density_kg_m3 = air.density_kg_m3;
+        d.mach = if air.sound_speed_m_s > 0.0 && air.sound_speed_m_s.is_finite() {
             v / air.sound_speed_m_s
         } else {
             0.0
         };
         let q = 0.5 * air.density_kg_m3 * v * v;
-        let c = self.aero.coefficients(alpha, mach);
+        d.dynamic_pressure_pa = q;
+        if h > self.aero.activation_altitude_m || v <= 0.0 {
+            return d;
+        }
+        let c = self.aero.coefficients(alpha, d.mach);
         let s = self.platform.reference_area_m2;
         let l = self.platform.reference_length_m;
-        let damping = self.aero.damping.value(alpha, mach) * y[idx::OMEGA] * l / v;
+        let damping = self.aero.damping.value(alpha, d.mach) * y[idx::OMEGA] * l / v;
         let weight = self.platform.mass_kg * G0_M_S2;
-        d.mach = mach;
-        d.density_kg_m3 = air.density_kg_m3;
-        d.dynamic_pressure_pa = q;
         d.axial_force_n = q * s * c.axial;
         d.normal_force_n = q * s * c.normal;
         d.aero_moment_n_m = q * s * l * (c.moment + damping);
@@ -168,13 +182,32 @@ impl<'a> PlanarModel<'a> {
         dy[idx::H] = w;
         dy[idx::U] = fx / m - u * w * curv;
         dy[idx::W] = fz / m - g + u * u * curv;
-        dy[idx::THETA] = y[idx::OMEGA] - u * curv;
+        dy[idx::THETA] = y[idx::OMEGA] + u * curv;
         dy[idx::OMEGA] = (d.aero_moment_n_m + loads.moment_n_m) / self.platform.pitch_inertia_kg_m2;
     }
 
     /// dy/dt at (t, y), aerodynamics and gravity only.
     pub fn derivatives(&self, y: &[f64; N], dy: &mut [f64; N]) {
         self.derivatives_with(y, Loads::default(), dy);
+    }
+
+    /// Rate of change of the angle of attack, dα/dt = dθ/dt − dγ_a/dt, rad/s, at state `y`
+    /// with derivatives `dy` (from [`Self::derivatives_with`]). The wind gradient's part of
+    /// dγ_a/dt is neglected (entry and stabilisation fly in still air).
+    pub fn angle_of_attack_rate_rad_s(&self, y: &[f64; N], dy: &[f64; N]) -> f64 {
+        let wind = self
+            .environment
+            .wind
+            .velocity_m_s(y[idx::H] - self.ground_altitude_m);
+        let ua = y[idx::U] - wind[0];
+        let wa = y[idx::W];
+        let v2 = ua * ua + wa * wa;
+        let gamma_rate = if v2 > 0.0 {
+            (ua * dy[idx::W] - wa * dy[idx::U]) / v2
+        } else {
+            0.0
+        };
+        dy[idx::THETA] - gamma_rate
     }
 }
 
@@ -204,5 +237,292 @@ pub fn from_state(time_s: f64, y: &[f64; N], template: &FlightState) -> FlightSt
         pitch_rad: y[idx::THETA],
         pitch_rate_rad_s: y[idx::OMEGA],
         ..*template
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aero::{Linear, PitchDamping, StaticModel};
+    use crate::atmosphere::{AtmosphereModel, Exponential};
+    use crate::gravity::Gravity;
+    use crate::wind::Wind;
+    use std::f64::consts::PI;
+
+    const R_E: f64 = 6_371_000.0;
+
+    fn environment(atmosphere: AtmosphereModel, g: f64, shape: EarthShape) -> Environment {
+        Environment {
+            atmosphere,
+            gravity: Gravity::Constant { g_m_s2: g },
+            shape,
+            earth_radius_m: R_E,
+            wind: Wind::None,
+        }
+    }
+
+    fn exponential() -> AtmosphereModel {
+        AtmosphereModel::Exponential(Exponential {
+            reference_density_kg_m3: 1.966e-3,
+            reference_altitude_m: 45e3,
+            inverse_scale_height_1_m: 1.0 / 7000.0,
+        })
+    }
+
+    fn platform() -> Platform {
+        Platform {
+            mass_kg: 215.0,
+            pitch_inertia_kg_m2: 225.0,
+            radius_m: 0.5,
+            length_m: 1.75,
+            reference_length_m: 1.75,
+            reference_area_m2: PI * 0.25,
+            cg_from_nose_m: 0.9,
+            nose_radius_m: 0.25,
+            experiment_distance_m: 0.4,
+        }
+    }
+
+    fn linear_aero(axial: f64, damping: f64) -> Aerodynamics {
+        Aerodynamics {
+            model: StaticModel::Linear(Linear {
+                normal_slope_per_rad: 1.25,
+                cp_behind_cg_m: 0.363,
+                reference_length_m: 1.75,
+                axial_vs_mach: vec![(0.0, axial)],
+            }),
+            damping: PitchDamping::Constant(damping),
+            activation_altitude_m: 100e3,
+        }
+    }
+
+    /// Classical RK4 with a fixed step, written here so that these tests do not depend on the
+    /// `ode` module.
+    fn rk4(model: &PlanarModel<'_>, mut y: [f64; N], dt: f64, steps: usize) -> [f64; N] {
+        let f = |y: &[f64; N]| {
+            let mut d = [0.0; N];
+            model.derivatives(y, &mut d);
+            d
+        };
+        let add = |y: &[f64; N], k: &[f64; N], s: f64| {
+            let mut o = *y;
+            for i in 0..N {
+                o[i] += s * k[i];
+            }
+            o
+        };
+        for _ in 0..steps {
+            let k1 = f(&y);
+            let k2 = f(&add(&y, &k1, dt / 2.0));
+            let k3 = f(&add(&y, &k2, dt / 2.0));
+            let k4 = f(&add(&y, &k3, dt));
+            for i in 0..N {
+                y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+        }
+        y
+    }
+
+    #[test]
+    fn flat_earth_vacuum_flight_is_a_parabola_with_constant_spin() {
+        let env = environment(AtmosphereModel::Vacuum, 9.81, EarthShape::Flat);
+        let p = platform();
+        let aero = linear_aero(1.0, -0.1);
+        let model = PlanarModel {
+            environment: &env,
+            platform: &p,
+            aero: &aero,
+            ground_altitude_m: 0.0,
+        };
+        let y0 = [10.0, 125e3, 300.0, 1500.0, 1.2, 0.0153];
+        let t = 200.0;
+        let y = rk4(&model, y0, 0.5, 400);
+        // RK4 integrates a quadratic in t exactly (to rounding).
+        assert!((y[idx::X] - (10.0 + 300.0 * t)).abs() < 1e-8);
+        assert!((y[idx::H] - (125e3 + 1500.0 * t - 0.5 * 9.81 * t * t)).abs() < 1e-7);
+        assert!((y[idx::U] - 300.0).abs() < 1e-12);
+        assert!((y[idx::W] - (1500.0 - 9.81 * t)).abs() < 1e-9);
+        assert!((y[idx::THETA] - (1.2 + 0.0153 * t)).abs() < 1e-12);
+        assert!((y[idx::OMEGA] - 0.0153).abs() < 1e-15);
+    }
+
+    #[test]
+    fn straight_line_in_vacuum_over_a_sphere_keeps_the_angle_of_attack() {
+        // No gravity, no air: the platform flies a straight line in inertial space with a fixed
+        // attitude. Over a spherical Earth the local horizontal turns by φ = atan(V t / r0), so
+        // the altitude grows as √(r0² + (V t)²) − R_E, the path angle and the pitch both rise by φ
+        // and the angle of attack stays fixed. This pins the sign of the u/r terms.
+        let env = environment(AtmosphereModel::Vacuum, 0.0, EarthShape::Spherical);
+        let p = platform();
+        let aero = linear_aero(1.0, 0.0);
+        let model = PlanarModel {
+            environment: &env,
+            platform: &p,
+            aero: &aero,
+            ground_altitude_m: 0.0,
+        };
+        let (h0, v, alpha0) = (120e3, 2000.0, 0.7);
+        let y0 = [0.0, h0, v, 0.0, alpha0, 0.0];
+        let t = 300.0;
+        let y = rk4(&model, y0, 0.05, 6000);
+        let r0 = R_E + h0;
+        let phi = (v * t / r0).atan();
+        let h = (r0 * r0 + (v * t) * (v * t)).sqrt() - R_E;
+        assert!((y[idx::H] - h).abs() < 1e-6 * h, "h {} vs {h}", y[idx::H]);
+        assert!((y[idx::X] - R_E * phi).abs() < 1e-6 * R_E * phi);
+        assert!((y[idx::THETA] - (alpha0 + phi)).abs() < 1e-9);
+        let d = model.diagnostics(&y);
+        assert!((d.flight_path_rad - phi).abs() < 1e-9);
+        assert!((d.alpha_rad - alpha0).abs() < 1e-9);
+        assert!((d.airspeed_m_s - v).abs() < 1e-6);
+    }
+
+    #[test]
+    fn without_lift_and_curvature_the_model_is_the_papers_eqs_13_15_18_corrected() {
+        // The linear law with C_A0 = C_Nα has C_L = (C_Nα − C_A0) sin α cos α = 0 and
+        // C_D = C_Nα at every α, so the translational equations must be exactly eq 13 and the
+        // corrected eq 15, and the pitch equation eq 18 (second order, damping on the rate).
+        let env = environment(exponential(), 9.81, EarthShape::Flat);
+        let p = platform();
+        let cd = 1.25;
+        let damping = -0.1;
+        let aero = linear_aero(cd, damping);
+        let model = PlanarModel {
+            environment: &env,
+            platform: &p,
+            aero: &aero,
+            ground_altitude_m: 0.0,
+        };
+        let s = p.reference_area_m2;
+        let l = p.reference_length_m;
+        let c_m_alpha = 1.25 * 0.363 / 1.75;
+        for (h, v, gamma_deg, alpha_deg, omega) in [
+            (60e3, 2200.0, -75.0, 10.0, 0.2),
+            (40e3, 1500.0, -80.0, 120.0, -1.0),
+            (30e3, 900.0, -30.0, -170.0, 3.0),
+            (20e3, 400.0, -88.0, 179.9, 0.0153),
+        ] {
+            let gamma = f64::to_radians(gamma_deg);
+            let alpha = f64::to_radians(alpha_deg);
+            let y = [
+                0.0,
+                h,
+                v * gamma.cos(),
+                v * gamma.sin(),
+                gamma + alpha,
+                omega,
+            ];
+            let mut dy = [0.0; N];
+            model.derivatives(&y, &mut dy);
+            let (u, w) = (y[idx::U], y[idx::W]);
+            let v_dot = (u * dy[idx::U] + w * dy[idx::W]) / v;
+            let gamma_dot = (u * dy[idx::W] - w * dy[idx::U]) / (v * v);
+            let q = 0.5 * env.atmosphere.density_kg_m3(h) * v * v;
+            let theta_p = -gamma; // the paper's path angle, positive below the horizontal
+            let m = p.mass_kg;
+            // eq 13: m dV/dt = m g sin θ − C_D S q
+            let eq13 = (m * 9.81 * theta_p.sin() - cd * s * q) / m;
+            assert!((v_dot - eq13).abs() < 1e-12 * eq13.abs().max(1.0), "eq 13");
+            // eq 15 corrected: dθ/dt = +g cos θ / V
+            let eq15 = 9.81 * theta_p.cos() / v;
+            assert!(
+                (-gamma_dot - eq15).abs() < 1e-12 * eq15.abs().max(1e-3),
+                "eq 15"
+            );
+            // eq 18: J d²α/dt² = [C_m(α) + (dC_m/dΩ) Ω] q S l, Ω = ω l / V (eq 19)
+            let eq18 = (-c_m_alpha * alpha.sin() + damping * omega * l / v) * q * s * l
+                / p.pitch_inertia_kg_m2;
+            assert!(
+                (dy[idx::OMEGA] - eq18).abs() < 1e-12 * eq18.abs().max(1e-6),
+                "eq 18"
+            );
+            assert!((dy[idx::THETA] - omega).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn lift_turns_the_path_by_cl_q_s_over_m_v() {
+        let env = environment(exponential(), 9.81, EarthShape::Flat);
+        let p = platform();
+        let aero = linear_aero(0.6, 0.0);
+        let model = PlanarModel {
+            environment: &env,
+            platform: &p,
+            aero: &aero,
+            ground_altitude_m: 0.0,
+        };
+        let (h, v, gamma, alpha) = (35e3, 1800.0, -1.2_f64, 0.4_f64);
+        let y = [0.0, h, v * gamma.cos(), v * gamma.sin(), gamma + alpha, 0.0];
+        let mut dy = [0.0; N];
+        model.derivatives(&y, &mut dy);
+        let gamma_dot = (y[idx::U] * dy[idx::W] - y[idx::W] * dy[idx::U]) / (v * v);
+        let q = 0.5 * env.atmosphere.density_kg_m3(h) * v * v;
+        let c = aero.coefficients(alpha, 0.0);
+        let expected =
+            c.lift(alpha) * q * p.reference_area_m2 / (p.mass_kg * v) - 9.81 * gamma.cos() / v;
+        assert!((gamma_dot - expected).abs() < 1e-12 * expected.abs());
+        let v_dot = (y[idx::U] * dy[idx::U] + y[idx::W] * dy[idx::W]) / v;
+        let expected_v = -c.drag(alpha) * q * p.reference_area_m2 / p.mass_kg - 9.81 * gamma.sin();
+        assert!((v_dot - expected_v).abs() < 1e-12 * expected_v.abs());
+        // the α̇ helper agrees with θ̇ − γ̇
+        let a_dot = model.angle_of_attack_rate_rad_s(&y, &dy);
+        assert!((a_dot - (dy[idx::THETA] - gamma_dot)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn angle_of_attack_wraps_through_plus_minus_180_deg() {
+        let env = environment(exponential(), 9.81, EarthShape::Flat);
+        let p = platform();
+        let aero = linear_aero(0.6, 0.0);
+        let model = PlanarModel {
+            environment: &env,
+            platform: &p,
+            aero: &aero,
+            ground_altitude_m: 0.0,
+        };
+        let gamma = -1.3_f64;
+        let base = [
+            0.0,
+            40e3,
+            1500.0 * gamma.cos(),
+            1500.0 * gamma.sin(),
+            0.0,
+            0.0,
+        ];
+        let moment = |theta: f64| {
+            let mut y = base;
+            y[idx::THETA] = theta;
+            let d = model.diagnostics(&y);
+            (d.alpha_rad, d.aero_moment_n_m, d.normal_force_n)
+        };
+        let mut previous: Option<(f64, f64)> = None;
+        let n = 4000;
+        for i in 0..=n {
+            let raw = -3.0 * PI + 6.0 * PI * i as f64 / n as f64;
+            let (alpha, m, f_n) = moment(gamma + raw);
+            assert!(alpha > -PI && alpha <= PI, "α = {alpha} outside (−π, π]");
+            assert!(
+                (alpha.sin() - raw.sin()).abs() < 1e-9 && (alpha.cos() - raw.cos()).abs() < 1e-9
+            );
+            if let Some((m0, f0)) = previous {
+                // moment and normal force are continuous functions of the attitude, also
+                // where α jumps from +π to −π
+                assert!(
+                    (m - m0).abs() < 0.01 * 4000.0_f64.max(m.abs()),
+                    "moment jump at {raw}"
+                );
+                assert!(
+                    (f_n - f0).abs() < 0.01 * 4000.0_f64.max(f_n.abs()),
+                    "force jump at {raw}"
+                );
+            }
+            previous = Some((m, f_n));
+        }
+        // just either side of base-first flight, the static moment pushes away from α = 180°
+        let (a1, m1, _) = moment(gamma + PI - 0.01);
+        let (a2, m2, _) = moment(gamma + PI + 0.01);
+        assert!(a1 > 0.0 && a2 < 0.0);
+        assert!(m1 < 0.0 && m2 > 0.0);
+        assert!((m1 + m2).abs() < 1e-9 * m1.abs());
     }
 }
