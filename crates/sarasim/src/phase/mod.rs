@@ -4,6 +4,7 @@
 //! mission specification and the state the previous phase ended in (or, when it runs first,
 //! the initial state its own section of the scenario gives).
 
+pub mod atmospheric;
 pub mod coast;
 pub mod descent;
 pub mod entry;

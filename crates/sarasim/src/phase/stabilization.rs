@@ -1,18 +1,203 @@
-//! The stabilization phase.
+//! STAB: stabilisation of the pitch oscillation in the lower atmosphere, 50 km to the
+//! parachute deployment altitude (6 km) (paper §7, eqs 18-21, Figs 8-9).
+//!
+//! The same planar equations as [`super::entry`] (one driver, [`super::atmospheric`]), now
+//! with the pitch-damping moment of eqs 18-19, q S l (C_mq + C_mα̇) ω l / V (the paper's
+//! |dm_z/dΩ| = 0.1; a damping moment needs the signed value −0.1). Along the trajectory the
+//! phase writes, next to the numerical (energy-based) amplitude `aoa_amplitude_deg`, the
+//! analytic envelope `envelope_aoa_deg` of eq 20 as corrected in `physics.md` §4
+//! ([`EnvelopeForm::TobakAllen`] by default, [`EnvelopeForm::Allen`], or the paper's printed
+//! reading [`EnvelopeForm::Paper`]), the Sutton-Graves heat flux and the lateral load factor
+//! G_l = C_N q S / (m g0) (eq 21).
+//!
+//! Summary: `settling_time_s` is the time from the phase start (50 km) after which the
+//! amplitude stays below [`StabilizationParams::settling_threshold_rad`] (10°); NaN when it
+//! ends above. `lateral_g_at_max_q` is |C_N(α_a)| q S/(m g0) at the maximum dynamic pressure,
+//! α_a the amplitude there: the lateral load the oscillation reaches at max q, the quantity of
+//! the paper's "G_l > 5 g" (the instantaneous G_l at that instant depends on the phase of the
+//! oscillation).
+//!
+//! Units: SI, radians; the summary keys name theirs.
 
+use crate::atmosphere::AtmosphereModel;
 use crate::error::SimError;
+use crate::history::Summary;
 use crate::mission::MissionSpec;
-use crate::phase::PhaseResult;
+use crate::phase::atmospheric::{self, EnvelopeParams, FlightSettings, SUTTON_GRAVES_EARTH};
+use crate::phase::{PhaseName, PhaseResult};
 use crate::state::FlightState;
 
+pub use crate::phase::atmospheric::{DampingMode, EnvelopeForm};
+
+/// Scale height used by the [`EnvelopeForm::Allen`] and [`EnvelopeForm::Paper`] envelopes
+/// when neither the scenario nor an exponential atmosphere gives one, m: the least-squares fit
+/// of the US76 density over 0-100 km (`physics.md` §2: 6.96 km).
+pub const DEFAULT_SCALE_HEIGHT_M: f64 = 7.0e3;
+
+/// The analytic envelope as configured; unset entry values are taken from the entry phase's
+/// configured initial state.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EnvelopeSettings {
+    /// Which envelope.
+    pub form: EnvelopeForm,
+    /// Scale height H_s = 1/β of the exponential atmosphere the formula assumes, m. Default:
+    /// the environment's exponential atmosphere, else [`DEFAULT_SCALE_HEIGHT_M`].
+    pub scale_height_m: Option<f64>,
+    /// Entry-interface pitch rate θ̇_E (the paper's ω_p), rad/s. Default: the entry phase's
+    /// initial pitch rate.
+    pub entry_rate_rad_s: Option<f64>,
+    /// Entry-interface speed V_E, m/s ([`EnvelopeForm::Allen`]). Default: the entry phase's
+    /// initial state.
+    pub entry_velocity_m_s: Option<f64>,
+    /// Entry-interface flight-path angle above the horizontal (negative), rad
+    /// ([`EnvelopeForm::Allen`]). Default: the entry phase's initial state.
+    pub entry_flight_path_rad: Option<f64>,
+}
+
 /// Parameters of the stabilization phase, SI units.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct StabilizationParams {}
+#[derive(Clone, Debug, PartialEq)]
+pub struct StabilizationParams {
+    /// Start state when stabilisation runs first (`[stabilization.initial]`).
+    pub initial: Option<FlightState>,
+    /// The phase ends when the altitude falls through this value, m (default 6 km, the
+    /// parachute deployment).
+    pub end_altitude_m: f64,
+    /// Pitch damping on (default) or off.
+    pub damping: DampingMode,
+    /// The analytic envelope written next to the numerical amplitude.
+    pub envelope: EnvelopeSettings,
+    /// Amplitude the oscillation must stay below to count as settled, rad (default 10°).
+    pub settling_threshold_rad: f64,
+    /// History sampling interval, s (default 0.02 s).
+    pub output_interval_s: f64,
+    /// Longest phase duration before it stops with a warning, s (default 3600 s).
+    pub max_duration_s: f64,
+    /// Sutton-Graves constant k, kg^½/m (default 1.7415e-4, Earth).
+    pub sutton_graves_k: f64,
+}
+
+impl Default for StabilizationParams {
+    fn default() -> Self {
+        Self {
+            initial: None,
+            end_altitude_m: 6e3,
+            damping: DampingMode::Aero,
+            envelope: EnvelopeSettings::default(),
+            settling_threshold_rad: 10f64.to_radians(),
+            output_interval_s: 0.02,
+            max_duration_s: 3600.0,
+            sutton_graves_k: SUTTON_GRAVES_EARTH,
+        }
+    }
+}
+
+/// Resolves the envelope inputs: explicit values, else the environment and the entry phase's
+/// configured interface state.
+fn resolve_envelope(
+    spec: &MissionSpec,
+    settings: &EnvelopeSettings,
+) -> Result<EnvelopeParams, String> {
+    let mut p = EnvelopeParams {
+        form: settings.form,
+        ..EnvelopeParams::default()
+    };
+    if !matches!(settings.form, EnvelopeForm::Allen | EnvelopeForm::Paper) {
+        return Ok(p);
+    }
+    p.inverse_scale_height_1_m = match (settings.scale_height_m, &spec.environment.atmosphere) {
+        (Some(h), _) => 1.0 / h,
+        (None, AtmosphereModel::Exponential(e)) => e.inverse_scale_height_1_m,
+        (None, _) => 1.0 / DEFAULT_SCALE_HEIGHT_M,
+    };
+    let interface = spec.entry.as_ref().and_then(|e| e.interface_state());
+    let missing = |key: &str| {
+        format!(
+            "the {:?} envelope needs stabilization.envelope.{key} (or an [entry.initial] state)",
+            settings.form
+        )
+    };
+    p.entry_rate_rad_s = settings
+        .entry_rate_rad_s
+        .or(interface.map(|s| s.pitch_rate_rad_s))
+        .ok_or_else(|| missing("entry_rate_rad_s"))?;
+    if settings.form == EnvelopeForm::Allen {
+        p.entry_velocity_m_s = settings
+            .entry_velocity_m_s
+            .or(interface.map(|s| s.velocity_m_s))
+            .ok_or_else(|| missing("entry_velocity_m_s"))?;
+        let gamma = settings
+            .entry_flight_path_rad
+            .or(interface.map(|s| s.flight_path_angle_rad))
+            .ok_or_else(|| missing("entry_flight_path_deg"))?;
+        p.entry_sin_path = (-gamma).sin();
+    }
+    Ok(p)
+}
 
 /// Runs the stabilization phase from `start` (the previous phase's end state), or from the initial
 /// state of its own parameters when `start` is `None`.
-pub fn run(_spec: &MissionSpec, _start: Option<&FlightState>) -> Result<PhaseResult, SimError> {
-    Err(SimError::NotConfigured {
-        phase: crate::phase::PhaseName::Stabilization,
+pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResult, SimError> {
+    let phase = PhaseName::Stabilization;
+    let params = spec
+        .stabilization
+        .as_ref()
+        .ok_or(SimError::NotConfigured { phase })?;
+    let start_state = *start
+        .or(params.initial.as_ref())
+        .ok_or(SimError::NoStartState { phase })?;
+    let envelope = resolve_envelope(spec, &params.envelope).map_err(|message| SimError::Model {
+        phase,
+        time_s: start_state.time_s,
+        message,
+        state: start_state.to_string(),
+    })?;
+    let settings = FlightSettings {
+        phase,
+        end_altitude_m: params.end_altitude_m,
+        damping: params.damping,
+        output_interval_s: params.output_interval_s,
+        max_duration_s: params.max_duration_s,
+        sutton_graves_k: params.sutton_graves_k,
+        envelope,
+        settling_threshold_rad: params.settling_threshold_rad,
+    };
+    let flight = atmospheric::fly(spec, &settings, &start_state)?;
+    let st = &flight.stats;
+    let mut summary = Summary::new();
+    summary.set(
+        "aoa_amplitude_start_deg",
+        st.amplitude_start_rad.to_degrees(),
+    );
+    summary.set("aoa_amplitude_end_deg", st.amplitude_end_rad.to_degrees());
+    summary.set("envelope_aoa_end_deg", st.envelope_end_rad.to_degrees());
+    summary.set("aoa_end_deg", st.aoa_end_rad.to_degrees());
+    summary.set("settling_time_s", st.settling_time_s);
+    summary.set("max_lateral_g", st.max_lateral_g);
+    summary.set("lateral_g_at_max_q", st.lateral_g_at_max_q);
+    summary.set(
+        "aoa_amplitude_at_max_q_deg",
+        st.amplitude_at_max_q_rad.to_degrees(),
+    );
+    summary.set("max_axial_g", st.max_axial_g);
+    summary.set("max_dynamic_pressure_pa", st.max_dynamic_pressure_pa);
+    summary.set(
+        "altitude_max_dynamic_pressure_m",
+        st.altitude_max_dynamic_pressure_m,
+    );
+    summary.set(
+        "time_max_dynamic_pressure_s",
+        st.time_max_dynamic_pressure_s,
+    );
+    summary.set("velocity_end_m_s", st.velocity_end_m_s);
+    summary.set("mach_end", st.mach_end);
+    summary.set("duration_s", st.duration_s);
+    summary.set("max_heat_flux_w_m2", st.max_heat_flux_w_m2);
+    summary.set("heat_load_j_m2", st.heat_load_j_m2);
+    Ok(PhaseResult {
+        phase,
+        history: flight.history,
+        summary,
+        end: flight.end,
+        warnings: flight.warnings,
     })
 }

@@ -1,0 +1,680 @@
+//! The integration driver shared by the entry (ENTRY) and stabilisation (STAB) phases: both
+//! integrate the same planar rigid-body equations ([`super::planar`], the paper's eqs 13-15
+//! and 18 corrected) between two altitudes and differ only in settings (pitch damping on or
+//! off, the analytic envelope, the end altitude).
+//!
+//! Along the trajectory the observer records, at every output instant (no allocation in the
+//! right-hand side; the history's capacity is reserved up front):
+//!
+//! - **Energy-based oscillation amplitude** α_a. With the dynamic pressure and Mach frozen at
+//!   their current values, the pitch motion relative to the velocity conserves
+//!   E = ½ J α̇² + P(α), P(α) = −q S l ∫₀^α C_m(α', M) dα'. The amplitude is the turning point:
+//!   the smallest α_a ≥ |α| (on the side α is on) with P(α_a) = E, or 180° when E exceeds the
+//!   potential all the way to 180° (the platform tumbles). Unlike the last peak of |α| it is
+//!   defined at every sample, does not lag by half a period, and for slowly varying q it is the
+//!   adiabatic amplitude the envelope formulas describe. P is integrated with the trapezoid rule
+//!   on 0.5° steps and the crossing solved exactly for C_m linear within the step.
+//! - **Stagnation heat flux** (Sutton & Graves 1971): q̇ = k √(ρ / r_n) V³, k = 1.7415e-4
+//!   kg^½/m for Earth air, r_n the nose radius; the heat load ∫ q̇ dt by the trapezoid rule over
+//!   the output samples.
+//! - **Load factors**: axial C_A q S / (m g0) and lateral G_l = C_N q S / (m g0) (eq 21).
+//! - Optionally the **analytic amplitude envelope** ([`EnvelopeForm`], `physics.md` §4).
+//!
+//! Units: SI inside; the history's angle columns are in degrees, as their names say.
+
+use std::f64::consts::PI;
+
+use crate::aero::{Aerodynamics, PitchDamping};
+use crate::error::SimError;
+use crate::gravity::G0_M_S2;
+use crate::history::History;
+use crate::mission::MissionSpec;
+use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
+use crate::phase::PhaseName;
+use crate::phase::planar::{self, N, PlanarModel, idx};
+use crate::state::{FlightState, wrap_angle};
+
+/// Sutton-Graves constant for Earth air, kg^½/m (q̇ in W/m² with ρ in kg/m³, r_n in m, V in m/s).
+pub const SUTTON_GRAVES_EARTH: f64 = 1.7415e-4;
+
+/// Step of the pitch-potential quadrature used by the energy amplitude, rad (0.5°).
+const POTENTIAL_STEP_RAD: f64 = PI / 360.0;
+
+/// Half-width of the central differences for the aerodynamic slopes at α = 0, rad. The
+/// relative error on a sine law is δ²/6 ≈ 2e-7; a table stays within its first cell.
+const SLOPE_DELTA_RAD: f64 = 1e-3;
+
+/// Whether the pitch-damping moment acts in a phase.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DampingMode {
+    /// The aerodynamic model's C_mq + C_mα̇ (the `[aero]` section).
+    #[default]
+    Aero,
+    /// No damping moment: the paper's ENTRY assumption for 100-50 km (§6: "it is possible to
+    /// ignore the forces and moments caused by the platform rotation").
+    Off,
+}
+
+/// Which analytic amplitude envelope the stabilisation phase writes next to the numerical one.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum EnvelopeForm {
+    /// No envelope column.
+    None,
+    /// Tobak & Allen (1958), corrected eq 20 in ratio form, anchored at the energy amplitude
+    /// α₁ at the phase start and evaluated along the computed trajectory in its WKB form
+    /// α_env = α₁ √(ω₁/ω) exp(−½ ∫ c dt), ω² = |C_mα| q S l / J,
+    /// c = q S C_Lα / (m V) − q S l² (C_mq + C_mα̇) / (J V). On a straight path in an
+    /// exponential atmosphere with constant coefficients this is exactly
+    /// α₁ (ρ₁/ρ)^¼ exp{−S(ρ − ρ₁)/(4 m β sinγ) [C_Lα − C_D − (m l²/J)(C_mq + C_mα̇)]}.
+    #[default]
+    TobakAllen,
+    /// Allen's capture solution from the entry rate θ̇_E (the corrected eq 20, `physics.md`
+    /// §4): α_env = (θ̇_E/V_E) [2π² J / (β² sin²γ_E |C_mα| ρ S l)]^¼
+    /// exp{−S ρ/(4 m β sinγ_E) [C_Lα − C_D − (m l²/J)(C_mq + C_mα̇)]}, with the entry-interface
+    /// speed V_E and path angle γ_E, evaluated at the local density.
+    Allen,
+    /// The paper's eq 20 as printed (parentheses repaired): the constant 4 instead of 2π²,
+    /// the local speed V₀ and local path angle θ instead of the entry values, the normal-force
+    /// slope dC_y/dα instead of the lift slope C_Lα. Reproduces the paper's STAB reading.
+    Paper,
+}
+
+/// Inputs of the analytic envelope, SI.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EnvelopeParams {
+    /// Which form.
+    pub form: EnvelopeForm,
+    /// Atmosphere parameter β = 1/H_s of eq 16 (the paper's γ), 1/m; [`EnvelopeForm::Allen`]
+    /// and [`EnvelopeForm::Paper`] only.
+    pub inverse_scale_height_1_m: f64,
+    /// Pitch rate at the entry interface θ̇_E (the paper's ω_p), rad/s.
+    pub entry_rate_rad_s: f64,
+    /// Speed at the entry interface V_E, m/s ([`EnvelopeForm::Allen`]).
+    pub entry_velocity_m_s: f64,
+    /// sin of the path angle below the horizontal at the entry interface
+    /// ([`EnvelopeForm::Allen`]).
+    pub entry_sin_path: f64,
+}
+
+/// Settings of one run of the shared driver.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct FlightSettings {
+    /// The phase being run (for errors and messages).
+    pub phase: PhaseName,
+    /// The phase ends when the altitude falls through this value, m.
+    pub end_altitude_m: f64,
+    /// Pitch damping on or off.
+    pub damping: DampingMode,
+    /// History sampling interval, s.
+    pub output_interval_s: f64,
+    /// The phase stops (with a warning) after this long, s.
+    pub max_duration_s: f64,
+    /// Sutton-Graves constant, kg^½/m.
+    pub sutton_graves_k: f64,
+    /// The analytic envelope, if any.
+    pub envelope: EnvelopeParams,
+    /// Amplitude below which the oscillation counts as settled, rad.
+    pub settling_threshold_rad: f64,
+}
+
+/// Scalar results of one run, SI (angles in rad, times from the phase start unless named
+/// otherwise).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct FlightStats {
+    pub duration_s: f64,
+    pub amplitude_start_rad: f64,
+    pub amplitude_end_rad: f64,
+    pub envelope_end_rad: f64,
+    pub aoa_end_rad: f64,
+    pub mach_end: f64,
+    pub velocity_end_m_s: f64,
+    pub max_axial_g: f64,
+    pub max_lateral_g: f64,
+    pub max_dynamic_pressure_pa: f64,
+    pub time_max_dynamic_pressure_s: f64,
+    pub altitude_max_dynamic_pressure_m: f64,
+    pub amplitude_at_max_q_rad: f64,
+    pub lateral_g_at_max_q: f64,
+    pub max_heat_flux_w_m2: f64,
+    pub heat_load_j_m2: f64,
+    /// First time α crosses zero nose-forward (cos α > 0), NaN if never.
+    pub time_first_aoa_zero_s: f64,
+    /// Last time the platform was tumbling (amplitude 180°); 0 if never.
+    pub time_capture_s: f64,
+    /// Time after which the amplitude stays below the threshold; NaN if it ends above.
+    pub settling_time_s: f64,
+}
+
+/// What the driver hands back to the phase.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Flight {
+    pub history: History,
+    pub end: FlightState,
+    pub stats: FlightStats,
+    pub warnings: Vec<String>,
+}
+
+/// History columns written by both phases; the envelope column is appended when requested.
+pub(crate) const COLUMNS: [&str; 16] = [
+    "t_s",
+    "altitude_m",
+    "downrange_m",
+    "velocity_m_s",
+    "flight_path_deg",
+    "pitch_deg",
+    "aoa_deg",
+    "aoa_amplitude_deg",
+    "pitch_rate_rad_s",
+    "mach",
+    "dynamic_pressure_pa",
+    "axial_g",
+    "lateral_g",
+    "heat_flux_w_m2",
+    "heat_load_j_m2",
+    "density_kg_m3",
+];
+
+/// Name of the envelope column.
+pub(crate) const ENVELOPE_COLUMN: &str = "envelope_aoa_deg";
+
+/// Sutton-Graves stagnation-point convective heat flux q̇ = k √(ρ / r_n) V³, W/m².
+pub fn sutton_graves_heat_flux_w_m2(
+    k: f64,
+    density_kg_m3: f64,
+    nose_radius_m: f64,
+    speed_m_s: f64,
+) -> f64 {
+    k * (density_kg_m3 / nose_radius_m).sqrt() * speed_m_s.powi(3)
+}
+
+/// Aerodynamic slopes at α = 0 and Mach `mach`, by central differences.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Slopes {
+    /// dC_m/dα (negative when statically stable), 1/rad.
+    pub moment: f64,
+    /// dC_N/dα, 1/rad.
+    pub normal: f64,
+    /// dC_L/dα = C_Nα − C_A0, 1/rad.
+    pub lift: f64,
+    /// C_D at α = 0.
+    pub drag: f64,
+}
+
+pub(crate) fn slopes(aero: &Aerodynamics, mach: f64) -> Slopes {
+    let d = SLOPE_DELTA_RAD;
+    let p = aero.coefficients(d, mach);
+    let m = aero.coefficients(-d, mach);
+    let z = aero.coefficients(0.0, mach);
+    Slopes {
+        moment: (p.moment - m.moment) / (2.0 * d),
+        normal: (p.normal - m.normal) / (2.0 * d),
+        lift: (p.lift(d) - m.lift(-d)) / (2.0 * d),
+        drag: z.drag(0.0),
+    }
+}
+
+/// The energy-based amplitude (see the module docs) at angle of attack `alpha_rad`, rate
+/// `alpha_rate_rad_s`, with q S l = `qsl` (N m; 0 without aerodynamics), Mach `mach`,
+/// pitch inertia `inertia`. Returns a value in [|α|, π].
+pub(crate) fn energy_amplitude_rad(
+    aero: &Aerodynamics,
+    alpha_rad: f64,
+    alpha_rate_rad_s: f64,
+    qsl: f64,
+    mach: f64,
+    inertia: f64,
+) -> f64 {
+    let a0 = alpha_rad.abs().min(PI);
+    let kinetic = 0.5 * inertia * alpha_rate_rad_s * alpha_rate_rad_s;
+    if !(qsl > 0.0) {
+        return if kinetic > 0.0 { PI } else { a0 };
+    }
+    let side = if alpha_rad < 0.0 { -1.0 } else { 1.0 };
+    // restoring coefficient along the side: positive potential slope −side·C_m(side·β)
+    let slope = |b: f64| -side * aero.coefficients(side * b, mach).moment;
+    // potential P(a0)/qsl by the trapezoid rule on n equal sub-steps
+    let n = (a0 / POTENTIAL_STEP_RAD).ceil().max(1.0) as usize;
+    let h0 = a0 / n as f64;
+    let mut p = 0.0;
+    let mut s_prev = slope(0.0);
+    for k in 1..=n {
+        let s = slope(h0 * k as f64);
+        p += 0.5 * h0 * (s_prev + s);
+        s_prev = s;
+    }
+    let energy = kinetic / qsl + p;
+    // march up from a0 until the potential reaches the energy
+    let mut b = a0;
+    while b < PI {
+        let h = POTENTIAL_STEP_RAD.min(PI - b);
+        let s_next = slope(b + h);
+        let rise = 0.5 * h * (s_prev + s_next);
+        if p + rise >= energy {
+            // rise(x) = s_prev x + (s_next − s_prev) x² / (2h) = energy − p on [0, h]
+            let c = energy - p;
+            let a = (s_next - s_prev) / (2.0 * h);
+            let disc = s_prev * s_prev + 4.0 * a * c;
+            let x = if disc >= 0.0 && s_prev + disc.sqrt() > 0.0 {
+                2.0 * c / (s_prev + disc.sqrt())
+            } else {
+                h * c / rise
+            };
+            return (b + x.clamp(0.0, h)).min(PI);
+        }
+        p += rise;
+        s_prev = s_next;
+        b += h;
+    }
+    PI
+}
+
+/// Records one history row per output instant and accumulates the statistics.
+struct Recorder<'a> {
+    model: PlanarModel<'a>,
+    settings: &'a FlightSettings,
+    t0: f64,
+    nose_radius_m: f64,
+    history: History,
+    row: [f64; COLUMNS.len() + 1],
+    with_envelope: bool,
+    stats: FlightStats,
+    last: Option<Sample>,
+    /// Tobak-Allen anchor: (α₁, ω₁) at the first sample.
+    anchor: Option<(f64, f64)>,
+    /// ∫ c dt so far (Tobak-Allen form).
+    damping_integral: f64,
+    /// Last time the amplitude was at or above the settling threshold (and the sample after).
+    above_threshold: Option<(f64, f64, f64, f64)>,
+    ever_above: bool,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Sample {
+    t: f64,
+    alpha: f64,
+    amplitude: f64,
+    heat_flux: f64,
+    c: f64,
+}
+
+impl<'a> Recorder<'a> {
+    fn record(&mut self, t: f64, y: &[f64; N]) {
+        if let Some(last) = self.last {
+            if t <= last.t {
+                return; // the integrator reports the stop event and the end at one instant
+            }
+        }
+        let model = &self.model;
+        let p = model.platform;
+        let aero = model.aero;
+        let d = model.diagnostics(y);
+        let mut dy = [0.0; N];
+        model.derivatives(y, &mut dy);
+        let alpha_rate = model.angle_of_attack_rate_rad_s(y, &dy);
+        let aero_on = y[idx::H] <= aero.activation_altitude_m;
+        let q = if aero_on { d.dynamic_pressure_pa } else { 0.0 };
+        let s_ref = p.reference_area_m2;
+        let l = p.reference_length_m;
+        let j = p.pitch_inertia_kg_m2;
+        let qsl = q * s_ref * l;
+        let amplitude = energy_amplitude_rad(aero, d.alpha_rad, alpha_rate, qsl, d.mach, j);
+        let v = d.airspeed_m_s;
+        let heat_flux = if self.nose_radius_m > 0.0 {
+            sutton_graves_heat_flux_w_m2(
+                self.settings.sutton_graves_k,
+                d.density_kg_m3,
+                self.nose_radius_m,
+                v,
+            )
+        } else {
+            f64::NAN
+        };
+
+        // analytic envelope
+        let env = &self.settings.envelope;
+        let mut c = 0.0;
+        let mut envelope = f64::NAN;
+        if self.with_envelope && aero_on && v > 0.0 {
+            let sl = slopes(aero, d.mach);
+            let damping = aero.damping.value(0.0, d.mach);
+            let c_m_alpha = -sl.moment;
+            let m = p.mass_kg;
+            let rho = d.density_kg_m3;
+            match env.form {
+                EnvelopeForm::None => {}
+                EnvelopeForm::TobakAllen => {
+                    c = q * s_ref / (m * v) * sl.lift - q * s_ref * l * l * damping / (j * v);
+                    let omega = (c_m_alpha * qsl / j).sqrt();
+                    if let Some(last) = self.last {
+                        self.damping_integral += 0.5 * (t - last.t) * (last.c + c);
+                    }
+                    let (a1, w1) = *self.anchor.get_or_insert((amplitude, omega));
+                    envelope = a1 * (w1 / omega).sqrt() * (-0.5 * self.damping_integral).exp();
+                }
+                EnvelopeForm::Allen => {
+                    let beta = env.inverse_scale_height_1_m;
+                    let sg = env.entry_sin_path;
+                    let xi = sl.lift - sl.drag - m * l * l / j * damping;
+                    envelope = env.entry_rate_rad_s / env.entry_velocity_m_s
+                        * (2.0 * PI * PI * j
+                            / (beta * beta * sg * sg * c_m_alpha * rho * s_ref * l))
+                            .powf(0.25)
+                        * (-(s_ref * rho) / (4.0 * m * beta * sg) * xi).exp();
+                }
+                EnvelopeForm::Paper => {
+                    let beta = env.inverse_scale_height_1_m;
+                    let sg = (-d.flight_path_rad).sin();
+                    let xi = sl.normal - sl.drag - m * l * l / j * damping;
+                    envelope = env.entry_rate_rad_s / v
+                        * (4.0 * j / (beta * beta * sg * sg * c_m_alpha * rho * s_ref * l))
+                            .powf(0.25)
+                        * (-(s_ref * rho) / (4.0 * m * beta * sg) * xi).exp();
+                }
+            }
+        }
+
+        let st = &mut self.stats;
+        let first = self.last.is_none();
+        if first {
+            st.amplitude_start_rad = amplitude;
+            st.time_first_aoa_zero_s = f64::NAN;
+        }
+        if let Some(last) = self.last {
+            st.heat_load_j_m2 += 0.5 * (t - last.t) * (last.heat_flux + heat_flux);
+            // first nose-forward zero crossing of α
+            if st.time_first_aoa_zero_s.is_nan()
+                && last.alpha.cos() > 0.0
+                && d.alpha_rad.cos() > 0.0
+                && (last.alpha <= 0.0) != (d.alpha_rad <= 0.0)
+            {
+                let f = last.alpha / (last.alpha - d.alpha_rad);
+                st.time_first_aoa_zero_s = last.t + f * (t - last.t) - self.t0;
+            }
+            if last.amplitude >= PI {
+                st.time_capture_s = t - self.t0;
+            }
+            if last.amplitude >= self.settings.settling_threshold_rad {
+                self.above_threshold = Some((last.t, last.amplitude, t, amplitude));
+            }
+        }
+        if amplitude >= self.settings.settling_threshold_rad {
+            self.ever_above = true;
+        }
+        let axial_g = d.axial_load_g;
+        let lateral_g = d.lateral_load_g;
+        st.max_axial_g = st.max_axial_g.max(axial_g.abs());
+        st.max_lateral_g = st.max_lateral_g.max(lateral_g.abs());
+        if q > st.max_dynamic_pressure_pa || first {
+            st.max_dynamic_pressure_pa = q;
+            st.time_max_dynamic_pressure_s = t - self.t0;
+            st.altitude_max_dynamic_pressure_m = y[idx::H];
+            st.amplitude_at_max_q_rad = amplitude;
+            let side = if d.alpha_rad < 0.0 { -1.0 } else { 1.0 };
+            let c_n = aero.coefficients(side * amplitude, d.mach).normal;
+            st.lateral_g_at_max_q = (c_n * q * s_ref / (p.mass_kg * G0_M_S2)).abs();
+        }
+        if heat_flux > st.max_heat_flux_w_m2 {
+            st.max_heat_flux_w_m2 = heat_flux;
+        }
+        st.amplitude_end_rad = amplitude;
+        st.envelope_end_rad = envelope;
+        st.aoa_end_rad = d.alpha_rad;
+        st.mach_end = d.mach;
+        st.velocity_end_m_s = y[idx::U].hypot(y[idx::W]);
+
+        let r = &mut self.row;
+        r[0] = t;
+        r[1] = y[idx::H];
+        r[2] = y[idx::X];
+        r[3] = st.velocity_end_m_s;
+        r[4] = y[idx::W].atan2(y[idx::U]).to_degrees();
+        r[5] = wrap_angle(y[idx::THETA]).to_degrees();
+        r[6] = d.alpha_rad.to_degrees();
+        r[7] = amplitude.to_degrees();
+        r[8] = y[idx::OMEGA];
+        r[9] = d.mach;
+        r[10] = d.dynamic_pressure_pa;
+        r[11] = axial_g;
+        r[12] = lateral_g;
+        r[13] = heat_flux;
+        r[14] = st.heat_load_j_m2;
+        r[15] = d.density_kg_m3;
+        r[16] = envelope.to_degrees();
+        let n = if self.with_envelope {
+            COLUMNS.len() + 1
+        } else {
+            COLUMNS.len()
+        };
+        self.history.push(&r[..n]);
+        self.last = Some(Sample {
+            t,
+            alpha: d.alpha_rad,
+            amplitude,
+            heat_flux,
+            c,
+        });
+    }
+
+    fn finish(mut self, t_end: f64) -> (History, FlightStats) {
+        let threshold = self.settings.settling_threshold_rad;
+        let st = &mut self.stats;
+        st.duration_s = t_end - self.t0;
+        if !(self.nose_radius_m > 0.0) {
+            st.max_heat_flux_w_m2 = f64::NAN;
+        }
+        st.settling_time_s = if st.amplitude_end_rad >= threshold {
+            f64::NAN
+        } else if !self.ever_above {
+            0.0
+        } else if let Some((t1, a1, t2, a2)) = self.above_threshold {
+            // linear interpolation of the last downward crossing of the threshold
+            let f = if a1 > a2 {
+                (a1 - threshold) / (a1 - a2)
+            } else {
+                0.0
+            };
+            t1 + f.clamp(0.0, 1.0) * (t2 - t1) - self.t0
+        } else {
+            0.0 // above only at the very first sample
+        };
+        (self.history, self.stats)
+    }
+}
+
+/// Integrates the planar equations from `start` until the altitude falls through
+/// `settings.end_altitude_m` (or `max_duration_s` passes), recording the history.
+pub(crate) fn fly(
+    spec: &MissionSpec,
+    settings: &FlightSettings,
+    start: &FlightState,
+) -> Result<Flight, SimError> {
+    let phase = settings.phase;
+    let model_error = |message: String| SimError::Model {
+        phase,
+        time_s: start.time_s,
+        message,
+        state: start.to_string(),
+    };
+    let Some(aero) = spec.aero.as_ref() else {
+        return Err(model_error(format!(
+            "the {phase} phase needs the platform's aerodynamics: add an [aero] section"
+        )));
+    };
+    if start.altitude_m <= settings.end_altitude_m {
+        return Err(model_error(format!(
+            "the start altitude {:.1} m is not above the end altitude {:.1} m",
+            start.altitude_m, settings.end_altitude_m
+        )));
+    }
+    let mut warnings = Vec::new();
+    // one clone per run, so that the damping can be switched off without touching the spec
+    let aero_used = match settings.damping {
+        DampingMode::Aero => aero.clone(),
+        DampingMode::Off => Aerodynamics {
+            damping: PitchDamping::None,
+            ..aero.clone()
+        },
+    };
+    let model = PlanarModel {
+        environment: &spec.environment,
+        platform: &spec.platform,
+        aero: &aero_used,
+        ground_altitude_m: 0.0,
+    };
+    let nose_radius_m = spec.platform.nose_radius_m;
+    if !(nose_radius_m > 0.0) {
+        warnings.push(format!(
+            "platform nose radius is {nose_radius_m} m: the heat flux is not computed"
+        ));
+    }
+    let with_envelope = settings.envelope.form != EnvelopeForm::None;
+    let mut columns: Vec<&str> = COLUMNS.to_vec();
+    if with_envelope {
+        columns.push(ENVELOPE_COLUMN);
+    }
+    // capacity: twice the time to fall at the start's sink rate, plus two minutes of slow
+    // subsonic fall, bounded by the maximum duration
+    let sink = (-start.velocity_m_s * start.flight_path_angle_rad.sin()).max(100.0);
+    let expected_s = (2.0 * (start.altitude_m - settings.end_altitude_m) / sink + 120.0)
+        .min(settings.max_duration_s);
+    let rows = (expected_s / settings.output_interval_s) as usize + 16;
+    let mut recorder = Recorder {
+        model,
+        settings,
+        t0: start.time_s,
+        nose_radius_m,
+        history: History::with_capacity(&columns, rows),
+        row: [0.0; COLUMNS.len() + 1],
+        with_envelope,
+        stats: FlightStats::default(),
+        last: None,
+        anchor: None,
+        damping_integral: 0.0,
+        above_threshold: None,
+        ever_above: false,
+    };
+
+    let end_altitude = settings.end_altitude_m;
+    let altitude_event = move |_t: f64, y: &[f64; N]| y[idx::H] - end_altitude;
+    let events = [Event {
+        name: "end_altitude",
+        function: &altitude_event,
+        direction: Direction::Falling,
+        action: EventAction::Stop,
+    }];
+    let y0 = planar::to_state(start);
+    let t0 = start.time_s;
+    let solution = ode::integrate(
+        |_t, y, dy| model.derivatives(y, dy),
+        t0,
+        y0,
+        t0 + settings.max_duration_s,
+        &events,
+        &spec.integrator,
+        Output::Interval(settings.output_interval_s),
+        |t, y| recorder.record(t, y),
+    )
+    .map_err(|source| SimError::Integration { phase, source })?;
+    if solution.termination == Termination::EndTime {
+        warnings.push(format!(
+            "the {phase} phase stopped after {} s at {:.1} m, above its end altitude {:.1} m",
+            settings.max_duration_s,
+            solution.y[idx::H],
+            end_altitude
+        ));
+    }
+    // make sure the end state is in the history even if the integrator reported nothing there
+    recorder.record(solution.t, &solution.y);
+    let end = planar::from_state(solution.t, &solution.y, start);
+    let (history, stats) = recorder.finish(solution.t);
+    Ok(Flight {
+        history,
+        end,
+        stats,
+        warnings,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aero::{Linear, StaticModel};
+
+    fn linear() -> Aerodynamics {
+        Aerodynamics {
+            model: StaticModel::Linear(Linear {
+                normal_slope_per_rad: 1.25,
+                cp_behind_cg_m: 0.363,
+                reference_length_m: 1.75,
+                axial_vs_mach: vec![(0.0, 0.6)],
+            }),
+            damping: PitchDamping::None,
+            activation_altitude_m: 100e3,
+        }
+    }
+
+    #[test]
+    fn energy_amplitude_is_the_turning_point_of_the_sine_pendulum() {
+        // C_m = −C_mα sin α: P(α) = q S l C_mα (1 − cos α), so the turning point solves
+        // 1 − cos α_a = 1 − cos α + J α̇² / (2 q S l C_mα).
+        let aero = linear();
+        let c_m_alpha = 1.25 * 0.363 / 1.75;
+        let (qsl, j) = (5000.0, 225.0);
+        for (alpha_deg, rate) in [
+            (0.0, 0.3),
+            (3.0, 0.0),
+            (-20.0, 1.0),
+            (45.0, -2.0),
+            (120.0, 0.5),
+            (-170.0, 0.1),
+        ] {
+            let alpha = f64::to_radians(alpha_deg);
+            let a = energy_amplitude_rad(&aero, alpha, rate, qsl, 0.0, j);
+            let cos_a = alpha.cos() - j * rate * rate / (2.0 * qsl * c_m_alpha);
+            let expected = if cos_a <= -1.0 { PI } else { cos_a.acos() };
+            assert!(
+                (a - expected).abs() < 1e-5 * expected.max(1e-2),
+                "α {alpha_deg}°, α̇ {rate}: {a} vs {expected}"
+            );
+        }
+        // energy above the potential at 180°: tumbling
+        let a = energy_amplitude_rad(&aero, 0.0, 10.0, qsl, 0.0, j);
+        assert!((a - PI).abs() < 1e-15);
+        // no air: any rate tumbles, no rate stays put
+        assert!((energy_amplitude_rad(&aero, 0.5, 0.01, 0.0, 0.0, j) - PI).abs() < 1e-15);
+        assert!((energy_amplitude_rad(&aero, 0.5, 0.0, 0.0, 0.0, j) - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn small_amplitude_from_energy_matches_the_harmonic_oscillator() {
+        // amplitude √(α² + α̇²/ω²), ω² = C_mα q S l / J, to second order in α
+        let aero = linear();
+        let c_m_alpha = 1.25 * 0.363 / 1.75;
+        let (qsl, j): (f64, f64) = (2.0e4, 225.0);
+        let w = (c_m_alpha * qsl / j).sqrt();
+        let (alpha, rate) = (0.01, 0.02);
+        let a = energy_amplitude_rad(&aero, alpha, rate, qsl, 0.0, j);
+        let expected = (alpha * alpha + rate * rate / (w * w)).sqrt();
+        assert!((a / expected - 1.0).abs() < 1e-4, "{a} vs {expected}");
+    }
+
+    #[test]
+    fn sutton_graves_heat_flux_scales_as_sqrt_rho_over_rn_times_v_cubed() {
+        // k = 1.7415e-4, ρ = 1e-4 kg/m³, r_n = 1 m, V = 7000 m/s:
+        // 1.7415e-4 · 0.01 · 3.43e11 = 5.973345e5 W/m²
+        let q = sutton_graves_heat_flux_w_m2(SUTTON_GRAVES_EARTH, 1e-4, 1.0, 7000.0);
+        assert!((q - 5.973345e5).abs() < 1e-6 * q);
+        let q2 = sutton_graves_heat_flux_w_m2(SUTTON_GRAVES_EARTH, 4e-4, 4.0, 14000.0);
+        assert!((q2 / q - 8.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn slopes_of_the_linear_law() {
+        let s = slopes(&linear(), 0.0);
+        let c_m_alpha = 1.25 * 0.363 / 1.75;
+        assert!((s.moment + c_m_alpha).abs() < 1e-6);
+        assert!((s.normal - 1.25).abs() < 1e-6);
+        assert!((s.lift - (1.25 - 0.6)).abs() < 1e-6);
+        assert!((s.drag - 0.6).abs() < 1e-12);
+    }
+}
