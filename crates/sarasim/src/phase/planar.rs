@@ -262,11 +262,7 @@ mod tests {
     }
 
     fn exponential() -> AtmosphereModel {
-        AtmosphereModel::Exponential(Exponential {
-            reference_density_kg_m3: 1.966e-3,
-            reference_altitude_m: 45e3,
-            inverse_scale_height_1_m: 1.0 / 7000.0,
-        })
+        AtmosphereModel::Exponential(Exponential::new(1.966e-3, 45e3, 1.0 / 7000.0))
     }
 
     fn platform() -> Platform {
