@@ -309,7 +309,7 @@ fn tobak_allen_envelope_matches_the_numerical_amplitude_within_2_percent() {
     // α(ρ)/α(ρ1) = (ρ1/ρ)^¼ exp{−S(ρ − ρ1)/(4 m β sinγ) [C_Lα − C_D − (m l²/J)(C_mq + C_mα̇)]}
     let (m, cd, damping) = (215.0, 1.0, -0.1);
     let mut spec = spec(m, cd, damping);
-    let (h1, v1, path) = (45e3, 2300.0, -75.0);
+    let (h1, v1, path) = (45e3, 2300.0, -75.0_f64);
     spec.stabilization = Some(StabilizationParams {
         initial: Some(state(h1, v1, path, 5.0, 0.0)),
         end_altitude_m: 20e3,
@@ -328,7 +328,7 @@ fn tobak_allen_envelope_matches_the_numerical_amplitude_within_2_percent() {
         p.reference_length_m,
         p.pitch_inertia_kg_m2,
     );
-    let sin_path = (-path as f64).to_radians().sin();
+    let sin_path = (-path).to_radians().sin();
     let beta = 1.0 / SCALE_HEIGHT_M;
     let xi = (C_N_ALPHA - cd) - cd - m * l * l / j * damping;
     let rho1 = density(h1);

@@ -226,7 +226,7 @@ pub(crate) fn energy_amplitude_rad(
 ) -> f64 {
     let a0 = alpha_rad.abs().min(PI);
     let kinetic = 0.5 * inertia * alpha_rate_rad_s * alpha_rate_rad_s;
-    if !(qsl > 0.0) {
+    if qsl.is_nan() || qsl <= 0.0 {
         return if kinetic > 0.0 { PI } else { a0 };
     }
     let side = if alpha_rad < 0.0 { -1.0 } else { 1.0 };
@@ -459,7 +459,7 @@ impl<'a> Recorder<'a> {
         let threshold = self.settings.settling_threshold_rad;
         let st = &mut self.stats;
         st.duration_s = t_end - self.t0;
-        if !(self.nose_radius_m > 0.0) {
+        if self.nose_radius_m.is_nan() || self.nose_radius_m <= 0.0 {
             st.max_heat_flux_w_m2 = f64::NAN;
         }
         st.settling_time_s = if st.amplitude_end_rad >= threshold {
@@ -522,7 +522,7 @@ pub(crate) fn fly(
         ground_altitude_m: 0.0,
     };
     let nose_radius_m = spec.platform.nose_radius_m;
-    if !(nose_radius_m > 0.0) {
+    if nose_radius_m.is_nan() || nose_radius_m <= 0.0 {
         warnings.push(format!(
             "platform nose radius is {nose_radius_m} m: the heat flux is not computed"
         ));
