@@ -36,13 +36,13 @@ fn fmt(v: Option<f64>, digits: usize) -> String {
 fn run_case(title: &str, extra: &[(&str, &str)]) -> Result<(), String> {
     println!("\n### {title}\n");
     println!(
-        "| α₀ | first α = 0 (s from 96 km) | last tumbling (s) | amplitude at 50 km (°) | \
+        "| α₀ | first α = 0 (s from 96 km) | first swing (°) | last tumbling (s) | amplitude at 50 km (°) | \
          settling < 10° (s from 50 km) | amplitude at 6 km (°) | envelope at 6 km (°) | \
          max G_l (g) | G_l of the amplitude at max q (g) | amplitude at max q (°) | \
          max q (kPa) at (km) | max axial (g) | V at 6 km (m/s) | Mach at 6 km | \
          max q̇ (kW/m²) | heat load (MJ/m²) |"
     );
-    println!("|{}", "---|".repeat(16));
+    println!("|{}", "---|".repeat(17));
     for aoa in ["60", "120", "180"] {
         let mut ov: Vec<(&str, &str)> = vec![("entry.initial_aoa_deg", aoa)];
         ov.extend_from_slice(extra);
@@ -64,8 +64,9 @@ fn run_case(title: &str, extra: &[(&str, &str)]) -> Result<(), String> {
             .unwrap_or(f64::NAN)
             .max(gs("max_axial_g").unwrap_or(f64::NAN));
         println!(
-            "| {aoa}° | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} at {} | {} | {} | {} | {} | {} |",
+            "| {aoa}° | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} at {} | {} | {} | {} | {} | {} |",
             fmt(ge("time_first_aoa_zero_s"), 1),
+            fmt(ge("aoa_first_swing_deg"), 1),
             fmt(ge("time_capture_s"), 1),
             fmt(ge("aoa_amplitude_end_deg"), 1),
             fmt(gs("settling_time_s"), 1),

@@ -293,6 +293,21 @@ fn small_angle_pitch_frequency_is_sqrt_c_m_alpha_q_s_l_over_j() {
         (period / expected - 1.0).abs() < 1e-4,
         "period {period} s vs {expected} s"
     );
+    // released from rest at 0.5°: α first crosses zero after a quarter period, and the first
+    // swing peaks at 0.5° on the other side (sampled: low by at most (ω Δt)²/2 = 6e-4)
+    let first_zero = result
+        .summary
+        .get("time_first_aoa_zero_s")
+        .unwrap_or(f64::NAN);
+    assert!(
+        (first_zero / (expected / 4.0) - 1.0).abs() < 1e-4,
+        "{first_zero}"
+    );
+    let swing = result
+        .summary
+        .get("aoa_first_swing_deg")
+        .unwrap_or(f64::NAN);
+    assert!((swing - 0.5).abs() < 1e-3, "first swing {swing}");
     // the energy amplitude stays at the initial 0.5°
     for a in column(&result.history, "aoa_amplitude_deg") {
         assert!((a - 0.5).abs() < 1e-4, "amplitude {a}");

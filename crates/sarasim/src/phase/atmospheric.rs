@@ -139,6 +139,9 @@ pub(crate) struct FlightStats {
     pub heat_load_j_m2: f64,
     /// First time α crosses zero nose-forward (cos α > 0), NaN if never.
     pub time_first_aoa_zero_s: f64,
+    /// Largest |α| between the first and the second nose-forward zero crossings (the first
+    /// swing of the oscillation), NaN if α never crosses zero.
+    pub first_swing_rad: f64,
     /// Last time the platform was tumbling (amplitude 180°); 0 if never.
     pub time_capture_s: f64,
     /// Time after which the amplitude stays below the threshold; NaN if it ends above.
@@ -286,6 +289,8 @@ struct Recorder<'a> {
     /// Last time the amplitude was at or above the settling threshold (and the sample after).
     above_threshold: Option<(f64, f64, f64, f64)>,
     ever_above: bool,
+    /// The first swing is being measured (between the first two zero crossings).
+    swing_open: bool,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -378,17 +383,23 @@ impl<'a> Recorder<'a> {
         if first {
             st.amplitude_start_rad = amplitude;
             st.time_first_aoa_zero_s = f64::NAN;
+            st.first_swing_rad = f64::NAN;
         }
         if let Some(last) = self.last {
             st.heat_load_j_m2 += 0.5 * (t - last.t) * (last.heat_flux + heat_flux);
-            // first nose-forward zero crossing of α
-            if st.time_first_aoa_zero_s.is_nan()
-                && last.alpha.cos() > 0.0
+            // nose-forward zero crossings of α: the first one, and the first swing after it
+            let crossed = last.alpha.cos() > 0.0
                 && d.alpha_rad.cos() > 0.0
-                && (last.alpha <= 0.0) != (d.alpha_rad <= 0.0)
-            {
+                && (last.alpha <= 0.0) != (d.alpha_rad <= 0.0);
+            if crossed && st.time_first_aoa_zero_s.is_nan() {
                 let f = last.alpha / (last.alpha - d.alpha_rad);
                 st.time_first_aoa_zero_s = last.t + f * (t - last.t) - self.t0;
+                st.first_swing_rad = d.alpha_rad.abs();
+                self.swing_open = true;
+            } else if crossed && self.swing_open {
+                self.swing_open = false;
+            } else if self.swing_open {
+                st.first_swing_rad = st.first_swing_rad.max(d.alpha_rad.abs());
             }
             if last.amplitude >= PI {
                 st.time_capture_s = t - self.t0;
@@ -552,6 +563,7 @@ pub(crate) fn fly(
         damping_integral: 0.0,
         above_threshold: None,
         ever_above: false,
+        swing_open: false,
     };
 
     let end_altitude = settings.end_altitude_m;

@@ -127,6 +127,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     summary.set("aoa_end_deg", st.aoa_end_rad.to_degrees());
     summary.set("aoa_amplitude_end_deg", st.amplitude_end_rad.to_degrees());
     summary.set("time_first_aoa_zero_s", st.time_first_aoa_zero_s);
+    summary.set("aoa_first_swing_deg", st.first_swing_rad.to_degrees());
     summary.set("time_capture_s", st.time_capture_s);
     summary.set("max_axial_g", st.max_axial_g);
     summary.set("max_lateral_g", st.max_lateral_g);
