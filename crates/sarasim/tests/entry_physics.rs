@@ -560,3 +560,56 @@ fn entry_overrides_the_incoming_angle_of_attack_and_keeps_its_rate() {
         Err(sarasim::SimError::NoStartState { .. })
     ));
 }
+
+#[test]
+fn energy_amplitude_is_conserved_through_a_large_swing_at_frozen_dynamic_pressure() {
+    // The nonlinear pendulum C_m = −C_mα sin α released at 120° swings to −120° and back;
+    // with q frozen (1e9 kg flying level) the energy-based amplitude must stay at 120° at every
+    // sample, through the fast passage at α = 0, and the first swing must reach 120°.
+    let mut spec = spec(1e9, 1.0, 0.0);
+    spec.entry = Some(EntryParams {
+        initial: Some(state(40e3, 1000.0, 0.0, 120.0, 0.0)),
+        end_altitude_m: 0.0,
+        max_duration_s: 30.0,
+        damping: DampingMode::Off,
+        ..EntryParams::default()
+    });
+    let result = entry::run(&spec, None).expect("level flight runs");
+    for a in column(&result.history, "aoa_amplitude_deg") {
+        assert!((a - 120.0).abs() < 1e-3, "amplitude {a}");
+    }
+    let swing = result
+        .summary
+        .get("aoa_first_swing_deg")
+        .unwrap_or(f64::NAN);
+    assert!((swing - 120.0).abs() < 0.05, "first swing {swing}");
+}
+
+#[test]
+fn sara_scenario_chains_entry_into_stabilization_from_96_to_6_km() {
+    // The bundled scenario, loaded as the CLI loads it: entry ends at the 50 km event and
+    // stabilisation starts from exactly that state and ends at 6 km.
+    let text = include_str!("../../../scenarios/sara.toml");
+    let scenario = sarasim::scenario::load_str(text, "scenarios/sara.toml", &[])
+        .unwrap_or_else(|e| panic!("sara.toml loads: {e}"));
+    use sarasim::phase::PhaseName;
+    let r = sarasim::mission::run(
+        &scenario.spec,
+        &[PhaseName::Entry, PhaseName::Stabilization],
+    )
+    .unwrap_or_else(|e| panic!("entry + stabilization run: {e}"));
+    let (Some(e), Some(s)) = (r.phase(PhaseName::Entry), r.phase(PhaseName::Stabilization)) else {
+        panic!("both phases ran");
+    };
+    assert!((e.end.altitude_m - 50e3).abs() < 1e-3);
+    assert!((s.end.altitude_m - 6e3).abs() < 1e-3);
+    let last_entry = e.history.last().map(|r| r.to_vec()).unwrap_or_default();
+    let first_stab = s.history.row(0).map(|r| r.to_vec()).unwrap_or_default();
+    // same time, altitude, speed and angle of attack at the boundary
+    for col in ["t_s", "altitude_m", "velocity_m_s", "aoa_deg"] {
+        let i = e.history.column_index(col).unwrap_or(usize::MAX);
+        let j = s.history.column_index(col).unwrap_or(usize::MAX);
+        assert!((last_entry[i] - first_stab[j]).abs() < 1e-9, "{col} jumps");
+    }
+    assert!(e.warnings.is_empty() && s.warnings.is_empty());
+}
