@@ -17,11 +17,13 @@ pub mod aero;
 pub mod check;
 pub mod coast;
 pub mod descent;
+pub mod dispersions;
 pub mod entry;
 pub mod load;
 pub mod load_error;
 pub mod load_path;
 pub mod platform;
+pub mod requirements;
 pub mod restrainer;
 pub mod separation;
 pub mod stabilization;
@@ -79,12 +81,29 @@ pub struct ScenarioFile {
     /// Descent under parachutes (TRAJDIN).
     #[serde(default)]
     pub descent: Option<descent::DescentConfig>,
+    /// Limits the mission is checked against.
+    #[serde(default)]
+    pub requirements: Option<requirements::RequirementsConfig>,
+    /// What a Monte Carlo campaign varies.
+    #[serde(default)]
+    pub dispersions: Option<Vec<dispersions::DispersionConfig>>,
 }
 
 impl ScenarioFile {
     /// Checks every section and converts the scenario to SI, recording every rejected value in
     /// `checks` (the spec returned alongside is then not meant to be run).
     pub fn to_spec(&self, checks: &mut Checks) -> MissionSpec {
+        self.to_spec_with(checks, &aero::no_file_access)
+    }
+
+    /// [`ScenarioFile::to_spec`] for a loader that can read the files a scenario names
+    /// (`[aero.table] file`, `[aero.damping] table`): `read_file(name)` returns the text of
+    /// `name`, resolved relative to the scenario file, or why it cannot.
+    pub fn to_spec_with(
+        &self,
+        checks: &mut Checks,
+        read_file: &dyn Fn(&str) -> Result<String, String>,
+    ) -> MissionSpec {
         let platform = self.platform.to_params("platform", checks);
         let booster = self
             .booster
@@ -106,7 +125,10 @@ impl ScenarioFile {
         MissionSpec {
             environment: self.environment.to_params("environment", checks),
             integrator: self.integrator.to_params("integrator", checks),
-            aero: self.aero.as_ref().map(|c| c.to_params("aero", checks)),
+            aero: self.aero.as_ref().map(|c| {
+                let ctx = aero::AeroContext::from_platform(&platform);
+                c.to_params_with("aero", checks, &ctx, read_file)
+            }),
             separation: self
                 .separation
                 .as_ref()
