@@ -613,3 +613,44 @@ fn sara_scenario_chains_entry_into_stabilization_from_96_to_6_km() {
     }
     assert!(e.warnings.is_empty() && s.warnings.is_empty());
 }
+
+#[test]
+fn leaving_an_error_policy_mach_table_ends_the_phase_with_an_error() {
+    use sarasim::aero::{AeroCoefficients, MachPolicy, Table};
+    // a table valid for Mach 2-10 only: the ballistic fall slows below Mach 2 before 5 km
+    let c = |a: f64, n: f64, m: f64| AeroCoefficients {
+        axial: a,
+        normal: n,
+        moment: m,
+    };
+    let values = [
+        c(1.0, 0.0, 0.0),
+        c(0.0, 1.2, -0.2),
+        c(-1.0, 0.0, 0.0),
+        c(1.0, 0.0, 0.0),
+        c(0.0, 1.2, -0.2),
+        c(-1.0, 0.0, 0.0),
+    ];
+    let table = Table::new(
+        vec![0.0, 90.0, 180.0],
+        vec![2.0, 10.0],
+        &values,
+        MachPolicy::Error,
+    )
+    .unwrap_or_else(|e| panic!("valid table: {e:?}"));
+    let mut spec = spec(215.0, 1.0, 0.0);
+    if let Some(a) = spec.aero.as_mut() {
+        a.model = StaticModel::Table(table);
+    }
+    spec.entry = Some(EntryParams {
+        initial: Some(state(80e3, 2300.0, -75.0, 0.0, 0.0)),
+        end_altitude_m: 5e3,
+        ..EntryParams::default()
+    });
+    match entry::run(&spec, None) {
+        Err(sarasim::SimError::Model { message, .. }) => {
+            assert!(message.contains("Mach"), "{message}");
+        }
+        other => panic!("expected a Mach range error, got {other:?}"),
+    }
+}

@@ -20,11 +20,14 @@
 //! - **Load factors**: axial C_A q S / (m g0) and lateral G_l = C_N q S / (m g0) (eq 21).
 //! - Optionally the **analytic amplitude envelope** ([`EnvelopeForm`], `physics.md` §4).
 //!
+//! Aerodynamic tables with the `error` Mach policy are checked at every output sample; the
+//! first sample outside the table ends the phase with [`SimError::Model`] at that time.
+//!
 //! Units: SI inside; the history's angle columns are in degrees, as their names say.
 
 use std::f64::consts::PI;
 
-use crate::aero::{Aerodynamics, PitchDamping};
+use crate::aero::{Aerodynamics, MachOutOfRange, PitchDamping};
 use crate::error::SimError;
 use crate::gravity::G0_M_S2;
 use crate::history::History;
@@ -291,6 +294,8 @@ struct Recorder<'a> {
     ever_above: bool,
     /// The first swing is being measured (between the first two zero crossings).
     swing_open: bool,
+    /// The first output sample at which a table with the `error` Mach policy was left.
+    mach_error: Option<(f64, MachOutOfRange, [f64; N])>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -317,6 +322,11 @@ impl<'a> Recorder<'a> {
         model.derivatives(y, &mut dy);
         let alpha_rate = model.angle_of_attack_rate_rad_s(y, &dy);
         let aero_on = y[idx::H] <= aero.activation_altitude_m;
+        if aero_on && self.mach_error.is_none() {
+            if let Err(e) = aero.check_mach(d.mach) {
+                self.mach_error = Some((t, e, *y));
+            }
+        }
         let q = if aero_on { d.dynamic_pressure_pa } else { 0.0 };
         let s_ref = p.reference_area_m2;
         let l = p.reference_length_m;
@@ -564,6 +574,7 @@ pub(crate) fn fly(
         above_threshold: None,
         ever_above: false,
         swing_open: false,
+        mach_error: None,
     };
 
     let end_altitude = settings.end_altitude_m;
@@ -597,6 +608,14 @@ pub(crate) fn fly(
     }
     // make sure the end state is in the history even if the integrator reported nothing there
     recorder.record(solution.t, &solution.y);
+    if let Some((t, e, y)) = recorder.mach_error {
+        return Err(SimError::Model {
+            phase,
+            time_s: t,
+            message: e.to_string(),
+            state: planar::from_state(t, &y, start).to_string(),
+        });
+    }
     let end = planar::from_state(solution.t, &solution.y, start);
     let (history, stats) = recorder.finish(solution.t);
     Ok(Flight {
