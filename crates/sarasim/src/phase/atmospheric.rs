@@ -34,7 +34,7 @@ use crate::history::History;
 use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::PhaseName;
-use crate::phase::planar::{self, N, PlanarModel, idx};
+use crate::phase::planar::{self, Loads, N, PlanarModel, idx};
 use crate::state::{FlightState, wrap_angle};
 
 /// Sutton-Graves constant for Earth air, kg^½/m (q̇ in W/m² with ρ in kg/m³, r_n in m, V in m/s).
@@ -319,7 +319,7 @@ impl<'a> Recorder<'a> {
         let aero = model.aero;
         let d = model.diagnostics(y);
         let mut dy = [0.0; N];
-        model.derivatives(y, &mut dy);
+        model.derivatives_from(y, &d, Loads::default(), &mut dy);
         let alpha_rate = model.angle_of_attack_rate_rad_s(y, &dy);
         let aero_on = y[idx::H] <= aero.activation_altitude_m;
         if aero_on && self.mach_error.is_none() {
