@@ -55,3 +55,46 @@ impl Wind {
         [speed * dir.cos(), speed * dir.sin()]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    #[test]
+    fn no_wind_is_still_air() {
+        assert_eq!(Wind::None.velocity_m_s(1000.0), [0.0, 0.0]);
+    }
+
+    #[test]
+    fn constant_wind_resolves_into_downrange_and_crossrange() {
+        let w = Wind::Constant {
+            speed_m_s: 5.0,
+            direction_rad: FRAC_PI_2,
+        };
+        for h in [0.0, 10.0, 6000.0] {
+            let v = w.velocity_m_s(h);
+            assert!(v[0].abs() < 1e-12 && (v[1] - 5.0).abs() < 1e-12);
+        }
+        let w = Wind::Constant {
+            speed_m_s: 2.0,
+            direction_rad: std::f64::consts::PI,
+        };
+        assert!((w.velocity_m_s(100.0)[0] + 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn power_law_gives_reference_speed_at_reference_height_and_hellmann_scaling() {
+        let w = Wind::PowerLaw {
+            reference_speed_m_s: 6.0,
+            reference_height_m: 10.0,
+            exponent: 1.0 / 7.0,
+            direction_rad: 0.0,
+        };
+        assert!((w.velocity_m_s(10.0)[0] - 6.0).abs() < 1e-12);
+        // u(z) = u_ref (z/z_ref)^α: 1280 m = 2^7 · 10 m gives twice the reference speed.
+        assert!((w.velocity_m_s(1280.0)[0] - 12.0).abs() < 1e-12);
+        assert_eq!(w.velocity_m_s(0.0), [0.0, 0.0]);
+        assert_eq!(w.velocity_m_s(-5.0), [0.0, 0.0]);
+    }
+}
