@@ -1,18 +1,1186 @@
-//! The descent phase.
+//! The descent under drag and main parachutes to splashdown (the paper's TRAJDIN, §8, Fig 10).
+//!
+//! Model. The platform is the planar rigid body of the atmospheric phases
+//! ([`crate::phase::planar`], state `[x, h, u, w, θ, ω]`, the paper's eqs 13-15 and 18 with the
+//! typos corrected) with its own aerodynamics (drag included), plus the parachutes, plus a
+//! crossrange point-mass drift `[y, v]` (state components 6 and 7).
+//!
+//! Riser model (massless canopy, quasi-static riser): the canopy of parachute i trails the
+//! attachment point r_i of its riser on the platform, r_i = −d_i b̂ + e_i n̂ (d_i behind the CG
+//! along the axis, e_i along the body normal). Its force acts at r_i along the air-relative
+//! velocity of the attachment point,
+//!   v_a,i = v_cg + ω × r_i − w(h),   ê_i = v_a,i / |v_a,i|,
+//!   F_i = −T_i ê_i,   T_i = ½ ρ |v_a,i|² (C_D S)_i(t),   M_i = r_i × F_i,
+//! so the platform's pitch under the canopy, its pendulum motion and its damping (ω × r tilts
+//! the relative wind at the attachment) come out of the dynamics.
+//!
+//! Added mass (optional, Ludtke/Heinrich form): the canopy air m_a = k ρ V_c (C_D S/(C_D S)₀)^{3/2}
+//! moves with the attachment point along ê; the riser then carries
+//! T_i = D_i + ṁ_a,i |v_a,i| + m_a,i (ê_i · a_att,i), and with the rigid-body acceleration of the
+//! attachment point written in terms of all tensions this is the linear system
+//! T_i + m_a,i Σ_j [ê_i·ê_j/m + c_i c_j/J] T_j = D_i + ṁ_a,i V_a,i + m_a,i A_i,
+//! c_i = (r_i × ê_i)_y, A_i = ê_i·F_ext/m + c_i M_ext/J − ω² ê_i·r_i (F_ext, M_ext the platform's
+//! aerodynamic loads and weight). Tensions are clamped at 0 (a riser cannot push).
+//!
+//! Crossrange (documented approximation): a point mass driven by the same drag law,
+//! (m + Σ m_a) dv/dt = −(D_platform + Σ D_i) (v − w_y)/V_a, V_a the in-plane airspeed; the
+//! crossrange slip is not fed back into the in-plane loads (it is small once v follows w_y).
+//!
+//! Inflation ([`crate::parachute`]): instant, or Knacke's (C_D S)₀ (t/t_f)^j with
+//! t_f = n D₀/V_s at line stretch; an optional reefed stage holds (C_D S)_r until the cutter
+//! time and then inflates to (C_D S)₀ with the filling time at the cutter speed.
+//!
+//! Triggers: each parachute deploys at the first of its conditions (altitude falls to, time
+//! after the phase start, another parachute's deploy/open/release plus a delay, airspeed falls
+//! to, dynamic pressure falls to) and is released the same way. Every trigger, the end of each
+//! inflation stage, the reefing cut and the ground are integrator events with `Stop`: the
+//! configuration changes between integrations, never inside a step.
+//!
+//! Units SI, angles in radians; history columns and summary keys carry their units.
 
+use crate::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
+use crate::atmosphere::Atmosphere;
 use crate::error::SimError;
+use crate::gravity::G0_M_S2;
+use crate::history::{History, Summary};
 use crate::mission::MissionSpec;
-use crate::phase::PhaseResult;
-use crate::state::FlightState;
+use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
+use crate::parachute::{self, AddedMass, Inflation, PflanzInput, Reefing, growth_fraction};
+use crate::phase::planar::{self, Diagnostics, Loads, PlanarModel, idx};
+use crate::phase::{PhaseName, PhaseResult};
+use crate::state::{FlightState, wrap_angle};
+
+/// Most parachutes a descent can carry (fixed-size arrays keep the right-hand side free of
+/// heap allocation).
+pub const MAX_PARACHUTES: usize = 8;
+
+/// Length of the descent state: the planar six plus crossrange position and velocity.
+pub const STATE_LEN: usize = planar::N + 2;
+
+/// Index of the crossrange position, m.
+pub const CROSS: usize = planar::N;
+/// Index of the crossrange velocity, m/s.
+pub const CROSS_V: usize = planar::N + 1;
+
+/// Whether the platform's own aerodynamics acts during the descent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum PlatformAero {
+    /// The mission's aerodynamics (drag, normal force, moment, damping).
+    #[default]
+    On,
+    /// None: the parachutes alone.
+    Off,
+}
+
+/// History sampling.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum HistoryMode {
+    /// A row after every accepted step and at every event.
+    #[default]
+    EveryStep,
+    /// A row every given interval (s) from each segment start, and at every event.
+    Interval(f64),
+    /// No history, summary only.
+    None,
+}
+
+/// Events of a parachute another trigger can follow.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ChuteEvent {
+    /// Deployment (line stretch, start of inflation).
+    Deploy,
+    /// End of inflation.
+    FullOpen,
+    /// Release.
+    Release,
+}
+
+/// "After an event of another parachute, plus a delay".
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AfterEvent {
+    /// Index of the other parachute.
+    pub parachute: usize,
+    /// Which of its events.
+    pub event: ChuteEvent,
+    /// Delay after it, s.
+    pub delay_s: f64,
+}
+
+/// A deployment or release trigger: fires at the first of its conditions that holds
+/// ("whichever first"). All `None` means never.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Trigger {
+    /// When the altitude falls to this, m.
+    pub altitude_m: Option<f64>,
+    /// At this time after the phase start, s.
+    pub time_s: Option<f64>,
+    /// After another parachute's event.
+    pub after: Option<AfterEvent>,
+    /// When the airspeed falls to this, m/s.
+    pub speed_m_s: Option<f64>,
+    /// When the dynamic pressure falls to this, Pa.
+    pub dynamic_pressure_pa: Option<f64>,
+}
+
+impl Trigger {
+    /// A trigger that never fires.
+    pub fn never() -> Self {
+        Self::default()
+    }
+
+    /// True when no condition is set.
+    pub fn is_never(&self) -> bool {
+        self.altitude_m.is_none()
+            && self.time_s.is_none()
+            && self.after.is_none()
+            && self.speed_m_s.is_none()
+            && self.dynamic_pressure_pa.is_none()
+    }
+}
+
+/// Where the riser is attached on the platform.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Attachment {
+    /// Distance behind the CG along the axis, m; `None`: at the base
+    /// (platform length − CG distance from the nose).
+    pub behind_cg_m: Option<f64>,
+    /// Offset along the body normal n̂ (the nose axis turned +90°), m.
+    pub lateral_m: f64,
+}
+
+/// One parachute of the descent, SI.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParachuteSpec {
+    /// Name (summary keys, history columns).
+    pub name: String,
+    /// Steady drag area (C_D S)₀, m².
+    pub drag_area_m2: f64,
+    /// Nominal diameter D₀, m (filling time, default canopy radius).
+    pub nominal_diameter_m: f64,
+    /// Inflation model.
+    pub inflation: Inflation,
+    /// Opening-force coefficient C_x for the Pflanz estimate in the summary.
+    pub opening_force_coefficient: f64,
+    /// Reefed first stage, if any.
+    pub reefing: Option<Reefing>,
+    /// Added mass of the canopy air.
+    pub added_mass: AddedMass,
+    /// Riser attachment.
+    pub attachment: Attachment,
+    /// Deployment trigger.
+    pub deploy: Trigger,
+    /// Release trigger.
+    pub release: Trigger,
+}
 
 /// Parameters of the descent phase, SI units.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct DescentParams {}
+#[derive(Clone, Debug, PartialEq)]
+pub struct DescentParams {
+    /// Start state when the phase runs first.
+    pub initial: Option<FlightState>,
+    /// The parachutes (at most [`MAX_PARACHUTES`]).
+    pub parachutes: Vec<ParachuteSpec>,
+    /// Ground (sea) altitude where the phase ends, m.
+    pub ground_altitude_m: f64,
+    /// Platform aerodynamics on or off.
+    pub platform_aero: PlatformAero,
+    /// |α| below which the platform counts as settled, rad.
+    pub settling_aoa_rad: f64,
+    /// Longest descent before the run fails, s.
+    pub max_duration_s: f64,
+    /// Relative tolerance override.
+    pub rtol: Option<f64>,
+    /// Absolute tolerance override.
+    pub atol: Option<f64>,
+    /// Largest step, s.
+    pub max_step_s: Option<f64>,
+    /// History sampling.
+    pub history: HistoryMode,
+}
+
+impl Default for DescentParams {
+    fn default() -> Self {
+        Self {
+            initial: None,
+            parachutes: Vec::new(),
+            ground_altitude_m: 0.0,
+            platform_aero: PlatformAero::On,
+            settling_aoa_rad: 2f64.to_radians(),
+            max_duration_s: 3600.0,
+            rtol: None,
+            atol: None,
+            max_step_s: None,
+            history: HistoryMode::EveryStep,
+        }
+    }
+}
+
+/// The inflation schedule of an attached parachute, everything the right-hand side needs.
+#[derive(Clone, Copy, Debug, Default)]
+struct Active {
+    /// Attachment along b̂ (negative behind the CG) and n̂, m.
+    r_axial_m: f64,
+    r_normal_m: f64,
+    /// Full drag area (C_D S)₀ and first-stage drag area (reefed or full), m².
+    area0_m2: f64,
+    area1_m2: f64,
+    /// Line stretch time, first-stage filling time, exponent.
+    t_deploy: f64,
+    fill1_s: f64,
+    exponent: f64,
+    /// Reefing cut time (∞ without reefing) and second-stage filling time.
+    t_cut: f64,
+    fill2_s: f64,
+    /// k V_c of the added mass (× ρ gives kg), 0 without.
+    added_volume_m3: f64,
+}
+
+impl Active {
+    /// Drag area (m²) and its rate (m²/s) at time t.
+    fn area(&self, t: f64) -> (f64, f64) {
+        if t < self.t_cut {
+            let f = growth_fraction(t - self.t_deploy, self.fill1_s, self.exponent);
+            let r = parachute::growth_rate_1_s(t - self.t_deploy, self.fill1_s, self.exponent);
+            (self.area1_m2 * f, self.area1_m2 * r)
+        } else {
+            let da = self.area0_m2 - self.area1_m2;
+            let f = growth_fraction(t - self.t_cut, self.fill2_s, self.exponent);
+            let r = parachute::growth_rate_1_s(t - self.t_cut, self.fill2_s, self.exponent);
+            (self.area1_m2 + da * f, da * r)
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Status {
+    Stowed,
+    Attached,
+    Released,
+}
+
+/// Per-run bookkeeping of one parachute.
+#[derive(Clone, Copy, Debug)]
+struct ChuteRun {
+    status: Status,
+    active: Active,
+    /// Absolute time at which an "after" condition of the deploy / release trigger holds.
+    deploy_after_at: Option<f64>,
+    release_after_at: Option<f64>,
+    /// End of the last inflation stage (NaN until known) and whether it was passed.
+    t_full_open: f64,
+    full_open_done: bool,
+    /// Reefing cut processed.
+    cut_done: bool,
+    t_release: f64,
+    deploy_speed_m_s: f64,
+    deploy_altitude_m: f64,
+    deploy_density_kg_m3: f64,
+    peak: Peak,
+}
+
+/// Maximum of a sampled quantity, refined by a parabola through the three samples around each
+/// local maximum (the samples are the integrator's steps).
+#[derive(Clone, Copy, Debug)]
+struct Peak {
+    t: [f64; 3],
+    v: [f64; 3],
+    n: usize,
+    max: f64,
+    t_max: f64,
+}
+
+impl Default for Peak {
+    fn default() -> Self {
+        Self {
+            t: [0.0; 3],
+            v: [0.0; 3],
+            n: 0,
+            max: f64::NEG_INFINITY,
+            t_max: f64::NAN,
+        }
+    }
+}
+
+impl Peak {
+    fn push(&mut self, t: f64, v: f64) {
+        if v > self.max {
+            self.max = v;
+            self.t_max = t;
+        }
+        self.t = [self.t[1], self.t[2], t];
+        self.v = [self.v[1], self.v[2], v];
+        self.n = (self.n + 1).min(3);
+        if self.n == 3 && self.v[1] >= self.v[0] && self.v[1] > self.v[2] {
+            let (t0, t1, t2) = (self.t[0], self.t[1], self.t[2]);
+            let (v0, v1, v2) = (self.v[0], self.v[1], self.v[2]);
+            let d1 = (v1 - v0) / (t1 - t0);
+            let d2 = (v2 - v1) / (t2 - t1);
+            let c = (d2 - d1) / (t2 - t0);
+            if c < 0.0 && t1 > t0 && t2 > t1 {
+                // v(t) = v1 + b (t − t1) + c (t − t1)², b from the two slopes.
+                let b = d1 + c * (t1 - t0);
+                let tv = t1 - b / (2.0 * c);
+                if tv > t0 && tv < t2 {
+                    let vv = v1 + b * (tv - t1) + c * (tv - t1) * (tv - t1);
+                    if vv > self.max {
+                        self.max = vv;
+                        self.t_max = tv;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Forget the samples (not the maximum): a discontinuity follows.
+    fn break_window(&mut self) {
+        self.n = 0;
+    }
+}
+
+/// The attached parachutes during one integration segment (fixed size, copied into the RHS).
+#[derive(Clone, Copy, Debug, Default)]
+struct Segment {
+    n: usize,
+    index: [usize; MAX_PARACHUTES],
+    chutes: [Active; MAX_PARACHUTES],
+    added_mass: bool,
+}
+
+/// Loads and air data at one state.
+#[derive(Clone, Copy, Debug, Default)]
+struct Eval {
+    d: Diagnostics,
+    density: f64,
+    loads: Loads,
+    tension: [f64; MAX_PARACHUTES],
+    drag_area_m2: f64,
+    crossrange_accel: f64,
+    load_g: f64,
+}
+
+/// The descent model: the planar platform plus the parachutes of a segment.
+struct Model<'a> {
+    planar: PlanarModel<'a>,
+    aero_on: bool,
+    mass_kg: f64,
+    inertia_kg_m2: f64,
+}
+
+impl Model<'_> {
+    fn evaluate(&self, t: f64, y: &[f64; STATE_LEN], seg: &Segment) -> Eval {
+        let mut y6 = [0.0; planar::N];
+        y6.copy_from_slice(&y[..planar::N]);
+        let h = y[idx::H];
+        let d = self.planar.diagnostics(&y6);
+        let env = self.planar.environment;
+        let wind = env.wind.velocity_m_s(h - self.planar.ground_altitude_m);
+        let density = if self.aero_on && d.density_kg_m3 > 0.0 {
+            d.density_kg_m3
+        } else if seg.n > 0 {
+            env.atmosphere.density_kg_m3(h)
+        } else {
+            0.0
+        };
+        let (st, ct) = y[idx::THETA].sin_cos();
+        let (u, w, om) = (y[idx::U], y[idx::W], y[idx::OMEGA]);
+        let m = self.mass_kg;
+        let jp = self.inertia_kg_m2;
+        // Platform aerodynamic force in the local frame.
+        let fxa = -d.axial_force_n * ct - d.normal_force_n * st;
+        let fza = -d.axial_force_n * st + d.normal_force_n * ct;
+
+        let mut e = Eval {
+            d,
+            density,
+            ..Eval::default()
+        };
+        let n = seg.n;
+        let mut ex = [0.0; MAX_PARACHUTES];
+        let mut ez = [0.0; MAX_PARACHUTES];
+        let mut cc = [0.0; MAX_PARACHUTES];
+        let mut rhs_b = [0.0; MAX_PARACHUTES];
+        let mut ma = [0.0; MAX_PARACHUTES];
+        let mut drag_sum = 0.0;
+        let mut ma_sum = 0.0;
+        for k in 0..n {
+            let c = &seg.chutes[k];
+            let rx = c.r_axial_m * ct - c.r_normal_m * st;
+            let rz = c.r_axial_m * st + c.r_normal_m * ct;
+            let vax = u - om * rz - wind[0];
+            let vaz = w + om * rx;
+            let va2 = vax * vax + vaz * vaz;
+            let (area, area_rate) = c.area(t);
+            e.drag_area_m2 += area;
+            if va2 <= 1e-18 {
+                continue;
+            }
+            let va = va2.sqrt();
+            ex[k] = vax / va;
+            ez[k] = vaz / va;
+            cc[k] = rx * ez[k] - rz * ex[k];
+            let drag = 0.5 * density * va2 * area;
+            drag_sum += drag;
+            rhs_b[k] = drag;
+            if c.added_volume_m3 > 0.0 && c.area0_m2 > 0.0 {
+                let f = area / c.area0_m2;
+                let full = c.added_volume_m3 * density;
+                ma[k] = full * f * f.sqrt();
+                let ma_rate = full * 1.5 * f.sqrt() * area_rate / c.area0_m2;
+                ma_sum += ma[k];
+                let a_ext = (ex[k] * fxa + ez[k] * (fza - m * env.gravity.accel_m_s2(h))) / m
+                    + cc[k] * d.aero_moment_n_m / jp
+                    - om * om * (ex[k] * rx + ez[k] * rz);
+                rhs_b[k] += ma_rate * va + ma[k] * a_ext;
+            }
+        }
+        let mut tension = rhs_b;
+        if seg.added_mass && ma_sum > 0.0 {
+            // (I + diag(m_a) K) T = b, K_ij = ê_i·ê_j/m + c_i c_j/J; Gaussian elimination with
+            // partial pivoting on the n×n stack matrix.
+            let mut a = [[0.0; MAX_PARACHUTES]; MAX_PARACHUTES];
+            for i in 0..n {
+                for j in 0..n {
+                    let kij = (ex[i] * ex[j] + ez[i] * ez[j]) / m + cc[i] * cc[j] / jp;
+                    a[i][j] = ma[i] * kij + if i == j { 1.0 } else { 0.0 };
+                }
+            }
+            solve_in_place(&mut a, &mut tension, n);
+        }
+        let (mut fx, mut fz, mut mom) = (0.0, 0.0, 0.0);
+        for k in 0..n {
+            let t_k = tension[k].max(0.0);
+            e.tension[k] = t_k;
+            fx -= t_k * ex[k];
+            fz -= t_k * ez[k];
+            mom -= t_k * cc[k];
+        }
+        e.loads = Loads {
+            force_x_n: fx,
+            force_z_n: fz,
+            moment_n_m: mom,
+        };
+        let va = d.airspeed_m_s;
+        if va > 1e-9 {
+            let platform_drag =
+                d.axial_force_n * d.alpha_rad.cos() + d.normal_force_n * d.alpha_rad.sin();
+            e.crossrange_accel =
+                -(platform_drag + drag_sum) * (y[CROSS_V] - wind[1]) / (va * (m + ma_sum));
+        }
+        let (tx, tz) = (fxa + fx, fza + fz);
+        e.load_g = (tx * tx + tz * tz).sqrt() / (m * G0_M_S2);
+        e
+    }
+
+    fn derivatives(&self, t: f64, y: &[f64; STATE_LEN], seg: &Segment, dy: &mut [f64; STATE_LEN]) {
+        let e = self.evaluate(t, y, seg);
+        let mut y6 = [0.0; planar::N];
+        y6.copy_from_slice(&y[..planar::N]);
+        let mut d6 = [0.0; planar::N];
+        self.planar.derivatives_from(&y6, &e.d, e.loads, &mut d6);
+        dy[..planar::N].copy_from_slice(&d6);
+        dy[CROSS] = y[CROSS_V];
+        dy[CROSS_V] = e.crossrange_accel;
+    }
+
+    /// Air-relative speed and angle of attack of the CG, without the aerodynamics.
+    fn air_angles(&self, y: &[f64; STATE_LEN]) -> (f64, f64) {
+        let h = y[idx::H];
+        let wind = self
+            .planar
+            .environment
+            .wind
+            .velocity_m_s(h - self.planar.ground_altitude_m);
+        let ua = y[idx::U] - wind[0];
+        let wa = y[idx::W];
+        let alpha = wrap_angle(y[idx::THETA] - wa.atan2(ua));
+        ((ua * ua + wa * wa).sqrt(), alpha)
+    }
+}
+
+/// Solves A x = b in place (x returned in `b`) for the leading n×n block.
+fn solve_in_place(
+    a: &mut [[f64; MAX_PARACHUTES]; MAX_PARACHUTES],
+    b: &mut [f64; MAX_PARACHUTES],
+    n: usize,
+) {
+    for col in 0..n {
+        let mut p = col;
+        for r in col + 1..n {
+            if a[r][col].abs() > a[p][col].abs() {
+                p = r;
+            }
+        }
+        a.swap(col, p);
+        b.swap(col, p);
+        let piv = a[col][col];
+        if piv.abs() < 1e-300 {
+            continue;
+        }
+        for r in col + 1..n {
+            let f = a[r][col] / piv;
+            for c in col..n {
+                a[r][c] -= f * a[col][c];
+            }
+            b[r] -= f * b[col];
+        }
+    }
+    for col in (0..n).rev() {
+        let mut s = b[col];
+        for c in col + 1..n {
+            s -= a[col][c] * b[c];
+        }
+        let piv = a[col][col];
+        b[col] = if piv.abs() < 1e-300 { 0.0 } else { s / piv };
+    }
+}
+
+/// Tolerances of the trigger checks at an event: a condition counts as met this close.
+const EPS_TIME_S: f64 = 1e-9;
+const EPS_ALTITUDE_M: f64 = 1e-3;
+const EPS_SPEED_M_S: f64 = 1e-6;
+const EPS_Q_REL: f64 = 1e-9;
+
+/// The conditions a trigger can be checked against.
+#[derive(Clone, Copy, Debug)]
+struct Now {
+    t: f64,
+    phase_t: f64,
+    altitude_m: f64,
+    airspeed_m_s: f64,
+    dynamic_pressure_pa: f64,
+}
+
+fn due(tr: &Trigger, after_at: Option<f64>, now: &Now) -> bool {
+    let tol_t = EPS_TIME_S * now.t.abs().max(1.0);
+    tr.time_s.is_some_and(|ts| now.phase_t >= ts - tol_t)
+        || after_at.is_some_and(|ta| now.t >= ta - tol_t)
+        || tr
+            .altitude_m
+            .is_some_and(|h| now.altitude_m <= h + EPS_ALTITUDE_M)
+        || tr
+            .speed_m_s
+            .is_some_and(|v| now.airspeed_m_s <= v + EPS_SPEED_M_S)
+        || tr
+            .dynamic_pressure_pa
+            .is_some_and(|q| now.dynamic_pressure_pa <= q * (1.0 + EPS_Q_REL))
+}
+
+/// History columns before the per-parachute tensions.
+const BASE_COLUMNS: [&str; 16] = [
+    "t_s",
+    "t_phase_s",
+    "altitude_m",
+    "downrange_m",
+    "crossrange_m",
+    "velocity_m_s",
+    "vertical_velocity_m_s",
+    "airspeed_m_s",
+    "flight_path_deg",
+    "aoa_deg",
+    "pitch_deg",
+    "pitch_rate_deg_s",
+    "dynamic_pressure_pa",
+    "load_g",
+    "drag_area_m2",
+    "drift_m",
+];
 
 /// Runs the descent phase from `start` (the previous phase's end state), or from the initial
-/// state of its own parameters when `start` is `None`.
-pub fn run(_spec: &MissionSpec, _start: Option<&FlightState>) -> Result<PhaseResult, SimError> {
-    Err(SimError::NotConfigured {
-        phase: crate::phase::PhaseName::Descent,
+/// state of its own parameters when `start` is `None`. Ends when the altitude reaches the
+/// ground altitude.
+pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResult, SimError> {
+    let phase = PhaseName::Descent;
+    let params = spec
+        .descent
+        .as_ref()
+        .ok_or(SimError::NotConfigured { phase })?;
+    let start = start
+        .copied()
+        .or(params.initial)
+        .ok_or(SimError::NoStartState { phase })?;
+    let model_error = |time_s: f64, message: String, state: &FlightState| SimError::Model {
+        phase,
+        time_s,
+        message,
+        state: state.to_string(),
+    };
+    if params.parachutes.len() > MAX_PARACHUTES {
+        return Err(model_error(
+            start.time_s,
+            format!("at most {MAX_PARACHUTES} parachutes"),
+            &start,
+        ));
+    }
+    if start.altitude_m <= params.ground_altitude_m {
+        return Err(model_error(
+            start.time_s,
+            format!(
+                "start altitude {} m is not above the ground altitude {} m",
+                start.altitude_m, params.ground_altitude_m
+            ),
+            &start,
+        ));
+    }
+    let mut warnings = Vec::new();
+
+    // The platform's aerodynamics, or none (activation altitude −∞ switches it off).
+    let no_aero = Aerodynamics {
+        model: StaticModel::Linear(Linear {
+            normal_slope_per_rad: 0.0,
+            cp_behind_cg_m: 0.0,
+            reference_length_m: 1.0,
+            axial_vs_mach: vec![(0.0, 0.0)],
+        }),
+        damping: PitchDamping::None,
+        activation_altitude_m: f64::NEG_INFINITY,
+    };
+    let aero_on = params.platform_aero == PlatformAero::On && spec.aero.is_some();
+    if params.platform_aero == PlatformAero::On && spec.aero.is_none() {
+        warnings.push(
+            "descent: the scenario has no [aero]; the platform has no aerodynamics".to_string(),
+        );
+    }
+    let aero = if aero_on {
+        spec.aero.as_ref().unwrap_or(&no_aero)
+    } else {
+        &no_aero
+    };
+    let platform = &spec.platform;
+    let model = Model {
+        planar: PlanarModel {
+            environment: &spec.environment,
+            platform,
+            aero,
+            ground_altitude_m: params.ground_altitude_m,
+        },
+        aero_on,
+        mass_kg: platform.mass_kg,
+        inertia_kg_m2: platform.pitch_inertia_kg_m2,
+    };
+
+    let chutes = &params.parachutes;
+    let nc = chutes.len();
+    let main = chutes
+        .iter()
+        .position(|c| c.name == "main")
+        .or(nc.checked_sub(1));
+    let base_behind = (platform.length_m - platform.cg_from_nose_m).max(0.0);
+    let mut runs: Vec<ChuteRun> = chutes
+        .iter()
+        .map(|c| ChuteRun {
+            status: Status::Stowed,
+            active: Active {
+                r_axial_m: -c.attachment.behind_cg_m.unwrap_or(base_behind),
+                r_normal_m: c.attachment.lateral_m,
+                area0_m2: c.drag_area_m2,
+                area1_m2: c.reefing.map_or(c.drag_area_m2, |r| r.drag_area_m2),
+                exponent: c.inflation.exponent(),
+                t_cut: f64::INFINITY,
+                added_volume_m3: match c.added_mass {
+                    AddedMass::None => 0.0,
+                    AddedMass::Coefficient {
+                        coefficient,
+                        volume_m3,
+                    } => coefficient * volume_m3,
+                },
+                ..Active::default()
+            },
+            deploy_after_at: None,
+            release_after_at: None,
+            t_full_open: f64::NAN,
+            full_open_done: false,
+            cut_done: false,
+            t_release: f64::NAN,
+            deploy_speed_m_s: f64::NAN,
+            deploy_altitude_m: f64::NAN,
+            deploy_density_kg_m3: f64::NAN,
+            peak: Peak::default(),
+        })
+        .collect();
+
+    // Integrator settings.
+    let mut options = spec.integrator;
+    if let Some(r) = params.rtol {
+        options.rtol = r;
+    }
+    if let Some(a) = params.atol {
+        options.atol = a;
+    }
+    if let Some(h) = params.max_step_s {
+        options.h_max = options.h_max.min(h);
+    }
+
+    let t0 = start.time_s;
+    let t_end = t0 + params.max_duration_s;
+    let (sg, cg) = start.flight_path_angle_rad.sin_cos();
+    let mut y = [
+        start.downrange_m,
+        start.altitude_m,
+        start.velocity_m_s * cg,
+        start.velocity_m_s * sg,
+        start.pitch_rad,
+        start.pitch_rate_rad_s,
+        start.crossrange_m,
+        0.0,
+    ];
+    let mut t = t0;
+
+    // History.
+    let mut columns: Vec<String> = BASE_COLUMNS.iter().map(|s| s.to_string()).collect();
+    for c in chutes {
+        columns.push(format!("tension_{}_n", c.name));
+    }
+    let ncols = columns.len();
+    let record = params.history != HistoryMode::None;
+    let expected_rows = if record {
+        match params.history {
+            HistoryMode::Interval(dt) if dt > 0.0 => {
+                (params.max_duration_s.min(2000.0) / dt) as usize + 64
+            }
+            _ => 2048,
+        }
+    } else {
+        0
+    };
+    let mut history = History::with_capacity(&columns, expected_rows);
+    let ground = params.ground_altitude_m;
+    let mut max_load = Peak::default();
+    let mut stats = ode::Stats::default();
+    let mut settle_entries: Vec<f64> = Vec::new();
+    let mut segments = 0usize;
+
+    loop {
+        // Fire every trigger that holds now, in cascades (a deploy may release another chute).
+        let (airspeed, _) = model.air_angles(&y);
+        let rho_now = spec.environment.atmosphere.density_kg_m3(y[idx::H]);
+        let now = Now {
+            t,
+            phase_t: t - t0,
+            altitude_m: y[idx::H],
+            airspeed_m_s: airspeed,
+            dynamic_pressure_pa: 0.5 * rho_now * airspeed * airspeed,
+        };
+        let mut discontinuity = segments == 0;
+        loop {
+            let mut fired: Option<(usize, ChuteEvent)> = None;
+            let mut changed = false;
+            for i in 0..nc {
+                let r = &runs[i];
+                let c = &chutes[i];
+                let tol_t = EPS_TIME_S * t.abs().max(1.0);
+                match r.status {
+                    Status::Stowed if due(&c.deploy, r.deploy_after_at, &now) => {
+                        let fill1 = c.inflation.filling_time_s(
+                            c.nominal_diameter_m,
+                            runs[i].active.area1_m2,
+                            airspeed,
+                            rho_now,
+                        );
+                        let r = &mut runs[i];
+                        r.status = Status::Attached;
+                        r.active.t_deploy = t;
+                        r.active.fill1_s = fill1;
+                        r.active.t_cut = c
+                            .reefing
+                            .map_or(f64::INFINITY, |rf| t + rf.cutter_time_s.max(fill1));
+                        r.deploy_speed_m_s =
+                            (y[idx::U].powi(2) + y[idx::W].powi(2) + y[CROSS_V].powi(2)).sqrt();
+                        r.deploy_altitude_m = y[idx::H];
+                        r.deploy_density_kg_m3 = rho_now;
+                        if c.reefing.is_none() {
+                            r.t_full_open = t + fill1;
+                        }
+                        discontinuity |= fill1 <= 0.0 || c.reefing.is_some();
+                        fired = Some((i, ChuteEvent::Deploy));
+                    }
+                    Status::Attached if due(&c.release, r.release_after_at, &now) => {
+                        let r = &mut runs[i];
+                        r.status = Status::Released;
+                        r.t_release = t;
+                        discontinuity = true;
+                        fired = Some((i, ChuteEvent::Release));
+                    }
+                    Status::Attached if !r.cut_done && t >= r.active.t_cut - tol_t => {
+                        let fill2 = c.inflation.filling_time_s(
+                            c.nominal_diameter_m,
+                            c.drag_area_m2,
+                            airspeed,
+                            rho_now,
+                        );
+                        let r = &mut runs[i];
+                        r.cut_done = true;
+                        r.active.t_cut = t;
+                        r.active.fill2_s = fill2;
+                        r.t_full_open = t + fill2;
+                        discontinuity |= fill2 <= 0.0;
+                        changed = true;
+                    }
+                    Status::Attached
+                        if !r.full_open_done
+                            && r.t_full_open.is_finite()
+                            && t >= r.t_full_open - tol_t =>
+                    {
+                        runs[i].full_open_done = true;
+                        fired = Some((i, ChuteEvent::FullOpen));
+                    }
+                    _ => {}
+                }
+                if fired.is_some() || changed {
+                    break;
+                }
+            }
+            let Some((src, ev)) = fired else {
+                if changed {
+                    continue;
+                }
+                break;
+            };
+            for (j, c) in chutes.iter().enumerate() {
+                let follows = |a: &Option<AfterEvent>| {
+                    a.filter(|a| a.parachute == src && a.event == ev)
+                        .map(|a| t + a.delay_s)
+                };
+                if runs[j].deploy_after_at.is_none() {
+                    runs[j].deploy_after_at = follows(&c.deploy.after);
+                }
+                if runs[j].release_after_at.is_none() {
+                    runs[j].release_after_at = follows(&c.release.after);
+                }
+            }
+        }
+        if discontinuity {
+            max_load.break_window();
+            for r in runs.iter_mut() {
+                r.peak.break_window();
+            }
+        }
+
+        // This segment's configuration and events.
+        let mut seg = Segment::default();
+        let mut t_next = f64::INFINITY;
+        let mut alt_next = f64::NEG_INFINITY;
+        let mut speed_next = f64::NEG_INFINITY;
+        let mut q_next = f64::NEG_INFINITY;
+        let mut h_max = options.h_max;
+        let tol_t = EPS_TIME_S * t.abs().max(1.0);
+        let mut pending = |tr: &Trigger, after_at: Option<f64>, t_next: &mut f64| {
+            if let Some(ts) = tr.time_s {
+                *t_next = t_next.min(t0 + ts);
+            }
+            if let Some(ta) = after_at {
+                *t_next = t_next.min(ta);
+            }
+            if let Some(h) = tr.altitude_m {
+                alt_next = alt_next.max(h);
+            }
+            if let Some(v) = tr.speed_m_s {
+                speed_next = speed_next.max(v);
+            }
+            if let Some(q) = tr.dynamic_pressure_pa {
+                q_next = q_next.max(q);
+            }
+        };
+        for (i, r) in runs.iter().enumerate() {
+            match r.status {
+                Status::Stowed => pending(&chutes[i].deploy, r.deploy_after_at, &mut t_next),
+                Status::Attached => {
+                    pending(&chutes[i].release, r.release_after_at, &mut t_next);
+                    let a = &r.active;
+                    for tk in [a.t_deploy + a.fill1_s, a.t_cut, r.t_full_open] {
+                        if tk.is_finite() && tk > t + tol_t {
+                            t_next = t_next.min(tk);
+                        }
+                    }
+                    // Resolve the opening: at least ~20 steps over an inflation stage.
+                    let stage_end = if t < a.t_cut {
+                        a.t_deploy + a.fill1_s
+                    } else {
+                        r.t_full_open
+                    };
+                    let fill = if t < a.t_cut { a.fill1_s } else { a.fill2_s };
+                    if fill > 0.0 && stage_end > t + tol_t {
+                        h_max = h_max.min(fill / 20.0);
+                    }
+                    seg.index[seg.n] = i;
+                    seg.chutes[seg.n] = *a;
+                    seg.added_mass |= a.added_volume_m3 > 0.0;
+                    seg.n += 1;
+                }
+                Status::Released => {}
+            }
+        }
+        let t_next = if t_next > t + tol_t {
+            t_next
+        } else {
+            f64::INFINITY
+        };
+        let main_deployed = main.is_some_and(|m| runs[m].status != Status::Stowed);
+        let settle2 = params.settling_aoa_rad * params.settling_aoa_rad;
+
+        let ground_fn = |_t: f64, y: &[f64; STATE_LEN]| y[idx::H] - ground;
+        let time_fn = |t: f64, _y: &[f64; STATE_LEN]| {
+            if t_next.is_finite() { t - t_next } else { -1.0 }
+        };
+        let alt_fn = |_t: f64, y: &[f64; STATE_LEN]| {
+            if alt_next.is_finite() {
+                y[idx::H] - alt_next
+            } else {
+                1.0
+            }
+        };
+        let speed_fn = |_t: f64, y: &[f64; STATE_LEN]| {
+            if speed_next.is_finite() {
+                model.air_angles(y).0 - speed_next
+            } else {
+                1.0
+            }
+        };
+        let q_fn = |_t: f64, y: &[f64; STATE_LEN]| {
+            if q_next.is_finite() {
+                let v = model.air_angles(y).0;
+                0.5 * spec.environment.atmosphere.density_kg_m3(y[idx::H]) * v * v - q_next
+            } else {
+                1.0
+            }
+        };
+        let settle_fn = |_t: f64, y: &[f64; STATE_LEN]| {
+            if main_deployed {
+                let a = model.air_angles(y).1;
+                a * a - settle2
+            } else {
+                -1.0
+            }
+        };
+        let events = [
+            Event {
+                name: "ground",
+                function: &ground_fn,
+                direction: Direction::Falling,
+                action: EventAction::Stop,
+            },
+            Event {
+                name: "scheduled_time",
+                function: &time_fn,
+                direction: Direction::Rising,
+                action: EventAction::Stop,
+            },
+            Event {
+                name: "trigger_altitude",
+                function: &alt_fn,
+                direction: Direction::Falling,
+                action: EventAction::Stop,
+            },
+            Event {
+                name: "trigger_speed",
+                function: &speed_fn,
+                direction: Direction::Falling,
+                action: EventAction::Stop,
+            },
+            Event {
+                name: "trigger_dynamic_pressure",
+                function: &q_fn,
+                direction: Direction::Falling,
+                action: EventAction::Stop,
+            },
+            Event {
+                name: "aoa_settled",
+                function: &settle_fn,
+                direction: Direction::Falling,
+                action: EventAction::Record,
+            },
+        ];
+        let mut seg_options = options;
+        seg_options.h_max = h_max;
+        let output = match params.history {
+            HistoryMode::Interval(dt) => Output::Interval(dt),
+            _ => Output::EveryStep,
+        };
+        let mut first = true;
+        let seg_ref = &seg;
+        let model_ref = &model;
+        let rhs = |t: f64, y: &[f64; STATE_LEN], dy: &mut [f64; STATE_LEN]| {
+            model_ref.derivatives(t, y, seg_ref, dy);
+        };
+        let observer = |ts: f64, ys: &[f64; STATE_LEN]| {
+            // The first sample of a segment repeats the last of the previous one unless the
+            // configuration jumped there.
+            if std::mem::take(&mut first) && !discontinuity {
+                return;
+            }
+            let e = model_ref.evaluate(ts, ys, seg_ref);
+            max_load.push(ts, e.load_g);
+            for k in 0..seg_ref.n {
+                runs[seg_ref.index[k]].peak.push(ts, e.tension[k]);
+            }
+            if record {
+                let mut row = [0.0; BASE_COLUMNS.len() + MAX_PARACHUTES];
+                let (u, w, v) = (ys[idx::U], ys[idx::W], ys[CROSS_V]);
+                let dx = ys[idx::X] - start.downrange_m;
+                let dyc = ys[CROSS] - start.crossrange_m;
+                row[0] = ts;
+                row[1] = ts - t0;
+                row[2] = ys[idx::H];
+                row[3] = ys[idx::X];
+                row[4] = ys[CROSS];
+                row[5] = (u * u + w * w + v * v).sqrt();
+                row[6] = w;
+                row[7] = e.d.airspeed_m_s;
+                row[8] = w.atan2(u).to_degrees();
+                row[9] = e.d.alpha_rad.to_degrees();
+                row[10] = ys[idx::THETA].to_degrees();
+                row[11] = ys[idx::OMEGA].to_degrees();
+                row[12] = 0.5 * e.density * e.d.airspeed_m_s * e.d.airspeed_m_s;
+                row[13] = e.load_g;
+                row[14] = e.drag_area_m2;
+                row[15] = dx.hypot(dyc);
+                for k in 0..seg_ref.n {
+                    row[BASE_COLUMNS.len() + seg_ref.index[k]] = e.tension[k];
+                }
+                history.push(&row[..ncols]);
+            }
+        };
+        let sol = ode::integrate(rhs, t, y, t_end, &events, &seg_options, output, observer)
+            .map_err(|source| SimError::Integration { phase, source })?;
+        segments += 1;
+        stats.rhs_evaluations += sol.stats.rhs_evaluations;
+        stats.accepted_steps += sol.stats.accepted_steps;
+        stats.rejected_steps += sol.stats.rejected_steps;
+        for hit in &sol.events {
+            if hit.name == "aoa_settled" {
+                settle_entries.push(hit.t);
+            }
+        }
+        t = sol.t;
+        y = sol.y;
+        match sol.termination {
+            Termination::Event { name: "ground", .. } => break,
+            Termination::Event { .. } => {}
+            Termination::EndTime => {
+                let s = planar_end_state(t, &y, &start);
+                return Err(model_error(
+                    t,
+                    format!(
+                        "no splashdown within max_duration_s = {} s",
+                        params.max_duration_s
+                    ),
+                    &s,
+                ));
+            }
+        }
+        if segments > 64 + 8 * nc {
+            let s = planar_end_state(t, &y, &start);
+            return Err(model_error(
+                t,
+                "too many configuration changes (trigger loop?)".into(),
+                &s,
+            ));
+        }
+    }
+
+    // Summary.
+    let end = planar_end_state(t, &y, &start);
+    let mut summary = Summary::new();
+    let speed = |y: &[f64; STATE_LEN]| {
+        (y[idx::U] * y[idx::U] + y[idx::W] * y[idx::W] + y[CROSS_V] * y[CROSS_V]).sqrt()
+    };
+    let main_run = main.map(|m| &runs[m]);
+    let main_deploy_t = main_run
+        .filter(|r| r.status != Status::Stowed)
+        .map_or(f64::NAN, |r| r.active.t_deploy);
+    summary.set(
+        "velocity_at_main_open_m_s",
+        main_run
+            .filter(|r| r.status != Status::Stowed)
+            .map_or(f64::NAN, |r| r.deploy_speed_m_s),
+    );
+    summary.set("time_main_open_s", main_deploy_t - t0);
+    summary.set(
+        "altitude_main_open_m",
+        main_run.map_or(f64::NAN, |r| r.deploy_altitude_m),
+    );
+    summary.set("velocity_splashdown_m_s", speed(&y));
+    summary.set("vertical_velocity_splashdown_m_s", y[idx::W]);
+    summary.set("time_splashdown_s", t - t0);
+    summary.set(
+        "max_load_g",
+        if max_load.max.is_finite() {
+            max_load.max
+        } else {
+            f64::NAN
+        },
+    );
+    let weight = platform.mass_kg * G0_M_S2;
+    for (c, r) in chutes.iter().zip(&runs) {
+        let n = &c.name;
+        let deployed = r.status != Status::Stowed;
+        let nan_if = |v: f64| if deployed { v } else { f64::NAN };
+        summary.set(format!("time_deploy_{n}_s"), nan_if(r.active.t_deploy - t0));
+        summary.set(format!("altitude_deploy_{n}_m"), r.deploy_altitude_m);
+        summary.set(format!("velocity_deploy_{n}_m_s"), r.deploy_speed_m_s);
+        summary.set(format!("filling_time_{n}_s"), nan_if(r.active.fill1_s));
+        let peak = if deployed && r.peak.max.is_finite() {
+            r.peak.max
+        } else {
+            f64::NAN
+        };
+        summary.set(format!("opening_load_{n}_n"), peak);
+        summary.set(format!("opening_load_{n}_g"), peak / weight);
+        let pflanz = match c.inflation {
+            Inflation::Knacke { exponent, .. } if deployed && r.active.fill1_s > 0.0 => {
+                parachute::pflanz(&PflanzInput {
+                    mass_kg: platform.mass_kg,
+                    density_kg_m3: r.deploy_density_kg_m3,
+                    drag_area_m2: r.active.area1_m2,
+                    speed_m_s: r.deploy_speed_m_s,
+                    filling_time_s: r.active.fill1_s,
+                    exponent,
+                    opening_force_coefficient: c.opening_force_coefficient,
+                })
+                .peak_force_n
+            }
+            _ if deployed => parachute::drag_n(
+                r.deploy_density_kg_m3,
+                r.deploy_speed_m_s,
+                r.active.area1_m2,
+            ),
+            _ => f64::NAN,
+        };
+        summary.set(format!("pflanz_load_{n}_n"), pflanz);
+        summary.set(format!("time_release_{n}_s"), r.t_release - t0);
+    }
+    let (_, alpha_end) = model.air_angles(&y);
+    let settling = if !main_deploy_t.is_finite() || alpha_end.abs() >= params.settling_aoa_rad {
+        f64::NAN
+    } else {
+        settle_entries
+            .iter()
+            .rev()
+            .find(|&&te| te >= main_deploy_t)
+            .map_or(0.0, |&te| te - main_deploy_t)
+    };
+    summary.set("aoa_settling_time_s", settling);
+    let dx = y[idx::X] - start.downrange_m;
+    let dyc = y[CROSS] - start.crossrange_m;
+    summary.set("drift_m", dx.hypot(dyc));
+    summary.set("drift_downrange_m", dx);
+    summary.set("drift_crossrange_m", dyc);
+    summary.set("rhs_evaluations", stats.rhs_evaluations as f64);
+
+    Ok(PhaseResult {
+        phase,
+        history,
+        summary,
+        end,
+        warnings,
     })
+}
+
+fn planar_end_state(t: f64, y: &[f64; STATE_LEN], start: &FlightState) -> FlightState {
+    let mut y6 = [0.0; planar::N];
+    y6.copy_from_slice(&y[..planar::N]);
+    FlightState {
+        crossrange_m: y[CROSS],
+        booster: None,
+        ..planar::from_state(t, &y6, start)
+    }
 }

@@ -102,6 +102,34 @@ pub struct PlanarModel<'a> {
 }
 
 impl<'a> PlanarModel<'a> {
+    /// dy/dt at y with the extra `loads`, from diagnostics `d` the caller already computed at
+    /// the same y with [`Self::diagnostics`]: the same result as [`Self::derivatives_with`]
+    /// without evaluating the atmosphere and the aerodynamics a second time (the descent needs
+    /// the diagnostics for its parachute forces; added for it, kept identical to
+    /// `derivatives_with`, with the sign of the u/r term as fixed on the entry branch).
+    pub fn derivatives_from(&self, y: &[f64; N], d: &Diagnostics, loads: Loads, dy: &mut [f64; N]) {
+        let (st, ct) = y[idx::THETA].sin_cos();
+        let fx = -d.axial_force_n * ct - d.normal_force_n * st + loads.force_x_n;
+        let fz = -d.axial_force_n * st + d.normal_force_n * ct + loads.force_z_n;
+        let m = self.platform.mass_kg;
+        let h = y[idx::H];
+        let g = self.environment.gravity.accel_m_s2(h);
+        let (u, w) = (y[idx::U], y[idx::W]);
+        let (x_rate, curv) = match self.environment.shape {
+            EarthShape::Spherical => {
+                let r = self.environment.earth_radius_m + h;
+                (u * self.environment.earth_radius_m / r, 1.0 / r)
+            }
+            EarthShape::Flat => (u, 0.0),
+        };
+        dy[idx::X] = x_rate;
+        dy[idx::H] = w;
+        dy[idx::U] = fx / m - u * w * curv;
+        dy[idx::W] = fz / m - g + u * u * curv;
+        dy[idx::THETA] = y[idx::OMEGA] + u * curv;
+        dy[idx::OMEGA] = (d.aero_moment_n_m + loads.moment_n_m) / self.platform.pitch_inertia_kg_m2;
+    }
+
     /// Air data, angles and aerodynamic loads at state `y`.
     pub fn diagnostics(&self, y: &[f64; N]) -> Diagnostics {
         let h = y[idx::H];
