@@ -848,11 +848,10 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                 }
             }
         }
-        if discontinuity {
-            max_load.break_window();
-            for r in runs.iter_mut() {
-                r.peak.break_window();
-            }
+        // Every segment boundary is a kink or a jump of the loads: no parabola across it.
+        max_load.break_window();
+        for r in runs.iter_mut() {
+            r.peak.break_window();
         }
 
         // This segment's configuration and events.
