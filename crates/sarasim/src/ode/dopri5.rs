@@ -19,11 +19,13 @@
 //! d1 = ‖f0‖, h0 = 0.01 d0/d1 (1e-6 when either is below 1e-5), an explicit Euler step of h0
 //! gives d2 = ‖f1 − f0‖/h0, h1 = (0.01 / max(d1, d2))^(1/5), h = min(100 h0, h1, h_max).
 //!
-//! Dense output: Hairer's continuous extension of DOPRI5 (`contd5`; HNW I §II.6, the
-//! coefficients d_i of Dormand & Prince's 1986 interpolant), a quartic in θ = (t − t_n)/h that
-//! matches y_n, y_{n+1} and both end derivatives. It is of order 4 (local error O(h⁵)) — one
-//! below the step; docs/models.md (Integrator) explains why that is enough for event
-//! location, and the `ode` tests measure it.
+//! Dense output: Hairer's continuous extension of DOPRI5 (`contd5` in `dopri5.f`, after
+//! Shampine 1986, "Some practical Runge-Kutta formulas", Math. Comp. 46, 135-150; HNW I
+//! §II.6), a quartic in θ = (t − t_n)/h that matches y_n, y_{n+1} and both end derivatives
+//! and costs no extra evaluation. It is of order 4 (local error O(h⁵), one power below the
+//! step's O(h⁶)); the tests measure 5.03 for the exponent. docs/models.md (Integrator)
+//! explains why that is enough for event location: at every tolerance the interpolation
+//! error stays far below the accumulated global error.
 //!
 //! A non-finite stage derivative rejects the step and retries with a quarter of it (a trial
 //! step may leave the domain of a model, e.g. a negative altitude); only when that would go
@@ -337,6 +339,12 @@ where
     (100.0 * h0).min(h1).min(options.h_max).min(span)
 }
 
+/// A step below `h_min`, or too small to change t in floating point (Hairer's test
+/// 0.1 |h| ≤ |t| ε).
+fn too_small(h: f64, t: f64, h_min: f64) -> bool {
+    h < h_min || 0.1 * h <= t.abs() * f64::EPSILON
+}
+
 fn check_options(options: &Options) -> Result<(), OdeError> {
     let pos = |v: f64| v > 0.0 && v.is_finite();
     if !pos(options.rtol) {
@@ -469,7 +477,10 @@ where
     };
     let mut t = t0;
     let mut y = y0;
-    let mut facold: f64 = 1e-4;
+    // err_old^(-β) of the last accepted step (err_old floored at 1e-4; 1e-4 at the start).
+    // Kept as a power so each step needs one ln and one or two exp instead of two powf
+    // (which were 30 % of the run time in the oscillator benchmark).
+    let mut err_old_pow_beta: f64 = (-BETA * 1e-4f64.ln()).exp();
     let mut rejected_last = false;
     let mut steps = 0usize;
 
@@ -481,25 +492,26 @@ where
                 state: y.to_vec(),
             });
         }
-        if h < options.h_min || 0.1 * h <= t.abs() * f64::EPSILON {
-            return Err(OdeError::StepSizeUnderflow {
-                t,
-                h,
-                state: y.to_vec(),
-            });
-        }
         let remaining = (t_end - t).abs();
         let (h_step, last) = if remaining <= (1.01 * h).min(options.h_max) {
             (remaining, true)
         } else {
             (h, false)
         };
+        // A last step dictated by t_end may be short; any other step must not underflow.
+        if !last && too_small(h, t, options.h_min) {
+            return Err(OdeError::StepSizeUnderflow {
+                t,
+                h,
+                state: y.to_vec(),
+            });
+        }
         steps += 1;
         let hs = dir * h_step;
         let raw = match raw_step(&mut rhs, t, &y, &k1, hs, &mut stats) {
             Ok(raw) => Some(raw),
             Err(fail) => {
-                if NON_FINITE_SHRINK * h_step < options.h_min {
+                if too_small(NON_FINITE_SHRINK * h_step, t, options.h_min) {
                     return Err(OdeError::NonFiniteDerivative {
                         t: fail.t,
                         state: fail.y.to_vec(),
@@ -522,10 +534,11 @@ where
                 continue;
             }
         };
-        let fac11 = err.powf(ALPHA);
+        let ln_err = err.ln();
+        let fac11 = (ALPHA * ln_err).exp(); // err^α
         if err <= 1.0 {
-            let fac = (fac11 / facold.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-            facold = err.max(1e-4);
+            let fac = (fac11 * err_old_pow_beta / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+            err_old_pow_beta = (-BETA * ln_err.max(1e-4f64.ln())).exp();
             let mut h_new = (h_step / fac).min(options.h_max);
             if rejected_last {
                 h_new = h_new.min(h_step);
