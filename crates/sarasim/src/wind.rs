@@ -63,7 +63,8 @@ mod tests {
 
     #[test]
     fn no_wind_is_still_air() {
-        assert_eq!(Wind::None.velocity_m_s(1000.0), [0.0, 0.0]);
+        let v = Wind::None.velocity_m_s(1000.0);
+        assert!(v[0].abs() < 1e-300 && v[1].abs() < 1e-300);
     }
 
     #[test]
@@ -94,7 +95,9 @@ mod tests {
         assert!((w.velocity_m_s(10.0)[0] - 6.0).abs() < 1e-12);
         // u(z) = u_ref (z/z_ref)^α: 1280 m = 2^7 · 10 m gives twice the reference speed.
         assert!((w.velocity_m_s(1280.0)[0] - 12.0).abs() < 1e-12);
-        assert_eq!(w.velocity_m_s(0.0), [0.0, 0.0]);
-        assert_eq!(w.velocity_m_s(-5.0), [0.0, 0.0]);
+        for h in [0.0, -5.0] {
+            let v = w.velocity_m_s(h);
+            assert!(v[0].abs() < 1e-300 && v[1].abs() < 1e-300, "{v:?}");
+        }
     }
 }

@@ -72,6 +72,19 @@ pub enum PlatformAero {
     Off,
 }
 
+/// How the descent is integrated once the system has settled under fully open canopies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SettledModel {
+    /// The first-order slow manifold (quasi-steady terminal descent with the wind-shear lag)
+    /// while its expansion parameters stay below 1e-2; the full model otherwise. Same physics
+    /// to O(1e-4) or better, far fewer steps (the settled rigid system is stiff for an explicit
+    /// integrator).
+    #[default]
+    QuasiSteady,
+    /// The rigid-body model all the way down.
+    Full,
+}
+
 /// History sampling.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum HistoryMode {
@@ -196,6 +209,8 @@ pub struct DescentParams {
     pub max_step_s: Option<f64>,
     /// History sampling.
     pub history: HistoryMode,
+    /// Model once settled.
+    pub settled_model: SettledModel,
 }
 
 impl Default for DescentParams {
@@ -211,6 +226,7 @@ impl Default for DescentParams {
             atol: None,
             max_step_s: None,
             history: HistoryMode::EveryStep,
+            settled_model: SettledModel::QuasiSteady,
         }
     }
 }
@@ -275,7 +291,6 @@ struct ChuteRun {
     deploy_speed_m_s: f64,
     deploy_altitude_m: f64,
     deploy_density_kg_m3: f64,
-    peak: Peak,
 }
 
 /// Maximum of a sampled quantity, refined by a parabola through the three samples around each
@@ -356,6 +371,16 @@ struct Eval {
     drag_area_m2: f64,
     crossrange_accel: f64,
     load_g: f64,
+    /// Total non-gravitational force on the platform (aerodynamics + risers), N.
+    force_x_n: f64,
+    force_z_n: f64,
+    /// Platform aerodynamic force plus the canopies' drag vectors (no added-mass terms): the
+    /// force of the system's shape, N.
+    shape_force_x_n: f64,
+    shape_force_z_n: f64,
+    /// Canopy drag sum and added-mass sum, N and kg.
+    canopy_drag_n: f64,
+    added_mass_kg: f64,
 }
 
 /// The descent model: the planar platform plus the parachutes of a segment.
@@ -402,6 +427,7 @@ impl Model<'_> {
         let mut ma = [0.0; MAX_PARACHUTES];
         let mut drag_sum = 0.0;
         let mut ma_sum = 0.0;
+        let (mut sfx, mut sfz) = (fxa, fza);
         for k in 0..n {
             let c = &seg.chutes[k];
             let rx = c.r_axial_m * ct - c.r_normal_m * st;
@@ -420,6 +446,8 @@ impl Model<'_> {
             cc[k] = rx * ez[k] - rz * ex[k];
             let drag = 0.5 * density * va2 * area;
             drag_sum += drag;
+            sfx -= drag * ex[k];
+            sfz -= drag * ez[k];
             rhs_b[k] = drag;
             if c.added_volume_m3 > 0.0 && c.area0_m2 > 0.0 {
                 let f = area / c.area0_m2;
@@ -461,13 +489,19 @@ impl Model<'_> {
         };
         let va = d.airspeed_m_s;
         if va > 1e-9 {
-            let platform_drag =
-                d.axial_force_n * d.alpha_rad.cos() + d.normal_force_n * d.alpha_rad.sin();
+            // Platform drag = −F_aero · v̂_a (no trigonometry needed).
+            let platform_drag = -(fxa * (u - wind[0]) + fza * w) / va;
             e.crossrange_accel =
                 -(platform_drag + drag_sum) * (y[CROSS_V] - wind[1]) / (va * (m + ma_sum));
         }
         let (tx, tz) = (fxa + fx, fza + fz);
         e.load_g = (tx * tx + tz * tz).sqrt() / (m * G0_M_S2);
+        e.force_x_n = tx;
+        e.force_z_n = tz;
+        e.shape_force_x_n = sfx;
+        e.shape_force_z_n = sfz;
+        e.canopy_drag_n = drag_sum;
+        e.added_mass_kg = ma_sum;
         e
     }
 
@@ -516,10 +550,11 @@ fn solve_in_place(
         if piv.abs() < 1e-300 {
             continue;
         }
+        let pivot_row = a[col];
         for r in col + 1..n {
             let f = a[r][col] / piv;
-            for c in col..n {
-                a[r][c] -= f * a[col][c];
+            for (x, p) in a[r][col..n].iter_mut().zip(&pivot_row[col..n]) {
+                *x -= f * p;
             }
             b[r] -= f * b[col];
         }
@@ -539,6 +574,17 @@ const EPS_TIME_S: f64 = 1e-9;
 const EPS_ALTITUDE_M: f64 = 1e-3;
 const EPS_SPEED_M_S: f64 = 1e-6;
 const EPS_Q_REL: f64 = 1e-9;
+
+/// Settling tolerance κ for the switch to the quasi-steady model: velocities within κ V of the
+/// slow manifold, |ω| V/g and |α − α_eq| below κ. κ = 100 rtol clamped to these bounds: the
+/// integrator's own noise is ~rtol, and what the switch drops (the rest of a decaying
+/// transient) stays below the integration error's effect on the outputs.
+const SETTLE_TOLERANCE_MIN: f64 = 1e-5;
+const SETTLE_TOLERANCE_MAX: f64 = 1e-3;
+/// Validity bound of the first-order quasi-steady model: the expansion parameters (the
+/// density-gradient correction ε and the wind-shear tilt) must stay below this; the neglected
+/// terms are of its square (≤ 1e-4).
+const QUASI_STEADY_LIMIT: f64 = 1e-2;
 
 /// The conditions a trigger can be checked against.
 #[derive(Clone, Copy, Debug)]
@@ -565,8 +611,214 @@ fn due(tr: &Trigger, after_at: Option<f64>, now: &Now) -> bool {
             .is_some_and(|q| now.dynamic_pressure_pa <= q * (1.0 + EPS_Q_REL))
 }
 
+/// The settled system's shape, learned from the full state when the quasi-steady model takes
+/// over and frozen while it runs.
+#[derive(Clone, Copy, Debug, Default)]
+struct Shape {
+    /// |F| / q: aerodynamic plus canopy force per dynamic pressure, m².
+    force_area_m2: f64,
+    /// Angle from the direction of −F to the air-relative velocity (0 for a symmetric
+    /// system), rad.
+    psi_rad: f64,
+    /// Angle of attack, rad.
+    alpha_rad: f64,
+    /// Σ k V_c of the attached canopies (× ρ: their added mass), m³.
+    added_volume_m3: f64,
+}
+
+/// The first-order slow manifold at one altitude.
+#[derive(Clone, Copy, Debug, Default)]
+struct Slow {
+    u: f64,
+    w: f64,
+    v: f64,
+    theta: f64,
+    /// Largest expansion parameter (see [`QUASI_STEADY_LIMIT`]).
+    metric: f64,
+}
+
+impl Model<'_> {
+    /// The state with the air-relative velocity straight down at `speed`, attitude α and no
+    /// rotation, at the position of `y`.
+    fn hanging_state(&self, y: &[f64; STATE_LEN], speed: f64, alpha: f64) -> [f64; STATE_LEN] {
+        let wind = self
+            .planar
+            .environment
+            .wind
+            .velocity_m_s(y[idx::H] - self.planar.ground_altitude_m);
+        let gamma = -std::f64::consts::FRAC_PI_2;
+        [
+            y[idx::X],
+            y[idx::H],
+            wind[0],
+            -speed,
+            gamma + alpha,
+            0.0,
+            y[CROSS],
+            wind[1],
+        ]
+    }
+
+    /// Equilibrium angle of attack of the hanging system (total moment zero without
+    /// rotation), by Newton's method from `alpha0`: 0 for a symmetric system.
+    fn equilibrium_alpha(
+        &self,
+        t: f64,
+        y: &[f64; STATE_LEN],
+        seg: &Segment,
+        speed: f64,
+        alpha0: f64,
+    ) -> f64 {
+        let moment = |a: f64| {
+            let e = self.evaluate(t, &self.hanging_state(y, speed, a), seg);
+            e.d.aero_moment_n_m + e.loads.moment_n_m
+        };
+        let mut a = alpha0;
+        for _ in 0..8 {
+            let m0 = moment(a);
+            let da = 1e-6;
+            let slope = (moment(a + da) - m0) / da;
+            if slope == 0.0 || !slope.is_finite() {
+                break;
+            }
+            let step = m0 / slope;
+            a -= step.clamp(-0.2, 0.2);
+            if step.abs() < 1e-12 {
+                break;
+            }
+        }
+        a
+    }
+
+    /// The shape of the settled system at the state `y` (angle of attack from the moment
+    /// balance, force area and direction from the shape force there).
+    fn learn_shape(&self, t: f64, y: &[f64; STATE_LEN], seg: &Segment, alpha0: f64) -> Shape {
+        let speed = self.air_angles(y).0.max(1e-6);
+        let alpha = self.equilibrium_alpha(t, y, seg, speed, alpha0);
+        let e = self.evaluate(t, &self.hanging_state(y, speed, alpha), seg);
+        let q = 0.5 * e.density * speed * speed;
+        let f = e.shape_force_x_n.hypot(e.shape_force_z_n);
+        let neg_f = (-e.shape_force_z_n).atan2(-e.shape_force_x_n);
+        Shape {
+            force_area_m2: if q > 0.0 { f / q } else { 0.0 },
+            psi_rad: wrap_angle(e.d.flight_path_rad - neg_f),
+            alpha_rad: alpha,
+            added_volume_m3: seg.chutes[..seg.n].iter().map(|c| c.added_volume_m3).sum(),
+        }
+    }
+
+    /// The slow manifold at altitude `h` for `shape` (docs/models.md, Descent: quasi-steady
+    /// model): air-relative speed V = V_t (1 + ε), V_t = √(2 m g/(ρ A)),
+    /// ε = (m + m_a)/m · V_t² (d ln V_t/dh)/(2g); the force tilts from the vertical by the slow
+    /// horizontal acceleration a = (dw/dh) ḣ; crossrange v = w_y − (m + m_a) a_y V / D.
+    fn slow(&self, h: f64, shape: &Shape) -> Slow {
+        let env = self.planar.environment;
+        let ground = self.planar.ground_altitude_m;
+        let m = self.mass_kg;
+        let rho = env.atmosphere.density_kg_m3(h);
+        let (rho_p, rho_m) = (
+            env.atmosphere.density_kg_m3(h + 1.0),
+            env.atmosphere.density_kg_m3(h - 1.0),
+        );
+        let g = env.gravity.accel_m_s2(h);
+        let (g_p, g_m) = (
+            env.gravity.accel_m_s2(h + 1.0),
+            env.gravity.accel_m_s2(h - 1.0),
+        );
+        if rho <= 0.0 || shape.force_area_m2 <= 0.0 {
+            return Slow {
+                metric: f64::INFINITY,
+                ..Slow::default()
+            };
+        }
+        let m_eff = m + shape.added_volume_m3 * rho;
+        let vt = (2.0 * m * g / (rho * shape.force_area_m2)).sqrt();
+        let dln_vt = 0.25 * ((g_p / g_m).ln() - (rho_p / rho_m).ln());
+        let eps = m_eff / m * vt * vt * dln_vt / (2.0 * g);
+        let v = vt * (1.0 + eps);
+        let w0 = env.wind.velocity_m_s(h - ground);
+        let wp = env.wind.velocity_m_s(h + 1.0 - ground);
+        let wm = env.wind.velocity_m_s(h - 1.0 - ground);
+        let shear = |k: usize| {
+            let d1 = 0.5 * (wp[k] - wm[k]);
+            let d2 = wp[k] - 2.0 * w0[k] + wm[k];
+            (d1, d2)
+        };
+        let (dwx, d2wx) = shear(0);
+        let (dwy, d2wy) = shear(1);
+        // First pass: ḣ ≈ −V cos ψ-ish; the slow horizontal accelerations.
+        let w_est = -v;
+        let (ax, ay) = (dwx * w_est, dwy * w_est);
+        let gamma = (-g).atan2(-ax) + shape.psi_rad;
+        let (sg, cg) = gamma.sin_cos();
+        let drag = m * g * shape.psi_rad.cos();
+        let dv = if drag > 0.0 {
+            -m_eff * ay * v / drag
+        } else {
+            0.0
+        };
+        let second = |d1: f64, d2: f64| {
+            if d1 != 0.0 {
+                v * v * d2.abs() / (g * d1.abs())
+            } else {
+                0.0
+            }
+        };
+        let metric = eps
+            .abs()
+            .max(ax.abs() / g * (1.0 + second(dwx, d2wx)))
+            .max(ay.abs() / g * (m_eff / m) * (1.0 + second(dwy, d2wy)));
+        Slow {
+            u: w0[0] + v * cg,
+            w: v * sg,
+            v: w0[1] + dv,
+            theta: gamma + shape.alpha_rad,
+            metric,
+        }
+    }
+
+    /// The full state on the slow manifold at z = [x, h, y].
+    fn reconstruct(&self, z: &[f64; 3], shape: &Shape) -> [f64; STATE_LEN] {
+        let s = self.slow(z[1], shape);
+        [z[0], z[1], s.u, s.w, s.theta, 0.0, z[2], s.v]
+    }
+
+    /// How far the full state is from settled on the slow manifold of `shape`, in units of
+    /// the settling tolerance `kappa` (< 1: settled): velocities, rotation and angle of attack.
+    fn settle_metric(&self, y: &[f64; STATE_LEN], shape: &Shape, kappa: f64) -> f64 {
+        let (v, alpha) = self.air_angles(y);
+        let v = v.max(1e-9);
+        let g = self.planar.environment.gravity.accel_m_s2(y[idx::H]);
+        let attitude = (y[idx::OMEGA].abs() * v / g).max(wrap_angle(alpha - shape.alpha_rad).abs());
+        if attitude > kappa {
+            // Still swinging: skip the (costlier) slow-manifold velocities.
+            return attitude / kappa;
+        }
+        let s = self.slow(y[idx::H], shape);
+        let dv = (y[idx::U] - s.u)
+            .abs()
+            .max((y[idx::W] - s.w).abs())
+            .max((y[CROSS_V] - s.v).abs());
+        (dv / v).max(attitude) / kappa
+    }
+
+    /// dz/dt of the quasi-steady model, z = [x, h, y].
+    fn slow_derivatives(&self, z: &[f64; 3], shape: &Shape, dz: &mut [f64; 3]) {
+        let s = self.slow(z[1], shape);
+        let env = self.planar.environment;
+        dz[0] = match env.shape {
+            crate::gravity::EarthShape::Spherical => {
+                s.u * env.earth_radius_m / (env.earth_radius_m + z[1])
+            }
+            crate::gravity::EarthShape::Flat => s.u,
+        };
+        dz[1] = s.w;
+        dz[2] = s.v;
+    }
+}
+
 /// History columns before the per-parachute tensions.
-const BASE_COLUMNS: [&str; 16] = [
+const BASE_COLUMNS: [&str; 17] = [
     "t_s",
     "t_phase_s",
     "altitude_m",
@@ -583,7 +835,72 @@ const BASE_COLUMNS: [&str; 16] = [
     "load_g",
     "drag_area_m2",
     "drift_m",
+    "quasi_steady",
 ];
+
+/// History rows and running maxima.
+struct Recorder {
+    record: bool,
+    history: History,
+    ncols: usize,
+    max_load: Peak,
+    peaks: [Peak; MAX_PARACHUTES],
+    t0: f64,
+    x0: f64,
+    y0: f64,
+}
+
+impl Recorder {
+    fn break_windows(&mut self) {
+        self.max_load.break_window();
+        for p in self.peaks.iter_mut() {
+            p.break_window();
+        }
+    }
+
+    fn sample(&mut self, ts: f64, ys: &[f64; STATE_LEN], e: &Eval, seg: &Segment, quasi: bool) {
+        self.max_load.push(ts, e.load_g);
+        for k in 0..seg.n {
+            self.peaks[seg.index[k]].push(ts, e.tension[k]);
+        }
+        if !self.record {
+            return;
+        }
+        let mut row = [0.0; BASE_COLUMNS.len() + MAX_PARACHUTES];
+        let (u, w, v) = (ys[idx::U], ys[idx::W], ys[CROSS_V]);
+        let dx = ys[idx::X] - self.x0;
+        let dyc = ys[CROSS] - self.y0;
+        let va = e.d.airspeed_m_s;
+        row[0] = ts;
+        row[1] = ts - self.t0;
+        row[2] = ys[idx::H];
+        row[3] = ys[idx::X];
+        row[4] = ys[CROSS];
+        row[5] = (u * u + w * w + v * v).sqrt();
+        row[6] = w;
+        row[7] = va;
+        row[8] = w.atan2(u).to_degrees();
+        row[9] = e.d.alpha_rad.to_degrees();
+        row[10] = ys[idx::THETA].to_degrees();
+        row[11] = ys[idx::OMEGA].to_degrees();
+        row[12] = 0.5 * e.density * va * va;
+        row[13] = e.load_g;
+        row[14] = e.drag_area_m2;
+        row[15] = (dx * dx + dyc * dyc).sqrt();
+        row[16] = if quasi { 1.0 } else { 0.0 };
+        for k in 0..seg.n {
+            row[BASE_COLUMNS.len() + seg.index[k]] = e.tension[k];
+        }
+        self.history.push(&row[..self.ncols]);
+    }
+}
+
+/// Which model integrates the current segment.
+#[derive(Clone, Copy, Debug)]
+enum Mode {
+    Full,
+    QuasiSteady(Shape),
+}
 
 /// Runs the descent phase from `start` (the previous phase's end state), or from the initial
 /// state of its own parameters when `start` is `None`. Ends when the altitude reaches the
@@ -694,7 +1011,6 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
             deploy_speed_m_s: f64::NAN,
             deploy_altitude_m: f64::NAN,
             deploy_density_kg_m3: f64::NAN,
-            peak: Peak::default(),
         })
         .collect();
 
@@ -730,24 +1046,35 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     for c in chutes {
         columns.push(format!("tension_{}_n", c.name));
     }
-    let ncols = columns.len();
     let record = params.history != HistoryMode::None;
     let expected_rows = if record {
         match params.history {
             HistoryMode::Interval(dt) if dt > 0.0 => {
                 (params.max_duration_s.min(2000.0) / dt) as usize + 64
             }
-            _ => 2048,
+            _ => 1024,
         }
     } else {
         0
     };
-    let mut history = History::with_capacity(&columns, expected_rows);
+    let mut rec = Recorder {
+        record,
+        ncols: columns.len(),
+        history: History::with_capacity(&columns, expected_rows),
+        max_load: Peak::default(),
+        peaks: [Peak::default(); MAX_PARACHUTES],
+        t0,
+        x0: start.downrange_m,
+        y0: start.crossrange_m,
+    };
     let ground = params.ground_altitude_m;
-    let mut max_load = Peak::default();
     let mut stats = ode::Stats::default();
     let mut settle_entries: Vec<f64> = Vec::new();
     let mut segments = 0usize;
+    let mut mode = Mode::Full;
+    let mut quasi_time_s = 0.0;
+    let settle2 = params.settling_aoa_rad * params.settling_aoa_rad;
+    let kappa = (100.0 * options.rtol).clamp(SETTLE_TOLERANCE_MIN, SETTLE_TOLERANCE_MAX);
 
     loop {
         // Fire every trigger that holds now, in cascades (a deploy may release another chute).
@@ -761,6 +1088,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
             dynamic_pressure_pa: 0.5 * rho_now * airspeed * airspeed,
         };
         let mut discontinuity = segments == 0;
+        let mut configuration_changed = false;
         loop {
             let mut fired: Option<(usize, ChuteEvent)> = None;
             let mut changed = false;
@@ -829,6 +1157,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                     break;
                 }
             }
+            configuration_changed |= fired.is_some() || changed;
             let Some((src, ev)) = fired else {
                 if changed {
                     continue;
@@ -848,11 +1177,12 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                 }
             }
         }
-        // Every segment boundary is a kink or a jump of the loads: no parabola across it.
-        max_load.break_window();
-        for r in runs.iter_mut() {
-            r.peak.break_window();
+        if configuration_changed {
+            // A new configuration is integrated by the full model.
+            mode = Mode::Full;
         }
+        // Every segment boundary is a kink or a jump of the loads: no parabola across it.
+        rec.break_windows();
 
         // This segment's configuration and events.
         let mut seg = Segment::default();
@@ -861,6 +1191,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         let mut speed_next = f64::NEG_INFINITY;
         let mut q_next = f64::NEG_INFINITY;
         let mut h_max = options.h_max;
+        let mut all_open = true;
         let tol_t = EPS_TIME_S * t.abs().max(1.0);
         let mut pending = |tr: &Trigger, after_at: Option<f64>, t_next: &mut f64| {
             if let Some(ts) = tr.time_s {
@@ -900,6 +1231,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                     if fill > 0.0 && stage_end > t + tol_t {
                         h_max = h_max.min(fill / 20.0);
                     }
+                    all_open &= r.full_open_done;
                     seg.index[seg.n] = i;
                     seg.chutes[seg.n] = *a;
                     seg.added_mass |= a.added_volume_m3 > 0.0;
@@ -913,145 +1245,236 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         } else {
             f64::INFINITY
         };
-        let main_deployed = main.is_some_and(|m| runs[m].status != Status::Stowed);
-        let settle2 = params.settling_aoa_rad * params.settling_aoa_rad;
-
-        let ground_fn = |_t: f64, y: &[f64; STATE_LEN]| y[idx::H] - ground;
-        let time_fn = |t: f64, _y: &[f64; STATE_LEN]| {
-            if t_next.is_finite() { t - t_next } else { -1.0 }
+        let may_settle = params.settled_model == SettledModel::QuasiSteady && seg.n > 0 && all_open;
+        if !may_settle {
+            mode = Mode::Full;
+        }
+        // The settled shape of this configuration (force area, equilibrium α), for the settle
+        // check; recomputed at the switch altitude when the quasi-steady model takes over.
+        let seg_shape = if may_settle && matches!(mode, Mode::Full) {
+            let alpha0 = model.air_angles(&y).1;
+            Some(model.learn_shape(t, &y, &seg, alpha0))
+        } else {
+            None
         };
-        let alt_fn = |_t: f64, y: &[f64; STATE_LEN]| {
-            if alt_next.is_finite() {
-                y[idx::H] - alt_next
-            } else {
-                1.0
-            }
-        };
-        let speed_fn = |_t: f64, y: &[f64; STATE_LEN]| {
-            if speed_next.is_finite() {
-                model.air_angles(y).0 - speed_next
-            } else {
-                1.0
-            }
-        };
-        let q_fn = |_t: f64, y: &[f64; STATE_LEN]| {
-            if q_next.is_finite() {
-                let v = model.air_angles(y).0;
-                0.5 * spec.environment.atmosphere.density_kg_m3(y[idx::H]) * v * v - q_next
-            } else {
-                1.0
-            }
-        };
-        let settle_fn = |_t: f64, y: &[f64; STATE_LEN]| {
-            if main_deployed {
-                let a = model.air_angles(y).1;
-                a * a - settle2
-            } else {
-                -1.0
-            }
-        };
-        let events = [
-            Event {
-                name: "ground",
-                function: &ground_fn,
-                direction: Direction::Falling,
-                action: EventAction::Stop,
-            },
-            Event {
-                name: "scheduled_time",
-                function: &time_fn,
-                direction: Direction::Rising,
-                action: EventAction::Stop,
-            },
-            Event {
-                name: "trigger_altitude",
-                function: &alt_fn,
-                direction: Direction::Falling,
-                action: EventAction::Stop,
-            },
-            Event {
-                name: "trigger_speed",
-                function: &speed_fn,
-                direction: Direction::Falling,
-                action: EventAction::Stop,
-            },
-            Event {
-                name: "trigger_dynamic_pressure",
-                function: &q_fn,
-                direction: Direction::Falling,
-                action: EventAction::Stop,
-            },
-            Event {
-                name: "aoa_settled",
-                function: &settle_fn,
-                direction: Direction::Falling,
-                action: EventAction::Record,
-            },
-        ];
         let mut seg_options = options;
         seg_options.h_max = h_max;
         let output = match params.history {
             HistoryMode::Interval(dt) => Output::Interval(dt),
             _ => Output::EveryStep,
         };
-        let mut first = true;
-        let seg_ref = &seg;
         let model_ref = &model;
-        let rhs = |t: f64, y: &[f64; STATE_LEN], dy: &mut [f64; STATE_LEN]| {
-            model_ref.derivatives(t, y, seg_ref, dy);
+        let seg_ref = &seg;
+
+        // Trigger events shared by both models, as functions of the full state.
+        let time_fn = |t: f64| {
+            if t_next.is_finite() { t - t_next } else { -1.0 }
         };
-        let observer = |ts: f64, ys: &[f64; STATE_LEN]| {
-            // The first sample of a segment repeats the last of the previous one unless the
-            // configuration jumped there.
-            if std::mem::take(&mut first) && !discontinuity {
-                return;
+        let alt_fn = |h: f64| {
+            if alt_next.is_finite() {
+                h - alt_next
+            } else {
+                1.0
             }
-            let e = model_ref.evaluate(ts, ys, seg_ref);
-            max_load.push(ts, e.load_g);
-            for k in 0..seg_ref.n {
-                runs[seg_ref.index[k]].peak.push(ts, e.tension[k]);
+        };
+        let speed_fn = |y: &[f64; STATE_LEN]| {
+            if speed_next.is_finite() {
+                model_ref.air_angles(y).0 - speed_next
+            } else {
+                1.0
             }
-            if record {
-                let mut row = [0.0; BASE_COLUMNS.len() + MAX_PARACHUTES];
-                let (u, w, v) = (ys[idx::U], ys[idx::W], ys[CROSS_V]);
-                let dx = ys[idx::X] - start.downrange_m;
-                let dyc = ys[CROSS] - start.crossrange_m;
-                row[0] = ts;
-                row[1] = ts - t0;
-                row[2] = ys[idx::H];
-                row[3] = ys[idx::X];
-                row[4] = ys[CROSS];
-                row[5] = (u * u + w * w + v * v).sqrt();
-                row[6] = w;
-                row[7] = e.d.airspeed_m_s;
-                row[8] = w.atan2(u).to_degrees();
-                row[9] = e.d.alpha_rad.to_degrees();
-                row[10] = ys[idx::THETA].to_degrees();
-                row[11] = ys[idx::OMEGA].to_degrees();
-                row[12] = 0.5 * e.density * e.d.airspeed_m_s * e.d.airspeed_m_s;
-                row[13] = e.load_g;
-                row[14] = e.drag_area_m2;
-                row[15] = dx.hypot(dyc);
-                for k in 0..seg_ref.n {
-                    row[BASE_COLUMNS.len() + seg_ref.index[k]] = e.tension[k];
+        };
+        let q_fn = |y: &[f64; STATE_LEN]| {
+            if q_next.is_finite() {
+                let v = model_ref.air_angles(y).0;
+                0.5 * spec.environment.atmosphere.density_kg_m3(y[idx::H]) * v * v - q_next
+            } else {
+                1.0
+            }
+        };
+
+        let termination;
+        match mode {
+            Mode::Full => {
+                let ground_fn = |_t: f64, y: &[f64; STATE_LEN]| y[idx::H] - ground;
+                let time_ev = |t: f64, _y: &[f64; STATE_LEN]| time_fn(t);
+                let alt_ev = |_t: f64, y: &[f64; STATE_LEN]| alt_fn(y[idx::H]);
+                let speed_ev = |_t: f64, y: &[f64; STATE_LEN]| speed_fn(y);
+                let q_ev = |_t: f64, y: &[f64; STATE_LEN]| q_fn(y);
+                let settle_fn = |_t: f64, y: &[f64; STATE_LEN]| {
+                    let a = model_ref.air_angles(y).1;
+                    a * a - settle2
+                };
+                let quasi_fn = |_t: f64, y: &[f64; STATE_LEN]| match &seg_shape {
+                    Some(shape) => model_ref.settle_metric(y, shape, kappa) - 1.0,
+                    None => 1.0,
+                };
+                let events = [
+                    Event {
+                        name: "ground",
+                        function: &ground_fn,
+                        direction: Direction::Falling,
+                        action: EventAction::Stop,
+                    },
+                    Event {
+                        name: "scheduled_time",
+                        function: &time_ev,
+                        direction: Direction::Rising,
+                        action: EventAction::Stop,
+                    },
+                    Event {
+                        name: "trigger_altitude",
+                        function: &alt_ev,
+                        direction: Direction::Falling,
+                        action: EventAction::Stop,
+                    },
+                    Event {
+                        name: "trigger_speed",
+                        function: &speed_ev,
+                        direction: Direction::Falling,
+                        action: EventAction::Stop,
+                    },
+                    Event {
+                        name: "trigger_dynamic_pressure",
+                        function: &q_ev,
+                        direction: Direction::Falling,
+                        action: EventAction::Stop,
+                    },
+                    Event {
+                        name: "aoa_settled",
+                        function: &settle_fn,
+                        direction: Direction::Falling,
+                        action: EventAction::Record,
+                    },
+                    Event {
+                        name: "quasi_steady",
+                        function: &quasi_fn,
+                        direction: Direction::Falling,
+                        action: EventAction::Stop,
+                    },
+                ];
+                let mut first = true;
+                let rhs = |t: f64, y: &[f64; STATE_LEN], dy: &mut [f64; STATE_LEN]| {
+                    model_ref.derivatives(t, y, seg_ref, dy);
+                };
+                let observer = |ts: f64, ys: &[f64; STATE_LEN]| {
+                    // The first sample of a segment repeats the last of the previous one
+                    // unless the configuration jumped there.
+                    if std::mem::take(&mut first) && !discontinuity {
+                        return;
+                    }
+                    let e = model_ref.evaluate(ts, ys, seg_ref);
+                    rec.sample(ts, ys, &e, seg_ref, false);
+                };
+                let sol = ode::integrate(rhs, t, y, t_end, &events, &seg_options, output, observer)
+                    .map_err(|source| SimError::Integration { phase, source })?;
+                add_stats(&mut stats, &sol.stats);
+                for hit in &sol.events {
+                    if hit.name == "aoa_settled" {
+                        settle_entries.push(hit.t);
+                    }
                 }
-                history.push(&row[..ncols]);
+                t = sol.t;
+                y = sol.y;
+                termination = sol.termination;
+                if let Termination::Event {
+                    name: "quasi_steady",
+                    ..
+                } = termination
+                {
+                    let alpha0 = seg_shape.map_or(0.0, |s| s.alpha_rad);
+                    mode = Mode::QuasiSteady(model.learn_shape(t, &y, &seg, alpha0));
+                }
             }
-        };
-        let sol = ode::integrate(rhs, t, y, t_end, &events, &seg_options, output, observer)
-            .map_err(|source| SimError::Integration { phase, source })?;
-        segments += 1;
-        stats.rhs_evaluations += sol.stats.rhs_evaluations;
-        stats.accepted_steps += sol.stats.accepted_steps;
-        stats.rejected_steps += sol.stats.rejected_steps;
-        for hit in &sol.events {
-            if hit.name == "aoa_settled" {
-                settle_entries.push(hit.t);
+            Mode::QuasiSteady(shape) => {
+                let z0 = [y[idx::X], y[idx::H], y[CROSS]];
+                let full = |z: &[f64; 3]| model_ref.reconstruct(z, &shape);
+                let ground_fn = |_t: f64, z: &[f64; 3]| z[1] - ground;
+                let time_ev = |t: f64, _z: &[f64; 3]| time_fn(t);
+                let alt_ev = |_t: f64, z: &[f64; 3]| alt_fn(z[1]);
+                let speed_ev = |_t: f64, z: &[f64; 3]| {
+                    if speed_next.is_finite() {
+                        speed_fn(&full(z))
+                    } else {
+                        1.0
+                    }
+                };
+                let q_ev = |_t: f64, z: &[f64; 3]| {
+                    if q_next.is_finite() {
+                        q_fn(&full(z))
+                    } else {
+                        1.0
+                    }
+                };
+                let valid_fn = |_t: f64, z: &[f64; 3]| {
+                    model_ref.slow(z[1], &shape).metric - QUASI_STEADY_LIMIT
+                };
+                let events = [
+                    Event {
+                        name: "ground",
+                        function: &ground_fn,
+                        direction: Direction::Falling,
+                        action: EventAction::Stop,
+                    },
+                    Event {
+                        name: "scheduled_time",
+                        function: &time_ev,
+                        direction: Direction::Rising,
+                        action: EventAction::Stop,
+                    },
+                    Event {
+                        name: "trigger_altitude",
+                        function: &alt_ev,
+                        direction: Direction::Falling,
+                        action: EventAction::Stop,
+                    },
+                    Event {
+                        name: "trigger_speed",
+                        function: &speed_ev,
+                        direction: Direction::Falling,
+                        action: EventAction::Stop,
+                    },
+                    Event {
+                        name: "trigger_dynamic_pressure",
+                        function: &q_ev,
+                        direction: Direction::Falling,
+                        action: EventAction::Stop,
+                    },
+                    Event {
+                        name: "quasi_steady_invalid",
+                        function: &valid_fn,
+                        direction: Direction::Rising,
+                        action: EventAction::Stop,
+                    },
+                ];
+                let mut first = true;
+                let rhs = |_t: f64, z: &[f64; 3], dz: &mut [f64; 3]| {
+                    model_ref.slow_derivatives(z, &shape, dz);
+                };
+                let observer = |ts: f64, zs: &[f64; 3]| {
+                    if std::mem::take(&mut first) {
+                        return;
+                    }
+                    let ys = full(zs);
+                    let e = model_ref.evaluate(ts, &ys, seg_ref);
+                    rec.sample(ts, &ys, &e, seg_ref, true);
+                };
+                let t_start = t;
+                let sol =
+                    ode::integrate(rhs, t, z0, t_end, &events, &seg_options, output, observer)
+                        .map_err(|source| SimError::Integration { phase, source })?;
+                add_stats(&mut stats, &sol.stats);
+                t = sol.t;
+                y = full(&sol.y);
+                quasi_time_s += t - t_start;
+                termination = sol.termination;
+                // Whatever stopped it, the full model takes over (a trigger changes the
+                // configuration; the ground ends the phase).
+                mode = Mode::Full;
             }
         }
-        t = sol.t;
-        y = sol.y;
-        match sol.termination {
+        segments += 1;
+        match termination {
             Termination::Event { name: "ground", .. } => break,
             Termination::Event { .. } => {}
             Termination::EndTime => {
@@ -1102,14 +1525,14 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     summary.set("time_splashdown_s", t - t0);
     summary.set(
         "max_load_g",
-        if max_load.max.is_finite() {
-            max_load.max
+        if rec.max_load.max.is_finite() {
+            rec.max_load.max
         } else {
             f64::NAN
         },
     );
     let weight = platform.mass_kg * G0_M_S2;
-    for (c, r) in chutes.iter().zip(&runs) {
+    for (i, (c, r)) in chutes.iter().zip(&runs).enumerate() {
         let n = &c.name;
         let deployed = r.status != Status::Stowed;
         let nan_if = |v: f64| if deployed { v } else { f64::NAN };
@@ -1117,8 +1540,8 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         summary.set(format!("altitude_deploy_{n}_m"), r.deploy_altitude_m);
         summary.set(format!("velocity_deploy_{n}_m_s"), r.deploy_speed_m_s);
         summary.set(format!("filling_time_{n}_s"), nan_if(r.active.fill1_s));
-        let peak = if deployed && r.peak.max.is_finite() {
-            r.peak.max
+        let peak = if deployed && rec.peaks[i].max.is_finite() {
+            rec.peaks[i].max
         } else {
             f64::NAN
         };
@@ -1148,7 +1571,8 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         summary.set(format!("time_release_{n}_s"), r.t_release - t0);
     }
     let (_, alpha_end) = model.air_angles(&y);
-    let settling = if !main_deploy_t.is_finite() || alpha_end.abs() >= params.settling_aoa_rad {
+    let settled_at_end = alpha_end.abs() < params.settling_aoa_rad;
+    let settling = if !main_deploy_t.is_finite() || !settled_at_end {
         f64::NAN
     } else {
         settle_entries
@@ -1158,20 +1582,33 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
             .map_or(0.0, |&te| te - main_deploy_t)
     };
     summary.set("aoa_settling_time_s", settling);
+    let settled_from_start = if settled_at_end {
+        settle_entries.last().map_or(0.0, |&te| te - t0)
+    } else {
+        f64::NAN
+    };
+    summary.set("aoa_settling_time_from_start_s", settled_from_start);
     let dx = y[idx::X] - start.downrange_m;
     let dyc = y[CROSS] - start.crossrange_m;
     summary.set("drift_m", dx.hypot(dyc));
     summary.set("drift_downrange_m", dx);
     summary.set("drift_crossrange_m", dyc);
+    summary.set("quasi_steady_time_s", quasi_time_s);
     summary.set("rhs_evaluations", stats.rhs_evaluations as f64);
 
     Ok(PhaseResult {
         phase,
-        history,
+        history: rec.history,
         summary,
         end,
         warnings,
     })
+}
+
+fn add_stats(total: &mut ode::Stats, s: &ode::Stats) {
+    total.rhs_evaluations += s.rhs_evaluations;
+    total.accepted_steps += s.accepted_steps;
+    total.rejected_steps += s.rejected_steps;
 }
 
 fn planar_end_state(t: f64, y: &[f64; STATE_LEN], start: &FlightState) -> FlightState {

@@ -35,7 +35,7 @@ use crate::parachute::{
 };
 use crate::phase::descent::{
     AfterEvent, Attachment, ChuteEvent, DescentParams, HistoryMode, MAX_PARACHUTES, ParachuteSpec,
-    PlatformAero, Trigger,
+    PlatformAero, SettledModel, Trigger,
 };
 
 /// The `[descent]` table, in config units.
@@ -78,6 +78,20 @@ pub struct DescentConfig {
     /// Sampling interval of the history when `history = "interval"`, s.
     #[serde(default = "default_output_interval_s")]
     pub output_interval_s: f64,
+    /// Model once settled under fully open canopies: "quasi_steady" or "full".
+    #[serde(default)]
+    pub settled_model: SettledModelConfig,
+}
+
+/// `descent.settled_model`.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SettledModelConfig {
+    /// First-order slow manifold while valid (fast).
+    #[default]
+    QuasiSteady,
+    /// Rigid-body model to the ground.
+    Full,
 }
 
 fn yes() -> bool {
@@ -108,6 +122,7 @@ impl Default for DescentConfig {
             max_step_s: None,
             history: HistoryConfig::EveryStep,
             output_interval_s: default_output_interval_s(),
+            settled_model: SettledModelConfig::QuasiSteady,
         }
     }
 }
@@ -701,6 +716,10 @@ impl DescentConfig {
             atol: self.atol,
             max_step_s: self.max_step_s,
             history,
+            settled_model: match self.settled_model {
+                SettledModelConfig::QuasiSteady => SettledModel::QuasiSteady,
+                SettledModelConfig::Full => SettledModel::Full,
+            },
         }
     }
 }
