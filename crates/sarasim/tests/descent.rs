@@ -741,3 +741,129 @@ fn quasi_steady_descent_matches_the_full_model() {
         }
     }
 }
+
+/// The numbers of docs/validation.md (Descent), printed as markdown:
+/// `cargo test -p sarasim --test descent -- --ignored --nocapture validation_numbers`.
+#[test]
+#[ignore = "prints the validation tables"]
+fn validation_numbers() {
+    let g = |r: &PhaseResult, k: &str| r.summary.get(k).unwrap();
+    let knacke = [
+        ("descent.parachutes[0].inflation", "\"knacke\""),
+        ("descent.parachutes[1].inflation", "\"knacke\""),
+    ];
+    let cases: Vec<(&str, Vec<(&str, &str)>)> = vec![
+        ("sara.toml (instant, platform aero)", vec![]),
+        ("no platform aero", vec![("descent.platform_aero", "false")]),
+        ("Knacke inflation", knacke.to_vec()),
+        ("added mass (rocketpy, λ = 0)", vec![("descent.added_mass", "\"rocketpy\"")]),
+    ];
+    println!("| case | V at main, m/s | t main, s | V splash, m/s | t splash, s | max load, g | main opening load, g | Pflanz main, g | settling from start, s | after main, s | RHS evals |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    for (name, o) in &cases {
+        let r = sara(o);
+        println!(
+            "| {name} | {:.2} | {:.2} | {:.3} | {:.1} | {:.2} | {:.2} | {:.2} | {:.1} | {:.1} | {} |",
+            g(&r, "velocity_at_main_open_m_s"),
+            g(&r, "time_main_open_s"),
+            g(&r, "velocity_splashdown_m_s"),
+            g(&r, "time_splashdown_s"),
+            g(&r, "max_load_g"),
+            g(&r, "opening_load_main_g"),
+            g(&r, "pflanz_load_main_n") / (215.0 * G),
+            g(&r, "aoa_settling_time_from_start_s"),
+            g(&r, "aoa_settling_time_s"),
+            g(&r, "rhs_evaluations"),
+        );
+    }
+    let sc = sarasim::scenario::load_str(SARA, "sara", &[]).unwrap();
+    let c_a0_s = match &sc.spec.aero.as_ref().unwrap().model {
+        StaticModel::Linear(l) => l.axial_zero_alpha(0.1) * sc.spec.platform.reference_area_m2,
+        _ => f64::NAN,
+    };
+    let rho45 = Us1976.density_kg_m3(4500.0);
+    let g45 = Gravity::default().accel_m_s2(4500.0);
+    println!(
+        "\nTerminal speeds: drag chute alone at 4.5 km {:.2} m/s, with the platform's C_A0 S = {:.3} m² {:.2} m/s; main at sea level {:.2} m/s (with C_A0 S {:.2} m/s).",
+        parachute::terminal_velocity_m_s(215.0, g45, rho45, 2.2),
+        c_a0_s,
+        parachute::terminal_velocity_m_s(215.0, g45, rho45, 2.2 + c_a0_s),
+        parachute::terminal_velocity_m_s(215.0, G, 1.225, 32.0),
+        parachute::terminal_velocity_m_s(215.0, G, 1.225, 32.0 + c_a0_s),
+    );
+    println!("\nSettling (|α| < 2° for good) from α0 = 10° under the drag chute vs the riser attachment distance behind the CG:");
+    println!("| attachment behind CG, m | settling from start, s |");
+    println!("|---|---|");
+    for d in ["0.875", "1.55", "3.0", "5.0", "10.0"] {
+        let r = sara(&[
+            ("descent.parachutes[0].attachment_behind_cg_m", d),
+            ("descent.parachutes[1].attachment_behind_cg_m", d),
+        ]);
+        println!("| {d} | {:.1} |", g(&r, "aoa_settling_time_from_start_s"));
+    }
+    println!("\nTolerance study (errors relative to rtol = atol = 1e-10, full model):");
+    let r0 = sara(&[
+        ("descent.rtol", "1e-10"),
+        ("descent.atol", "1e-10"),
+        ("descent.settled_model", "\"full\""),
+    ]);
+    println!("| rtol = atol | model | RHS evals | V main | V splash | t splash | max load | drift |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for (tol, m) in [
+        ("1e-10", "\"full\""),
+        ("1e-6", "\"full\""),
+        ("1e-4", "\"quasi_steady\""),
+        ("1e-5", "\"quasi_steady\""),
+        ("1e-6", "\"quasi_steady\""),
+        ("1e-8", "\"quasi_steady\""),
+    ] {
+        let r = sara(&[("descent.rtol", tol), ("descent.atol", tol), ("descent.settled_model", m)]);
+        let e = |k: &str| (g(&r, k) - g(&r0, k)) / g(&r0, k).abs();
+        println!(
+            "| {tol} | {} | {} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1e} |",
+            m.trim_matches('"'),
+            g(&r, "rhs_evaluations"),
+            e("velocity_at_main_open_m_s"),
+            e("velocity_splashdown_m_s"),
+            e("time_splashdown_s"),
+            e("max_load_g"),
+            e("drift_m"),
+        );
+    }
+    println!("\nQuasi-steady against full (rtol 1e-8, sara.toml):");
+    println!("| wind | lateral offset, m | ΔV splash | Δt splash, s | Δ drift, m | drift, m |");
+    println!("|---|---|---|---|---|---|");
+    for (wname, wind) in [
+        ("none", vec![]),
+        (
+            "power law 5 m/s",
+            vec![(
+                "environment.wind",
+                "{ model = \"power_law\", reference_speed_m_s = 5.0, reference_height_m = 10.0, \
+                 exponent = 0.142857142857, direction_deg = 28.6479 }",
+            )],
+        ),
+    ] {
+        for lateral in ["0.0", "0.1"] {
+            let mut base = wind.clone();
+            base.extend([
+                ("descent.rtol", "1e-8"),
+                ("descent.atol", "1e-8"),
+                ("descent.parachutes[0].attachment_lateral_m", lateral),
+                ("descent.parachutes[1].attachment_lateral_m", lateral),
+            ]);
+            let mut f = base.clone();
+            f.push(("descent.settled_model", "\"full\""));
+            let (rf, rq) = (sara(&f), sara(&base));
+            let dd = (g(&rf, "drift_downrange_m") - g(&rq, "drift_downrange_m"))
+                .hypot(g(&rf, "drift_crossrange_m") - g(&rq, "drift_crossrange_m"));
+            println!(
+                "| {wname} | {lateral} | {:.1e} | {:.1e} | {:.3} | {:.1} |",
+                g(&rq, "velocity_splashdown_m_s") / g(&rf, "velocity_splashdown_m_s") - 1.0,
+                g(&rq, "time_splashdown_s") - g(&rf, "time_splashdown_s"),
+                dd,
+                g(&rf, "drift_m"),
+            );
+        }
+    }
+}
