@@ -756,9 +756,14 @@ fn validation_numbers() {
         ("sara.toml (instant, platform aero)", vec![]),
         ("no platform aero", vec![("descent.platform_aero", "false")]),
         ("Knacke inflation", knacke.to_vec()),
-        ("added mass (rocketpy, λ = 0)", vec![("descent.added_mass", "\"rocketpy\"")]),
+        (
+            "added mass (rocketpy, λ = 0)",
+            vec![("descent.added_mass", "\"rocketpy\"")],
+        ),
     ];
-    println!("| case | V at main, m/s | t main, s | V splash, m/s | t splash, s | max load, g | main opening load, g | Pflanz main, g | settling from start, s | after main, s | RHS evals |");
+    println!(
+        "| case | V at main, m/s | t main, s | V splash, m/s | t splash, s | max load, g | main opening load, g | Pflanz main, g | settling from start, s | after main, s | RHS evals |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, o) in &cases {
         let r = sara(o);
@@ -791,7 +796,9 @@ fn validation_numbers() {
         parachute::terminal_velocity_m_s(215.0, G, 1.225, 32.0),
         parachute::terminal_velocity_m_s(215.0, G, 1.225, 32.0 + c_a0_s),
     );
-    println!("\nSettling (|α| < 2° for good) from α0 = 10° under the drag chute vs the riser attachment distance behind the CG:");
+    println!(
+        "\nSettling (|α| < 2° for good) from α0 = 10° under the drag chute vs the riser attachment distance behind the CG:"
+    );
     println!("| attachment behind CG, m | settling from start, s |");
     println!("|---|---|");
     for d in ["0.875", "1.55", "3.0", "5.0", "10.0"] {
@@ -807,7 +814,9 @@ fn validation_numbers() {
         ("descent.atol", "1e-10"),
         ("descent.settled_model", "\"full\""),
     ]);
-    println!("| rtol = atol | model | RHS evals | V main | V splash | t splash | max load | drift |");
+    println!(
+        "| rtol = atol | model | RHS evals | V main | V splash | t splash | max load | drift |"
+    );
     println!("|---|---|---|---|---|---|---|---|");
     for (tol, m) in [
         ("1e-10", "\"full\""),
@@ -817,7 +826,11 @@ fn validation_numbers() {
         ("1e-6", "\"quasi_steady\""),
         ("1e-8", "\"quasi_steady\""),
     ] {
-        let r = sara(&[("descent.rtol", tol), ("descent.atol", tol), ("descent.settled_model", m)]);
+        let r = sara(&[
+            ("descent.rtol", tol),
+            ("descent.atol", tol),
+            ("descent.settled_model", m),
+        ]);
         let e = |k: &str| (g(&r, k) - g(&r0, k)) / g(&r0, k).abs();
         println!(
             "| {tol} | {} | {} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1e} |",

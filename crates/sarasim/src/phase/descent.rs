@@ -36,6 +36,14 @@
 //! inflation stage, the reefing cut and the ground are integrator events with `Stop`: the
 //! configuration changes between integrations, never inside a step.
 //!
+//! Quasi-steady model ([`SettledModel::QuasiSteady`], default): once the system has settled
+//! under fully open canopies (velocities within κ V of the slow manifold, |ω| V/g and
+//! |α − α_eq| below κ), the first-order slow manifold is integrated instead of the stiff
+//! rigid body: V = V_t (1 + ε), V_t = √(2 m g/(ρ A)), ε = (m + m_a)/m · V_t² (d ln V_t/dh)/(2g),
+//! the relative wind turned from the vertical by the wind-shear acceleration, θ = γ_a + α_eq
+//! (α_eq from the moment balance by Newton's method). Any trigger, or an expansion parameter
+//! above 1e-2, hands back to the full model. docs/models.md (Descent) has the derivations.
+//!
 //! Units SI, angles in radians; history columns and summary keys carry their units.
 
 use crate::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
