@@ -593,6 +593,8 @@ const SETTLE_TOLERANCE_MAX: f64 = 1e-3;
 /// density-gradient correction ε and the wind-shear tilt) must stay below this; the neglected
 /// terms are of its square (≤ 1e-4).
 const QUASI_STEADY_LIMIT: f64 = 1e-2;
+/// Largest spacing of history rows on the slow manifold (`history = "every_step"`), s.
+const QUASI_HISTORY_SPACING_S: f64 = 2.0;
 
 /// The conditions a trigger can be checked against.
 #[derive(Clone, Copy, Debug)]
@@ -1468,6 +1470,12 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                     rec.sample(ts, &ys, &e, seg_ref, true);
                 };
                 let t_start = t;
+                // The slow manifold's steps are tens of seconds long: a recorded history gets
+                // a row at least every QUASI_HISTORY_SPACING_S there.
+                let output = match output {
+                    Output::EveryStep if record => Output::Interval(QUASI_HISTORY_SPACING_S),
+                    o => o,
+                };
                 let sol =
                     ode::integrate(rhs, t, z0, t_end, &events, &seg_options, output, observer)
                         .map_err(|source| SimError::Integration { phase, source })?;
