@@ -1,0 +1,58 @@
+//! Monte Carlo throughput on scenarios/sara-mc.toml: one dispersed run (draw, load the scenario
+//! with the drawn overrides, fly) of the full mission and of the descent alone, and the cost
+//! of the draw + load by itself. Criterion reports runs per second of ONE thread; a campaign
+//! on c cores runs about c times as many (runs are independent; rayon).
+
+// `criterion_group!` generates an undocumented public function.
+#![allow(missing_docs)]
+
+use std::hint::black_box;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use sarasim::campaign::{Campaign, CampaignSpec};
+use sarasim::phase::PhaseName;
+use sarasim::scenario::load_str;
+
+const SARA_MC: &str = include_str!("../../../scenarios/sara-mc.toml");
+
+fn campaign(phases: &[PhaseName]) -> Campaign {
+    Campaign::new(CampaignSpec {
+        text: SARA_MC.to_owned(),
+        origin: "sara-mc.toml".to_owned(),
+        overrides: vec![],
+        phases: phases.to_vec(),
+        seed: 1,
+        runs: u64::MAX,
+    })
+    .expect("sara-mc.toml loads")
+}
+
+fn runs(c: &mut Criterion) {
+    let mut g = c.benchmark_group("campaign");
+    g.throughput(Throughput::Elements(1));
+    g.sample_size(20);
+    for (name, phases) in [
+        ("full_mission", &[][..]),
+        ("descent", &[PhaseName::Descent][..]),
+        ("entry", &[PhaseName::Entry][..]),
+    ] {
+        let camp = campaign(phases);
+        let next = AtomicU64::new(0);
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let row = camp.run_one(i);
+                assert!(row.status.is_ok(), "{:?}", row.status);
+                black_box(row)
+            })
+        });
+    }
+    g.bench_function("load_only", |b| {
+        b.iter(|| black_box(load_str(SARA_MC, "sara-mc.toml", &[]).expect("loads")))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, runs);
+criterion_main!(benches);
