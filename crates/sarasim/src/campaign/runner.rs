@@ -8,8 +8,15 @@
 //! override, so a drawn value is validated exactly like a value in the file: a drawn mass that
 //! is negative makes run i a `load_error` row, not the end of the campaign.
 //!
-//! Loading the scenario again per run costs some tens of microseconds, a few percent of a full
-//! mission (measured by the `campaign` bench), so the loader is reused as it is.
+//! Loading: parsing the TOML text is most of the cost of [`load_str`] (≈0.2 of 0.3 ms for
+//! sara-mc.toml; `campaign` bench), so a run normally skips it: the drawn values are set in a
+//! clone of the parsed document, which is deserialized and converted exactly as `load_str`
+//! does (schema, `to_spec`, `[requirements]`, `[[dispersions]]`, every check). This fast path
+//! is cross-checked when the campaign is prepared: for the nominal scenario and the draws of
+//! run 0 its `MissionSpec` must equal `load_str`'s, otherwise every run uses `load_str`. When
+//! the fast path rejects a run (a drawn value the scenario does not allow), the run is loaded
+//! again with `load_str` for its located, one-line error message. Either way a row depends
+//! only on (scenario, overrides, seed, index).
 
 use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -21,9 +28,11 @@ use super::requirements::{RequirementCheck, checks};
 use super::results::{FailureKind, RunRow, RunStatus, one_line};
 use super::rng::run_rng;
 use super::shard::Shard;
-use crate::mission::{self, MissionResult};
+use crate::mission::{self, MissionResult, MissionSpec};
 use crate::phase::PhaseName;
-use crate::scenario::{Document, KeyPath, Override, Scenario, ScenarioError, load_str};
+use crate::scenario::{
+    Checks, Document, KeyPath, Override, Scenario, ScenarioError, ScenarioFile, Segment, load_str,
+};
 
 /// What a campaign is: the scenario text and overrides, the phases, the seed and the size.
 #[derive(Clone, Debug)]
@@ -75,6 +84,7 @@ pub struct Campaign {
     inputs: Vec<String>,
     integer_inputs: Vec<bool>,
     requirements: Vec<RequirementCheck>,
+    fast_load: bool,
 }
 
 impl Campaign {
@@ -95,7 +105,7 @@ impl Campaign {
                     .unwrap_or(false)
             })
             .collect();
-        Ok(Campaign {
+        let mut campaign = Campaign {
             requirements: checks(&base.requirements),
             spec,
             phases,
@@ -103,7 +113,76 @@ impl Campaign {
             document,
             inputs,
             integer_inputs,
-        })
+            fast_load: false,
+        };
+        campaign.fast_load = campaign.fast_path_agrees(&base.spec);
+        Ok(campaign)
+    }
+
+    /// True when the fast load gives `load_str`'s spec for the nominal scenario and for the
+    /// draws of run 0.
+    fn fast_path_agrees(&self, nominal: &MissionSpec) -> bool {
+        if self.fast_spec(&[]).as_ref() != Some(nominal) {
+            return false;
+        }
+        let Ok(draws) = sample(
+            &self.dispersions,
+            &self.document,
+            &mut run_rng(self.spec.seed, 0),
+        ) else {
+            return true;
+        };
+        let fast = self.fast_spec(&draws);
+        let slow = self
+            .overrides_with(&draws)
+            .ok()
+            .and_then(|o| load_str(&self.spec.text, &self.spec.origin, &o).ok());
+        match (fast, slow) {
+            (Some(f), Some(s)) => f == s.spec,
+            (None, None) => true,
+            _ => false,
+        }
+    }
+
+    /// True when runs load through the parsed document rather than [`load_str`].
+    pub fn uses_fast_load(&self) -> bool {
+        self.fast_load
+    }
+
+    /// The user's overrides followed by the drawn values as overrides.
+    fn overrides_with(&self, draws: &[(String, f64)]) -> Result<Vec<Override>, String> {
+        let mut overrides = self.spec.overrides.clone();
+        overrides.reserve(draws.len());
+        for (j, (key, value)) in draws.iter().enumerate() {
+            let text = toml_number(*value, self.integer_inputs.get(j).copied().unwrap_or(false));
+            overrides.push(Override::new(key, &text).map_err(|e| e.to_string())?);
+        }
+        Ok(overrides)
+    }
+
+    /// The spec of the document with `draws` set, converted as [`load_str`] converts; `None`
+    /// when anything is rejected.
+    fn fast_spec(&self, draws: &[(String, f64)]) -> Option<MissionSpec> {
+        let mut table = self.document.table().clone();
+        for (j, (key, value)) in draws.iter().enumerate() {
+            let integer = self.integer_inputs.get(j).copied().unwrap_or(false);
+            let v = if integer && value.fract() == 0.0 && value.abs() < 9.0e15 {
+                toml::Value::Integer(*value as i64)
+            } else {
+                toml::Value::Float(*value)
+            };
+            set_value(&mut table, &key.parse().ok()?, v)?;
+        }
+        let file: ScenarioFile = toml::Value::Table(table).try_into().ok()?;
+        let mut checks = Checks::new();
+        let spec = file.to_spec(&mut checks);
+        if let Some(r) = &file.requirements {
+            r.to_params("requirements", &mut checks);
+        }
+        if let Some(d) = file.dispersions.as_deref() {
+            crate::scenario::dispersions::to_params(d, "dispersions", &mut checks);
+        }
+        checks.finish(spec).ok()
     }
 
     /// The campaign's definition.
@@ -144,20 +223,27 @@ impl Campaign {
             Err(e) => return self.failed(index, Vec::new(), FailureKind::Sample, e.to_string()),
         };
         let inputs: Vec<f64> = draws.iter().map(|(_, v)| *v).collect();
-        let mut overrides = self.spec.overrides.clone();
-        overrides.reserve(draws.len());
-        for (j, (key, value)) in draws.iter().enumerate() {
-            let text = toml_number(*value, self.integer_inputs.get(j).copied().unwrap_or(false));
-            match Override::new(key, &text) {
-                Ok(o) => overrides.push(o),
-                Err(e) => return self.failed(index, inputs, FailureKind::Sample, e.to_string()),
-            }
-        }
-        let scenario = match load_str(&self.spec.text, &self.spec.origin, &overrides) {
-            Ok(s) => s,
-            Err(e) => return self.failed(index, inputs, FailureKind::Load, scenario_message(&e)),
+        let fast = if self.fast_load {
+            self.fast_spec(&draws)
+        } else {
+            None
         };
-        match mission::run(&scenario.spec, &self.phases) {
+        let spec = match fast {
+            Some(spec) => spec,
+            None => {
+                let overrides = match self.overrides_with(&draws) {
+                    Ok(o) => o,
+                    Err(e) => return self.failed(index, inputs, FailureKind::Sample, e),
+                };
+                match load_str(&self.spec.text, &self.spec.origin, &overrides) {
+                    Ok(s) => s.spec,
+                    Err(e) => {
+                        return self.failed(index, inputs, FailureKind::Load, scenario_message(&e));
+                    }
+                }
+            }
+        };
+        match mission::run(&spec, &self.phases) {
             Ok(result) => RunRow {
                 index,
                 inputs,
@@ -266,6 +352,54 @@ fn select_phases(
     Ok(phases)
 }
 
+/// Sets `path` in `table` to `value`, creating missing tables (as `--set` does); `None` when
+/// the path runs through something that is not a table or an existing array element.
+fn set_value(table: &mut toml::Table, path: &KeyPath, value: toml::Value) -> Option<()> {
+    let segs = path.segments();
+    let Some((Segment::Key(first), rest)) = segs.split_first() else {
+        return None;
+    };
+    if rest.is_empty() {
+        table.insert(first.clone(), value);
+        return Some(());
+    }
+    if !table.contains_key(first) {
+        if !matches!(rest.first(), Some(Segment::Key(_))) {
+            return None;
+        }
+        table.insert(first.clone(), toml::Value::Table(toml::Table::new()));
+    }
+    let mut slot = table.get_mut(first)?;
+    for (i, seg) in rest.iter().enumerate() {
+        let last = i + 1 == rest.len();
+        slot = match (slot, seg) {
+            (toml::Value::Table(t), Segment::Key(k)) => {
+                if last {
+                    t.insert(k.clone(), value);
+                    return Some(());
+                }
+                if !t.contains_key(k) {
+                    if !matches!(rest.get(i + 1), Some(Segment::Key(_))) {
+                        return None;
+                    }
+                    t.insert(k.clone(), toml::Value::Table(toml::Table::new()));
+                }
+                t.get_mut(k)?
+            }
+            (toml::Value::Array(a), Segment::Index(n)) => {
+                let e = a.get_mut(*n)?;
+                if last {
+                    *e = value;
+                    return Some(());
+                }
+                e
+            }
+            _ => return None,
+        };
+    }
+    None
+}
+
 /// A drawn value as a TOML literal that parses back to the same f64: an integer when the key
 /// holds an integer in the scenario and the value is integral, else a float (`{:?}` always
 /// writes a decimal point or an exponent).
@@ -295,6 +429,56 @@ fn scenario_message(e: &ScenarioError) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    use crate::campaign::results::ResultTable;
+
+    const SARA_MC: &str = include_str!("../../../../scenarios/sara-mc.toml");
+
+    fn csv(c: &Campaign, runs: u64) -> String {
+        let rows = c.run_indices(&(0..runs).collect::<Vec<_>>(), Hooks::default());
+        ResultTable::from_rows(c.inputs(), rows).to_csv()
+    }
+
+    #[test]
+    fn fast_load_gives_the_rows_of_the_full_loader() {
+        // Every dispersion of sara-mc.toml, plus a booster mass that is sometimes negative (a
+        // load error: its message must be load_str's in both paths).
+        let text = format!(
+            "{SARA_MC}\n[[dispersions]]\nkey = \"booster.mass_kg\"\ndistribution = \"uniform\"\n\
+             min = -40.0\nmax = 300.0\n"
+        );
+        let mut c = Campaign::new(CampaignSpec {
+            text,
+            origin: "sara-mc.toml".into(),
+            overrides: vec!["separation.stroke_mm=24".parse().unwrap()],
+            phases: vec![PhaseName::Separation],
+            seed: 5,
+            runs: 30,
+        })
+        .unwrap();
+        assert!(c.uses_fast_load());
+        let fast = csv(&c, 30);
+        c.fast_load = false;
+        let slow = csv(&c, 30);
+        assert_eq!(fast, slow);
+        assert!(fast.contains(",load_error,"), "{fast}");
+        assert!(fast.contains(",ok,"), "{fast}");
+    }
+
+    #[test]
+    fn set_value_follows_override_semantics() {
+        let mut t: toml::Table = toml::from_str("[a]\ns = [{ f = 1.0 }, { f = 2.0 }]\n").unwrap();
+        let set = |t: &mut toml::Table, p: &str| {
+            set_value(t, &p.parse().unwrap(), toml::Value::Float(9.0))
+        };
+        assert!(set(&mut t, "a.s[1].f").is_some());
+        assert!(set(&mut t, "b.c.d").is_some(), "missing tables are created");
+        assert!(set(&mut t, "a.s[2].f").is_none(), "no element 2");
+        assert!(set(&mut t, "x[0]").is_none(), "no array x");
+        assert!(set(&mut t, "a.s[0].f.g").is_none(), "f is a number");
+        assert_eq!(t["a"]["s"][1]["f"].as_float(), Some(9.0));
+        assert_eq!(t["b"]["c"]["d"].as_float(), Some(9.0));
+    }
 
     #[test]
     fn drawn_values_are_written_as_exact_toml_literals() {

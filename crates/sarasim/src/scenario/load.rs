@@ -114,6 +114,11 @@ impl Document {
         Ok(Self { table })
     }
 
+    /// The whole document (overrides applied), e.g. to apply further values to a clone of it.
+    pub fn table(&self) -> &toml::Table {
+        &self.table
+    }
+
     /// The value at `path`, if the document has it.
     pub fn get(&self, path: &KeyPath) -> Option<&toml::Value> {
         let mut current: Option<&toml::Value> = None;
