@@ -1,6 +1,6 @@
 //! Monte Carlo throughput on scenarios/sara-mc.toml: one dispersed run (draw, load the scenario
 //! with the drawn overrides, fly) of the full mission and of the descent alone, and the cost
-//! of the draw + load by itself. Criterion reports runs per second of ONE thread; a campaign
+//! of the draw + load by itself (and of a plain `load_str` for comparison). Criterion reports runs per second of ONE thread; a campaign
 //! on c cores runs about c times as many (runs are independent; rayon).
 
 // `criterion_group!` generates an undocumented public function.
@@ -48,7 +48,17 @@ fn runs(c: &mut Criterion) {
             })
         });
     }
-    g.bench_function("load_only", |b| {
+    // The per-run overhead: draw the values and load the scenario with them (the fast path),
+    // against parsing and loading the text from scratch.
+    let camp = campaign(&[]);
+    let next = AtomicU64::new(0);
+    g.bench_function("draw_and_load", |b| {
+        b.iter(|| {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            black_box(camp.run_spec(i).expect("loads"))
+        })
+    });
+    g.bench_function("load_str", |b| {
         b.iter(|| black_box(load_str(SARA_MC, "sara-mc.toml", &[]).expect("loads")))
     });
     g.finish();

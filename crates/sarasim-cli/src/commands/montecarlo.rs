@@ -18,7 +18,7 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{ProgressBar, ProgressState, ProgressStyle};
 use sarasim::campaign::report::RequirementInfo;
 use sarasim::campaign::results::{row_from_line, row_to_line};
 use sarasim::campaign::shard::Shard;
@@ -350,9 +350,12 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
     let bar = if std::io::stderr().is_terminal() {
         let bar = ProgressBar::new(range.end - range.start);
         if let Ok(style) = ProgressStyle::with_template(
-            "{spinner} montecarlo [{bar:30}] {pos}/{len} runs, {per_sec}, ETA {eta}",
+            "{spinner} montecarlo [{bar:30}] {pos}/{len} runs, {rate}, ETA {eta}",
         ) {
-            bar.set_style(style.progress_chars("=> "));
+            let rate = |s: &ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.0} runs/s", s.per_sec());
+            };
+            bar.set_style(style.with_key("rate", rate).progress_chars("=> "));
         }
         bar.set_position(done.len() as u64);
         bar.reset_eta();

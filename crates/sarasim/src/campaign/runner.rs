@@ -217,31 +217,9 @@ impl Campaign {
 
     /// Runs one index. Never fails: a failure is the row's status.
     pub fn run_one(&self, index: u64) -> RunRow {
-        let mut rng = run_rng(self.spec.seed, index);
-        let draws = match sample(&self.dispersions, &self.document, &mut rng) {
-            Ok(d) => d,
-            Err(e) => return self.failed(index, Vec::new(), FailureKind::Sample, e.to_string()),
-        };
-        let inputs: Vec<f64> = draws.iter().map(|(_, v)| *v).collect();
-        let fast = if self.fast_load {
-            self.fast_spec(&draws)
-        } else {
-            None
-        };
-        let spec = match fast {
-            Some(spec) => spec,
-            None => {
-                let overrides = match self.overrides_with(&draws) {
-                    Ok(o) => o,
-                    Err(e) => return self.failed(index, inputs, FailureKind::Sample, e),
-                };
-                match load_str(&self.spec.text, &self.spec.origin, &overrides) {
-                    Ok(s) => s.spec,
-                    Err(e) => {
-                        return self.failed(index, inputs, FailureKind::Load, scenario_message(&e));
-                    }
-                }
-            }
+        let (inputs, spec) = match self.draw_and_load(index) {
+            Ok(x) => x,
+            Err(row) => return row,
         };
         match mission::run(&spec, &self.phases) {
             Ok(result) => RunRow {
@@ -251,6 +229,33 @@ impl Campaign {
                 status: RunStatus::Ok,
             },
             Err(e) => self.failed(index, inputs, FailureKind::Simulation, e.to_string()),
+        }
+    }
+
+    /// The mission specification run `index` flies (its draws applied), or the failed row when
+    /// the draw or the load fails. For reproducing one run in isolation.
+    pub fn run_spec(&self, index: u64) -> Result<MissionSpec, RunRow> {
+        self.draw_and_load(index).map(|(_, spec)| spec)
+    }
+
+    /// Draws run `index`'s values and loads the scenario with them.
+    fn draw_and_load(&self, index: u64) -> Result<(Vec<f64>, MissionSpec), RunRow> {
+        let mut rng = run_rng(self.spec.seed, index);
+        let draws = sample(&self.dispersions, &self.document, &mut rng)
+            .map_err(|e| self.failed(index, Vec::new(), FailureKind::Sample, e.to_string()))?;
+        let inputs: Vec<f64> = draws.iter().map(|(_, v)| *v).collect();
+        if self.fast_load {
+            if let Some(spec) = self.fast_spec(&draws) {
+                return Ok((inputs, spec));
+            }
+        }
+        let overrides = match self.overrides_with(&draws) {
+            Ok(o) => o,
+            Err(e) => return Err(self.failed(index, inputs, FailureKind::Sample, e)),
+        };
+        match load_str(&self.spec.text, &self.spec.origin, &overrides) {
+            Ok(s) => Ok((inputs, s.spec)),
+            Err(e) => Err(self.failed(index, inputs, FailureKind::Load, scenario_message(&e))),
         }
     }
 
@@ -457,10 +462,13 @@ mod tests {
         })
         .unwrap();
         assert!(c.uses_fast_load());
+        let fast_specs: Vec<_> = (0..30).map(|i| c.run_spec(i).ok()).collect();
         let fast = csv(&c, 30);
         c.fast_load = false;
         let slow = csv(&c, 30);
         assert_eq!(fast, slow);
+        let slow_specs: Vec<_> = (0..30).map(|i| c.run_spec(i).ok()).collect();
+        assert!(fast_specs == slow_specs, "the specs differ");
         assert!(fast.contains(",load_error,"), "{fast}");
         assert!(fast.contains(",ok,"), "{fast}");
     }
