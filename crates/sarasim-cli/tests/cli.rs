@@ -143,3 +143,230 @@ fn a_phase_the_scenario_lacks_is_an_input_error() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("[descent]"), "{}", stderr(&o));
 }
+
+// ---- end to end through the coast phase ------------------------------------------------------
+//
+// A vacuum ballistic coast over a flat Earth with constant g, from a state given in the
+// scenario: the apogee is h0 + (V sin γ)² / (2 g) and is reached after V sin γ / g, so every
+// number the CLI reports can be checked against the closed form.
+
+const G: f64 = 9.80665;
+
+const COAST: &str = r#"
+name = "vacuum coast"
+[platform]
+mass_kg = 215.0
+pitch_inertia_kg_m2 = 225.0
+radius_m = 0.5
+length_m = 1.75
+
+[environment]
+atmosphere = "vacuum"
+gravity = "constant"
+earth_shape = "flat"
+
+[coast]
+entry_altitude_km = 100.0
+output_interval_s = 5.0
+
+[coast.initial]
+altitude_km = 125.0
+velocity_m_s = 1544.5
+flight_path_deg = 80.0
+"#;
+
+fn apogee_m(h0_m: f64, v_m_s: f64, gamma_deg: f64) -> f64 {
+    let w = v_m_s * gamma_deg.to_radians().sin();
+    h0_m + w * w / (2.0 * G)
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    serde_json::from_str(&stdout(o)).unwrap_or_else(|e| panic!("{e}: {}", stdout(o)))
+}
+
+#[test]
+fn run_prints_a_table_with_the_analytic_apogee() {
+    let dir = scratch("table");
+    let path = write(&dir, "coast.toml", COAST);
+    let o = sarasim(&["run", &path]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.starts_with("coast ("), "{out}");
+    let line = out
+        .lines()
+        .find(|l| l.trim_start().starts_with("apogee_m"))
+        .expect("apogee row");
+    let shown: f64 = line.split_whitespace().nth(1).unwrap().parse().unwrap();
+    let exact = apogee_m(125e3, 1544.5, 80.0);
+    // The table prints six significant digits.
+    assert!((shown / exact - 1.0).abs() < 5e-6, "{shown} vs {exact}");
+}
+
+#[test]
+fn json_summary_parses_and_matches_the_closed_form() {
+    let dir = scratch("json");
+    let path = write(&dir, "coast.toml", COAST);
+    let o = sarasim(&["run", &path, "--phase", "coast", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v = json(&o);
+    let exact = apogee_m(125e3, 1544.5, 80.0);
+    let apogee = v["coast"]["apogee_m"].as_f64().unwrap();
+    // rtol = 1e-9 in the integrator and an event located to 1e-10 s: far inside 1e-6.
+    assert!((apogee / exact - 1.0).abs() < 1e-6, "{apogee} vs {exact}");
+    let t_apogee = v["coast"]["time_to_apogee_s"].as_f64().unwrap();
+    let w0 = 1544.5 * 80f64.to_radians().sin();
+    assert!((t_apogee - w0 / G).abs() < 1e-6, "{t_apogee}");
+    assert_eq!(v["provenance"]["scenario"], path.as_str());
+    assert_eq!(
+        v["provenance"]["sarasim_version"],
+        env!("CARGO_PKG_VERSION")
+    );
+}
+
+#[test]
+fn set_changes_the_result_as_the_physics_says() {
+    let dir = scratch("set");
+    let path = write(&dir, "coast.toml", COAST);
+    let o = sarasim(&[
+        "run",
+        &path,
+        "--json",
+        "--set",
+        "coast.initial.velocity_m_s=1200",
+        "--set",
+        "coast.initial.flight_path_deg=60",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v = json(&o);
+    let apogee = v["coast"]["apogee_m"].as_f64().unwrap();
+    let exact = apogee_m(125e3, 1200.0, 60.0);
+    assert!((apogee / exact - 1.0).abs() < 1e-6, "{apogee} vs {exact}");
+    assert_eq!(
+        v["provenance"]["overrides"],
+        serde_json::json!([
+            "coast.initial.velocity_m_s=1200",
+            "coast.initial.flight_path_deg=60"
+        ])
+    );
+}
+
+#[test]
+fn out_writes_summary_and_history_with_unit_columns() {
+    let dir = scratch("out");
+    let path = write(&dir, "coast.toml", COAST);
+    let out = dir.join("results");
+    let o = sarasim(&["run", &path, "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let sha = {
+        use sha2::Digest;
+        let d = sha2::Sha256::digest(COAST.as_bytes());
+        d.iter().map(|b| format!("{b:02x}")).collect::<String>()
+    };
+    assert_eq!(summary["provenance"]["scenario_sha256"], sha.as_str());
+    assert!(summary["coast"]["apogee_m"].is_number());
+
+    let csv = std::fs::read_to_string(out.join("coast.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[0], "t_s");
+    assert!(header.contains(&"altitude_m") && header.contains(&"velocity_m_s"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',')
+                .map(|c| c.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    assert!(rows.len() > 10);
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+    // Time increases; the altitude ends at the 100 km entry interface.
+    assert!(rows.windows(2).all(|w| w[1][0] >= w[0][0]));
+    let h = header.iter().position(|c| *c == "altitude_m").unwrap();
+    assert!((rows.last().unwrap()[h] - 100e3).abs() < 1e-3);
+    // Nothing but the results: no temporary files left behind.
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["coast.csv", "summary.json"]);
+}
+
+#[test]
+fn simulation_failure_exits_1_naming_phase_time_and_state() {
+    let dir = scratch("simfail");
+    let path = write(&dir, "coast.toml", COAST);
+    let o = sarasim(&["run", &path, "--set", "integrator.max_steps=3"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("coast phase"), "{e}");
+    assert!(e.contains("t = "), "{e}");
+}
+
+#[test]
+fn sweep_rows_come_in_grid_order_with_failed_points_as_rows() {
+    let dir = scratch("sweep");
+    let path = write(&dir, "coast.toml", COAST);
+    let out = dir.join("sweep");
+    let o = sarasim(&[
+        "sweep",
+        &path,
+        "--vary",
+        "coast.initial.velocity_m_s=1000:1500:250",
+        "--vary",
+        "coast.initial.flight_path_deg=60:120:30",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    assert_eq!(header[0], "coast.initial.velocity_m_s");
+    assert_eq!(header[1], "coast.initial.flight_path_deg");
+    assert_eq!(header.last().unwrap(), "status");
+    let apogee_col = header.iter().position(|c| c == "coast.apogee_m").unwrap();
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 9);
+    let mut k = 0;
+    for v in [1000.0, 1250.0, 1500.0] {
+        for gamma in [60.0, 90.0, 120.0] {
+            let r = &rows[k];
+            assert_eq!(r[0].parse::<f64>().unwrap().to_bits(), f64::to_bits(v));
+            assert_eq!(r[1].parse::<f64>().unwrap().to_bits(), f64::to_bits(gamma));
+            if gamma > 90.0 {
+                // Outside [-90, 90]: rejected by validation, recorded, not fatal.
+                assert!(r[apogee_col].is_empty());
+                assert!(r[r.len() - 1].contains("flight_path_deg"), "{:?}", r);
+            } else {
+                assert_eq!(&r[r.len() - 1], "ok");
+                let apogee: f64 = r[apogee_col].parse().unwrap();
+                let exact = apogee_m(125e3, v, gamma);
+                assert!((apogee / exact - 1.0).abs() < 1e-6, "{v} {gamma}: {apogee}");
+            }
+            k += 1;
+        }
+    }
+    assert!(out.join("provenance.json").exists());
+}
+
+#[test]
+fn sweep_without_out_prints_the_table() {
+    let dir = scratch("sweep-stdout");
+    let path = write(&dir, "coast.toml", COAST);
+    let o = sarasim(&[
+        "sweep",
+        &path,
+        "--vary",
+        "coast.initial.velocity_m_s=1000:1100:50",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 4);
+    assert!(lines[0].starts_with("coast.initial.velocity_m_s,coast.apogee_m"));
+    assert!(lines[1].starts_with("1000,") && lines[3].starts_with("1100,"));
+}

@@ -141,6 +141,11 @@ fn several_invalid_values_are_all_reported() {
     );
     assert!(e.diagnostics().iter().all(|d| d.location.is_some()));
     assert!(e.to_string().starts_with("scenario has 3 invalid values"));
+    let brief = e.brief();
+    assert!(
+        !brief.contains('\n') && brief.starts_with("`platform.mass_kg`: must be > 0"),
+        "{brief}"
+    );
 }
 
 #[test]

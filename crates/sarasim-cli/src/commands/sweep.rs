@@ -200,7 +200,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         .map(|point| {
             let outcome = point_overrides(&args.set, &args.vary, point)
                 .map_err(|e| e.to_string())
-                .and_then(|ov| source.load(&ov).map_err(|e| e.to_string()))
+                .and_then(|ov| source.load(&ov).map_err(|e| e.brief()))
                 .and_then(|s| run_point(&s.spec, &phases));
             bar.inc(1);
             SweepRow {

@@ -135,6 +135,22 @@ fn render_invalid(diags: &[Diagnostic]) -> String {
 }
 
 impl ScenarioError {
+    /// The error on one line, without source excerpts (for a table cell or a log line):
+    /// `` `platform.mass_kg`: must be > 0 (got -5); ... ``.
+    pub fn brief(&self) -> String {
+        self.diagnostics()
+            .iter()
+            .map(|d| match &d.key_path {
+                Some(p) if !p.is_empty() => format!("`{p}`: {}", d.message),
+                _ => match &d.location {
+                    Some(l) => format!("{}:{}:{}: {}", l.label, l.line, l.column, d.message),
+                    None => d.message.clone(),
+                },
+            })
+            .collect::<Vec<_>>()
+            .join("; ")
+    }
+
     /// Every diagnostic of the error.
     pub fn diagnostics(&self) -> &[Diagnostic] {
         match self {
