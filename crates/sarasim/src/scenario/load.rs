@@ -284,6 +284,9 @@ fn set_path<'i>(
     key_span: &Range<usize>,
 ) -> Result<(), String> {
     let segs = path.segments();
+    if segs.is_empty() {
+        return Err("the key path is empty".to_owned());
+    }
     let mut table: &mut DeTable<'i> = root;
     let mut i = 0;
     loop {
@@ -319,8 +322,8 @@ fn set_path<'i>(
         i += 1;
         // Walk array indices.
         while let Segment::Index(n) = segs[i] {
-            let len_here = match slot.get_ref() {
-                DeValue::Array(a) => a.len(),
+            let a = match slot.get_mut() {
+                DeValue::Array(a) => a,
                 other => {
                     return Err(format!(
                         "`{}` is {}, not an array: it has no element [{n}]",
@@ -329,16 +332,14 @@ fn set_path<'i>(
                     ));
                 }
             };
-            if n >= len_here {
+            if n >= a.len() {
                 return Err(format!(
-                    "`{}` has {len_here} element(s), so index [{n}] is out of range (indices \
-                     start at 0)",
-                    path.prefix(i)
+                    "`{}` has {} element(s), so index [{n}] is out of range (indices start \
+                     at 0)",
+                    path.prefix(i),
+                    a.len()
                 ));
             }
-            let DeValue::Array(a) = slot.get_mut() else {
-                unreachable!("checked above");
-            };
             if i + 1 == segs.len() {
                 a.as_mut()[n] = value;
                 return Ok(());

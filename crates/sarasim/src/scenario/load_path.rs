@@ -134,7 +134,7 @@ pub struct Override {
 impl Override {
     /// The VALUE text.
     pub fn value(&self) -> &str {
-        &self.raw[self.value_offset..]
+        self.raw.get(self.value_offset..).unwrap_or("")
     }
 
     /// An override from a path and a value text (as if given as `path=value`).
