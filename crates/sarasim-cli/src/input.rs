@@ -3,7 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use sarasim::scenario::{Override, Scenario, ScenarioError, load_str};
+use sarasim::scenario::load::load_str_with;
+use sarasim::scenario::{Override, Scenario, ScenarioError};
 use sha2::{Digest, Sha256};
 
 use crate::error::CliError;
@@ -48,9 +49,19 @@ impl ScenarioSource {
         self.path.display().to_string()
     }
 
-    /// Loads and validates the scenario with `overrides` applied.
+    /// Loads and validates the scenario with `overrides` applied. Files the scenario names
+    /// (aerodynamic tables) are read relative to the scenario file's directory.
     pub fn load(&self, overrides: &[Override]) -> Result<Scenario, ScenarioError> {
-        load_str(&self.text, &self.name(), overrides)
+        let dir = self
+            .path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
+        let read = |name: &str| -> Result<String, String> {
+            let p = dir.join(name);
+            std::fs::read_to_string(&p).map_err(|e| format!("cannot read `{}`: {e}", p.display()))
+        };
+        load_str_with(&self.text, &self.name(), overrides, &read)
     }
 }
 

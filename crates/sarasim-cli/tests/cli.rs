@@ -370,3 +370,58 @@ fn sweep_without_out_prints_the_table() {
     assert!(lines[0].starts_with("coast.initial.velocity_m_s,coast.apogee_m"));
     assert!(lines[1].starts_with("1000,") && lines[3].starts_with("1100,"));
 }
+
+/// An aerodynamic table named in the scenario is read relative to the scenario file; a table
+/// sampled from the linear law (1° steps, bilinear interpolation error ~ Δα²/8 ≈ 4e-5) flies
+/// the same entry as the linear law itself.
+#[test]
+fn aero_table_file_is_read_relative_to_the_scenario_and_matches_the_linear_law() {
+    let dir = scratch("aero-table");
+    let scenario = write(&dir, "sara.toml", SARA);
+    let (c_a0, c_na, c_ma) = (0.6_f64, 1.25_f64, 1.25 * 0.363 / 1.75);
+    let mut csv = String::from("alpha_deg,mach,c_a,c_n,c_m\n");
+    for mach in [0.0, 40.0] {
+        for deg in 0..=180 {
+            let a = f64::from(deg).to_radians();
+            csv.push_str(&format!(
+                "{deg},{mach},{},{},{}\n",
+                c_a0 * a.cos(),
+                c_na * a.sin(),
+                -c_ma * a.sin()
+            ));
+        }
+    }
+    write(&dir, "table.csv", &csv);
+    let entry = |extra: &[&str]| {
+        let mut args = vec!["run", scenario.as_str(), "--phase", "entry", "--json"];
+        args.extend_from_slice(extra);
+        let o = sarasim(&args);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        v["entry"]["velocity_end_m_s"].as_f64().unwrap()
+    };
+    let linear = entry(&["--set", "aero.linear.axial_vs_mach=[[0.0, 0.6]]"]);
+    let table = entry(&[
+        "--set",
+        "aero.model=table",
+        "--set",
+        "aero.table.file=table.csv",
+    ]);
+    assert!(
+        ((table - linear) / linear).abs() < 1e-3,
+        "{table} vs {linear}"
+    );
+
+    let o = sarasim(&[
+        "run",
+        scenario.as_str(),
+        "--phase",
+        "entry",
+        "--set",
+        "aero.model=table",
+        "--set",
+        "aero.table.file=missing.csv",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("aero.table.file"), "{}", stderr(&o));
+}

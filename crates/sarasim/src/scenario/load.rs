@@ -51,16 +51,32 @@ pub struct Scenario {
 /// Loads a scenario from TOML `text`. `origin` names the text in error messages (usually the
 /// file path); `overrides` are applied on top of the file, in order, and validated exactly like
 /// it.
+///
+/// Files the scenario names (aerodynamic tables) cannot be read this way: use
+/// [`load_str_with`].
 pub fn load_str(
     text: &str,
     origin: &str,
     overrides: &[Override],
 ) -> Result<Scenario, ScenarioError> {
+    load_str_with(text, origin, overrides, &super::aero::no_file_access)
+}
+
+/// [`load_str`], with `read_file(name)` returning the text of a file the scenario names
+/// (`[aero.table] file`, `[aero.damping] table`), or a message saying why it cannot. The
+/// caller resolves `name` (the CLI: relative to the scenario file's directory); the library
+/// itself reads no files.
+pub fn load_str_with(
+    text: &str,
+    origin: &str,
+    overrides: &[Override],
+    read_file: &dyn Fn(&str) -> Result<String, String>,
+) -> Result<Scenario, ScenarioError> {
     let map = SourceMap::new(origin, text, overrides);
     let tree = parse_tree(text, overrides, &map)?;
     let file = deserialize(tree.clone(), &map)?;
     let mut checks = Checks::new();
-    let spec = file.to_spec(&mut checks);
+    let spec = file.to_spec_with(&mut checks, read_file);
     let requirements = file
         .requirements
         .as_ref()

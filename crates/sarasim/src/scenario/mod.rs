@@ -30,7 +30,7 @@ pub mod stabilization;
 pub mod state;
 
 pub use check::{Checks, Issue};
-pub use load::{Document, Scenario, load_str};
+pub use load::{Document, Scenario, load_str, load_str_with};
 pub use load_error::{Diagnostic, Location, Origin, ScenarioError};
 pub use load_path::{KeyPath, KeyPathError, Override, OverrideError, Segment};
 
