@@ -138,6 +138,7 @@ fn library_rows(indices: &[u64]) -> Vec<String> {
         phases: vec![PhaseName::Separation],
         seed: 11,
         runs: RUNS.parse().unwrap(),
+        ..Default::default()
     })
     .unwrap();
     c.run_indices(indices, Default::default())
@@ -239,4 +240,53 @@ fn montecarlo_help_has_examples_and_bad_arguments_exit_2() {
         let o = sarasim(args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");
     }
+}
+
+/// A file the scenario names (an aerodynamic table) is read relative to the scenario, once, and
+/// its SHA-256 is part of the campaign's identity.
+#[test]
+fn aero_table_files_are_read_and_recorded_in_the_campaign() {
+    let dir = scratch("aero-table");
+    let scenario = dir.join("sara-mc.toml");
+    std::fs::write(&scenario, read(Path::new(SARA_MC))).unwrap();
+    let mut csv = String::from("alpha_deg,mach,c_a,c_n,c_m\n");
+    for mach in [0.0, 40.0] {
+        for deg in (0..=180).step_by(5) {
+            let a = f64::from(deg).to_radians();
+            csv.push_str(&format!(
+                "{deg},{mach},{},{},{}\n",
+                0.6 * a.cos(),
+                1.25 * a.sin(),
+                -0.259 * a.sin()
+            ));
+        }
+    }
+    std::fs::write(dir.join("table.csv"), &csv).unwrap();
+    let out = dir.join("out").display().to_string();
+    let s = scenario.display().to_string();
+    let o = sarasim(&[
+        "montecarlo",
+        &s,
+        "--runs",
+        "3",
+        "--phase",
+        "entry",
+        "--set",
+        "aero.model=table",
+        "--set",
+        "aero.table.file=table.csv",
+        "--out",
+        &out,
+    ]);
+    ok(&o);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("3 runs: 3 ok"));
+    let stats: serde_json::Value =
+        serde_json::from_str(&read(&dir.join("out/stats.json"))).unwrap();
+    let files = &stats["campaign"]["scenario_files"];
+    assert_eq!(files[0]["name"], "table.csv", "{files}");
+    assert_eq!(
+        files[0]["sha256"].as_str().map(str::len),
+        Some(64),
+        "{files}"
+    );
 }

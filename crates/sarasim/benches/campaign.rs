@@ -24,6 +24,7 @@ fn campaign(phases: &[PhaseName]) -> Campaign {
         phases: phases.to_vec(),
         seed: 1,
         runs: u64::MAX,
+        ..Default::default()
     })
     .expect("sara-mc.toml loads")
 }

@@ -20,6 +20,7 @@ fn campaign(text: &str, runs: u64, overrides: &[&str]) -> Campaign {
         phases: vec![PhaseName::Separation],
         seed: 2026,
         runs,
+        ..Default::default()
     })
     .unwrap()
 }
@@ -110,6 +111,7 @@ fn info(c: &Campaign) -> CampaignInfo {
         sarasim_version: "test".into(),
         scenario: "test.toml".into(),
         scenario_sha256: String::new(),
+        scenario_files: vec![],
         overrides: vec![],
         phases: c.phases().iter().map(|p| p.to_string()).collect(),
         seed: c.spec().seed,
@@ -230,6 +232,7 @@ fn campaign_level_mistakes_are_errors_not_rows() {
         phases: vec![],
         seed: 0,
         runs: 1,
+        ..Default::default()
     })
     .unwrap_err();
     assert!(e.to_string().contains("platform.not_a_key"), "{e}");
@@ -243,6 +246,7 @@ fn campaign_level_mistakes_are_errors_not_rows() {
         phases: vec![],
         seed: 0,
         runs: 1,
+        ..Default::default()
     })
     .unwrap_err();
     assert!(e.to_string().contains("not an array"), "{e}");

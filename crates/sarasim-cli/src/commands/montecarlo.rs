@@ -19,8 +19,9 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressState, ProgressStyle};
-use sarasim::campaign::report::RequirementInfo;
+use sarasim::campaign::report::{FileHash, RequirementInfo};
 use sarasim::campaign::results::{row_from_line, row_to_line};
+use sarasim::campaign::runner::Files;
 use sarasim::campaign::shard::Shard;
 use sarasim::campaign::{
     Campaign, CampaignError, CampaignInfo, CampaignSpec, Hooks, ResultTable, RunRow, campaign_stats,
@@ -31,7 +32,7 @@ use sarasim::scenario::Override;
 use crate::commands::campaign_output::{stats_table, write_campaign};
 use crate::commands::print_stdout;
 use crate::error::CliError;
-use crate::input::ScenarioSource;
+use crate::input::{ScenarioSource, sha256_hex};
 use crate::output::{ensure_dir, write_atomic};
 
 /// The partial results file of an interrupted campaign.
@@ -166,6 +167,14 @@ pub fn campaign_info(source: &ScenarioSource, campaign: &Campaign, shard: Shard)
         sarasim_version: env!("CARGO_PKG_VERSION").to_owned(),
         scenario: source.name(),
         scenario_sha256: source.sha256.clone(),
+        scenario_files: campaign
+            .files_read()
+            .into_iter()
+            .map(|(name, text)| FileHash {
+                name,
+                sha256: text.map(|t| sha256_hex(t.as_bytes())).unwrap_or_default(),
+            })
+            .collect(),
         overrides: spec.overrides.iter().map(|o| o.raw.clone()).collect(),
         phases: campaign.phases().iter().map(|p| p.to_string()).collect(),
         seed: spec.seed,
@@ -281,6 +290,15 @@ fn header_line(info: &CampaignInfo) -> Result<String, CliError> {
         .map_err(|e| CliError::Output(format!("cannot format the campaign record: {e}")))
 }
 
+/// Files the scenario names, read relative to its directory (as `sarasim run` does).
+pub fn scenario_files(scenario: &Path) -> Files {
+    let dir = scenario.parent().map(Path::to_path_buf).unwrap_or_default();
+    Files::new(move |name: &str| {
+        let p = dir.join(name);
+        fs::read_to_string(&p).map_err(|e| format!("cannot read `{}`: {e}", p.display()))
+    })
+}
+
 /// Runs the campaign (or its shard), writes the files and prints the statistics.
 pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
     if args.runs == 0 || args.runs > MAX_RUNS {
@@ -301,6 +319,7 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
         phases: args.phases.clone(),
         seed: args.seed,
         runs: args.runs,
+        files: scenario_files(&source.path),
     })
     .map_err(campaign_error)?;
     let info = campaign_info(&source, &campaign, shard);

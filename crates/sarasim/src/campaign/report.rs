@@ -22,6 +22,9 @@ pub struct CampaignInfo {
     pub scenario: String,
     /// SHA-256 of the scenario file's bytes, hex.
     pub scenario_sha256: String,
+    /// The files the scenario names (aerodynamic tables) with the SHA-256 of their text.
+    #[serde(default)]
+    pub scenario_files: Vec<FileHash>,
     /// The `--set` overrides, as given.
     pub overrides: Vec<String>,
     /// The phases run.
@@ -36,6 +39,15 @@ pub struct CampaignInfo {
     pub inputs: Vec<String>,
     /// The requirement checks.
     pub requirements: Vec<RequirementInfo>,
+}
+
+/// A file a scenario names, as recorded in the campaign identity.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FileHash {
+    /// The name as written in the scenario.
+    pub name: String,
+    /// SHA-256 of its text, hex (empty when it could not be read).
+    pub sha256: String,
 }
 
 /// A requirement check as recorded in the campaign identity.
@@ -86,6 +98,11 @@ impl CampaignInfo {
             "scenario sha256",
             self.scenario_sha256.clone(),
             other.scenario_sha256.clone(),
+        );
+        cmp(
+            "scenario files",
+            format!("{:?}", self.scenario_files),
+            format!("{:?}", other.scenario_files),
         );
         cmp(
             "overrides",

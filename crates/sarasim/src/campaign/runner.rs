@@ -8,18 +8,21 @@
 //! override, so a drawn value is validated exactly like a value in the file: a drawn mass that
 //! is negative makes run i a `load_error` row, not the end of the campaign.
 //!
-//! Loading: parsing the TOML text is most of the cost of [`load_str`] (≈0.2 of 0.3 ms for
+//! Loading: parsing the TOML text is most of the cost of [`load_str_with`] (≈0.2 of 0.3 ms for
 //! sara-mc.toml; `campaign` bench), so a run normally skips it: the drawn values are set in a
-//! clone of the parsed document, which is deserialized and converted exactly as `load_str`
+//! clone of the parsed document, which is deserialized and converted exactly as `load_str_with`
 //! does (schema, `to_spec`, `[requirements]`, `[[dispersions]]`, every check). This fast path
 //! is cross-checked when the campaign is prepared: for the nominal scenario and the draws of
-//! run 0 its `MissionSpec` must equal `load_str`'s, otherwise every run uses `load_str`. When
+//! run 0 its `MissionSpec` must equal `load_str_with`'s, otherwise every run uses `load_str_with`. When
 //! the fast path rejects a run (a drawn value the scenario does not allow), the run is loaded
-//! again with `load_str` for its located, one-line error message. Either way a row depends
+//! again with `load_str_with` for its located, one-line error message. Either way a row depends
 //! only on (scenario, overrides, seed, index).
 
+use std::collections::BTreeMap;
+use std::fmt;
 use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 
 use rayon::prelude::*;
 
@@ -31,11 +34,71 @@ use super::shard::Shard;
 use crate::mission::{self, MissionResult, MissionSpec};
 use crate::phase::PhaseName;
 use crate::scenario::{
-    Checks, Document, KeyPath, Override, Scenario, ScenarioError, ScenarioFile, Segment, load_str,
+    Checks, Document, KeyPath, Override, Scenario, ScenarioError, ScenarioFile, Segment,
+    load_str_with,
 };
 
+/// Reads a file a scenario names (an aerodynamic table), by the name written in the scenario.
+pub type FileReader = dyn Fn(&str) -> Result<String, String> + Send + Sync;
+
+/// File access for the runs of a campaign: every file is read once, when the nominal scenario
+/// is loaded, and the same text is handed to every run (so all runs, and the campaign's
+/// identity, see one version of it).
+#[derive(Clone, Default)]
+pub struct Files {
+    reader: Option<Arc<FileReader>>,
+    cache: Arc<Mutex<BTreeMap<String, Result<String, String>>>>,
+}
+
+impl fmt::Debug for Files {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Files")
+            .field("reader", &self.reader.as_ref().map(|_| "<fn>"))
+            .field("read", &self.read_so_far().len())
+            .finish()
+    }
+}
+
+impl Files {
+    /// No file access: a scenario that names a file does not load (as
+    /// [`crate::scenario::load_str`]).
+    pub fn none() -> Self {
+        Self::default()
+    }
+
+    /// Files read by `reader` (e.g. relative to the scenario file's directory).
+    pub fn new(reader: impl Fn(&str) -> Result<String, String> + Send + Sync + 'static) -> Self {
+        Files {
+            reader: Some(Arc::new(reader)),
+            cache: Arc::default(),
+        }
+    }
+
+    /// The text of `name`, read at the first request.
+    pub fn read(&self, name: &str) -> Result<String, String> {
+        let Some(reader) = &self.reader else {
+            return crate::scenario::aero::no_file_access(name);
+        };
+        let Ok(mut cache) = self.cache.lock() else {
+            return Err(format!("cannot read '{name}': file cache poisoned"));
+        };
+        cache
+            .entry(name.to_owned())
+            .or_insert_with(|| reader(name))
+            .clone()
+    }
+
+    /// Every file requested so far with its text or error, by name.
+    pub fn read_so_far(&self) -> Vec<(String, Result<String, String>)> {
+        self.cache
+            .lock()
+            .map(|c| c.iter().map(|(k, v)| (k.clone(), v.clone())).collect())
+            .unwrap_or_default()
+    }
+}
+
 /// What a campaign is: the scenario text and overrides, the phases, the seed and the size.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct CampaignSpec {
     /// The scenario file's text.
     pub text: String,
@@ -49,6 +112,8 @@ pub struct CampaignSpec {
     pub seed: u64,
     /// Number of runs N (indices 0..N).
     pub runs: u64,
+    /// Access to the files the scenario names (default: none).
+    pub files: Files,
 }
 
 /// Why a campaign cannot start (every run would fail the same way).
@@ -91,7 +156,8 @@ impl Campaign {
     /// Loads the nominal scenario, selects the phases, expands the dispersion keys and checks
     /// that each has a nominal value.
     pub fn new(spec: CampaignSpec) -> Result<Self, CampaignError> {
-        let base: Scenario = load_str(&spec.text, &spec.origin, &spec.overrides)?;
+        let read = |name: &str| spec.files.read(name);
+        let base: Scenario = load_str_with(&spec.text, &spec.origin, &spec.overrides, &read)?;
         let document = Document::parse(&spec.text, &spec.origin, &spec.overrides)?;
         let phases = select_phases(&base, &spec.phases)?;
         let dispersions = base.dispersions.clone();
@@ -119,7 +185,7 @@ impl Campaign {
         Ok(campaign)
     }
 
-    /// True when the fast load gives `load_str`'s spec for the nominal scenario and for the
+    /// True when the fast load gives `load_str_with`'s spec for the nominal scenario and for the
     /// draws of run 0.
     fn fast_path_agrees(&self, nominal: &MissionSpec) -> bool {
         if self.fast_spec(&[]).as_ref() != Some(nominal) {
@@ -136,7 +202,7 @@ impl Campaign {
         let slow = self
             .overrides_with(&draws)
             .ok()
-            .and_then(|o| load_str(&self.spec.text, &self.spec.origin, &o).ok());
+            .and_then(|o| self.load(&o).ok());
         match (fast, slow) {
             (Some(f), Some(s)) => f == s.spec,
             (None, None) => true,
@@ -144,7 +210,18 @@ impl Campaign {
         }
     }
 
-    /// True when runs load through the parsed document rather than [`load_str`].
+    /// [`load_str_with`] with the campaign's text, origin and files.
+    fn load(&self, overrides: &[Override]) -> Result<Scenario, ScenarioError> {
+        let read = |name: &str| self.spec.files.read(name);
+        load_str_with(&self.spec.text, &self.spec.origin, overrides, &read)
+    }
+
+    /// The files the scenario named, with their text (or why they could not be read).
+    pub fn files_read(&self) -> Vec<(String, Result<String, String>)> {
+        self.spec.files.read_so_far()
+    }
+
+    /// True when runs load through the parsed document rather than [`load_str_with`].
     pub fn uses_fast_load(&self) -> bool {
         self.fast_load
     }
@@ -160,7 +237,7 @@ impl Campaign {
         Ok(overrides)
     }
 
-    /// The spec of the document with `draws` set, converted as [`load_str`] converts; `None`
+    /// The spec of the document with `draws` set, converted as [`load_str_with`] converts; `None`
     /// when anything is rejected.
     fn fast_spec(&self, draws: &[(String, f64)]) -> Option<MissionSpec> {
         let mut table = self.document.table().clone();
@@ -175,7 +252,8 @@ impl Campaign {
         }
         let file: ScenarioFile = toml::Value::Table(table).try_into().ok()?;
         let mut checks = Checks::new();
-        let spec = file.to_spec(&mut checks);
+        let read = |name: &str| self.spec.files.read(name);
+        let spec = file.to_spec_with(&mut checks, &read);
         if let Some(r) = &file.requirements {
             r.to_params("requirements", &mut checks);
         }
@@ -253,7 +331,7 @@ impl Campaign {
             Ok(o) => o,
             Err(e) => return Err(self.failed(index, inputs, FailureKind::Sample, e)),
         };
-        match load_str(&self.spec.text, &self.spec.origin, &overrides) {
+        match self.load(&overrides) {
             Ok(s) => Ok((inputs, s.spec)),
             Err(e) => Err(self.failed(index, inputs, FailureKind::Load, scenario_message(&e))),
         }
@@ -459,6 +537,7 @@ mod tests {
             phases: vec![PhaseName::Separation],
             seed: 5,
             runs: 30,
+            ..Default::default()
         })
         .unwrap();
         assert!(c.uses_fast_load());
