@@ -299,14 +299,27 @@ impl Campaign {
             Ok(x) => x,
             Err(row) => return row,
         };
-        match mission::run(&spec, &self.phases) {
+        // A panic inside a phase (a bug, never expected) becomes this run's status instead of
+        // ending the campaign.
+        let flown = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            mission::run(&spec, &self.phases).map_err(|e| e.to_string())
+        }))
+        .unwrap_or_else(|payload| {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown".to_owned());
+            Err(format!("internal error (panic): {what}"))
+        });
+        match flown {
             Ok(result) => RunRow {
                 index,
                 inputs,
                 outputs: self.outputs(&result),
                 status: RunStatus::Ok,
             },
-            Err(e) => self.failed(index, inputs, FailureKind::Simulation, e.to_string()),
+            Err(e) => self.failed(index, inputs, FailureKind::Simulation, e),
         }
     }
 
