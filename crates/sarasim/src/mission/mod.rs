@@ -1,9 +1,16 @@
 //! The mission: the typed, SI specification of a flight, and the runner that chains the phases,
 //! handing each one's end state to the next.
+//!
+//! Around the runner: [`summary`] (the mission's figures of merit), [`requirements`] (the
+//! `[requirements]` limits and their evaluation) and [`booster`] (the warning when the spent
+//! booster comes back near the platform, checked by [`run_with`]).
 
+pub mod booster;
 pub mod requirements;
+pub mod summary;
 
-pub use requirements::Requirements;
+pub use requirements::{RequirementCheck, Requirements, Verdict, evaluate};
+pub use summary::MissionSummary;
 
 use crate::environment::Environment;
 use crate::error::SimError;
@@ -92,11 +99,42 @@ impl MissionResult {
     }
 }
 
+/// Mission-level options (the scenario's `[mission]` table).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MissionOptions {
+    /// Warn when the booster comes back within this distance of the platform, m.
+    pub booster_warning_distance_m: f64,
+}
+
+impl Default for MissionOptions {
+    fn default() -> Self {
+        Self {
+            booster_warning_distance_m: booster::DEFAULT_BOOSTER_WARNING_DISTANCE_M,
+        }
+    }
+}
+
+/// Runs `phases` (sorted into flight order, duplicates dropped) with the default
+/// [`MissionOptions`]; see [`run_with`].
+pub fn run(spec: &MissionSpec, phases: &[PhaseName]) -> Result<MissionResult, SimError> {
+    run_with(spec, phases, &MissionOptions::default())
+}
+
 /// Runs `phases` (sorted into flight order, duplicates dropped). A phase starts from the end
 /// state of the phase before it when that one ran and is the previous phase the scenario
 /// configures (so a scenario without a restrainer chains separation → coast); otherwise it
 /// starts from its own initial state.
-pub fn run(spec: &MissionSpec, phases: &[PhaseName]) -> Result<MissionResult, SimError> {
+///
+/// When a phase that tracks the booster (its end state carries [`FlightState::booster`]) hands
+/// over to one that does not, the booster's straight-line relative motion is checked over the
+/// next phase's duration ([`booster::approach`]); a return within
+/// `options.booster_warning_distance_m` is a warning of that next phase (or of the tracking
+/// phase, over an unlimited horizon, when it is the last to run).
+pub fn run_with(
+    spec: &MissionSpec,
+    phases: &[PhaseName],
+    options: &MissionOptions,
+) -> Result<MissionResult, SimError> {
     let mut order: Vec<PhaseName> = phases.to_vec();
     order.sort();
     order.dedup();
@@ -109,8 +147,36 @@ pub fn run(spec: &MissionSpec, phases: &[PhaseName]) -> Result<MissionResult, Si
             .last()
             .filter(|r| Some(r.phase) == previous_configured)
             .map(|r| r.end);
-        let r = run_phase(spec, phase, start.as_ref())?;
+        let mut r = run_phase(spec, phase, start.as_ref())?;
+        if let Some(from) = start.as_ref() {
+            if let (Some(b), None) = (from.booster.as_ref(), r.end.booster.as_ref()) {
+                let horizon = r.end.time_s - from.time_s;
+                warn_booster(&mut r, b, options, horizon, previous_configured);
+            }
+        }
         result.phases.push(r);
     }
+    if let Some(last) = result.phases.last_mut() {
+        if let Some(b) = last.end.booster {
+            let after = Some(last.phase);
+            warn_booster(last, &b, options, f64::INFINITY, after);
+        }
+    }
     Ok(result)
+}
+
+/// Adds the booster-proximity warning to `r` when the booster, as it was at the end of the
+/// phase `after`, comes back within the warning distance during `horizon_s`.
+fn warn_booster(
+    r: &mut PhaseResult,
+    b: &crate::state::BoosterState,
+    options: &MissionOptions,
+    horizon_s: f64,
+    after: Option<PhaseName>,
+) {
+    let d = options.booster_warning_distance_m;
+    if let Some(a) = booster::approach(b, d, horizon_s) {
+        let after = after.map_or("previous phase", PhaseName::as_str);
+        r.warnings.push(booster::warning(&a, d, after));
+    }
 }

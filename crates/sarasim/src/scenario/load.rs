@@ -44,6 +44,8 @@ pub struct Scenario {
     pub overrides: Vec<Override>,
     /// The `[requirements]` limits (empty when the scenario sets none).
     pub requirements: crate::mission::Requirements,
+    /// The `[mission]` options (defaults when the scenario has no such table).
+    pub mission: crate::mission::MissionOptions,
     /// The `[[dispersions]]` of a Monte Carlo campaign (empty when none).
     pub dispersions: Vec<crate::campaign::dispersion::Dispersion>,
 }
@@ -66,6 +68,11 @@ pub fn load_str(
         .as_ref()
         .map(|r| r.to_params("requirements", &mut checks))
         .unwrap_or_default();
+    let mission = file
+        .mission
+        .as_ref()
+        .map(|m| m.to_params("mission", &mut checks))
+        .unwrap_or_default();
     let dispersions = file
         .dispersions
         .as_deref()
@@ -85,6 +92,7 @@ pub fn load_str(
         spec,
         overrides: overrides.to_vec(),
         requirements,
+        mission,
         dispersions,
     })
 }

@@ -22,6 +22,7 @@ pub mod entry;
 pub mod load;
 pub mod load_error;
 pub mod load_path;
+pub mod mission;
 pub mod platform;
 pub mod requirements;
 pub mod restrainer;
@@ -81,6 +82,9 @@ pub struct ScenarioFile {
     /// Descent under parachutes (TRAJDIN).
     #[serde(default)]
     pub descent: Option<descent::DescentConfig>,
+    /// Options of the mission as a whole (booster-proximity warning).
+    #[serde(default)]
+    pub mission: Option<mission::MissionConfig>,
     /// Limits the mission is checked against.
     #[serde(default)]
     pub requirements: Option<requirements::RequirementsConfig>,

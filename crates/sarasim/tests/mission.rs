@@ -1,0 +1,67 @@
+//! The mission layer against the bundled SARA scenario: the `[mission]` and `[requirements]`
+//! tables load into SI options and limits, with the loader's key-path errors.
+
+use sarasim::mission::MissionOptions;
+use sarasim::mission::booster::DEFAULT_BOOSTER_WARNING_DISTANCE_M;
+use sarasim::scenario::{Override, load_str};
+
+const SARA: &str = include_str!("../../../scenarios/sara.toml");
+
+fn set(list: &[&str]) -> Vec<Override> {
+    list.iter().map(|s| s.parse().unwrap()).collect()
+}
+
+#[test]
+fn mission_table_sets_the_booster_warning_distance() {
+    let s = load_str(
+        SARA,
+        "sara.toml",
+        &set(&["mission.booster_warning_distance_m=5"]),
+    )
+    .expect("loads");
+    assert_eq!(
+        s.mission,
+        MissionOptions {
+            booster_warning_distance_m: 5.0
+        }
+    );
+    let text = SARA.replace("[mission]", "[mission_unused]");
+    let s = load_str(&text, "sara.toml", &[]);
+    // Without the table the default applies (the renamed table is an unknown key).
+    assert!(s.is_err());
+    let plain = load_str(
+        "[platform]\nmass_kg = 215.0\npitch_inertia_kg_m2 = 225.0\nradius_m = 0.5\nlength_m = 1.75\n",
+        "min.toml",
+        &[],
+    )
+    .expect("minimal scenario");
+    assert!(
+        (plain.mission.booster_warning_distance_m - DEFAULT_BOOSTER_WARNING_DISTANCE_M).abs()
+            < 1e-15
+    );
+}
+
+#[test]
+fn negative_warning_distance_is_rejected_with_its_key_path() {
+    let err = load_str(
+        SARA,
+        "sara.toml",
+        &set(&["mission.booster_warning_distance_m=-1"]),
+    )
+    .expect_err("rejected");
+    let text = err.to_string();
+    assert!(
+        text.contains("mission.booster_warning_distance_m"),
+        "{text}"
+    );
+}
+
+#[test]
+fn sara_requirements_are_the_papers_limits_in_si() {
+    let s = load_str(SARA, "sara.toml", &[]).expect("loads");
+    let r = &s.requirements;
+    assert_eq!(r.max_g_m, Some(1e-5));
+    let aoa = r.max_aoa_at_deployment_rad.expect("aoa limit");
+    assert!((aoa - 10f64.to_radians()).abs() < 1e-15);
+    assert_eq!(r.max_splashdown_speed_m_s, Some(12.0));
+}
