@@ -97,6 +97,17 @@ impl ScenarioFile {
     /// Checks every section and converts the scenario to SI, recording every rejected value in
     /// `checks` (the spec returned alongside is then not meant to be run).
     pub fn to_spec(&self, checks: &mut Checks) -> MissionSpec {
+        self.to_spec_with(checks, &aero::no_file_access)
+    }
+
+    /// [`ScenarioFile::to_spec`] for a loader that can read the files a scenario names
+    /// (`[aero.table] file`, `[aero.damping] table`): `read_file(name)` returns the text of
+    /// `name`, resolved relative to the scenario file, or why it cannot.
+    pub fn to_spec_with(
+        &self,
+        checks: &mut Checks,
+        read_file: &dyn Fn(&str) -> Result<String, String>,
+    ) -> MissionSpec {
         let platform = self.platform.to_params("platform", checks);
         let booster = self
             .booster
@@ -118,7 +129,10 @@ impl ScenarioFile {
         MissionSpec {
             environment: self.environment.to_params("environment", checks),
             integrator: self.integrator.to_params("integrator", checks),
-            aero: self.aero.as_ref().map(|c| c.to_params("aero", checks)),
+            aero: self.aero.as_ref().map(|c| {
+                let ctx = aero::AeroContext::from_platform(&platform);
+                c.to_params_with("aero", checks, &ctx, read_file)
+            }),
             separation: self
                 .separation
                 .as_ref()
