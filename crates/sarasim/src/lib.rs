@@ -30,6 +30,7 @@ pub mod parachute;
 pub mod phase;
 pub mod scenario;
 pub mod state;
+pub mod validate;
 pub mod vehicle;
 pub mod wind;
 

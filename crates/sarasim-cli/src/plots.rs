@@ -1,0 +1,451 @@
+//! Mission plots: the phases' history columns turned into [`sarasim_plot`] charts, written by
+//! `sarasim run --out DIR` into `DIR/plots/` as SVG and PNG.
+//!
+//! One chart per quantity, against mission time, one series per phase (so the phase is read
+//! from the colour as well as from the dashed vertical markers at the phase boundaries):
+//! - `altitude`: `altitude_m` (km);
+//! - `speed`: `velocity_m_s` on a log axis (1.5 km/s at separation to 10 m/s under the main);
+//! - `aoa`: `aoa_deg` of entry, stabilisation and descent, with the energy amplitude
+//!   `aoa_amplitude_deg` (±, dashed) and the analytic envelope `envelope_aoa_deg` (±, dotted);
+//! - `pitch_rate`: `omega_p_rad_s` (separation, restrainer), `pitch_rate_rad_s` (coast, entry,
+//!   stabilisation), `pitch_rate_deg_s` (descent, converted to rad/s);
+//! - `loads`: `axial_g` and `lateral_g` (eq 21) of the atmospheric phases and the descent's
+//!   parachute load `load_g`;
+//! - `residual_acceleration`: `g_residual` and the rotational part `g_m` (eq 12) of the
+//!   restrainer and the coast on a log axis, with the 1e-4 g and 1e-5 g lines;
+//! - `descent_speed`: the descent's speed and sink rate against time since the descent began,
+//!   with the parachute deployments (`time_deploy_<name>_s`) marked;
+//! - `overview`: a 2 × 3 figure of altitude, speed, angle of attack, loads, residual
+//!   acceleration and descent speed.
+//!
+//! A chart whose columns no phase produced is left out. The functions here are pure (no file
+//! I/O); [`render`] turns a plot into SVG text and PNG bytes.
+
+use sarasim::History;
+use sarasim::mission::MissionResult;
+use sarasim::phase::{PhaseName, PhaseResult};
+use sarasim_plot::{Chart, Colour, Figure, PlotError, Series, SeriesStyle};
+
+/// PNG size of a single chart, pixels (twice the SVG's 960 × 600).
+pub const CHART_PNG_SIZE: (u32, u32) = (1920, 1200);
+/// SVG size of the overview figure, pixels.
+pub const OVERVIEW_SVG_SIZE: (u32, u32) = (1600, 1500);
+/// PNG size of the overview figure, pixels.
+pub const OVERVIEW_PNG_SIZE: (u32, u32) = (2400, 2250);
+
+/// A plot to write: a single chart or a multi-panel figure.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Plot {
+    /// One chart.
+    Chart(Chart),
+    /// Several charts in a grid.
+    Figure(Figure),
+}
+
+/// A named plot; the files are `<name>.svg` and `<name>.png`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedPlot {
+    /// File stem.
+    pub name: &'static str,
+    /// What to draw.
+    pub plot: Plot,
+}
+
+/// The SVG text and PNG bytes of a plot.
+pub fn render(plot: &Plot) -> Result<(String, Vec<u8>), PlotError> {
+    match plot {
+        Plot::Chart(c) => Ok((
+            sarasim_plot::render_svg(c)?,
+            sarasim_plot::render_png(c, CHART_PNG_SIZE.0, CHART_PNG_SIZE.1)?,
+        )),
+        Plot::Figure(f) => Ok((
+            sarasim_plot::render_figure_svg(f, OVERVIEW_SVG_SIZE.0, OVERVIEW_SVG_SIZE.1)?,
+            sarasim_plot::render_figure_png(f, OVERVIEW_PNG_SIZE.0, OVERVIEW_PNG_SIZE.1)?,
+        )),
+    }
+}
+
+/// The fixed colour of each phase, so that every chart uses the same one.
+pub fn phase_colour(phase: PhaseName) -> Colour {
+    match phase {
+        PhaseName::Separation => Colour::Purple,
+        PhaseName::Restrainer => Colour::Orange,
+        PhaseName::Coast => Colour::SkyBlue,
+        PhaseName::Entry => Colour::Vermillion,
+        PhaseName::Stabilization => Colour::Blue,
+        PhaseName::Descent => Colour::Green,
+    }
+}
+
+/// Points (t_s, scale · column) of one phase's history; empty when the column is absent.
+fn points(h: &History, column: &str, scale: f64) -> Vec<(f64, f64)> {
+    let (Some(t), Some(j)) = (h.column_index("t_s"), h.column_index(column)) else {
+        return Vec::new();
+    };
+    h.rows().map(|r| (r[t], scale * r[j])).collect()
+}
+
+/// The first of `columns` the phase has, as points scaled by the paired factor.
+fn first_column(p: &PhaseResult, columns: &[(&str, f64)]) -> Vec<(f64, f64)> {
+    columns
+        .iter()
+        .find(|(c, _)| p.history.column_index(c).is_some())
+        .map_or_else(Vec::new, |(c, k)| points(&p.history, c, *k))
+}
+
+/// The x extent of a chart's series.
+fn x_extent(chart: &Chart) -> Option<(f64, f64)> {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for s in &chart.series {
+        for &(x, y) in &s.points {
+            if x.is_finite() && y.is_finite() {
+                lo = lo.min(x);
+                hi = hi.max(x);
+            }
+        }
+    }
+    (lo <= hi).then_some((lo, hi))
+}
+
+/// Adds a dashed marker at the start of every phase after the first that falls inside the
+/// chart's time range (markers outside would widen the axis).
+fn mark_phases(mut chart: Chart, result: &MissionResult) -> Chart {
+    let Some((lo, hi)) = x_extent(&chart) else {
+        return chart;
+    };
+    for p in result.phases.iter().skip(1) {
+        let Some(t0) = points(&p.history, "t_s", 1.0).first().map(|x| x.0) else {
+            continue;
+        };
+        if t0 > lo && t0 < hi {
+            chart = chart.vline(t0, p.phase.as_str());
+        }
+    }
+    chart
+}
+
+/// One series per phase of `columns` (the first one each phase has), coloured by phase.
+fn per_phase(
+    mut chart: Chart,
+    result: &MissionResult,
+    columns: &[(&str, f64)],
+    suffix: &str,
+    style: SeriesStyle,
+) -> Chart {
+    for p in &result.phases {
+        let pts = first_column(p, columns);
+        if pts.is_empty() {
+            continue;
+        }
+        chart = chart.series(
+            Series::styled(format!("{}{suffix}", p.phase), pts, style)
+                .with_colour(phase_colour(p.phase)),
+        );
+    }
+    chart
+}
+
+/// Altitude (km) against mission time.
+pub fn altitude(result: &MissionResult) -> Chart {
+    let c = Chart::new("Altitude", "mission time (s)", "altitude (km)");
+    let c = per_phase(c, result, &[("altitude_m", 1e-3)], "", SeriesStyle::Line);
+    mark_phases(c, result)
+}
+
+/// Speed (m/s, log axis) against mission time.
+pub fn speed(result: &MissionResult) -> Chart {
+    let c = Chart::new("Speed", "mission time (s)", "speed (m/s)").log_y();
+    let c = per_phase(c, result, &[("velocity_m_s", 1.0)], "", SeriesStyle::Line);
+    mark_phases(c, result)
+}
+
+/// Angle of attack with its amplitude envelope (and the analytic one where computed).
+pub fn angle_of_attack(result: &MissionResult) -> Chart {
+    let mut c = Chart::new(
+        "Angle of attack",
+        "mission time (s)",
+        "angle of attack (deg)",
+    );
+    c = per_phase(c, result, &[("aoa_deg", 1.0)], "", SeriesStyle::Line);
+    let mut amplitude_named = false;
+    let mut envelope_named = false;
+    for p in &result.phases {
+        for (column, style, colour, label, named) in [
+            (
+                "aoa_amplitude_deg",
+                SeriesStyle::Dashed,
+                Colour::Black,
+                "amplitude (energy)",
+                &mut amplitude_named,
+            ),
+            (
+                "envelope_aoa_deg",
+                SeriesStyle::Dashed,
+                Colour::Grey,
+                "envelope (analytic)",
+                &mut envelope_named,
+            ),
+        ] {
+            let upper = points(&p.history, column, 1.0);
+            if upper.is_empty() {
+                continue;
+            }
+            let lower: Vec<(f64, f64)> = upper.iter().map(|&(t, a)| (t, -a)).collect();
+            let name = if *named { "" } else { label };
+            *named = true;
+            c = c
+                .series(Series::styled(name, upper, style).with_colour(colour))
+                .series(Series::styled("", lower, style).with_colour(colour));
+        }
+    }
+    mark_phases(c, result)
+}
+
+/// Pitch rate (rad/s) against mission time.
+pub fn pitch_rate(result: &MissionResult) -> Chart {
+    let c = Chart::new("Pitch rate", "mission time (s)", "pitch rate (rad/s)");
+    let c = per_phase(
+        c,
+        result,
+        &[
+            ("omega_p_rad_s", 1.0),
+            ("pitch_rate_rad_s", 1.0),
+            ("pitch_rate_deg_s", std::f64::consts::PI / 180.0),
+        ],
+        "",
+        SeriesStyle::Line,
+    );
+    mark_phases(c, result)
+}
+
+/// Axial and lateral load factors (g) and the parachute load.
+pub fn loads(result: &MissionResult) -> Chart {
+    let c = Chart::new("Load factors", "mission time (s)", "load factor (g)");
+    let c = per_phase(
+        c,
+        result,
+        &[("axial_g", 1.0), ("load_g", 1.0)],
+        " axial",
+        SeriesStyle::Line,
+    );
+    let c = per_phase(
+        c,
+        result,
+        &[("lateral_g", 1.0)],
+        " lateral",
+        SeriesStyle::Dashed,
+    );
+    mark_phases(c, result)
+}
+
+/// Residual acceleration at the experiment (g, log axis) with the microgravity levels.
+pub fn residual_acceleration(result: &MissionResult) -> Chart {
+    let c = Chart::new(
+        "Residual acceleration at the experiment",
+        "mission time (s)",
+        "acceleration (g)",
+    )
+    .log_y();
+    let c = per_phase(c, result, &[("g_residual", 1.0)], "", SeriesStyle::Line);
+    let c = per_phase(
+        c,
+        result,
+        &[("g_m", 1.0)],
+        " rotation G_m",
+        SeriesStyle::Dashed,
+    )
+    .hline(1e-4, "1e-4 g")
+    .hline(1e-5, "1e-5 g");
+    mark_phases(c, result)
+}
+
+/// The descent's speed and sink rate against time since the descent began, with the
+/// parachute deployments marked.
+pub fn descent_speed(result: &MissionResult) -> Chart {
+    let mut c = Chart::new(
+        "Descent under parachutes",
+        "time since descent start (s)",
+        "speed (m/s)",
+    );
+    let Some(d) = result.phase(PhaseName::Descent) else {
+        return c;
+    };
+    let h = &d.history;
+    let t0 = points(h, "t_s", 1.0).first().map_or(0.0, |p| p.0);
+    let shift = |pts: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
+        pts.into_iter().map(|(t, v)| (t - t0, v)).collect()
+    };
+    c = c.series(
+        Series::line("speed", shift(points(h, "velocity_m_s", 1.0))).with_colour(Colour::Green),
+    );
+    let sink = shift(points(h, "vertical_velocity_m_s", -1.0));
+    if !sink.is_empty() {
+        c = c.series(
+            Series::styled("sink rate", sink, SeriesStyle::Dashed).with_colour(Colour::Blue),
+        );
+    }
+    for e in d.summary.entries() {
+        if let Some(name) = e
+            .key
+            .strip_prefix("time_deploy_")
+            .and_then(|k| k.strip_suffix("_s"))
+        {
+            if e.value.is_finite() {
+                c = c.vline(e.value, format!("{name} deploys"));
+            }
+        }
+    }
+    c
+}
+
+/// Every mission plot that has data, with its file stem.
+pub fn mission_plots(result: &MissionResult) -> Vec<NamedPlot> {
+    let charts: [(&'static str, Chart); 7] = [
+        ("altitude", altitude(result)),
+        ("speed", speed(result)),
+        ("aoa", angle_of_attack(result)),
+        ("pitch_rate", pitch_rate(result)),
+        ("loads", loads(result)),
+        ("residual_acceleration", residual_acceleration(result)),
+        ("descent_speed", descent_speed(result)),
+    ];
+    let has_data = |c: &Chart| c.series.iter().any(|s| !s.points.is_empty());
+    let mut overview = Figure::new("Mission overview", 2);
+    for (name, c) in &charts {
+        if matches!(
+            *name,
+            "altitude" | "speed" | "aoa" | "loads" | "residual_acceleration" | "descent_speed"
+        ) && has_data(c)
+        {
+            overview = overview.chart(c.clone());
+        }
+    }
+    let mut out: Vec<NamedPlot> = charts
+        .into_iter()
+        .filter(|(_, c)| has_data(c))
+        .map(|(name, c)| NamedPlot {
+            name,
+            plot: Plot::Chart(c),
+        })
+        .collect();
+    if !overview.charts.is_empty() {
+        out.push(NamedPlot {
+            name: "overview",
+            plot: Plot::Figure(overview),
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sarasim::{FlightState, Summary};
+
+    fn phase(name: PhaseName, columns: &[&str], t: &[f64]) -> PhaseResult {
+        let mut all = vec!["t_s"];
+        all.extend_from_slice(columns);
+        let mut h = History::new(&all);
+        for &ti in t {
+            let mut row = vec![ti];
+            row.extend(columns.iter().map(|_| 1.0 + ti));
+            h.push(&row);
+        }
+        PhaseResult {
+            phase: name,
+            history: h,
+            summary: Summary::new(),
+            end: FlightState::default(),
+            warnings: Vec::new(),
+        }
+    }
+
+    fn mission() -> MissionResult {
+        let mut descent = phase(
+            PhaseName::Descent,
+            &[
+                "altitude_m",
+                "velocity_m_s",
+                "vertical_velocity_m_s",
+                "load_g",
+                "aoa_deg",
+            ],
+            &[500.0, 510.0, 900.0],
+        );
+        descent.summary.set("time_deploy_drogue_s", 0.0);
+        descent.summary.set("time_deploy_main_s", 27.0);
+        descent.summary.set("time_deploy_spare_s", f64::NAN);
+        MissionResult {
+            phases: vec![
+                phase(
+                    PhaseName::Coast,
+                    &["altitude_m", "velocity_m_s", "g_residual", "g_m"],
+                    &[0.0, 400.0],
+                ),
+                phase(
+                    PhaseName::Entry,
+                    &[
+                        "altitude_m",
+                        "velocity_m_s",
+                        "aoa_deg",
+                        "aoa_amplitude_deg",
+                        "axial_g",
+                        "lateral_g",
+                    ],
+                    &[400.0, 450.0],
+                ),
+                descent,
+            ],
+        }
+    }
+
+    #[test]
+    fn charts_have_one_series_per_phase_and_markers_at_inner_boundaries() {
+        let m = mission();
+        let a = altitude(&m);
+        assert_eq!(a.series.len(), 3);
+        assert_eq!(a.series[1].colour, Some(phase_colour(PhaseName::Entry)));
+        // km
+        assert!((a.series[0].points[0].1 - 1e-3).abs() < 1e-15);
+        let marks: Vec<f64> = a.vlines.iter().map(|v| v.value).collect();
+        assert_eq!(marks, [400.0, 500.0]);
+        // The entry's AoA chart spans 400-900 s: only the descent boundary is inside.
+        let aoa = angle_of_attack(&m);
+        assert_eq!(aoa.vlines.len(), 1);
+        assert!(aoa.series.iter().any(|s| s.name == "amplitude (energy)"));
+        let g = residual_acceleration(&m);
+        assert_eq!(g.hlines.len(), 2);
+        assert!(
+            g.vlines.is_empty(),
+            "only the coast has residual acceleration"
+        );
+    }
+
+    #[test]
+    fn descent_chart_marks_deployed_parachutes_relative_to_the_descent_start() {
+        let d = descent_speed(&mission());
+        let marks: Vec<(f64, &str)> = d
+            .vlines
+            .iter()
+            .map(|v| (v.value, v.label.as_str()))
+            .collect();
+        assert_eq!(marks, [(0.0, "drogue deploys"), (27.0, "main deploys")]);
+        assert!((d.series[0].points[1].0 - 10.0).abs() < 1e-12);
+        // Sink rate is the negated vertical velocity.
+        assert!(d.series[1].points[0].1 < 0.0);
+    }
+
+    #[test]
+    fn plots_without_data_are_left_out_and_everything_renders() {
+        let m = mission();
+        let plots = mission_plots(&m);
+        let names: Vec<&str> = plots.iter().map(|p| p.name).collect();
+        assert!(!names.contains(&"pitch_rate"), "{names:?}");
+        assert!(names.contains(&"overview"));
+        let (svg, png) = render(&plots[0].plot).unwrap();
+        assert!(svg.contains("Altitude"));
+        assert_eq!(&png[..4], b"\x89PNG");
+        assert!(mission_plots(&MissionResult::default()).is_empty());
+    }
+}
