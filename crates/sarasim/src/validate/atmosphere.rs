@@ -33,7 +33,8 @@ fn worst(select: impl Fn(f64) -> bool) -> (f64, f64, usize) {
         let got = [s.temperature_k, s.pressure_pa, s.density_kg_m3];
         for k in 0..3 {
             let err = (got[k] / reference[k] - 1.0).abs();
-            if !(err <= worst.0) {
+            // A NaN error (a missing value) is the worst of all.
+            if err.is_nan() || err > worst.0 {
                 worst = (err, z_km, k);
             }
         }
@@ -43,7 +44,8 @@ fn worst(select: impl Fn(f64) -> bool) -> (f64, f64, usize) {
 
 pub(super) fn checks(out: &mut Vec<Check>) {
     const NAMES: [&str; 3] = ["T", "p", "ρ"];
-    let groups: [(&'static str, &str, &str, f64, &dyn Fn(f64) -> bool); 3] = [
+    type Group<'a> = (&'static str, &'a str, &'a str, f64, &'a dyn Fn(f64) -> bool);
+    let groups: [Group<'_>; 3] = [
         (
             "atmosphere.us76_layers",
             "US76 below 86 km (9 rows; exact layer equations): T, p, ρ",
