@@ -11,13 +11,17 @@
 //! - [`table`]: the human-readable summary table.
 //! - [`output`]: files: atomic writes (temp file in the same directory, then rename).
 //! - [`commands`]: `run` and `sweep`.
+//! - [`plots`]: mission histories → charts; [`mission_report`]: the mission summary,
+//!   requirement checks and plot files of `run`.
 //! - [`error`]: the error type and its exit codes (2 input, 1 simulation or output failure).
 
 pub mod cli;
 pub mod commands;
 pub mod error;
 pub mod input;
+pub mod mission_report;
 pub mod output;
+pub mod plots;
 pub mod report;
 pub mod table;
 

@@ -63,6 +63,16 @@ pub fn write_run_outputs(
     result: &MissionResult,
     provenance: &Provenance,
 ) -> Result<Vec<PathBuf>, CliError> {
+    write_run_outputs_with(dir, result, &report::summary_json(result, provenance))
+}
+
+/// Writes `doc` as `DIR/summary.json` and one `DIR/<phase>.csv` per phase; returns the paths
+/// written.
+pub fn write_run_outputs_with(
+    dir: &Path,
+    result: &MissionResult,
+    doc: &serde_json::Value,
+) -> Result<Vec<PathBuf>, CliError> {
     ensure_dir(dir)?;
     let mut written = Vec::new();
     for r in &result.phases {
@@ -71,9 +81,8 @@ pub fn write_run_outputs(
         written.push(path);
     }
     let path = dir.join("summary.json");
-    let doc = report::summary_json(result, provenance);
     write_atomic(&path, |w| {
-        serde_json::to_writer_pretty(&mut *w, &doc)?;
+        serde_json::to_writer_pretty(&mut *w, doc)?;
         w.write_all(b"\n")
     })?;
     written.push(path);

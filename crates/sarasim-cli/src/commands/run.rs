@@ -4,19 +4,26 @@ use crate::cli::RunArgs;
 use crate::commands::{print_stdout, select_phases};
 use crate::error::CliError;
 use crate::input::ScenarioSource;
-use crate::output::write_run_outputs;
+use crate::mission_report::{extend_summary_json, mission_table, write_plots};
+use crate::output::write_run_outputs_with;
 use crate::report::{Provenance, summary_json};
 use crate::table::summary_table;
+use sarasim::mission::{MissionSummary, evaluate};
 
 /// Loads the scenario, runs the phases, writes the files and prints the summary.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let source = ScenarioSource::read(&args.scenario)?;
     let scenario = source.load(&args.set)?;
     let phases = select_phases(&scenario.spec, &args.phases)?;
-    let result = sarasim::mission::run(&scenario.spec, &phases)?;
+    let result = sarasim::mission::run_with(&scenario.spec, &phases, &scenario.mission)?;
     let provenance = Provenance::new(&source, &args.set);
+    let mission = MissionSummary::of(&result);
+    let checks = evaluate(&scenario.requirements, &result);
+    let mut doc = summary_json(&result, &provenance);
+    extend_summary_json(&mut doc, &mission, &checks);
     if let Some(dir) = &args.out {
-        let written = write_run_outputs(dir, &result, &provenance)?;
+        let written = write_run_outputs_with(dir, &result, &doc)?;
+        let plots = write_plots(dir, &result)?;
         if !args.json {
             eprintln!(
                 "wrote {}",
@@ -26,14 +33,25 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
                     .collect::<Vec<_>>()
                     .join(", ")
             );
+            if !plots.is_empty() {
+                eprintln!(
+                    "wrote {} plot files (SVG and PNG) to {}",
+                    plots.len(),
+                    dir.join("plots").display()
+                );
+            }
         }
     }
     if args.json {
-        let doc = summary_json(&result, &provenance);
         let text = serde_json::to_string_pretty(&doc)
             .map_err(|e| CliError::Output(format!("cannot format the summary: {e}")))?;
         print_stdout(&format!("{text}\n"))
     } else {
-        print_stdout(&summary_table(&result))
+        let mut text = summary_table(&result);
+        if result.phases.len() > 1 || !checks.is_empty() {
+            text.push('\n');
+            text.push_str(&mission_table(&mission, &checks));
+        }
+        print_stdout(&text)
     }
 }

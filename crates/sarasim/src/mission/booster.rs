@@ -58,12 +58,28 @@ pub fn approach(booster: &BoosterState, distance_m: f64, horizon_s: f64) -> Opti
 
 /// The warning text for an approach after the phase `after` ended.
 pub fn warning(a: &Approach, distance_m: f64, after: &str) -> String {
-    format!(
-        "the booster comes back within {distance_m} m of the platform {:.1} s after the end \
-         of the {after} (gap {:.3} m closing at {:.4} m/s; contact after {:.1} s if nothing \
-         intervenes; straight-line relative motion)",
-        a.time_after_s, a.gap_m, a.closing_speed_m_s, a.contact_after_s
-    )
+    let gap = a.gap_m;
+    let v = a.closing_speed_m_s;
+    if gap <= 0.0 {
+        format!(
+            "the booster overlaps the platform at the end of the {after} (axial gap {gap:.3} m: \
+             contact between the bodies is not modelled) and is still closing at {v:.4} m/s"
+        )
+    } else if a.time_after_s <= 0.0 {
+        format!(
+            "the booster is within {distance_m} m of the platform at the end of the {after} \
+             (gap {gap:.3} m) and closing at {v:.4} m/s: contact after {:.1} s if nothing \
+             intervenes (straight-line relative motion)",
+            a.contact_after_s
+        )
+    } else {
+        format!(
+            "the booster comes back within {distance_m} m of the platform {:.1} s after the end \
+             of the {after} (gap {gap:.3} m closing at {v:.4} m/s; contact after {:.1} s if \
+             nothing intervenes; straight-line relative motion)",
+            a.time_after_s, a.contact_after_s
+        )
+    }
 }
 
 #[cfg(test)]
@@ -97,5 +113,9 @@ mod tests {
         let a = approach(&booster(1.0, -0.1), 2.0, 1.0).unwrap();
         assert!(a.time_after_s.abs() < 1e-15);
         assert!(warning(&a, 2.0, "restrainer").contains("within 2 m"));
+        let overlap = approach(&booster(-0.4, -0.06), 2.0, 1.0).unwrap();
+        assert!(warning(&overlap, 2.0, "restrainer").contains("overlaps"));
+        let later = approach(&booster(10.0, -0.05), 2.0, 400.0).unwrap();
+        assert!(warning(&later, 2.0, "restrainer").contains("160.0 s after"));
     }
 }
