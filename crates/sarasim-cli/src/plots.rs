@@ -93,8 +93,11 @@ fn first_column(p: &PhaseResult, columns: &[(&str, f64)]) -> Vec<(f64, f64)> {
         .map_or_else(Vec::new, |(c, k)| points(&p.history, c, *k))
 }
 
-/// The x extent of a chart's series.
+/// The x extent of a chart: its fixed range, else its series'.
 fn x_extent(chart: &Chart) -> Option<(f64, f64)> {
+    if let Some(range) = chart.x_range {
+        return Some(range);
+    }
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
     for s in &chart.series {
@@ -160,6 +163,28 @@ pub fn speed(result: &MissionResult) -> Chart {
     mark_phases(c, result)
 }
 
+/// Seconds of the descent shown on the angle-of-attack and load charts: the deployments and
+/// the settling under the canopies, not the long steady descent that follows.
+pub const DESCENT_WINDOW_S: f64 = 60.0;
+
+/// The atmospheric flight window: from the start of the entry (else the first atmospheric
+/// phase) to [`DESCENT_WINDOW_S`] into the descent. `None` when the descent did not run or
+/// the window would show everything anyway.
+fn atmospheric_window(result: &MissionResult) -> Option<(f64, f64)> {
+    let start = |p: PhaseName| {
+        result
+            .phase(p)
+            .and_then(|r| points(&r.history, "t_s", 1.0).first().map(|x| x.0))
+    };
+    let descent = start(PhaseName::Descent)?;
+    let from = start(PhaseName::Entry)
+        .or_else(|| start(PhaseName::Stabilization))
+        .unwrap_or(descent);
+    let end = result.phases.last().map_or(f64::NAN, |p| p.end.time_s);
+    let to = descent + DESCENT_WINDOW_S;
+    (to < end && to > from).then_some((from, to))
+}
+
 /// Angle of attack with its amplitude envelope (and the analytic one where computed).
 pub fn angle_of_attack(result: &MissionResult) -> Chart {
     let mut c = Chart::new(
@@ -167,6 +192,9 @@ pub fn angle_of_attack(result: &MissionResult) -> Chart {
         "mission time (s)",
         "angle of attack (deg)",
     );
+    if let Some((a, b)) = atmospheric_window(result) {
+        c = c.x_range(a, b);
+    }
     c = per_phase(c, result, &[("aoa_deg", 1.0)], "", SeriesStyle::Line);
     let mut amplitude_named = false;
     let mut envelope_named = false;
@@ -221,7 +249,10 @@ pub fn pitch_rate(result: &MissionResult) -> Chart {
 
 /// Axial and lateral load factors (g) and the parachute load.
 pub fn loads(result: &MissionResult) -> Chart {
-    let c = Chart::new("Load factors", "mission time (s)", "load factor (g)");
+    let mut c = Chart::new("Load factors", "mission time (s)", "load factor (g)");
+    if let Some((a, b)) = atmospheric_window(result) {
+        c = c.x_range(a, b);
+    }
     let c = per_phase(
         c,
         result,
