@@ -23,6 +23,8 @@ the reference paper.
 Examples:
   sarasim run scenarios/sara.toml
   sarasim run scenarios/sara.toml --phase coast --out out
+  sarasim figures --out figures
+  sarasim validate
   sarasim sweep scenarios/sara.toml --vary separation.offset_mm=0:60:5 --phase separation --out sweep
 
 Exit codes: 0 success, 2 usage or input error (bad arguments, unreadable or invalid scenario), \
@@ -46,6 +48,57 @@ pub enum Command {
     /// Run a scenario over a grid of values of one or more keys.
     #[command(long_about = SWEEP_LONG_ABOUT)]
     Sweep(SweepArgs),
+    /// Regenerate the paper's Figures 3, 4, 6, 7, 8, 9 and 10 (SVG, PNG, CSV).
+    #[command(long_about = FIGURES_LONG_ABOUT)]
+    Figures(FiguresArgs),
+    /// Run every validation check live and print the report.
+    #[command(long_about = VALIDATE_LONG_ABOUT)]
+    Validate(ValidateArgs),
+}
+
+const FIGURES_LONG_ABOUT: &str = "\
+Regenerate the paper's Figures 3, 4, 6, 7, 8, 9 and 10 from the bundled presets \
+(scenarios/paper/fig*.toml, compiled into the binary), each as DIR/figN.svg, DIR/figN.png and \
+DIR/figN.csv (the plotted points, one row each). The paper's reported values are drawn in black \
+and grey and labelled \"paper\"; sarasim's curves are in colour. For every figure the command \
+prints how sarasim compares with the paper (docs/figures.md shows the images).
+
+Examples:
+  sarasim figures
+  sarasim figures --out docs/figures
+  sarasim figures --only fig3 --only fig10 --out /tmp/figs";
+
+const VALIDATE_LONG_ABOUT: &str = "\
+Run every validation check live: the analytic checks of the models (conservation laws, closed \
+forms, reference tables) and every quantitative claim of the paper, each with the paper's (or \
+the reference's) value, sarasim's value, the tolerance and a status: pass, fail, or not \
+reproducible (a paper claim that the paper's own data cannot give, with the reason). \
+docs/validation.md explains every row.
+
+Exit codes: 0 when every analytic check passes (paper claims never fail the command), 1 when \
+an analytic check fails.
+
+Examples:
+  sarasim validate
+  sarasim validate --json";
+
+/// Arguments of `sarasim figures`.
+#[derive(Debug, Args)]
+pub struct FiguresArgs {
+    /// Directory for the figure files (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "figures")]
+    pub out: PathBuf,
+    /// Only this figure (repeatable): fig3, fig4, fig6, fig7, fig8, fig9, fig10.
+    #[arg(long, value_name = "NAME")]
+    pub only: Vec<String>,
+}
+
+/// Arguments of `sarasim validate`.
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// Print the report as JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 const RUN_LONG_ABOUT: &str = "\
@@ -59,7 +112,11 @@ predecessor did not run starts from its own [<phase>.initial] state.
 With --out DIR, sarasim writes DIR/summary.json (one object per phase, keyed by phase name, \
 with its scalar results; NaN is null; plus a provenance object: sarasim version, scenario path \
 and SHA-256, overrides) and DIR/<phase>.csv (the time history; column names carry units: t_s, \
-altitude_m, ...). Files are replaced atomically.
+altitude_m, ...). Files are replaced atomically. It also writes the mission plots (altitude, \
+speed, angle of attack, pitch rate, loads, residual acceleration, descent speed and an overview) \
+as DIR/plots/<name>.svg and .png. The summary adds the mission's figures (flight time, \
+microgravity windows, largest loads and where they occur, deployment and splashdown) and the \
+scenario's [requirements], each met or violated in a named phase.
 
 Examples:
   sarasim run scenarios/sara.toml

@@ -11,6 +11,7 @@
 //! - [`table`]: the human-readable summary table.
 //! - [`output`]: files: atomic writes (temp file in the same directory, then rename).
 //! - [`commands`]: `run` and `sweep`.
+//! - [`figures`]: the paper's figures from the bundled presets (`sarasim figures`).
 //! - [`plots`]: mission histories → charts; [`mission_report`]: the mission summary,
 //!   requirement checks and plot files of `run`.
 //! - [`error`]: the error type and its exit codes (2 input, 1 simulation or output failure).
@@ -18,6 +19,7 @@
 pub mod cli;
 pub mod commands;
 pub mod error;
+pub mod figures;
 pub mod input;
 pub mod mission_report;
 pub mod output;

@@ -13,6 +13,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => commands::run::run(&args),
         Command::Sweep(args) => commands::sweep::sweep(&args),
+        Command::Figures(args) => commands::figures::figures(&args),
+        Command::Validate(args) => commands::validate::validate(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -21,6 +21,7 @@
 
 mod atmosphere;
 mod engine;
+pub mod figures;
 
 use std::fmt;
 

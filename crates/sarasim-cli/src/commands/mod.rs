@@ -1,8 +1,10 @@
 //! The subcommands, and what they share: choosing the phases to run and printing to standard
 //! output without panicking when the reader goes away (`sarasim run ... | head`).
 
+pub mod figures;
 pub mod run;
 pub mod sweep;
+pub mod validate;
 
 use std::io::{self, Write};
 
