@@ -22,6 +22,8 @@
 mod atmosphere;
 mod engine;
 pub mod figures;
+mod paper;
+mod phases;
 
 use std::fmt;
 
@@ -152,6 +154,8 @@ pub fn run() -> Report {
     let mut checks = Vec::new();
     engine::checks(&mut checks);
     atmosphere::checks(&mut checks);
+    phases::checks(&mut checks);
+    paper::checks(&mut checks);
     Report { checks }
 }
 
@@ -188,7 +192,6 @@ pub(crate) mod row {
         }
     }
 
-    #[allow(dead_code)] // used by the paper checks as the phases land
     /// A paper row: pass when `within`, else not reproducible with `known_reason` when one is
     /// given, else fail.
     #[allow(clippy::too_many_arguments)]

@@ -332,9 +332,7 @@ pub fn time_to_fall_to(phase: &PhaseResult, column: &str, level: f64) -> f64 {
         if v <= level {
             return match prev {
                 // vp > level >= v, so vp − v > 0.
-                Some((tp, vp)) if vp > level => {
-                    tp + (ti - tp) * (vp - level) / (vp - v) - t0
-                }
+                Some((tp, vp)) if vp > level => tp + (ti - tp) * (vp - level) / (vp - v) - t0,
                 _ => ti - t0,
             };
         }
