@@ -1,0 +1,133 @@
+//! End-to-end tests of the mission-level commands: `run` of the whole SARA flight (mission
+//! summary, requirements, plots), `figures` and `validate`.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+const SARA_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/sara.toml");
+
+fn sarasim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sarasim"))
+        .args(args)
+        .output()
+        .expect("run sarasim")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sarasim-mission-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn whole_flight_writes_summary_requirements_and_plots() {
+    let dir = scratch("run");
+    let out = dir.display().to_string();
+    let o = sarasim(&["run", SARA_PATH, "--out", &out]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for phase in [
+        "separation",
+        "restrainer",
+        "coast",
+        "entry",
+        "stabilization",
+        "descent",
+    ] {
+        assert!(
+            stdout.contains(&format!("{phase} (t = ")),
+            "{phase} missing:\n{stdout}"
+        );
+        assert!(dir.join(format!("{phase}.csv")).is_file(), "{phase}.csv");
+    }
+    assert!(
+        stdout.contains("\nmission\n") && stdout.contains("\nrequirements\n"),
+        "{stdout}"
+    );
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let splash = doc["mission"]["velocity_splashdown_m_s"].as_f64().unwrap();
+    assert!((9.0..13.0).contains(&splash), "{splash}");
+    assert_eq!(doc["mission"]["phase_max_lateral_g"], "stabilization");
+    let reqs = doc["requirements"].as_array().unwrap();
+    assert_eq!(reqs.len(), 3);
+    assert!(reqs.iter().all(|r| r["phase"].is_string()), "{reqs:?}");
+    for name in [
+        "altitude",
+        "speed",
+        "aoa",
+        "pitch_rate",
+        "loads",
+        "residual_acceleration",
+        "descent_speed",
+        "overview",
+    ] {
+        for ext in ["svg", "png"] {
+            let p = dir.join("plots").join(format!("{name}.{ext}"));
+            assert!(
+                p.metadata().map(|m| m.len() > 1000).unwrap_or(false),
+                "{}",
+                p.display()
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn figures_writes_svg_png_and_csv_and_rejects_unknown_names() {
+    let dir = scratch("figures");
+    let out = dir.display().to_string();
+    let o = sarasim(&[
+        "figures", "--out", &out, "--only", "fig3", "--only", "fig10",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for name in ["fig3", "fig10"] {
+        for ext in ["svg", "png", "csv"] {
+            assert!(dir.join(format!("{name}.{ext}")).is_file(), "{name}.{ext}");
+        }
+    }
+    let csv = std::fs::read_to_string(dir.join("fig3.csv")).unwrap();
+    assert!(csv.starts_with("series,x0_mm,omega_p_rad_s,omega_b_rad_s\n"));
+    assert_eq!(csv.lines().count(), 1 + 2 * 61);
+    let svg = std::fs::read_to_string(dir.join("fig10.svg")).unwrap();
+    assert!(svg.contains("paper"), "paper marks labelled");
+    assert!(String::from_utf8_lossy(&o.stdout).contains("paper: 45 m/s after 27 s"));
+    let bad = sarasim(&["figures", "--out", &out, "--only", "fig5"]);
+    assert_eq!(bad.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn validate_passes_and_lists_every_row_as_json() {
+    let o = sarasim(&["validate", "--json"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let checks = doc["checks"].as_array().unwrap();
+    assert!(checks.len() > 30);
+    assert_eq!(doc["counts"]["analytic failures"], 0);
+    assert!(
+        checks
+            .iter()
+            .any(|c| c["status"] == "not reproducible" && c["reason"] != "")
+    );
+    let table = sarasim(&["validate"]);
+    assert_eq!(table.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&table.stdout).starts_with("| kind | claim |"));
+}
