@@ -24,7 +24,18 @@ fn scratch(name: &str) -> PathBuf {
 fn whole_flight_writes_summary_requirements_and_plots() {
     let dir = scratch("run");
     let out = dir.display().to_string();
-    let o = sarasim(&["run", SARA_PATH, "--out", &out]);
+    let o = sarasim(&[
+        "run",
+        SARA_PATH,
+        "--out",
+        &out,
+        "--set",
+        "requirements.max_g_m=1e-5",
+        "--set",
+        "requirements.max_aoa_at_deployment_deg=10",
+        "--set",
+        "requirements.max_splashdown_speed_m_s=12",
+    ]);
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert_eq!(
         o.status.code(),

@@ -57,8 +57,17 @@ fn negative_warning_distance_is_rejected_with_its_key_path() {
 }
 
 #[test]
-fn sara_requirements_are_the_papers_limits_in_si() {
-    let s = load_str(SARA, "sara.toml", &[]).expect("loads");
+fn requirements_set_on_the_command_line_arrive_in_si() {
+    let s = load_str(
+        SARA,
+        "sara.toml",
+        &set(&[
+            "requirements.max_g_m=1e-5",
+            "requirements.max_aoa_at_deployment_deg=10",
+            "requirements.max_splashdown_speed_m_s=12",
+        ]),
+    )
+    .expect("loads");
     let r = &s.requirements;
     assert_eq!(r.max_g_m, Some(1e-5));
     let aoa = r.max_aoa_at_deployment_rad.expect("aoa limit");

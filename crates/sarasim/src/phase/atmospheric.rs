@@ -149,6 +149,8 @@ pub(crate) struct FlightStats {
     pub time_capture_s: f64,
     /// Time after which the amplitude stays below the threshold; NaN if it ends above.
     pub settling_time_s: f64,
+    /// Right-hand-side evaluations of the integration (ode `Stats`).
+    pub rhs_evaluations: usize,
 }
 
 /// What the driver hands back to the phase.
@@ -617,7 +619,8 @@ pub(crate) fn fly(
         });
     }
     let end = planar::from_state(solution.t, &solution.y, start);
-    let (history, stats) = recorder.finish(solution.t);
+    let (history, mut stats) = recorder.finish(solution.t);
+    stats.rhs_evaluations = solution.stats.rhs_evaluations;
     Ok(Flight {
         history,
         end,

@@ -339,6 +339,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         "time_below_1e-5_g_s",
         microgravity::time_below(&t, &g_total, MICROGRAVITY_THRESHOLDS_G[1]),
     );
+    summary.set("rhs_evaluations", sol.stats.rhs_evaluations as f64);
     if g_rotation >= MICROGRAVITY_THRESHOLDS_G[1] {
         warnings.push(format!(
             "the pitch rate alone gives G_m = {g_rotation:.2e} at l_m = {l_m} m (eq 12), above \

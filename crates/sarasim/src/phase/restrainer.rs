@@ -412,6 +412,8 @@ pub struct Outcome {
     pub mated_cg_distance_m: f64,
     /// History.
     pub history: History,
+    /// Right-hand-side evaluations over all regimes (ode `Stats`).
+    pub rhs_evaluations: usize,
 }
 
 /// Sets up the model and the initial state.
@@ -617,6 +619,7 @@ pub fn simulate(
     let mut history = History::with_capacity(&HISTORY_COLUMNS, rows);
     let mut omega_min = f64::INFINITY;
     let mut tear_work = 0.0;
+    let mut rhs_evaluations = 0;
     let end_reason;
     let mut segments = 0;
 
@@ -724,6 +727,7 @@ pub fn simulate(
                 observer,
             )
             .map_err(|source| SimError::Integration { phase, source })?;
+            rhs_evaluations += sol.stats.rhs_evaluations;
             t = sol.t;
             y = sol.y;
             if regime == Regime::Tearing {
@@ -762,5 +766,6 @@ pub fn simulate(
         tear_work_j: tear_work,
         mated_cg_distance_m,
         history,
+        rhs_evaluations,
     })
 }

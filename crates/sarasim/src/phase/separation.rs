@@ -271,6 +271,8 @@ pub struct Outcome {
     pub rim_passes: usize,
     /// Integration segments (contact changes + 1).
     pub segments: usize,
+    /// Right-hand-side evaluations over all segments (ode `Stats`; 0 for RK4).
+    pub rhs_evaluations: usize,
     /// History (empty when not recorded).
     pub history: History,
 }
@@ -902,6 +904,7 @@ pub fn simulate(
     // Last loss of contact (pin-stop): time, state, history length.
     let mut last_free: Option<(f64, [f64; N], usize)> = None;
     let mut segments = 0;
+    let mut rhs_evaluations = 0;
     let mut events: Vec<Event<'_, N>> = Vec::with_capacity(2 * n + 2);
 
     loop {
@@ -995,6 +998,7 @@ pub fn simulate(
             |t, y: &[f64; N]| sampler.sample(t, y),
         )
         .map_err(|source| SimError::Integration { phase, source })?;
+        rhs_evaluations += sol.stats.rhs_evaluations;
         if record && all_free {
             if let Termination::Event { name: "touch", .. } = sol.termination {
                 sol = segment(
@@ -1008,6 +1012,7 @@ pub fn simulate(
                     |t, y: &[f64; N]| sampler.sample(t, y),
                 )
                 .map_err(|source| SimError::Integration { phase, source })?;
+                rhs_evaluations += sol.stats.rhs_evaluations;
             }
         }
         t = sol.t;
@@ -1139,6 +1144,7 @@ pub fn simulate(
         min_gap_m: min_gap,
         rim_passes,
         segments,
+        rhs_evaluations,
         history,
     })
 }
