@@ -182,7 +182,8 @@ fn tether_releases_at_the_tear_length() {
             "omega_p_min_rad_s",
             "torn_length_m",
             "duration_s",
-            "altitude_end_m"
+            "altitude_end_m",
+            "rhs_evaluations"
         ]
     );
     // The altitude comes from the trajectory: it rose from 125 km.

@@ -56,6 +56,13 @@ pub trait Atmosphere {
     fn density_kg_m3(&self, altitude_m: f64) -> f64 {
         self.at(altitude_m).density_kg_m3
     }
+
+    /// Density (kg/m³) and sound speed (m/s) only: the air data of the flight equations,
+    /// without the viscosity and mean free path. The same values as [`Self::at`].
+    fn density_and_sound_speed(&self, altitude_m: f64) -> (f64, f64) {
+        let s = self.at(altitude_m);
+        (s.density_kg_m3, s.sound_speed_m_s)
+    }
 }
 
 /// The atmosphere models sarasim offers.
@@ -87,6 +94,15 @@ impl Atmosphere for AtmosphereModel {
             AtmosphereModel::Vacuum => 0.0,
             AtmosphereModel::Exponential(m) => m.density_kg_m3(altitude_m),
             AtmosphereModel::Us1976(m) => m.density_kg_m3(altitude_m),
+        }
+    }
+
+    #[inline]
+    fn density_and_sound_speed(&self, altitude_m: f64) -> (f64, f64) {
+        match self {
+            AtmosphereModel::Vacuum => (0.0, f64::INFINITY),
+            AtmosphereModel::Exponential(m) => m.density_and_sound_speed(altitude_m),
+            AtmosphereModel::Us1976(m) => m.density_and_sound_speed(altitude_m),
         }
     }
 }

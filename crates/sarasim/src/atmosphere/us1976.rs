@@ -411,6 +411,28 @@ impl Atmosphere for Us1976 {
         }
     }
 
+    /// Density and sound speed without the temperature formulas above 86 km, the viscosity and
+    /// the mean free path. Bit-identical to the fields of `at(z)`.
+    #[inline]
+    fn density_and_sound_speed(&self, altitude_m: f64) -> (f64, f64) {
+        if altitude_m.is_nan() {
+            return (f64::NAN, f64::NAN);
+        }
+        let z_km = clamped_km(altitude_m);
+        if z_km <= Z_86_KM {
+            let (tm, p) = lower_tm_p(z_km);
+            (p / (R_AIR_J_KG_K * tm), (GAMMA * R_AIR_J_KG_K * tm).sqrt())
+        } else {
+            let (ln_p, ln_rho) = upper_ln_p_rho(z_km);
+            let a = if z_km <= NODES[NODES.len() - 1].z_km {
+                (GAMMA * (ln_p - ln_rho).exp()).sqrt()
+            } else {
+                sound_speed_above_1000km_m_s()
+            };
+            (ln_rho.exp(), a)
+        }
+    }
+
     /// Density only: the layer equations or one Hermite step, no temperature formulas,
     /// viscosity or sound speed. Bit-identical to `at(z).density_kg_m3`.
     #[inline]
@@ -525,5 +547,20 @@ mod tests {
         assert_eq!(layer_index(11.0), 1);
         assert_eq!(layer_index(50.0), 4);
         assert_eq!(layer_index(84.9), 6);
+    }
+
+    #[test]
+    fn air_data_fast_path_is_bit_identical_to_the_full_state() {
+        let atm = Us1976::new();
+        let mut z = -6000.0;
+        while z < 1.2e6 {
+            let full = atm.at(z);
+            let (rho, a) = atm.density_and_sound_speed(z);
+            assert_eq!(rho.to_bits(), full.density_kg_m3.to_bits(), "ρ at {z} m");
+            assert_eq!(a.to_bits(), full.sound_speed_m_s.to_bits(), "a at {z} m");
+            z += 733.7;
+        }
+        let (rho, a) = atm.density_and_sound_speed(f64::NAN);
+        assert!(rho.is_nan() && a.is_nan());
     }
 }

@@ -12,8 +12,11 @@
 //!   the smallest α_a ≥ |α| (on the side α is on) with P(α_a) = E, or 180° when E exceeds the
 //!   potential all the way to 180° (the platform tumbles). Unlike the last peak of |α| it is
 //!   defined at every sample, does not lag by half a period, and for slowly varying q it is the
-//!   adiabatic amplitude the envelope formulas describe. P is integrated with the trapezoid rule
-//!   on 0.5° steps and the crossing solved exactly for C_m linear within the step.
+//!   adiabatic amplitude the envelope formulas describe. For the linear law (C_m = −C_mα sin α)
+//!   P(α) = q S l C_mα (1 − cos α) and the turning point is in closed form,
+//!   sin²(α_a/2) = sin²(α/2) + J α̇² / (4 q S l C_mα); for the other models P is integrated with
+//!   the trapezoid rule on 0.5° steps and the crossing solved exactly for C_m linear within the
+//!   step.
 //! - **Stagnation heat flux** (Sutton & Graves 1971): q̇ = k √(ρ / r_n) V³, k = 1.7415e-4
 //!   kg^½/m for Earth air, r_n the nose radius; the heat load ∫ q̇ dt by the trapezoid rule over
 //!   the output samples.
@@ -27,7 +30,7 @@
 
 use std::f64::consts::PI;
 
-use crate::aero::{Aerodynamics, MachOutOfRange, PitchDamping};
+use crate::aero::{Aerodynamics, MachOutOfRange, PitchDamping, StaticModel};
 use crate::error::SimError;
 use crate::gravity::G0_M_S2;
 use crate::history::History;
@@ -145,6 +148,8 @@ pub(crate) struct FlightStats {
     /// Largest |α| between the first and the second nose-forward zero crossings (the first
     /// swing of the oscillation), NaN if α never crosses zero.
     pub first_swing_rad: f64,
+    /// Right-hand-side evaluations of the integration.
+    pub rhs_evaluations: usize,
     /// Last time the platform was tumbling (amplitude 180°); 0 if never.
     pub time_capture_s: f64,
     /// Time after which the amplitude stays below the threshold; NaN if it ends above.
@@ -235,7 +240,27 @@ pub(crate) fn energy_amplitude_rad(
     if qsl.is_nan() || qsl <= 0.0 {
         return if kinetic > 0.0 { PI } else { a0 };
     }
+    if let StaticModel::Linear(linear) = &aero.model {
+        let c_m_alpha = linear.moment_slope_per_rad();
+        if c_m_alpha > 0.0 {
+            return linear_turning_point_rad(a0, kinetic / (qsl * c_m_alpha));
+        }
+    }
     let side = if alpha_rad < 0.0 { -1.0 } else { 1.0 };
+    quadrature_turning_point_rad(aero, a0, side, kinetic / qsl, mach)
+}
+
+/// The turning point for any static model: P/(q S l) by the trapezoid rule on 0.5° steps from
+/// 0 to `a0` = |α|, then marched up on the side `side` (±1) until it reaches
+/// `energy_ratio` = E_k/(q S l) plus P(a0)/(q S l), the crossing solved exactly for C_m linear
+/// within the step; π if it never does.
+fn quadrature_turning_point_rad(
+    aero: &Aerodynamics,
+    a0: f64,
+    side: f64,
+    energy_ratio: f64,
+    mach: f64,
+) -> f64 {
     // restoring coefficient along the side: positive potential slope −side·C_m(side·β)
     let slope = |b: f64| -side * aero.coefficients(side * b, mach).moment;
     // potential P(a0)/qsl by the trapezoid rule on n equal sub-steps
@@ -248,7 +273,7 @@ pub(crate) fn energy_amplitude_rad(
         p += 0.5 * h0 * (s_prev + s);
         s_prev = s;
     }
-    let energy = kinetic / qsl + p;
+    let energy = energy_ratio + p;
     // march up from a0 until the potential reaches the energy
     let mut b = a0;
     while b < PI {
@@ -272,6 +297,21 @@ pub(crate) fn energy_amplitude_rad(
         b += h;
     }
     PI
+}
+
+/// The turning point of the sine pendulum of the linear law (C_m = −C_mα sin α, C_mα > 0),
+/// whose potential is P(α) = q S l C_mα (1 − cos α) = 2 q S l C_mα sin²(α/2) in closed form:
+/// sin²(α_a/2) = sin²(α/2) + E_k / (2 q S l C_mα), with `energy_ratio` = E_k / (q S l C_mα)
+/// and `a0` = |α| in [0, π]; π when the right-hand side reaches 1 (the platform tumbles).
+/// The half-angle form keeps full relative precision at small angles.
+fn linear_turning_point_rad(a0: f64, energy_ratio: f64) -> f64 {
+    let s = (0.5 * a0).sin();
+    let s2 = s * s + 0.5 * energy_ratio;
+    if s2 >= 1.0 || s2.is_nan() {
+        PI
+    } else {
+        (2.0 * s2.sqrt().asin()).clamp(a0, PI)
+    }
 }
 
 /// Records one history row per output instant and accumulates the statistics.
@@ -617,7 +657,8 @@ pub(crate) fn fly(
         });
     }
     let end = planar::from_state(solution.t, &solution.y, start);
-    let (history, stats) = recorder.finish(solution.t);
+    let (history, mut stats) = recorder.finish(solution.t);
+    stats.rhs_evaluations = solution.stats.rhs_evaluations;
     Ok(Flight {
         history,
         end,
@@ -629,7 +670,7 @@ pub(crate) fn fly(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::aero::{Linear, StaticModel};
+    use crate::aero::Linear;
 
     fn linear() -> Aerodynamics {
         Aerodynamics {
@@ -664,8 +705,16 @@ mod tests {
             let cos_a = alpha.cos() - j * rate * rate / (2.0 * qsl * c_m_alpha);
             let expected = if cos_a <= -1.0 { PI } else { cos_a.acos() };
             assert!(
-                (a - expected).abs() < 1e-5 * expected.max(1e-2),
+                (a - expected).abs() < 1e-12 * expected.max(1e-2),
                 "α {alpha_deg}°, α̇ {rate}: {a} vs {expected}"
+            );
+            // the general quadrature (used by the table and Newtonian models) on the same law
+            let side = if alpha < 0.0 { -1.0 } else { 1.0 };
+            let energy_ratio = 0.5 * j * rate * rate / qsl;
+            let a = quadrature_turning_point_rad(&aero, alpha.abs(), side, energy_ratio, 0.0);
+            assert!(
+                (a - expected).abs() < 1e-5 * expected.max(1e-2),
+                "quadrature, α {alpha_deg}°, α̇ {rate}: {a} vs {expected}"
             );
         }
         // energy above the potential at 180°: tumbling

@@ -316,6 +316,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     let g_total = column("g_residual");
     let mut summary = Summary::new();
     summary.set("apogee_m", apogee_m);
+    summary.set("rhs_evaluations", sol.stats.rhs_evaluations as f64);
     summary.set("time_to_apogee_s", time_to_apogee_s);
     summary.set(
         "time_above_100km_s",

@@ -36,7 +36,7 @@
 //!
 //! Extra loads (a parachute riser) are added through [`Loads`].
 
-use crate::aero::Aerodynamics;
+use crate::aero::{Aerodynamics, PitchDamping, StaticModel};
 use crate::atmosphere::Atmosphere;
 use crate::environment::Environment;
 use crate::gravity::{EarthShape, G0_M_S2};
@@ -103,6 +103,14 @@ pub struct Diagnostics {
     pub lateral_load_g: f64,
 }
 
+/// Aerodynamic force components and moment (see [`Diagnostics`]).
+#[derive(Clone, Copy, Debug, Default)]
+struct AeroLoads {
+    axial_force_n: f64,
+    normal_force_n: f64,
+    moment_n_m: f64,
+}
+
 /// The planar rigid-body model of the platform in the atmosphere.
 #[derive(Clone, Copy, Debug)]
 pub struct PlanarModel<'a> {
@@ -124,8 +132,28 @@ impl<'a> PlanarModel<'a> {
     /// `derivatives_with`, with the sign of the u/r term as fixed on the entry branch).
     pub fn derivatives_from(&self, y: &[f64; N], d: &Diagnostics, loads: Loads, dy: &mut [f64; N]) {
         let (st, ct) = y[idx::THETA].sin_cos();
-        let fx = -d.axial_force_n * ct - d.normal_force_n * st + loads.force_x_n;
-        let fz = -d.axial_force_n * st + d.normal_force_n * ct + loads.force_z_n;
+        let aero = AeroLoads {
+            axial_force_n: d.axial_force_n,
+            normal_force_n: d.normal_force_n,
+            moment_n_m: d.aero_moment_n_m,
+        };
+        self.rates(y, (st, ct), aero, loads, dy);
+    }
+
+    /// dy/dt from the aerodynamic loads `aero` and the extra `loads`, with
+    /// (sin θ, cos θ) = `pitch_sin_cos`.
+    #[inline]
+    fn rates(
+        &self,
+        y: &[f64; N],
+        pitch_sin_cos: (f64, f64),
+        aero: AeroLoads,
+        loads: Loads,
+        dy: &mut [f64; N],
+    ) {
+        let (st, ct) = pitch_sin_cos;
+        let fx = -aero.axial_force_n * ct - aero.normal_force_n * st + loads.force_x_n;
+        let fz = -aero.axial_force_n * st + aero.normal_force_n * ct + loads.force_z_n;
         let m = self.platform.mass_kg;
         let h = y[idx::H];
         let g = self.environment.gravity.accel_m_s2(h);
@@ -142,7 +170,49 @@ impl<'a> PlanarModel<'a> {
         dy[idx::U] = fx / m - u * w * curv;
         dy[idx::W] = fz / m - g + u * u * curv;
         dy[idx::THETA] = y[idx::OMEGA] + u * curv;
-        dy[idx::OMEGA] = (d.aero_moment_n_m + loads.moment_n_m) / self.platform.pitch_inertia_kg_m2;
+        dy[idx::OMEGA] = (aero.moment_n_m + loads.moment_n_m) / self.platform.pitch_inertia_kg_m2;
+    }
+
+    /// The right-hand side of the linear law (C_A = C_A0(M) cos α, C_N = C_Nα sin α,
+    /// C_m = −C_mα sin α) with a pitch damping independent of α: the same equations as
+    /// [`Self::diagnostics`] + [`Self::derivatives_from`], with sin α and cos α formed from
+    /// sin θ, cos θ and the air-relative velocity direction (sin α = sin θ cos γ − cos θ sin γ,
+    /// cos γ = u_a/V, sin γ = w/V) instead of atan2 and a second sin_cos, and only the air data
+    /// the forces need. `None` when the model is not of that kind.
+    #[inline]
+    fn derivatives_linear(&self, y: &[f64; N], loads: Loads, dy: &mut [f64; N]) -> Option<()> {
+        let StaticModel::Linear(linear) = &self.aero.model else {
+            return None;
+        };
+        if matches!(self.aero.damping, PitchDamping::Table(_)) {
+            return None;
+        }
+        let h = y[idx::H];
+        let wind = self
+            .environment
+            .wind
+            .velocity_m_s(h - self.ground_altitude_m);
+        let ua = y[idx::U] - wind[0];
+        let wa = y[idx::W];
+        let v = (ua * ua + wa * wa).sqrt();
+        let (st, ct) = y[idx::THETA].sin_cos();
+        let mut aero = AeroLoads::default();
+        if !(h > self.aero.activation_altitude_m || v <= 0.0) {
+            let (rho, a) = self.environment.atmosphere.density_and_sound_speed(h);
+            let mach = if a > 0.0 && a.is_finite() { v / a } else { 0.0 };
+            let q = 0.5 * rho * v * v;
+            let (sg, cg) = (wa / v, ua / v);
+            let sa = st * cg - ct * sg;
+            let ca = ct * cg + st * sg;
+            let s = self.platform.reference_area_m2;
+            let l = self.platform.reference_length_m;
+            let damping = self.aero.damping.value(0.0, mach) * y[idx::OMEGA] * l / v;
+            aero.axial_force_n = q * s * (linear.axial_zero_alpha(mach) * ca);
+            aero.normal_force_n = q * s * (linear.normal_slope_per_rad * sa);
+            aero.moment_n_m = q * s * l * (-linear.moment_slope_per_rad() * sa + damping);
+        }
+        self.rates(y, (st, ct), aero, loads, dy);
+        Some(())
     }
 
     /// Air data, angles and aerodynamic loads at state `y`.
@@ -154,7 +224,8 @@ impl<'a> PlanarModel<'a> {
             .velocity_m_s(h - self.ground_altitude_m);
         let ua = y[idx::U] - wind[0];
         let wa = y[idx::W];
-        let v = ua.hypot(wa);
+        // a plain root: flight speeds are far from overflow, and hypot costs several times more
+        let v = (ua * ua + wa * wa).sqrt();
         let gamma = wa.atan2(ua);
         let alpha = wrap_angle(y[idx::THETA] - gamma);
         let mut d = Diagnostics {
@@ -194,8 +265,13 @@ impl<'a> PlanarModel<'a> {
         self.derivatives_from(y, &d, loads, dy);
     }
 
-    /// dy/dt at (t, y), aerodynamics and gravity only.
+    /// dy/dt at (t, y), aerodynamics and gravity only: the equations of
+    /// [`Self::derivatives_with`], through the cheaper closed form of the linear law when it
+    /// applies (equal to rounding, not bit for bit).
     pub fn derivatives(&self, y: &[f64; N], dy: &mut [f64; N]) {
+        if self.derivatives_linear(y, Loads::default(), dy).is_some() {
+            return;
+        }
         self.derivatives_with(y, Loads::default(), dy);
     }
 
@@ -538,5 +614,56 @@ mod tests {
         assert!(a1 > 0.0 && a2 < 0.0);
         assert!(m1 < 0.0 && m2 > 0.0);
         assert!((m1 + m2).abs() < 1e-9 * m1.abs());
+    }
+
+    #[test]
+    fn linear_fast_path_equals_the_general_equations() {
+        // derivatives() takes the closed-form path for the linear law; diagnostics() +
+        // derivatives_from() are the general equations with α from atan2
+        use crate::atmosphere::Us1976;
+        for atmosphere in [exponential(), AtmosphereModel::Us1976(Us1976)] {
+            let env = environment(atmosphere, 9.81, EarthShape::Spherical);
+            let p = platform();
+            let aero = Aerodynamics {
+                model: StaticModel::Linear(Linear {
+                    normal_slope_per_rad: 1.25,
+                    cp_behind_cg_m: 0.363,
+                    reference_length_m: 1.75,
+                    axial_vs_mach: vec![(0.0, 0.55), (1.0, 0.85), (2.0, 0.75), (10.0, 0.6)],
+                }),
+                damping: PitchDamping::Constant(-0.1),
+                activation_altitude_m: 100e3,
+            };
+            let model = PlanarModel {
+                environment: &env,
+                platform: &p,
+                aero: &aero,
+                ground_altitude_m: 0.0,
+            };
+            for k in 0..200 {
+                let f = k as f64;
+                let y = [
+                    10.0 * f,
+                    500.0 * f + 100.0,
+                    300.0 * (0.37 * f).sin(),
+                    -1500.0 * (0.11 * f).cos().abs() - 1.0,
+                    (0.73 * f).sin() * 4.0,
+                    (0.29 * f).cos(),
+                ];
+                let mut fast = [0.0; N];
+                model.derivatives(&y, &mut fast);
+                let d = model.diagnostics(&y);
+                let mut general = [0.0; N];
+                model.derivatives_from(&y, &d, Loads::default(), &mut general);
+                for i in 0..N {
+                    assert!(
+                        (fast[i] - general[i]).abs() < 1e-12 * (general[i].abs() + 1.0),
+                        "state {k} component {i}: {} vs {}",
+                        fast[i],
+                        general[i]
+                    );
+                }
+            }
+        }
     }
 }

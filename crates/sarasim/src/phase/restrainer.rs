@@ -408,6 +408,8 @@ pub struct Outcome {
     pub omega_p_min_rad_s: f64,
     /// Work done by the cord tearing, ∫ F_R dl_t, J.
     pub tear_work_j: f64,
+    /// Right-hand-side evaluations over all segments.
+    pub rhs_evaluations: usize,
     /// Mated CG distance used for `separation_distance_m`, m.
     pub mated_cg_distance_m: f64,
     /// History.
@@ -542,6 +544,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     summary.set("torn_length_m", y[idx::TORN]);
     summary.set("duration_s", outcome.t_end - outcome.t0);
     summary.set("altitude_end_m", y[idx::TH]);
+    summary.set("rhs_evaluations", outcome.rhs_evaluations as f64);
     let (u, w) = (y[idx::TU], y[idx::TW]);
     let end = FlightState {
         time_s: outcome.t_end,
@@ -619,6 +622,7 @@ pub fn simulate(
     let mut tear_work = 0.0;
     let end_reason;
     let mut segments = 0;
+    let mut rhs_evaluations = 0;
 
     let extension = |_t: f64, y: &[f64; N]| model.extension(y);
     let k = model.stiffness_n_m;
@@ -724,6 +728,7 @@ pub fn simulate(
                 observer,
             )
             .map_err(|source| SimError::Integration { phase, source })?;
+            rhs_evaluations += sol.stats.rhs_evaluations;
             t = sol.t;
             y = sol.y;
             if regime == Regime::Tearing {
@@ -760,6 +765,7 @@ pub fn simulate(
         end_reason,
         omega_p_min_rad_s: omega_min,
         tear_work_j: tear_work,
+        rhs_evaluations,
         mated_cg_distance_m,
         history,
     })

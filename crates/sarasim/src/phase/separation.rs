@@ -271,6 +271,8 @@ pub struct Outcome {
     pub rim_passes: usize,
     /// Integration segments (contact changes + 1).
     pub segments: usize,
+    /// Right-hand-side evaluations over all segments (a recorded re-run included).
+    pub rhs_evaluations: usize,
     /// History (empty when not recorded).
     pub history: History,
 }
@@ -756,6 +758,7 @@ pub fn summary(model: &Model<'_>, outcome: &Outcome) -> Summary {
         "springs_in_contact",
         outcome.springs_in_contact_start as f64,
     );
+    s.set("rhs_evaluations", outcome.rhs_evaluations as f64);
     s
 }
 
@@ -902,6 +905,7 @@ pub fn simulate(
     // Last loss of contact (pin-stop): time, state, history length.
     let mut last_free: Option<(f64, [f64; N], usize)> = None;
     let mut segments = 0;
+    let mut rhs_evaluations = 0;
     let mut events: Vec<Event<'_, N>> = Vec::with_capacity(2 * n + 2);
 
     loop {
@@ -995,6 +999,7 @@ pub fn simulate(
             |t, y: &[f64; N]| sampler.sample(t, y),
         )
         .map_err(|source| SimError::Integration { phase, source })?;
+        rhs_evaluations += sol.stats.rhs_evaluations;
         if record && all_free {
             if let Termination::Event { name: "touch", .. } = sol.termination {
                 sol = segment(
@@ -1008,6 +1013,7 @@ pub fn simulate(
                     |t, y: &[f64; N]| sampler.sample(t, y),
                 )
                 .map_err(|source| SimError::Integration { phase, source })?;
+                rhs_evaluations += sol.stats.rhs_evaluations;
             }
         }
         t = sol.t;
@@ -1139,6 +1145,7 @@ pub fn simulate(
         min_gap_m: min_gap,
         rim_passes,
         segments,
+        rhs_evaluations,
         history,
     })
 }

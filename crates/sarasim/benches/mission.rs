@@ -1,0 +1,63 @@
+//! The full SARA mission of `scenarios/sara.toml` (separation → restrainer → coast → entry →
+//! stabilization → descent, every history recorded) through `mission::run`, and each phase on
+//! its own from the end state of the phase before it (computed once, outside the timing).
+//! The scenario is loaded once outside the timing. Before the benchmarks run, the number of
+//! right-hand-side evaluations each phase reports (`rhs_evaluations` in its summary) and its
+//! history length are printed to stderr.
+//! Run briefly: `cargo bench -p sarasim --bench mission -- --warm-up-time 1 --measurement-time 3`.
+
+// criterion_group! generates an undocumented public function.
+#![allow(missing_docs)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use sarasim::mission;
+use std::hint::black_box;
+
+const SCENARIO: &str = include_str!("../../../scenarios/sara.toml");
+
+fn bench_mission(c: &mut Criterion) {
+    let spec = match sarasim::scenario::load_str(SCENARIO, "scenarios/sara.toml", &[]) {
+        Ok(s) => s.spec,
+        Err(e) => panic!("scenarios/sara.toml does not load: {e}"),
+    };
+    let phases = spec.configured_phases();
+    let reference = match mission::run(&spec, &phases) {
+        Ok(r) => r,
+        Err(e) => panic!("the SARA mission fails: {e}"),
+    };
+    let mut total = 0.0;
+    for r in &reference.phases {
+        let n = r.summary.get("rhs_evaluations").unwrap_or(f64::NAN);
+        total += n;
+        eprintln!(
+            "{:>14}: {:>6} RHS evaluations, {:>5} history rows",
+            r.phase.to_string(),
+            n,
+            r.history.len()
+        );
+    }
+    eprintln!("{:>14}: {total:>6} RHS evaluations", "mission");
+
+    c.bench_function("mission_sara_all_phases", |b| {
+        b.iter(|| {
+            let r = mission::run(black_box(&spec), &phases);
+            black_box(r.map(|m| m.phases.len()).unwrap_or(0))
+        })
+    });
+    // each phase from the end state the previous phase handed over in the reference run
+    let mut previous = None;
+    for r in &reference.phases {
+        let phase = r.phase;
+        let start = previous;
+        c.bench_function(&format!("phase_{phase}"), |b| {
+            b.iter(|| {
+                let r = mission::run_phase(black_box(&spec), phase, start.as_ref());
+                black_box(r.map(|p| p.history.len()).unwrap_or(0))
+            })
+        });
+        previous = Some(r.end);
+    }
+}
+
+criterion_group!(benches, bench_mission);
+criterion_main!(benches);
