@@ -253,7 +253,9 @@ fn lower_tm_p(z_km: f64) -> (f64, f64) {
         (tb, P_B[b] * (-GMR_K_KM * dh / tb).exp())
     } else {
         let tm = tb + L_B[b] * dh;
-        (tm, P_B[b] * (tb / tm).powf(EXPONENT[b]))
+        // (T_b/T_M)^(GMR/L_b) as exp(GMR/L_b · ln(T_b/T_M)): the same number to a few ulp,
+        // about a fifth cheaper than powf in the right-hand sides
+        (tm, P_B[b] * (EXPONENT[b] * (tb / tm).ln()).exp())
     }
 }
 

@@ -257,7 +257,8 @@ impl<'a> Model<'a> {
             y[body::XB] + rb.0 - y[body::XP] - ra.0,
             y[body::YB] + rb.1 - y[body::YP] - ra.1,
         );
-        let l = d.0.hypot(d.1);
+        // a plain root: cord lengths are far from overflow, and hypot costs several times more
+        let l = (d.0 * d.0 + d.1 * d.1).sqrt();
         let n = if l > 0.0 {
             (d.0 / l, d.1 / l)
         } else {
@@ -310,6 +311,8 @@ impl<'a> Model<'a> {
                     torn_rate_m_s: Self::relative_velocity(y),
                 }
             }
+            // a slack cord pulls on nothing: skip its geometry (the loads are all zero)
+            RestrainerModel::Tether if regime == Regime::Slack => Loads::default(),
             RestrainerModel::Tether => {
                 let (ra, rb, l, n) = self.cord(y);
                 let tension = match regime {
@@ -693,7 +696,7 @@ pub fn simulate(
                     return;
                 }
                 let l = model.loads(reg, y);
-                let v = y[idx::TU].hypot(y[idx::TW]);
+                let v = (y[idx::TU] * y[idx::TU] + y[idx::TW] * y[idx::TW]).sqrt();
                 let drag = model.trajectory.drag_m_s2(y[idx::TH], v);
                 let res = microgravity::residual(
                     experiment_distance_m,
@@ -708,7 +711,8 @@ pub fn simulate(
                     y[body::WP],
                     y[body::AB],
                     y[body::WB],
-                    (y[body::XP] - y[body::XB]).hypot(y[body::YP] - y[body::YB]),
+                    ((y[body::XP] - y[body::XB]).powi(2) + (y[body::YP] - y[body::YB]).powi(2))
+                        .sqrt(),
                     Model::relative_velocity(y),
                     l.tension_n,
                     y[idx::TORN],
