@@ -37,6 +37,10 @@ fn bench_mission(c: &mut Criterion) {
         );
     }
     eprintln!("{:>14}: {total:>6} RHS evaluations", "mission");
+    if std::env::var_os("SARASIM_BENCH_QUICK").is_some() {
+        quick(&spec, &phases, &reference);
+        std::process::exit(0);
+    }
 
     c.bench_function("mission_sara_all_phases", |b| {
         b.iter(|| {
@@ -54,6 +58,51 @@ fn bench_mission(c: &mut Criterion) {
                 let r = mission::run_phase(black_box(&spec), phase, start.as_ref());
                 black_box(r.map(|p| p.history.len()).unwrap_or(0))
             })
+        });
+        previous = Some(r.end);
+    }
+}
+
+/// `SARASIM_BENCH_QUICK=1`: instead of criterion, time 41 batches of each case and print the
+/// minimum and the median per run (the minimum is the robust figure on a loaded machine).
+fn quick(
+    spec: &mission::MissionSpec,
+    phases: &[sarasim::phase::PhaseName],
+    reference: &mission::MissionResult,
+) {
+    let time = |name: &str, f: &dyn Fn() -> usize| {
+        let t = std::time::Instant::now();
+        let mut k = 0;
+        while t.elapsed().as_secs_f64() < 0.05 {
+            black_box(f());
+            k += 1;
+        }
+        let mut per_run: Vec<f64> = (0..41)
+            .map(|_| {
+                let t = std::time::Instant::now();
+                for _ in 0..k {
+                    black_box(f());
+                }
+                t.elapsed().as_secs_f64() / k as f64
+            })
+            .collect();
+        per_run.sort_by(f64::total_cmp);
+        eprintln!(
+            "{name:>28}: min {:>9.1} µs, median {:>9.1} µs",
+            per_run[0] * 1e6,
+            per_run[20] * 1e6
+        );
+    };
+    time("mission_sara_all_phases", &|| {
+        mission::run(black_box(spec), phases).map_or(0, |m| m.phases.len())
+    });
+    let mut previous = None;
+    for r in &reference.phases {
+        let phase = r.phase;
+        let start = previous;
+        time(&format!("phase_{phase}"), &|| {
+            mission::run_phase(black_box(spec), phase, start.as_ref())
+                .map_or(0, |p| p.history.len())
         });
         previous = Some(r.end);
     }
