@@ -1,122 +1,111 @@
-//! The whole SARA mission of `scenarios/sara.toml` on one core: separation → restrainer →
-//! coast → entry → stabilization → descent, every history recorded, as `sarasim run` calls it
-//! (`mission::run_with`). Also each phase alone from its chained start state, to show what
-//! dominates, and (printed once) the right-hand-side evaluations of every phase.
-//!
+//! The full SARA mission of `scenarios/sara.toml` (separation → restrainer → coast → entry →
+//! stabilization → descent, every history recorded) through `mission::run`, and each phase on
+//! its own from the end state of the phase before it (computed once, outside the timing).
+//! The scenario is loaded once outside the timing. Before the benchmarks run, the number of
+//! right-hand-side evaluations each phase reports (`rhs_evaluations` in its summary) and its
+//! history length are printed to stderr.
 //! Run briefly: `cargo bench -p sarasim --bench mission -- --warm-up-time 1 --measurement-time 3`.
 
 // criterion_group! generates an undocumented public function.
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use sarasim::mission::{self, MissionResult};
-use sarasim::phase::{PhaseName, restrainer, separation};
+use sarasim::mission;
 use std::hint::black_box;
 
 const SCENARIO: &str = include_str!("../../../scenarios/sara.toml");
 
-/// RHS evaluations per phase: the summary key where the phase reports it, else the phase's
-/// `simulate` outcome (separation and restrainer keep their summary keys fixed).
-fn rhs_evaluations(spec: &mission::MissionSpec, r: &MissionResult) -> Vec<(PhaseName, f64)> {
-    let mut out = Vec::new();
-    let mut previous: Option<sarasim::FlightState> = None;
-    for p in &r.phases {
-        let n = match p.phase {
-            PhaseName::Separation => spec.separation.as_ref().and_then(|params| {
-                let start = previous.or(params.initial)?;
-                let model = separation::Model::new(spec, params, &start).ok()?;
-                separation::simulate(
-                    &model,
-                    params,
-                    &start,
-                    separation::Integrator::Adaptive(spec.integrator),
-                    true,
-                )
-                .ok()
-                .map(|o| o.rhs_evaluations as f64)
-            }),
-            PhaseName::Restrainer => spec.restrainer.as_ref().and_then(|params| {
-                let (model, y0, trajectory, mated) =
-                    restrainer::setup(spec, params, previous.as_ref()).ok()?;
-                restrainer::simulate(
-                    &model,
-                    params,
-                    &spec.integrator,
-                    y0,
-                    trajectory.time_s,
-                    mated,
-                    spec.platform.experiment_distance_m,
-                )
-                .ok()
-                .map(|o| o.rhs_evaluations as f64)
-            }),
-            _ => p.summary.get("rhs_evaluations"),
-        };
-        out.push((p.phase, n.unwrap_or(f64::NAN)));
-        previous = Some(p.end);
-    }
-    out
-}
-
 fn bench_mission(c: &mut Criterion) {
-    let scenario = match sarasim::scenario::load_str(SCENARIO, "scenarios/sara.toml", &[]) {
-        Ok(s) => s,
+    let spec = match sarasim::scenario::load_str(SCENARIO, "scenarios/sara.toml", &[]) {
+        Ok(s) => s.spec,
         Err(e) => panic!("scenarios/sara.toml does not load: {e}"),
     };
-    let spec = &scenario.spec;
     let phases = spec.configured_phases();
-    let result = match mission::run_with(spec, &phases, &scenario.mission) {
+    let reference = match mission::run(&spec, &phases) {
         Ok(r) => r,
         Err(e) => panic!("the SARA mission fails: {e}"),
     };
     let mut total = 0.0;
-    for (phase, n) in rhs_evaluations(spec, &result) {
-        let rows = result.phase(phase).map_or(0, |p| p.history.len());
-        eprintln!("{phase:>14}: {n:>7} RHS evaluations, {rows:>6} history rows");
+    for r in &reference.phases {
+        let n = r.summary.get("rhs_evaluations").unwrap_or(f64::NAN);
         total += n;
+        eprintln!(
+            "{:>14}: {:>6} RHS evaluations, {:>5} history rows",
+            r.phase.to_string(),
+            n,
+            r.history.len()
+        );
     }
-    eprintln!("{:>14}: {total:>7} RHS evaluations", "mission");
+    eprintln!("{:>14}: {total:>6} RHS evaluations", "mission");
+    if std::env::var_os("SARASIM_BENCH_QUICK").is_some() {
+        quick(&spec, &phases, &reference);
+        std::process::exit(0);
+    }
 
-    c.bench_function("sara_mission_all_phases", |b| {
+    c.bench_function("mission_sara_all_phases", |b| {
         b.iter(|| {
-            let r = mission::run_with(black_box(spec), &phases, &scenario.mission);
+            let r = mission::run(black_box(&spec), &phases);
             black_box(r.map(|m| m.phases.len()).unwrap_or(0))
         })
     });
-    // The same mission with looser shared tolerances (rtol = atol = 1e-6 instead of 1e-9) and
-    // 0.1 s entry/stabilisation histories: what the cost is made of, not a recommendation.
-    let loose_overrides: Vec<sarasim::scenario::Override> = [
-        "integrator.rtol=1e-6",
-        "integrator.atol=1e-6",
-        "entry.output_interval_s=0.1",
-        "stabilization.output_interval_s=0.1",
-    ]
-    .iter()
-    .filter_map(|s| s.parse().ok())
-    .collect();
-    if let Ok(loose) =
-        sarasim::scenario::load_str(SCENARIO, "scenarios/sara.toml", &loose_overrides)
-    {
-        c.bench_function("sara_mission_rtol_1e-6_history_0.1s", |b| {
+    // each phase from the end state the previous phase handed over in the reference run
+    let mut previous = None;
+    for r in &reference.phases {
+        let phase = r.phase;
+        let start = previous;
+        c.bench_function(&format!("phase_{phase}"), |b| {
             b.iter(|| {
-                let r = mission::run_with(black_box(&loose.spec), &phases, &loose.mission);
-                black_box(r.map(|m| m.phases.len()).unwrap_or(0))
+                let r = mission::run_phase(black_box(&spec), phase, start.as_ref());
+                black_box(r.map(|p| p.history.len()).unwrap_or(0))
             })
         });
+        previous = Some(r.end);
     }
-    let mut group = c.benchmark_group("sara_phase");
-    let mut start: Option<sarasim::FlightState> = None;
-    for p in &result.phases {
-        let from = start;
-        group.bench_function(p.phase.as_str(), |b| {
-            b.iter(|| {
-                let r = mission::run_phase(black_box(spec), p.phase, from.as_ref());
-                black_box(r.map(|r| r.history.len()).unwrap_or(0))
+}
+
+/// `SARASIM_BENCH_QUICK=1`: instead of criterion, time 41 batches of each case and print the
+/// minimum and the median per run (the minimum is the robust figure on a loaded machine).
+fn quick(
+    spec: &mission::MissionSpec,
+    phases: &[sarasim::phase::PhaseName],
+    reference: &mission::MissionResult,
+) {
+    let time = |name: &str, f: &dyn Fn() -> usize| {
+        let t = std::time::Instant::now();
+        let mut k = 0;
+        while t.elapsed().as_secs_f64() < 0.05 {
+            black_box(f());
+            k += 1;
+        }
+        let mut per_run: Vec<f64> = (0..41)
+            .map(|_| {
+                let t = std::time::Instant::now();
+                for _ in 0..k {
+                    black_box(f());
+                }
+                t.elapsed().as_secs_f64() / k as f64
             })
+            .collect();
+        per_run.sort_by(f64::total_cmp);
+        eprintln!(
+            "{name:>28}: min {:>9.1} µs, median {:>9.1} µs",
+            per_run[0] * 1e6,
+            per_run[20] * 1e6
+        );
+    };
+    time("mission_sara_all_phases", &|| {
+        mission::run(black_box(spec), phases).map_or(0, |m| m.phases.len())
+    });
+    let mut previous = None;
+    for r in &reference.phases {
+        let phase = r.phase;
+        let start = previous;
+        time(&format!("phase_{phase}"), &|| {
+            mission::run_phase(black_box(spec), phase, start.as_ref())
+                .map_or(0, |p| p.history.len())
         });
-        start = Some(p.end);
+        previous = Some(r.end);
     }
-    group.finish();
 }
 
 criterion_group!(benches, bench_mission);

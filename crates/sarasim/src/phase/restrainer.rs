@@ -257,7 +257,8 @@ impl<'a> Model<'a> {
             y[body::XB] + rb.0 - y[body::XP] - ra.0,
             y[body::YB] + rb.1 - y[body::YP] - ra.1,
         );
-        let l = d.0.hypot(d.1);
+        // a plain root: cord lengths are far from overflow, and hypot costs several times more
+        let l = (d.0 * d.0 + d.1 * d.1).sqrt();
         let n = if l > 0.0 {
             (d.0 / l, d.1 / l)
         } else {
@@ -310,6 +311,8 @@ impl<'a> Model<'a> {
                     torn_rate_m_s: Self::relative_velocity(y),
                 }
             }
+            // a slack cord pulls on nothing: skip its geometry (the loads are all zero)
+            RestrainerModel::Tether if regime == Regime::Slack => Loads::default(),
             RestrainerModel::Tether => {
                 let (ra, rb, l, n) = self.cord(y);
                 let tension = match regime {
@@ -408,12 +411,12 @@ pub struct Outcome {
     pub omega_p_min_rad_s: f64,
     /// Work done by the cord tearing, ∫ F_R dl_t, J.
     pub tear_work_j: f64,
+    /// Right-hand-side evaluations over all segments.
+    pub rhs_evaluations: usize,
     /// Mated CG distance used for `separation_distance_m`, m.
     pub mated_cg_distance_m: f64,
     /// History.
     pub history: History,
-    /// Right-hand-side evaluations over all regimes (ode `Stats`).
-    pub rhs_evaluations: usize,
 }
 
 /// Sets up the model and the initial state.
@@ -544,6 +547,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     summary.set("torn_length_m", y[idx::TORN]);
     summary.set("duration_s", outcome.t_end - outcome.t0);
     summary.set("altitude_end_m", y[idx::TH]);
+    summary.set("rhs_evaluations", outcome.rhs_evaluations as f64);
     let (u, w) = (y[idx::TU], y[idx::TW]);
     let end = FlightState {
         time_s: outcome.t_end,
@@ -619,9 +623,9 @@ pub fn simulate(
     let mut history = History::with_capacity(&HISTORY_COLUMNS, rows);
     let mut omega_min = f64::INFINITY;
     let mut tear_work = 0.0;
-    let mut rhs_evaluations = 0;
     let end_reason;
     let mut segments = 0;
+    let mut rhs_evaluations = 0;
 
     let extension = |_t: f64, y: &[f64; N]| model.extension(y);
     let k = model.stiffness_n_m;
@@ -692,7 +696,7 @@ pub fn simulate(
                     return;
                 }
                 let l = model.loads(reg, y);
-                let v = y[idx::TU].hypot(y[idx::TW]);
+                let v = (y[idx::TU] * y[idx::TU] + y[idx::TW] * y[idx::TW]).sqrt();
                 let drag = model.trajectory.drag_m_s2(y[idx::TH], v);
                 let res = microgravity::residual(
                     experiment_distance_m,
@@ -707,7 +711,8 @@ pub fn simulate(
                     y[body::WP],
                     y[body::AB],
                     y[body::WB],
-                    (y[body::XP] - y[body::XB]).hypot(y[body::YP] - y[body::YB]),
+                    ((y[body::XP] - y[body::XB]).powi(2) + (y[body::YP] - y[body::YB]).powi(2))
+                        .sqrt(),
                     Model::relative_velocity(y),
                     l.tension_n,
                     y[idx::TORN],
@@ -764,8 +769,8 @@ pub fn simulate(
         end_reason,
         omega_p_min_rad_s: omega_min,
         tear_work_j: tear_work,
+        rhs_evaluations,
         mated_cg_distance_m,
         history,
-        rhs_evaluations,
     })
 }

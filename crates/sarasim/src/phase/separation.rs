@@ -271,7 +271,7 @@ pub struct Outcome {
     pub rim_passes: usize,
     /// Integration segments (contact changes + 1).
     pub segments: usize,
-    /// Right-hand-side evaluations over all segments (ode `Stats`; 0 for RK4).
+    /// Right-hand-side evaluations over all segments (a recorded re-run included).
     pub rhs_evaluations: usize,
     /// History (empty when not recorded).
     pub history: History,
@@ -758,6 +758,7 @@ pub fn summary(model: &Model<'_>, outcome: &Outcome) -> Summary {
         "springs_in_contact",
         outcome.springs_in_contact_start as f64,
     );
+    s.set("rhs_evaluations", outcome.rhs_evaluations as f64);
     s
 }
 

@@ -53,16 +53,32 @@ pub struct Scenario {
 /// Loads a scenario from TOML `text`. `origin` names the text in error messages (usually the
 /// file path); `overrides` are applied on top of the file, in order, and validated exactly like
 /// it.
+///
+/// Files the scenario names (aerodynamic tables) cannot be read this way: use
+/// [`load_str_with`].
 pub fn load_str(
     text: &str,
     origin: &str,
     overrides: &[Override],
 ) -> Result<Scenario, ScenarioError> {
+    load_str_with(text, origin, overrides, &super::aero::no_file_access)
+}
+
+/// [`load_str`], with `read_file(name)` returning the text of a file the scenario names
+/// (`[aero.table] file`, `[aero.damping] table`), or a message saying why it cannot. The
+/// caller resolves `name` (the CLI: relative to the scenario file's directory); the library
+/// itself reads no files.
+pub fn load_str_with(
+    text: &str,
+    origin: &str,
+    overrides: &[Override],
+    read_file: &dyn Fn(&str) -> Result<String, String>,
+) -> Result<Scenario, ScenarioError> {
     let map = SourceMap::new(origin, text, overrides);
     let tree = parse_tree(text, overrides, &map)?;
     let file = deserialize(tree.clone(), &map)?;
     let mut checks = Checks::new();
-    let spec = file.to_spec(&mut checks);
+    let spec = file.to_spec_with(&mut checks, read_file);
     let requirements = file
         .requirements
         .as_ref()
@@ -292,6 +308,9 @@ fn set_path<'i>(
     key_span: &Range<usize>,
 ) -> Result<(), String> {
     let segs = path.segments();
+    if segs.is_empty() {
+        return Err("the key path is empty".to_owned());
+    }
     let mut table: &mut DeTable<'i> = root;
     let mut i = 0;
     loop {
@@ -327,8 +346,8 @@ fn set_path<'i>(
         i += 1;
         // Walk array indices.
         while let Segment::Index(n) = segs[i] {
-            let len_here = match slot.get_ref() {
-                DeValue::Array(a) => a.len(),
+            let a = match slot.get_mut() {
+                DeValue::Array(a) => a,
                 other => {
                     return Err(format!(
                         "`{}` is {}, not an array: it has no element [{n}]",
@@ -337,16 +356,14 @@ fn set_path<'i>(
                     ));
                 }
             };
-            if n >= len_here {
+            if n >= a.len() {
                 return Err(format!(
-                    "`{}` has {len_here} element(s), so index [{n}] is out of range (indices \
-                     start at 0)",
-                    path.prefix(i)
+                    "`{}` has {} element(s), so index [{n}] is out of range (indices start \
+                     at 0)",
+                    path.prefix(i),
+                    a.len()
                 ));
             }
-            let DeValue::Array(a) = slot.get_mut() else {
-                unreachable!("checked above");
-            };
             if i + 1 == segs.len() {
                 a.as_mut()[n] = value;
                 return Ok(());
