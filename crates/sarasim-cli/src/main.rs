@@ -15,6 +15,8 @@ fn main() -> ExitCode {
         Command::Sweep(args) => commands::sweep::sweep(&args),
         Command::Montecarlo(args) => commands::montecarlo::montecarlo(&args),
         Command::Merge(args) => commands::merge::merge(&args),
+        Command::Figures(args) => commands::figures::figures(&args),
+        Command::Validate(args) => commands::validate::validate(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -56,7 +56,7 @@ fn runs(c: &mut Criterion) {
     g.bench_function("draw_and_load", |b| {
         b.iter(|| {
             let i = next.fetch_add(1, Ordering::Relaxed);
-            black_box(camp.run_spec(i).expect("loads"))
+            black_box(camp.run_setup(i).expect("loads"))
         })
     });
     g.bench_function("load_str", |b| {

@@ -217,7 +217,13 @@ fn progress_and_row_hooks_see_every_run() {
     seen.sort_unstable();
     assert_eq!(seen, (0..9).collect::<Vec<_>>());
     // No dispersions: nine identical flights.
-    assert!(rows.windows(2).all(|w| w[0].outputs == w[1].outputs));
+    let bits = |r: &sarasim::campaign::RunRow| -> Vec<(String, u64)> {
+        r.outputs
+            .iter()
+            .map(|(k, v)| (k.clone(), v.to_bits()))
+            .collect()
+    };
+    assert!(rows.windows(2).all(|w| bits(&w[0]) == bits(&w[1])));
 }
 
 #[test]
@@ -250,4 +256,41 @@ fn campaign_level_mistakes_are_errors_not_rows() {
     })
     .unwrap_err();
     assert!(e.to_string().contains("not an array"), "{e}");
+}
+
+#[test]
+fn requirement_verdicts_follow_the_mission_values_and_feed_the_stats() {
+    // Six full SARA missions (separation to splashdown) with every dispersion of sara-mc.toml.
+    let c = Campaign::new(CampaignSpec {
+        text: SARA_MC.to_owned(),
+        origin: "sara-mc.toml".to_owned(),
+        seed: 3,
+        runs: 6,
+        ..Default::default()
+    })
+    .unwrap();
+    assert_eq!(c.phases().len(), 6);
+    let rows = c.run_shard(sarasim::campaign::shard::Shard::WHOLE, Hooks::default());
+    let t = ResultTable::from_rows(c.inputs(), rows);
+    assert!(t.rows.iter().all(|r| r.status.is_ok()));
+    let stats = campaign_stats(&info(&c), &t);
+    assert_eq!(stats.requirements.len(), 4);
+    for (req, s) in c.requirements().iter().zip(&stats.requirements) {
+        let values = t.ok_column(&req.outputs[0]).unwrap();
+        let verdicts = t.ok_column(&req.column()).unwrap();
+        let mut met = 0;
+        for (v, ok) in values.iter().zip(&verdicts) {
+            assert!(v.is_finite(), "{}", req.name);
+            // The limit is inclusive; verdicts are 1 or 0.
+            let expected = if *v <= req.limit { 1.0 } else { 0.0 };
+            assert!(
+                (ok - expected).abs() < 1e-12,
+                "{}: {v} vs {}",
+                req.name,
+                req.limit
+            );
+            met += usize::from(*v <= req.limit);
+        }
+        assert_eq!((s.successes, s.trials), (met, 6), "{}", req.name);
+    }
 }

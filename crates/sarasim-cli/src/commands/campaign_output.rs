@@ -2,9 +2,10 @@
 //! statistics table they print.
 //!
 //! Plots (SVG, `DIR/plots/`), each drawn only when its columns are in the table:
-//! - `hist_<column>.svg`: histograms of the main outputs (G_m, pitch rate after separation,
-//!   lateral load, angle of attack at deployment, splashdown speed, apogee, landing range);
-//! - `landing.svg`: the landing points (downrange, crossrange of the mission's end state, km)
+//! - `hist_<column>.svg`: histograms of the main outputs (pitch rate after separation, G_m,
+//!   apogee, lateral and axial loads, angle of attack at deployment, splashdown speed and
+//!   downrange);
+//! - `landing.svg`: the splashdown points (downrange, crossrange from the start, km)
 //!   with their 95 % dispersion ellipse from the sample covariance (k = √χ²₂(0.95) = 2.4477);
 //! - `g_m_vs_offset.svg`: G_m of the coast against the drawn separation offset.
 
@@ -54,22 +55,19 @@ const HISTOGRAMS: [(&str, &str); 8] = [
         "separation.omega_p_rad_s",
         "platform pitch rate after separation (rad/s)",
     ),
-    ("coast.g_m_rotation", "G_m = l_m ω²/g0 during the coast (g)"),
+    (
+        "mission.max_g_m",
+        "largest G_m = l_m ω²/g0 during the coast (g)",
+    ),
     ("coast.apogee_m", "apogee (m)"),
+    ("mission.max_lateral_g", "largest lateral load factor (g)"),
+    ("mission.max_axial_g", "largest axial load factor (g)"),
     (
-        "entry.max_lateral_g",
-        "largest lateral load factor in entry (g)",
+        "mission.aoa_amplitude_at_deployment_deg",
+        "angle-of-attack amplitude at drag-chute deployment (deg)",
     ),
-    (
-        "stabilization.max_lateral_g",
-        "largest lateral load factor in stabilization (g)",
-    ),
-    (
-        "stabilization.aoa_amplitude_end_deg",
-        "angle-of-attack amplitude at deployment (deg)",
-    ),
-    ("descent.velocity_splashdown_m_s", "splashdown speed (m/s)"),
-    ("mission.end_downrange_m", "landing downrange (m)"),
+    ("mission.velocity_splashdown_m_s", "splashdown speed (m/s)"),
+    ("mission.downrange_splashdown_m", "landing downrange (m)"),
 ];
 
 /// χ²(2 dof) 95 % quantile, square-rooted: the 95 % ellipse of a bivariate normal.
@@ -129,15 +127,14 @@ pub fn write_plots(dir: &Path, table: &ResultTable) -> Result<Vec<PathBuf>, CliE
         written.push(path);
     }
     if let (Some(x), Some(y)) = (
-        col("mission.end_downrange_m"),
-        col("mission.end_crossrange_m"),
+        col("mission.downrange_splashdown_m"),
+        col("mission.crossrange_splashdown_m"),
     ) {
         let km: Vec<(f64, f64)> = finite_pairs(&x, &y)
             .into_iter()
             .map(|(a, b)| (a / 1000.0, b / 1000.0))
             .collect();
-        let last_is_descent = table.outputs.iter().any(|c| c.starts_with("descent."));
-        if last_is_descent {
+        {
             if let Some(e) =
                 covariance(&km).and_then(|(m, c)| Ellipse::from_covariance(m, c, K_95_2D).ok())
             {
@@ -157,7 +154,7 @@ pub fn write_plots(dir: &Path, table: &ResultTable) -> Result<Vec<PathBuf>, CliE
             }
         }
     }
-    if let (Some(x), Some(y)) = (col("separation.offset_mm"), col("coast.g_m_rotation")) {
+    if let (Some(x), Some(y)) = (col("separation.offset_mm"), col("mission.max_g_m")) {
         let pts = finite_pairs(&x, &y);
         if !pts.is_empty() {
             let chart = Chart::new(

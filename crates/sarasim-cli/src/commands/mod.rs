@@ -2,10 +2,12 @@
 //! output without panicking when the reader goes away (`sarasim run ... | head`).
 
 pub mod campaign_output;
+pub mod figures;
 pub mod merge;
 pub mod montecarlo;
 pub mod run;
 pub mod sweep;
+pub mod validate;
 
 use std::io::{self, Write};
 

@@ -1,19 +1,17 @@
-//! Requirement verdicts of one campaign run, from its summary scalars.
+//! The requirements a campaign reports on: the limits of the scenario's `[requirements]` table
+//! in config units, and the output columns that hold the values they limit.
 //!
-//! Each limit of the scenario's `[requirements]` table is compared with the largest of the
-//! output columns (`phase.key`) that measure it:
+//! The verdicts themselves come from [`crate::mission::requirements::evaluate`] (the same as
+//! `sarasim run`'s), one per run, and are written to `runs.csv` as `req.<name>` columns
+//! (1 met, 0 violated, empty when not evaluated, e.g. when the phase that measures it did not
+//! run), so that a merged or resumed campaign counts them without re-running anything:
 //!
-//! | requirement | output columns | met when |
-//! | --- | --- | --- |
-//! | `max_g_m` | `coast.g_m_rotation` (eq 12, l_m ω²/g0) | value ≤ limit |
-//! | `max_lateral_g` | `entry.max_lateral_g`, `stabilization.max_lateral_g` (eq 21) | largest ≤ limit |
-//! | `max_aoa_at_deployment_deg` | `stabilization.aoa_amplitude_end_deg` (amplitude at drag-chute deployment) | value ≤ limit |
-//! | `max_splashdown_speed_m_s` | `descent.velocity_splashdown_m_s` | value ≤ limit |
-//!
-//! A verdict is undetermined (no trial) when none of its columns is present and finite, e.g.
-//! when the phase that measures it was not run. Verdicts are a function of the row's output
-//! columns alone, so a merged or resumed campaign recomputes nothing and `runs.csv` carries
-//! them as `req.<name>` columns (1 met, 0 not met, empty undetermined).
+//! | requirement | value (output column) |
+//! | --- | --- |
+//! | `max_g_m` | `mission.max_g_m`: largest G_m (eq 12) during the coast |
+//! | `max_lateral_g` | `mission.max_lateral_g`: largest lateral load factor (eq 21) of any phase |
+//! | `max_aoa_at_deployment_deg` | `mission.aoa_amplitude_at_deployment_deg` |
+//! | `max_splashdown_speed_m_s` | `mission.velocity_splashdown_m_s` |
 
 use serde::Serialize;
 
@@ -29,7 +27,7 @@ pub struct RequirementCheck {
     pub name: String,
     /// The limit, in the unit of `name` (degrees for the angle of attack).
     pub limit: f64,
-    /// The output columns compared with the limit; the largest present one counts.
+    /// The output columns holding the value the limit applies to.
     pub outputs: Vec<String>,
 }
 
@@ -37,18 +35,6 @@ impl RequirementCheck {
     /// The CSV column of the verdict, `req.<name>`.
     pub fn column(&self) -> String {
         format!("{COLUMN_PREFIX}{}", self.name)
-    }
-
-    /// The verdict from a lookup of output columns: `Some(true)` when the largest finite
-    /// measured value is at most the limit, `None` when nothing is measured.
-    pub fn verdict(&self, output: impl Fn(&str) -> Option<f64>) -> Option<bool> {
-        let worst = self
-            .outputs
-            .iter()
-            .filter_map(|c| output(c))
-            .filter(|v| v.is_finite())
-            .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))));
-        worst.map(|w| w <= self.limit)
     }
 }
 
@@ -64,21 +50,21 @@ pub fn checks(requirements: &Requirements) -> Vec<RequirementCheck> {
             });
         }
     };
-    add("max_g_m", requirements.max_g_m, &["coast.g_m_rotation"]);
+    add("max_g_m", requirements.max_g_m, &["mission.max_g_m"]);
     add(
         "max_lateral_g",
         requirements.max_lateral_g,
-        &["entry.max_lateral_g", "stabilization.max_lateral_g"],
+        &["mission.max_lateral_g"],
     );
     add(
         "max_aoa_at_deployment_deg",
         requirements.max_aoa_at_deployment_rad.map(f64::to_degrees),
-        &["stabilization.aoa_amplitude_end_deg"],
+        &["mission.aoa_amplitude_at_deployment_deg"],
     );
     add(
         "max_splashdown_speed_m_s",
         requirements.max_splashdown_speed_m_s,
-        &["descent.velocity_splashdown_m_s"],
+        &["mission.velocity_splashdown_m_s"],
     );
     out
 }
@@ -86,31 +72,27 @@ pub fn checks(requirements: &Requirements) -> Vec<RequirementCheck> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mission::MissionResult;
+    use crate::mission::requirements::evaluate;
 
     #[test]
-    fn verdict_takes_the_worst_measured_value_and_skips_unmeasured() {
+    fn every_limit_has_a_column_named_like_the_mission_evaluation() {
         let req = Requirements {
+            max_g_m: Some(1e-5),
             max_lateral_g: Some(2.0),
+            max_aoa_at_deployment_rad: Some(10f64.to_radians()),
             max_splashdown_speed_m_s: Some(12.0),
-            ..Requirements::default()
         };
         let c = checks(&req);
-        assert_eq!(c.len(), 2);
-        assert_eq!(c[0].column(), "req.max_lateral_g");
-        let outputs = |entry: f64, stab: f64| {
-            move |k: &str| match k {
-                "entry.max_lateral_g" => Some(entry),
-                "stabilization.max_lateral_g" => Some(stab),
-                _ => None,
-            }
-        };
-        assert_eq!(c[0].verdict(outputs(1.0, 1.5)), Some(true));
-        assert_eq!(c[0].verdict(outputs(1.0, 2.5)), Some(false));
-        assert_eq!(
-            c[0].verdict(outputs(f64::NAN, 2.0)),
-            Some(true),
-            "limit inclusive"
-        );
-        assert_eq!(c[1].verdict(outputs(1.0, 1.0)), None, "no descent column");
+        let names: Vec<&str> = c.iter().map(|c| c.name.as_str()).collect();
+        let evaluated: Vec<&str> = evaluate(&req, &MissionResult::default())
+            .iter()
+            .map(|v| v.name)
+            .collect();
+        assert_eq!(names, evaluated);
+        assert_eq!(c[0].column(), "req.max_g_m");
+        // Config units: the angle in degrees.
+        assert!((c[2].limit - 10.0).abs() < 1e-12);
+        assert!(checks(&Requirements::default()).is_empty());
     }
 }

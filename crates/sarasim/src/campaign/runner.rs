@@ -13,7 +13,7 @@
 //! clone of the parsed document, which is deserialized and converted exactly as `load_str_with`
 //! does (schema, `to_spec`, `[requirements]`, `[[dispersions]]`, every check). This fast path
 //! is cross-checked when the campaign is prepared: for the nominal scenario and the draws of
-//! run 0 its `MissionSpec` must equal `load_str_with`'s, otherwise every run uses `load_str_with`. When
+//! run 0 its `MissionSpec` and `[mission]` options must equal `load_str_with`'s, otherwise every run uses `load_str_with`. When
 //! the fast path rejects a run (a drawn value the scenario does not allow), the run is loaded
 //! again with `load_str_with` for its located, one-line error message. Either way a row depends
 //! only on (scenario, overrides, seed, index).
@@ -31,7 +31,9 @@ use super::requirements::{RequirementCheck, checks};
 use super::results::{FailureKind, RunRow, RunStatus, one_line};
 use super::rng::run_rng;
 use super::shard::Shard;
-use crate::mission::{self, MissionResult, MissionSpec};
+use crate::mission::requirements::{Verdict, evaluate};
+use crate::mission::summary::MissionSummary;
+use crate::mission::{self, MissionOptions, MissionResult, MissionSpec, Requirements};
 use crate::phase::PhaseName;
 use crate::scenario::{
     Checks, Document, KeyPath, Override, Scenario, ScenarioError, ScenarioFile, Segment,
@@ -149,7 +151,18 @@ pub struct Campaign {
     inputs: Vec<String>,
     integer_inputs: Vec<bool>,
     requirements: Vec<RequirementCheck>,
+    limits: Requirements,
     fast_load: bool,
+}
+
+/// What one run flies: the mission specification with its draws applied, and the `[mission]`
+/// options.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSetup {
+    /// The SI specification.
+    pub spec: MissionSpec,
+    /// The `[mission]` options.
+    pub options: MissionOptions,
 }
 
 impl Campaign {
@@ -173,6 +186,7 @@ impl Campaign {
             .collect();
         let mut campaign = Campaign {
             requirements: checks(&base.requirements),
+            limits: base.requirements.clone(),
             spec,
             phases,
             dispersions,
@@ -181,13 +195,16 @@ impl Campaign {
             integer_inputs,
             fast_load: false,
         };
-        campaign.fast_load = campaign.fast_path_agrees(&base.spec);
+        campaign.fast_load = campaign.fast_path_agrees(&RunSetup {
+            spec: base.spec.clone(),
+            options: base.mission.clone(),
+        });
         Ok(campaign)
     }
 
     /// True when the fast load gives `load_str_with`'s spec for the nominal scenario and for the
     /// draws of run 0.
-    fn fast_path_agrees(&self, nominal: &MissionSpec) -> bool {
+    fn fast_path_agrees(&self, nominal: &RunSetup) -> bool {
         if self.fast_spec(&[]).as_ref() != Some(nominal) {
             return false;
         }
@@ -204,7 +221,7 @@ impl Campaign {
             .ok()
             .and_then(|o| self.load(&o).ok());
         match (fast, slow) {
-            (Some(f), Some(s)) => f == s.spec,
+            (Some(f), Some(s)) => f == setup_of(s),
             (None, None) => true,
             _ => false,
         }
@@ -239,7 +256,7 @@ impl Campaign {
 
     /// The spec of the document with `draws` set, converted as [`load_str_with`] converts; `None`
     /// when anything is rejected.
-    fn fast_spec(&self, draws: &[(String, f64)]) -> Option<MissionSpec> {
+    fn fast_spec(&self, draws: &[(String, f64)]) -> Option<RunSetup> {
         let mut table = self.document.table().clone();
         for (j, (key, value)) in draws.iter().enumerate() {
             let integer = self.integer_inputs.get(j).copied().unwrap_or(false);
@@ -257,10 +274,15 @@ impl Campaign {
         if let Some(r) = &file.requirements {
             r.to_params("requirements", &mut checks);
         }
+        let options = file
+            .mission
+            .as_ref()
+            .map(|m| m.to_params("mission", &mut checks))
+            .unwrap_or_default();
         if let Some(d) = file.dispersions.as_deref() {
             crate::scenario::dispersions::to_params(d, "dispersions", &mut checks);
         }
-        checks.finish(spec).ok()
+        checks.finish(RunSetup { spec, options }).ok()
     }
 
     /// The campaign's definition.
@@ -295,14 +317,14 @@ impl Campaign {
 
     /// Runs one index. Never fails: a failure is the row's status.
     pub fn run_one(&self, index: u64) -> RunRow {
-        let (inputs, spec) = match self.draw_and_load(index) {
+        let (inputs, setup) = match self.draw_and_load(index) {
             Ok(x) => x,
             Err(row) => return row,
         };
         // A panic inside a phase (a bug, never expected) becomes this run's status instead of
         // ending the campaign.
         let flown = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            mission::run(&spec, &self.phases).map_err(|e| e.to_string())
+            mission::run_with(&setup.spec, &self.phases, &setup.options).map_err(|e| e.to_string())
         }))
         .unwrap_or_else(|payload| {
             let what = payload
@@ -323,21 +345,21 @@ impl Campaign {
         }
     }
 
-    /// The mission specification run `index` flies (its draws applied), or the failed row when
-    /// the draw or the load fails. For reproducing one run in isolation.
-    pub fn run_spec(&self, index: u64) -> Result<MissionSpec, RunRow> {
-        self.draw_and_load(index).map(|(_, spec)| spec)
+    /// What run `index` flies (its draws applied), or the failed row when the draw or the load
+    /// fails. For reproducing one run in isolation.
+    pub fn run_setup(&self, index: u64) -> Result<RunSetup, RunRow> {
+        self.draw_and_load(index).map(|(_, setup)| setup)
     }
 
     /// Draws run `index`'s values and loads the scenario with them.
-    fn draw_and_load(&self, index: u64) -> Result<(Vec<f64>, MissionSpec), RunRow> {
+    fn draw_and_load(&self, index: u64) -> Result<(Vec<f64>, RunSetup), RunRow> {
         let mut rng = run_rng(self.spec.seed, index);
         let draws = sample(&self.dispersions, &self.document, &mut rng)
             .map_err(|e| self.failed(index, Vec::new(), FailureKind::Sample, e.to_string()))?;
         let inputs: Vec<f64> = draws.iter().map(|(_, v)| *v).collect();
         if self.fast_load {
-            if let Some(spec) = self.fast_spec(&draws) {
-                return Ok((inputs, spec));
+            if let Some(setup) = self.fast_spec(&draws) {
+                return Ok((inputs, setup));
             }
         }
         let overrides = match self.overrides_with(&draws) {
@@ -345,7 +367,7 @@ impl Campaign {
             Err(e) => return Err(self.failed(index, inputs, FailureKind::Sample, e)),
         };
         match self.load(&overrides) {
-            Ok(s) => Ok((inputs, s.spec)),
+            Ok(s) => Ok((inputs, setup_of(s))),
             Err(e) => Err(self.failed(index, inputs, FailureKind::Load, scenario_message(&e))),
         }
     }
@@ -391,34 +413,46 @@ impl Campaign {
         }
     }
 
-    /// Every summary scalar as `phase.key`, the end state of the last phase as `mission.end_*`,
-    /// and the requirement verdicts as `req.<name>`.
+    /// Every summary scalar as `phase.key`, the mission summary
+    /// ([`MissionSummary::to_summary`]) as `mission.key`, and the requirement verdicts of
+    /// [`evaluate`] as `req.<name>` (1 met, 0 violated, NaN not evaluated).
     fn outputs(&self, result: &MissionResult) -> Vec<(String, f64)> {
-        let mut out: Vec<(String, f64)> =
-            Vec::with_capacity(result.phases.iter().map(|p| p.summary.len()).sum::<usize>() + 8);
+        let mission = MissionSummary::of(result).to_summary();
+        let mut out: Vec<(String, f64)> = Vec::with_capacity(
+            result.phases.iter().map(|p| p.summary.len()).sum::<usize>()
+                + mission.len()
+                + self.requirements.len(),
+        );
         for p in &result.phases {
             for e in p.summary.entries() {
                 out.push((format!("{}.{}", p.phase, e.key), e.value));
             }
         }
-        if let Some(last) = result.phases.last() {
-            let end = &last.end;
-            out.push(("mission.end_time_s".to_owned(), end.time_s));
-            out.push(("mission.end_altitude_m".to_owned(), end.altitude_m));
-            out.push(("mission.end_downrange_m".to_owned(), end.downrange_m));
-            out.push(("mission.end_crossrange_m".to_owned(), end.crossrange_m));
-            out.push(("mission.end_velocity_m_s".to_owned(), end.velocity_m_s));
+        for e in mission.entries() {
+            out.push((format!("mission.{}", e.key), e.value));
         }
+        let verdicts = evaluate(&self.limits, result);
         for c in &self.requirements {
-            let verdict = c.verdict(|k| out.iter().find(|(n, _)| n == k).map(|(_, v)| *v));
-            let v = match verdict {
-                Some(true) => 1.0,
-                Some(false) => 0.0,
-                None => f64::NAN,
+            let v = match verdicts
+                .iter()
+                .find(|v| v.name == c.name)
+                .map(|v| v.verdict)
+            {
+                Some(Verdict::Met) => 1.0,
+                Some(Verdict::Violated) => 0.0,
+                Some(Verdict::NotEvaluated) | None => f64::NAN,
             };
             out.push((c.column(), v));
         }
         out
+    }
+}
+
+/// The run setup of a loaded scenario.
+fn setup_of(s: Scenario) -> RunSetup {
+    RunSetup {
+        spec: s.spec,
+        options: s.mission,
     }
 }
 
@@ -554,12 +588,12 @@ mod tests {
         })
         .unwrap();
         assert!(c.uses_fast_load());
-        let fast_specs: Vec<_> = (0..30).map(|i| c.run_spec(i).ok()).collect();
+        let fast_specs: Vec<_> = (0..30).map(|i| c.run_setup(i).ok()).collect();
         let fast = csv(&c, 30);
         c.fast_load = false;
         let slow = csv(&c, 30);
         assert_eq!(fast, slow);
-        let slow_specs: Vec<_> = (0..30).map(|i| c.run_spec(i).ok()).collect();
+        let slow_specs: Vec<_> = (0..30).map(|i| c.run_setup(i).ok()).collect();
         assert!(fast_specs == slow_specs, "the specs differ");
         assert!(fast.contains(",load_error,"), "{fast}");
         assert!(fast.contains(",ok,"), "{fast}");
