@@ -43,8 +43,9 @@ TASKS=${SLURM_CI_TASKS:-3}
 WAIT_S=${SLURM_CI_WAIT_S:-300}
 BUILD_S=${SLURM_CI_BUILD_S:-3600}
 SCENARIO="$ROOT/scenarios/sara-mc.toml"
-# A short campaign: the exo-atmospheric phases, which carry most of the dispersions.
-CAMPAIGN=(--runs "$RUNS" --seed 20261214 --phase separation --phase restrainer --phase coast)
+# Full SARA missions, separation to splashdown, with every dispersion of sara-mc.toml
+# (about 10 ms each in a release build).
+CAMPAIGN=(--runs "$RUNS" --seed 20261214)
 
 # ---- 1. packages ------------------------------------------------------------------------------
 if ! command -v slurmctld >/dev/null || ! command -v slurmd >/dev/null \
