@@ -270,9 +270,13 @@ fn fig6_rows(out: &mut Vec<Check>, f: &Fig6) {
                 "{a:.2}° (eqs 1-9); pin-stop {:.2}°",
                 f.threshold_deg(PIN_STOP, level)
             ),
-            "±0.05° (reading the figure)",
-            (a - target).abs() <= 0.05,
-            None,
+            "±5 % (read off the figure)",
+            within(a, target, 0.05),
+            Some(
+                "at small skews ω_p ∝ α0, so G_m ∝ α0² and the 1e-5 and 1e-4 thresholds must be \
+                 √10 apart: the paper's 0.9° implies 0.28°, not 0.25° (most likely a reading of \
+                 its log-scale figure)",
+            ),
         ));
     }
     let g = f.at_deg(PAPER_MODEL, 2.0);
