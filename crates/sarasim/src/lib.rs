@@ -12,8 +12,8 @@
 //! 3. [`vehicle`]: mass properties and geometry, plain data.
 //! 4. [`phase`]: one module per flight phase: equations of motion plus end events.
 //! 5. [`mission`]: chains the phases.
-//! 6. [`campaign`]: Monte Carlo dispersions, shards, statistics.
-//! 7. [`scenario`]: the TOML schema, its validation and conversion to SI model parameters.
+//! 6. [`scenario`]: the TOML schema, its validation and conversion to SI model parameters.
+//! 7. [`campaign`]: Monte Carlo campaigns over scenarios (dispersions, shards, statistics).
 //!
 //! Everything inside is SI, angles in radians. The library never prints, reads files or exits.
 
