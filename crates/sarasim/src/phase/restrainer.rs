@@ -371,26 +371,27 @@ impl<'a> Model<'a> {
 
     /// Kinetic energy of the bodies in the frame, J.
     pub fn kinetic_energy(&self, y: &[f64; N]) -> f64 {
-        0.5 * self.m_p * (y[body::VXP].powi(2) + y[body::VYP].powi(2))
-            + 0.5 * self.m_b * (y[body::VXB].powi(2) + y[body::VYB].powi(2))
-            + 0.5 * self.j_p * y[body::WP].powi(2)
-            + 0.5 * self.j_b * y[body::WB].powi(2)
+        self.bodies().kinetic_energy(y)
     }
 
     /// Linear momentum (x, y), kg m/s.
     pub fn momentum(&self, y: &[f64; N]) -> (f64, f64) {
-        (
-            self.m_p * y[body::VXP] + self.m_b * y[body::VXB],
-            self.m_p * y[body::VYP] + self.m_b * y[body::VYB],
-        )
+        self.bodies().momentum(y)
     }
 
     /// Angular momentum about the frame origin, positive nose-up, kg m²/s.
     pub fn angular_momentum(&self, y: &[f64; N]) -> f64 {
-        self.j_p * y[body::WP]
-            + self.j_b * y[body::WB]
-            + self.m_p * (y[body::VXP] * y[body::YP] - y[body::VYP] * y[body::XP])
-            + self.m_b * (y[body::VXB] * y[body::YB] - y[body::VYB] * y[body::XB])
+        self.bodies().angular_momentum(y)
+    }
+
+    /// The two bodies' masses and inertias (the bookkeeping is the separation's: same layout).
+    fn bodies(&self) -> crate::phase::separation::TwoBodies {
+        crate::phase::separation::TwoBodies {
+            m_p: self.m_p,
+            m_b: self.m_b,
+            j_p: self.j_p,
+            j_b: self.j_b,
+        }
     }
 }
 

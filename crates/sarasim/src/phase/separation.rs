@@ -117,6 +117,46 @@ pub mod idx {
     pub const TW: usize = 15;
 }
 
+/// Masses and pitch inertias of the platform and the booster, for the bookkeeping of any state
+/// laid out as [`idx`] (the separation's, and the restrainer's first components).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct TwoBodies {
+    /// Platform mass, kg.
+    pub m_p: f64,
+    /// Booster mass, kg.
+    pub m_b: f64,
+    /// Platform pitch inertia, kg m².
+    pub j_p: f64,
+    /// Booster pitch inertia, kg m².
+    pub j_b: f64,
+}
+
+impl TwoBodies {
+    /// Kinetic energy in the free-falling frame, J: ½ m v² + ½ J ω² summed over both bodies.
+    pub fn kinetic_energy(&self, y: &[f64]) -> f64 {
+        0.5 * self.m_p * (y[idx::VXP].powi(2) + y[idx::VYP].powi(2))
+            + 0.5 * self.m_b * (y[idx::VXB].powi(2) + y[idx::VYB].powi(2))
+            + 0.5 * self.j_p * y[idx::WP].powi(2)
+            + 0.5 * self.j_b * y[idx::WB].powi(2)
+    }
+
+    /// Linear momentum (x, y), kg m/s.
+    pub fn momentum(&self, y: &[f64]) -> (f64, f64) {
+        (
+            self.m_p * y[idx::VXP] + self.m_b * y[idx::VXB],
+            self.m_p * y[idx::VYP] + self.m_b * y[idx::VYB],
+        )
+    }
+
+    /// Angular momentum about the frame origin, positive nose-up, kg m²/s.
+    pub fn angular_momentum(&self, y: &[f64]) -> f64 {
+        self.j_p * y[idx::WP]
+            + self.j_b * y[idx::WB]
+            + self.m_p * (y[idx::VXP] * y[idx::YP] - y[idx::VYP] * y[idx::XP])
+            + self.m_b * (y[idx::VXB] * y[idx::YB] - y[idx::VYB] * y[idx::XB])
+    }
+}
+
 /// Default number of springs N (the paper: 12).
 pub const DEFAULT_SPRING_COUNT: usize = 12;
 /// Default maximum spring force F_max, N (the paper: 410 N).
@@ -599,26 +639,27 @@ impl<'a> Model<'a> {
 
     /// Kinetic energy of the two bodies in the free-falling frame, J.
     pub fn kinetic_energy(&self, y: &[f64; N]) -> f64 {
-        0.5 * self.m_p * (y[idx::VXP].powi(2) + y[idx::VYP].powi(2))
-            + 0.5 * self.m_b * (y[idx::VXB].powi(2) + y[idx::VYB].powi(2))
-            + 0.5 * self.j_p * y[idx::WP].powi(2)
-            + 0.5 * self.j_b * y[idx::WB].powi(2)
+        self.bodies().kinetic_energy(y)
     }
 
     /// Linear momentum of the two bodies (x, y), kg m/s.
     pub fn momentum(&self, y: &[f64; N]) -> (f64, f64) {
-        (
-            self.m_p * y[idx::VXP] + self.m_b * y[idx::VXB],
-            self.m_p * y[idx::VYP] + self.m_b * y[idx::VYB],
-        )
+        self.bodies().momentum(y)
     }
 
     /// Angular momentum about the frame origin, positive nose-up, kg m²/s.
     pub fn angular_momentum(&self, y: &[f64; N]) -> f64 {
-        self.j_p * y[idx::WP]
-            + self.j_b * y[idx::WB]
-            + self.m_p * (y[idx::VXP] * y[idx::YP] - y[idx::VYP] * y[idx::XP])
-            + self.m_b * (y[idx::VXB] * y[idx::YB] - y[idx::VYB] * y[idx::XB])
+        self.bodies().angular_momentum(y)
+    }
+
+    /// The two bodies' masses and inertias.
+    fn bodies(&self) -> TwoBodies {
+        TwoBodies {
+            m_p: self.m_p,
+            m_b: self.m_b,
+            j_p: self.j_p,
+            j_b: self.j_b,
+        }
     }
 
     /// Distance of the platform's base centre ahead of the booster face, along its normal, m.
