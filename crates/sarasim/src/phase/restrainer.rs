@@ -346,25 +346,10 @@ impl<'a> Model<'a> {
     /// dy/dt in `regime`.
     pub fn derivatives(&self, regime: Regime, y: &[f64; N], dy: &mut [f64; N]) {
         let l = self.loads(regime, y);
-        let f = l.force_p;
-        dy[body::XP] = y[body::VXP];
-        dy[body::YP] = y[body::VYP];
-        dy[body::VXP] = f.0 / self.m_p;
-        dy[body::VYP] = f.1 / self.m_p;
-        dy[body::AP] = y[body::WP];
-        dy[body::WP] = l.torque_p / self.j_p;
-        dy[body::XB] = y[body::VXB];
-        dy[body::YB] = y[body::VYB];
-        dy[body::VXB] = -f.0 / self.m_b;
-        dy[body::VYB] = -f.1 / self.m_b;
-        dy[body::AB] = y[body::WB];
-        dy[body::WB] = l.torque_b / self.j_b;
+        let bodies = self.bodies();
+        bodies.rigid_derivatives(y, l.force_p, l.torque_p, l.torque_b, dy);
         dy[idx::TORN] = l.torn_rate_m_s;
-        let (sb, cb) = self.axis_angle(y).sin_cos();
-        let extra = (
-            (f.0 * cb + f.1 * sb) / self.m_p,
-            (f.0 * sb - f.1 * cb) / self.m_p,
-        );
+        let extra = bodies.platform_accel_local(l.force_p, self.axis_angle(y));
         self.trajectory
             .derivatives(&y[idx::TX..], extra, &mut dy[idx::TX..]);
     }

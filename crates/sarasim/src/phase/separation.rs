@@ -132,6 +132,42 @@ pub(crate) struct TwoBodies {
 }
 
 impl TwoBodies {
+    /// Rigid-body rates of the [`idx`] components (eqs 1-4 in the plane): the platform is pushed
+    /// by `force_p` (x, y in the frame, N) and the booster by its reaction, with pitch torques
+    /// `torque_p`, `torque_b` (N m). Only `dy[..12]` is written.
+    pub fn rigid_derivatives(
+        &self,
+        y: &[f64],
+        force_p: (f64, f64),
+        torque_p: f64,
+        torque_b: f64,
+        dy: &mut [f64],
+    ) {
+        dy[idx::XP] = y[idx::VXP];
+        dy[idx::YP] = y[idx::VYP];
+        dy[idx::VXP] = force_p.0 / self.m_p;
+        dy[idx::VYP] = force_p.1 / self.m_p;
+        dy[idx::AP] = y[idx::WP];
+        dy[idx::WP] = torque_p / self.j_p;
+        dy[idx::XB] = y[idx::VXB];
+        dy[idx::YB] = y[idx::VYB];
+        dy[idx::VXB] = -force_p.0 / self.m_b;
+        dy[idx::VYB] = -force_p.1 / self.m_b;
+        dy[idx::AB] = y[idx::WB];
+        dy[idx::WB] = torque_b / self.j_b;
+    }
+
+    /// The platform's acceleration from `force_p` in local horizontal/up components, for the
+    /// trajectory it rides on, with the separation axis at `axis_angle_rad` above the horizontal:
+    /// e_x = (cos β, sin β), e_y = (sin β, −cos β) (the lower side).
+    pub fn platform_accel_local(&self, force_p: (f64, f64), axis_angle_rad: f64) -> (f64, f64) {
+        let (sb, cb) = axis_angle_rad.sin_cos();
+        (
+            (force_p.0 * cb + force_p.1 * sb) / self.m_p,
+            (force_p.0 * sb - force_p.1 * cb) / self.m_p,
+        )
+    }
+
     /// Kinetic energy in the free-falling frame, J: ½ m v² + ½ J ω² summed over both bodies.
     pub fn kinetic_energy(&self, y: &[f64]) -> f64 {
         0.5 * self.m_p * (y[idx::VXP].powi(2) + y[idx::VYP].powi(2))
@@ -614,25 +650,9 @@ impl<'a> Model<'a> {
     /// dy/dt with the springs flagged in `active` pushing.
     pub fn derivatives(&self, active: &[bool], y: &[f64; N], dy: &mut [f64; N]) {
         let (f, tau_p, tau_b) = self.loads(active, y);
-        dy[idx::XP] = y[idx::VXP];
-        dy[idx::YP] = y[idx::VYP];
-        dy[idx::VXP] = f.0 / self.m_p;
-        dy[idx::VYP] = f.1 / self.m_p;
-        dy[idx::AP] = y[idx::WP];
-        dy[idx::WP] = tau_p / self.j_p;
-        dy[idx::XB] = y[idx::VXB];
-        dy[idx::YB] = y[idx::VYB];
-        dy[idx::VXB] = -f.0 / self.m_b;
-        dy[idx::VYB] = -f.1 / self.m_b;
-        dy[idx::AB] = y[idx::WB];
-        dy[idx::WB] = tau_b / self.j_b;
-        // Spring force on the platform in local horizontal/up components:
-        // e_x = (cos β, sin β), e_y = (sin β, −cos β) (the lower side).
-        let (sb, cb) = self.axis_angle(y).sin_cos();
-        let extra = (
-            (f.0 * cb + f.1 * sb) / self.m_p,
-            (f.0 * sb - f.1 * cb) / self.m_p,
-        );
+        let bodies = self.bodies();
+        bodies.rigid_derivatives(y, f, tau_p, tau_b, dy);
+        let extra = bodies.platform_accel_local(f, self.axis_angle(y));
         self.trajectory
             .derivatives(&y[idx::TX..], extra, &mut dy[idx::TX..]);
     }
