@@ -1,129 +1,110 @@
-//! One descent to splashdown (the paper's §8 case, TRAJDIN): drag chute from 6 km at
-//! 135 m/s and α0 = 10°, main at 4.5 km, US76, spherical Earth, rtol = atol = 1e-6.
-//! Measured with and without history recording.
+//! One descent to splashdown: the paper's §8 case (TRAJDIN) exactly as
+//! `sarasim run scenarios/sara.toml --phase descent` runs it, from the scenario's
+//! `[descent.initial]` deployment state (6 km, 135 m/s, α0 = 10°; drag chute from 6 km, main
+//! at 4.5 km; US76, spherical Earth, rtol = atol = 1e-5). Measured with the summary only, with
+//! every step recorded, and with the `--set` variants users switch to (Knacke inflation, a
+//! power-law wind, canopy added mass). The scenario is loaded outside the timing; each case's
+//! right-hand-side evaluation count is printed first.
+//!
+//! `SARASIM_BENCH_QUICK=1` prints min/median of 41 batches instead of running criterion.
+//! Run briefly: `cargo bench -p sarasim --bench descent -- --warm-up-time 1 --measurement-time 3`.
 
 // `criterion_group!` generates an undocumented public function.
 #![allow(missing_docs)]
 
-use std::f64::consts::PI;
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use sarasim::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
-use sarasim::atmosphere::{AtmosphereModel, Us1976};
-use sarasim::environment::Environment;
-use sarasim::mission::MissionSpec;
-use sarasim::ode;
-use sarasim::parachute::{self, AddedMass, Inflation};
-use sarasim::phase::descent::{
-    AfterEvent, Attachment, ChuteEvent, DescentParams, HistoryMode, ParachuteSpec, Trigger, run,
-};
-use sarasim::state::FlightState;
-use sarasim::vehicle::Platform;
+use sarasim::mission::{self, MissionSpec};
+use sarasim::phase::PhaseName;
+use sarasim::scenario::Override;
 
-fn chute(name: &str, cd: f64, area: f64, deploy: Trigger, release: Trigger) -> ParachuteSpec {
-    ParachuteSpec {
-        name: name.into(),
-        drag_area_m2: cd * area,
-        nominal_diameter_m: parachute::nominal_diameter_m(area),
-        inflation: Inflation::Instant,
-        opening_force_coefficient: 1.0,
-        reefing: None,
-        added_mass: AddedMass::None,
-        attachment: Attachment::default(),
-        deploy,
-        release,
+const SCENARIO: &str = include_str!("../../../scenarios/sara.toml");
+
+fn spec(sets: &[&str]) -> MissionSpec {
+    let overrides: Vec<Override> = sets
+        .iter()
+        .map(|s| match s.parse() {
+            Ok(o) => o,
+            Err(e) => panic!("bad override {s}: {e}"),
+        })
+        .collect();
+    match sarasim::scenario::load_str(SCENARIO, "scenarios/sara.toml", &overrides) {
+        Ok(s) => s.spec,
+        Err(e) => panic!("scenarios/sara.toml does not load with {sets:?}: {e}"),
     }
 }
 
-fn paper_spec(history: HistoryMode) -> MissionSpec {
-    let drag = chute(
-        "drag",
-        0.55,
-        4.0,
-        Trigger {
-            time_s: Some(0.0),
-            ..Trigger::never()
-        },
-        Trigger {
-            after: Some(AfterEvent {
-                parachute: 1,
-                event: ChuteEvent::Deploy,
-                delay_s: 0.0,
-            }),
-            ..Trigger::never()
-        },
-    );
-    let main = chute(
-        "main",
-        0.8,
-        40.0,
-        Trigger {
-            altitude_m: Some(4500.0),
-            ..Trigger::never()
-        },
-        Trigger::never(),
-    );
-    let gamma = -PI / 2.0;
-    MissionSpec {
-        environment: Environment {
-            atmosphere: AtmosphereModel::Us1976(Us1976),
-            ..Environment::default()
-        },
-        platform: Platform {
-            mass_kg: 215.0,
-            pitch_inertia_kg_m2: 225.0,
-            radius_m: 0.5,
-            length_m: 1.75,
-            reference_length_m: 1.75,
-            reference_area_m2: PI * 0.25,
-            cg_from_nose_m: 0.75,
-            nose_radius_m: 0.25,
-            experiment_distance_m: 0.4,
-        },
-        booster: None,
-        integrator: ode::Options::default(),
-        aero: Some(Aerodynamics {
-            model: StaticModel::Linear(Linear {
-                normal_slope_per_rad: 1.25,
-                cp_behind_cg_m: 0.363,
-                reference_length_m: 1.75,
-                axial_vs_mach: vec![(0.0, 0.5)],
-            }),
-            damping: PitchDamping::None,
-            activation_altitude_m: 100e3,
-        }),
-        separation: None,
-        restrainer: None,
-        coast: None,
-        entry: None,
-        stabilization: None,
-        descent: Some(DescentParams {
-            initial: Some(FlightState {
-                altitude_m: 6000.0,
-                velocity_m_s: 135.0,
-                flight_path_angle_rad: gamma,
-                pitch_rad: gamma + 10f64.to_radians(),
-                ..FlightState::default()
-            }),
-            parachutes: vec![drag, main],
-            rtol: Some(1e-5),
-            atol: Some(1e-5),
-            history,
-            ..DescentParams::default()
-        }),
-    }
+fn cases() -> Vec<(&'static str, MissionSpec)> {
+    vec![
+        (
+            "descent_paper_case_summary_only",
+            spec(&["descent.history=\"none\""]),
+        ),
+        ("descent_paper_case_every_step", spec(&[])),
+        (
+            "descent_knacke_wind_added_mass",
+            spec(&[
+                "descent.history=\"none\"",
+                "descent.parachutes[0].inflation=\"knacke\"",
+                "descent.parachutes[1].inflation=\"knacke\"",
+                "descent.added_mass=\"rocketpy\"",
+                "environment.wind={ model = \"power_law\", reference_speed_m_s = 8, reference_height_m = 10, direction_deg = 30 }",
+            ]),
+        ),
+    ]
+}
+
+fn run(spec: &MissionSpec) -> usize {
+    mission::run_phase(spec, PhaseName::Descent, None).map_or(0, |r| r.history.len())
 }
 
 fn bench(c: &mut Criterion) {
-    let with = paper_spec(HistoryMode::EveryStep);
-    let without = paper_spec(HistoryMode::None);
-    c.bench_function("descent_to_splashdown_with_history", |b| {
-        b.iter(|| run(black_box(&with), None).map(|r| r.history.len()))
-    });
-    c.bench_function("descent_to_splashdown_summary_only", |b| {
-        b.iter(|| run(black_box(&without), None).map(|r| r.summary.len()))
-    });
+    let cases = cases();
+    for (name, spec) in &cases {
+        match mission::run_phase(spec, PhaseName::Descent, None) {
+            Ok(r) => eprintln!(
+                "{name:>32}: {:>6} RHS evaluations, {:>5} history rows",
+                r.summary.get("rhs_evaluations").unwrap_or(f64::NAN),
+                r.history.len()
+            ),
+            Err(e) => panic!("{name}: the descent fails: {e}"),
+        }
+    }
+    if std::env::var_os("SARASIM_BENCH_QUICK").is_some() {
+        for (name, spec) in &cases {
+            quick(name, spec);
+        }
+        std::process::exit(0);
+    }
+    for (name, spec) in &cases {
+        c.bench_function(name, |b| b.iter(|| run(black_box(spec))));
+    }
+}
+
+/// Times 41 batches of ~50 ms and prints the minimum and median per run.
+fn quick(name: &str, spec: &MissionSpec) {
+    let t = std::time::Instant::now();
+    let mut k = 0;
+    while t.elapsed().as_secs_f64() < 0.05 {
+        black_box(run(black_box(spec)));
+        k += 1;
+    }
+    let mut per_run: Vec<f64> = (0..41)
+        .map(|_| {
+            let t = std::time::Instant::now();
+            for _ in 0..k {
+                black_box(run(black_box(spec)));
+            }
+            t.elapsed().as_secs_f64() / k as f64
+        })
+        .collect();
+    per_run.sort_by(f64::total_cmp);
+    eprintln!(
+        "{name:>32}: min {:>9.1} µs, median {:>9.1} µs",
+        per_run[0] * 1e6,
+        per_run[20] * 1e6
+    );
 }
 
 criterion_group!(benches, bench);

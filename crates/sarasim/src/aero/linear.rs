@@ -74,8 +74,13 @@ impl Linear {
                 if mach >= t[n - 1].0 {
                     return t[n - 1].1;
                 }
-                // First point with Mach > mach; 1 <= k <= n - 1 here.
-                let k = t.partition_point(|(m, _)| *m <= mach);
+                // First point with Mach > mach; 1 <= k <= n - 1 here. A linear scan: tables
+                // are short and the Mach number changes slowly along a trajectory, so this
+                // predicts better than a binary search.
+                let mut k = 1;
+                while k < n - 1 && t[k].0 <= mach {
+                    k += 1;
+                }
                 let ((m0, c0), (m1, c1)) = (t[k - 1], t[k]);
                 c0 + (c1 - c0) * (mach - m0) / (m1 - m0)
             }

@@ -241,11 +241,28 @@ fn layer_index(h_km: f64) -> usize {
         + (h_km >= H_B[6]) as usize
 }
 
-/// Molecular-scale temperature T_M (K) and pressure (Pa) from the layer equations, for a
-/// geometric altitude in km within [−5, 86].
+/// Molecular-scale temperature T_M (K) and pressure (Pa) for a geometric altitude in km within
+/// [−5, 86]: from the pressure table below 84.75 km' ([`PressureTable`], within 1e-13 of the
+/// layer equations), from the layer equations themselves above.
 #[inline]
 fn lower_tm_p(z_km: f64) -> (f64, f64) {
     let h_km = R0_KM * z_km / (R0_KM + z_km);
+    let x = (h_km - TABLE_H0_KM) * CELLS_PER_KM;
+    if x >= 0.0 && x < TABLE_CELLS as f64 {
+        let i = x as usize;
+        let u = x - i as f64;
+        let c = &pressure_table().0[i];
+        let p = c[0] + u * (c[1] + u * (c[2] + u * (c[3] + u * (c[4] + u * c[5]))));
+        (c[6] + u * c[7], p)
+    } else {
+        layer_tm_p(h_km)
+    }
+}
+
+/// T_M (K) and pressure (Pa) from the standard's layer equations at a geopotential altitude
+/// in km' within [−5, 84.852] (the exact formulas; two transcendental calls).
+#[inline]
+fn layer_tm_p(h_km: f64) -> (f64, f64) {
     let b = layer_index(h_km);
     let dh = h_km - H_B[b];
     let tb = T_B[b];
@@ -254,9 +271,75 @@ fn lower_tm_p(z_km: f64) -> (f64, f64) {
     } else {
         let tm = tb + L_B[b] * dh;
         // (T_b/T_M)^(GMR/L_b) as exp(GMR/L_b · ln(T_b/T_M)): the same number to a few ulp,
-        // about a fifth cheaper than powf in the right-hand sides
+        // about a fifth cheaper than powf
         (tm, P_B[b] * (EXPONENT[b] * (tb / tm).ln()).exp())
     }
+}
+
+/// Bottom of the pressure table, km' (below the standard's −5 km = −5.004 km').
+const TABLE_H0_KM: f64 = -5.25;
+/// Cells per km' of the pressure table (cells of 0.25 km', so every layer base from 0 to
+/// 71 km' is a cell edge and no cell straddles a change of lapse rate).
+const CELLS_PER_KM: f64 = 4.0;
+/// Cells from −5.25 to 84.75 km' (the last layer base, 84.852 km', is not a cell edge; above
+/// 84.75 km' the layer equations are used).
+const TABLE_CELLS: usize = 360;
+
+/// The lower atmosphere's pressure as one quintic polynomial per 0.25 km' cell of geopotential
+/// altitude: the quintic Hermite interpolant of P, dP/dH = −GMR P/T_M and
+/// d²P/dH² = GMR (GMR + L_b) P/T_M² at both cell ends (hydrostatic equilibrium), in monomial
+/// form in u = (H − H_i)/ΔH, plus T_M = t₀ + t₁ u (exact: T_M is linear within a layer).
+///
+/// Why: the layer equations cost a logarithm and an exponential per call, a fifth of a
+/// right-hand-side evaluation of the atmospheric phases. The interpolation error of a quintic
+/// Hermite step is ΔH⁶ max|P⁽⁶⁾|/46080 ≈ (ΔH/H_s)⁶/46080 ≈ 1e-13 relative for the smallest
+/// scale height H_s ≈ 5.5 km; `pressure_table_matches_the_layer_equations` checks 1e-12 on a
+/// dense grid, far below the standard's own 5-6 significant digits and any integrator
+/// tolerance.
+struct PressureTable([[f64; 8]; TABLE_CELLS]);
+
+fn pressure_table() -> &'static PressureTable {
+    static TABLE: std::sync::LazyLock<Box<PressureTable>> =
+        std::sync::LazyLock::new(|| Box::new(build_pressure_table()));
+    &TABLE
+}
+
+fn build_pressure_table() -> PressureTable {
+    let dh = 1.0 / CELLS_PER_KM;
+    // P, ΔH·dP/dH, ΔH²·d²P/dH² at H within layer b (the cell's layer, also at its top edge)
+    let ends = |h: f64, b: usize| {
+        let tm = T_B[b] + L_B[b] * (h - H_B[b]);
+        let p = if L_B[b] == 0.0 {
+            P_B[b] * (-GMR_K_KM * (h - H_B[b]) / T_B[b]).exp()
+        } else {
+            P_B[b] * (T_B[b] / tm).powf(EXPONENT[b])
+        };
+        let d1 = -GMR_K_KM * p / tm;
+        let d2 = GMR_K_KM * (GMR_K_KM + L_B[b]) * p / (tm * tm);
+        (tm, p, dh * d1, dh * dh * d2)
+    };
+    let mut cells = [[0.0; 8]; TABLE_CELLS];
+    for (i, cell) in cells.iter_mut().enumerate() {
+        let h0 = TABLE_H0_KM + i as f64 * dh;
+        let b = layer_index(h0);
+        let (t0, f0, d0, s0) = ends(h0, b);
+        let (t1, f1, d1, s1) = ends(h0 + dh, b);
+        let (a0, a1, a2) = (f0, d0, 0.5 * s0);
+        let big_a = f1 - a0 - a1 - a2;
+        let big_b = d1 - a1 - 2.0 * a2;
+        let big_c = s1 - 2.0 * a2;
+        *cell = [
+            a0,
+            a1,
+            a2,
+            10.0 * big_a - 4.0 * big_b + 0.5 * big_c,
+            -15.0 * big_a + 7.0 * big_b - big_c,
+            6.0 * big_a - 3.0 * big_b + 0.5 * big_c,
+            t0,
+            t1 - t0,
+        ];
+    }
+    PressureTable(cells)
 }
 
 /// M/M₀ at a geometric altitude in km (1 below 80 km, Table 8 linearly interpolated to 86).
@@ -549,6 +632,35 @@ mod tests {
         assert_eq!(layer_index(11.0), 1);
         assert_eq!(layer_index(50.0), 4);
         assert_eq!(layer_index(84.9), 6);
+    }
+
+    #[test]
+    fn pressure_table_matches_the_layer_equations() {
+        // dense grid over −5..86 km geometric, including every cell edge's neighbourhood
+        let mut worst_p: f64 = 0.0;
+        let mut worst_t: f64 = 0.0;
+        let mut z = -5.0;
+        while z <= 86.0 {
+            let (tm, p) = lower_tm_p(z);
+            let h = R0_KM * z / (R0_KM + z);
+            let (tm_x, p_x) = layer_tm_p(h);
+            worst_p = worst_p.max(rel(p, p_x));
+            worst_t = worst_t.max(rel(tm, tm_x));
+            z += 0.000_731;
+        }
+        assert!(
+            worst_p < 1e-12,
+            "pressure: worst relative error {worst_p:e}"
+        );
+        assert!(worst_t < 1e-14, "T_M: worst relative error {worst_t:e}");
+        // the table is continuous across its cell edges to the same accuracy
+        for i in 1..TABLE_CELLS {
+            let h = TABLE_H0_KM + i as f64 / CELLS_PER_KM;
+            let c0 = &pressure_table().0[i - 1];
+            let c1 = &pressure_table().0[i];
+            let top: f64 = c0[..6].iter().sum();
+            assert!(rel(top, c1[0]) < 1e-13, "cell edge at {h} km'");
+        }
     }
 
     #[test]

@@ -54,7 +54,7 @@ use crate::history::{History, Summary};
 use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::parachute::{self, AddedMass, Inflation, PflanzInput, Reefing, growth_fraction};
-use crate::phase::planar::{self, Diagnostics, Loads, PlanarModel, idx};
+use crate::phase::planar::{self, AirLoads, Diagnostics, Loads, PlanarModel, idx};
 use crate::phase::{PhaseName, PhaseResult};
 use crate::state::{FlightState, wrap_angle};
 
@@ -400,30 +400,49 @@ struct Model<'a> {
 }
 
 impl Model<'_> {
+    /// Loads, air data and the platform's full diagnostics (angles included) at one state:
+    /// for outputs and summaries.
     fn evaluate(&self, t: f64, y: &[f64; STATE_LEN], seg: &Segment) -> Eval {
         let mut y6 = [0.0; planar::N];
         y6.copy_from_slice(&y[..planar::N]);
-        let h = y[idx::H];
         let d = self.planar.diagnostics(&y6);
+        let mut e = self.loads::<true>(t, y, seg, y[idx::THETA].sin_cos(), &AirLoads::from(&d));
+        e.d = d;
+        e
+    }
+
+    /// Loads and air data at one state from the platform's air loads `air`, with
+    /// (sin θ, cos θ) = `pitch_sin_cos`. `Eval::d` is left at its default. With `FULL` false
+    /// (the right-hand side) only `loads` and `crossrange_accel` are filled: the output-only
+    /// fields (load factor, tensions, shape force, drag area) are skipped.
+    #[inline(always)]
+    fn loads<const FULL: bool>(
+        &self,
+        t: f64,
+        y: &[f64; STATE_LEN],
+        seg: &Segment,
+        pitch_sin_cos: (f64, f64),
+        air: &AirLoads,
+    ) -> Eval {
+        let h = y[idx::H];
         let env = self.planar.environment;
         let wind = env.wind.velocity_m_s(h - self.planar.ground_altitude_m);
-        let density = if self.aero_on && d.density_kg_m3 > 0.0 {
-            d.density_kg_m3
+        let density = if self.aero_on && air.density_kg_m3 > 0.0 {
+            air.density_kg_m3
         } else if seg.n > 0 {
             env.atmosphere.density_kg_m3(h)
         } else {
             0.0
         };
-        let (st, ct) = y[idx::THETA].sin_cos();
+        let (st, ct) = pitch_sin_cos;
         let (u, w, om) = (y[idx::U], y[idx::W], y[idx::OMEGA]);
         let m = self.mass_kg;
         let jp = self.inertia_kg_m2;
         // Platform aerodynamic force in the local frame.
-        let fxa = -d.axial_force_n * ct - d.normal_force_n * st;
-        let fza = -d.axial_force_n * st + d.normal_force_n * ct;
+        let fxa = -air.axial_force_n * ct - air.normal_force_n * st;
+        let fza = -air.axial_force_n * st + air.normal_force_n * ct;
 
         let mut e = Eval {
-            d,
             density,
             ..Eval::default()
         };
@@ -444,7 +463,9 @@ impl Model<'_> {
             let vaz = w + om * rx;
             let va2 = vax * vax + vaz * vaz;
             let (area, area_rate) = c.area(t);
-            e.drag_area_m2 += area;
+            if FULL {
+                e.drag_area_m2 += area;
+            }
             if va2 <= 1e-18 {
                 continue;
             }
@@ -454,8 +475,10 @@ impl Model<'_> {
             cc[k] = rx * ez[k] - rz * ex[k];
             let drag = 0.5 * density * va2 * area;
             drag_sum += drag;
-            sfx -= drag * ex[k];
-            sfz -= drag * ez[k];
+            if FULL {
+                sfx -= drag * ex[k];
+                sfz -= drag * ez[k];
+            }
             rhs_b[k] = drag;
             if c.added_volume_m3 > 0.0 && c.area0_m2 > 0.0 {
                 let f = area / c.area0_m2;
@@ -464,7 +487,7 @@ impl Model<'_> {
                 let ma_rate = full * 1.5 * f.sqrt() * area_rate / c.area0_m2;
                 ma_sum += ma[k];
                 let a_ext = (ex[k] * fxa + ez[k] * (fza - m * env.gravity.accel_m_s2(h))) / m
-                    + cc[k] * d.aero_moment_n_m / jp
+                    + cc[k] * air.moment_n_m / jp
                     - om * om * (ex[k] * rx + ez[k] * rz);
                 rhs_b[k] += ma_rate * va + ma[k] * a_ext;
             }
@@ -485,7 +508,9 @@ impl Model<'_> {
         let (mut fx, mut fz, mut mom) = (0.0, 0.0, 0.0);
         for k in 0..n {
             let t_k = tension[k].max(0.0);
-            e.tension[k] = t_k;
+            if FULL {
+                e.tension[k] = t_k;
+            }
             fx -= t_k * ex[k];
             fz -= t_k * ez[k];
             mom -= t_k * cc[k];
@@ -495,30 +520,35 @@ impl Model<'_> {
             force_z_n: fz,
             moment_n_m: mom,
         };
-        let va = d.airspeed_m_s;
+        let va = air.airspeed_m_s;
         if va > 1e-9 {
             // Platform drag = −F_aero · v̂_a (no trigonometry needed).
             let platform_drag = -(fxa * (u - wind[0]) + fza * w) / va;
             e.crossrange_accel =
                 -(platform_drag + drag_sum) * (y[CROSS_V] - wind[1]) / (va * (m + ma_sum));
         }
-        let (tx, tz) = (fxa + fx, fza + fz);
-        e.load_g = (tx * tx + tz * tz).sqrt() / (m * G0_M_S2);
-        e.force_x_n = tx;
-        e.force_z_n = tz;
-        e.shape_force_x_n = sfx;
-        e.shape_force_z_n = sfz;
-        e.canopy_drag_n = drag_sum;
-        e.added_mass_kg = ma_sum;
+        if FULL {
+            let (tx, tz) = (fxa + fx, fza + fz);
+            e.load_g = (tx * tx + tz * tz).sqrt() / (m * G0_M_S2);
+            e.force_x_n = tx;
+            e.force_z_n = tz;
+            e.shape_force_x_n = sfx;
+            e.shape_force_z_n = sfz;
+            e.canopy_drag_n = drag_sum;
+            e.added_mass_kg = ma_sum;
+        }
         e
     }
 
     fn derivatives(&self, t: f64, y: &[f64; STATE_LEN], seg: &Segment, dy: &mut [f64; STATE_LEN]) {
-        let e = self.evaluate(t, y, seg);
         let mut y6 = [0.0; planar::N];
         y6.copy_from_slice(&y[..planar::N]);
+        let sc = y[idx::THETA].sin_cos();
+        let air = self.planar.air_loads(&y6, sc);
+        let e = self.loads::<false>(t, y, seg, sc, &air);
         let mut d6 = [0.0; planar::N];
-        self.planar.derivatives_from(&y6, &e.d, e.loads, &mut d6);
+        self.planar
+            .derivatives_from_loads(&y6, sc, &air, e.loads, &mut d6);
         dy[..planar::N].copy_from_slice(&d6);
         dy[CROSS] = y[CROSS_V];
         dy[CROSS_V] = e.crossrange_accel;

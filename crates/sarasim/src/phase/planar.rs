@@ -103,6 +103,35 @@ pub struct Diagnostics {
     pub lateral_load_g: f64,
 }
 
+/// What the right-hand side needs from the air: speed, density and the aerodynamic loads
+/// (the fields of [`Diagnostics`] of the same names; forces are zero above the activation
+/// altitude).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AirLoads {
+    /// Air-relative speed, m/s.
+    pub airspeed_m_s: f64,
+    /// Density, kg/m³.
+    pub density_kg_m3: f64,
+    /// Axial aerodynamic force along −b̂ (towards the base), N.
+    pub axial_force_n: f64,
+    /// Normal aerodynamic force along n̂, N.
+    pub normal_force_n: f64,
+    /// Aerodynamic pitching moment about the CG (static + damping), N m.
+    pub moment_n_m: f64,
+}
+
+impl From<&Diagnostics> for AirLoads {
+    fn from(d: &Diagnostics) -> Self {
+        Self {
+            airspeed_m_s: d.airspeed_m_s,
+            density_kg_m3: d.density_kg_m3,
+            axial_force_n: d.axial_force_n,
+            normal_force_n: d.normal_force_n,
+            moment_n_m: d.aero_moment_n_m,
+        }
+    }
+}
+
 /// Aerodynamic force components and moment (see [`Diagnostics`]).
 #[derive(Clone, Copy, Debug, Default)]
 struct AeroLoads {
@@ -173,20 +202,24 @@ impl<'a> PlanarModel<'a> {
         dy[idx::OMEGA] = (aero.moment_n_m + loads.moment_n_m) / self.platform.pitch_inertia_kg_m2;
     }
 
-    /// The right-hand side of the linear law (C_A = C_A0(M) cos α, C_N = C_Nα sin α,
-    /// C_m = −C_mα sin α) with a pitch damping independent of α: the same equations as
-    /// [`Self::diagnostics`] + [`Self::derivatives_from`], with sin α and cos α formed from
-    /// sin θ, cos θ and the air-relative velocity direction (sin α = sin θ cos γ − cos θ sin γ,
-    /// cos γ = u_a/V, sin γ = w/V) instead of atan2 and a second sin_cos, and only the air data
-    /// the forces need. `None` when the model is not of that kind.
+    /// Air-relative speed, density and aerodynamic loads at state `y`, with
+    /// (sin θ, cos θ) = `pitch_sin_cos`: what the right-hand side needs, without the angles.
+    ///
+    /// For the linear law (C_A = C_A0(M) cos α, C_N = C_Nα sin α, C_m = −C_mα sin α) with a
+    /// pitch damping independent of α, sin α and cos α are formed from sin θ, cos θ and the
+    /// air-relative velocity direction (sin α = sin θ cos γ − cos θ sin γ, cos γ = u_a/V,
+    /// sin γ = w/V) instead of atan2 and a second sin_cos, and only the air data the forces
+    /// need is computed. Any other model goes through [`Self::diagnostics`]. Both give the
+    /// loads of [`Self::diagnostics`] (equal to rounding, not bit for bit).
     #[inline]
-    fn derivatives_linear(&self, y: &[f64; N], loads: Loads, dy: &mut [f64; N]) -> Option<()> {
-        let StaticModel::Linear(linear) = &self.aero.model else {
-            return None;
+    pub fn air_loads(&self, y: &[f64; N], pitch_sin_cos: (f64, f64)) -> AirLoads {
+        let linear = match &self.aero.model {
+            StaticModel::Linear(linear) if !matches!(self.aero.damping, PitchDamping::Table(_)) => {
+                linear
+            }
+            _ => return AirLoads::from(&self.diagnostics(y)),
         };
-        if matches!(self.aero.damping, PitchDamping::Table(_)) {
-            return None;
-        }
+        let (st, ct) = pitch_sin_cos;
         let h = y[idx::H];
         let wind = self
             .environment
@@ -195,24 +228,46 @@ impl<'a> PlanarModel<'a> {
         let ua = y[idx::U] - wind[0];
         let wa = y[idx::W];
         let v = (ua * ua + wa * wa).sqrt();
-        let (st, ct) = y[idx::THETA].sin_cos();
-        let mut aero = AeroLoads::default();
-        if !(h > self.aero.activation_altitude_m || v <= 0.0) {
-            let (rho, a) = self.environment.atmosphere.density_and_sound_speed(h);
-            let mach = if a > 0.0 && a.is_finite() { v / a } else { 0.0 };
-            let q = 0.5 * rho * v * v;
-            let (sg, cg) = (wa / v, ua / v);
-            let sa = st * cg - ct * sg;
-            let ca = ct * cg + st * sg;
-            let s = self.platform.reference_area_m2;
-            let l = self.platform.reference_length_m;
-            let damping = self.aero.damping.value(0.0, mach) * y[idx::OMEGA] * l / v;
-            aero.axial_force_n = q * s * (linear.axial_zero_alpha(mach) * ca);
-            aero.normal_force_n = q * s * (linear.normal_slope_per_rad * sa);
-            aero.moment_n_m = q * s * l * (-linear.moment_slope_per_rad() * sa + damping);
+        let (rho, a) = self.environment.atmosphere.density_and_sound_speed(h);
+        let mut out = AirLoads {
+            airspeed_m_s: v,
+            density_kg_m3: rho,
+            ..AirLoads::default()
+        };
+        if h > self.aero.activation_altitude_m || v <= 0.0 {
+            return out;
         }
-        self.rates(y, (st, ct), aero, loads, dy);
-        Some(())
+        let mach = if a > 0.0 && a.is_finite() { v / a } else { 0.0 };
+        let q = 0.5 * rho * v * v;
+        let (sg, cg) = (wa / v, ua / v);
+        let sa = st * cg - ct * sg;
+        let ca = ct * cg + st * sg;
+        let s = self.platform.reference_area_m2;
+        let l = self.platform.reference_length_m;
+        let damping = self.aero.damping.value(0.0, mach) * y[idx::OMEGA] * l / v;
+        out.axial_force_n = q * s * (linear.axial_zero_alpha(mach) * ca);
+        out.normal_force_n = q * s * (linear.normal_slope_per_rad * sa);
+        out.moment_n_m = q * s * l * (-linear.moment_slope_per_rad() * sa + damping);
+        out
+    }
+
+    /// dy/dt from precomputed air loads (see [`Self::air_loads`]) plus the extra `loads`, with
+    /// (sin θ, cos θ) = `pitch_sin_cos`.
+    #[inline]
+    pub fn derivatives_from_loads(
+        &self,
+        y: &[f64; N],
+        pitch_sin_cos: (f64, f64),
+        air: &AirLoads,
+        loads: Loads,
+        dy: &mut [f64; N],
+    ) {
+        let aero = AeroLoads {
+            axial_force_n: air.axial_force_n,
+            normal_force_n: air.normal_force_n,
+            moment_n_m: air.moment_n_m,
+        };
+        self.rates(y, pitch_sin_cos, aero, loads, dy);
     }
 
     /// Air data, angles and aerodynamic loads at state `y`.
@@ -234,14 +289,10 @@ impl<'a> PlanarModel<'a> {
             alpha_rad: alpha,
             ..Diagnostics::default()
         };
-        let air = self.environment.atmosphere.at(h);
-        d.density_kg_m3 = air.density_kg_m3;
-        d.mach = if air.sound_speed_m_s > 0.0 && air.sound_speed_m_s.is_finite() {
-            v / air.sound_speed_m_s
-        } else {
-            0.0
-        };
-        let q = 0.5 * air.density_kg_m3 * v * v;
+        let (rho, a) = self.environment.atmosphere.density_and_sound_speed(h);
+        d.density_kg_m3 = rho;
+        d.mach = if a > 0.0 && a.is_finite() { v / a } else { 0.0 };
+        let q = 0.5 * rho * v * v;
         d.dynamic_pressure_pa = q;
         if h > self.aero.activation_altitude_m || v <= 0.0 {
             return d;
@@ -269,10 +320,9 @@ impl<'a> PlanarModel<'a> {
     /// [`Self::derivatives_with`], through the cheaper closed form of the linear law when it
     /// applies (equal to rounding, not bit for bit).
     pub fn derivatives(&self, y: &[f64; N], dy: &mut [f64; N]) {
-        if self.derivatives_linear(y, Loads::default(), dy).is_some() {
-            return;
-        }
-        self.derivatives_with(y, Loads::default(), dy);
+        let sc = y[idx::THETA].sin_cos();
+        let air = self.air_loads(y, sc);
+        self.derivatives_from_loads(y, sc, &air, Loads::default(), dy);
     }
 
     /// Rate of change of the angle of attack, dα/dt = dθ/dt − dγ_a/dt, rad/s, at state `y`
