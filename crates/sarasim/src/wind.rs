@@ -52,7 +52,11 @@ impl Wind {
                 }
             }
         };
-        [speed * dir.cos(), speed * dir.sin()]
+        if speed == 0.0 {
+            return [0.0, 0.0];
+        }
+        let (s, c) = dir.sin_cos();
+        [speed * c, speed * s]
     }
 }
 

@@ -406,13 +406,15 @@ impl Model<'_> {
         let mut y6 = [0.0; planar::N];
         y6.copy_from_slice(&y[..planar::N]);
         let d = self.planar.diagnostics(&y6);
-        let mut e = self.loads::<true>(t, y, seg, y[idx::THETA].sin_cos(), &AirLoads::from(&d));
+        let wind = self.planar.wind_m_s(y[idx::H]);
+        let sc = y[idx::THETA].sin_cos();
+        let mut e = self.loads::<true>(t, y, seg, sc, &AirLoads::from(&d), wind);
         e.d = d;
         e
     }
 
     /// Loads and air data at one state from the platform's air loads `air`, with
-    /// (sin θ, cos θ) = `pitch_sin_cos`. `Eval::d` is left at its default. With `FULL` false
+    /// (sin θ, cos θ) = `pitch_sin_cos` and the wind `wind` at the state's altitude. `Eval::d` is left at its default. With `FULL` false
     /// (the right-hand side) only `loads` and `crossrange_accel` are filled: the output-only
     /// fields (load factor, tensions, shape force, drag area) are skipped.
     #[inline(always)]
@@ -423,10 +425,10 @@ impl Model<'_> {
         seg: &Segment,
         pitch_sin_cos: (f64, f64),
         air: &AirLoads,
+        wind: [f64; 2],
     ) -> Eval {
         let h = y[idx::H];
         let env = self.planar.environment;
-        let wind = env.wind.velocity_m_s(h - self.planar.ground_altitude_m);
         let density = if self.aero_on && air.density_kg_m3 > 0.0 {
             air.density_kg_m3
         } else if seg.n > 0 {
@@ -544,8 +546,9 @@ impl Model<'_> {
         let mut y6 = [0.0; planar::N];
         y6.copy_from_slice(&y[..planar::N]);
         let sc = y[idx::THETA].sin_cos();
-        let air = self.planar.air_loads(&y6, sc);
-        let e = self.loads::<false>(t, y, seg, sc, &air);
+        let wind = self.planar.wind_m_s(y[idx::H]);
+        let air = self.planar.air_loads_in(&y6, sc, wind);
+        let e = self.loads::<false>(t, y, seg, sc, &air, wind);
         let mut d6 = [0.0; planar::N];
         self.planar
             .derivatives_from_loads(&y6, sc, &air, e.loads, &mut d6);

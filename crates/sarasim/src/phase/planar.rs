@@ -213,6 +213,26 @@ impl<'a> PlanarModel<'a> {
     /// loads of [`Self::diagnostics`] (equal to rounding, not bit for bit).
     #[inline]
     pub fn air_loads(&self, y: &[f64; N], pitch_sin_cos: (f64, f64)) -> AirLoads {
+        self.air_loads_in(y, pitch_sin_cos, self.wind_m_s(y[idx::H]))
+    }
+
+    /// Wind velocity (downrange, crossrange) at altitude `altitude_m`, m/s.
+    #[inline]
+    pub fn wind_m_s(&self, altitude_m: f64) -> [f64; 2] {
+        self.environment
+            .wind
+            .velocity_m_s(altitude_m - self.ground_altitude_m)
+    }
+
+    /// [`Self::air_loads`] with the wind at the state's altitude given (`wind_m_s`, from
+    /// [`Self::wind_m_s`]), for callers that need it too.
+    #[inline]
+    pub fn air_loads_in(
+        &self,
+        y: &[f64; N],
+        pitch_sin_cos: (f64, f64),
+        wind: [f64; 2],
+    ) -> AirLoads {
         let linear = match &self.aero.model {
             StaticModel::Linear(linear) if !matches!(self.aero.damping, PitchDamping::Table(_)) => {
                 linear
@@ -221,10 +241,6 @@ impl<'a> PlanarModel<'a> {
         };
         let (st, ct) = pitch_sin_cos;
         let h = y[idx::H];
-        let wind = self
-            .environment
-            .wind
-            .velocity_m_s(h - self.ground_altitude_m);
         let ua = y[idx::U] - wind[0];
         let wa = y[idx::W];
         let v = (ua * ua + wa * wa).sqrt();
