@@ -44,3 +44,15 @@ pub enum SimError {
         state: String,
     },
 }
+
+impl SimError {
+    /// The phase that failed.
+    pub fn phase(&self) -> PhaseName {
+        match self {
+            SimError::Integration { phase, .. }
+            | SimError::NoStartState { phase }
+            | SimError::NotConfigured { phase }
+            | SimError::Model { phase, .. } => *phase,
+        }
+    }
+}

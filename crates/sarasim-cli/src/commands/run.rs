@@ -15,8 +15,12 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let source = ScenarioSource::read(&args.scenario)?;
     let scenario = source.load(&args.set)?;
     let phases = select_phases(&scenario.spec, &args.phases)?;
-    let result = sarasim::mission::run_with(&scenario.spec, &phases, &scenario.mission)?;
+    let (result, failure) =
+        sarasim::mission::run_partial(&scenario.spec, &phases, &scenario.mission);
     let provenance = Provenance::new(&source, &args.set);
+    if let Some(error) = failure {
+        return Err(failed(args, &result, &provenance, error));
+    }
     let mission = MissionSummary::of(&result);
     let checks = evaluate(&scenario.requirements, &result);
     let mut doc = summary_json(&result, &provenance);
@@ -53,5 +57,42 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             text.push_str(&mission_table(&mission, &checks));
         }
         print_stdout(&text)
+    }
+}
+
+/// A phase failed: writes what the phases before it produced (their histories, a
+/// summary.json that names the failure, their plots) when `--out` is given, and returns the
+/// simulation error (exit code 1) with a note of what was written.
+fn failed(
+    args: &RunArgs,
+    result: &sarasim::mission::MissionResult,
+    provenance: &Provenance,
+    error: sarasim::SimError,
+) -> CliError {
+    let message = error.to_string();
+    let Some(dir) = &args.out else {
+        return CliError::Simulation(message);
+    };
+    if result.phases.is_empty() {
+        return CliError::Simulation(message);
+    }
+    let mut doc = summary_json(result, provenance);
+    if let Some(map) = doc.as_object_mut() {
+        map.insert(
+            "failure".to_owned(),
+            serde_json::json!({ "phase": error.phase().to_string(), "message": message }),
+        );
+    }
+    let finished: Vec<String> = result.phases.iter().map(|r| r.phase.to_string()).collect();
+    let wrote = write_run_outputs_with(dir, result, &doc)
+        .and_then(|_| write_plots(dir, result).map(|_| ()));
+    match wrote {
+        Ok(()) => CliError::Simulation(format!(
+            "{message}\n(wrote the outputs of the phases that finished, {}, to {}; summary.json \
+             names the failure)",
+            finished.join(", "),
+            dir.display()
+        )),
+        Err(e) => CliError::Simulation(format!("{message}\n(and the finished phases could not be written: {e})")),
     }
 }

@@ -135,6 +135,21 @@ pub fn run_with(
     phases: &[PhaseName],
     options: &MissionOptions,
 ) -> Result<MissionResult, SimError> {
+    let (result, failure) = run_partial(spec, phases, options);
+    match failure {
+        Some(e) => Err(e),
+        None => Ok(result),
+    }
+}
+
+/// [`run_with`], keeping what finished when a phase fails: the results of the phases that
+/// completed before the failing one, and the failure (`None` when every phase ran). The CLI
+/// writes the completed phases' outputs before it reports the failure.
+pub fn run_partial(
+    spec: &MissionSpec,
+    phases: &[PhaseName],
+    options: &MissionOptions,
+) -> (MissionResult, Option<SimError>) {
     let mut order: Vec<PhaseName> = phases.to_vec();
     order.sort();
     order.dedup();
@@ -147,7 +162,10 @@ pub fn run_with(
             .last()
             .filter(|r| Some(r.phase) == previous_configured)
             .map(|r| r.end);
-        let mut r = run_phase(spec, phase, start.as_ref())?;
+        let mut r = match run_phase(spec, phase, start.as_ref()) {
+            Ok(r) => r,
+            Err(e) => return (result, Some(e)),
+        };
         if let Some(from) = start.as_ref() {
             if let (Some(b), None) = (from.booster.as_ref(), r.end.booster.as_ref()) {
                 let horizon = r.end.time_s - from.time_s;
@@ -162,7 +180,7 @@ pub fn run_with(
             warn_booster(last, &b, options, f64::INFINITY, after);
         }
     }
-    Ok(result)
+    (result, None)
 }
 
 /// Adds the booster-proximity warning to `r` when the booster, as it was at the end of the
