@@ -157,9 +157,9 @@ pub struct StepResult<const N: usize> {
 }
 
 /// A stage derivative was not finite: at this time and stage state.
-struct StageFailure<const N: usize> {
-    t: f64,
-    y: [f64; N],
+pub(super) struct StageFailure<const N: usize> {
+    pub(super) t: f64,
+    pub(super) y: [f64; N],
 }
 
 struct RawStep<const N: usize> {
@@ -169,7 +169,7 @@ struct RawStep<const N: usize> {
 }
 
 #[inline]
-fn eval<const N: usize, F>(
+pub(super) fn eval<const N: usize, F>(
     rhs: &mut F,
     t: f64,
     y: &[f64; N],
@@ -341,11 +341,11 @@ where
 
 /// A step below `h_min`, or too small to change t in floating point (Hairer's test
 /// 0.1 |h| ≤ |t| ε).
-fn too_small(h: f64, t: f64, h_min: f64) -> bool {
+pub(super) fn too_small(h: f64, t: f64, h_min: f64) -> bool {
     h < h_min || 0.1 * h <= t.abs() * f64::EPSILON
 }
 
-fn check_options(options: &Options) -> Result<(), OdeError> {
+pub(super) fn check_options(options: &Options) -> Result<(), OdeError> {
     let pos = |v: f64| v > 0.0 && v.is_finite();
     if !pos(options.rtol) {
         return Err(OdeError::InvalidInput(format!(

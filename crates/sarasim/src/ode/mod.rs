@@ -1,10 +1,17 @@
 //! Ordinary differential equation integrators. Knows no physics.
 //!
-//! - [`integrate`]: Dormand-Prince 5(4) (Dormand & Prince 1980) with adaptive steps (Hairer's
-//!   error norm, PI controller with β = 0.04, safety 0.9, step ratio in [0.2, 10], Hairer's
-//!   starting-step heuristic), Hairer's 4th-order continuous extension as dense output, and
-//!   event location (module [`dopri5`]). References: Hairer, Nørsett & Wanner, *Solving
-//!   Ordinary Differential Equations I* (2nd ed., 1993), §II.4-II.6.
+//! - [`integrate`]: the adaptive integrator selected by [`Options::method`]:
+//!   - [`Method::Dopri5`] (default): Dormand-Prince 5(4) (Dormand & Prince 1980) with adaptive
+//!     steps (Hairer's error norm, PI controller with β = 0.04, safety 0.9, step ratio in
+//!     [0.2, 10], Hairer's starting-step heuristic), Hairer's 4th-order continuous extension
+//!     as dense output, and event location (module [`dopri5`]).
+//!   - [`Method::Dop853`]: Dormand-Prince 8(5,3) as in Hairer's `dop853.f` (12 stages, FSAL,
+//!     combined 5th/3rd-order error estimator, step ratio in [1/6, 3]), with its 7th-order
+//!     dense output (3 extra stages, computed only for steps that need it) (module
+//!     [`dop853`]).
+//!
+//!   References: Hairer, Nørsett & Wanner, *Solving Ordinary Differential Equations I* (2nd
+//!   ed., 1993), §II.4-II.6 and §II.10.
 //! - [`rk4::integrate_fixed`]: classical fixed-step RK4 with the same events, for convergence
 //!   studies; [`dopri5::integrate_fixed_steps`] and [`dopri5::single_step`] for the same with
 //!   DOPRI5.
@@ -23,11 +30,63 @@
 //!
 //! Times are in seconds by convention only: the integrator knows no units.
 
+pub mod dop853;
 pub mod dopri5;
 mod driver;
 pub mod rk4;
 
-pub use dopri5::integrate;
+/// Which adaptive Runge-Kutta method [`integrate`] uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Method {
+    /// Dormand-Prince 5(4), 6 evaluations per step, 4th-order dense output ([`dopri5`]).
+    #[default]
+    Dopri5,
+    /// Dormand-Prince 8(5,3), 12 evaluations per step plus 3 for the 7th-order dense output
+    /// of steps that need it ([`dop853`]). Cheaper than DOPRI5 at tight tolerances on smooth
+    /// problems.
+    Dop853,
+}
+
+/// Integrates dy/dt = f(t, y) from `t0` to `t_end` with the method of
+/// [`Options::method`]: [`dopri5::integrate`] or [`dop853::integrate`] (same arguments, same
+/// semantics of events, output, errors and statistics; see [`dopri5::integrate`]).
+///
+/// ```
+/// use sarasim::ode::{self, Direction, Event, EventAction, Method, Options, Output, Termination};
+/// // Falling body: y = [height, vertical speed]; stop at the ground, with either method.
+/// let g = 9.80665;
+/// let ground = |_t: f64, y: &[f64; 2]| y[0];
+/// let events = [Event { name: "ground", function: &ground, direction: Direction::Falling,
+///                       action: EventAction::Stop }];
+/// for method in [Method::Dopri5, Method::Dop853] {
+///     let options = Options { method, ..Options::default() };
+///     let sol = ode::integrate(|_t, y: &[f64; 2], dy: &mut [f64; 2]| { dy[0] = y[1]; dy[1] = -g; },
+///         0.0, [100.0, 0.0], 60.0, &events, &options, Output::None, |_, _| {}).unwrap();
+///     assert!(matches!(sol.termination, Termination::Event { name: "ground", .. }));
+///     assert!((sol.t - (2.0 * 100.0 / g).sqrt()).abs() < 1e-9);
+/// }
+/// ```
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn integrate<const N: usize, F, O>(
+    rhs: F,
+    t0: f64,
+    y0: [f64; N],
+    t_end: f64,
+    events: &[Event<'_, N>],
+    options: &Options,
+    output: Output,
+    observer: O,
+) -> Result<Solution<N>, OdeError>
+where
+    F: FnMut(f64, &[f64; N], &mut [f64; N]),
+    O: FnMut(f64, &[f64; N]),
+{
+    match options.method {
+        Method::Dopri5 => dopri5::integrate(rhs, t0, y0, t_end, events, options, output, observer),
+        Method::Dop853 => dop853::integrate(rhs, t0, y0, t_end, events, options, output, observer),
+    }
+}
 
 /// Step-size control settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -47,6 +106,8 @@ pub struct Options {
     pub max_steps: usize,
     /// Tolerance on event times, s.
     pub event_tolerance_s: f64,
+    /// The Runge-Kutta method used by [`integrate`].
+    pub method: Method,
 }
 
 impl Default for Options {
@@ -59,6 +120,7 @@ impl Default for Options {
             h_min: 1e-12,
             max_steps: 1_000_000,
             event_tolerance_s: 1e-10,
+            method: Method::Dopri5,
         }
     }
 }

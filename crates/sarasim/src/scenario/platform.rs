@@ -562,8 +562,28 @@ fn wind_name(kind: WindKind) -> &'static str {
 
 // ---- [integrator] ------------------------------------------------------------------------
 
-/// The `[integrator]` table: Dormand-Prince step control shared by every phase. Every key is
-/// optional; the defaults are those of [`ode::Options::default`].
+/// The integration method of `[integrator] method`, as written in a scenario.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum MethodConfig {
+    /// Dormand-Prince 5(4) ([`ode::Method::Dopri5`]).
+    #[default]
+    Dopri5,
+    /// Dormand-Prince 8(5,3) ([`ode::Method::Dop853`]).
+    Dop853,
+}
+
+impl From<MethodConfig> for ode::Method {
+    fn from(c: MethodConfig) -> Self {
+        match c {
+            MethodConfig::Dopri5 => ode::Method::Dopri5,
+            MethodConfig::Dop853 => ode::Method::Dop853,
+        }
+    }
+}
+
+/// The `[integrator]` table: Dormand-Prince method and step control shared by every phase.
+/// Every key is optional; the defaults are those of [`ode::Options::default`].
 #[derive(Clone, Debug, Deserialize, PartialEq, Default)]
 #[serde(deny_unknown_fields)]
 pub struct IntegratorConfig {
@@ -588,6 +608,9 @@ pub struct IntegratorConfig {
     /// Tolerance on located event times, s.
     #[serde(default)]
     pub event_tolerance_s: Option<f64>,
+    /// Integration method, `"dopri5"` or `"dop853"` (default: [`ode::Options::default`]'s).
+    #[serde(default)]
+    pub method: Option<MethodConfig>,
 }
 
 impl IntegratorConfig {
@@ -643,6 +666,7 @@ impl IntegratorConfig {
                 .map(|n| usize::try_from(n).unwrap_or(usize::MAX))
                 .unwrap_or(d.max_steps),
             event_tolerance_s: self.event_tolerance_s.unwrap_or(d.event_tolerance_s),
+            method: self.method.map_or(d.method, ode::Method::from),
         }
     }
 }
