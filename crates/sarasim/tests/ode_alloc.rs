@@ -2,7 +2,7 @@
 //! test binary, hence this separate file) counts allocations made on the test's own thread
 //! while long integrations run, after a warm-up call.
 
-use sarasim::ode::{self, Direction, Event, EventAction, Options, Output, rk4};
+use sarasim::ode::{self, Direction, Event, EventAction, Method, Options, Output, rk4};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -68,35 +68,39 @@ fn long_integrations_allocate_nothing() {
     ];
     let mut sink = 0.0;
     let outputs = [Output::None, Output::EveryStep, Output::Interval(0.5)];
-    let run = |output: Output, events: &[Event<'_, 2>], sink: &mut f64| {
+    let run = |method: Method, output: Output, events: &[Event<'_, 2>], sink: &mut f64| {
         ode::integrate(
             oscillator,
             0.0,
             [1.0, 0.0],
             t_end,
             events,
-            &options,
+            &Options { method, ..options },
             output,
             |t, y| *sink += t + y[0],
         )
         .map(|s| s.stats.accepted_steps)
     };
     // Warm-up (any lazy runtime initialisation happens here).
-    let _ = run(Output::None, &events, &mut sink);
-    for output in outputs {
-        for evs in [&events[..0], &events[..]] {
-            let before = allocations();
-            let steps = run(output, evs, &mut sink);
-            let after = allocations();
-            let steps = steps.unwrap();
-            assert!(steps > 10_000, "a long integration: {steps} steps");
-            assert_eq!(
-                after - before,
-                0,
-                "{output:?} with {} events: {} allocations in {steps} steps",
-                evs.len(),
-                after - before
-            );
+    let _ = run(Method::Dopri5, Output::None, &events, &mut sink);
+    // DOP853 takes fewer, longer steps (about 3000 here); Interval(0.5) makes it compute its
+    // dense output in nearly every step.
+    for (method, min_steps) in [(Method::Dopri5, 10_000), (Method::Dop853, 2_000)] {
+        for output in outputs {
+            for evs in [&events[..0], &events[..]] {
+                let before = allocations();
+                let steps = run(method, output, evs, &mut sink);
+                let after = allocations();
+                let steps = steps.unwrap();
+                assert!(steps > min_steps, "a long integration: {steps} steps");
+                assert_eq!(
+                    after - before,
+                    0,
+                    "{method:?}, {output:?} with {} events: {} allocations in {steps} steps",
+                    evs.len(),
+                    after - before
+                );
+            }
         }
     }
     let before = allocations();
@@ -115,7 +119,7 @@ fn long_integrations_allocate_nothing() {
         action: EventAction::Record,
     }];
     let before = allocations();
-    let sol = run(Output::None, &recording, &mut sink);
+    let sol = run(Method::Dop853, Output::None, &recording, &mut sink);
     let after = allocations();
     assert!(sol.is_ok());
     assert!(

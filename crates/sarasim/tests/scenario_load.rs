@@ -83,6 +83,35 @@ fn unknown_key_names_key_and_line() {
 }
 
 #[test]
+fn integrator_method_is_selected_by_name_and_unknown_names_are_rejected() {
+    use sarasim::ode::Method;
+    let s = load_str(SARA, "sara.toml", &[]).expect("sara.toml loads");
+    assert_eq!(s.spec.integrator.method, Method::Dopri5, "the default");
+    for (name, method) in [("dop853", Method::Dop853), ("dopri5", Method::Dopri5)] {
+        let text = SARA.replacen(
+            "[integrator]",
+            &format!("[integrator]\nmethod = \"{name}\""),
+            1,
+        );
+        let s = load_str(&text, "sara.toml", &[]).expect("loads");
+        assert_eq!(s.spec.integrator.method, method);
+        let set = format!("integrator.method=\"{name}\"");
+        let s = load_str(SARA, "sara.toml", &overrides(&[&set])).expect("--set loads");
+        assert_eq!(s.spec.integrator.method, method);
+    }
+    let text = SARA.replacen("[integrator]", "[integrator]\nmethod = \"rk45\"", 1);
+    let e = load_err(&text, &[]);
+    let (d, path, line, col) = single(&e);
+    assert_eq!(path, "integrator.method");
+    assert_eq!((line, col), line_col(&text, "\"rk45\""));
+    assert!(
+        d.message.contains("rk45") && d.message.contains("dop853"),
+        "{}",
+        d.message
+    );
+}
+
+#[test]
 fn unknown_section_is_rejected() {
     let text = format!("{SARA}\n[landing]\nx = 1\n");
     let e = load_err(&text, &[]);
