@@ -439,8 +439,8 @@ fn error_norm<const N: usize>(y: &[f64; N], raw: &RawStep<N>, h: f64, rtol: f64,
     }
     let mut s5 = 0.0;
     let mut s3 = 0.0;
-    for i in 0..N {
-        let sk = atol + rtol * y[i].abs().max(raw.y_new[i].abs());
+    for (i, (yi, yn)) in y.iter().zip(&raw.y_new).enumerate() {
+        let sk = atol + rtol * yi.abs().max(yn.abs());
         let e3 = err3_component(raw, i) / sk;
         let e5 = err5_component(&raw.k, i) / sk;
         s3 += e3 * e3;
