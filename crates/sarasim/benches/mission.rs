@@ -1,9 +1,11 @@
 //! The full SARA mission of `scenarios/sara.toml` (separation → restrainer → coast → entry →
 //! stabilization → descent, every history recorded) through `mission::run`, and each phase on
 //! its own from the end state of the phase before it (computed once, outside the timing).
-//! The scenario is loaded once outside the timing. Before the benchmarks run, the number of
-//! right-hand-side evaluations each phase reports (`rhs_evaluations` in its summary) and its
-//! history length are printed to stderr.
+//! The scenario is loaded once outside the timing. Every case runs twice: with the scenario's
+//! integrator (DOPRI5) and with DOP853 selected (`integrator.method = dop853`, suffix `_dop853`).
+//! Before the benchmarks run, the number of right-hand-side evaluations each phase reports
+//! (`rhs_evaluations` in its summary) and its history length are printed to stderr for both
+//! methods, with the largest relative difference between the two methods' phase summaries.
 //! Run briefly: `cargo bench -p sarasim --bench mission -- --warm-up-time 1 --measurement-time 3`.
 
 // criterion_group! generates an undocumented public function.
@@ -11,6 +13,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use sarasim::mission;
+use sarasim::ode::Method;
 use std::hint::black_box;
 
 const SCENARIO: &str = include_str!("../../../scenarios/sara.toml");
@@ -21,45 +24,97 @@ fn bench_mission(c: &mut Criterion) {
         Err(e) => panic!("scenarios/sara.toml does not load: {e}"),
     };
     let phases = spec.configured_phases();
-    let reference = match mission::run(&spec, &phases) {
-        Ok(r) => r,
-        Err(e) => panic!("the SARA mission fails: {e}"),
-    };
-    let mut total = 0.0;
-    for r in &reference.phases {
-        let n = r.summary.get("rhs_evaluations").unwrap_or(f64::NAN);
-        total += n;
-        eprintln!(
-            "{:>14}: {:>6} RHS evaluations, {:>5} history rows",
-            r.phase.to_string(),
-            n,
-            r.history.len()
-        );
+    let mut spec853 = spec.clone();
+    spec853.integrator.method = Method::Dop853;
+    let cases = [("", &spec), ("_dop853", &spec853)];
+    let references: Vec<mission::MissionResult> = cases
+        .iter()
+        .map(|(suffix, spec)| match mission::run(spec, &phases) {
+            Ok(r) => r,
+            Err(e) => panic!("the SARA mission{suffix} fails: {e}"),
+        })
+        .collect();
+    for ((suffix, spec), reference) in cases.iter().zip(&references) {
+        eprintln!("{:?}:", spec.integrator.method);
+        let mut total = 0.0;
+        for r in &reference.phases {
+            let n = r.summary.get("rhs_evaluations").unwrap_or(f64::NAN);
+            total += n;
+            eprintln!(
+                "{:>14}: {:>6} RHS evaluations, {:>5} history rows",
+                r.phase.to_string(),
+                n,
+                r.history.len()
+            );
+        }
+        eprintln!("{:>14}: {total:>6} RHS evaluations", "mission");
     }
-    eprintln!("{:>14}: {total:>6} RHS evaluations", "mission");
+    compare_summaries(&references[0], &references[1]);
     if std::env::var_os("SARASIM_BENCH_QUICK").is_some() {
-        quick(&spec, &phases, &reference);
+        for ((suffix, spec), reference) in cases.iter().zip(&references) {
+            quick(spec, &phases, reference, suffix);
+        }
         std::process::exit(0);
     }
 
-    c.bench_function("mission_sara_all_phases", |b| {
-        b.iter(|| {
-            let r = mission::run(black_box(&spec), &phases);
-            black_box(r.map(|m| m.phases.len()).unwrap_or(0))
-        })
-    });
-    // each phase from the end state the previous phase handed over in the reference run
-    let mut previous = None;
-    for r in &reference.phases {
-        let phase = r.phase;
-        let start = previous;
-        c.bench_function(&format!("phase_{phase}"), |b| {
+    for ((suffix, spec), reference) in cases.iter().zip(&references) {
+        c.bench_function(&format!("mission_sara_all_phases{suffix}"), |b| {
             b.iter(|| {
-                let r = mission::run_phase(black_box(&spec), phase, start.as_ref());
-                black_box(r.map(|p| p.history.len()).unwrap_or(0))
+                let r = mission::run(black_box(spec), &phases);
+                black_box(r.map(|m| m.phases.len()).unwrap_or(0))
             })
         });
-        previous = Some(r.end);
+        // each phase from the end state the previous phase handed over in the reference run
+        let mut previous = None;
+        for r in &reference.phases {
+            let phase = r.phase;
+            let start = previous;
+            c.bench_function(&format!("phase_{phase}{suffix}"), |b| {
+                b.iter(|| {
+                    let r = mission::run_phase(black_box(spec), phase, start.as_ref());
+                    black_box(r.map(|p| p.history.len()).unwrap_or(0))
+                })
+            });
+            previous = Some(r.end);
+        }
+    }
+}
+
+/// Prints, per phase, the largest relative differences |a − b| / max(|a|, |b|) between the
+/// summary scalars of the two runs (`rhs_evaluations` excluded; NaN in both counts as equal).
+fn compare_summaries(a: &mission::MissionResult, b: &mission::MissionResult) {
+    eprintln!("summary differences DOPRI5 vs DOP853 (largest relative, per phase):");
+    for (pa, pb) in a.phases.iter().zip(&b.phases) {
+        let mut diffs: Vec<(f64, &str, f64, f64)> = pa
+            .summary
+            .entries()
+            .iter()
+            .filter(|e| e.key != "rhs_evaluations")
+            .filter_map(|e| {
+                let x = e.value;
+                let y = pb.summary.get(&e.key)?;
+                let rel = if x.is_nan() && y.is_nan() || x == y {
+                    0.0
+                } else if x.is_nan() || y.is_nan() {
+                    f64::INFINITY
+                } else {
+                    (x - y).abs() / x.abs().max(y.abs())
+                };
+                Some((rel, e.key.as_str(), x, y))
+            })
+            .collect();
+        diffs.sort_by(|p, q| q.0.total_cmp(&p.0));
+        let shown: Vec<String> = diffs
+            .iter()
+            .take(3)
+            .map(|(rel, key, x, y)| format!("{key} {rel:.1e} ({x:.9e} vs {y:.9e})"))
+            .collect();
+        eprintln!(
+            "{:>14}: {} scalars; {}",
+            pa.phase.to_string(),
+            diffs.len(),
+            shown.join("; ")
+        );
     }
 }
 
@@ -69,6 +124,7 @@ fn quick(
     spec: &mission::MissionSpec,
     phases: &[sarasim::phase::PhaseName],
     reference: &mission::MissionResult,
+    suffix: &str,
 ) {
     let time = |name: &str, f: &dyn Fn() -> usize| {
         let t = std::time::Instant::now();
@@ -93,14 +149,14 @@ fn quick(
             per_run[20] * 1e6
         );
     };
-    time("mission_sara_all_phases", &|| {
+    time(&format!("mission_sara_all_phases{suffix}"), &|| {
         mission::run(black_box(spec), phases).map_or(0, |m| m.phases.len())
     });
     let mut previous = None;
     for r in &reference.phases {
         let phase = r.phase;
         let start = previous;
-        time(&format!("phase_{phase}"), &|| {
+        time(&format!("phase_{phase}{suffix}"), &|| {
             mission::run_phase(black_box(spec), phase, start.as_ref())
                 .map_or(0, |p| p.history.len())
         });
