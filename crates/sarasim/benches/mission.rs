@@ -34,7 +34,7 @@ fn bench_mission(c: &mut Criterion) {
             Err(e) => panic!("the SARA mission{suffix} fails: {e}"),
         })
         .collect();
-    for ((suffix, spec), reference) in cases.iter().zip(&references) {
+    for ((_, spec), reference) in cases.iter().zip(&references) {
         eprintln!("{:?}:", spec.integrator.method);
         let mut total = 0.0;
         for r in &reference.phases {
@@ -93,7 +93,7 @@ fn compare_summaries(a: &mission::MissionResult, b: &mission::MissionResult) {
             .filter_map(|e| {
                 let x = e.value;
                 let y = pb.summary.get(&e.key)?;
-                let rel = if x.is_nan() && y.is_nan() || x == y {
+                let rel = if x.is_nan() && y.is_nan() || x.to_bits() == y.to_bits() {
                     0.0
                 } else if x.is_nan() || y.is_nan() {
                     f64::INFINITY
