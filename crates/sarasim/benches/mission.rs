@@ -1,11 +1,12 @@
 //! The full SARA mission of `scenarios/sara.toml` (separation → restrainer → coast → entry →
 //! stabilization → descent, every history recorded) through `mission::run`, and each phase on
 //! its own from the end state of the phase before it (computed once, outside the timing).
-//! The scenario is loaded once outside the timing. Every case runs twice: with the scenario's
-//! integrator (DOPRI5) and with DOP853 selected (`integrator.method = dop853`, suffix `_dop853`).
-//! Before the benchmarks run, the number of right-hand-side evaluations each phase reports
-//! (`rhs_evaluations` in its summary) and its history length are printed to stderr for both
-//! methods, with the largest relative difference between the two methods' phase summaries.
+//! The scenario is loaded once outside the timing. Every case runs three times: with the
+//! scenario's integrator (`method = "auto"`: DOP853 for stabilization, DOPRI5 elsewhere), with
+//! DOPRI5 in every phase (suffix `_dopri5`, the baseline) and with DOP853 in every phase
+//! (`_dop853`). Before the benchmarks run, the number of right-hand-side evaluations each phase
+//! reports (`rhs_evaluations` in its summary) and its history length are printed to stderr for
+//! each, with the largest relative difference of the phase summaries against the baseline.
 //! Run briefly: `cargo bench -p sarasim --bench mission -- --warm-up-time 1 --measurement-time 3`.
 
 // criterion_group! generates an undocumented public function.
@@ -24,9 +25,22 @@ fn bench_mission(c: &mut Criterion) {
         Err(e) => panic!("scenarios/sara.toml does not load: {e}"),
     };
     let phases = spec.configured_phases();
-    let mut spec853 = spec.clone();
-    spec853.integrator.method = Method::Dop853;
-    let cases = [("", &spec), ("_dop853", &spec853)];
+    // one method in every phase: what `integrator.method = "dopri5"` / `"dop853"` give
+    let everywhere = |method| {
+        let mut s = spec.clone();
+        s.integrator.method = method;
+        if let Some(st) = s.stabilization.as_mut() {
+            st.integrator_method = None;
+        }
+        s
+    };
+    let (spec5, spec853) = (everywhere(Method::Dopri5), everywhere(Method::Dop853));
+    let cases = [("", &spec), ("_dopri5", &spec5), ("_dop853", &spec853)];
+    let labels = [
+        "auto (the scenario's)",
+        "Dopri5 everywhere",
+        "Dop853 everywhere",
+    ];
     let references: Vec<mission::MissionResult> = cases
         .iter()
         .map(|(suffix, spec)| match mission::run(spec, &phases) {
@@ -34,8 +48,8 @@ fn bench_mission(c: &mut Criterion) {
             Err(e) => panic!("the SARA mission{suffix} fails: {e}"),
         })
         .collect();
-    for ((_, spec), reference) in cases.iter().zip(&references) {
-        eprintln!("{:?}:", spec.integrator.method);
+    for (label, reference) in labels.iter().zip(&references) {
+        eprintln!("{label}:");
         let mut total = 0.0;
         for r in &reference.phases {
             let n = r.summary.get("rhs_evaluations").unwrap_or(f64::NAN);
@@ -49,7 +63,10 @@ fn bench_mission(c: &mut Criterion) {
         }
         eprintln!("{:>14}: {total:>6} RHS evaluations", "mission");
     }
-    compare_summaries(&references[0], &references[1]);
+    eprintln!("auto vs DOPRI5 everywhere:");
+    compare_summaries(&references[1], &references[0]);
+    eprintln!("DOP853 everywhere vs DOPRI5 everywhere:");
+    compare_summaries(&references[1], &references[2]);
     if std::env::var_os("SARASIM_BENCH_QUICK").is_some() {
         for ((suffix, spec), reference) in cases.iter().zip(&references) {
             quick(spec, &phases, reference, suffix);
@@ -83,7 +100,7 @@ fn bench_mission(c: &mut Criterion) {
 /// Prints, per phase, the largest relative differences |a − b| / max(|a|, |b|) between the
 /// summary scalars of the two runs (`rhs_evaluations` excluded; NaN in both counts as equal).
 fn compare_summaries(a: &mission::MissionResult, b: &mission::MissionResult) {
-    eprintln!("summary differences DOPRI5 vs DOP853 (largest relative, per phase):");
+    eprintln!("summary differences (largest relative, per phase):");
     for (pa, pb) in a.phases.iter().zip(&b.phases) {
         let mut diffs: Vec<(f64, &str, f64, f64)> = pa
             .summary

@@ -85,21 +85,45 @@ fn unknown_key_names_key_and_line() {
 #[test]
 fn integrator_method_is_selected_by_name_and_unknown_names_are_rejected() {
     use sarasim::ode::Method;
-    let s = load_str(SARA, "sara.toml", &[]).expect("sara.toml loads");
-    assert_eq!(s.spec.integrator.method, Method::Dopri5, "the default");
-    for (name, method) in [("dop853", Method::Dop853), ("dopri5", Method::Dopri5)] {
-        let text = SARA.replacen(
-            "[integrator]",
-            &format!("[integrator]\nmethod = \"{name}\""),
-            1,
+    let auto = "method = \"auto\"";
+    assert!(SARA.contains(auto), "sara.toml names the default method");
+    let without = SARA.replacen(auto, "", 1);
+    for text in [SARA, without.as_str()] {
+        let s = load_str(text, "sara.toml", &[]).expect("sara.toml loads");
+        // "auto" (the default): DOP853 for the stabilization phase, DOPRI5 for the others
+        assert_eq!(
+            s.spec.integrator.method,
+            Method::Dopri5,
+            "auto: the shared method"
         );
+        let stab = s.spec.stabilization.as_ref().expect("stabilization");
+        assert_eq!(
+            stab.integrator_method,
+            Some(Method::Dop853),
+            "auto: stabilization"
+        );
+    }
+    for (name, method) in [("dop853", Method::Dop853), ("dopri5", Method::Dopri5)] {
+        let text = SARA.replacen(auto, &format!("method = \"{name}\""), 1);
         let s = load_str(&text, "sara.toml", &[]).expect("loads");
         assert_eq!(s.spec.integrator.method, method);
+        let stab = s.spec.stabilization.as_ref().expect("stabilization");
+        assert_eq!(
+            stab.integrator_method, None,
+            "a named method applies to every phase"
+        );
         let set = format!("integrator.method=\"{name}\"");
         let s = load_str(SARA, "sara.toml", &overrides(&[&set])).expect("--set loads");
         assert_eq!(s.spec.integrator.method, method);
+        assert_eq!(
+            s.spec
+                .stabilization
+                .as_ref()
+                .and_then(|p| p.integrator_method),
+            None
+        );
     }
-    let text = SARA.replacen("[integrator]", "[integrator]\nmethod = \"rk45\"", 1);
+    let text = SARA.replacen(auto, "method = \"rk45\"", 1);
     let e = load_err(&text, &[]);
     let (d, path, line, col) = single(&e);
     assert_eq!(path, "integrator.method");

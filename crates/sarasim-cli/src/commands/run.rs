@@ -93,6 +93,8 @@ fn failed(
             finished.join(", "),
             dir.display()
         )),
-        Err(e) => CliError::Simulation(format!("{message}\n(and the finished phases could not be written: {e})")),
+        Err(e) => CliError::Simulation(format!(
+            "{message}\n(and the finished phases could not be written: {e})"
+        )),
     }
 }

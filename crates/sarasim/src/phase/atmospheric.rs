@@ -121,6 +121,8 @@ pub(crate) struct FlightSettings {
     pub envelope: EnvelopeParams,
     /// Amplitude below which the oscillation counts as settled, rad.
     pub settling_threshold_rad: f64,
+    /// Integration method instead of the mission's (`None`: the mission's).
+    pub integrator_method: Option<crate::ode::Method>,
 }
 
 /// Scalar results of one run, SI (angles in rad, times from the phase start unless named
@@ -627,13 +629,17 @@ pub(crate) fn fly(
     }];
     let y0 = planar::to_state(start);
     let t0 = start.time_s;
+    let mut options = spec.integrator;
+    if let Some(method) = settings.integrator_method {
+        options.method = method;
+    }
     let solution = ode::integrate(
         |_t, y, dy| model.derivatives(y, dy),
         t0,
         y0,
         t0 + settings.max_duration_s,
         &events,
-        &spec.integrator,
+        &options,
         Output::Interval(settings.output_interval_s),
         |t, y| recorder.record(t, y),
     )

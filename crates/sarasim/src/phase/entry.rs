@@ -112,6 +112,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
             ..EnvelopeParams::default()
         },
         settling_threshold_rad: 10f64.to_radians(),
+        integrator_method: None,
     };
     let flight = atmospheric::fly(spec, &settings, &start_state)?;
     let st = &flight.stats;

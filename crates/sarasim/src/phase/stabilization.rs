@@ -23,6 +23,7 @@ use crate::atmosphere::AtmosphereModel;
 use crate::error::SimError;
 use crate::history::Summary;
 use crate::mission::MissionSpec;
+use crate::ode;
 use crate::phase::atmospheric::{self, EnvelopeParams, FlightSettings, SUTTON_GRAVES_EARTH};
 use crate::phase::{PhaseName, PhaseResult};
 use crate::state::FlightState;
@@ -74,6 +75,10 @@ pub struct StabilizationParams {
     pub max_duration_s: f64,
     /// Sutton-Graves constant k, kg^½/m (default 1.7415e-4, Earth).
     pub sutton_graves_k: f64,
+    /// Integration method for this phase instead of the mission's `integrator.method`
+    /// (default `None`: the mission's). Scenarios set DOP853 here under
+    /// `[integrator] method = "auto"`.
+    pub integrator_method: Option<ode::Method>,
 }
 
 impl Default for StabilizationParams {
@@ -87,6 +92,7 @@ impl Default for StabilizationParams {
             output_interval_s: 0.02,
             max_duration_s: 3600.0,
             sutton_graves_k: SUTTON_GRAVES_EARTH,
+            integrator_method: None,
         }
     }
 }
@@ -160,6 +166,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         sutton_graves_k: params.sutton_graves_k,
         envelope,
         settling_threshold_rad: params.settling_threshold_rad,
+        integrator_method: params.integrator_method,
     };
     let flight = atmospheric::fly(spec, &settings, &start_state)?;
     let st = &flight.stats;

@@ -143,10 +143,11 @@ impl ScenarioFile {
                 .map(|c| c.to_params("restrainer", checks)),
             coast: self.coast.as_ref().map(|c| c.to_params("coast", checks)),
             entry: self.entry.as_ref().map(|c| c.to_params("entry", checks)),
-            stabilization: self
-                .stabilization
-                .as_ref()
-                .map(|c| c.to_params("stabilization", checks)),
+            stabilization: self.stabilization.as_ref().map(|c| {
+                let mut params = c.to_params("stabilization", checks);
+                params.integrator_method = self.integrator.stabilization_method();
+                params
+            }),
             descent: self
                 .descent
                 .as_ref()

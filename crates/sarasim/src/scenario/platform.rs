@@ -566,8 +566,11 @@ fn wind_name(kind: WindKind) -> &'static str {
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum MethodConfig {
-    /// Dormand-Prince 5(4) ([`ode::Method::Dopri5`]).
+    /// The default: DOP853 for the stabilization phase, DOPRI5 for every other phase (see
+    /// [`IntegratorConfig::stabilization_method`]).
     #[default]
+    Auto,
+    /// Dormand-Prince 5(4) ([`ode::Method::Dopri5`]) in every phase.
     Dopri5,
     /// Dormand-Prince 8(5,3) ([`ode::Method::Dop853`]).
     Dop853,
@@ -576,7 +579,7 @@ pub enum MethodConfig {
 impl From<MethodConfig> for ode::Method {
     fn from(c: MethodConfig) -> Self {
         match c {
-            MethodConfig::Dopri5 => ode::Method::Dopri5,
+            MethodConfig::Auto | MethodConfig::Dopri5 => ode::Method::Dopri5,
             MethodConfig::Dop853 => ode::Method::Dop853,
         }
     }
@@ -608,12 +611,29 @@ pub struct IntegratorConfig {
     /// Tolerance on located event times, s.
     #[serde(default)]
     pub event_tolerance_s: Option<f64>,
-    /// Integration method, `"dopri5"` or `"dop853"` (default: [`ode::Options::default`]'s).
+    /// Integration method: `"auto"` (default), `"dopri5"` or `"dop853"`.
     #[serde(default)]
     pub method: Option<MethodConfig>,
 }
 
 impl IntegratorConfig {
+    /// The method the stabilization phase uses instead of the shared one: DOP853 under
+    /// `"auto"` (the default), none when a method is named (it then applies to every phase).
+    ///
+    /// Why stabilization alone: its ~150 s of lightly damped pitch oscillation at rtol 1e-9 is
+    /// where the 8th-order method pays, halving the right-hand-side evaluations (20 480 →
+    /// 10 450 for scenarios/sara.toml) with a smaller error against an rtol 1e-13 reference
+    /// (3e-7 vs 2e-6). The other phases are short, event-driven, or run at rtol 1e-5
+    /// (descent), where DOP853 costs as much or more; in the restrainer its seconds-long
+    /// steps in slack flight can step over a brief re-tightening of the cord (both sign
+    /// changes of the taut event inside one step), which DOPRI5's shorter steps resolve.
+    pub fn stabilization_method(&self) -> Option<ode::Method> {
+        match self.method {
+            None | Some(MethodConfig::Auto) => Some(ode::Method::Dop853),
+            Some(_) => None,
+        }
+    }
+
     /// Checks the table and converts it to [`ode::Options`]; `path` is `integrator`.
     pub fn to_params(&self, path: &str, checks: &mut Checks) -> ode::Options {
         let p = |key: &str| format!("{path}.{key}");

@@ -171,6 +171,8 @@ impl StabilizationConfig {
             output_interval_s: self.output_interval_s,
             max_duration_s: self.max_duration_s,
             sutton_graves_k: self.sutton_graves_k,
+            // set from `[integrator] method` by the scenario (it owns that table)
+            integrator_method: None,
         }
     }
 }
