@@ -49,6 +49,12 @@ impl History {
         self.len() == 0
     }
 
+    /// Keeps the first `rows` samples and drops the rest (nothing happens when there are not
+    /// more than `rows`).
+    pub fn truncate(&mut self, rows: usize) {
+        self.data.truncate(rows * self.columns.len());
+    }
+
     /// Appends one sample. `row` must have one value per column (checked in debug builds;
     /// a short row is padded with NaN, a long one truncated).
     pub fn push(&mut self, row: &[f64]) {

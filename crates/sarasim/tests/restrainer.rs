@@ -253,3 +253,46 @@ fn restrainer_starts_from_the_separation_end_state() {
     let r = restrainer::run(&s, Some(&sep.end)).unwrap();
     assert!(r.end.time_s > sep.end.time_s);
 }
+
+/// The SARA tether from `[restrainer.initial]` (scenarios/sara.toml): at 17.26 s the cord's
+/// load passes the tearing force F_R for only ~0.04 s. DOP853 at rtol 1e-9 takes steps of
+/// seconds there, so both sign changes of the "tear" event fall inside one step and cancel; the
+/// extension-maximum guard must catch it, re-fly the segment with shorter steps and give the
+/// converged result (DOPRI5 at rtol 1e-12) whatever the method.
+#[test]
+fn brief_tearing_excursion_is_not_stepped_over_by_long_steps() {
+    use sarasim::mission;
+    use sarasim::phase::PhaseName;
+    const SARA: &str = include_str!("../../../scenarios/sara.toml");
+    let run = |method: &str, tol: f64| {
+        let sets: Vec<sarasim::scenario::Override> = [
+            format!("integrator.method=\"{method}\""),
+            format!("integrator.rtol={tol:e}"),
+            format!("integrator.atol={tol:e}"),
+        ]
+        .iter()
+        .map(|s| s.parse().expect("override"))
+        .collect();
+        let spec = sarasim::scenario::load_str(SARA, "sara.toml", &sets)
+            .expect("sara.toml loads")
+            .spec;
+        let r = mission::run_phase(&spec, PhaseName::Restrainer, None).expect("restrainer runs");
+        (
+            r.summary.get("omega_p_end_rad_s").expect("omega_p_end"),
+            r.summary.get("torn_length_m").expect("torn length"),
+        )
+    };
+    let (w_ref, torn_ref) = run("dopri5", 1e-12);
+    for method in ["dopri5", "dop853"] {
+        let (w, torn) = run(method, 1e-9);
+        // without the guard DOP853 gave 0.02015 rad/s (4 % off) and 5e-5 m less tearing
+        assert!(
+            ((w - w_ref) / w_ref).abs() < 1e-6,
+            "{method}: omega_p_end {w} vs {w_ref}"
+        );
+        assert!(
+            (torn - torn_ref).abs() < 1e-8,
+            "{method}: torn {torn} vs {torn_ref}"
+        );
+    }
+}

@@ -73,6 +73,9 @@ pub const DEFAULT_MAX_DURATION_S: f64 = 60.0;
 pub const DEFAULT_OUTPUT_INTERVAL_S: f64 = 0.02;
 /// Most regime changes before the phase fails.
 const MAX_SEGMENTS: usize = 100_000;
+/// Below this cord rate (m/s) a segment is taken to start at a maximum of the extension (the
+/// rates here are ~1e-2 m/s; the state is accurate to ~1e-9).
+const PEAK_RATE_FLOOR_M_S: f64 = 1e-9;
 
 /// Which restrainer model runs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -622,6 +625,17 @@ pub fn simulate(
     let release = move |_t: f64, y: &[f64; N]| y[idx::TORN] - l_r;
     let stall = |_t: f64, y: &[f64; N]| Model::relative_velocity(y);
     let omega = |_t: f64, y: &[f64; N]| y[body::WP];
+    // In slack and elastic flight: the extension's local maxima (its rate falling through
+    // zero). A brief re-tautening (or a brief excursion past the tearing load) can put both
+    // sign changes of "taut" (or "tear") inside one step, where they cancel; the maximum
+    // between them cannot hide that way. At a maximum past the threshold the segment is flown
+    // again from its start with steps of at most 1/16 of its length (then 1/16 of that, ...)
+    // until the event is seen.
+    let peak = |_t: f64, y: &[f64; N]| model.cord_rate(y);
+    // (t, y, history rows, omega_min) at the start of the current slack or elastic segment,
+    // and the step cap of a retry
+    let mut segment_start: Option<(f64, [f64; N], usize, f64)> = None;
+    let mut h_cap: Option<f64> = None;
 
     if model.kind == RestrainerModel::Paper && regime != Regime::Tearing {
         end_reason = "stall";
@@ -653,10 +667,26 @@ pub fn simulate(
                 }
                 (RestrainerModel::Tether, Regime::Slack) => {
                     events.push(stop("taut", &extension, Direction::Rising));
+                    // a segment that starts at a maximum (after "unload" or a peak) would
+                    // find it again at once: no guard there
+                    if model.cord_rate(&y).abs() > PEAK_RATE_FLOOR_M_S {
+                        events.push(stop("extension_peak", &peak, Direction::Falling));
+                    }
+                    if segment_start.is_none() {
+                        segment_start = Some((t, y, history.len(), omega_min));
+                    }
                 }
                 (RestrainerModel::Tether, Regime::Elastic) => {
                     events.push(stop("slack", &extension, Direction::Falling));
                     events.push(stop("tear", &tear, Direction::Rising));
+                    // a segment that starts at a maximum (after "unload" or a peak) would
+                    // find it again at once: no guard there
+                    if model.cord_rate(&y).abs() > PEAK_RATE_FLOOR_M_S {
+                        events.push(stop("extension_peak", &peak, Direction::Falling));
+                    }
+                    if segment_start.is_none() {
+                        segment_start = Some((t, y, history.len(), omega_min));
+                    }
                 }
                 (RestrainerModel::Tether, Regime::Tearing) => {
                     events.push(stop("unload", &unload, Direction::Falling));
@@ -707,13 +737,17 @@ pub fn simulate(
                 ]);
             };
             let torn_before = y[idx::TORN];
+            let mut seg_options = *options;
+            if let Some(h) = h_cap {
+                seg_options.h_max = seg_options.h_max.min(h);
+            }
             let sol = ode::integrate(
                 rhs,
                 t,
                 y,
                 t_limit,
                 &events,
-                options,
+                &seg_options,
                 Output::Interval(params.output_interval_s),
                 observer,
             )
@@ -731,6 +765,42 @@ pub fn simulate(
                 }
                 Termination::Event { name, .. } => name,
             };
+            if name == "extension_peak" {
+                let (t_s, y_s, rows, om) =
+                    segment_start.unwrap_or((t, y, history.len(), omega_min));
+                // past the threshold by more than round-off, and not the segment's start (a
+                // segment that begins at an unload point begins at a maximum)
+                let missed = t - t_s > 10.0 * options.event_tolerance_s
+                    && match regime {
+                        Regime::Slack => model.extension(&y) > 1e-12,
+                        _ => k * model.extension(&y) - f_r > 1e-12 * f_r,
+                    };
+                if missed {
+                    // "taut" or "tear" was stepped over: fly the segment again, shorter steps
+                    let cap = h_cap.map_or((t - t_s) / 16.0, |h| h / 16.0);
+                    if cap.is_nan() || cap <= options.h_min {
+                        return Err(SimError::Model {
+                            phase,
+                            time_s: t,
+                            message:
+                                "the cord's re-tautening cannot be resolved (step cap below h_min)"
+                                    .to_owned(),
+                            state: format!("{y:?}"),
+                        });
+                    }
+                    (t, y) = (t_s, y_s);
+                    history.truncate(rows);
+                    omega_min = om;
+                    h_cap = Some(cap);
+                } else {
+                    // a maximum below the threshold: go on, a new segment from here
+                    segment_start = None;
+                    h_cap = None;
+                }
+                continue;
+            }
+            segment_start = None;
+            h_cap = None;
             regime = match name {
                 "release" => {
                     end_reason = "release";
