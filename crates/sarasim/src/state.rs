@@ -72,6 +72,10 @@ impl FlightState {
 
 /// Wraps an angle to (−π, π].
 pub fn wrap_angle(a: f64) -> f64 {
+    // already in range (the common case): no remainder
+    if a > -std::f64::consts::PI && a <= std::f64::consts::PI {
+        return a;
+    }
     let two_pi = std::f64::consts::TAU;
     let mut w = a.rem_euclid(two_pi);
     if w > std::f64::consts::PI {

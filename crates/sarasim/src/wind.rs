@@ -10,9 +10,10 @@ pub enum Wind {
     Constant {
         /// Speed, m/s.
         speed_m_s: f64,
-        /// Direction the wind blows **towards**, measured from the downrange axis towards the
-        /// crossrange axis, rad.
-        direction_rad: f64,
+        /// Unit vector (downrange, crossrange) of the direction the wind blows **towards**,
+        /// (cos ψ, sin ψ) with ψ measured from the downrange axis towards the crossrange axis
+        /// ([`towards`] makes it from ψ).
+        towards: [f64; 2],
     },
     /// u(z) = u_ref (z / z_ref)^α above the ground (0 at and below it).
     PowerLaw {
@@ -22,9 +23,16 @@ pub enum Wind {
         reference_height_m: f64,
         /// Hellmann exponent α (1/7 neutral, 0.1 open sea).
         exponent: f64,
-        /// Direction the wind blows towards, from downrange towards crossrange, rad.
-        direction_rad: f64,
+        /// Unit vector of the direction the wind blows towards (see `Constant`).
+        towards: [f64; 2],
     },
+}
+
+/// The unit vector (cos ψ, sin ψ) of a direction ψ (rad) measured from downrange towards
+/// crossrange: the `towards` field of [`Wind`], computed once instead of at every evaluation.
+pub fn towards(direction_rad: f64) -> [f64; 2] {
+    let (s, c) = direction_rad.sin_cos();
+    [c, s]
 }
 
 impl Wind {
@@ -32,31 +40,24 @@ impl Wind {
     pub fn velocity_m_s(&self, height_m: f64) -> [f64; 2] {
         let (speed, dir) = match *self {
             Wind::None => return [0.0, 0.0],
-            Wind::Constant {
-                speed_m_s,
-                direction_rad,
-            } => (speed_m_s, direction_rad),
+            Wind::Constant { speed_m_s, towards } => (speed_m_s, towards),
             Wind::PowerLaw {
                 reference_speed_m_s,
                 reference_height_m,
                 exponent,
-                direction_rad,
+                towards,
             } => {
                 if height_m <= 0.0 {
-                    (0.0, direction_rad)
+                    (0.0, towards)
                 } else {
                     (
                         reference_speed_m_s * (height_m / reference_height_m).powf(exponent),
-                        direction_rad,
+                        towards,
                     )
                 }
             }
         };
-        if speed == 0.0 {
-            return [0.0, 0.0];
-        }
-        let (s, c) = dir.sin_cos();
-        [speed * c, speed * s]
+        [speed * dir[0], speed * dir[1]]
     }
 }
 
@@ -75,7 +76,7 @@ mod tests {
     fn constant_wind_resolves_into_downrange_and_crossrange() {
         let w = Wind::Constant {
             speed_m_s: 5.0,
-            direction_rad: FRAC_PI_2,
+            towards: towards(FRAC_PI_2),
         };
         for h in [0.0, 10.0, 6000.0] {
             let v = w.velocity_m_s(h);
@@ -83,7 +84,7 @@ mod tests {
         }
         let w = Wind::Constant {
             speed_m_s: 2.0,
-            direction_rad: std::f64::consts::PI,
+            towards: towards(std::f64::consts::PI),
         };
         assert!((w.velocity_m_s(100.0)[0] + 2.0).abs() < 1e-12);
     }
@@ -94,7 +95,7 @@ mod tests {
             reference_speed_m_s: 6.0,
             reference_height_m: 10.0,
             exponent: 1.0 / 7.0,
-            direction_rad: 0.0,
+            towards: towards(0.0),
         };
         assert!((w.velocity_m_s(10.0)[0] - 6.0).abs() < 1e-12);
         // u(z) = u_ref (z/z_ref)^α: 1280 m = 2^7 · 10 m gives twice the reference speed.

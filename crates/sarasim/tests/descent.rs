@@ -429,7 +429,7 @@ fn constant_wind_drift_equals_wind_times_time_after_the_transient() {
         EarthShape::Flat,
         Wind::Constant {
             speed_m_s: speed,
-            direction_rad: dir,
+            towards: sarasim::wind::towards(dir),
         },
     );
     let mut pr = params(
@@ -696,7 +696,7 @@ fn quasi_steady_descent_matches_the_full_model() {
             reference_speed_m_s: 5.0,
             reference_height_m: 10.0,
             exponent: 1.0 / 7.0,
-            direction_rad: 0.5,
+            towards: sarasim::wind::towards(0.5),
         },
     ];
     for wind in winds {

@@ -28,7 +28,7 @@
 //!
 //! Units: SI inside; the history's angle columns are in degrees, as their names say.
 
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::aero::{Aerodynamics, MachOutOfRange, PitchDamping, StaticModel};
 use crate::error::SimError;
@@ -440,8 +440,9 @@ impl<'a> Recorder<'a> {
         if let Some(last) = self.last {
             st.heat_load_j_m2 += 0.5 * (t - last.t) * (last.heat_flux + heat_flux);
             // nose-forward zero crossings of α: the first one, and the first swing after it
-            let crossed = last.alpha.cos() > 0.0
-                && d.alpha_rad.cos() > 0.0
+            // (|α| < π/2 ⇔ cos α > 0 for α in (−π, π], without the cosines)
+            let crossed = last.alpha.abs() < FRAC_PI_2
+                && d.alpha_rad.abs() < FRAC_PI_2
                 && (last.alpha <= 0.0) != (d.alpha_rad <= 0.0);
             if crossed && st.time_first_aoa_zero_s.is_nan() {
                 let f = last.alpha / (last.alpha - d.alpha_rad);
@@ -483,7 +484,8 @@ impl<'a> Recorder<'a> {
         st.envelope_end_rad = envelope;
         st.aoa_end_rad = d.alpha_rad;
         st.mach_end = d.mach;
-        st.velocity_end_m_s = y[idx::U].hypot(y[idx::W]);
+        // a plain root: flight speeds are far from overflow
+        st.velocity_end_m_s = (y[idx::U] * y[idx::U] + y[idx::W] * y[idx::W]).sqrt();
 
         let r = &mut self.row;
         r[0] = t;

@@ -524,7 +524,7 @@ impl WindTable {
                 }
                 Wind::Constant {
                     speed_m_s: speed,
-                    direction_rad: direction_deg.to_radians(),
+                    towards: crate::wind::towards(direction_deg.to_radians()),
                 }
             }
             WindKind::PowerLaw => {
@@ -545,7 +545,7 @@ impl WindTable {
                     reference_speed_m_s: speed,
                     reference_height_m: height,
                     exponent,
-                    direction_rad: direction_deg.to_radians(),
+                    towards: crate::wind::towards(direction_deg.to_radians()),
                 }
             }
         }
