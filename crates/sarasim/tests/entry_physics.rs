@@ -654,3 +654,67 @@ fn leaving_an_error_policy_mach_table_ends_the_phase_with_an_error() {
         other => panic!("expected a Mach range error, got {other:?}"),
     }
 }
+
+/// Step-size convergence of the stabilization phase at the tolerance scenarios/sara.toml uses
+/// for it (rtol = atol = 1e-8, DOP853 under `method = "auto"`): from the same entry end state,
+/// every summary scalar is within 1e-5 relative, or 1e-5 in its own unit (deg, s, g, m/s) for
+/// values below 1 such as the phase of the oscillation at 6 km (aoa_end_deg ≈ −0.11° while the
+/// amplitude is 0.6°), of an rtol 1e-11 run. Measured worst: 2.2e-6° on aoa_end_deg;
+/// docs/validation.md, Stabilisation.
+#[test]
+fn stabilization_at_the_scenario_tolerance_is_converged() {
+    use sarasim::mission;
+    use sarasim::phase::PhaseName;
+    let text = include_str!("../../../scenarios/sara.toml");
+    let spec = |sets: &[&str]| {
+        let overrides: Vec<sarasim::scenario::Override> =
+            sets.iter().map(|s| s.parse().expect("override")).collect();
+        sarasim::scenario::load_str(text, "sara.toml", &overrides)
+            .expect("sara.toml loads")
+            .spec
+    };
+    let nominal = spec(&[]);
+    let stab = nominal.stabilization.as_ref().expect("stabilization");
+    assert_eq!(
+        (stab.rtol, stab.atol),
+        (Some(1e-8), Some(1e-8)),
+        "the scenario's choice"
+    );
+    let entry = mission::run_phase(&nominal, PhaseName::Entry, None).expect("entry");
+    let run = |s: &MissionSpec| {
+        mission::run_phase(s, PhaseName::Stabilization, Some(&entry.end)).expect("stabilization")
+    };
+    let coarse = run(&nominal);
+    let fine = run(&spec(&[
+        "stabilization.rtol=1e-11",
+        "stabilization.atol=1e-11",
+    ]));
+    let (n_coarse, n_fine) = (
+        coarse.summary.get("rhs_evaluations").expect("count"),
+        fine.summary.get("rhs_evaluations").expect("count"),
+    );
+    assert!(
+        n_fine > 1.5 * n_coarse,
+        "{n_fine} vs {n_coarse}: the runs differ in steps"
+    );
+    let mut checked = 0;
+    for e in coarse.summary.entries() {
+        if e.key == "rhs_evaluations" {
+            continue;
+        }
+        let reference = fine.summary.get(&e.key).expect("same keys");
+        if reference.is_nan() {
+            assert!(e.value.is_nan(), "{}", e.key);
+            continue;
+        }
+        let err = (e.value - reference).abs();
+        assert!(
+            err <= 1e-5 * reference.abs().max(1.0),
+            "{}: {} vs {reference}",
+            e.key,
+            e.value
+        );
+        checked += 1;
+    }
+    assert!(checked >= 10, "only {checked} scalars compared");
+}

@@ -123,6 +123,9 @@ pub(crate) struct FlightSettings {
     pub settling_threshold_rad: f64,
     /// Integration method instead of the mission's (`None`: the mission's).
     pub integrator_method: Option<crate::ode::Method>,
+    /// Tolerances instead of the mission's (`None`: the mission's).
+    pub rtol: Option<f64>,
+    pub atol: Option<f64>,
 }
 
 /// Scalar results of one run, SI (angles in rad, times from the phase start unless named
@@ -634,6 +637,12 @@ pub(crate) fn fly(
     let mut options = spec.integrator;
     if let Some(method) = settings.integrator_method {
         options.method = method;
+    }
+    if let Some(r) = settings.rtol {
+        options.rtol = r;
+    }
+    if let Some(a) = settings.atol {
+        options.atol = a;
     }
     let solution = ode::integrate(
         |_t, y, dy| model.derivatives(y, dy),

@@ -113,6 +113,8 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         },
         settling_threshold_rad: 10f64.to_radians(),
         integrator_method: None,
+        rtol: None,
+        atol: None,
     };
     let flight = atmospheric::fly(spec, &settings, &start_state)?;
     let st = &flight.stats;

@@ -79,6 +79,10 @@ pub struct StabilizationParams {
     /// (default `None`: the mission's). Scenarios set DOP853 here under
     /// `[integrator] method = "auto"`.
     pub integrator_method: Option<ode::Method>,
+    /// Relative tolerance for this phase instead of the mission's (default `None`).
+    pub rtol: Option<f64>,
+    /// Absolute tolerance for this phase instead of the mission's (default `None`).
+    pub atol: Option<f64>,
 }
 
 impl Default for StabilizationParams {
@@ -93,6 +97,8 @@ impl Default for StabilizationParams {
             max_duration_s: 3600.0,
             sutton_graves_k: SUTTON_GRAVES_EARTH,
             integrator_method: None,
+            rtol: None,
+            atol: None,
         }
     }
 }
@@ -167,6 +173,8 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         envelope,
         settling_threshold_rad: params.settling_threshold_rad,
         integrator_method: params.integrator_method,
+        rtol: params.rtol,
+        atol: params.atol,
     };
     let flight = atmospheric::fly(spec, &settings, &start_state)?;
     let st = &flight.stats;

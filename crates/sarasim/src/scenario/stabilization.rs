@@ -94,6 +94,12 @@ pub struct StabilizationConfig {
     /// Sutton-Graves constant, kg^0.5/m (default 1.7415e-4, Earth).
     #[serde(default = "default_sutton_graves_k")]
     pub sutton_graves_k: f64,
+    /// Relative tolerance for this phase (default: `[integrator]`'s).
+    #[serde(default)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance for this phase (default: `[integrator]`'s).
+    #[serde(default)]
+    pub atol: Option<f64>,
 }
 
 impl Default for StabilizationConfig {
@@ -107,6 +113,8 @@ impl Default for StabilizationConfig {
             output_interval_s: default_output_interval_s(),
             max_duration_s: default_max_duration_s(),
             sutton_graves_k: default_sutton_graves_k(),
+            rtol: None,
+            atol: None,
         }
     }
 }
@@ -137,6 +145,12 @@ impl StabilizationConfig {
         checks.positive(&format!("{path}.output_interval_s"), self.output_interval_s);
         checks.positive(&format!("{path}.max_duration_s"), self.max_duration_s);
         checks.positive(&format!("{path}.sutton_graves_k"), self.sutton_graves_k);
+        if let Some(r) = self.rtol {
+            checks.in_range(&format!("{path}.rtol"), r, 1e-14, 0.1);
+        }
+        if let Some(a) = self.atol {
+            checks.positive_at_most(&format!("{path}.atol"), a, 1.0);
+        }
         let e = &self.envelope;
         let ep = format!("{path}.envelope");
         if let Some(h) = e.scale_height_km {
@@ -173,6 +187,8 @@ impl StabilizationConfig {
             sutton_graves_k: self.sutton_graves_k,
             // set from `[integrator] method` by the scenario (it owns that table)
             integrator_method: None,
+            rtol: self.rtol,
+            atol: self.atol,
         }
     }
 }
