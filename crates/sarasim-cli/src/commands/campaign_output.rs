@@ -1,5 +1,6 @@
-//! What `montecarlo` and `merge` both write: `runs.csv`, `stats.json`, the plots, and the
-//! statistics table they print.
+//! What `montecarlo` and `merge` both write: `runs.csv`, `stats.json`, with the cargo feature
+//! `parquet` also `runs.parquet` ([`super::campaign_parquet`]), the plots, and the statistics
+//! table they print.
 //!
 //! Plots (SVG, `DIR/plots/`), each drawn only when its columns are in the table:
 //! - `hist_<column>.svg`: histograms of the main outputs (pitch rate after separation, G_m,
@@ -24,7 +25,12 @@ pub const RUNS_CSV: &str = "runs.csv";
 /// The statistics file.
 pub const STATS_JSON: &str = "stats.json";
 
-/// Writes `DIR/runs.csv`, `DIR/stats.json` and the plots; returns the paths written.
+/// How many data files [`write_campaign`] writes before the plots: `runs.csv`, `stats.json`
+/// and, with the feature `parquet`, `runs.parquet`.
+pub const DATA_FILES: usize = if cfg!(feature = "parquet") { 3 } else { 2 };
+
+/// Writes `DIR/runs.csv`, `DIR/stats.json`, with the feature `parquet` `DIR/runs.parquet`, and
+/// the plots; returns the paths written (the [`DATA_FILES`] data files first).
 pub fn write_campaign(
     dir: &Path,
     table: &ResultTable,
@@ -38,6 +44,15 @@ pub fn write_campaign(
     let json = stats_json(stats)?;
     write_atomic(&stats_path, |w| w.write_all(json.as_bytes()))?;
     let mut written = vec![runs, stats_path];
+    #[cfg(feature = "parquet")]
+    {
+        use super::campaign_parquet::{RUNS_PARQUET, to_parquet};
+        let path = dir.join(RUNS_PARQUET);
+        let bytes = to_parquet(table)
+            .map_err(|e| CliError::Output(format!("cannot encode `{}`: {e}", path.display())))?;
+        write_atomic(&path, |w| w.write_all(&bytes))?;
+        written.push(path);
+    }
     written.extend(write_plots(dir, table)?);
     Ok(written)
 }

@@ -14,14 +14,21 @@ use std::path::PathBuf;
 use clap::Args;
 use sarasim::campaign::{CampaignInfo, ResultTable, campaign_stats};
 
-use crate::commands::campaign_output::{RUNS_CSV, STATS_JSON, stats_table, write_campaign};
+use crate::commands::campaign_output::{
+    DATA_FILES, RUNS_CSV, STATS_JSON, stats_table, write_campaign,
+};
 use crate::commands::print_stdout;
 use crate::error::CliError;
 
-pub(crate) const MERGE_LONG_ABOUT: &str = "\
+pub(crate) const MERGE_LONG_ABOUT: &str = concat!(
+    "\
 Join the output directories of the shards of one Monte Carlo campaign (sarasim montecarlo \
 --shard K/M --out DIR) into runs.csv, stats.json and plots of the whole campaign: the same \
 files, byte for byte, as one run over all indices.
+
+",
+    parquet_help!(),
+    "
 
 The shards must come from the same campaign (scenario SHA-256, --set overrides, phases, seed, \
 --runs, sarasim version) and hold every run exactly once; otherwise merge fails and says what \
@@ -29,7 +36,8 @@ differs or which runs are missing. The directories may be given in any order.
 
 Examples:
   sarasim merge mc/shard1 mc/shard2 mc/shard3 --out mc/all
-  sarasim merge mc/shard_* --out mc/all";
+  sarasim merge mc/shard_* --out mc/all"
+);
 
 /// Arguments of `sarasim merge`.
 #[derive(Debug, Args)]
@@ -98,7 +106,7 @@ pub fn merge(args: &MergeArgs) -> Result<(), CliError> {
         table.rows.len(),
         written
             .iter()
-            .take(2)
+            .take(DATA_FILES)
             .map(|p| p.display().to_string())
             .collect::<Vec<_>>()
             .join(", ")

@@ -1,7 +1,29 @@
 //! The subcommands, and what they share: choosing the phases to run and printing to standard
 //! output without panicking when the reader goes away (`sarasim run ... | head`).
 
+/// The `--help` sentence on `DIR/runs.parquet`, which depends on the cargo feature `parquet`
+/// (a macro, so that `concat!` can splice it into the help texts).
+#[cfg(feature = "parquet")]
+macro_rules! parquet_help {
+    () => {
+        "This build has the cargo feature `parquet`: DIR/runs.parquet holds the same table as \
+         typed Parquet (index INT64, every input and output DOUBLE with NULL for an empty CSV \
+         cell, status and error UTF-8 strings)."
+    };
+}
+/// The `--help` sentence on `DIR/runs.parquet`, which depends on the cargo feature `parquet`.
+#[cfg(not(feature = "parquet"))]
+macro_rules! parquet_help {
+    () => {
+        "DIR/runs.parquet (the same table as typed Parquet) is written as well by a sarasim \
+         built with the cargo feature `parquet` (cargo install --path crates/sarasim-cli \
+         --features parquet; docs/cluster.md); this build has not."
+    };
+}
+
 pub mod campaign_output;
+#[cfg(feature = "parquet")]
+pub mod campaign_parquet;
 pub mod figures;
 pub mod merge;
 pub mod montecarlo;

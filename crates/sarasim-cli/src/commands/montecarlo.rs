@@ -29,7 +29,7 @@ use sarasim::campaign::{
 use sarasim::phase::PhaseName;
 use sarasim::scenario::Override;
 
-use crate::commands::campaign_output::{stats_table, write_campaign};
+use crate::commands::campaign_output::{DATA_FILES, stats_table, write_campaign};
 use crate::commands::print_stdout;
 use crate::error::CliError;
 use crate::input::{ScenarioSource, sha256_hex};
@@ -46,7 +46,8 @@ const FLUSH_INTERVAL: Duration = Duration::from_secs(1);
 /// Most runs one campaign may have.
 pub const MAX_RUNS: u64 = 100_000_000;
 
-pub(crate) const MONTECARLO_LONG_ABOUT: &str = "\
+pub(crate) const MONTECARLO_LONG_ABOUT: &str = concat!(
+    "\
 Run a Monte Carlo campaign: N flights of the scenario, each with the values of its \
 [[dispersions]] drawn afresh (docs/scenario.md), in parallel.
 
@@ -61,6 +62,10 @@ for each [requirements] limit the probability of meeting it with a 95 % Wilson i
 the ok runs) and plots in DIR/plots/. The statistics table is printed in any case. A progress \
 bar is shown on a terminal.
 
+",
+    parquet_help!(),
+    "
+
 An interrupted campaign resumes: run the same command again and only the runs not yet written \
 (DIR/runs.partial.jsonl) are run.
 
@@ -73,7 +78,8 @@ Examples:
   sarasim montecarlo scenarios/sara-mc.toml --runs 10000 --out mc
   sarasim montecarlo scenarios/sara-mc.toml --runs 1000 --phase separation --phase restrainer --phase coast
   sarasim montecarlo scenarios/sara-mc.toml --runs 10000 --shard 2/3 --out mc/shard2
-  sarasim montecarlo scenarios/sara-mc.toml --runs 500 --seed 7 --set platform.mass_kg=220 --out mc7";
+  sarasim montecarlo scenarios/sara-mc.toml --runs 500 --seed 7 --set platform.mass_kg=220 --out mc7"
+);
 
 /// `--shard`: a fixed K/M, or `slurm` for the job array's task.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -433,11 +439,11 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
             "wrote {}",
             written
                 .iter()
-                .take(2)
+                .take(DATA_FILES)
                 .map(|p| p.display().to_string())
                 .collect::<Vec<_>>()
                 .join(", ")
-                + &match written.len().saturating_sub(2) {
+                + &match written.len().saturating_sub(DATA_FILES) {
                     0 => String::new(),
                     n => format!(" and {n} plots in {}", dir.join("plots").display()),
                 }
