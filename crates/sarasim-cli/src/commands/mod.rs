@@ -17,7 +17,7 @@ macro_rules! parquet_help {
     () => {
         "DIR/runs.parquet (the same table as typed Parquet) is written as well by a sarasim \
          built with the cargo feature `parquet` (cargo install --path crates/sarasim-cli \
-         --features parquet; docs/cluster.md); this build has not."
+         --features parquet; docs/cluster.md). This build does not write it."
     };
 }
 
