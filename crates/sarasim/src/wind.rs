@@ -1,4 +1,6 @@
-//! Wind models: none, constant, or a power-law (Hellmann) profile u(z) = u_ref (z/z_ref)^α.
+//! Wind models: none, constant, or a power-law (Hellmann) profile u(z) = u_ref (z/z_ref)^α,
+//! optionally held constant above a top height z_top (the top of the atmospheric boundary
+//! layer, where the power law stops describing the wind: u(z) = u(z_top) for z > z_top).
 
 /// Horizontal wind.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -23,6 +25,11 @@ pub enum Wind {
         reference_height_m: f64,
         /// Hellmann exponent α (1/7 neutral, 0.1 open sea).
         exponent: f64,
+        /// Height above the ground above which the speed stays u(z_top), m (`f64::INFINITY`:
+        /// the power law at every height).
+        top_height_m: f64,
+        /// u(z_top), m/s, computed once by [`Wind::power_law`] (0 without a top).
+        top_speed_m_s: f64,
         /// Unit vector of the direction the wind blows towards (see `Constant`).
         towards: [f64; 2],
     },
@@ -36,6 +43,30 @@ pub fn towards(direction_rad: f64) -> [f64; 2] {
 }
 
 impl Wind {
+    /// The power-law profile u(z) = u_ref (z/z_ref)^α blowing towards `direction_rad`, held at
+    /// u(z_top) above `top_height_m` (`f64::INFINITY` for no top).
+    pub fn power_law(
+        reference_speed_m_s: f64,
+        reference_height_m: f64,
+        exponent: f64,
+        direction_rad: f64,
+        top_height_m: f64,
+    ) -> Self {
+        let top_speed_m_s = if top_height_m.is_finite() {
+            reference_speed_m_s * (top_height_m / reference_height_m).powf(exponent)
+        } else {
+            0.0
+        };
+        Wind::PowerLaw {
+            reference_speed_m_s,
+            reference_height_m,
+            exponent,
+            towards: towards(direction_rad),
+            top_height_m,
+            top_speed_m_s,
+        }
+    }
+
     /// Wind velocity (downrange, crossrange) at `height_m` above the ground, m/s.
     pub fn velocity_m_s(&self, height_m: f64) -> [f64; 2] {
         let (speed, dir) = match *self {
@@ -46,9 +77,13 @@ impl Wind {
                 reference_height_m,
                 exponent,
                 towards,
+                top_height_m,
+                top_speed_m_s,
             } => {
                 if height_m <= 0.0 {
                     (0.0, towards)
+                } else if height_m >= top_height_m {
+                    (top_speed_m_s, towards)
                 } else {
                     (
                         reference_speed_m_s * (height_m / reference_height_m).powf(exponent),
@@ -91,18 +126,25 @@ mod tests {
 
     #[test]
     fn power_law_gives_reference_speed_at_reference_height_and_hellmann_scaling() {
-        let w = Wind::PowerLaw {
-            reference_speed_m_s: 6.0,
-            reference_height_m: 10.0,
-            exponent: 1.0 / 7.0,
-            towards: towards(0.0),
-        };
+        let w = Wind::power_law(6.0, 10.0, 1.0 / 7.0, 0.0, f64::INFINITY);
         assert!((w.velocity_m_s(10.0)[0] - 6.0).abs() < 1e-12);
         // u(z) = u_ref (z/z_ref)^α: 1280 m = 2^7 · 10 m gives twice the reference speed.
         assert!((w.velocity_m_s(1280.0)[0] - 12.0).abs() < 1e-12);
         for h in [0.0, -5.0] {
             let v = w.velocity_m_s(h);
             assert!(v[0].abs() < 1e-300 && v[1].abs() < 1e-300, "{v:?}");
+        }
+    }
+
+    #[test]
+    fn power_law_is_held_constant_above_its_top_height() {
+        let w = Wind::power_law(6.0, 10.0, 1.0 / 7.0, 0.0, 1280.0);
+        // below the top: the power law (2^7 · 10 m = 1280 m gives twice u_ref)
+        assert!((w.velocity_m_s(10.0)[0] - 6.0).abs() < 1e-12);
+        assert!((w.velocity_m_s(1280.0)[0] - 12.0).abs() < 1e-12);
+        // above: u(z_top) at every height, continuous at the top
+        for h in [1280.000_001, 5000.0, 1e5] {
+            assert!((w.velocity_m_s(h)[0] - 12.0).abs() < 1e-9, "at {h} m");
         }
     }
 }

@@ -692,12 +692,7 @@ fn quasi_steady_descent_matches_the_full_model() {
     // with shear, symmetric and with a lateral riser offset (a gliding, trimmed system).
     let winds = [
         Wind::None,
-        Wind::PowerLaw {
-            reference_speed_m_s: 5.0,
-            reference_height_m: 10.0,
-            exponent: 1.0 / 7.0,
-            towards: sarasim::wind::towards(0.5),
-        },
+        Wind::power_law(5.0, 10.0, 1.0 / 7.0, 0.5, f64::INFINITY),
     ];
     for wind in winds {
         for lateral in [0.0, 0.1] {

@@ -203,7 +203,8 @@ pub fn sutton_graves_heat_flux_w_m2(
     k * (density_kg_m3 / nose_radius_m).sqrt() * speed_m_s.powi(3)
 }
 
-/// Aerodynamic slopes at α = 0 and Mach `mach`, by central differences.
+/// Aerodynamic slopes at α = 0 and Mach `mach`: in closed form for the linear law
+/// (C_mα, C_Nα, C_Nα − C_A0(M), C_A0(M)), by central differences of ±1e-3 rad otherwise.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct Slopes {
     /// dC_m/dα (negative when statically stable), 1/rad.
@@ -217,6 +218,18 @@ pub(crate) struct Slopes {
 }
 
 pub(crate) fn slopes(aero: &Aerodynamics, mach: f64) -> Slopes {
+    if let StaticModel::Linear(l) = &aero.model {
+        // the derivatives of C_A0 cos α, C_N α sin α, −C_mα sin α at 0 (the central
+        // differences would give them times sin(δ)/δ = 1 − 1.7e-7, with six trigonometric calls
+        // per output sample)
+        let c_a0 = l.axial_zero_alpha(mach);
+        return Slopes {
+            moment: -l.moment_slope_per_rad(),
+            normal: l.normal_slope_per_rad,
+            lift: l.normal_slope_per_rad - c_a0,
+            drag: c_a0,
+        };
+    }
     let d = SLOPE_DELTA_RAD;
     let p = aero.coefficients(d, mach);
     let m = aero.coefficients(-d, mach);

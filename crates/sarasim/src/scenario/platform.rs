@@ -311,6 +311,10 @@ pub struct WindTable {
     /// Power law: Hellmann exponent α.
     #[serde(default)]
     pub exponent: Option<f64>,
+    /// Power law: height above the ground above which the speed is held at its value there,
+    /// m (default: none, the power law at every height).
+    #[serde(default)]
+    pub top_height_m: Option<f64>,
     /// Direction the wind blows towards, from the downrange axis towards crossrange, deg
     /// (default 0: a tail wind along the trajectory).
     #[serde(default)]
@@ -541,12 +545,26 @@ impl WindTable {
                 if self.exponent.is_some() {
                     checks.in_range(&p("exponent"), exponent, 0.0, 1.0);
                 }
-                Wind::PowerLaw {
-                    reference_speed_m_s: speed,
-                    reference_height_m: height,
-                    exponent,
-                    towards: crate::wind::towards(direction_deg.to_radians()),
+                let top_height_m = self.top_height_m.unwrap_or(f64::INFINITY);
+                if self.top_height_m.is_some()
+                    && checks.positive_at_most(&p("top_height_m"), top_height_m, 1e6)
+                    && self.reference_height_m.is_some()
+                    && top_height_m < height
+                {
+                    checks.push(
+                        p("top_height_m"),
+                        format!(
+                            "must not be below reference_height_m = {height} (got {top_height_m})"
+                        ),
+                    );
                 }
+                Wind::power_law(
+                    speed,
+                    height,
+                    exponent,
+                    direction_deg.to_radians(),
+                    top_height_m,
+                )
             }
         }
     }
