@@ -60,8 +60,11 @@ impl History {
     pub fn push(&mut self, row: &[f64]) {
         let n = self.columns.len();
         debug_assert_eq!(row.len(), n, "history row length");
-        for i in 0..n {
-            self.data.push(row.get(i).copied().unwrap_or(f64::NAN));
+        if row.len() >= n {
+            self.data.extend_from_slice(&row[..n]);
+        } else {
+            self.data.extend_from_slice(row);
+            self.data.resize(self.data.len() + n - row.len(), f64::NAN);
         }
     }
 

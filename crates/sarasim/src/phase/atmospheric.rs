@@ -37,7 +37,7 @@ use crate::history::History;
 use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::PhaseName;
-use crate::phase::planar::{self, Loads, N, PlanarModel, idx};
+use crate::phase::planar::{self, AirLoads, Loads, N, PlanarModel, idx};
 use crate::state::{FlightState, wrap_angle};
 
 /// Sutton-Graves constant for Earth air, kg^½/m (q̇ in W/m² with ρ in kg/m³, r_n in m, V in m/s).
@@ -375,9 +375,10 @@ impl<'a> Recorder<'a> {
         let model = &self.model;
         let p = model.platform;
         let aero = model.aero;
-        let d = model.diagnostics(y);
+        let sc = y[idx::THETA].sin_cos();
+        let d = model.diagnostics_sc(y, sc);
         let mut dy = [0.0; N];
-        model.derivatives_from(y, &d, Loads::default(), &mut dy);
+        model.derivatives_from_loads(y, sc, &AirLoads::from(&d), Loads::default(), &mut dy);
         let alpha_rate = model.angle_of_attack_rate_rad_s(y, &dy);
         let aero_on = y[idx::H] <= aero.activation_altitude_m;
         if aero_on && self.mach_error.is_none() {
@@ -508,7 +509,13 @@ impl<'a> Recorder<'a> {
         r[1] = y[idx::H];
         r[2] = y[idx::X];
         r[3] = st.velocity_end_m_s;
-        r[4] = y[idx::W].atan2(y[idx::U]).to_degrees();
+        // the inertial path angle: the air-relative one when there is no wind there
+        let gamma = if self.model.wind_m_s(y[idx::H])[0] == 0.0 {
+            d.flight_path_rad
+        } else {
+            y[idx::W].atan2(y[idx::U])
+        };
+        r[4] = gamma.to_degrees();
         r[5] = wrap_angle(y[idx::THETA]).to_degrees();
         r[6] = d.alpha_rad.to_degrees();
         r[7] = amplitude.to_degrees();

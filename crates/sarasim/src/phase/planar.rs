@@ -36,7 +36,7 @@
 //!
 //! Extra loads (a parachute riser) are added through [`Loads`].
 
-use crate::aero::{Aerodynamics, PitchDamping, StaticModel};
+use crate::aero::{AeroCoefficients, Aerodynamics, PitchDamping, StaticModel};
 use crate::atmosphere::Atmosphere;
 use crate::environment::Environment;
 use crate::gravity::{EarthShape, G0_M_S2};
@@ -288,6 +288,13 @@ impl<'a> PlanarModel<'a> {
 
     /// Air data, angles and aerodynamic loads at state `y`.
     pub fn diagnostics(&self, y: &[f64; N]) -> Diagnostics {
+        self.diagnostics_sc(y, y[idx::THETA].sin_cos())
+    }
+
+    /// [`Self::diagnostics`] with (sin θ, cos θ) = `pitch_sin_cos` given: for the linear law
+    /// sin α and cos α then come from them and the air-relative velocity direction (as in
+    /// [`Self::air_loads`]) instead of a second sin_cos. Equal to rounding.
+    pub fn diagnostics_sc(&self, y: &[f64; N], pitch_sin_cos: (f64, f64)) -> Diagnostics {
         let h = y[idx::H];
         let wind = self
             .environment
@@ -313,7 +320,20 @@ impl<'a> PlanarModel<'a> {
         if h > self.aero.activation_altitude_m || v <= 0.0 {
             return d;
         }
-        let c = self.aero.coefficients(alpha, d.mach);
+        let c = match &self.aero.model {
+            StaticModel::Linear(linear) => {
+                let (st, ct) = pitch_sin_cos;
+                let (sg, cg) = (wa / v, ua / v);
+                let sa = st * cg - ct * sg;
+                let ca = ct * cg + st * sg;
+                AeroCoefficients {
+                    axial: linear.axial_zero_alpha(d.mach) * ca,
+                    normal: linear.normal_slope_per_rad * sa,
+                    moment: -linear.moment_slope_per_rad() * sa,
+                }
+            }
+            _ => self.aero.coefficients(alpha, d.mach),
+        };
         let s = self.platform.reference_area_m2;
         let l = self.platform.reference_length_m;
         let damping = self.aero.damping.value(alpha, d.mach) * y[idx::OMEGA] * l / v;
