@@ -3,38 +3,15 @@
 //! what it wrote, shards of different campaigns are refused. Short campaigns of the
 //! separation phase keep the debug build quick.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::{SARA_MC, ok, sarasim, scratch};
+
+use std::path::Path;
+use std::process::Output;
 
 use sarasim::campaign::results::row_to_line;
 use sarasim::campaign::{Campaign, CampaignSpec};
 use sarasim::phase::PhaseName;
-
-const SARA_MC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/sara-mc.toml");
-
-fn sarasim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sarasim"))
-        .args(args)
-        .output()
-        .expect("run sarasim")
-}
-
-fn ok(o: &Output) {
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "stdout:\n{}\nstderr:\n{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("sarasim-mc-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
@@ -66,7 +43,7 @@ fn mc_seed(out: &Path, seed: &str, extra: &[&str]) -> Output {
 
 #[test]
 fn three_shards_merged_are_byte_identical_to_one_run() {
-    let dir = scratch("shards");
+    let dir = scratch("mc-shards");
     let whole = dir.join("whole");
     let o = mc(&whole, &[]);
     ok(&o);
@@ -105,7 +82,7 @@ fn three_shards_merged_are_byte_identical_to_one_run() {
 
 #[test]
 fn merge_refuses_missing_shards_and_other_campaigns() {
-    let dir = scratch("refuse");
+    let dir = scratch("mc-refuse");
     let (a, b, c) = (dir.join("a"), dir.join("b"), dir.join("c"));
     ok(&mc(&a, &["--shard", "1/2"]));
     ok(&mc_seed(&b, "12", &["--shard", "2/2"]));
@@ -155,7 +132,7 @@ fn header(whole: &Path) -> String {
 
 #[test]
 fn an_interrupted_campaign_resumes_without_rerunning_written_rows() {
-    let dir = scratch("resume");
+    let dir = scratch("mc-resume");
     let whole = dir.join("whole");
     ok(&mc(&whole, &[]));
     let header = header(&whole);
@@ -202,7 +179,7 @@ fn an_interrupted_campaign_resumes_without_rerunning_written_rows() {
 
 #[test]
 fn a_partial_file_of_another_campaign_is_refused() {
-    let dir = scratch("foreign");
+    let dir = scratch("mc-foreign");
     let whole = dir.join("whole");
     ok(&mc(&whole, &[]));
     let header = header(&whole);
@@ -246,7 +223,7 @@ fn montecarlo_help_has_examples_and_bad_arguments_exit_2() {
 /// its SHA-256 is part of the campaign's identity.
 #[test]
 fn aero_table_files_are_read_and_recorded_in_the_campaign() {
-    let dir = scratch("aero-table");
+    let dir = scratch("mc-aero-table");
     let scenario = dir.join("sara-mc.toml");
     std::fs::write(&scenario, read(Path::new(SARA_MC))).unwrap();
     let mut csv = String::from("alpha_deg,mach,c_a,c_n,c_m\n");

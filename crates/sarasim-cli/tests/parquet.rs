@@ -3,38 +3,15 @@
 //! bytes as one run over all indices. Compiled only with `--features parquet`.
 #![cfg(feature = "parquet")]
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::{SARA_MC, ok, sarasim, scratch};
+
+use std::path::Path;
+use std::process::Output;
 
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::record::Field;
 use sarasim::campaign::ResultTable;
-
-const SARA_MC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/sara-mc.toml");
-
-fn sarasim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sarasim"))
-        .args(args)
-        .output()
-        .expect("run sarasim")
-}
-
-fn ok(o: &Output) {
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "stdout:\n{}\nstderr:\n{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("sarasim-pq-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn read_bytes(p: &Path) -> Vec<u8> {
     std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
@@ -61,7 +38,7 @@ fn mc(out: &Path, extra: &[&str]) -> Output {
 
 #[test]
 fn runs_parquet_is_the_csv_table_and_merged_shards_give_the_same_bytes() {
-    let dir = scratch("shards");
+    let dir = scratch("pq-shards");
     let whole = dir.join("whole");
     let o = mc(&whole, &[]);
     ok(&o);

@@ -143,7 +143,7 @@ mod tests {
         assert!((w.velocity_m_s(10.0)[0] - 6.0).abs() < 1e-12);
         assert!((w.velocity_m_s(1280.0)[0] - 12.0).abs() < 1e-12);
         // above: u(z_top) at every height, continuous at the top
-        for h in [1280.000_001, 5000.0, 1e5] {
+        for h in [1_280.000_001, 5000.0, 1e5] {
             assert!((w.velocity_m_s(h)[0] - 12.0).abs() < 1e-9, "at {h} m");
         }
     }

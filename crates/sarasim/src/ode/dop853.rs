@@ -675,14 +675,7 @@ where
             observer,
             options.event_tolerance_s,
         )?;
-        let hits = tracker.finish(t0, &y0);
-        return Ok(Solution {
-            t: t0,
-            y: y0,
-            termination: Termination::EndTime,
-            events: hits,
-            stats,
-        });
+        return Ok(tracker.ended(t0, y0, stats));
     }
     let dir = if t_end < t0 { -1.0 } else { 1.0 };
 
@@ -805,30 +798,13 @@ where
                 });
             }
             if let Some(stop) = stop? {
-                let hits = tracker.finish(stop.t, &stop.y);
-                return Ok(Solution {
-                    t: stop.t,
-                    y: stop.y,
-                    termination: Termination::Event {
-                        index: stop.index,
-                        name: stop.name,
-                    },
-                    events: hits,
-                    stats,
-                });
+                return Ok(tracker.stopped(stop, stats));
             }
             t = t_new;
             y = y_new;
             k1 = k13;
             if last {
-                let hits = tracker.finish(t, &y);
-                return Ok(Solution {
-                    t,
-                    y,
-                    termination: Termination::EndTime,
-                    events: hits,
-                    stats,
-                });
+                return Ok(tracker.ended(t, y, stats));
             }
             h = h_new;
         } else {

@@ -23,7 +23,9 @@
 //! allocates nothing unless an event is recorded; more events use one heap block allocated at
 //! the start.
 
-use super::{Direction, Event, EventAction, EventHit, OdeError, Output};
+use super::{
+    Direction, Event, EventAction, EventHit, OdeError, Output, Solution, Stats, Termination,
+};
 
 /// Events whose state fits on the stack without any allocation.
 pub(crate) const STACK_EVENTS: usize = 16;
@@ -318,6 +320,34 @@ where
     pub(crate) fn finish(mut self, t: f64, y: &[f64; N]) -> Vec<EventHit<N>> {
         self.emitter.emit(t, y);
         self.hits
+    }
+
+    /// The solution of an integration that a `Stop` event ended (the last observer call is
+    /// at the root).
+    pub(crate) fn stopped(self, stop: Stop<N>, stats: Stats) -> Solution<N> {
+        let events = self.finish(stop.t, &stop.y);
+        Solution {
+            t: stop.t,
+            y: stop.y,
+            termination: Termination::Event {
+                index: stop.index,
+                name: stop.name,
+            },
+            events,
+            stats,
+        }
+    }
+
+    /// The solution of an integration that reached its end time at (t, y).
+    pub(crate) fn ended(self, t: f64, y: [f64; N], stats: Stats) -> Solution<N> {
+        let events = self.finish(t, &y);
+        Solution {
+            t,
+            y,
+            termination: Termination::EndTime,
+            events,
+            stats,
+        }
     }
 }
 

@@ -15,7 +15,7 @@
 //! solution.
 
 use super::driver::{Tracker, check_input};
-use super::{Event, OdeError, Output, Solution, Stats, Termination};
+use super::{Event, OdeError, Output, Solution, Stats};
 
 /// Default tolerance on event times for [`integrate_fixed`], s.
 pub const EVENT_TOLERANCE_S: f64 = 1e-12;
@@ -70,14 +70,7 @@ where
     let span = t_end - t0;
     if span == 0.0 {
         let tracker = Tracker::new(events, t0, &y0, t_end, output, observer, event_tolerance_s)?;
-        let hits = tracker.finish(t0, &y0);
-        return Ok(Solution {
-            t: t0,
-            y: y0,
-            termination: Termination::EndTime,
-            events: hits,
-            stats,
-        });
+        return Ok(tracker.ended(t0, y0, stats));
     }
     if n_steps == 0 {
         return Err(OdeError::InvalidInput("n_steps must be at least 1".into()));
@@ -136,29 +129,12 @@ where
             hermite(&y_old, &k1, &y_new, &f_new, (tq - t_old) / hh, hh)
         })?;
         if let Some(stop) = stop {
-            let hits = tracker.finish(stop.t, &stop.y);
-            return Ok(Solution {
-                t: stop.t,
-                y: stop.y,
-                termination: Termination::Event {
-                    index: stop.index,
-                    name: stop.name,
-                },
-                events: hits,
-                stats,
-            });
+            return Ok(tracker.stopped(stop, stats));
         }
         t = t_new;
         y = y_new;
     }
-    let hits = tracker.finish(t, &y);
-    Ok(Solution {
-        t,
-        y,
-        termination: Termination::EndTime,
-        events: hits,
-        stats,
-    })
+    Ok(tracker.ended(t, y, stats))
 }
 
 /// Cubic Hermite interpolation at θ ∈ [0, 1] through (y0, f0) and (y1, f1) on a step of
