@@ -142,3 +142,37 @@ fn validate_passes_and_lists_every_row_as_json() {
     assert_eq!(table.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&table.stdout).starts_with("| kind | claim |"));
 }
+
+#[test]
+fn a_failing_phase_keeps_the_outputs_of_the_phases_before_it() {
+    // 60 steps are enough for separation, restrainer and coast but not for the entry
+    let dir = scratch("fail");
+    let out = dir.display().to_string();
+    let o = sarasim(&[
+        "run",
+        SARA_PATH,
+        "--out",
+        &out,
+        "--set",
+        "integrator.max_steps=60",
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("entry phase") && stderr.contains("more than 60 steps"),
+        "{stderr}"
+    );
+    for phase in ["separation", "restrainer", "coast"] {
+        assert!(dir.join(format!("{phase}.csv")).is_file(), "{phase}.csv");
+    }
+    assert!(!dir.join("entry.csv").exists());
+    let doc: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("summary.json")).expect("summary.json"),
+    )
+    .expect("summary.json is JSON");
+    assert_eq!(doc["failure"]["phase"], "entry");
+    assert!(doc["coast"]["apogee_m"].as_f64().is_some_and(|a| a > 2e5));
+    // without --out nothing is written and the exit code is the same
+    let o = sarasim(&["run", SARA_PATH, "--set", "integrator.max_steps=60"]);
+    assert_eq!(o.status.code(), Some(1));
+}
