@@ -84,9 +84,9 @@ pub struct MissionSummary {
     pub time_below_1e5_g_s: Option<f64>,
     /// Largest G_m (eq 12) during the coast.
     pub max_g_m: Option<Extremum>,
-    /// Largest axial load factor, g.
+    /// Largest axial load factor magnitude, g.
     pub max_axial_g: Option<Extremum>,
-    /// Largest lateral load factor G_l (eq 21), g.
+    /// Largest lateral load factor magnitude |G_l| (eq 21), g.
     pub max_lateral_g: Option<Extremum>,
     /// State at drag-chute deployment.
     pub deployment: Option<Deployment>,
@@ -197,7 +197,9 @@ fn first_time(h: &History) -> Option<f64> {
     h.row(0).map(|r| r[j])
 }
 
-/// The largest finite value of any of `columns` in one phase's history, with its time.
+/// The largest finite magnitude |v| of any of `columns` in one phase's history, with its time.
+/// Magnitudes, because the load columns are signed (G_l with the sign of α, the axial load
+/// negative when the air pushes the platform base-first), as the phases' own `max_*_g`.
 pub(crate) fn column_max(phase: &PhaseResult, columns: &[&str]) -> Option<Extremum> {
     let h = &phase.history;
     let t = h.column_index("t_s")?;
@@ -207,7 +209,7 @@ pub(crate) fn column_max(phase: &PhaseResult, columns: &[&str]) -> Option<Extrem
             continue;
         };
         for row in h.rows() {
-            let v = row[j];
+            let v = row[j].abs();
             if v.is_finite() && best.is_none_or(|b| v > b.value) {
                 best = Some(Extremum {
                     value: v,
@@ -235,7 +237,7 @@ fn mission_max(result: &MissionResult, columns: &[&str]) -> Option<Extremum> {
         })
 }
 
-/// The first sample (phase, time, value) where any of `columns` exceeds `limit`.
+/// The first sample (phase, time, magnitude) where the magnitude of any of `columns` exceeds `limit`.
 pub(crate) fn first_exceedance(
     result: &MissionResult,
     columns: &[&str],
@@ -247,7 +249,8 @@ pub(crate) fn first_exceedance(
         .find_map(|p| first_exceedance_in(p, columns, limit))
 }
 
-/// The first sample of one phase where any of `columns` exceeds `limit`.
+/// The first sample of one phase where the magnitude of any of `columns` exceeds `limit`
+/// (magnitudes, as in [`column_max`]); the value reported is that magnitude.
 pub(crate) fn first_exceedance_in(
     phase: &PhaseResult,
     columns: &[&str],
@@ -257,11 +260,13 @@ pub(crate) fn first_exceedance_in(
     let t = h.column_index("t_s")?;
     let idx: Vec<usize> = columns.iter().filter_map(|c| h.column_index(c)).collect();
     h.rows().find_map(|row| {
-        idx.iter().find(|&&j| row[j] > limit).map(|&j| Extremum {
-            value: row[j],
-            phase: phase.phase,
-            time_s: row[t],
-        })
+        idx.iter()
+            .find(|&&j| row[j].abs() > limit)
+            .map(|&j| Extremum {
+                value: row[j].abs(),
+                phase: phase.phase,
+                time_s: row[t],
+            })
     })
 }
 
@@ -428,6 +433,36 @@ pub(crate) mod tests {
         let g_m = s.max_g_m.unwrap();
         assert_eq!(g_m.phase, PhaseName::Coast);
         assert!((g_m.value - 9.5e-6).abs() < 1e-18);
+    }
+
+    #[test]
+    fn load_extrema_are_magnitudes_so_a_negative_peak_counts() {
+        // G_l has the sign of α: an oscillation whose negative swing is the larger one
+        let mut m = synthetic_mission();
+        let swing = |t: f64| 7.0 * ((t - 520.0) * 0.7).sin() - 0.5;
+        m.phases[3] = phase(
+            PhaseName::Stabilization,
+            &["axial_g", "lateral_g"],
+            &times(520.0, 600.0, 800),
+            |c, t| match c {
+                "axial_g" => -3.0,
+                _ => swing(t),
+            },
+        );
+        let s = MissionSummary::of(&m);
+        let lateral = s.max_lateral_g.unwrap();
+        assert_eq!(lateral.phase, PhaseName::Stabilization);
+        let sampled_max = times(520.0, 600.0, 800)
+            .into_iter()
+            .map(|t| swing(t).abs())
+            .fold(0.0, f64::max);
+        assert!(sampled_max > 7.4, "the negative swing reaches 7.5 g");
+        assert!(
+            (lateral.value - sampled_max).abs() < 1e-12,
+            "{}",
+            lateral.value
+        );
+        assert!(swing(lateral.time_s) < 0.0, "the peak is a negative swing");
     }
 
     #[test]
