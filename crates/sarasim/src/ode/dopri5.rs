@@ -34,7 +34,7 @@
 //!
 //! Integration backwards (t_end < t0) is supported: all steps are signed internally.
 
-use super::driver::{Tracker, check_input};
+use super::driver::{Start, check_input, start};
 use super::{Event, OdeError, Options, Output, Solution, Stats, Termination};
 
 // Nodes.
@@ -426,42 +426,17 @@ where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
     O: FnMut(f64, &[f64; N]),
 {
-    check_input(t0, &y0, t_end, options.event_tolerance_s, output)?;
-    check_options(options)?;
-    let mut stats = Stats::default();
-    let span = (t_end - t0).abs();
-    if span == 0.0 {
-        let tracker = Tracker::new(
-            events,
-            t0,
-            &y0,
-            t_end,
-            output,
-            observer,
-            options.event_tolerance_s,
-        )?;
-        return Ok(tracker.ended(t0, y0, stats));
-    }
-    let dir = if t_end < t0 { -1.0 } else { 1.0 };
-
-    let mut k1 = [0.0; N];
-    rhs(t0, &y0, &mut k1);
-    stats.rhs_evaluations += 1;
-    if !k1.iter().all(|v| v.is_finite()) {
-        return Err(OdeError::NonFiniteDerivative {
-            t: t0,
-            state: y0.to_vec(),
-        });
-    }
-    let mut tracker = Tracker::new(
-        events,
-        t0,
-        &y0,
-        t_end,
-        output,
-        observer,
-        options.event_tolerance_s,
-    )?;
+    let (mut tracker, mut k1, mut stats, dir, span) =
+        match start(&mut rhs, t0, &y0, t_end, events, options, output, observer)? {
+            Start::Done(solution) => return Ok(solution),
+            Start::Run {
+                tracker,
+                k1,
+                stats,
+                dir,
+                span,
+            } => (tracker, k1, stats, dir, span),
+        };
     let need_dense = !events.is_empty() || matches!(output, Output::Interval(_));
 
     let mut h = match options.h_initial {

@@ -469,6 +469,89 @@ pub(crate) fn brent(
     b
 }
 
+/// What both adaptive integrators do before their first step: check the input and options,
+/// answer a zero-length span at once, evaluate the first derivative (which must be finite) and
+/// set up the event tracker.
+// Built once per integration and unpacked at once; boxing the large variant would allocate.
+#[allow(clippy::large_enum_variant)]
+pub(crate) enum Start<'e, 'a, const N: usize, O> {
+    /// t_end = t0: the solution is the initial state.
+    Done(Solution<N>),
+    /// Go on from here.
+    Run {
+        /// Event and observer bookkeeping.
+        tracker: Tracker<'e, 'a, N, O>,
+        /// f(t0, y0).
+        k1: [f64; N],
+        /// Counts so far (the one evaluation of k1).
+        stats: Stats,
+        /// Integration direction, ±1.
+        dir: f64,
+        /// |t_end − t0|.
+        span: f64,
+    },
+}
+
+/// See [`Start`].
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn start<'e, 'a, const N: usize, F, O>(
+    rhs: &mut F,
+    t0: f64,
+    y0: &[f64; N],
+    t_end: f64,
+    events: &'e [Event<'a, N>],
+    options: &super::Options,
+    output: Output,
+    observer: O,
+) -> Result<Start<'e, 'a, N, O>, OdeError>
+where
+    F: FnMut(f64, &[f64; N], &mut [f64; N]),
+    O: FnMut(f64, &[f64; N]),
+{
+    check_input(t0, y0, t_end, options.event_tolerance_s, output)?;
+    super::dopri5::check_options(options)?;
+    let mut stats = Stats::default();
+    let span = (t_end - t0).abs();
+    if span == 0.0 {
+        let tracker = Tracker::new(
+            events,
+            t0,
+            y0,
+            t_end,
+            output,
+            observer,
+            options.event_tolerance_s,
+        )?;
+        return Ok(Start::Done(tracker.ended(t0, *y0, stats)));
+    }
+    let dir = if t_end < t0 { -1.0 } else { 1.0 };
+    let mut k1 = [0.0; N];
+    rhs(t0, y0, &mut k1);
+    stats.rhs_evaluations += 1;
+    if !k1.iter().all(|v| v.is_finite()) {
+        return Err(OdeError::NonFiniteDerivative {
+            t: t0,
+            state: y0.to_vec(),
+        });
+    }
+    let tracker = Tracker::new(
+        events,
+        t0,
+        y0,
+        t_end,
+        output,
+        observer,
+        options.event_tolerance_s,
+    )?;
+    Ok(Start::Run {
+        tracker,
+        k1,
+        stats,
+        dir,
+        span,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::brent;
