@@ -405,9 +405,9 @@ impl Model<'_> {
     fn evaluate(&self, t: f64, y: &[f64; STATE_LEN], seg: &Segment) -> Eval {
         let mut y6 = [0.0; planar::N];
         y6.copy_from_slice(&y[..planar::N]);
-        let d = self.planar.diagnostics(&y6);
-        let wind = self.planar.wind_m_s(y[idx::H]);
         let sc = y[idx::THETA].sin_cos();
+        let d = self.planar.diagnostics_sc(&y6, sc);
+        let wind = self.planar.wind_m_s(y[idx::H]);
         let mut e = self.loads::<true>(t, y, seg, sc, &AirLoads::from(&d), wind);
         e.d = d;
         e

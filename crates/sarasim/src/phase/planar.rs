@@ -36,7 +36,7 @@
 //!
 //! Extra loads (a parachute riser) are added through [`Loads`].
 
-use crate::aero::{AeroCoefficients, Aerodynamics, PitchDamping, StaticModel};
+use crate::aero::{AeroCoefficients, Aerodynamics, Linear, PitchDamping, StaticModel};
 use crate::atmosphere::Atmosphere;
 use crate::environment::Environment;
 use crate::gravity::{EarthShape, G0_M_S2};
@@ -153,6 +153,30 @@ pub struct PlanarModel<'a> {
     pub ground_altitude_m: f64,
 }
 
+/// The linear law's coefficients (C_A = C_A0(M) cos α, C_N = C_Nα sin α, C_m = −C_mα sin α)
+/// with sin α and cos α formed from (sin θ, cos θ) = `pitch_sin_cos` and the air-relative
+/// velocity (u_a, w) of speed v > 0: sin α = sin θ cos γ − cos θ sin γ, cos α = cos θ cos γ +
+/// sin θ sin γ with cos γ = u_a/v, sin γ = w/v (no atan2, no second sin_cos).
+#[inline]
+fn linear_coefficients(
+    linear: &Linear,
+    pitch_sin_cos: (f64, f64),
+    ua: f64,
+    wa: f64,
+    v: f64,
+    mach: f64,
+) -> AeroCoefficients {
+    let (st, ct) = pitch_sin_cos;
+    let (sg, cg) = (wa / v, ua / v);
+    let sa = st * cg - ct * sg;
+    let ca = ct * cg + st * sg;
+    AeroCoefficients {
+        axial: linear.axial_zero_alpha(mach) * ca,
+        normal: linear.normal_slope_per_rad * sa,
+        moment: -linear.moment_slope_per_rad() * sa,
+    }
+}
+
 impl<'a> PlanarModel<'a> {
     /// dy/dt at y with the extra `loads`, from diagnostics `d` the caller already computed at
     /// the same y with [`Self::diagnostics`]: the same result as [`Self::derivatives_with`]
@@ -255,15 +279,13 @@ impl<'a> PlanarModel<'a> {
         }
         let mach = if a > 0.0 && a.is_finite() { v / a } else { 0.0 };
         let q = 0.5 * rho * v * v;
-        let (sg, cg) = (wa / v, ua / v);
-        let sa = st * cg - ct * sg;
-        let ca = ct * cg + st * sg;
+        let c = linear_coefficients(linear, (st, ct), ua, wa, v, mach);
         let s = self.platform.reference_area_m2;
         let l = self.platform.reference_length_m;
         let damping = self.aero.damping.value(0.0, mach) * y[idx::OMEGA] * l / v;
-        out.axial_force_n = q * s * (linear.axial_zero_alpha(mach) * ca);
-        out.normal_force_n = q * s * (linear.normal_slope_per_rad * sa);
-        out.moment_n_m = q * s * l * (-linear.moment_slope_per_rad() * sa + damping);
+        out.axial_force_n = q * s * c.axial;
+        out.normal_force_n = q * s * c.normal;
+        out.moment_n_m = q * s * l * (c.moment + damping);
         out
     }
 
@@ -322,15 +344,7 @@ impl<'a> PlanarModel<'a> {
         }
         let c = match &self.aero.model {
             StaticModel::Linear(linear) => {
-                let (st, ct) = pitch_sin_cos;
-                let (sg, cg) = (wa / v, ua / v);
-                let sa = st * cg - ct * sg;
-                let ca = ct * cg + st * sg;
-                AeroCoefficients {
-                    axial: linear.axial_zero_alpha(d.mach) * ca,
-                    normal: linear.normal_slope_per_rad * sa,
-                    moment: -linear.moment_slope_per_rad() * sa,
-                }
+                linear_coefficients(linear, pitch_sin_cos, ua, wa, v, d.mach)
             }
             _ => self.aero.coefficients(alpha, d.mach),
         };
