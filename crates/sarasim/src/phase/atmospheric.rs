@@ -123,8 +123,9 @@ pub(crate) struct FlightSettings {
     pub settling_threshold_rad: f64,
     /// Integration method instead of the mission's (`None`: the mission's).
     pub integrator_method: Option<crate::ode::Method>,
-    /// Tolerances instead of the mission's (`None`: the mission's).
+    /// Relative tolerance instead of the mission's (`None`: the mission's).
     pub rtol: Option<f64>,
+    /// Absolute tolerance instead of the mission's (`None`: the mission's).
     pub atol: Option<f64>,
 }
 
