@@ -317,10 +317,12 @@ impl Campaign {
 
     /// Runs one index. Never fails: a failure is the row's status.
     pub fn run_one(&self, index: u64) -> RunRow {
-        let (inputs, setup) = match self.draw_and_load(index) {
+        let (inputs, mut setup) = match self.draw_and_load(index) {
             Ok(x) => x,
             Err(row) => return row,
         };
+        // a campaign keeps the summaries only
+        setup.spec.summaries_only();
         // A panic inside a phase (a bug, never expected) becomes this run's status instead of
         // ending the campaign.
         let flown = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {

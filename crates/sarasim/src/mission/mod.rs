@@ -48,6 +48,22 @@ pub struct MissionSpec {
 }
 
 impl MissionSpec {
+    /// Switches off the history sampling of the phases whose summaries do not read it (entry,
+    /// stabilisation: every summary value is located inside the integration steps; descent:
+    /// its statistics follow every step whatever its history mode). Campaigns, which keep only
+    /// the summaries, run this way: the results are the same, the work and memory less.
+    pub fn summaries_only(&mut self) {
+        if let Some(e) = self.entry.as_mut() {
+            e.history = false;
+        }
+        if let Some(s) = self.stabilization.as_mut() {
+            s.history = false;
+        }
+        if let Some(d) = self.descent.as_mut() {
+            d.history = phase::descent::HistoryMode::None;
+        }
+    }
+
     /// True when the scenario configures `phase`.
     pub fn has_phase(&self, phase: PhaseName) -> bool {
         match phase {

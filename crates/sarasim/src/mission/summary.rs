@@ -8,9 +8,12 @@
 //! - Largest rotational microgravity level G_m = l_m ω²/g0 (eq 12) during the coast (its
 //!   `g_m` column, or its `g_m_rotation` summary key).
 //! - Largest axial and lateral load factors and where they occur (phase, mission time): the
-//!   `axial_g` and `lateral_g` (eq 21) history columns of the atmospheric phases; the descent's
-//!   `load_g` (parachute riser tension / weight) counts as axial, since the risers pull along
-//!   the platform's axis to within its small swing under the canopy.
+//!   phases' own maxima, located inside the integration steps (`max_axial_g`,
+//!   `max_lateral_g` (eq 21) of the atmospheric phases with their `time_max_*_s`; the
+//!   descent's `max_load_g`, parachute riser tension / weight, which counts as axial since the
+//!   risers pull along the platform's axis to within its small swing under the canopy); for a
+//!   phase that reports none, the magnitudes of its `axial_g`, `lateral_g` or `load_g` history
+//!   columns.
 //! - Drag-chute deployment: the end of the stabilisation phase (the start of the descent), its
 //!   angle of attack, oscillation amplitude (`aoa_amplitude_end_deg`), speed and altitude; when
 //!   the stabilisation did not run, the first sample of the descent.
@@ -94,6 +97,14 @@ pub struct MissionSummary {
     pub splashdown: Option<Splashdown>,
 }
 
+/// Summary keys (value, time from the phase start) of the phases' own axial load maxima, g:
+/// located inside the integration steps, so preferred to the sampled history columns.
+pub const AXIAL_LOAD_KEYS: [(&str, &str); 2] = [
+    ("max_axial_g", "time_max_axial_g_s"),
+    ("max_load_g", "time_max_load_s"),
+];
+/// Summary keys of the phases' own lateral load maxima, g (see [`AXIAL_LOAD_KEYS`]).
+pub const LATERAL_LOAD_KEYS: [(&str, &str); 1] = [("max_lateral_g", "time_max_lateral_g_s")];
 /// History columns that count as axial load factors, g.
 pub const AXIAL_LOAD_COLUMNS: [&str; 2] = ["axial_g", "load_g"];
 /// History columns that count as lateral load factors, g.
@@ -124,8 +135,8 @@ impl MissionSummary {
             time_below_1e4_g_s: coast_key("time_below_1e-4_g_s"),
             time_below_1e5_g_s: coast_key("time_below_1e-5_g_s"),
             max_g_m,
-            max_axial_g: mission_max(result, &AXIAL_LOAD_COLUMNS),
-            max_lateral_g: mission_max(result, &LATERAL_LOAD_COLUMNS),
+            max_axial_g: mission_max(result, &AXIAL_LOAD_KEYS, &AXIAL_LOAD_COLUMNS),
+            max_lateral_g: mission_max(result, &LATERAL_LOAD_KEYS, &LATERAL_LOAD_COLUMNS),
             deployment: deployment(result),
             splashdown: result.phase(PhaseName::Descent).map(|d| Splashdown {
                 time_s: d.end.time_s,
@@ -222,12 +233,57 @@ pub(crate) fn column_max(phase: &PhaseResult, columns: &[&str]) -> Option<Extrem
     best
 }
 
-/// The largest value of `columns` over every phase.
-fn mission_max(result: &MissionResult, columns: &[&str]) -> Option<Extremum> {
+/// Mission time at which a phase started: its first history row, else its end time less its
+/// `duration_s` (or the descent's `time_splashdown_s`).
+fn phase_start_s(phase: &PhaseResult) -> Option<f64> {
+    first_time(&phase.history).or_else(|| {
+        ["duration_s", "time_splashdown_s"]
+            .iter()
+            .find_map(|k| phase.summary.get(k))
+            .map(|d| phase.end.time_s - d)
+    })
+}
+
+/// The largest of a phase's own maxima named by `keys` (value key, time key, the time from the
+/// phase start), or when it reports none, of the magnitudes of its history `columns`.
+pub(crate) fn phase_max(
+    phase: &PhaseResult,
+    keys: &[(&str, &str)],
+    columns: &[&str],
+) -> Option<Extremum> {
+    let start = phase_start_s(phase);
+    let own = keys
+        .iter()
+        .filter_map(|(value_key, time_key)| {
+            let value = phase.summary.get(value_key)?;
+            let time = phase.summary.get(time_key)?;
+            (value.is_finite() && time.is_finite()).then_some(Extremum {
+                value,
+                phase: phase.phase,
+                time_s: start? + time,
+            })
+        })
+        .fold(None, |best: Option<Extremum>, e| {
+            if best.is_none_or(|b| e.value > b.value) {
+                Some(e)
+            } else {
+                best
+            }
+        });
+    own.or_else(|| column_max(phase, columns))
+}
+
+/// The largest value over every phase: each phase's own maximum (`keys`) or its history's
+/// (`columns`), see [`phase_max`].
+fn mission_max(
+    result: &MissionResult,
+    keys: &[(&str, &str)],
+    columns: &[&str],
+) -> Option<Extremum> {
     result
         .phases
         .iter()
-        .filter_map(|p| column_max(p, columns))
+        .filter_map(|p| phase_max(p, keys, columns))
         .fold(None, |best: Option<Extremum>, e| {
             if best.is_none_or(|b| e.value > b.value) {
                 Some(e)

@@ -648,7 +648,7 @@ where
 /// ```
 #[allow(clippy::too_many_arguments)]
 pub fn integrate<const N: usize, F, O>(
-    mut rhs: F,
+    rhs: F,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
@@ -660,6 +660,34 @@ pub fn integrate<const N: usize, F, O>(
 where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
     O: FnMut(f64, &[f64; N]),
+{
+    run(
+        rhs,
+        t0,
+        y0,
+        t_end,
+        events,
+        options,
+        output,
+        super::Sampler(observer),
+    )
+}
+
+/// [`integrate`] with any [`Observer`] (see [`super::integrate_observed`]).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run<const N: usize, F, O>(
+    mut rhs: F,
+    t0: f64,
+    y0: [f64; N],
+    t_end: f64,
+    events: &[Event<'_, N>],
+    options: &Options,
+    output: Output,
+    observer: O,
+) -> Result<Solution<N>, OdeError>
+where
+    F: FnMut(f64, &[f64; N], &mut [f64; N]),
+    O: super::Observer<N>,
 {
     let (mut tracker, mut k1, mut stats, dir, span) =
         match start(&mut rhs, t0, &y0, t_end, events, options, output, observer)? {

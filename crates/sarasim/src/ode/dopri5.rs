@@ -413,7 +413,7 @@ pub(super) fn check_options(options: &Options) -> Result<(), OdeError> {
 /// ```
 #[allow(clippy::too_many_arguments)]
 pub fn integrate<const N: usize, F, O>(
-    mut rhs: F,
+    rhs: F,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
@@ -426,6 +426,34 @@ where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
     O: FnMut(f64, &[f64; N]),
 {
+    run(
+        rhs,
+        t0,
+        y0,
+        t_end,
+        events,
+        options,
+        output,
+        super::Sampler(observer),
+    )
+}
+
+/// [`integrate`] with any [`Observer`] (see [`super::integrate_observed`]).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run<const N: usize, F, O>(
+    mut rhs: F,
+    t0: f64,
+    y0: [f64; N],
+    t_end: f64,
+    events: &[Event<'_, N>],
+    options: &Options,
+    output: Output,
+    observer: O,
+) -> Result<Solution<N>, OdeError>
+where
+    F: FnMut(f64, &[f64; N], &mut [f64; N]),
+    O: super::Observer<N>,
+{
     let (mut tracker, mut k1, mut stats, dir, span) =
         match start(&mut rhs, t0, &y0, t_end, events, options, output, observer)? {
             Start::Done(solution) => return Ok(solution),
@@ -437,7 +465,7 @@ where
                 span,
             } => (tracker, k1, stats, dir, span),
         };
-    let need_dense = !events.is_empty() || matches!(output, Output::Interval(_));
+    let need_dense = !events.is_empty() || matches!(output, Output::Interval(_)) || O::STEPS;
 
     let mut h = match options.h_initial {
         Some(h) => h.abs().min(options.h_max).min(span),

@@ -24,7 +24,8 @@
 //! the start.
 
 use super::{
-    Direction, Event, EventAction, EventHit, OdeError, Output, Solution, Stats, Termination,
+    Direction, Event, EventAction, EventHit, Observer, OdeError, Output, Solution, Stats, Step,
+    Termination,
 };
 
 /// Events whose state fits on the stack without any allocation.
@@ -111,13 +112,13 @@ struct Emitter<O> {
 impl<O> Emitter<O> {
     fn emit<const N: usize>(&mut self, t: f64, y: &[f64; N])
     where
-        O: FnMut(f64, &[f64; N]),
+        O: Observer<N>,
     {
         if matches!(self.output, Output::None) || self.last == Some(t.to_bits()) {
             return;
         }
         self.last = Some(t.to_bits());
-        (self.observer)(t, y);
+        self.observer.sample(t, y);
     }
 
     /// Emits the interval grid times up to `t_limit` (inclusive or not), with states from
@@ -128,7 +129,7 @@ impl<O> Emitter<O> {
         inclusive: bool,
         at: &impl Fn(f64) -> [f64; N],
     ) where
-        O: FnMut(f64, &[f64; N]),
+        O: Observer<N>,
     {
         let Output::Interval(dt) = self.output else {
             return;
@@ -163,7 +164,7 @@ pub(crate) struct Tracker<'e, 'a, const N: usize, O> {
 
 impl<'e, 'a, const N: usize, O> Tracker<'e, 'a, N, O>
 where
-    O: FnMut(f64, &[f64; N]),
+    O: Observer<N>,
 {
     /// Evaluates every event function at t0 and calls the observer at t0.
     pub(crate) fn new(
@@ -271,6 +272,37 @@ where
             }
             st.g_prev = g_new;
             st.sign_prev = if s_new != 0 { s_new } else { -sp };
+        }
+        // The observer sees the step first (up to the earliest stopping root), then its
+        // samples and events in time order.
+        let mut t_stop = f64::NAN;
+        if any {
+            for (ev, st) in self.events.iter().zip(states.iter()) {
+                if ev.action == EventAction::Stop
+                    && !st.root.is_nan()
+                    && (t_stop.is_nan() || self.dir * (st.root - t_stop) < 0.0)
+                {
+                    t_stop = st.root;
+                }
+            }
+        }
+        if O::STEPS {
+            if t_stop.is_nan() {
+                self.emitter.observer.step(&Step {
+                    t_old,
+                    t_new,
+                    y_new,
+                    interp: &at,
+                });
+            } else {
+                let y_stop = at(t_stop);
+                self.emitter.observer.step(&Step {
+                    t_old,
+                    t_new: t_stop,
+                    y_new: &y_stop,
+                    interp: &at,
+                });
+            }
         }
         if any {
             loop {
@@ -506,7 +538,7 @@ pub(crate) fn start<'e, 'a, const N: usize, F, O>(
 ) -> Result<Start<'e, 'a, N, O>, OdeError>
 where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
-    O: FnMut(f64, &[f64; N]),
+    O: Observer<N>,
 {
     check_input(t0, y0, t_end, options.event_tolerance_s, output)?;
     super::dopri5::check_options(options)?;

@@ -88,6 +88,115 @@ where
     }
 }
 
+/// [`integrate`] with an [`Observer`] instead of a closure: the observer also sees every
+/// accepted step with its dense output ([`Observer::step`]), for quantities that must not
+/// depend on the output grid (extrema located inside a step, integrals over the steps).
+///
+/// ```
+/// use sarasim::ode::{self, Observer, Options, Output, Step};
+/// // The largest x of the oscillator x'' = −x over [0, 5]: located inside a step.
+/// struct Max(f64);
+/// impl Observer<2> for Max {
+///     const STEPS: bool = true;
+///     fn sample(&mut self, _t: f64, _y: &[f64; 2]) {}
+///     fn step(&mut self, s: &Step<'_, 2>) {
+///         for k in 0..=16 {
+///             let t = s.t_old + (s.t_new - s.t_old) * k as f64 / 16.0;
+///             self.0 = self.0.max(s.at(t)[0]);
+///         }
+///     }
+/// }
+/// let mut max = Max(f64::NEG_INFINITY);
+/// let options = Options { rtol: 1e-10, atol: 1e-10, ..Options::default() };
+/// ode::integrate_observed(|_t, y: &[f64; 2], dy: &mut [f64; 2]| { dy[0] = y[1]; dy[1] = -y[0]; },
+///     0.0, [0.0, 1.0], 5.0, &[], &options, Output::None, &mut max).unwrap();
+/// assert!((max.0 - 1.0).abs() < 1e-6); // sin t peaks at t = π/2, between step ends
+/// ```
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn integrate_observed<const N: usize, F, O>(
+    rhs: F,
+    t0: f64,
+    y0: [f64; N],
+    t_end: f64,
+    events: &[Event<'_, N>],
+    options: &Options,
+    output: Output,
+    observer: &mut O,
+) -> Result<Solution<N>, OdeError>
+where
+    F: FnMut(f64, &[f64; N], &mut [f64; N]),
+    O: Observer<N>,
+{
+    match options.method {
+        Method::Dopri5 => dopri5::run(rhs, t0, y0, t_end, events, options, output, observer),
+        Method::Dop853 => dop853::run(rhs, t0, y0, t_end, events, options, output, observer),
+    }
+}
+
+/// What an integration reports to, besides its [`Solution`].
+///
+/// - [`Observer::sample`] at the output instants of [`Output`] (with the de-duplication
+///   described there), exactly where a closure observer of [`integrate`] would be called.
+/// - [`Observer::step`] after every accepted step (whatever the [`Output`]), with the step's
+///   span and dense output, before the step's output samples and events are reported (so a
+///   sample inside the step can use both of its ends). A step that a `Stop` event ends is
+///   reported up to the event's root. Called only when [`Observer::STEPS`] is true.
+pub trait Observer<const N: usize> {
+    /// Whether [`Observer::step`] is to be called (and so the dense output formed even
+    /// without events or an output interval). An observer that implements `step` sets it.
+    const STEPS: bool = false;
+    /// An output sample.
+    fn sample(&mut self, t: f64, y: &[f64; N]);
+    /// An accepted step (default: ignored).
+    fn step(&mut self, step: &Step<'_, N>) {
+        let _ = step;
+    }
+}
+
+/// The observer of [`integrate`]: a closure called at the output samples.
+pub(crate) struct Sampler<F>(pub(crate) F);
+
+impl<const N: usize, F: FnMut(f64, &[f64; N])> Observer<N> for Sampler<F> {
+    #[inline]
+    fn sample(&mut self, t: f64, y: &[f64; N]) {
+        (self.0)(t, y)
+    }
+}
+
+impl<const N: usize, O: Observer<N> + ?Sized> Observer<N> for &mut O {
+    const STEPS: bool = O::STEPS;
+    #[inline]
+    fn sample(&mut self, t: f64, y: &[f64; N]) {
+        (**self).sample(t, y)
+    }
+    #[inline]
+    fn step(&mut self, step: &Step<'_, N>) {
+        (**self).step(step)
+    }
+}
+
+/// One accepted step as [`Observer::step`] sees it.
+pub struct Step<'a, const N: usize> {
+    /// Start of the step, s.
+    pub t_old: f64,
+    /// End of the step (the root of a `Stop` event that ended it), s.
+    pub t_new: f64,
+    /// State at `t_new`.
+    pub y_new: &'a [f64; N],
+    pub(crate) interp: &'a dyn Fn(f64) -> [f64; N],
+}
+
+impl<const N: usize> Step<'_, N> {
+    /// The state at `t` in [`Step::t_old`, `Step::t_new`] from the step's dense output
+    /// (DOPRI5: 4th order, DOP853: 7th order; the latter costs three right-hand-side
+    /// evaluations the first time a step is interpolated).
+    #[inline]
+    pub fn at(&self, t: f64) -> [f64; N] {
+        (self.interp)(t)
+    }
+}
+
 /// Step-size control settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Options {

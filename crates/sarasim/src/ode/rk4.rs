@@ -69,7 +69,15 @@ where
     let mut stats = Stats::default();
     let span = t_end - t0;
     if span == 0.0 {
-        let tracker = Tracker::new(events, t0, &y0, t_end, output, observer, event_tolerance_s)?;
+        let tracker = Tracker::new(
+            events,
+            t0,
+            &y0,
+            t_end,
+            output,
+            super::Sampler(observer),
+            event_tolerance_s,
+        )?;
         return Ok(tracker.ended(t0, y0, stats));
     }
     if n_steps == 0 {
@@ -90,7 +98,15 @@ where
         }
     };
     eval(t0, &y0, &mut f, &mut stats)?;
-    let mut tracker = Tracker::new(events, t0, &y0, t_end, output, observer, event_tolerance_s)?;
+    let mut tracker = Tracker::new(
+        events,
+        t0,
+        &y0,
+        t_end,
+        output,
+        super::Sampler(observer),
+        event_tolerance_s,
+    )?;
     let need_f_end = !events.is_empty() || matches!(output, Output::Interval(_));
     let mut t = t0;
     let mut y = y0;

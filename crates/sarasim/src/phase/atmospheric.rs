@@ -37,6 +37,7 @@ use crate::history::History;
 use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::PhaseName;
+use crate::phase::extremum::{Peak, bisect, brent_max, hermite_integral, hermite_partial_integral};
 use crate::phase::planar::{self, AirLoads, Loads, N, PlanarModel, idx};
 use crate::state::{FlightState, wrap_angle};
 
@@ -111,8 +112,8 @@ pub(crate) struct FlightSettings {
     pub end_altitude_m: f64,
     /// Pitch damping on or off.
     pub damping: DampingMode,
-    /// History sampling interval, s.
-    pub output_interval_s: f64,
+    /// History sampling interval, s; `None`: no history (the statistics do not depend on it).
+    pub output_interval_s: Option<f64>,
     /// The phase stops (with a warning) after this long, s.
     pub max_duration_s: f64,
     /// Sutton-Graves constant, kg^½/m.
@@ -141,7 +142,9 @@ pub(crate) struct FlightStats {
     pub mach_end: f64,
     pub velocity_end_m_s: f64,
     pub max_axial_g: f64,
+    pub time_max_axial_g_s: f64,
     pub max_lateral_g: f64,
+    pub time_max_lateral_g_s: f64,
     pub max_dynamic_pressure_pa: f64,
     pub time_max_dynamic_pressure_s: f64,
     pub altitude_max_dynamic_pressure_m: f64,
@@ -333,46 +336,150 @@ fn linear_turning_point_rad(a0: f64, energy_ratio: f64) -> f64 {
     }
 }
 
-/// Records one history row per output instant and accumulates the statistics.
-struct Recorder<'a> {
-    model: PlanarModel<'a>,
-    settings: &'a FlightSettings,
-    t0: f64,
-    nose_radius_m: f64,
-    history: History,
-    row: [f64; COLUMNS.len() + 1],
-    with_envelope: bool,
-    stats: FlightStats,
-    last: Option<Sample>,
-    /// Tobak-Allen anchor: (α₁, ω₁) at the first sample.
-    anchor: Option<(f64, f64)>,
-    /// ∫ c dt so far (Tobak-Allen form).
-    damping_integral: f64,
-    /// Last time the amplitude was at or above the settling threshold (and the sample after).
-    above_threshold: Option<(f64, f64, f64, f64)>,
-    ever_above: bool,
-    /// The first swing is being measured (between the first two zero crossings).
-    swing_open: bool,
-    /// The first output sample at which a table with the `error` Mach policy was left.
-    mach_error: Option<(f64, MachOutOfRange, [f64; N])>,
+/// Everything the statistics and the history need at one instant.
+#[derive(Clone, Copy, Debug, Default)]
+struct Point {
+    t: f64,
+    altitude_m: f64,
+    alpha: f64,
+    /// Energy amplitude (NaN when not evaluated: the rate points of [`Recorder::rates`]).
+    amplitude: f64,
+    /// Dynamic pressure while the aerodynamics acts (0 above the activation altitude), Pa.
+    q: f64,
+    dynamic_pressure_pa: f64,
+    axial_g: f64,
+    lateral_g: f64,
+    heat_flux: f64,
+    /// Tobak-Allen damping rate c (0 unless that envelope is on), 1/s.
+    c: f64,
+    mach: f64,
+    density: f64,
+    airspeed: f64,
+    flight_path: f64,
+    aero_on: bool,
 }
 
-#[derive(Clone, Copy, Debug)]
-struct Sample {
-    t: f64,
-    alpha: f64,
-    amplitude: f64,
+/// Time rates of the smooth quantities of a [`Point`] (per second), for the in-step searches
+/// and integrals of [`super::extremum`].
+#[derive(Clone, Copy, Debug, Default)]
+struct Rates {
+    q: f64,
+    axial_g: f64,
+    lateral_g: f64,
     heat_flux: f64,
     c: f64,
 }
 
-impl<'a> Recorder<'a> {
-    fn record(&mut self, t: f64, y: &[f64; N]) {
-        if let Some(last) = self.last {
-            if t <= last.t {
-                return; // the integrator reports the stop event and the end at one instant
-            }
+/// A step end: the point and its rates.
+#[derive(Clone, Copy, Debug, Default)]
+struct Node {
+    p: Point,
+    r: Rates,
+}
+
+/// Fraction of a step by which the rates are taken as forward differences along the state
+/// derivative: v̇ ≈ [v(y + ε ẏ) − v(y)] / ε, ε = this × h. Truncation ε v̈/2 and rounding
+/// 1e-16 v/ε both stay near 1e-8 of v̇ for a step of a tenth of an oscillation period.
+const RATE_STEP_FRACTION: f64 = 1e-6;
+
+/// Relative size of the corrected trapezoid's correction h (v̇₀ − v̇₁)/12 / v̄ above which a
+/// step's integrals are taken by Gauss-Legendre on its dense output instead of the Hermite
+/// cubic. For an exponential v = e^{λt} the correction is (hλ)²/12 and the cubic's error about
+/// (hλ)⁴/720 = correction²/5: at most 2e-7 of the step's integral below this threshold
+/// (typical of the oscillating phases, whose steps are short against the heating's time
+/// scale); long steps in thin air exceed it.
+const HERMITE_QUADRATURE_LIMIT: f64 = 1e-3;
+
+/// Gauss-Legendre 3-point rule on [0, 1]: (node, weight); exact to degree 5.
+const GAUSS_3: [(f64, f64); 3] = [
+    (0.112_701_665_379_258_31, 5.0 / 18.0),
+    (0.5, 8.0 / 18.0),
+    (0.887_298_334_620_741_7, 5.0 / 18.0),
+];
+
+/// The panels of the Gauss-Legendre rule for a step (`None`: the Hermite cubic is accurate):
+/// m panels of width h/m with h λ / m ≤ ½, λ ≈ √(12 × correction) the quantity's rate of
+/// change per unit time, so each panel errs by ~ (½)⁶ / 2e6 ≈ 1e-8 of its integral.
+fn quadrature_panels(n0: &Node, n1: &Node, h: f64) -> Option<usize> {
+    let worst = [
+        (
+            n0.p.heat_flux,
+            n0.r.heat_flux,
+            n1.p.heat_flux,
+            n1.r.heat_flux,
+        ),
+        (n0.p.c, n0.r.c, n1.p.c, n1.r.c),
+    ]
+    .iter()
+    .map(|&(v0, s0, v1, s1)| {
+        let mean = 0.5 * (v0 + v1).abs();
+        let correction = h * (s0 - s1).abs() / 12.0;
+        if mean > 0.0 && correction.is_finite() {
+            correction / mean
+        } else {
+            0.0
         }
+    })
+    .fold(0.0, f64::max);
+    (worst > HERMITE_QUADRATURE_LIMIT)
+        .then(|| ((12.0 * worst).sqrt() / 0.5).ceil().max(1.0) as usize)
+}
+
+/// Abscissa tolerance of the in-step searches, as a fraction of the step (a peak value is
+/// then exact to ~ (ω h tol)² / 2: 1e-13 for steps of a tenth of a period).
+const SEARCH_TOLERANCE_FRACTION: f64 = 1e-6;
+
+/// Accumulates the statistics step by step ([`ode::Observer::step`]: extrema, crossings and
+/// integrals located inside the steps, independent of the output interval) and records one
+/// history row per output instant ([`ode::Observer::sample`]) when a history is wanted.
+struct Recorder<'a> {
+    ev: Evaluator<'a>,
+    settings: &'a FlightSettings,
+    t0: f64,
+    history: History,
+    row: [f64; COLUMNS.len() + 1],
+    stats: FlightStats,
+    /// The last step end (the start point before the first step).
+    last: Node,
+    /// History interval (`None`: no history) and the index of the next grid time
+    /// t0 + k·dt.
+    interval: Option<f64>,
+    next_k: u64,
+    /// Signed load extrema: +G_l, −G_l, +axial, −axial; dynamic pressure; heat flux.
+    lateral_pos: Peak,
+    lateral_neg: Peak,
+    axial_pos: Peak,
+    axial_neg: Peak,
+    max_q: Peak,
+    max_heat: Peak,
+    /// Tobak-Allen anchor: (α₁, ω₁) at the start.
+    anchor: Option<(f64, f64)>,
+    /// ∫ c dt up to the last step end (Tobak-Allen form).
+    damping_integral: f64,
+    /// ∫ q̇ dt up to the last step end, J/m².
+    heat_load: f64,
+    /// Time the amplitude last fell below the settling threshold (NaN while above).
+    settled_at: f64,
+    ever_above: bool,
+    /// The first swing is being measured (between the first two zero crossings), on the side
+    /// of this sign.
+    swing: Option<f64>,
+    swing_peak: Peak,
+    /// The first step end at which a table with the `error` Mach policy was left.
+    mach_error: Option<(f64, MachOutOfRange, [f64; N])>,
+}
+
+/// Evaluates [`Point`]s and [`Node`]s of the flight.
+struct Evaluator<'a> {
+    model: PlanarModel<'a>,
+    settings: &'a FlightSettings,
+    nose_radius_m: f64,
+    with_envelope: bool,
+}
+
+impl Evaluator<'_> {
+    /// The point at (t, y) and the state derivative there; the amplitude only when `full`.
+    fn point(&self, t: f64, y: &[f64; N], full: bool) -> (Point, [f64; N]) {
         let model = &self.model;
         let p = model.platform;
         let aero = model.aero;
@@ -380,19 +487,17 @@ impl<'a> Recorder<'a> {
         let d = model.diagnostics_sc(y, sc);
         let mut dy = [0.0; N];
         model.derivatives_from_loads(y, sc, &AirLoads::from(&d), Loads::default(), &mut dy);
-        let alpha_rate = model.angle_of_attack_rate_rad_s(y, &dy);
         let aero_on = y[idx::H] <= aero.activation_altitude_m;
-        if aero_on && self.mach_error.is_none() {
-            if let Err(e) = aero.check_mach(d.mach) {
-                self.mach_error = Some((t, e, *y));
-            }
-        }
         let q = if aero_on { d.dynamic_pressure_pa } else { 0.0 };
         let s_ref = p.reference_area_m2;
         let l = p.reference_length_m;
         let j = p.pitch_inertia_kg_m2;
-        let qsl = q * s_ref * l;
-        let amplitude = energy_amplitude_rad(aero, d.alpha_rad, alpha_rate, qsl, d.mach, j);
+        let amplitude = if full {
+            let alpha_rate = model.angle_of_attack_rate_rad_s(y, &dy);
+            energy_amplitude_rad(aero, d.alpha_rad, alpha_rate, q * s_ref * l, d.mach, j)
+        } else {
+            f64::NAN
+        };
         let v = d.airspeed_m_s;
         let heat_flux = if self.nose_radius_m > 0.0 {
             sutton_graves_heat_flux_w_m2(
@@ -404,169 +509,456 @@ impl<'a> Recorder<'a> {
         } else {
             f64::NAN
         };
-
-        // analytic envelope
-        let env = &self.settings.envelope;
-        let mut c = 0.0;
-        let mut envelope = f64::NAN;
-        if self.with_envelope && aero_on && v > 0.0 {
+        let c = if self.with_envelope
+            && self.settings.envelope.form == EnvelopeForm::TobakAllen
+            && aero_on
+            && v > 0.0
+        {
             let sl = slopes(aero, d.mach);
             let damping = aero.damping.value(0.0, d.mach);
-            let c_m_alpha = -sl.moment;
-            let m = p.mass_kg;
-            let rho = d.density_kg_m3;
-            match env.form {
-                EnvelopeForm::None => {}
-                EnvelopeForm::TobakAllen => {
-                    c = q * s_ref / (m * v) * sl.lift - q * s_ref * l * l * damping / (j * v);
-                    let omega = (c_m_alpha * qsl / j).sqrt();
-                    if let Some(last) = self.last {
-                        self.damping_integral += 0.5 * (t - last.t) * (last.c + c);
-                    }
-                    let (a1, w1) = *self.anchor.get_or_insert((amplitude, omega));
-                    envelope = a1 * (w1 / omega).sqrt() * (-0.5 * self.damping_integral).exp();
-                }
-                EnvelopeForm::Allen => {
-                    let beta = env.inverse_scale_height_1_m;
-                    let sg = env.entry_sin_path;
-                    let xi = sl.lift - sl.drag - m * l * l / j * damping;
-                    envelope = env.entry_rate_rad_s / env.entry_velocity_m_s
-                        * (2.0 * PI * PI * j
-                            / (beta * beta * sg * sg * c_m_alpha * rho * s_ref * l))
-                            .powf(0.25)
-                        * (-(s_ref * rho) / (4.0 * m * beta * sg) * xi).exp();
-                }
-                EnvelopeForm::Paper => {
-                    let beta = env.inverse_scale_height_1_m;
-                    let sg = (-d.flight_path_rad).sin();
-                    let xi = sl.normal - sl.drag - m * l * l / j * damping;
-                    envelope = env.entry_rate_rad_s / v
-                        * (4.0 * j / (beta * beta * sg * sg * c_m_alpha * rho * s_ref * l))
-                            .powf(0.25)
-                        * (-(s_ref * rho) / (4.0 * m * beta * sg) * xi).exp();
-                }
+            q * s_ref / (p.mass_kg * v) * sl.lift - q * s_ref * l * l * damping / (j * v)
+        } else {
+            0.0
+        };
+        let point = Point {
+            t,
+            altitude_m: y[idx::H],
+            alpha: d.alpha_rad,
+            amplitude,
+            q,
+            dynamic_pressure_pa: d.dynamic_pressure_pa,
+            axial_g: d.axial_load_g,
+            lateral_g: d.lateral_load_g,
+            heat_flux,
+            c,
+            mach: d.mach,
+            density: d.density_kg_m3,
+            airspeed: v,
+            flight_path: d.flight_path_rad,
+            aero_on,
+        };
+        (point, dy)
+    }
+
+    /// The step-end node at (t, y): the point and its rates over a time scale `h` (the step).
+    fn node(&self, t: f64, y: &[f64; N], h: f64) -> Node {
+        let (p, dy) = self.point(t, y, true);
+        Node {
+            p,
+            r: self.rates(&p, y, &dy, h),
+        }
+    }
+
+    /// Forward differences along ẏ (see [`RATE_STEP_FRACTION`]).
+    fn rates(&self, p: &Point, y: &[f64; N], dy: &[f64; N], h: f64) -> Rates {
+        let eps = RATE_STEP_FRACTION * h.abs().max(1e-9);
+        let mut ye = *y;
+        for (a, b) in ye.iter_mut().zip(dy) {
+            *a += eps * b;
+        }
+        let (pe, _) = self.point(p.t + eps, &ye, false);
+        let rate = |a: f64, b: f64| (b - a) / eps;
+        Rates {
+            q: rate(p.q, pe.q),
+            axial_g: rate(p.axial_g, pe.axial_g),
+            lateral_g: rate(p.lateral_g, pe.lateral_g),
+            heat_flux: rate(p.heat_flux, pe.heat_flux),
+            c: rate(p.c, pe.c),
+        }
+    }
+}
+
+impl Recorder<'_> {
+    /// The analytic envelope at a point, with ∫ c dt up to it.
+    fn envelope(&mut self, pt: &Point, damping_integral: f64) -> f64 {
+        if !self.ev.with_envelope || !pt.aero_on || pt.airspeed <= 0.0 {
+            return f64::NAN;
+        }
+        let p = self.ev.model.platform;
+        let aero = self.ev.model.aero;
+        let s_ref = p.reference_area_m2;
+        let l = p.reference_length_m;
+        let j = p.pitch_inertia_kg_m2;
+        let m = p.mass_kg;
+        let sl = slopes(aero, pt.mach);
+        let damping = aero.damping.value(0.0, pt.mach);
+        let c_m_alpha = -sl.moment;
+        let rho = pt.density;
+        let env = &self.settings.envelope;
+        match env.form {
+            EnvelopeForm::None => f64::NAN,
+            EnvelopeForm::TobakAllen => {
+                let omega = (c_m_alpha * pt.q * s_ref * l / j).sqrt();
+                let (a1, w1) = *self.anchor.get_or_insert((pt.amplitude, omega));
+                a1 * (w1 / omega).sqrt() * (-0.5 * damping_integral).exp()
             }
+            EnvelopeForm::Allen => {
+                let beta = env.inverse_scale_height_1_m;
+                let sg = env.entry_sin_path;
+                let xi = sl.lift - sl.drag - m * l * l / j * damping;
+                env.entry_rate_rad_s / env.entry_velocity_m_s
+                    * (2.0 * PI * PI * j / (beta * beta * sg * sg * c_m_alpha * rho * s_ref * l))
+                        .powf(0.25)
+                    * (-(s_ref * rho) / (4.0 * m * beta * sg) * xi).exp()
+            }
+            EnvelopeForm::Paper => {
+                let beta = env.inverse_scale_height_1_m;
+                let sg = (-pt.flight_path).sin();
+                let xi = sl.normal - sl.drag - m * l * l / j * damping;
+                env.entry_rate_rad_s / pt.airspeed
+                    * (4.0 * j / (beta * beta * sg * sg * c_m_alpha * rho * s_ref * l)).powf(0.25)
+                    * (-(s_ref * rho) / (4.0 * m * beta * sg) * xi).exp()
+            }
+        }
+    }
+
+    /// Starts the statistics at the phase's first point.
+    fn begin(&mut self, t: f64, y: &[f64; N], h_scale: f64) {
+        let n = self.ev.node(t, y, h_scale);
+        self.check_mach(&n.p, y);
+        let st = &mut self.stats;
+        st.amplitude_start_rad = n.p.amplitude;
+        st.time_first_aoa_zero_s = f64::NAN;
+        st.first_swing_rad = f64::NAN;
+        self.ever_above = n.p.amplitude >= self.settings.settling_threshold_rad;
+        self.settled_at = if self.ever_above { f64::NAN } else { t };
+        if n.p.amplitude < PI {
+            st.time_capture_s = 0.0;
+        }
+        self.lateral_pos.point(t, n.p.lateral_g);
+        self.lateral_neg.point(t, -n.p.lateral_g);
+        self.axial_pos.point(t, n.p.axial_g);
+        self.axial_neg.point(t, -n.p.axial_g);
+        self.max_q.point(t, n.p.q);
+        self.max_heat.point(t, n.p.heat_flux);
+        // fixes the Tobak-Allen anchor at the start
+        let _ = self.envelope(&n.p, 0.0);
+        self.last = n;
+        if self.interval.is_some() {
+            self.row(t, y, &n.p, 0.0, 0.0);
+        }
+    }
+
+    fn check_mach(&mut self, p: &Point, y: &[f64; N]) {
+        if p.aero_on && self.mach_error.is_none() {
+            if let Err(e) = self.ev.model.aero.check_mach(p.mach) {
+                self.mach_error = Some((p.t, e, *y));
+            }
+        }
+    }
+
+    /// One accepted step (see the module docs): the new node, the integrals, the in-step
+    /// extrema and crossings.
+    fn step(&mut self, s: &ode::Step<'_, N>) {
+        let (t0, t1) = (s.t_old, s.t_new);
+        let h = t1 - t0;
+        if !(h > 0.0) {
+            return;
+        }
+        let n1 = self.ev.node(t1, s.y_new, h);
+        self.check_mach(&n1.p, s.y_new);
+        let n0 = self.last;
+        let (p0, p1, r0, r1) = (n0.p, n1.p, n0.r, n1.r);
+        let tol = SEARCH_TOLERANCE_FRACTION * h;
+        let panels = quadrature_panels(&n0, &n1, h);
+        let (heat_step, damping_step) = if panels.is_none() {
+            (
+                hermite_integral(p0.heat_flux, r0.heat_flux, p1.heat_flux, r1.heat_flux, h),
+                hermite_integral(p0.c, r0.c, p1.c, r1.c, h),
+            )
+        } else {
+            self.integrals_to(s, &n0, &n1, h, h, panels)
+        };
+        let (heat_before, damping_before) = (self.heat_load, self.damping_integral);
+        self.heat_load += heat_step;
+        self.damping_integral += damping_step;
+
+        // extrema, searched on the dense output when they may beat the running maximum
+        let ev = &self.ev;
+        let at = |t: f64| ev.point(t, &s.at(t), false).0;
+        let mut lateral_pos = self.lateral_pos;
+        let mut lateral_neg = self.lateral_neg;
+        let mut axial_pos = self.axial_pos;
+        let mut axial_neg = self.axial_neg;
+        let mut max_heat = self.max_heat;
+        let mut max_q = self.max_q;
+        lateral_pos.step(
+            (t0, p0.lateral_g, r0.lateral_g),
+            (t1, p1.lateral_g, r1.lateral_g),
+            tol,
+            |t| at(t).lateral_g,
+        );
+        lateral_neg.step(
+            (t0, -p0.lateral_g, -r0.lateral_g),
+            (t1, -p1.lateral_g, -r1.lateral_g),
+            tol,
+            |t| -at(t).lateral_g,
+        );
+        axial_pos.step(
+            (t0, p0.axial_g, r0.axial_g),
+            (t1, p1.axial_g, r1.axial_g),
+            tol,
+            |t| at(t).axial_g,
+        );
+        axial_neg.step(
+            (t0, -p0.axial_g, -r0.axial_g),
+            (t1, -p1.axial_g, -r1.axial_g),
+            tol,
+            |t| -at(t).axial_g,
+        );
+        if p1.heat_flux.is_finite() {
+            max_heat.step(
+                (t0, p0.heat_flux, r0.heat_flux),
+                (t1, p1.heat_flux, r1.heat_flux),
+                tol,
+                |t| at(t).heat_flux,
+            );
+        }
+        let q_moved = max_q.step((t0, p0.q, r0.q), (t1, p1.q, r1.q), tol, |t| at(t).q);
+        if q_moved {
+            // the state at the maximum: its altitude, amplitude and the lateral load there
+            let tq = max_q.t_max;
+            let yq = if tq == t1 { *s.y_new } else { s.at(tq) };
+            let (pq, _) = self.ev.point(tq, &yq, true);
+            let st = &mut self.stats;
+            st.time_max_dynamic_pressure_s = tq - self.t0;
+            st.altitude_max_dynamic_pressure_m = pq.altitude_m;
+            st.amplitude_at_max_q_rad = pq.amplitude;
+            let side = if pq.alpha < 0.0 { -1.0 } else { 1.0 };
+            let p = self.ev.model.platform;
+            let c_n = self
+                .ev
+                .model
+                .aero
+                .coefficients(side * pq.amplitude, pq.mach)
+                .normal;
+            st.lateral_g_at_max_q =
+                (c_n * pq.q * p.reference_area_m2 / (p.mass_kg * G0_M_S2)).abs();
+        }
+        self.lateral_pos = lateral_pos;
+        self.lateral_neg = lateral_neg;
+        self.axial_pos = axial_pos;
+        self.axial_neg = axial_neg;
+        self.max_heat = max_heat;
+        self.max_q = max_q;
+
+        // nose-forward zero crossings of α (|α| < π/2 ⇔ cos α > 0 for α in (−π, π]) and the
+        // first swing between the first two
+        let crossed = p0.alpha.abs() < FRAC_PI_2
+            && p1.alpha.abs() < FRAC_PI_2
+            && (p0.alpha <= 0.0) != (p1.alpha <= 0.0);
+        let alpha_at = |t: f64| ev.point(t, &s.at(t), false).0.alpha;
+        let zero = if crossed {
+            let a0 = p0.alpha;
+            bisect(|t| (alpha_at(t) <= 0.0) == (a0 <= 0.0), t0, t1, tol)
+        } else {
+            f64::NAN
+        };
+        if let Some(side) = self.swing {
+            // inside the first swing: search every step of it (α is not among the rates)
+            let end = if crossed { zero } else { t1 };
+            let (tx, vx) = brent_max(|t| side * alpha_at(t), t0, end, 0.5 * (t0 + end), tol);
+            self.swing_peak.point(end, side * alpha_at(end));
+            self.swing_peak.point(tx, vx);
+            if crossed {
+                self.swing = None;
+            }
+            self.stats.first_swing_rad = self.swing_peak.max;
+        } else if crossed && self.stats.time_first_aoa_zero_s.is_nan() {
+            self.stats.time_first_aoa_zero_s = zero - self.t0;
+            let side = if p1.alpha > 0.0 { 1.0 } else { -1.0 };
+            self.swing = Some(side);
+            let mut peak = Peak::default();
+            peak.point(zero, 0.0);
+            let (tx, vx) = brent_max(|t| side * alpha_at(t), zero, t1, 0.5 * (zero + t1), tol);
+            peak.point(t1, side * p1.alpha);
+            peak.point(tx, vx);
+            self.swing_peak = peak;
+            self.stats.first_swing_rad = peak.max;
+        }
+
+        // capture: the last time the amplitude was 180° (the platform tumbling)
+        let amp_at = |t: f64| ev.point(t, &s.at(t), true).0.amplitude;
+        if p0.amplitude >= PI && p1.amplitude < PI {
+            self.stats.time_capture_s = bisect(|t| amp_at(t) >= PI, t0, t1, tol) - self.t0;
+        }
+        // settling: the last downward crossing of the threshold by the amplitude
+        let thr = self.settings.settling_threshold_rad;
+        if p1.amplitude >= thr {
+            self.ever_above = true;
+            self.settled_at = f64::NAN;
+        } else if p0.amplitude >= thr {
+            self.settled_at = bisect(|t| amp_at(t) >= thr, t0, t1, tol);
         }
 
         let st = &mut self.stats;
-        let first = self.last.is_none();
-        if first {
-            st.amplitude_start_rad = amplitude;
-            st.time_first_aoa_zero_s = f64::NAN;
-            st.first_swing_rad = f64::NAN;
-        }
-        if let Some(last) = self.last {
-            st.heat_load_j_m2 += 0.5 * (t - last.t) * (last.heat_flux + heat_flux);
-            // nose-forward zero crossings of α: the first one, and the first swing after it
-            // (|α| < π/2 ⇔ cos α > 0 for α in (−π, π], without the cosines)
-            let crossed = last.alpha.abs() < FRAC_PI_2
-                && d.alpha_rad.abs() < FRAC_PI_2
-                && (last.alpha <= 0.0) != (d.alpha_rad <= 0.0);
-            if crossed && st.time_first_aoa_zero_s.is_nan() {
-                let f = last.alpha / (last.alpha - d.alpha_rad);
-                st.time_first_aoa_zero_s = last.t + f * (t - last.t) - self.t0;
-                st.first_swing_rad = d.alpha_rad.abs();
-                self.swing_open = true;
-            } else if crossed && self.swing_open {
-                self.swing_open = false;
-            } else if self.swing_open {
-                st.first_swing_rad = st.first_swing_rad.max(d.alpha_rad.abs());
-            }
-            if last.amplitude >= PI {
-                st.time_capture_s = t - self.t0;
-            }
-            if last.amplitude >= self.settings.settling_threshold_rad {
-                self.above_threshold = Some((last.t, last.amplitude, t, amplitude));
-            }
-        }
-        if amplitude >= self.settings.settling_threshold_rad {
-            self.ever_above = true;
-        }
-        let axial_g = d.axial_load_g;
-        let lateral_g = d.lateral_load_g;
-        st.max_axial_g = st.max_axial_g.max(axial_g.abs());
-        st.max_lateral_g = st.max_lateral_g.max(lateral_g.abs());
-        if q > st.max_dynamic_pressure_pa || first {
-            st.max_dynamic_pressure_pa = q;
-            st.time_max_dynamic_pressure_s = t - self.t0;
-            st.altitude_max_dynamic_pressure_m = y[idx::H];
-            st.amplitude_at_max_q_rad = amplitude;
-            let side = if d.alpha_rad < 0.0 { -1.0 } else { 1.0 };
-            let c_n = aero.coefficients(side * amplitude, d.mach).normal;
-            st.lateral_g_at_max_q = (c_n * q * s_ref / (p.mass_kg * G0_M_S2)).abs();
-        }
-        if heat_flux > st.max_heat_flux_w_m2 {
-            st.max_heat_flux_w_m2 = heat_flux;
-        }
-        st.amplitude_end_rad = amplitude;
-        st.envelope_end_rad = envelope;
-        st.aoa_end_rad = d.alpha_rad;
-        st.mach_end = d.mach;
-        // a plain root: flight speeds are far from overflow
-        st.velocity_end_m_s = (y[idx::U] * y[idx::U] + y[idx::W] * y[idx::W]).sqrt();
+        st.amplitude_end_rad = p1.amplitude;
+        st.aoa_end_rad = p1.alpha;
+        st.mach_end = p1.mach;
+        st.velocity_end_m_s =
+            (s.y_new[idx::U] * s.y_new[idx::U] + s.y_new[idx::W] * s.y_new[idx::W]).sqrt();
 
+        // the history rows of the grid times in (t0, t1]
+        if let Some(dt) = self.interval {
+            loop {
+                let tk = self.t0 + self.next_k as f64 * dt;
+                if tk > t1 {
+                    break;
+                }
+                self.next_k += 1;
+                if tk <= t0 {
+                    continue;
+                }
+                let (yk, pk, heat, damping) = if tk == t1 {
+                    (*s.y_new, p1, self.heat_load, self.damping_integral)
+                } else {
+                    let yk = s.at(tk);
+                    let (pk, _) = self.ev.point(tk, &yk, true);
+                    let x = tk - t0;
+                    let m = panels.map(|m| ((m as f64 * x / h).ceil() as usize).max(1));
+                    let (hx, dx) = self.integrals_to(s, &n0, &n1, h, x, m);
+                    (yk, pk, heat_before + hx, damping_before + dx)
+                };
+                self.row(tk, &yk, &pk, heat, damping);
+            }
+        }
+        self.last = n1;
+    }
+
+    /// ∫ q̇ dt and ∫ c dt over [t0, t0 + x] of the step: the Hermite cubic's, or with
+    /// `panels` = Some(m) the 3-point Gauss-Legendre rule on m panels of the dense output.
+    fn integrals_to(
+        &self,
+        s: &ode::Step<'_, N>,
+        n0: &Node,
+        n1: &Node,
+        h: f64,
+        x: f64,
+        panels: Option<usize>,
+    ) -> (f64, f64) {
+        let (p0, p1, r0, r1) = (n0.p, n1.p, n0.r, n1.r);
+        match panels {
+            None => (
+                hermite_partial_integral(
+                    p0.heat_flux,
+                    r0.heat_flux,
+                    p1.heat_flux,
+                    r1.heat_flux,
+                    h,
+                    x,
+                ),
+                hermite_partial_integral(p0.c, r0.c, p1.c, r1.c, h, x),
+            ),
+            Some(m) => {
+                let w = x / m as f64;
+                let (mut heat, mut damping) = (0.0, 0.0);
+                for k in 0..m {
+                    let a = p0.t + k as f64 * w;
+                    for (node, weight) in GAUSS_3 {
+                        let t = a + node * w;
+                        let (p, _) = self.ev.point(t, &s.at(t), false);
+                        heat += weight * w * p.heat_flux;
+                        damping += weight * w * p.c;
+                    }
+                }
+                (heat, damping)
+            }
+        }
+    }
+
+    /// One history row at `t` (state `y`, point `pt`) with the integrals up to it.
+    fn row(&mut self, t: f64, y: &[f64; N], pt: &Point, heat_load: f64, damping_integral: f64) {
+        let pt = *pt;
+        let envelope = self.envelope(&pt, damping_integral);
         let r = &mut self.row;
         r[0] = t;
         r[1] = y[idx::H];
         r[2] = y[idx::X];
-        r[3] = st.velocity_end_m_s;
+        r[3] = (y[idx::U] * y[idx::U] + y[idx::W] * y[idx::W]).sqrt();
         // the inertial path angle: the air-relative one when there is no wind there
-        let gamma = if self.model.wind_m_s(y[idx::H])[0] == 0.0 {
-            d.flight_path_rad
+        let gamma = if self.ev.model.wind_m_s(y[idx::H])[0] == 0.0 {
+            pt.flight_path
         } else {
             y[idx::W].atan2(y[idx::U])
         };
         r[4] = gamma.to_degrees();
         r[5] = wrap_angle(y[idx::THETA]).to_degrees();
-        r[6] = d.alpha_rad.to_degrees();
-        r[7] = amplitude.to_degrees();
+        r[6] = pt.alpha.to_degrees();
+        r[7] = pt.amplitude.to_degrees();
         r[8] = y[idx::OMEGA];
-        r[9] = d.mach;
-        r[10] = d.dynamic_pressure_pa;
-        r[11] = axial_g;
-        r[12] = lateral_g;
-        r[13] = heat_flux;
-        r[14] = st.heat_load_j_m2;
-        r[15] = d.density_kg_m3;
+        r[9] = pt.mach;
+        r[10] = pt.dynamic_pressure_pa;
+        r[11] = pt.axial_g;
+        r[12] = pt.lateral_g;
+        r[13] = pt.heat_flux;
+        r[14] = heat_load;
+        r[15] = pt.density;
         r[16] = envelope.to_degrees();
-        let n = if self.with_envelope {
+        let n = if self.ev.with_envelope {
             COLUMNS.len() + 1
         } else {
             COLUMNS.len()
         };
         self.history.push(&r[..n]);
-        self.last = Some(Sample {
-            t,
-            alpha: d.alpha_rad,
-            amplitude,
-            heat_flux,
-            c,
-        });
     }
 
-    fn finish(mut self, t_end: f64) -> (History, FlightStats) {
-        let threshold = self.settings.settling_threshold_rad;
+    fn finish(mut self, t_end: f64, y_end: &[f64; N]) -> (History, FlightStats) {
+        let end = self.last.p;
+        // the end row, unless the grid put one there
+        let t_col = self.history.column_index("t_s");
+        let last_t = self
+            .history
+            .len()
+            .checked_sub(1)
+            .and_then(|i| self.history.row(i))
+            .zip(t_col)
+            .map(|(r, j)| r[j]);
+        if self.interval.is_some() && last_t != Some(end.t) {
+            let (heat, damping) = (self.heat_load, self.damping_integral);
+            self.row(end.t, y_end, &end, heat, damping);
+        }
+        let envelope_end = self.envelope(&end, self.damping_integral);
         let st = &mut self.stats;
         st.duration_s = t_end - self.t0;
-        if self.nose_radius_m.is_nan() || self.nose_radius_m <= 0.0 {
-            st.max_heat_flux_w_m2 = f64::NAN;
-        }
-        st.settling_time_s = if st.amplitude_end_rad >= threshold {
+        st.heat_load_j_m2 = self.heat_load;
+        st.envelope_end_rad = envelope_end;
+        st.max_lateral_g = self.lateral_pos.max.max(self.lateral_neg.max);
+        st.time_max_lateral_g_s = if self.lateral_pos.max >= self.lateral_neg.max {
+            self.lateral_pos.t_max
+        } else {
+            self.lateral_neg.t_max
+        } - self.t0;
+        st.max_axial_g = self.axial_pos.max.max(self.axial_neg.max);
+        st.time_max_axial_g_s = if self.axial_pos.max >= self.axial_neg.max {
+            self.axial_pos.t_max
+        } else {
+            self.axial_neg.t_max
+        } - self.t0;
+        st.max_dynamic_pressure_pa = self.max_q.max;
+        st.max_heat_flux_w_m2 = if self.ev.nose_radius_m.is_nan() || self.ev.nose_radius_m <= 0.0 {
+            f64::NAN
+        } else {
+            self.max_heat.max
+        };
+        st.settling_time_s = if st.amplitude_end_rad >= self.settings.settling_threshold_rad {
             f64::NAN
         } else if !self.ever_above {
             0.0
-        } else if let Some((t1, a1, t2, a2)) = self.above_threshold {
-            // linear interpolation of the last downward crossing of the threshold
-            let f = if a1 > a2 {
-                (a1 - threshold) / (a1 - a2)
-            } else {
-                0.0
-            };
-            t1 + f.clamp(0.0, 1.0) * (t2 - t1) - self.t0
         } else {
-            0.0 // above only at the very first sample
+            self.settled_at - self.t0
         };
         (self.history, self.stats)
+    }
+}
+
+impl ode::Observer<N> for Recorder<'_> {
+    const STEPS: bool = true;
+
+    /// Not called: the recorder samples its history grid itself, inside the steps.
+    fn sample(&mut self, _t: f64, _y: &[f64; N]) {}
+
+    fn step(&mut self, step: &ode::Step<'_, N>) {
+        Recorder::step(self, step);
     }
 }
 
@@ -626,22 +1018,37 @@ pub(crate) fn fly(
     let sink = (-start.velocity_m_s * start.flight_path_angle_rad.sin()).max(100.0);
     let expected_s = (2.0 * (start.altitude_m - settings.end_altitude_m) / sink + 120.0)
         .min(settings.max_duration_s);
-    let rows = (expected_s / settings.output_interval_s) as usize + 16;
+    let rows = settings
+        .output_interval_s
+        .map_or(0, |dt| (expected_s / dt) as usize + 16);
     let mut recorder = Recorder {
-        model,
+        ev: Evaluator {
+            model,
+            settings,
+            nose_radius_m,
+            with_envelope,
+        },
         settings,
         t0: start.time_s,
-        nose_radius_m,
         history: History::with_capacity(&columns, rows),
         row: [0.0; COLUMNS.len() + 1],
-        with_envelope,
         stats: FlightStats::default(),
-        last: None,
+        last: Node::default(),
+        interval: settings.output_interval_s,
+        next_k: 1,
+        lateral_pos: Peak::default(),
+        lateral_neg: Peak::default(),
+        axial_pos: Peak::default(),
+        axial_neg: Peak::default(),
+        max_q: Peak::default(),
+        max_heat: Peak::default(),
         anchor: None,
         damping_integral: 0.0,
-        above_threshold: None,
+        heat_load: 0.0,
+        settled_at: f64::NAN,
         ever_above: false,
-        swing_open: false,
+        swing: None,
+        swing_peak: Peak::default(),
         mach_error: None,
     };
 
@@ -665,15 +1072,17 @@ pub(crate) fn fly(
     if let Some(a) = settings.atol {
         options.atol = a;
     }
-    let solution = ode::integrate(
+    // the rates at the start are taken over a millisecond (no step is known yet)
+    recorder.begin(t0, &y0, 1e-3);
+    let solution = ode::integrate_observed(
         |_t, y, dy| model.derivatives(y, dy),
         t0,
         y0,
         t0 + settings.max_duration_s,
         &events,
         &options,
-        Output::Interval(settings.output_interval_s),
-        |t, y| recorder.record(t, y),
+        Output::None,
+        &mut recorder,
     )
     .map_err(|source| SimError::Integration { phase, source })?;
     if solution.termination == Termination::EndTime {
@@ -684,8 +1093,6 @@ pub(crate) fn fly(
             end_altitude
         ));
     }
-    // make sure the end state is in the history even if the integrator reported nothing there
-    recorder.record(solution.t, &solution.y);
     if let Some((t, e, y)) = recorder.mach_error {
         return Err(SimError::Model {
             phase,
@@ -695,7 +1102,7 @@ pub(crate) fn fly(
         });
     }
     let end = planar::from_state(solution.t, &solution.y, start);
-    let (history, mut stats) = recorder.finish(solution.t);
+    let (history, mut stats) = recorder.finish(solution.t, &solution.y);
     stats.rhs_evaluations = solution.stats.rhs_evaluations;
     Ok(Flight {
         history,

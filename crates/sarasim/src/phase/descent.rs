@@ -1580,6 +1580,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
             f64::NAN
         },
     );
+    summary.set("time_max_load_s", rec.max_load.t_max - t0);
     let weight = platform.mass_kg * G0_M_S2;
     for (i, (c, r)) in chutes.iter().zip(&runs).enumerate() {
         let n = &c.name;

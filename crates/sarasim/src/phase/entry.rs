@@ -48,6 +48,9 @@ pub struct EntryParams {
     /// History sampling interval, s (default 0.02 s, about 40 samples per oscillation period
     /// at the maximum dynamic pressure of the SARA entry).
     pub output_interval_s: f64,
+    /// Record the history (`false`: the summary only, as in campaigns; the summary does not
+    /// depend on it).
+    pub history: bool,
     /// Longest phase duration before it stops with a warning, s (default 3600 s).
     pub max_duration_s: f64,
     /// Sutton-Graves constant k, kg^½/m (default 1.7415e-4, Earth).
@@ -63,6 +66,7 @@ impl Default for EntryParams {
             end_altitude_m: 50e3,
             damping: DampingMode::Aero,
             output_interval_s: 0.02,
+            history: true,
             max_duration_s: 3600.0,
             sutton_graves_k: SUTTON_GRAVES_EARTH,
         }
@@ -104,7 +108,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         phase,
         end_altitude_m: params.end_altitude_m,
         damping: params.damping,
-        output_interval_s: params.output_interval_s,
+        output_interval_s: params.history.then_some(params.output_interval_s),
         max_duration_s: params.max_duration_s,
         sutton_graves_k: params.sutton_graves_k,
         envelope: EnvelopeParams {
@@ -133,7 +137,9 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     summary.set("aoa_first_swing_deg", st.first_swing_rad.to_degrees());
     summary.set("time_capture_s", st.time_capture_s);
     summary.set("max_axial_g", st.max_axial_g);
+    summary.set("time_max_axial_g_s", st.time_max_axial_g_s);
     summary.set("max_lateral_g", st.max_lateral_g);
+    summary.set("time_max_lateral_g_s", st.time_max_lateral_g_s);
     summary.set("max_dynamic_pressure_pa", st.max_dynamic_pressure_pa);
     summary.set("velocity_end_m_s", st.velocity_end_m_s);
     summary.set("mach_end", st.mach_end);

@@ -8,6 +8,7 @@ pub mod atmospheric;
 pub mod coast;
 pub mod descent;
 pub mod entry;
+pub(crate) mod extremum;
 pub mod microgravity;
 pub mod planar;
 pub mod restrainer;

@@ -71,6 +71,9 @@ pub struct StabilizationParams {
     pub settling_threshold_rad: f64,
     /// History sampling interval, s (default 0.02 s).
     pub output_interval_s: f64,
+    /// Record the history (`false`: the summary only, as in campaigns; the summary does not
+    /// depend on it).
+    pub history: bool,
     /// Longest phase duration before it stops with a warning, s (default 3600 s).
     pub max_duration_s: f64,
     /// Sutton-Graves constant k, kg^½/m (default 1.7415e-4, Earth).
@@ -94,6 +97,7 @@ impl Default for StabilizationParams {
             envelope: EnvelopeSettings::default(),
             settling_threshold_rad: 10f64.to_radians(),
             output_interval_s: 0.02,
+            history: true,
             max_duration_s: 3600.0,
             sutton_graves_k: SUTTON_GRAVES_EARTH,
             integrator_method: None,
@@ -167,7 +171,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         phase,
         end_altitude_m: params.end_altitude_m,
         damping: params.damping,
-        output_interval_s: params.output_interval_s,
+        output_interval_s: params.history.then_some(params.output_interval_s),
         max_duration_s: params.max_duration_s,
         sutton_graves_k: params.sutton_graves_k,
         envelope,
@@ -188,12 +192,14 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     summary.set("aoa_end_deg", st.aoa_end_rad.to_degrees());
     summary.set("settling_time_s", st.settling_time_s);
     summary.set("max_lateral_g", st.max_lateral_g);
+    summary.set("time_max_lateral_g_s", st.time_max_lateral_g_s);
     summary.set("lateral_g_at_max_q", st.lateral_g_at_max_q);
     summary.set(
         "aoa_amplitude_at_max_q_deg",
         st.amplitude_at_max_q_rad.to_degrees(),
     );
     summary.set("max_axial_g", st.max_axial_g);
+    summary.set("time_max_axial_g_s", st.time_max_axial_g_s);
     summary.set("max_dynamic_pressure_pa", st.max_dynamic_pressure_pa);
     summary.set(
         "altitude_max_dynamic_pressure_m",

@@ -120,6 +120,7 @@ impl EntryConfig {
             end_altitude_m: self.end_altitude_km * 1e3,
             damping: self.pitch_damping.into(),
             output_interval_s: self.output_interval_s,
+            history: true,
             max_duration_s: self.max_duration_s,
             sutton_graves_k: self.sutton_graves_k,
         }

@@ -183,6 +183,7 @@ impl StabilizationConfig {
             },
             settling_threshold_rad: self.settling_threshold_deg.to_radians(),
             output_interval_s: self.output_interval_s,
+            history: true,
             max_duration_s: self.max_duration_s,
             sutton_graves_k: self.sutton_graves_k,
             // set from `[integrator] method` by the scenario (it owns that table)

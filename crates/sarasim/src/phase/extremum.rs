@@ -1,0 +1,322 @@
+//! Extrema, crossings and integrals of a quantity along an integration, located inside the
+//! integrator's steps rather than read off an output grid, so that a phase's summary does not
+//! depend on how often its history is sampled.
+//!
+//! For each accepted step [t₀, t₁] the caller knows the quantity v and its rate v̇ at both
+//! ends (v̇ from the state derivative). Then:
+//!
+//! - [`hermite_max`]: the largest value of the cubic Hermite interpolant of (v₀, v̇₀, v₁, v̇₁)
+//!   on the step, a cheap predictor (error ~ h⁴ v⁗ / 384) of where and how large the step's
+//!   maximum is;
+//! - [`Peak`]: the running maximum; a step whose predicted maximum comes within a margin of
+//!   it is searched with [`brent_max`] on the step's dense output, so the maximum is exact to
+//!   the integration's accuracy;
+//! - [`hermite_integral`]: ∫ v dt over the step by the corrected trapezoid rule
+//!   h (v₀ + v₁)/2 + h² (v̇₀ − v̇₁)/12, exact for cubics;
+//! - [`bisect`]: the crossing of a predicate (or the sign change of a function) inside the
+//!   step.
+//!
+//! References: R. P. Brent, *Algorithms for Minimization without Derivatives* (1973), ch. 5
+//! (`localmin`: golden section with parabolic interpolation); the corrected trapezoid rule
+//! is the two-term Euler-Maclaurin formula.
+
+/// Relative margin under the running maximum within which a step's predicted maximum is
+/// searched exactly. The cubic predictor errs by (ω h)⁴ / 384 of an oscillation's amplitude
+/// (under 0.2 % for ω h = 1, about six steps a period); 2 % leaves a factor of ten.
+pub(crate) const SEARCH_MARGIN: f64 = 0.02;
+
+/// Largest value of the cubic Hermite interpolant of (v0, s0) at 0 and (v1, s1) at `h`
+/// (`h` > 0) on [0, h], and where it is (offset from the step start).
+pub(crate) fn hermite_max(v0: f64, s0: f64, v1: f64, s1: f64, h: f64) -> (f64, f64) {
+    let mut best = if v1 >= v0 { (v1, h) } else { (v0, 0.0) };
+    if !(h > 0.0) {
+        return best;
+    }
+    // p(x) = v0 + s0 x + c2 x² + c3 x³
+    let d = (v1 - v0) / h;
+    let c2 = (3.0 * d - 2.0 * s0 - s1) / h;
+    let c3 = (s0 + s1 - 2.0 * d) / (h * h);
+    let p = |x: f64| v0 + x * (s0 + x * (c2 + x * c3));
+    // p'(x) = s0 + 2 c2 x + 3 c3 x² = 0
+    let (a, b, c) = (3.0 * c3, 2.0 * c2, s0);
+    let mut try_root = |x: f64| {
+        if x > 0.0 && x < h && 2.0 * c2 + 6.0 * c3 * x < 0.0 {
+            let v = p(x);
+            if v > best.0 {
+                best = (v, x);
+            }
+        }
+    };
+    if a.abs() <= 1e-300 || (a * h).abs() <= 1e-12 * b.abs() {
+        if b != 0.0 {
+            try_root(-c / b);
+        }
+    } else {
+        let disc = b * b - 4.0 * a * c;
+        if disc >= 0.0 {
+            // the stable pair of roots
+            let q = -0.5 * (b + b.signum() * disc.sqrt());
+            if q != 0.0 {
+                try_root(q / a);
+                try_root(c / q);
+            } else {
+                try_root(0.0);
+            }
+        }
+    }
+    best
+}
+
+/// ∫₀ʰ v dt of the cubic Hermite interpolant: h (v0 + v1)/2 + h² (s0 − s1)/12.
+pub(crate) fn hermite_integral(v0: f64, s0: f64, v1: f64, s1: f64, h: f64) -> f64 {
+    0.5 * h * (v0 + v1) + h * h * (s0 - s1) / 12.0
+}
+
+/// ∫₀ˣ v dt of the cubic Hermite interpolant of (v0, s0) at 0 and (v1, s1) at `h`, for x in
+/// [0, h] (at x = h, [`hermite_integral`] up to rounding).
+pub(crate) fn hermite_partial_integral(v0: f64, s0: f64, v1: f64, s1: f64, h: f64, x: f64) -> f64 {
+    if !(h > 0.0) {
+        return 0.0;
+    }
+    let d = (v1 - v0) / h;
+    let c2 = (3.0 * d - 2.0 * s0 - s1) / h;
+    let c3 = (s0 + s1 - 2.0 * d) / (h * h);
+    x * (v0 + x * (0.5 * s0 + x * (c2 / 3.0 + 0.25 * c3 * x)))
+}
+
+/// Maximum of `f` on [a, b] by Brent's `localmin` (golden section and parabolic steps),
+/// started at `x0` in [a, b], to an abscissa tolerance `tol` (> 0). Returns (x, f(x)), the
+/// best point evaluated (the end points are the caller's to compare).
+pub(crate) fn brent_max(
+    mut f: impl FnMut(f64) -> f64,
+    a: f64,
+    b: f64,
+    x0: f64,
+    tol: f64,
+) -> (f64, f64) {
+    const CGOLD: f64 = 0.381_966_011_250_105_1; // (3 − √5)/2
+    let (mut a, mut b) = if a <= b { (a, b) } else { (b, a) };
+    let mut x = x0.clamp(a, b);
+    // minimise g = −f
+    let mut fx = -f(x);
+    let (mut w, mut v) = (x, x);
+    let (mut fw, mut fv) = (fx, fx);
+    let mut d: f64 = 0.0;
+    let mut e: f64 = 0.0;
+    for _ in 0..100 {
+        let m = 0.5 * (a + b);
+        let tol1 = tol + 1e-12 * x.abs();
+        let tol2 = 2.0 * tol1;
+        if (x - m).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            // parabola through x, w, v
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            let e_old = e;
+            if p.abs() < (0.5 * q * e_old).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = if x < m { tol1 } else { -tol1 };
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x < m { b - x } else { a - x };
+            d = CGOLD * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else if d > 0.0 {
+            x + tol1
+        } else {
+            x - tol1
+        };
+        let fu = -f(u);
+        if fu <= fx {
+            if u < x {
+                b = x;
+            } else {
+                a = x;
+            }
+            (v, fv) = (w, fw);
+            (w, fw) = (x, fx);
+            (x, fx) = (u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv) = (w, fw);
+                (w, fw) = (u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    (x, -fx)
+}
+
+/// The point in [a, b] where `inside` turns from true (at a) to false (at b), by bisection to
+/// `tol`: the last time found inside. The caller has checked the two ends.
+pub(crate) fn bisect(mut inside: impl FnMut(f64) -> bool, a: f64, b: f64, tol: f64) -> f64 {
+    let (mut lo, mut hi) = (a, b);
+    for _ in 0..200 {
+        if (hi - lo).abs() <= tol {
+            break;
+        }
+        let mid = 0.5 * (lo + hi);
+        if inside(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// A running maximum of a quantity located inside the steps (see the module docs).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Peak {
+    /// The largest value so far (−∞ before the first).
+    pub max: f64,
+    /// Where, s.
+    pub t_max: f64,
+}
+
+impl Default for Peak {
+    fn default() -> Self {
+        Self {
+            max: f64::NEG_INFINITY,
+            t_max: f64::NAN,
+        }
+    }
+}
+
+impl Peak {
+    /// Takes a single value (the first point).
+    pub(crate) fn point(&mut self, t: f64, v: f64) {
+        if v > self.max {
+            self.max = v;
+            self.t_max = t;
+        }
+    }
+
+    /// Takes a step from (t0, v0, s0) to (t1, v1, s1); when its predicted maximum comes
+    /// within [`SEARCH_MARGIN`] of the running maximum, searches it with `value(t)` (the
+    /// quantity on the step's dense output) to the abscissa tolerance `tol`. Returns whether
+    /// the maximum moved.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn step(
+        &mut self,
+        (t0, v0, s0): (f64, f64, f64),
+        (t1, v1, s1): (f64, f64, f64),
+        tol: f64,
+        value: impl FnMut(f64) -> f64,
+    ) -> bool {
+        let before = self.max;
+        self.point(t1, v1);
+        let h = t1 - t0;
+        let (pred, x) = hermite_max(v0, s0, v1, s1, h);
+        let interior = x > 0.0 && x < h;
+        if interior && pred >= self.max - SEARCH_MARGIN * self.max.abs() {
+            let (tx, vx) = brent_max(value, t0, t1, t0 + x, tol);
+            self.point(tx, vx);
+        }
+        self.max > before
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hermite_max_is_exact_for_a_cubic_with_an_interior_maximum() {
+        // v = −(x − 0.3)² (x + 1) on [0, 1]: v' = −(x − 0.3)(3x + 1.7); max at 0.3 (v = 0)
+        let v = |x: f64| -(x - 0.3) * (x - 0.3) * (x + 1.0);
+        let s = |x: f64| -(x - 0.3) * (3.0 * x + 1.7);
+        let (m, x) = hermite_max(v(0.0), s(0.0), v(1.0), s(1.0), 1.0);
+        assert!((x - 0.3).abs() < 1e-12, "{x}");
+        assert!(m.abs() < 1e-14, "{m}");
+        // a monotone step: the larger end
+        let (m, x) = hermite_max(0.0, 1.0, 1.0, 1.0, 1.0);
+        assert_eq!((m, x), (1.0, 1.0));
+    }
+
+    #[test]
+    fn hermite_integral_is_exact_for_cubics() {
+        let v = |x: f64| 2.0 - x + 3.0 * x * x - 0.5 * x * x * x;
+        let s = |x: f64| -1.0 + 6.0 * x - 1.5 * x * x;
+        let h: f64 = 0.7;
+        let exact = 2.0 * h - h * h / 2.0 + h.powi(3) - 0.125 * h.powi(4);
+        assert!((hermite_integral(v(0.0), s(0.0), v(h), s(h), h) - exact).abs() < 1e-14);
+        let x: f64 = 0.3;
+        let part = 2.0 * x - x * x / 2.0 + x.powi(3) - 0.125 * x.powi(4);
+        let got = hermite_partial_integral(v(0.0), s(0.0), v(h), s(h), h, x);
+        assert!((got - part).abs() < 1e-14, "{got} vs {part}");
+    }
+
+    #[test]
+    fn brent_max_finds_the_peak_of_a_sine_to_tolerance() {
+        let mut calls = 0;
+        let (x, v) = brent_max(
+            |t| {
+                calls += 1;
+                (3.0 * t).sin()
+            },
+            0.2,
+            0.9,
+            0.3,
+            1e-9,
+        );
+        let x_true = std::f64::consts::FRAC_PI_2 / 3.0;
+        assert!((x - x_true).abs() < 1e-7, "{x}");
+        assert!((v - 1.0).abs() < 1e-14);
+        assert!(calls < 30, "{calls} evaluations");
+    }
+
+    #[test]
+    fn peak_of_a_fast_sine_is_found_between_coarse_steps() {
+        // sin(ω t) sampled at steps of ω h = 1 (about six a period): the step ends miss the
+        // crest by up to 1 − cos(½) = 12 %, the searched peak is exact
+        let w = 8.7;
+        let h = 1.0 / w;
+        let mut p = Peak::default();
+        let mut t = 0.05;
+        p.point(t, (w * t).sin());
+        while t < 2.0 {
+            let t1 = t + h;
+            p.step(
+                (t, (w * t).sin(), w * (w * t).cos()),
+                (t1, (w * t1).sin(), w * (w * t1).cos()),
+                1e-9,
+                |s| (w * s).sin(),
+            );
+            t = t1;
+        }
+        assert!((p.max - 1.0).abs() < 1e-12, "{}", p.max);
+        let phase = (w * p.t_max - std::f64::consts::FRAC_PI_2) / std::f64::consts::TAU;
+        assert!((phase - phase.round()).abs() < 1e-7, "{}", p.t_max);
+    }
+
+    #[test]
+    fn bisect_finds_the_last_inside_time() {
+        let t = bisect(|t| t < 0.3141, 0.0, 1.0, 1e-12);
+        assert!((t - 0.3141).abs() < 1e-11);
+    }
+}
