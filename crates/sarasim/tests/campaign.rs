@@ -294,3 +294,47 @@ fn requirement_verdicts_follow_the_mission_values_and_feed_the_stats() {
         assert_eq!((s.successes, s.trials), (met, 6), "{}", req.name);
     }
 }
+
+#[test]
+fn a_campaign_row_is_the_full_run_of_its_draw() {
+    // Campaigns fly without the histories (MissionSpec::summaries_only); every output must be
+    // that of the same draw flown with them, as `sarasim run` flies it.
+    let c = Campaign::new(CampaignSpec {
+        text: SARA_MC.to_owned(),
+        origin: "sara-mc.toml".to_owned(),
+        seed: 11,
+        runs: 2,
+        ..Default::default()
+    })
+    .unwrap();
+    let row = c.run_one(1);
+    assert!(row.status.is_ok());
+    let setup = c.run_setup(1).unwrap_or_else(|_| panic!("run 1 loads"));
+    let full = sarasim::mission::run_with(&setup.spec, c.phases(), &setup.options).unwrap();
+    assert!(full.phases.iter().all(|p| !p.history.is_empty()));
+    let mut expected: Vec<(String, f64)> = Vec::new();
+    for p in &full.phases {
+        for e in p.summary.entries() {
+            expected.push((format!("{}.{}", p.phase, e.key), e.value));
+        }
+    }
+    for e in sarasim::mission::MissionSummary::of(&full)
+        .to_summary()
+        .entries()
+    {
+        expected.push((format!("mission.{}", e.key), e.value));
+    }
+    assert!(expected.len() > 100);
+    for (key, value) in expected {
+        if key.ends_with("rhs_evaluations") {
+            continue; // DOP853 forms its dense output for the history rows only
+        }
+        let got = row
+            .outputs
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, v)| *v)
+            .unwrap_or_else(|| panic!("{key} missing from the row"));
+        assert_eq!(got.to_bits(), value.to_bits(), "{key}: {got} vs {value}");
+    }
+}

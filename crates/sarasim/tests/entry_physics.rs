@@ -718,3 +718,108 @@ fn stabilization_at_the_scenario_tolerance_is_converged() {
     }
     assert!(checked >= 10, "only {checked} scalars compared");
 }
+
+/// The bundled scenario's entry + stabilization with `sets`, as the CLI loads it.
+fn sara_entry_and_stabilization(sets: &[&str]) -> sarasim::mission::MissionResult {
+    use sarasim::phase::PhaseName;
+    let text = include_str!("../../../scenarios/sara.toml");
+    let overrides: Vec<sarasim::scenario::Override> =
+        sets.iter().map(|s| s.parse().expect("override")).collect();
+    let spec = sarasim::scenario::load_str(text, "sara.toml", &overrides)
+        .expect("sara.toml loads")
+        .spec;
+    sarasim::mission::run(&spec, &[PhaseName::Entry, PhaseName::Stabilization])
+        .expect("entry + stabilization run")
+}
+
+/// The summaries are located inside the integration steps: the same, bit for bit, whatever
+/// the history's interval and without any history (as campaigns run).
+#[test]
+fn summaries_do_not_depend_on_the_output_interval_or_the_history() {
+    let reference = sara_entry_and_stabilization(&[]);
+    let coarse = sara_entry_and_stabilization(&[
+        "entry.output_interval_s=0.7",
+        "stabilization.output_interval_s=1.3",
+    ]);
+    let mut without = reference.clone();
+    let mut spec = {
+        let text = include_str!("../../../scenarios/sara.toml");
+        sarasim::scenario::load_str(text, "sara.toml", &[])
+            .expect("loads")
+            .spec
+    };
+    spec.summaries_only();
+    use sarasim::phase::PhaseName;
+    without.phases = sarasim::mission::run(&spec, &[PhaseName::Entry, PhaseName::Stabilization])
+        .expect("runs")
+        .phases;
+    for (label, other) in [("0.7 / 1.3 s rows", &coarse), ("no history", &without)] {
+        for (a, b) in reference.phases.iter().zip(&other.phases) {
+            for e in a.summary.entries() {
+                if e.key == "rhs_evaluations" {
+                    continue; // DOP853 forms its dense output for the rows only
+                }
+                let v = b.summary.get(&e.key).expect("same keys");
+                assert!(
+                    v.to_bits() == e.value.to_bits(),
+                    "{label}: {}.{} {v} vs {}",
+                    a.phase,
+                    e.key,
+                    e.value
+                );
+            }
+        }
+    }
+    assert!(without.phases.iter().all(|p| p.history.is_empty()));
+    assert!(coarse.phases[1].history.len() < 100);
+}
+
+/// The load and pressure maxima are the peaks between the step ends: no sample of a 1 ms
+/// history exceeds them, and the largest sample is short of them by at most the sampling
+/// bias of a sine crest, 1 − cos(ω Δt / 2) ≈ (ω Δt)²/8 = 1e-5 for ω = 9 rad/s (the pitch
+/// oscillation at maximum q), Δt = 1 ms. The summaries are those of the scenario's own 20 ms
+/// history, which sampled maxima were up to 4e-3 low.
+#[test]
+fn load_maxima_are_located_between_the_samples() {
+    let nominal = sara_entry_and_stabilization(&[]);
+    let r = sara_entry_and_stabilization(&[
+        "entry.output_interval_s=0.001",
+        "stabilization.output_interval_s=0.001",
+    ]);
+    for (p, n) in r.phases.iter().zip(&nominal.phases) {
+        let h = &p.history;
+        for (key, col) in [
+            ("max_lateral_g", "lateral_g"),
+            ("max_axial_g", "axial_g"),
+            ("max_dynamic_pressure_pa", "dynamic_pressure_pa"),
+            ("max_heat_flux_w_m2", "heat_flux_w_m2"),
+        ] {
+            let exact = n.summary.get(key).expect("key");
+            let sampled = column(h, col).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(
+                sampled <= exact * (1.0 + 1e-12),
+                "{}.{key}: a sample {sampled} above the peak {exact}",
+                p.phase
+            );
+            assert!(
+                sampled >= exact * (1.0 - 2e-5),
+                "{}.{key}: {exact} vs samples up to {sampled}",
+                p.phase
+            );
+        }
+        // the time of the lateral maximum is a sample's to within one interval
+        let t0 = column(h, "t_s")[0];
+        let lat = column(h, "lateral_g");
+        let t = column(h, "t_s");
+        let i = (0..lat.len())
+            .max_by(|&a, &b| lat[a].abs().total_cmp(&lat[b].abs()))
+            .expect("rows");
+        let t_max = p.summary.get("time_max_lateral_g_s").expect("key") + t0;
+        assert!(
+            (t[i] - t_max).abs() <= 1e-3,
+            "{}: {} vs {t_max}",
+            p.phase,
+            t[i]
+        );
+    }
+}

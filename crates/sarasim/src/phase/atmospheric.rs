@@ -652,7 +652,7 @@ impl Recorder<'_> {
     fn step(&mut self, s: &ode::Step<'_, N>) {
         let (t0, t1) = (s.t_old, s.t_new);
         let h = t1 - t0;
-        if !(h > 0.0) {
+        if h.is_nan() || h <= 0.0 {
             return;
         }
         let n1 = self.ev.node(t1, s.y_new, h);
@@ -718,7 +718,11 @@ impl Recorder<'_> {
         if q_moved {
             // the state at the maximum: its altitude, amplitude and the lateral load there
             let tq = max_q.t_max;
-            let yq = if tq == t1 { *s.y_new } else { s.at(tq) };
+            let yq = if tq.to_bits() == t1.to_bits() {
+                *s.y_new
+            } else {
+                s.at(tq)
+            };
             let (pq, _) = self.ev.point(tq, &yq, true);
             let st = &mut self.stats;
             st.time_max_dynamic_pressure_s = tq - self.t0;
@@ -809,7 +813,7 @@ impl Recorder<'_> {
                 if tk <= t0 {
                     continue;
                 }
-                let (yk, pk, heat, damping) = if tk == t1 {
+                let (yk, pk, heat, damping) = if tk.to_bits() == t1.to_bits() {
                     (*s.y_new, p1, self.heat_load, self.damping_integral)
                 } else {
                     let yk = s.at(tk);

@@ -29,7 +29,7 @@ pub(crate) const SEARCH_MARGIN: f64 = 0.02;
 /// (`h` > 0) on [0, h], and where it is (offset from the step start).
 pub(crate) fn hermite_max(v0: f64, s0: f64, v1: f64, s1: f64, h: f64) -> (f64, f64) {
     let mut best = if v1 >= v0 { (v1, h) } else { (v0, 0.0) };
-    if !(h > 0.0) {
+    if h.is_nan() || h <= 0.0 {
         return best;
     }
     // p(x) = v0 + s0 x + c2 x² + c3 x³
@@ -75,7 +75,7 @@ pub(crate) fn hermite_integral(v0: f64, s0: f64, v1: f64, s1: f64, h: f64) -> f6
 /// ∫₀ˣ v dt of the cubic Hermite interpolant of (v0, s0) at 0 and (v1, s1) at `h`, for x in
 /// [0, h] (at x = h, [`hermite_integral`] up to rounding).
 pub(crate) fn hermite_partial_integral(v0: f64, s0: f64, v1: f64, s1: f64, h: f64, x: f64) -> f64 {
-    if !(h > 0.0) {
+    if h.is_nan() || h <= 0.0 {
         return 0.0;
     }
     let d = (v1 - v0) / h;
@@ -160,10 +160,10 @@ pub(crate) fn brent_max(
             } else {
                 b = u;
             }
-            if fu <= fw || w == x {
+            if fu <= fw || w.to_bits() == x.to_bits() {
                 (v, fv) = (w, fw);
                 (w, fw) = (u, fu);
-            } else if fu <= fv || v == x || v == w {
+            } else if fu <= fv || v.to_bits() == x.to_bits() || v.to_bits() == w.to_bits() {
                 (v, fv) = (u, fu);
             }
         }
