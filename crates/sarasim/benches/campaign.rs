@@ -1,6 +1,8 @@
 //! Monte Carlo throughput on scenarios/sara-mc.toml: one dispersed run (draw, load the scenario
 //! with the drawn overrides, fly) of the full mission and of the descent alone, and the cost
-//! of the draw + load by itself (and of a plain `load_str` for comparison). Criterion reports runs per second of ONE thread; a campaign
+//! of the draw + load by itself (and of a plain `load_str` for comparison), and the full
+//! mission flown with its histories (`full_mission_with_histories`, the baseline: what
+//! campaigns did before they kept the summaries only). Criterion reports runs per second of ONE thread; a campaign
 //! on c cores runs about c times as many (runs are independent; rayon).
 
 // `criterion_group!` generates an undocumented public function.
@@ -49,6 +51,19 @@ fn runs(c: &mut Criterion) {
             })
         });
     }
+    // The same draws flown with every history recorded (as `sarasim run` flies them, and as
+    // campaigns flew before they kept the summaries only): the baseline of `full_mission`.
+    let camp = campaign(&[]);
+    let next = AtomicU64::new(0);
+    g.bench_function("full_mission_with_histories", |b| {
+        b.iter(|| {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let setup = camp.run_setup(i).expect("loads");
+            let r = sarasim::mission::run_with(&setup.spec, camp.phases(), &setup.options)
+                .expect("flies");
+            black_box(sarasim::mission::MissionSummary::of(&r).to_summary())
+        })
+    });
     // The per-run overhead: draw the values and load the scenario with them (the fast path),
     // against parsing and loading the text from scratch.
     let camp = campaign(&[]);

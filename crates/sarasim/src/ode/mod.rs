@@ -33,6 +33,8 @@
 pub mod dop853;
 pub mod dopri5;
 mod driver;
+
+pub(crate) use driver::brent;
 pub mod rk4;
 
 /// Which adaptive Runge-Kutta method [`integrate`] uses.

@@ -122,6 +122,9 @@ pub(crate) struct FlightSettings {
     pub envelope: EnvelopeParams,
     /// Amplitude below which the oscillation counts as settled, rad.
     pub settling_threshold_rad: f64,
+    /// Tolerance on the times of crossings (α through zero, the amplitude through 180° or
+    /// the settling threshold), s: the integrator's event tolerance.
+    pub crossing_tolerance_s: f64,
     /// Integration method instead of the mission's (`None`: the mission's).
     pub integrator_method: Option<crate::ode::Method>,
     /// Relative tolerance instead of the mission's (`None`: the mission's).
@@ -342,6 +345,8 @@ struct Point {
     t: f64,
     altitude_m: f64,
     alpha: f64,
+    /// dα/dt (NaN when not evaluated, as the amplitude), rad/s.
+    alpha_rate: f64,
     /// Energy amplitude (NaN when not evaluated: the rate points of [`Recorder::rates`]).
     amplitude: f64,
     /// Dynamic pressure while the aerodynamics acts (0 above the activation altitude), Pa.
@@ -425,9 +430,9 @@ fn quadrature_panels(n0: &Node, n1: &Node, h: f64) -> Option<usize> {
         .then(|| ((12.0 * worst).sqrt() / 0.5).ceil().max(1.0) as usize)
 }
 
-/// Abscissa tolerance of the in-step searches, as a fraction of the step (a peak value is
-/// then exact to ~ (ω h tol)² / 2: 1e-13 for steps of a tenth of a period).
-const SEARCH_TOLERANCE_FRACTION: f64 = 1e-6;
+/// Abscissa tolerance of the searches for maxima, as a fraction of the step: a peak value is
+/// then exact to ~ (ω h × this)² / 2, 5e-9 for steps of a sixth of a period (ω h = 1).
+const SEARCH_TOLERANCE_FRACTION: f64 = 1e-4;
 
 /// Accumulates the statistics step by step ([`ode::Observer::step`]: extrema, crossings and
 /// integrals located inside the steps, independent of the output interval) and records one
@@ -461,9 +466,8 @@ struct Recorder<'a> {
     /// Time the amplitude last fell below the settling threshold (NaN while above).
     settled_at: f64,
     ever_above: bool,
-    /// The first swing is being measured (between the first two zero crossings), on the side
-    /// of this sign.
-    swing: Option<f64>,
+    /// The first swing is being measured (between the first two zero crossings).
+    swing: bool,
     swing_peak: Peak,
     /// The first step end at which a table with the `error` Mach policy was left.
     mach_error: Option<(f64, MachOutOfRange, [f64; N])>,
@@ -478,25 +482,30 @@ struct Evaluator<'a> {
 }
 
 impl Evaluator<'_> {
-    /// The point at (t, y) and the state derivative there; the amplitude only when `full`.
+    /// The point at (t, y) and the state derivative there; the amplitude, α̇ and the
+    /// derivative (zeros otherwise) only when `full`.
     fn point(&self, t: f64, y: &[f64; N], full: bool) -> (Point, [f64; N]) {
         let model = &self.model;
         let p = model.platform;
         let aero = model.aero;
         let sc = y[idx::THETA].sin_cos();
         let d = model.diagnostics_sc(y, sc);
+        // the state derivative (for α̇, the amplitude and the rates) of full points only
         let mut dy = [0.0; N];
-        model.derivatives_from_loads(y, sc, &AirLoads::from(&d), Loads::default(), &mut dy);
+        if full {
+            model.derivatives_from_loads(y, sc, &AirLoads::from(&d), Loads::default(), &mut dy);
+        }
         let aero_on = y[idx::H] <= aero.activation_altitude_m;
         let q = if aero_on { d.dynamic_pressure_pa } else { 0.0 };
         let s_ref = p.reference_area_m2;
         let l = p.reference_length_m;
         let j = p.pitch_inertia_kg_m2;
-        let amplitude = if full {
+        let (alpha_rate, amplitude) = if full {
             let alpha_rate = model.angle_of_attack_rate_rad_s(y, &dy);
-            energy_amplitude_rad(aero, d.alpha_rad, alpha_rate, q * s_ref * l, d.mach, j)
+            let a = energy_amplitude_rad(aero, d.alpha_rad, alpha_rate, q * s_ref * l, d.mach, j);
+            (alpha_rate, a)
         } else {
-            f64::NAN
+            (f64::NAN, f64::NAN)
         };
         let v = d.airspeed_m_s;
         let heat_flux = if self.nose_radius_m > 0.0 {
@@ -524,6 +533,7 @@ impl Evaluator<'_> {
             t,
             altitude_m: y[idx::H],
             alpha: d.alpha_rad,
+            alpha_rate,
             amplitude,
             q,
             dynamic_pressure_pa: d.dynamic_pressure_pa,
@@ -723,7 +733,11 @@ impl Recorder<'_> {
             } else {
                 s.at(tq)
             };
-            let (pq, _) = self.ev.point(tq, &yq, true);
+            let pq = if tq.to_bits() == t1.to_bits() {
+                p1
+            } else {
+                self.ev.point(tq, &yq, true).0
+            };
             let st = &mut self.stats;
             st.time_max_dynamic_pressure_s = tq - self.t0;
             st.altitude_max_dynamic_pressure_m = pq.altitude_m;
@@ -752,30 +766,37 @@ impl Recorder<'_> {
             && p1.alpha.abs() < FRAC_PI_2
             && (p0.alpha <= 0.0) != (p1.alpha <= 0.0);
         let alpha_at = |t: f64| ev.point(t, &s.at(t), false).0.alpha;
+        let root_tol = self.settings.crossing_tolerance_s;
         let zero = if crossed {
-            let a0 = p0.alpha;
-            bisect(|t| (alpha_at(t) <= 0.0) == (a0 <= 0.0), t0, t1, tol)
+            ode::brent(alpha_at, t0, t1, p0.alpha, p1.alpha, root_tol)
         } else {
             f64::NAN
         };
-        if let Some(side) = self.swing {
-            // inside the first swing: search every step of it (α is not among the rates)
-            let end = if crossed { zero } else { t1 };
-            let (tx, vx) = brent_max(|t| side * alpha_at(t), t0, end, 0.5 * (t0 + end), tol);
-            self.swing_peak.point(end, side * alpha_at(end));
-            self.swing_peak.point(tx, vx);
+        // |α| over the swing (continuous through ±180°), rate sign(α) α̇
+        let swing_at = |t: f64| alpha_at(t).abs();
+        let abs_rate = |p: &Point| p.alpha.signum() * p.alpha_rate;
+        if self.swing {
             if crossed {
-                self.swing = None;
+                // the swing ends inside this step
+                let (tx, vx) = brent_max(swing_at, t0, zero, 0.5 * (t0 + zero), tol);
+                self.swing_peak.point(tx, vx);
+                self.swing = false;
+            } else {
+                self.swing_peak.step(
+                    (t0, p0.alpha.abs(), abs_rate(&p0)),
+                    (t1, p1.alpha.abs(), abs_rate(&p1)),
+                    tol,
+                    swing_at,
+                );
             }
             self.stats.first_swing_rad = self.swing_peak.max;
         } else if crossed && self.stats.time_first_aoa_zero_s.is_nan() {
             self.stats.time_first_aoa_zero_s = zero - self.t0;
-            let side = if p1.alpha > 0.0 { 1.0 } else { -1.0 };
-            self.swing = Some(side);
+            self.swing = true;
             let mut peak = Peak::default();
             peak.point(zero, 0.0);
-            let (tx, vx) = brent_max(|t| side * alpha_at(t), zero, t1, 0.5 * (zero + t1), tol);
-            peak.point(t1, side * p1.alpha);
+            peak.point(t1, p1.alpha.abs());
+            let (tx, vx) = brent_max(swing_at, zero, t1, 0.5 * (zero + t1), tol);
             peak.point(tx, vx);
             self.swing_peak = peak;
             self.stats.first_swing_rad = peak.max;
@@ -784,7 +805,7 @@ impl Recorder<'_> {
         // capture: the last time the amplitude was 180° (the platform tumbling)
         let amp_at = |t: f64| ev.point(t, &s.at(t), true).0.amplitude;
         if p0.amplitude >= PI && p1.amplitude < PI {
-            self.stats.time_capture_s = bisect(|t| amp_at(t) >= PI, t0, t1, tol) - self.t0;
+            self.stats.time_capture_s = bisect(|t| amp_at(t) >= PI, t0, t1, root_tol) - self.t0;
         }
         // settling: the last downward crossing of the threshold by the amplitude
         let thr = self.settings.settling_threshold_rad;
@@ -792,7 +813,15 @@ impl Recorder<'_> {
             self.ever_above = true;
             self.settled_at = f64::NAN;
         } else if p0.amplitude >= thr {
-            self.settled_at = bisect(|t| amp_at(t) >= thr, t0, t1, tol);
+            let above = |t: f64| amp_at(t) - thr;
+            self.settled_at = ode::brent(
+                above,
+                t0,
+                t1,
+                p0.amplitude - thr,
+                p1.amplitude - thr,
+                root_tol,
+            );
         }
 
         let st = &mut self.stats;
@@ -1051,7 +1080,7 @@ pub(crate) fn fly(
         heat_load: 0.0,
         settled_at: f64::NAN,
         ever_above: false,
-        swing: None,
+        swing: false,
         swing_peak: Peak::default(),
         mach_error: None,
     };

@@ -116,6 +116,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
             ..EnvelopeParams::default()
         },
         settling_threshold_rad: 10f64.to_radians(),
+        crossing_tolerance_s: spec.integrator.event_tolerance_s,
         integrator_method: None,
         rtol: None,
         atol: None,

@@ -21,9 +21,10 @@
 //! is the two-term Euler-Maclaurin formula.
 
 /// Relative margin under the running maximum within which a step's predicted maximum is
-/// searched exactly. The cubic predictor errs by (ω h)⁴ / 384 of an oscillation's amplitude
-/// (under 0.2 % for ω h = 1, about six steps a period); 2 % leaves a factor of ten.
-pub(crate) const SEARCH_MARGIN: f64 = 0.02;
+/// searched exactly. The cubic predictor errs by about (ω h)⁴ / 384 of an oscillation's
+/// amplitude: 0.26 % for ω h = 1 (six steps a period; the oscillating phases take 8-15 at
+/// their tolerances), so 0.5 % misses no peak of steps up to ω h = 1.2.
+pub(crate) const SEARCH_MARGIN: f64 = 0.005;
 
 /// Largest value of the cubic Hermite interpolant of (v0, s0) at 0 and (v1, s1) at `h`
 /// (`h` > 0) on [0, h], and where it is (offset from the step start).

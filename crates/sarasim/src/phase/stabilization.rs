@@ -176,6 +176,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         sutton_graves_k: params.sutton_graves_k,
         envelope,
         settling_threshold_rad: params.settling_threshold_rad,
+        crossing_tolerance_s: spec.integrator.event_tolerance_s,
         integrator_method: params.integrator_method,
         rtol: params.rtol,
         atol: params.atol,
