@@ -63,6 +63,16 @@ pub trait Atmosphere {
         let s = self.at(altitude_m);
         (s.density_kg_m3, s.sound_speed_m_s)
     }
+
+    /// Density (kg/m³) and the square of the sound speed (m²/s²), for callers that only need
+    /// to compare the airspeed with a Mach number (the square root costs as much as a
+    /// division). The square root of the second value is the sound speed of
+    /// [`Self::density_and_sound_speed`] bit for bit (the default squares it: in binary
+    /// floating point with round-to-nearest √(a·a) = a without overflow or underflow).
+    fn density_and_sound_speed_squared(&self, altitude_m: f64) -> (f64, f64) {
+        let (rho, a) = self.density_and_sound_speed(altitude_m);
+        (rho, a * a)
+    }
 }
 
 /// The atmosphere models sarasim offers.
@@ -103,6 +113,15 @@ impl Atmosphere for AtmosphereModel {
             AtmosphereModel::Vacuum => (0.0, f64::INFINITY),
             AtmosphereModel::Exponential(m) => m.density_and_sound_speed(altitude_m),
             AtmosphereModel::Us1976(m) => m.density_and_sound_speed(altitude_m),
+        }
+    }
+
+    #[inline]
+    fn density_and_sound_speed_squared(&self, altitude_m: f64) -> (f64, f64) {
+        match self {
+            AtmosphereModel::Vacuum => (0.0, f64::INFINITY),
+            AtmosphereModel::Exponential(m) => m.density_and_sound_speed_squared(altitude_m),
+            AtmosphereModel::Us1976(m) => m.density_and_sound_speed_squared(altitude_m),
         }
     }
 }

@@ -449,8 +449,13 @@ fn upper_ln_rho(z_km: f64) -> f64 {
 
 /// Sound speed held above 1000 km: √(γ p/ρ) at the 1000 km node, m/s.
 fn sound_speed_above_1000km_m_s() -> f64 {
+    sound_speed_squared_above_1000km_m2_s2().sqrt()
+}
+
+/// The square of [`sound_speed_above_1000km_m_s`], γ p/ρ at the 1000 km node, m²/s².
+fn sound_speed_squared_above_1000km_m2_s2() -> f64 {
     let last = &NODES[NODES.len() - 1];
-    (GAMMA * (last.ln_p - last.ln_rho).exp()).sqrt()
+    GAMMA * (last.ln_p - last.ln_rho).exp()
 }
 
 /// Clamp the geometric altitude to the bottom of the standard and convert to km.
@@ -515,6 +520,29 @@ impl Atmosphere for Us1976 {
                 sound_speed_above_1000km_m_s()
             };
             (ln_rho.exp(), a)
+        }
+    }
+
+    /// Density and the square of the sound speed: the radicands of
+    /// [`Atmosphere::density_and_sound_speed`], so the square root of the second is its sound
+    /// speed bit for bit.
+    #[inline]
+    fn density_and_sound_speed_squared(&self, altitude_m: f64) -> (f64, f64) {
+        if altitude_m.is_nan() {
+            return (f64::NAN, f64::NAN);
+        }
+        let z_km = clamped_km(altitude_m);
+        if z_km <= Z_86_KM {
+            let (tm, p) = lower_tm_p(z_km);
+            (p / (R_AIR_J_KG_K * tm), GAMMA * R_AIR_J_KG_K * tm)
+        } else {
+            let (ln_p, ln_rho) = upper_ln_p_rho(z_km);
+            let a2 = if z_km <= NODES[NODES.len() - 1].z_km {
+                GAMMA * (ln_p - ln_rho).exp()
+            } else {
+                sound_speed_squared_above_1000km_m2_s2()
+            };
+            (ln_rho.exp(), a2)
         }
     }
 
@@ -676,5 +704,27 @@ mod tests {
         }
         let (rho, a) = atm.density_and_sound_speed(f64::NAN);
         assert!(rho.is_nan() && a.is_nan());
+    }
+
+    #[test]
+    fn squared_sound_speed_path_roots_to_the_sound_speed_bit_for_bit() {
+        use crate::atmosphere::{AtmosphereModel, Exponential};
+        let models = [
+            AtmosphereModel::Us1976(Us1976::new()),
+            AtmosphereModel::Exponential(Exponential::paper_fit_20_80km()),
+            AtmosphereModel::Vacuum,
+        ];
+        for atm in &models {
+            let mut z = -6000.0;
+            while z < 1.2e6 {
+                let (rho, a) = atm.density_and_sound_speed(z);
+                let (rho2, a2) = atm.density_and_sound_speed_squared(z);
+                assert_eq!(rho.to_bits(), rho2.to_bits(), "ρ at {z} m ({atm:?})");
+                assert_eq!(a.to_bits(), a2.sqrt().to_bits(), "a at {z} m ({atm:?})");
+                z += 97.3;
+            }
+        }
+        let (rho, a2) = Us1976::new().density_and_sound_speed_squared(f64::NAN);
+        assert!(rho.is_nan() && a2.is_nan());
     }
 }

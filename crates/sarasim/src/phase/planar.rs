@@ -166,14 +166,56 @@ fn linear_coefficients(
     v: f64,
     mach: f64,
 ) -> AeroCoefficients {
+    linear_coefficients_with(
+        linear,
+        linear.axial_zero_alpha(mach),
+        pitch_sin_cos,
+        ua,
+        wa,
+        v,
+    )
+}
+
+/// [`linear_coefficients`] with C_A0 = `axial_zero_alpha` given.
+#[inline]
+fn linear_coefficients_with(
+    linear: &Linear,
+    axial_zero_alpha: f64,
+    pitch_sin_cos: (f64, f64),
+    ua: f64,
+    wa: f64,
+    v: f64,
+) -> AeroCoefficients {
     let (st, ct) = pitch_sin_cos;
     let (sg, cg) = (wa / v, ua / v);
     let sa = st * cg - ct * sg;
     let ca = ct * cg + st * sg;
     AeroCoefficients {
-        axial: linear.axial_zero_alpha(mach) * ca,
+        axial: axial_zero_alpha * ca,
         normal: linear.normal_slope_per_rad * sa,
         moment: -linear.moment_slope_per_rad() * sa,
+    }
+}
+
+/// C_A0 at airspeed `v` where the sound speed squared is `a2`, when that needs no Mach
+/// number: the table is empty or has one row, or its first segment is flat (C_A0(M₀) =
+/// C_A0(M₁) ≠ 0) and v² < M₁² a² (1 − 1e-9), so that the rounded Mach number v/a is surely
+/// below M₁. Then [`Linear::axial_zero_alpha`] returns exactly this value (its interpolation
+/// adds (C₁ − C₀)(M − M₀)/(M₁ − M₀) = 0 to C₀), so the caller may skip the square root of
+/// `a2` and the division v/a. `None`: compute the Mach number.
+#[inline]
+fn mach_free_axial_zero_alpha(linear: &Linear, v: f64, a2: f64) -> Option<f64> {
+    let t = &linear.axial_vs_mach;
+    match t.len() {
+        0 => Some(0.0),
+        1 => Some(t[0].1),
+        _ => {
+            let ((m0, c0), (m1, c1)) = (t[0], t[1]);
+            // exact equality on purpose: only then is the interpolation's increment 0
+            let flat = c0.to_bits() == c1.to_bits() && c0 != 0.0 && m1 > m0;
+            (flat && a2 > 0.0 && a2.is_finite() && v * v < m1 * m1 * a2 * (1.0 - 1e-9))
+                .then_some(c0)
+        }
     }
 }
 
@@ -233,8 +275,9 @@ impl<'a> PlanarModel<'a> {
     /// pitch damping independent of α, sin α and cos α are formed from sin θ, cos θ and the
     /// air-relative velocity direction (sin α = sin θ cos γ − cos θ sin γ, cos γ = u_a/V,
     /// sin γ = w/V) instead of atan2 and a second sin_cos, and only the air data the forces
-    /// need is computed. Any other model goes through [`Self::diagnostics`]. Both give the
-    /// loads of [`Self::diagnostics`] (equal to rounding, not bit for bit).
+    /// need is computed: no Mach number (square root and division) either while the speed
+    /// stays on a flat first segment of the C_A0(M) table. Any other model goes through
+    /// [`Self::diagnostics`]. Both give the loads of [`Self::diagnostics`] bit for bit.
     #[inline]
     pub fn air_loads(&self, y: &[f64; N], pitch_sin_cos: (f64, f64)) -> AirLoads {
         self.air_loads_in(y, pitch_sin_cos, self.wind_m_s(y[idx::H]))
@@ -268,7 +311,10 @@ impl<'a> PlanarModel<'a> {
         let ua = y[idx::U] - wind[0];
         let wa = y[idx::W];
         let v = (ua * ua + wa * wa).sqrt();
-        let (rho, a) = self.environment.atmosphere.density_and_sound_speed(h);
+        let (rho, a2) = self
+            .environment
+            .atmosphere
+            .density_and_sound_speed_squared(h);
         let mut out = AirLoads {
             airspeed_m_s: v,
             density_kg_m3: rho,
@@ -277,9 +323,18 @@ impl<'a> PlanarModel<'a> {
         if h > self.aero.activation_altitude_m || v <= 0.0 {
             return out;
         }
-        let mach = if a > 0.0 && a.is_finite() { v / a } else { 0.0 };
+        // The Mach number only when C_A0 needs it (the damping here is not a table, so it
+        // does not): the descent stays on the table's flat subsonic segment.
+        let (axial_zero_alpha, mach) = match mach_free_axial_zero_alpha(linear, v, a2) {
+            Some(c) => (c, 0.0),
+            None => {
+                let a = a2.sqrt();
+                let mach = if a > 0.0 && a.is_finite() { v / a } else { 0.0 };
+                (linear.axial_zero_alpha(mach), mach)
+            }
+        };
         let q = 0.5 * rho * v * v;
-        let c = linear_coefficients(linear, (st, ct), ua, wa, v, mach);
+        let c = linear_coefficients_with(linear, axial_zero_alpha, (st, ct), ua, wa, v);
         let s = self.platform.reference_area_m2;
         let l = self.platform.reference_length_m;
         let damping = self.aero.damping.value(0.0, mach) * y[idx::OMEGA] * l / v;
