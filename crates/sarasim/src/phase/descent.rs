@@ -57,6 +57,7 @@ use crate::parachute::{self, AddedMass, Inflation, PflanzInput, Reefing, growth_
 use crate::phase::planar::{self, AirLoads, Diagnostics, Loads, PlanarModel, idx};
 use crate::phase::{PhaseName, PhaseResult};
 use crate::state::{FlightState, wrap_angle};
+use std::cell::Cell;
 
 /// Most parachutes a descent can carry (fixed-size arrays keep the right-hand side free of
 /// heap allocation).
@@ -369,6 +370,36 @@ struct Segment {
     added_mass: bool,
 }
 
+/// The intermediate results of one right-hand-side evaluation that a sample at the same
+/// state can reuse.
+#[derive(Clone, Copy, Debug, Default)]
+struct RhsParts {
+    pitch_sin_cos: (f64, f64),
+    wind: [f64; 2],
+    air: AirLoads,
+}
+
+/// A value computed at one (t, y), for reuse by a later call at the same point (bit-equal).
+#[derive(Clone, Copy, Debug)]
+struct At<T: Copy> {
+    t: f64,
+    y: [f64; STATE_LEN],
+    value: T,
+}
+
+impl<T: Copy> At<T> {
+    /// The value if it was computed at exactly (t, y).
+    #[inline]
+    fn get(cell: &std::cell::Cell<Option<Self>>, t: f64, y: &[f64; STATE_LEN]) -> Option<T> {
+        cell.get()
+            .filter(|a| {
+                a.t.to_bits() == t.to_bits()
+                    && a.y.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits())
+            })
+            .map(|a| a.value)
+    }
+}
+
 /// Loads and air data at one state.
 #[derive(Clone, Copy, Debug, Default)]
 struct Eval {
@@ -542,7 +573,14 @@ impl Model<'_> {
         e
     }
 
-    fn derivatives(&self, t: f64, y: &[f64; STATE_LEN], seg: &Segment, dy: &mut [f64; STATE_LEN]) {
+    /// dy/dt at (t, y); returns the platform's air loads it used (for [`Self::sample_eval`]).
+    fn derivatives(
+        &self,
+        t: f64,
+        y: &[f64; STATE_LEN],
+        seg: &Segment,
+        dy: &mut [f64; STATE_LEN],
+    ) -> RhsParts {
         let mut y6 = [0.0; planar::N];
         y6.copy_from_slice(&y[..planar::N]);
         let sc = y[idx::THETA].sin_cos();
@@ -555,6 +593,30 @@ impl Model<'_> {
         dy[..planar::N].copy_from_slice(&d6);
         dy[CROSS] = y[CROSS_V];
         dy[CROSS_V] = e.crossrange_accel;
+        RhsParts {
+            pitch_sin_cos: sc,
+            wind,
+            air,
+        }
+    }
+
+    /// What [`Recorder::sample`] reads of [`Self::evaluate`] (loads, tensions, load factor,
+    /// drag area, airspeed; the angle of attack from `alpha_rad` when given), from the parts
+    /// of a right-hand-side evaluation at the same (t, y): the same numbers bit for bit
+    /// (`air_loads_in` gives the loads of the diagnostics exactly), without the sin_cos, the
+    /// air data, the aerodynamics and the atan2 a second time.
+    fn sample_eval(
+        &self,
+        t: f64,
+        y: &[f64; STATE_LEN],
+        seg: &Segment,
+        parts: &RhsParts,
+        alpha_rad: Option<f64>,
+    ) -> Eval {
+        let mut e = self.loads::<true>(t, y, seg, parts.pitch_sin_cos, &parts.air, parts.wind);
+        e.d.airspeed_m_s = parts.air.airspeed_m_s;
+        e.d.alpha_rad = alpha_rad.unwrap_or(f64::NAN);
+        e
     }
 
     /// Air-relative speed and angle of attack of the CG, without the aerodynamics.
@@ -828,8 +890,15 @@ impl Model<'_> {
 
     /// How far the full state is from settled on the slow manifold of `shape`, in units of
     /// the settling tolerance `kappa` (< 1: settled): velocities, rotation and angle of attack.
-    fn settle_metric(&self, y: &[f64; STATE_LEN], shape: &Shape, kappa: f64) -> f64 {
-        let (v, alpha) = self.air_angles(y);
+    /// `angles` = [`Self::air_angles`] at `y`.
+    fn settle_metric(
+        &self,
+        y: &[f64; STATE_LEN],
+        angles: (f64, f64),
+        shape: &Shape,
+        kappa: f64,
+    ) -> f64 {
+        let (v, alpha) = angles;
         let v = v.max(1e-9);
         let g = self.planar.environment.gravity.accel_m_s2(y[idx::H]);
         let attitude = (y[idx::OMEGA].abs() * v / g).max(wrap_angle(alpha - shape.alpha_rad).abs());
@@ -1308,6 +1377,24 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         };
         let model_ref = &model;
         let seg_ref = &seg;
+        // The air angles at the latest state asked for (the settle and quasi-steady events
+        // and the history sample all want them at each step end), and the parts of the
+        // latest right-hand-side evaluation (DOPRI5 evaluates its last stage at the step end
+        // point: the step-end sample reuses it).
+        let last_angles: Cell<Option<At<(f64, f64)>>> = Cell::new(None);
+        let last_rhs: Cell<Option<At<RhsParts>>> = Cell::new(None);
+        let air_angles = |y: &[f64; STATE_LEN]| {
+            // keyed on the state alone (t = 0): the angles do not depend on time
+            At::get(&last_angles, 0.0, y).unwrap_or_else(|| {
+                let value = model_ref.air_angles(y);
+                last_angles.set(Some(At {
+                    t: 0.0,
+                    y: *y,
+                    value,
+                }));
+                value
+            })
+        };
 
         // Trigger events shared by both models, as functions of the full state.
         let time_fn = |t: f64| {
@@ -1322,14 +1409,14 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         };
         let speed_fn = |y: &[f64; STATE_LEN]| {
             if speed_next.is_finite() {
-                model_ref.air_angles(y).0 - speed_next
+                air_angles(y).0 - speed_next
             } else {
                 1.0
             }
         };
         let q_fn = |y: &[f64; STATE_LEN]| {
             if q_next.is_finite() {
-                let v = model_ref.air_angles(y).0;
+                let v = air_angles(y).0;
                 0.5 * spec.environment.atmosphere.density_kg_m3(y[idx::H]) * v * v - q_next
             } else {
                 1.0
@@ -1345,11 +1432,11 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                 let speed_ev = |_t: f64, y: &[f64; STATE_LEN]| speed_fn(y);
                 let q_ev = |_t: f64, y: &[f64; STATE_LEN]| q_fn(y);
                 let settle_fn = |_t: f64, y: &[f64; STATE_LEN]| {
-                    let a = model_ref.air_angles(y).1;
+                    let a = air_angles(y).1;
                     a * a - settle2
                 };
                 let quasi_fn = |_t: f64, y: &[f64; STATE_LEN]| match &seg_shape {
-                    Some(shape) => model_ref.settle_metric(y, shape, kappa) - 1.0,
+                    Some(shape) => model_ref.settle_metric(y, air_angles(y), shape, kappa) - 1.0,
                     None => 1.0,
                 };
                 let events = [
@@ -1398,7 +1485,8 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                 ];
                 let mut first = true;
                 let rhs = |t: f64, y: &[f64; STATE_LEN], dy: &mut [f64; STATE_LEN]| {
-                    model_ref.derivatives(t, y, seg_ref, dy);
+                    let value = model_ref.derivatives(t, y, seg_ref, dy);
+                    last_rhs.set(Some(At { t, y: *y, value }));
                 };
                 let observer = |ts: f64, ys: &[f64; STATE_LEN]| {
                     // The first sample of a segment repeats the last of the previous one
@@ -1406,7 +1494,13 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                     if std::mem::take(&mut first) && !discontinuity {
                         return;
                     }
-                    let e = model_ref.evaluate(ts, ys, seg_ref);
+                    let e = match At::get(&last_rhs, ts, ys) {
+                        Some(parts) => {
+                            let alpha = record.then(|| air_angles(ys).1);
+                            model_ref.sample_eval(ts, ys, seg_ref, &parts, alpha)
+                        }
+                        None => model_ref.evaluate(ts, ys, seg_ref),
+                    };
                     rec.sample(ts, ys, &e, seg_ref, false);
                 };
                 let sol = ode::integrate(rhs, t, y, t_end, &events, &seg_options, output, observer)
