@@ -49,7 +49,7 @@
 use crate::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
 use crate::atmosphere::Atmosphere;
 use crate::error::SimError;
-use crate::gravity::G0_M_S2;
+use crate::gravity::{EarthShape, G0_M_S2, Gravity};
 use crate::history::{History, Summary};
 use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
@@ -428,6 +428,9 @@ struct Model<'a> {
     aero_on: bool,
     mass_kg: f64,
     inertia_kg_m2: f64,
+    /// 1/m and 1/J_p (the right-hand side multiplies).
+    inv_mass_1_kg: f64,
+    inv_inertia_1_kg_m2: f64,
 }
 
 impl Model<'_> {
@@ -480,6 +483,47 @@ impl Model<'_> {
             ..Eval::default()
         };
         let n = seg.n;
+        if !seg.added_mass {
+            // Without added mass each riser carries its canopy's drag D = ½ ρ V_a² (C_D S)
+            // along −ê = −v_a/V_a: the force −½ ρ (C_D S) V_a v_a needs no division.
+            let (mut fx, mut fz, mut mom) = (0.0, 0.0, 0.0);
+            let mut drag_sum = 0.0;
+            for k in 0..n {
+                let c = &seg.chutes[k];
+                let rx = c.r_axial_m * ct - c.r_normal_m * st;
+                let rz = c.r_axial_m * st + c.r_normal_m * ct;
+                let vax = u - om * rz - wind[0];
+                let vaz = w + om * rx;
+                let va2 = vax * vax + vaz * vaz;
+                let (area, _) = c.area(t);
+                if FULL {
+                    e.drag_area_m2 += area;
+                }
+                if va2 <= 1e-18 {
+                    continue;
+                }
+                let half_rho_area = 0.5 * density * area;
+                let f = half_rho_area * va2.sqrt();
+                let drag = half_rho_area * va2;
+                drag_sum += drag;
+                if FULL {
+                    e.tension[k] = drag;
+                }
+                fx -= f * vax;
+                fz -= f * vaz;
+                mom -= f * (rx * vaz - rz * vax);
+            }
+            e.loads = Loads {
+                force_x_n: fx,
+                force_z_n: fz,
+                moment_n_m: mom,
+            };
+            e.crossrange_accel = self.crossrange_accel(y, air, fxa, fza, wind, drag_sum, 0.0);
+            if FULL {
+                self.fill_outputs(&mut e, fxa, fza, fxa + fx, fza + fz, drag_sum, 0.0);
+            }
+            return e;
+        }
         let mut ex = [0.0; MAX_PARACHUTES];
         let mut ez = [0.0; MAX_PARACHUTES];
         let mut cc = [0.0; MAX_PARACHUTES];
@@ -553,24 +597,62 @@ impl Model<'_> {
             force_z_n: fz,
             moment_n_m: mom,
         };
-        let va = air.airspeed_m_s;
-        if va > 1e-9 {
-            // Platform drag = −F_aero · v̂_a (no trigonometry needed).
-            let platform_drag = -(fxa * (u - wind[0]) + fza * w) / va;
-            e.crossrange_accel =
-                -(platform_drag + drag_sum) * (y[CROSS_V] - wind[1]) / (va * (m + ma_sum));
-        }
+        e.crossrange_accel = self.crossrange_accel(y, air, fxa, fza, wind, drag_sum, ma_sum);
         if FULL {
-            let (tx, tz) = (fxa + fx, fza + fz);
-            e.load_g = (tx * tx + tz * tz).sqrt() / (m * G0_M_S2);
-            e.force_x_n = tx;
-            e.force_z_n = tz;
-            e.shape_force_x_n = sfx;
-            e.shape_force_z_n = sfz;
-            e.canopy_drag_n = drag_sum;
-            e.added_mass_kg = ma_sum;
+            self.fill_outputs(&mut e, fxa, fza, sfx, sfz, drag_sum, ma_sum);
         }
         e
+    }
+
+    /// The crossrange acceleration −(D_platform + Σ D_i)(v − w_y)/(V_a (m + Σ m_a)), with
+    /// the platform drag −F_aero · v̂_a (no trigonometry needed).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn crossrange_accel(
+        &self,
+        y: &[f64; STATE_LEN],
+        air: &AirLoads,
+        fxa: f64,
+        fza: f64,
+        wind: [f64; 2],
+        drag_sum: f64,
+        ma_sum: f64,
+    ) -> f64 {
+        let va = air.airspeed_m_s;
+        if va <= 1e-9 {
+            return 0.0;
+        }
+        let inv_va = 1.0 / va;
+        let platform_drag = -(fxa * (y[idx::U] - wind[0]) + fza * y[idx::W]) * inv_va;
+        let inv_mass = if ma_sum == 0.0 {
+            self.inv_mass_1_kg
+        } else {
+            1.0 / (self.mass_kg + ma_sum)
+        };
+        -(platform_drag + drag_sum) * (y[CROSS_V] - wind[1]) * inv_va * inv_mass
+    }
+
+    /// The output-only fields of [`Eval`]: load factor, total and shape forces, sums.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn fill_outputs(
+        &self,
+        e: &mut Eval,
+        fxa: f64,
+        fza: f64,
+        shape_x: f64,
+        shape_z: f64,
+        drag_sum: f64,
+        ma_sum: f64,
+    ) {
+        let (tx, tz) = (fxa + e.loads.force_x_n, fza + e.loads.force_z_n);
+        e.load_g = (tx * tx + tz * tz).sqrt() / (self.mass_kg * G0_M_S2);
+        e.force_x_n = tx;
+        e.force_z_n = tz;
+        e.shape_force_x_n = shape_x;
+        e.shape_force_z_n = shape_z;
+        e.canopy_drag_n = drag_sum;
+        e.added_mass_kg = ma_sum;
     }
 
     /// dy/dt at (t, y); returns the platform's air loads it used (for [`Self::sample_eval`]).
@@ -587,10 +669,7 @@ impl Model<'_> {
         let wind = self.planar.wind_m_s(y[idx::H]);
         let air = self.planar.air_loads_in(&y6, sc, wind);
         let e = self.loads::<false>(t, y, seg, sc, &air, wind);
-        let mut d6 = [0.0; planar::N];
-        self.planar
-            .derivatives_from_loads(&y6, sc, &air, e.loads, &mut d6);
-        dy[..planar::N].copy_from_slice(&d6);
+        self.rates(y, sc, &air, e.loads, dy);
         dy[CROSS] = y[CROSS_V];
         dy[CROSS_V] = e.crossrange_accel;
         RhsParts {
@@ -598,6 +677,49 @@ impl Model<'_> {
             wind,
             air,
         }
+    }
+
+    /// The planar rates of [`PlanarModel::derivatives_from_loads`] (the module's equations)
+    /// with 1/m, 1/J_p and one 1/r: multiplications instead of its five divisions (equal to
+    /// rounding).
+    #[inline(always)]
+    fn rates(
+        &self,
+        y: &[f64; STATE_LEN],
+        pitch_sin_cos: (f64, f64),
+        air: &AirLoads,
+        loads: Loads,
+        dy: &mut [f64; STATE_LEN],
+    ) {
+        let env = self.planar.environment;
+        let (st, ct) = pitch_sin_cos;
+        let fx = -air.axial_force_n * ct - air.normal_force_n * st + loads.force_x_n;
+        let fz = -air.axial_force_n * st + air.normal_force_n * ct + loads.force_z_n;
+        let h = y[idx::H];
+        let (u, w) = (y[idx::U], y[idx::W]);
+        let (x_rate, curv, g) = match env.shape {
+            EarthShape::Spherical => {
+                let re = env.earth_radius_m;
+                let inv_r = 1.0 / (re + h);
+                let g = match env.gravity {
+                    Gravity::InverseSquare { g0_m_s2, radius_m }
+                        if radius_m.to_bits() == re.to_bits() =>
+                    {
+                        let q = re * inv_r;
+                        g0_m_s2 * q * q
+                    }
+                    gravity => gravity.accel_m_s2(h),
+                };
+                (u * re * inv_r, inv_r, g)
+            }
+            EarthShape::Flat => (u, 0.0, env.gravity.accel_m_s2(h)),
+        };
+        dy[idx::X] = x_rate;
+        dy[idx::H] = w;
+        dy[idx::U] = fx * self.inv_mass_1_kg - u * w * curv;
+        dy[idx::W] = fz * self.inv_mass_1_kg - g + u * u * curv;
+        dy[idx::THETA] = y[idx::OMEGA] + u * curv;
+        dy[idx::OMEGA] = (air.moment_n_m + loads.moment_n_m) * self.inv_inertia_1_kg_m2;
     }
 
     /// What [`Recorder::sample`] reads of [`Self::evaluate`] (loads, tensions, load factor,
@@ -1085,6 +1207,8 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         aero_on,
         mass_kg: platform.mass_kg,
         inertia_kg_m2: platform.pitch_inertia_kg_m2,
+        inv_mass_1_kg: 1.0 / platform.mass_kg,
+        inv_inertia_1_kg_m2: 1.0 / platform.pitch_inertia_kg_m2,
     };
 
     let chutes = &params.parachutes;
@@ -1761,5 +1885,154 @@ fn planar_end_state(t: f64, y: &[f64; STATE_LEN], start: &FlightState) -> Flight
         crossrange_m: y[CROSS],
         booster: None,
         ..planar::from_state(t, &y6, start)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(sets: &[&str]) -> MissionSpec {
+        let overrides: Vec<crate::scenario::Override> =
+            sets.iter().filter_map(|s| s.parse().ok()).collect();
+        assert_eq!(overrides.len(), sets.len(), "{sets:?}");
+        match crate::scenario::load_str(
+            include_str!("../../../../scenarios/sara.toml"),
+            "scenarios/sara.toml",
+            &overrides,
+        ) {
+            Ok(s) => s.spec,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// The right-hand side's multiplications by 1/m, 1/J, 1/r and its division-free riser
+    /// force −½ ρ (C_D S) V_a v_a against the planar model's equations
+    /// ([`PlanarModel::derivatives_from`] with the diagnostics) and riser forces −T ê,
+    /// T = ½ ρ V_a² (C_D S), ê = v_a / V_a, at states across the descent envelope.
+    #[test]
+    fn right_hand_side_matches_the_planar_equations_with_riser_drag_to_rounding() {
+        let wind = "environment.wind={ model = \"power_law\", reference_speed_m_s = 8, reference_height_m = 10, direction_deg = 30 }";
+        let cases: [&[&str]; 4] = [
+            &[],
+            &["environment.earth_shape=\"flat\"", wind],
+            &[wind, "environment.gravity=\"constant\""],
+            &["descent.platform_aero=false"],
+        ];
+        for sets in cases {
+            let spec = spec(sets);
+            let aero_on = spec.descent.as_ref().map(|d| d.platform_aero) == Some(PlatformAero::On);
+            let no_aero = Aerodynamics {
+                model: StaticModel::Linear(Linear {
+                    normal_slope_per_rad: 0.0,
+                    cp_behind_cg_m: 0.0,
+                    reference_length_m: 1.0,
+                    axial_vs_mach: vec![(0.0, 0.0)],
+                }),
+                damping: PitchDamping::None,
+                activation_altitude_m: f64::NEG_INFINITY,
+            };
+            let aero = if aero_on {
+                spec.aero.as_ref().unwrap_or(&no_aero)
+            } else {
+                &no_aero
+            };
+            let p = &spec.platform;
+            let model = Model {
+                planar: PlanarModel {
+                    environment: &spec.environment,
+                    platform: p,
+                    aero,
+                    ground_altitude_m: 0.0,
+                },
+                aero_on,
+                mass_kg: p.mass_kg,
+                inertia_kg_m2: p.pitch_inertia_kg_m2,
+                inv_mass_1_kg: 1.0 / p.mass_kg,
+                inv_inertia_1_kg_m2: 1.0 / p.pitch_inertia_kg_m2,
+            };
+            let mut seg = Segment {
+                n: 2,
+                ..Segment::default()
+            };
+            seg.chutes[0] = Active {
+                r_axial_m: -0.9,
+                r_normal_m: 0.05,
+                area0_m2: 2.2,
+                area1_m2: 2.2,
+                t_cut: f64::INFINITY,
+                ..Active::default()
+            };
+            seg.chutes[1] = Active {
+                r_axial_m: -1.0,
+                r_normal_m: -0.02,
+                area0_m2: 32.0,
+                area1_m2: 32.0,
+                fill1_s: 2.0,
+                exponent: 2.0,
+                t_cut: f64::INFINITY,
+                ..Active::default()
+            };
+            for i in 0..60 {
+                let k = i as f64;
+                let y = [
+                    10.0 * k,
+                    50.0 + 110.0 * k,
+                    12.0 * (0.7 * k).sin(),
+                    -12.0 - 2.0 * k,
+                    -1.35 - 0.01 * k,
+                    0.4 * (1.3 * k).cos(),
+                    3.0 * k,
+                    4.0 * (0.3 * k).sin(),
+                ];
+                let t = 0.05 * k;
+                let mut dy = [0.0; STATE_LEN];
+                model.derivatives(t, &y, &seg, &mut dy);
+
+                let mut y6 = [0.0; planar::N];
+                y6.copy_from_slice(&y[..planar::N]);
+                let d = model.planar.diagnostics(&y6);
+                let rho = if aero_on {
+                    d.density_kg_m3
+                } else {
+                    spec.environment.atmosphere.density_kg_m3(y[idx::H])
+                };
+                let w = model.planar.wind_m_s(y[idx::H]);
+                let (st, ct) = y[idx::THETA].sin_cos();
+                let (mut loads, mut drag_sum) = (Loads::default(), 0.0);
+                for c in &seg.chutes[..seg.n] {
+                    let rx = c.r_axial_m * ct - c.r_normal_m * st;
+                    let rz = c.r_axial_m * st + c.r_normal_m * ct;
+                    let vax = y[idx::U] - y[idx::OMEGA] * rz - w[0];
+                    let vaz = y[idx::W] + y[idx::OMEGA] * rx;
+                    let va = vax.hypot(vaz);
+                    let (ex, ez) = (vax / va, vaz / va);
+                    let tension = 0.5 * rho * va * va * c.area(t).0;
+                    drag_sum += tension;
+                    loads.force_x_n -= tension * ex;
+                    loads.force_z_n -= tension * ez;
+                    loads.moment_n_m -= tension * (rx * ez - rz * ex);
+                }
+                let mut d6 = [0.0; planar::N];
+                model.planar.derivatives_from(&y6, &d, loads, &mut d6);
+                let (ct_a, st_a) = (d.alpha_rad.cos(), d.alpha_rad.sin());
+                // platform drag along the relative wind from its axial and normal forces
+                let platform_drag = d.axial_force_n * ct_a + d.normal_force_n * st_a;
+                let cross = -(platform_drag + drag_sum) * (y[CROSS_V] - w[1])
+                    / (d.airspeed_m_s * p.mass_kg);
+                let reference = [d6[0], d6[1], d6[2], d6[3], d6[4], d6[5], y[CROSS_V], cross];
+                // rates scale: the largest acceleration term, so that a difference of
+                // cancelling terms is judged against their size
+                let scale = 1.0 + loads.force_x_n.abs().max(loads.force_z_n.abs()) / p.mass_kg;
+                for (j, (a, b)) in dy.iter().zip(&reference).enumerate() {
+                    let tol = 1e-12 * (b.abs() + if j >= 2 { scale } else { 0.0 });
+                    assert!(
+                        (a - b).abs() <= tol,
+                        "{sets:?} state {i} component {j}: {a} vs {b} ({:e})",
+                        (a - b).abs()
+                    );
+                }
+            }
+        }
     }
 }
