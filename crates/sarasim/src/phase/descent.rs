@@ -570,7 +570,17 @@ impl Model<'_> {
             }
         }
         let mut tension = rhs_b;
-        if seg.added_mass && ma_sum > 0.0 {
+        if n == 1 && ma_sum > 0.0 {
+            // One riser: (1 + m_a K₁₁) T = b, the elimination below for n = 1 (same
+            // operations) without the 8×8 matrix.
+            let k11 = (ex[0] * ex[0] + ez[0] * ez[0]) / m + cc[0] * cc[0] / jp;
+            let piv = ma[0] * k11 + 1.0;
+            tension[0] = if piv.abs() < 1e-300 {
+                0.0
+            } else {
+                tension[0] / piv
+            };
+        } else if seg.added_mass && ma_sum > 0.0 {
             // (I + diag(m_a) K) T = b, K_ij = ê_i·ê_j/m + c_i c_j/J; Gaussian elimination with
             // partial pivoting on the n×n stack matrix.
             let mut a = [[0.0; MAX_PARACHUTES]; MAX_PARACHUTES];
