@@ -197,9 +197,11 @@ fn allen_eggers_peak_deceleration_is_ve2_sin_gamma_over_2e_hs() {
     let a_max = v_e * v_e * c.sin_path / (2.0 * std::f64::consts::E * SCALE_HEIGHT_M);
     let g_max = c.result.summary.get("max_axial_g").unwrap_or(f64::NAN);
     let expected = a_max / sarasim::gravity::G0_M_S2;
+    // the maximum is located inside the steps, not read off the 0.02 s samples
     assert!(
-        (g_max / expected - 1.0).abs() < 1e-4,
-        "{g_max} g vs {expected} g"
+        (g_max / expected - 1.0).abs() < 1e-7,
+        "{g_max} g vs {expected} g: {:e}",
+        g_max / expected - 1.0
     );
 }
 
@@ -235,7 +237,11 @@ fn sutton_graves_heat_load_and_peak_match_the_allen_eggers_closed_forms() {
         .summary
         .get("max_heat_flux_w_m2")
         .unwrap_or(f64::NAN);
-    assert!((got / peak - 1.0).abs() < 1e-5, "{got} vs {peak} W/m²");
+    assert!(
+        (got / peak - 1.0).abs() < 1e-7,
+        "{got} vs {peak} W/m²: {:e}",
+        got / peak - 1.0
+    );
     // and the heat-flux column is the formula at each sample
     let (vel, flux, rho) = (
         column(h, "velocity_m_s"),
@@ -293,21 +299,23 @@ fn small_angle_pitch_frequency_is_sqrt_c_m_alpha_q_s_l_over_j() {
         (period / expected - 1.0).abs() < 1e-4,
         "period {period} s vs {expected} s"
     );
-    // released from rest at 0.5°: α first crosses zero after a quarter period, and the first
-    // swing peaks at 0.5° on the other side (sampled: low by at most (ω Δt)²/2 = 6e-4)
+    // released from rest at 0.5°: α first crosses zero after a quarter period (longer by the
+    // sine law's 5e-6), and the first swing peaks at 0.5° on the other side (located inside
+    // the steps: exact to the integration's accuracy)
     let first_zero = result
         .summary
         .get("time_first_aoa_zero_s")
         .unwrap_or(f64::NAN);
     assert!(
-        (first_zero / (expected / 4.0) - 1.0).abs() < 1e-4,
-        "{first_zero}"
+        (first_zero / (expected / 4.0) - 1.0).abs() < 2e-5,
+        "{first_zero}: {:e}",
+        first_zero / (expected / 4.0) - 1.0
     );
     let swing = result
         .summary
         .get("aoa_first_swing_deg")
         .unwrap_or(f64::NAN);
-    assert!((swing - 0.5).abs() < 1e-3, "first swing {swing}");
+    assert!((swing - 0.5).abs() < 1e-6, "first swing {swing}");
     // the energy amplitude stays at the initial 0.5°
     for a in column(&result.history, "aoa_amplitude_deg") {
         assert!((a - 0.5).abs() < 1e-4, "amplitude {a}");
@@ -582,7 +590,7 @@ fn energy_amplitude_is_conserved_through_a_large_swing_at_frozen_dynamic_pressur
         .summary
         .get("aoa_first_swing_deg")
         .unwrap_or(f64::NAN);
-    assert!((swing - 120.0).abs() < 0.05, "first swing {swing}");
+    assert!((swing - 120.0).abs() < 1e-4, "first swing {swing}");
 }
 
 #[test]

@@ -49,8 +49,9 @@ pub struct MissionSpec {
 
 impl MissionSpec {
     /// Switches off the history sampling of the phases whose summaries do not read it (entry,
-    /// stabilisation: every summary value is located inside the integration steps; descent:
-    /// its statistics follow every step whatever its history mode). Campaigns, which keep only
+    /// stabilisation: every summary value is located inside the integration steps; descent with
+    /// `history = "every_step"`: its statistics follow every step with or without rows).
+    /// Campaigns, which keep only
     /// the summaries, run this way: the results are the same, the work and memory less.
     pub fn summaries_only(&mut self) {
         if let Some(e) = self.entry.as_mut() {
@@ -59,8 +60,12 @@ impl MissionSpec {
         if let Some(s) = self.stabilization.as_mut() {
             s.history = false;
         }
+        // the descent's statistics follow every step with "every_step" rows or none, but
+        // its rows with "interval": that mode is left as it is
         if let Some(d) = self.descent.as_mut() {
-            d.history = phase::descent::HistoryMode::None;
+            if d.history == phase::descent::HistoryMode::EveryStep {
+                d.history = phase::descent::HistoryMode::None;
+            }
         }
     }
 

@@ -3,8 +3,13 @@
 //! and 18 corrected) between two altitudes and differ only in settings (pitch damping on or
 //! off, the analytic envelope, the end altitude).
 //!
-//! Along the trajectory the observer records, at every output instant (no allocation in the
-//! right-hand side; the history's capacity is reserved up front):
+//! Along the trajectory the recorder ([`ode::Observer`]) follows every accepted step: the
+//! summary's maxima, crossing times and integrals are located inside the steps on the dense
+//! output ([`super::extremum`]; docs/models.md, "Statistics from the steps"), so they do not
+//! depend on the history's interval, and a run without history (campaigns) gives the same
+//! summary. The history rows, when wanted, are sampled on the grid t0 + k·dt inside the
+//! steps (no allocation in the right-hand side; the history's capacity is reserved up front).
+//! Recorded quantities:
 //!
 //! - **Energy-based oscillation amplitude** α_a. With the dynamic pressure and Mach frozen at
 //!   their current values, the pitch motion relative to the velocity conserves
@@ -18,13 +23,13 @@
 //!   the trapezoid rule on 0.5° steps and the crossing solved exactly for C_m linear within the
 //!   step.
 //! - **Stagnation heat flux** (Sutton & Graves 1971): q̇ = k √(ρ / r_n) V³, k = 1.7415e-4
-//!   kg^½/m for Earth air, r_n the nose radius; the heat load ∫ q̇ dt by the trapezoid rule over
-//!   the output samples.
+//!   kg^½/m for Earth air, r_n the nose radius; the heat load ∫ q̇ dt by the corrected
+//!   trapezoid rule over the steps (Gauss-Legendre panels of the dense output on long steps).
 //! - **Load factors**: axial C_A q S / (m g0) and lateral G_l = C_N q S / (m g0) (eq 21).
 //! - Optionally the **analytic amplitude envelope** ([`EnvelopeForm`], `physics.md` §4).
 //!
-//! Aerodynamic tables with the `error` Mach policy are checked at every output sample; the
-//! first sample outside the table ends the phase with [`SimError::Model`] at that time.
+//! Aerodynamic tables with the `error` Mach policy are checked at every step end; the first
+//! step end outside the table ends the phase with [`SimError::Model`] at that time.
 //!
 //! Units: SI inside; the history's angle columns are in degrees, as their names say.
 
