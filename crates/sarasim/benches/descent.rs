@@ -7,6 +7,8 @@
 //! right-hand-side evaluation count is printed first.
 //!
 //! `SARASIM_BENCH_QUICK=1` prints min/median of 41 batches instead of running criterion.
+//! `SARASIM_BENCH_RUNS=n` (with an optional `SARASIM_BENCH_CASE=name`) runs each case n times
+//! untimed, for instruction counts: `valgrind --tool=callgrind target/release/deps/descent-*`.
 //! Run briefly: `cargo bench -p sarasim --bench descent -- --warm-up-time 1 --measurement-time 3`.
 
 // `criterion_group!` generates an undocumented public function.
@@ -70,6 +72,20 @@ fn bench(c: &mut Criterion) {
             ),
             Err(e) => panic!("{name}: the descent fails: {e}"),
         }
+    }
+    if let Some(runs) = std::env::var("SARASIM_BENCH_RUNS")
+        .ok()
+        .and_then(|s| s.parse::<usize>().ok())
+    {
+        let only = std::env::var("SARASIM_BENCH_CASE").ok();
+        for (name, spec) in &cases {
+            if only.as_deref().is_none_or(|o| o == *name) {
+                for _ in 0..runs {
+                    black_box(run(black_box(spec)));
+                }
+            }
+        }
+        std::process::exit(0);
     }
     if std::env::var_os("SARASIM_BENCH_QUICK").is_some() {
         for (name, spec) in &cases {
