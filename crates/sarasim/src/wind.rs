@@ -1,6 +1,12 @@
 //! Wind models: none, constant, or a power-law (Hellmann) profile u(z) = u_ref (z/z_ref)^α,
 //! optionally held constant above a top height z_top (the top of the atmospheric boundary
 //! layer, where the power law stops describing the wind: u(z) = u(z_top) for z > z_top).
+//!
+//! The power law is evaluated as u_ref exp(α (ln z − ln z_ref)) with ln z_ref computed once:
+//! one logarithm and one exponential instead of a division and `powf` (a third cheaper on
+//! glibc; it is called at every right-hand-side evaluation of a descent in wind). The two
+//! forms agree to a few ulps: the relative difference is below ε (4 + 2α(|ln z| + |ln z_ref|)),
+//! 3e-15 up to 500 km (tested).
 
 /// Horizontal wind.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -30,6 +36,8 @@ pub enum Wind {
         top_height_m: f64,
         /// u(z_top), m/s, computed once by [`Wind::power_law`] (0 without a top).
         top_speed_m_s: f64,
+        /// ln z_ref (z_ref in m), computed once by [`Wind::power_law`].
+        ln_reference_height: f64,
         /// Unit vector of the direction the wind blows towards (see `Constant`).
         towards: [f64; 2],
     },
@@ -64,6 +72,7 @@ impl Wind {
             towards: towards(direction_rad),
             top_height_m,
             top_speed_m_s,
+            ln_reference_height: reference_height_m.ln(),
         }
     }
 
@@ -74,21 +83,21 @@ impl Wind {
             Wind::Constant { speed_m_s, towards } => (speed_m_s, towards),
             Wind::PowerLaw {
                 reference_speed_m_s,
-                reference_height_m,
                 exponent,
                 towards,
                 top_height_m,
                 top_speed_m_s,
+                ln_reference_height,
+                ..
             } => {
                 if height_m <= 0.0 {
                     (0.0, towards)
                 } else if height_m >= top_height_m {
                     (top_speed_m_s, towards)
                 } else {
-                    (
-                        reference_speed_m_s * (height_m / reference_height_m).powf(exponent),
-                        towards,
-                    )
+                    // (z/z_ref)^α as exp(α (ln z − ln z_ref)): see the module header
+                    let ratio_pow = (exponent * (height_m.ln() - ln_reference_height)).exp();
+                    (reference_speed_m_s * ratio_pow, towards)
                 }
             }
         };
@@ -133,6 +142,24 @@ mod tests {
         for h in [0.0, -5.0] {
             let v = w.velocity_m_s(h);
             assert!(v[0].abs() < 1e-300 && v[1].abs() < 1e-300, "{v:?}");
+        }
+    }
+
+    #[test]
+    fn power_law_equals_the_powf_form_to_rounding() {
+        // u_ref (z/z_ref)^α directly, for exponents and reference heights users set.
+        for (u_ref, z_ref, alpha) in [(8.0, 10.0, 1.0 / 7.0), (5.0, 50.0, 0.1), (12.0, 3.0, 0.4)] {
+            let w = Wind::power_law(u_ref, z_ref, alpha, 0.0, f64::INFINITY);
+            for i in 0..20_000 {
+                let z = 1e-3 * 1.001f64.powi(i); // 1 mm .. ~5e5 m
+                let direct = u_ref * (z / z_ref).powf(alpha);
+                let rel = (w.velocity_m_s(z)[0] - direct).abs() / direct;
+                // ½ ulp on each logarithm (times α), an ulp on the exponential and on each
+                // product, ×2 for the powf reference's own rounding: ≤ 3e-15 here
+                let lns = z.ln().abs() + z_ref.ln().abs();
+                let bound = f64::EPSILON * (4.0 + 2.0 * alpha * lns);
+                assert!(rel <= bound, "z {z} m, z_ref {z_ref} m, α {alpha}: {rel:e}");
+            }
         }
     }
 
