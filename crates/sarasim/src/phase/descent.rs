@@ -392,12 +392,15 @@ impl<T: Copy> At<T> {
     #[inline]
     fn get(cell: &std::cell::Cell<Option<Self>>, t: f64, y: &[f64; STATE_LEN]) -> Option<T> {
         cell.get()
-            .filter(|a| {
-                a.t.to_bits() == t.to_bits()
-                    && a.y.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits())
-            })
+            .filter(|a| a.t.to_bits() == t.to_bits() && same_state(&a.y, y))
             .map(|a| a.value)
     }
+}
+
+/// Bit-equal states.
+#[inline]
+fn same_state(a: &[f64; STATE_LEN], b: &[f64; STATE_LEN]) -> bool {
+    a.iter().zip(b).all(|(p, q)| p.to_bits() == q.to_bits())
 }
 
 /// Loads and air data at one state.
@@ -749,6 +752,15 @@ impl Model<'_> {
         e.d.airspeed_m_s = parts.air.airspeed_m_s;
         e.d.alpha_rad = alpha_rad.unwrap_or(f64::NAN);
         e
+    }
+
+    /// [`Self::air_angles`] with the wind at the state's altitude and the airspeed given (from
+    /// a right-hand-side evaluation at the same state: the same numbers bit for bit).
+    #[inline]
+    fn air_angles_in(&self, y: &[f64; STATE_LEN], wind: [f64; 2], airspeed: f64) -> (f64, f64) {
+        let ua = y[idx::U] - wind[0];
+        let alpha = wrap_angle(y[idx::THETA] - y[idx::W].atan2(ua));
+        (airspeed, alpha)
     }
 
     /// Air-relative speed and angle of attack of the CG, without the aerodynamics.
@@ -1520,7 +1532,12 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         let air_angles = |y: &[f64; STATE_LEN]| {
             // keyed on the state alone (t = 0): the angles do not depend on time
             At::get(&last_angles, 0.0, y).unwrap_or_else(|| {
-                let value = model_ref.air_angles(y);
+                // At a step end the last right-hand side was evaluated at this state (FSAL):
+                // its wind and airspeed are the ones air_angles would compute.
+                let value = match last_rhs.get().filter(|a| same_state(&a.y, y)) {
+                    Some(a) => model_ref.air_angles_in(y, a.value.wind, a.value.air.airspeed_m_s),
+                    None => model_ref.air_angles(y),
+                };
                 last_angles.set(Some(At {
                     t: 0.0,
                     y: *y,
