@@ -397,6 +397,19 @@ impl<T: Copy> At<T> {
     }
 }
 
+/// Moves the entries of `items` whose `active` flag is set to the front, in their order, and
+/// returns their number.
+fn keep_active<T>(items: &mut [T], active: &[bool]) -> usize {
+    let mut k = 0;
+    for (i, &on) in active.iter().enumerate().take(items.len()) {
+        if on {
+            items[k..=i].rotate_right(1);
+            k += 1;
+        }
+    }
+    k
+}
+
 /// Bit-equal states.
 #[inline]
 fn same_state(a: &[f64; STATE_LEN], b: &[f64; STATE_LEN]) -> bool {
@@ -1590,7 +1603,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                     Some(shape) => model_ref.settle_metric(y, air_angles(y), shape, kappa) - 1.0,
                     None => 1.0,
                 };
-                let events = [
+                let mut events = [
                     Event {
                         name: "ground",
                         function: &ground_fn,
@@ -1654,7 +1667,21 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                     };
                     rec.sample(ts, ys, &e, seg_ref, false);
                 };
-                let sol = ode::integrate(rhs, t, y, t_end, &events, &seg_options, output, observer)
+                // Events with nothing pending are constants that can never fire: drop them
+                // (order kept, so simultaneous roots are handled as before) and save their
+                // evaluation after every step.
+                let active = [
+                    true,
+                    t_next.is_finite(),
+                    alt_next.is_finite(),
+                    speed_next.is_finite(),
+                    q_next.is_finite(),
+                    true,
+                    seg_shape.is_some(),
+                ];
+                let n_events = keep_active(&mut events, &active);
+                let events = &events[..n_events];
+                let sol = ode::integrate(rhs, t, y, t_end, events, &seg_options, output, observer)
                     .map_err(|source| SimError::Integration { phase, source })?;
                 add_stats(&mut stats, &sol.stats);
                 for hit in &sol.events {
@@ -1697,7 +1724,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                 let valid_fn = |_t: f64, z: &[f64; 3]| {
                     model_ref.slow(z[1], &shape).metric - QUASI_STEADY_LIMIT
                 };
-                let events = [
+                let mut events = [
                     Event {
                         name: "ground",
                         function: &ground_fn,
@@ -1754,9 +1781,18 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                     Output::EveryStep if record => Output::Interval(QUASI_HISTORY_SPACING_S),
                     o => o,
                 };
-                let sol =
-                    ode::integrate(rhs, t, z0, t_end, &events, &seg_options, output, observer)
-                        .map_err(|source| SimError::Integration { phase, source })?;
+                let active = [
+                    true,
+                    t_next.is_finite(),
+                    alt_next.is_finite(),
+                    speed_next.is_finite(),
+                    q_next.is_finite(),
+                    true,
+                ];
+                let n_events = keep_active(&mut events, &active);
+                let events = &events[..n_events];
+                let sol = ode::integrate(rhs, t, z0, t_end, events, &seg_options, output, observer)
+                    .map_err(|source| SimError::Integration { phase, source })?;
                 add_stats(&mut stats, &sol.stats);
                 t = sol.t;
                 y = full(&sol.y);
@@ -1938,6 +1974,17 @@ mod tests {
     /// force −½ ρ (C_D S) V_a v_a against the planar model's equations
     /// ([`PlanarModel::derivatives_from`] with the diagnostics) and riser forces −T ê,
     /// T = ½ ρ V_a² (C_D S), ê = v_a / V_a, at states across the descent envelope.
+    #[test]
+    fn keep_active_moves_the_active_entries_to_the_front_in_order() {
+        let mut v = ["a", "b", "c", "d", "e"];
+        assert_eq!(keep_active(&mut v, &[false, true, false, true, true]), 3);
+        assert_eq!(&v[..3], &["b", "d", "e"]);
+        let mut w = [1, 2, 3];
+        assert_eq!(keep_active(&mut w, &[true, true, true]), 3);
+        assert_eq!(w, [1, 2, 3]);
+        assert_eq!(keep_active(&mut w, &[false, false, false]), 0);
+    }
+
     #[test]
     fn right_hand_side_matches_the_planar_equations_with_riser_drag_to_rounding() {
         let wind = "environment.wind={ model = \"power_law\", reference_speed_m_s = 8, reference_height_m = 10, direction_deg = 30 }";
