@@ -478,6 +478,17 @@ struct Recorder<'a> {
     mach_error: Option<(f64, MachOutOfRange, [f64; N])>,
 }
 
+/// How much of a [`Point`] to evaluate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Level {
+    /// Everything: the state derivative, α̇, the energy amplitude (step ends, rows).
+    Full,
+    /// The smooth quantities and the integrands (rates, quadrature nodes).
+    Rates,
+    /// The loads, q, q̇ and α only (the in-step searches; c is 0).
+    Search,
+}
+
 /// Evaluates [`Point`]s and [`Node`]s of the flight.
 struct Evaluator<'a> {
     model: PlanarModel<'a>,
@@ -487,9 +498,11 @@ struct Evaluator<'a> {
 }
 
 impl Evaluator<'_> {
-    /// The point at (t, y) and the state derivative there; the amplitude, α̇ and the
-    /// derivative (zeros otherwise) only when `full`.
-    fn point(&self, t: f64, y: &[f64; N], full: bool) -> (Point, [f64; N]) {
+    /// The point at (t, y) and the state derivative there, to `level`: the amplitude, α̇ and
+    /// the derivative (zeros otherwise) only at [`Level::Full`], the Tobak-Allen c not at
+    /// [`Level::Search`].
+    fn point(&self, t: f64, y: &[f64; N], level: Level) -> (Point, [f64; N]) {
+        let full = level == Level::Full;
         let model = &self.model;
         let p = model.platform;
         let aero = model.aero;
@@ -523,7 +536,8 @@ impl Evaluator<'_> {
         } else {
             f64::NAN
         };
-        let c = if self.with_envelope
+        let c = if level != Level::Search
+            && self.with_envelope
             && self.settings.envelope.form == EnvelopeForm::TobakAllen
             && aero_on
             && v > 0.0
@@ -557,7 +571,7 @@ impl Evaluator<'_> {
 
     /// The step-end node at (t, y): the point and its rates over a time scale `h` (the step).
     fn node(&self, t: f64, y: &[f64; N], h: f64) -> Node {
-        let (p, dy) = self.point(t, y, true);
+        let (p, dy) = self.point(t, y, Level::Full);
         Node {
             p,
             r: self.rates(&p, y, &dy, h),
@@ -571,7 +585,7 @@ impl Evaluator<'_> {
         for (a, b) in ye.iter_mut().zip(dy) {
             *a += eps * b;
         }
-        let (pe, _) = self.point(p.t + eps, &ye, false);
+        let (pe, _) = self.point(p.t + eps, &ye, Level::Rates);
         let rate = |a: f64, b: f64| (b - a) / eps;
         Rates {
             q: rate(p.q, pe.q),
@@ -690,7 +704,7 @@ impl Recorder<'_> {
 
         // extrema, searched on the dense output when they may beat the running maximum
         let ev = &self.ev;
-        let at = |t: f64| ev.point(t, &s.at(t), false).0;
+        let at = |t: f64| ev.point(t, &s.at(t), Level::Search).0;
         let mut lateral_pos = self.lateral_pos;
         let mut lateral_neg = self.lateral_neg;
         let mut axial_pos = self.axial_pos;
@@ -741,7 +755,7 @@ impl Recorder<'_> {
             let pq = if tq.to_bits() == t1.to_bits() {
                 p1
             } else {
-                self.ev.point(tq, &yq, true).0
+                self.ev.point(tq, &yq, Level::Full).0
             };
             let st = &mut self.stats;
             st.time_max_dynamic_pressure_s = tq - self.t0;
@@ -770,7 +784,7 @@ impl Recorder<'_> {
         let crossed = p0.alpha.abs() < FRAC_PI_2
             && p1.alpha.abs() < FRAC_PI_2
             && (p0.alpha <= 0.0) != (p1.alpha <= 0.0);
-        let alpha_at = |t: f64| ev.point(t, &s.at(t), false).0.alpha;
+        let alpha_at = |t: f64| ev.point(t, &s.at(t), Level::Search).0.alpha;
         let root_tol = self.settings.crossing_tolerance_s;
         let zero = if crossed {
             ode::brent(alpha_at, t0, t1, p0.alpha, p1.alpha, root_tol)
@@ -808,7 +822,7 @@ impl Recorder<'_> {
         }
 
         // capture: the last time the amplitude was 180° (the platform tumbling)
-        let amp_at = |t: f64| ev.point(t, &s.at(t), true).0.amplitude;
+        let amp_at = |t: f64| ev.point(t, &s.at(t), Level::Full).0.amplitude;
         if p0.amplitude >= PI && p1.amplitude < PI {
             self.stats.time_capture_s = bisect(|t| amp_at(t) >= PI, t0, t1, root_tol) - self.t0;
         }
@@ -836,8 +850,11 @@ impl Recorder<'_> {
         st.velocity_end_m_s =
             (s.y_new[idx::U] * s.y_new[idx::U] + s.y_new[idx::W] * s.y_new[idx::W]).sqrt();
 
-        // the history rows of the grid times in (t0, t1]
+        // the history rows of the grid times in (t0, t1]: the integrals of the step's cubic up
+        // to each row, or on a long (Gauss-Legendre) step the trapezoid rule from row to row
+        // (error (Δt/τ)²/12 for rows Δt apart and a time scale τ), anchored at the step start
         if let Some(dt) = self.interval {
+            let mut chain = (t0, p0.heat_flux, p0.c, heat_before, damping_before);
             loop {
                 let tk = self.t0 + self.next_k as f64 * dt;
                 if tk > t1 {
@@ -851,11 +868,17 @@ impl Recorder<'_> {
                     (*s.y_new, p1, self.heat_load, self.damping_integral)
                 } else {
                     let yk = s.at(tk);
-                    let (pk, _) = self.ev.point(tk, &yk, true);
-                    let x = tk - t0;
-                    let m = panels.map(|m| ((m as f64 * x / h).ceil() as usize).max(1));
-                    let (hx, dx) = self.integrals_to(s, &n0, &n1, h, x, m);
-                    (yk, pk, heat_before + hx, damping_before + dx)
+                    let (pk, _) = self.ev.point(tk, &yk, Level::Full);
+                    let (heat, damping) = if panels.is_some() {
+                        let (ta, fa, ca, qa, da) = chain;
+                        let w = 0.5 * (tk - ta);
+                        (qa + w * (fa + pk.heat_flux), da + w * (ca + pk.c))
+                    } else {
+                        let (hx, dx) = self.integrals_to(s, &n0, &n1, h, tk - t0, None);
+                        (heat_before + hx, damping_before + dx)
+                    };
+                    chain = (tk, pk.heat_flux, pk.c, heat, damping);
+                    (yk, pk, heat, damping)
                 };
                 self.row(tk, &yk, &pk, heat, damping);
             }
@@ -894,7 +917,7 @@ impl Recorder<'_> {
                     let a = p0.t + k as f64 * w;
                     for (node, weight) in GAUSS_3 {
                         let t = a + node * w;
-                        let (p, _) = self.ev.point(t, &s.at(t), false);
+                        let (p, _) = self.ev.point(t, &s.at(t), Level::Rates);
                         heat += weight * w * p.heat_flux;
                         damping += weight * w * p.c;
                     }
