@@ -387,6 +387,24 @@ struct Node {
     r: Rates,
 }
 
+/// A quantity and its rate, read off a [`Point`] and its [`Rates`].
+type Tracked = (fn(&Point) -> f64, fn(&Rates) -> f64);
+
+/// The maxima the recorder locates inside the steps: (value, rate) of +G_l, −G_l, +axial g,
+/// −axial g (the magnitudes are the larger of each pair), q, q̇.
+const TRACKED: [Tracked; 6] = [
+    (|p| p.lateral_g, |r| r.lateral_g),
+    (|p| -p.lateral_g, |r| -r.lateral_g),
+    (|p| p.axial_g, |r| r.axial_g),
+    (|p| -p.axial_g, |r| -r.axial_g),
+    (|p| p.q, |r| r.q),
+    (|p| p.heat_flux, |r| r.heat_flux),
+];
+/// Index of the dynamic pressure in [`TRACKED`].
+const Q_PEAK: usize = 4;
+/// Index of the heat flux in [`TRACKED`].
+const HEAT_PEAK: usize = 5;
+
 /// Fraction of a step by which the rates are taken as forward differences along the state
 /// derivative: v̇ ≈ [v(y + ε ẏ) − v(y)] / ε, ε = this × h. Truncation ε v̈/2 and rounding
 /// 1e-16 v/ε both stay near 1e-8 of v̇ for a step of a tenth of an oscillation period.
@@ -456,12 +474,9 @@ struct Recorder<'a> {
     interval: Option<f64>,
     next_k: u64,
     /// Signed load extrema: +G_l, −G_l, +axial, −axial; dynamic pressure; heat flux.
-    lateral_pos: Peak,
-    lateral_neg: Peak,
-    axial_pos: Peak,
-    axial_neg: Peak,
-    max_q: Peak,
-    max_heat: Peak,
+    peaks: [Peak; TRACKED.len()],
+    /// The maximum of q before the current step.
+    max_q_before: f64,
     /// Tobak-Allen anchor: (α₁, ω₁) at the start.
     anchor: Option<(f64, f64)>,
     /// ∫ c dt up to the last step end (Tobak-Allen form).
@@ -654,12 +669,9 @@ impl Recorder<'_> {
         if n.p.amplitude < PI {
             st.time_capture_s = 0.0;
         }
-        self.lateral_pos.point(t, n.p.lateral_g);
-        self.lateral_neg.point(t, -n.p.lateral_g);
-        self.axial_pos.point(t, n.p.axial_g);
-        self.axial_neg.point(t, -n.p.axial_g);
-        self.max_q.point(t, n.p.q);
-        self.max_heat.point(t, n.p.heat_flux);
+        for (peak, (value, _)) in self.peaks.iter_mut().zip(TRACKED) {
+            peak.point(t, value(&n.p));
+        }
         // fixes the Tobak-Allen anchor at the start
         let _ = self.envelope(&n.p, 0.0);
         self.last = n;
@@ -705,47 +717,23 @@ impl Recorder<'_> {
         // extrema, searched on the dense output when they may beat the running maximum
         let ev = &self.ev;
         let at = |t: f64| ev.point(t, &s.at(t), Level::Search).0;
-        let mut lateral_pos = self.lateral_pos;
-        let mut lateral_neg = self.lateral_neg;
-        let mut axial_pos = self.axial_pos;
-        let mut axial_neg = self.axial_neg;
-        let mut max_heat = self.max_heat;
-        let mut max_q = self.max_q;
-        lateral_pos.step(
-            (t0, p0.lateral_g, r0.lateral_g),
-            (t1, p1.lateral_g, r1.lateral_g),
-            tol,
-            |t| at(t).lateral_g,
-        );
-        lateral_neg.step(
-            (t0, -p0.lateral_g, -r0.lateral_g),
-            (t1, -p1.lateral_g, -r1.lateral_g),
-            tol,
-            |t| -at(t).lateral_g,
-        );
-        axial_pos.step(
-            (t0, p0.axial_g, r0.axial_g),
-            (t1, p1.axial_g, r1.axial_g),
-            tol,
-            |t| at(t).axial_g,
-        );
-        axial_neg.step(
-            (t0, -p0.axial_g, -r0.axial_g),
-            (t1, -p1.axial_g, -r1.axial_g),
-            tol,
-            |t| -at(t).axial_g,
-        );
-        if p1.heat_flux.is_finite() {
-            max_heat.step(
-                (t0, p0.heat_flux, r0.heat_flux),
-                (t1, p1.heat_flux, r1.heat_flux),
-                tol,
-                |t| at(t).heat_flux,
-            );
+        let mut peaks = self.peaks;
+        for (peak, (value, rate)) in peaks.iter_mut().zip(TRACKED) {
+            if value(&p1).is_finite() {
+                peak.step(
+                    (t0, value(&p0), rate(&r0)),
+                    (t1, value(&p1), rate(&r1)),
+                    tol,
+                    |t| value(&at(t)),
+                );
+            }
         }
-        let q_moved = max_q.step((t0, p0.q, r0.q), (t1, p1.q, r1.q), tol, |t| at(t).q);
+        self.peaks = peaks;
+        // the state at the maximum of q: its altitude, amplitude and the lateral load there
+        let max_q = self.peaks[Q_PEAK];
+        let q_moved = max_q.max > self.max_q_before;
+        self.max_q_before = max_q.max;
         if q_moved {
-            // the state at the maximum: its altitude, amplitude and the lateral load there
             let tq = max_q.t_max;
             let yq = if tq.to_bits() == t1.to_bits() {
                 *s.y_new
@@ -772,12 +760,6 @@ impl Recorder<'_> {
             st.lateral_g_at_max_q =
                 (c_n * pq.q * p.reference_area_m2 / (p.mass_kg * G0_M_S2)).abs();
         }
-        self.lateral_pos = lateral_pos;
-        self.lateral_neg = lateral_neg;
-        self.axial_pos = axial_pos;
-        self.axial_neg = axial_neg;
-        self.max_heat = max_heat;
-        self.max_q = max_q;
 
         // nose-forward zero crossings of α (|α| < π/2 ⇔ cos α > 0 for α in (−π, π]) and the
         // first swing between the first two
@@ -983,23 +965,19 @@ impl Recorder<'_> {
         st.duration_s = t_end - self.t0;
         st.heat_load_j_m2 = self.heat_load;
         st.envelope_end_rad = envelope_end;
-        st.max_lateral_g = self.lateral_pos.max.max(self.lateral_neg.max);
-        st.time_max_lateral_g_s = if self.lateral_pos.max >= self.lateral_neg.max {
-            self.lateral_pos.t_max
-        } else {
-            self.lateral_neg.t_max
-        } - self.t0;
-        st.max_axial_g = self.axial_pos.max.max(self.axial_neg.max);
-        st.time_max_axial_g_s = if self.axial_pos.max >= self.axial_neg.max {
-            self.axial_pos.t_max
-        } else {
-            self.axial_neg.t_max
-        } - self.t0;
-        st.max_dynamic_pressure_pa = self.max_q.max;
+        // magnitudes: the larger of the maxima of +G and −G
+        let larger = |a: Peak, b: Peak| if a.max >= b.max { a } else { b };
+        let lateral = larger(self.peaks[0], self.peaks[1]);
+        let axial = larger(self.peaks[2], self.peaks[3]);
+        st.max_lateral_g = lateral.max;
+        st.time_max_lateral_g_s = lateral.t_max - self.t0;
+        st.max_axial_g = axial.max;
+        st.time_max_axial_g_s = axial.t_max - self.t0;
+        st.max_dynamic_pressure_pa = self.peaks[Q_PEAK].max;
         st.max_heat_flux_w_m2 = if self.ev.nose_radius_m.is_nan() || self.ev.nose_radius_m <= 0.0 {
             f64::NAN
         } else {
-            self.max_heat.max
+            self.peaks[HEAT_PEAK].max
         };
         st.settling_time_s = if st.amplitude_end_rad >= self.settings.settling_threshold_rad {
             f64::NAN
@@ -1097,12 +1075,8 @@ pub(crate) fn fly(
         last: Node::default(),
         interval: settings.output_interval_s,
         next_k: 1,
-        lateral_pos: Peak::default(),
-        lateral_neg: Peak::default(),
-        axial_pos: Peak::default(),
-        axial_neg: Peak::default(),
-        max_q: Peak::default(),
-        max_heat: Peak::default(),
+        peaks: [Peak::default(); TRACKED.len()],
+        max_q_before: f64::NEG_INFINITY,
         anchor: None,
         damping_integral: 0.0,
         heat_load: 0.0,
