@@ -201,7 +201,12 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
             let outcome = point_overrides(&args.set, &args.vary, point)
                 .map_err(|e| e.to_string())
                 .and_then(|ov| source.load(&ov).map_err(|e| e.brief()))
-                .and_then(|s| run_point(&s.spec, &phases));
+                .and_then(|s| {
+                    // the table holds the summaries only, which do not depend on the rows
+                    let mut spec = s.spec;
+                    spec.summaries_only();
+                    run_point(&spec, &phases)
+                });
             bar.inc(1);
             SweepRow {
                 values: point.clone(),
