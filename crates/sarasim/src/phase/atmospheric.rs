@@ -387,6 +387,24 @@ struct Node {
     r: Rates,
 }
 
+/// A quantity and its rate, read off a [`Point`] and its [`Rates`].
+type Tracked = (fn(&Point) -> f64, fn(&Rates) -> f64);
+
+/// The maxima the recorder locates inside the steps: (value, rate) of +G_l, −G_l, +axial g,
+/// −axial g (the magnitudes are the larger of each pair), q, q̇.
+const TRACKED: [Tracked; 6] = [
+    (|p| p.lateral_g, |r| r.lateral_g),
+    (|p| -p.lateral_g, |r| -r.lateral_g),
+    (|p| p.axial_g, |r| r.axial_g),
+    (|p| -p.axial_g, |r| -r.axial_g),
+    (|p| p.q, |r| r.q),
+    (|p| p.heat_flux, |r| r.heat_flux),
+];
+/// Index of the dynamic pressure in [`TRACKED`].
+const Q_PEAK: usize = 4;
+/// Index of the heat flux in [`TRACKED`].
+const HEAT_PEAK: usize = 5;
+
 /// Fraction of a step by which the rates are taken as forward differences along the state
 /// derivative: v̇ ≈ [v(y + ε ẏ) − v(y)] / ε, ε = this × h. Truncation ε v̈/2 and rounding
 /// 1e-16 v/ε both stay near 1e-8 of v̇ for a step of a tenth of an oscillation period.
@@ -456,12 +474,9 @@ struct Recorder<'a> {
     interval: Option<f64>,
     next_k: u64,
     /// Signed load extrema: +G_l, −G_l, +axial, −axial; dynamic pressure; heat flux.
-    lateral_pos: Peak,
-    lateral_neg: Peak,
-    axial_pos: Peak,
-    axial_neg: Peak,
-    max_q: Peak,
-    max_heat: Peak,
+    peaks: [Peak; TRACKED.len()],
+    /// The maximum of q before the current step.
+    max_q_before: f64,
     /// Tobak-Allen anchor: (α₁, ω₁) at the start.
     anchor: Option<(f64, f64)>,
     /// ∫ c dt up to the last step end (Tobak-Allen form).
@@ -478,6 +493,17 @@ struct Recorder<'a> {
     mach_error: Option<(f64, MachOutOfRange, [f64; N])>,
 }
 
+/// How much of a [`Point`] to evaluate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Level {
+    /// Everything: the state derivative, α̇, the energy amplitude (step ends, rows).
+    Full,
+    /// The smooth quantities and the integrands (rates, quadrature nodes).
+    Rates,
+    /// The loads, q, q̇ and α only (the in-step searches; c is 0).
+    Search,
+}
+
 /// Evaluates [`Point`]s and [`Node`]s of the flight.
 struct Evaluator<'a> {
     model: PlanarModel<'a>,
@@ -487,9 +513,11 @@ struct Evaluator<'a> {
 }
 
 impl Evaluator<'_> {
-    /// The point at (t, y) and the state derivative there; the amplitude, α̇ and the
-    /// derivative (zeros otherwise) only when `full`.
-    fn point(&self, t: f64, y: &[f64; N], full: bool) -> (Point, [f64; N]) {
+    /// The point at (t, y) and the state derivative there, to `level`: the amplitude, α̇ and
+    /// the derivative (zeros otherwise) only at [`Level::Full`], the Tobak-Allen c not at
+    /// [`Level::Search`].
+    fn point(&self, t: f64, y: &[f64; N], level: Level) -> (Point, [f64; N]) {
+        let full = level == Level::Full;
         let model = &self.model;
         let p = model.platform;
         let aero = model.aero;
@@ -523,7 +551,8 @@ impl Evaluator<'_> {
         } else {
             f64::NAN
         };
-        let c = if self.with_envelope
+        let c = if level != Level::Search
+            && self.with_envelope
             && self.settings.envelope.form == EnvelopeForm::TobakAllen
             && aero_on
             && v > 0.0
@@ -557,7 +586,7 @@ impl Evaluator<'_> {
 
     /// The step-end node at (t, y): the point and its rates over a time scale `h` (the step).
     fn node(&self, t: f64, y: &[f64; N], h: f64) -> Node {
-        let (p, dy) = self.point(t, y, true);
+        let (p, dy) = self.point(t, y, Level::Full);
         Node {
             p,
             r: self.rates(&p, y, &dy, h),
@@ -571,7 +600,7 @@ impl Evaluator<'_> {
         for (a, b) in ye.iter_mut().zip(dy) {
             *a += eps * b;
         }
-        let (pe, _) = self.point(p.t + eps, &ye, false);
+        let (pe, _) = self.point(p.t + eps, &ye, Level::Rates);
         let rate = |a: f64, b: f64| (b - a) / eps;
         Rates {
             q: rate(p.q, pe.q),
@@ -640,12 +669,9 @@ impl Recorder<'_> {
         if n.p.amplitude < PI {
             st.time_capture_s = 0.0;
         }
-        self.lateral_pos.point(t, n.p.lateral_g);
-        self.lateral_neg.point(t, -n.p.lateral_g);
-        self.axial_pos.point(t, n.p.axial_g);
-        self.axial_neg.point(t, -n.p.axial_g);
-        self.max_q.point(t, n.p.q);
-        self.max_heat.point(t, n.p.heat_flux);
+        for (peak, (value, _)) in self.peaks.iter_mut().zip(TRACKED) {
+            peak.point(t, value(&n.p));
+        }
         // fixes the Tobak-Allen anchor at the start
         let _ = self.envelope(&n.p, 0.0);
         self.last = n;
@@ -690,48 +716,24 @@ impl Recorder<'_> {
 
         // extrema, searched on the dense output when they may beat the running maximum
         let ev = &self.ev;
-        let at = |t: f64| ev.point(t, &s.at(t), false).0;
-        let mut lateral_pos = self.lateral_pos;
-        let mut lateral_neg = self.lateral_neg;
-        let mut axial_pos = self.axial_pos;
-        let mut axial_neg = self.axial_neg;
-        let mut max_heat = self.max_heat;
-        let mut max_q = self.max_q;
-        lateral_pos.step(
-            (t0, p0.lateral_g, r0.lateral_g),
-            (t1, p1.lateral_g, r1.lateral_g),
-            tol,
-            |t| at(t).lateral_g,
-        );
-        lateral_neg.step(
-            (t0, -p0.lateral_g, -r0.lateral_g),
-            (t1, -p1.lateral_g, -r1.lateral_g),
-            tol,
-            |t| -at(t).lateral_g,
-        );
-        axial_pos.step(
-            (t0, p0.axial_g, r0.axial_g),
-            (t1, p1.axial_g, r1.axial_g),
-            tol,
-            |t| at(t).axial_g,
-        );
-        axial_neg.step(
-            (t0, -p0.axial_g, -r0.axial_g),
-            (t1, -p1.axial_g, -r1.axial_g),
-            tol,
-            |t| -at(t).axial_g,
-        );
-        if p1.heat_flux.is_finite() {
-            max_heat.step(
-                (t0, p0.heat_flux, r0.heat_flux),
-                (t1, p1.heat_flux, r1.heat_flux),
-                tol,
-                |t| at(t).heat_flux,
-            );
+        let at = |t: f64| ev.point(t, &s.at(t), Level::Search).0;
+        let mut peaks = self.peaks;
+        for (peak, (value, rate)) in peaks.iter_mut().zip(TRACKED) {
+            if value(&p1).is_finite() {
+                peak.step(
+                    (t0, value(&p0), rate(&r0)),
+                    (t1, value(&p1), rate(&r1)),
+                    tol,
+                    |t| value(&at(t)),
+                );
+            }
         }
-        let q_moved = max_q.step((t0, p0.q, r0.q), (t1, p1.q, r1.q), tol, |t| at(t).q);
+        self.peaks = peaks;
+        // the state at the maximum of q: its altitude, amplitude and the lateral load there
+        let max_q = self.peaks[Q_PEAK];
+        let q_moved = max_q.max > self.max_q_before;
+        self.max_q_before = max_q.max;
         if q_moved {
-            // the state at the maximum: its altitude, amplitude and the lateral load there
             let tq = max_q.t_max;
             let yq = if tq.to_bits() == t1.to_bits() {
                 *s.y_new
@@ -741,7 +743,7 @@ impl Recorder<'_> {
             let pq = if tq.to_bits() == t1.to_bits() {
                 p1
             } else {
-                self.ev.point(tq, &yq, true).0
+                self.ev.point(tq, &yq, Level::Full).0
             };
             let st = &mut self.stats;
             st.time_max_dynamic_pressure_s = tq - self.t0;
@@ -758,19 +760,13 @@ impl Recorder<'_> {
             st.lateral_g_at_max_q =
                 (c_n * pq.q * p.reference_area_m2 / (p.mass_kg * G0_M_S2)).abs();
         }
-        self.lateral_pos = lateral_pos;
-        self.lateral_neg = lateral_neg;
-        self.axial_pos = axial_pos;
-        self.axial_neg = axial_neg;
-        self.max_heat = max_heat;
-        self.max_q = max_q;
 
         // nose-forward zero crossings of α (|α| < π/2 ⇔ cos α > 0 for α in (−π, π]) and the
         // first swing between the first two
         let crossed = p0.alpha.abs() < FRAC_PI_2
             && p1.alpha.abs() < FRAC_PI_2
             && (p0.alpha <= 0.0) != (p1.alpha <= 0.0);
-        let alpha_at = |t: f64| ev.point(t, &s.at(t), false).0.alpha;
+        let alpha_at = |t: f64| ev.point(t, &s.at(t), Level::Search).0.alpha;
         let root_tol = self.settings.crossing_tolerance_s;
         let zero = if crossed {
             ode::brent(alpha_at, t0, t1, p0.alpha, p1.alpha, root_tol)
@@ -808,7 +804,7 @@ impl Recorder<'_> {
         }
 
         // capture: the last time the amplitude was 180° (the platform tumbling)
-        let amp_at = |t: f64| ev.point(t, &s.at(t), true).0.amplitude;
+        let amp_at = |t: f64| ev.point(t, &s.at(t), Level::Full).0.amplitude;
         if p0.amplitude >= PI && p1.amplitude < PI {
             self.stats.time_capture_s = bisect(|t| amp_at(t) >= PI, t0, t1, root_tol) - self.t0;
         }
@@ -836,8 +832,11 @@ impl Recorder<'_> {
         st.velocity_end_m_s =
             (s.y_new[idx::U] * s.y_new[idx::U] + s.y_new[idx::W] * s.y_new[idx::W]).sqrt();
 
-        // the history rows of the grid times in (t0, t1]
+        // the history rows of the grid times in (t0, t1]: the integrals of the step's cubic up
+        // to each row, or on a long (Gauss-Legendre) step the trapezoid rule from row to row
+        // (error (Δt/τ)²/12 for rows Δt apart and a time scale τ), anchored at the step start
         if let Some(dt) = self.interval {
+            let mut chain = (t0, p0.heat_flux, p0.c, heat_before, damping_before);
             loop {
                 let tk = self.t0 + self.next_k as f64 * dt;
                 if tk > t1 {
@@ -851,11 +850,17 @@ impl Recorder<'_> {
                     (*s.y_new, p1, self.heat_load, self.damping_integral)
                 } else {
                     let yk = s.at(tk);
-                    let (pk, _) = self.ev.point(tk, &yk, true);
-                    let x = tk - t0;
-                    let m = panels.map(|m| ((m as f64 * x / h).ceil() as usize).max(1));
-                    let (hx, dx) = self.integrals_to(s, &n0, &n1, h, x, m);
-                    (yk, pk, heat_before + hx, damping_before + dx)
+                    let (pk, _) = self.ev.point(tk, &yk, Level::Full);
+                    let (heat, damping) = if panels.is_some() {
+                        let (ta, fa, ca, qa, da) = chain;
+                        let w = 0.5 * (tk - ta);
+                        (qa + w * (fa + pk.heat_flux), da + w * (ca + pk.c))
+                    } else {
+                        let (hx, dx) = self.integrals_to(s, &n0, &n1, h, tk - t0, None);
+                        (heat_before + hx, damping_before + dx)
+                    };
+                    chain = (tk, pk.heat_flux, pk.c, heat, damping);
+                    (yk, pk, heat, damping)
                 };
                 self.row(tk, &yk, &pk, heat, damping);
             }
@@ -894,7 +899,7 @@ impl Recorder<'_> {
                     let a = p0.t + k as f64 * w;
                     for (node, weight) in GAUSS_3 {
                         let t = a + node * w;
-                        let (p, _) = self.ev.point(t, &s.at(t), false);
+                        let (p, _) = self.ev.point(t, &s.at(t), Level::Rates);
                         heat += weight * w * p.heat_flux;
                         damping += weight * w * p.c;
                     }
@@ -960,23 +965,19 @@ impl Recorder<'_> {
         st.duration_s = t_end - self.t0;
         st.heat_load_j_m2 = self.heat_load;
         st.envelope_end_rad = envelope_end;
-        st.max_lateral_g = self.lateral_pos.max.max(self.lateral_neg.max);
-        st.time_max_lateral_g_s = if self.lateral_pos.max >= self.lateral_neg.max {
-            self.lateral_pos.t_max
-        } else {
-            self.lateral_neg.t_max
-        } - self.t0;
-        st.max_axial_g = self.axial_pos.max.max(self.axial_neg.max);
-        st.time_max_axial_g_s = if self.axial_pos.max >= self.axial_neg.max {
-            self.axial_pos.t_max
-        } else {
-            self.axial_neg.t_max
-        } - self.t0;
-        st.max_dynamic_pressure_pa = self.max_q.max;
+        // magnitudes: the larger of the maxima of +G and −G
+        let larger = |a: Peak, b: Peak| if a.max >= b.max { a } else { b };
+        let lateral = larger(self.peaks[0], self.peaks[1]);
+        let axial = larger(self.peaks[2], self.peaks[3]);
+        st.max_lateral_g = lateral.max;
+        st.time_max_lateral_g_s = lateral.t_max - self.t0;
+        st.max_axial_g = axial.max;
+        st.time_max_axial_g_s = axial.t_max - self.t0;
+        st.max_dynamic_pressure_pa = self.peaks[Q_PEAK].max;
         st.max_heat_flux_w_m2 = if self.ev.nose_radius_m.is_nan() || self.ev.nose_radius_m <= 0.0 {
             f64::NAN
         } else {
-            self.max_heat.max
+            self.peaks[HEAT_PEAK].max
         };
         st.settling_time_s = if st.amplitude_end_rad >= self.settings.settling_threshold_rad {
             f64::NAN
@@ -1074,12 +1075,8 @@ pub(crate) fn fly(
         last: Node::default(),
         interval: settings.output_interval_s,
         next_k: 1,
-        lateral_pos: Peak::default(),
-        lateral_neg: Peak::default(),
-        axial_pos: Peak::default(),
-        axial_neg: Peak::default(),
-        max_q: Peak::default(),
-        max_heat: Peak::default(),
+        peaks: [Peak::default(); TRACKED.len()],
+        max_q_before: f64::NEG_INFINITY,
         anchor: None,
         damping_integral: 0.0,
         heat_load: 0.0,
