@@ -262,6 +262,26 @@ struct Active {
 
 impl Active {
     /// Drag area (m²) and its rate (m²/s) at time t.
+    /// The riser attachment's offset from the CG in the plane, (r_x, r_z) m, for the pitch
+    /// (cos θ, sin θ) = (`ct`, `st`), and the air velocity there (v_x, v_z) m/s with its
+    /// square, for the platform velocity (`u`, `w`), pitch rate `om` and the wind.
+    #[inline]
+    fn riser_air(
+        &self,
+        ct: f64,
+        st: f64,
+        u: f64,
+        w: f64,
+        om: f64,
+        wind: [f64; 2],
+    ) -> (f64, f64, f64, f64, f64) {
+        let rx = self.r_axial_m * ct - self.r_normal_m * st;
+        let rz = self.r_axial_m * st + self.r_normal_m * ct;
+        let vax = u - om * rz - wind[0];
+        let vaz = w + om * rx;
+        (rx, rz, vax, vaz, vax * vax + vaz * vaz)
+    }
+
     fn area(&self, t: f64) -> (f64, f64) {
         if t < self.t_cut {
             let f = growth_fraction(t - self.t_deploy, self.fill1_s, self.exponent);
@@ -506,11 +526,7 @@ impl Model<'_> {
             let mut drag_sum = 0.0;
             for k in 0..n {
                 let c = &seg.chutes[k];
-                let rx = c.r_axial_m * ct - c.r_normal_m * st;
-                let rz = c.r_axial_m * st + c.r_normal_m * ct;
-                let vax = u - om * rz - wind[0];
-                let vaz = w + om * rx;
-                let va2 = vax * vax + vaz * vaz;
+                let (rx, rz, vax, vaz, va2) = c.riser_air(ct, st, u, w, om, wind);
                 let (area, _) = c.area(t);
                 if FULL {
                     e.drag_area_m2 += area;
@@ -550,11 +566,7 @@ impl Model<'_> {
         let (mut sfx, mut sfz) = (fxa, fza);
         for k in 0..n {
             let c = &seg.chutes[k];
-            let rx = c.r_axial_m * ct - c.r_normal_m * st;
-            let rz = c.r_axial_m * st + c.r_normal_m * ct;
-            let vax = u - om * rz - wind[0];
-            let vaz = w + om * rx;
-            let va2 = vax * vax + vaz * vaz;
+            let (rx, rz, vax, vaz, va2) = c.riser_air(ct, st, u, w, om, wind);
             let (area, area_rate) = c.area(t);
             if FULL {
                 e.drag_area_m2 += area;
