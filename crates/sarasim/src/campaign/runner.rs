@@ -348,7 +348,9 @@ impl Campaign {
     }
 
     /// What run `index` flies (its draws applied), or the failed row when the draw or the load
-    /// fails. For reproducing one run in isolation.
+    /// fails. For reproducing one run in isolation: [`Campaign::run_one`] flies it with
+    /// [`MissionSpec::summaries_only`](crate::mission::MissionSpec::summaries_only), which gives
+    /// the same summaries without the histories.
     pub fn run_setup(&self, index: u64) -> Result<RunSetup, RunRow> {
         self.draw_and_load(index).map(|(_, setup)| setup)
     }

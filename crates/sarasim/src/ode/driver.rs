@@ -15,9 +15,11 @@
 //! time order (ties in index order): `Record` events are pushed and integration goes on,
 //! the first `Stop` event ends the integration at its root.
 //!
-//! Observer. Called at t0, then per [`Output`], at every event and at the end, never twice for
-//! the same time. Interval times are t0 + k·dt computed by multiplication (no drift); a time
-//! within 1e-9·dt of t_end is taken as t_end.
+//! Observer. Its samples come at t0, then per [`Output`], at every event and at the end, never
+//! twice for the same time. Interval times are t0 + k·dt computed by multiplication (no drift); a
+//! time within 1e-9·dt of t_end is taken as t_end. An observer with [`Observer::STEPS`] also sees
+//! each accepted step (up to the earliest `Stop` root in it) before that step's samples and
+//! events.
 //!
 //! Storage: up to [`STACK_EVENTS`] events keep their state on the stack, so the integration
 //! allocates nothing unless an event is recorded; more events use one heap block allocated at

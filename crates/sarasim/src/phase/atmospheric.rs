@@ -462,16 +462,13 @@ const SEARCH_TOLERANCE_FRACTION: f64 = 1e-4;
 /// history row per output instant ([`ode::Observer::sample`]) when a history is wanted.
 struct Recorder<'a> {
     ev: Evaluator<'a>,
-    settings: &'a FlightSettings,
     t0: f64,
     history: History,
     row: [f64; COLUMNS.len() + 1],
     stats: FlightStats,
     /// The last step end (the start point before the first step).
     last: Node,
-    /// History interval (`None`: no history) and the index of the next grid time
-    /// t0 + k·dt.
-    interval: Option<f64>,
+    /// Index of the next history grid time t0 + k·dt.
     next_k: u64,
     /// Signed load extrema: +G_l, −G_l, +axial, −axial; dynamic pressure; heat flux.
     peaks: [Peak; TRACKED.len()],
@@ -628,7 +625,7 @@ impl Recorder<'_> {
         let damping = aero.damping.value(0.0, pt.mach);
         let c_m_alpha = -sl.moment;
         let rho = pt.density;
-        let env = &self.settings.envelope;
+        let env = &self.ev.settings.envelope;
         match env.form {
             EnvelopeForm::None => f64::NAN,
             EnvelopeForm::TobakAllen => {
@@ -664,7 +661,7 @@ impl Recorder<'_> {
         st.amplitude_start_rad = n.p.amplitude;
         st.time_first_aoa_zero_s = f64::NAN;
         st.first_swing_rad = f64::NAN;
-        self.ever_above = n.p.amplitude >= self.settings.settling_threshold_rad;
+        self.ever_above = n.p.amplitude >= self.ev.settings.settling_threshold_rad;
         self.settled_at = if self.ever_above { f64::NAN } else { t };
         if n.p.amplitude < PI {
             st.time_capture_s = 0.0;
@@ -675,7 +672,7 @@ impl Recorder<'_> {
         // fixes the Tobak-Allen anchor at the start
         let _ = self.envelope(&n.p, 0.0);
         self.last = n;
-        if self.interval.is_some() {
+        if self.ev.settings.output_interval_s.is_some() {
             self.row(t, y, &n.p, 0.0, 0.0);
         }
     }
@@ -767,7 +764,7 @@ impl Recorder<'_> {
             && p1.alpha.abs() < FRAC_PI_2
             && (p0.alpha <= 0.0) != (p1.alpha <= 0.0);
         let alpha_at = |t: f64| ev.point(t, &s.at(t), Level::Search).0.alpha;
-        let root_tol = self.settings.crossing_tolerance_s;
+        let root_tol = self.ev.settings.crossing_tolerance_s;
         let zero = if crossed {
             ode::brent(alpha_at, t0, t1, p0.alpha, p1.alpha, root_tol)
         } else {
@@ -809,7 +806,7 @@ impl Recorder<'_> {
             self.stats.time_capture_s = bisect(|t| amp_at(t) >= PI, t0, t1, root_tol) - self.t0;
         }
         // settling: the last downward crossing of the threshold by the amplitude
-        let thr = self.settings.settling_threshold_rad;
+        let thr = self.ev.settings.settling_threshold_rad;
         if p1.amplitude >= thr {
             self.ever_above = true;
             self.settled_at = f64::NAN;
@@ -835,7 +832,7 @@ impl Recorder<'_> {
         // the history rows of the grid times in (t0, t1]: the integrals of the step's cubic up
         // to each row, or on a long (Gauss-Legendre) step the trapezoid rule from row to row
         // (error (Δt/τ)²/12 for rows Δt apart and a time scale τ), anchored at the step start
-        if let Some(dt) = self.interval {
+        if let Some(dt) = self.ev.settings.output_interval_s {
             let mut chain = (t0, p0.heat_flux, p0.c, heat_before, damping_before);
             loop {
                 let tk = self.t0 + self.next_k as f64 * dt;
@@ -956,7 +953,7 @@ impl Recorder<'_> {
             .and_then(|i| self.history.row(i))
             .zip(t_col)
             .map(|(r, j)| r[j]);
-        if self.interval.is_some() && last_t != Some(end.t) {
+        if self.ev.settings.output_interval_s.is_some() && last_t != Some(end.t) {
             let (heat, damping) = (self.heat_load, self.damping_integral);
             self.row(end.t, y_end, &end, heat, damping);
         }
@@ -979,7 +976,7 @@ impl Recorder<'_> {
         } else {
             self.peaks[HEAT_PEAK].max
         };
-        st.settling_time_s = if st.amplitude_end_rad >= self.settings.settling_threshold_rad {
+        st.settling_time_s = if st.amplitude_end_rad >= self.ev.settings.settling_threshold_rad {
             f64::NAN
         } else if !self.ever_above {
             0.0
@@ -1067,13 +1064,11 @@ pub(crate) fn fly(
             nose_radius_m,
             with_envelope,
         },
-        settings,
         t0: start.time_s,
         history: History::with_capacity(&columns, rows),
         row: [0.0; COLUMNS.len() + 1],
         stats: FlightStats::default(),
         last: Node::default(),
-        interval: settings.output_interval_s,
         next_k: 1,
         peaks: [Peak::default(); TRACKED.len()],
         max_q_before: f64::NEG_INFINITY,
