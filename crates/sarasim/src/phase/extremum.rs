@@ -221,7 +221,6 @@ impl Peak {
     /// within [`SEARCH_MARGIN`] of the running maximum, searches it with `value(t)` (the
     /// quantity on the step's dense output) to the abscissa tolerance `tol`. Returns whether
     /// the maximum moved.
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn step(
         &mut self,
         (t0, v0, s0): (f64, f64, f64),
