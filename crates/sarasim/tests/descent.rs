@@ -686,6 +686,38 @@ fn paper_fig10_main_parachute_gives_10_to_12_m_s() {
 }
 
 #[test]
+fn settling_time_is_the_last_entry_into_the_settled_band() {
+    // The summary's settling time is located only for the last entry of |α| into the 2° band
+    // (the crossings before it are bracketed, not searched). Check it against an independent
+    // reading: the 1 ms history of the same run (the rows interpolate the same steps, whose
+    // sequence does not depend on the output) has its last downward crossing of 2° there. The
+    // rows are linearly interpolated, which errs by ≈ (Δt²/8)|α''/α'| ≈ 1e-6 s here; 1e-5 s.
+    let r = sara(&[
+        ("descent.history", "\"interval\""),
+        ("descent.output_interval_s", "0.001"),
+    ]);
+    let t_settle = r.summary.get("aoa_settling_time_from_start_s").unwrap();
+    let t = col(&r, "t_phase_s");
+    let a = col(&r, "aoa_deg");
+    let mut last_entry = f64::NAN;
+    for i in 1..t.len() {
+        let (a0, a1) = (a[i - 1].abs() - 2.0, a[i].abs() - 2.0);
+        if a0 > 0.0 && a1 <= 0.0 {
+            last_entry = t[i - 1] + (t[i] - t[i - 1]) * a0 / (a0 - a1);
+        }
+    }
+    // The band is entered several times while the swing decays through 2°: the last counts.
+    let entries = (1..t.len())
+        .filter(|&i| a[i - 1].abs() > 2.0 && a[i].abs() <= 2.0)
+        .count();
+    assert!(entries > 3, "{entries} entries into the band");
+    assert!(
+        (t_settle - last_entry).abs() < 1e-5,
+        "settling at {t_settle} s, the 1 ms rows enter the band last at {last_entry} s"
+    );
+}
+
+#[test]
 fn quasi_steady_descent_matches_the_full_model() {
     // The slow-manifold model replaces the settled rigid body; it must give the same
     // splashdown (speed 1e-5, time 1e-5, drift 2e-4 + 1 cm) for still air and a power-law wind

@@ -830,3 +830,61 @@ fn stop_event_state_comes_from_dense_output_and_stats_count_the_step() {
         2 + 6 * (sol.stats.accepted_steps + sol.stats.rejected_steps)
     );
 }
+
+#[test]
+fn retake_step_rebuilds_each_steps_dense_output_bit_for_bit() {
+    // A step taken again from its start state with `Step::h` gives the interpolant the
+    // integration used (what lets an observer bracket crossings and locate only the one it
+    // needs afterwards). The right-hand side depends on t, so the stage times matter too.
+    fn forced(t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+        dy[0] = y[1];
+        dy[1] = -y[0] - 0.1 * y[1] + (0.7 * t).sin();
+    }
+    /// Start time and state, h, an interior time and the state there.
+    type Seen = (f64, [f64; 2], f64, f64, [f64; 2]);
+    struct Steps {
+        y_prev: [f64; 2],
+        seen: Vec<Seen>,
+    }
+    impl ode::Observer<2> for Steps {
+        const STEPS: bool = true;
+        fn sample(&mut self, _t: f64, _y: &[f64; 2]) {}
+        fn step(&mut self, s: &ode::Step<'_, 2>) {
+            let tm = s.t_old + 0.37 * (s.t_new - s.t_old);
+            self.seen.push((s.t_old, self.y_prev, s.h, tm, s.at(tm)));
+            self.y_prev = *s.y_new;
+        }
+    }
+    for method in [ode::Method::Dopri5, ode::Method::Dop853] {
+        let options = Options {
+            rtol: 1e-7,
+            atol: 1e-7,
+            method,
+            ..Options::default()
+        };
+        let mut obs = Steps {
+            y_prev: [1.0, 0.0],
+            seen: Vec::new(),
+        };
+        ode::integrate_observed(
+            forced,
+            0.0,
+            [1.0, 0.0],
+            20.0,
+            &[],
+            &options,
+            Output::None,
+            &mut obs,
+        )
+        .expect("integrates");
+        assert!(obs.seen.len() > 20, "{method:?}: {} steps", obs.seen.len());
+        for &(t_old, y_old, h, tm, y_mid) in &obs.seen {
+            let dense = ode::retake_step(forced, t_old, y_old, h, method).expect("retakes");
+            let y = dense.evaluate(tm);
+            assert!(
+                y[0].to_bits() == y_mid[0].to_bits() && y[1].to_bits() == y_mid[1].to_bits(),
+                "{method:?}: step from {t_old} s: {y:?} vs {y_mid:?}"
+            );
+        }
+    }
+}

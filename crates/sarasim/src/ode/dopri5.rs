@@ -239,6 +239,7 @@ where
     })
 }
 
+#[inline(always)]
 fn error_estimate<const N: usize>(k: &[[f64; N]; 7], h: f64) -> [f64; N] {
     let mut e = [0.0; N];
     for i in 0..N {
@@ -545,7 +546,7 @@ where
             let t_new = if last { t_end } else { t + hs };
             let dense = need_dense.then(|| DenseOutput::new(t, hs, &y, &raw.y_new, &raw.k));
             let y_new = raw.y_new;
-            let stop = tracker.after_step(t, t_new, &y_new, |tq| match &dense {
+            let stop = tracker.after_step(t, t_new, hs, &y_new, |tq| match &dense {
                 Some(d) => d.evaluate(tq),
                 None => y_new,
             })?;

@@ -213,13 +213,14 @@ where
         })
     }
 
-    /// Handles an accepted step from `t_old` to `t_new` (state `y_new`): detects, locates and
-    /// acts on events, then calls the observer. `interp(t)` is the step's dense output. Returns
-    /// the stopping event if one fired.
+    /// Handles an accepted step from `t_old` to `t_new` (state `y_new`), taken with the signed
+    /// step size `h`: detects, locates and acts on events, then calls the observer. `interp(t)`
+    /// is the step's dense output. Returns the stopping event if one fired.
     pub(crate) fn after_step(
         &mut self,
         t_old: f64,
         t_new: f64,
+        h: f64,
         y_new: &[f64; N],
         interp: impl Fn(f64) -> [f64; N],
     ) -> Result<Option<Stop<N>>, OdeError> {
@@ -293,6 +294,7 @@ where
                 self.emitter.observer.step(&Step {
                     t_old,
                     t_new,
+                    h,
                     y_new,
                     interp: &at,
                 });
@@ -301,6 +303,7 @@ where
                 self.emitter.observer.step(&Step {
                     t_old,
                     t_new: t_stop,
+                    h,
                     y_new: &y_stop,
                     interp: &at,
                 });

@@ -136,6 +136,49 @@ where
     }
 }
 
+/// The dense output of one step, rebuilt by [`retake_step`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Dense<const N: usize> {
+    /// A DOPRI5 step's 4th-order continuous extension.
+    Dopri5(dopri5::DenseOutput<N>),
+    /// A DOP853 step's 7th-order continuous extension.
+    Dop853(dop853::DenseOutput<N>),
+}
+
+impl<const N: usize> Dense<N> {
+    /// The interpolated state at `t` (meant for t inside the step).
+    #[inline]
+    pub fn evaluate(&self, t: f64) -> [f64; N] {
+        match self {
+            Dense::Dopri5(d) => d.evaluate(t),
+            Dense::Dop853(d) => d.evaluate(t),
+        }
+    }
+}
+
+/// Takes again, with `method`, the step of signed size `h` ([`Step::h`]) from the state `y`
+/// at `t` ([`Step::t_old`]) and returns its dense output: bit for bit the interpolant
+/// [`Step::at`] evaluated, for the same deterministic right-hand side, whenever the
+/// integration's first stage there was f(t, y) (always inside one integration: the FSAL
+/// stage of the step before is evaluated at exactly (t, y)). For locating, after an
+/// integration, a crossing that an [`Observer`] only bracketed, instead of locating every one.
+/// Costs one step's evaluations (DOPRI5: 7, DOP853: 16).
+pub fn retake_step<const N: usize, F>(
+    rhs: F,
+    t: f64,
+    y: [f64; N],
+    h: f64,
+    method: Method,
+) -> Result<Dense<N>, OdeError>
+where
+    F: FnMut(f64, &[f64; N], &mut [f64; N]),
+{
+    Ok(match method {
+        Method::Dopri5 => Dense::Dopri5(dopri5::single_step(rhs, t, y, h)?.dense),
+        Method::Dop853 => Dense::Dop853(dop853::single_step(rhs, t, y, h)?.dense),
+    })
+}
+
 /// What an integration reports to, besides its [`Solution`].
 ///
 /// - [`Observer::sample`] at the output instants of [`Output`] (with the de-duplication
@@ -184,6 +227,10 @@ pub struct Step<'a, const N: usize> {
     pub t_old: f64,
     /// End of the step (the root of a `Stop` event that ended it), s.
     pub t_new: f64,
+    /// The signed step size taken, s: `t_old + h` is the step's end before any `Stop` root cut
+    /// it (as the integrator rounded it, `t_new − t_old` need not equal `h` to the last bit).
+    /// With the state at `t_old`, [`retake_step`] rebuilds the step's dense output.
+    pub h: f64,
     /// State at `t_new`.
     pub y_new: &'a [f64; N],
     pub(crate) interp: &'a dyn Fn(f64) -> [f64; N],

@@ -1176,6 +1176,132 @@ impl Recorder {
     }
 }
 
+/// A falling crossing of g = α² − α_s² bracketed by one accepted step, to be located later.
+#[derive(Clone, Copy, Debug)]
+struct Crossing {
+    t_old: f64,
+    y_old: [f64; STATE_LEN],
+    /// The step's signed size ([`ode::Step::h`]) and its end (a `Stop` root may cut it).
+    h: f64,
+    t_end: f64,
+    y_end: [f64; STATE_LEN],
+    g_old: f64,
+    g_end: f64,
+}
+
+/// The observer of a full-model segment: the history samples, and the falling crossings of
+/// |α| = α_s (entering the settled band). Only the last crossing enters the summary, so the
+/// crossings are only bracketed here, with the sign rules of the integrator's events
+/// (`ode` driver: the last non-zero sign, an exact zero counts as reaching the other side), and
+/// the last one is located after the segment ([`Self::locate_last`]): the root an
+/// `EventAction::Record` event would give, without a root search at every half-swing.
+struct SettleWatch<S, G> {
+    sample: S,
+    g: G,
+    g_prev: f64,
+    sign_prev: i8,
+    y_prev: [f64; STATE_LEN],
+    last: Option<Crossing>,
+}
+
+fn sign(g: f64) -> i8 {
+    if g > 0.0 {
+        1
+    } else if g < 0.0 {
+        -1
+    } else {
+        0
+    }
+}
+
+impl<S, G> SettleWatch<S, G>
+where
+    G: Fn(&[f64; STATE_LEN]) -> f64,
+{
+    fn new(sample: S, g: G, y0: &[f64; STATE_LEN]) -> Self {
+        let g0 = g(y0);
+        Self {
+            sample,
+            g,
+            g_prev: g0,
+            sign_prev: sign(g0),
+            y_prev: *y0,
+            last: None,
+        }
+    }
+
+    /// The time of the segment's last crossing, located on the dense output of its step
+    /// (taken again with `method` and `rhs`) by the integrator's Brent search to `tol`.
+    fn locate_last<F>(
+        &self,
+        rhs: F,
+        method: ode::Method,
+        tol: f64,
+    ) -> Result<Option<f64>, ode::OdeError>
+    where
+        F: FnMut(f64, &[f64; STATE_LEN], &mut [f64; STATE_LEN]),
+    {
+        let Some(c) = self.last else {
+            return Ok(None);
+        };
+        if sign(c.g_end) == 0 {
+            return Ok(Some(c.t_end));
+        }
+        if c.g_old == 0.0 {
+            return Ok(Some(c.t_old));
+        }
+        let dense = ode::retake_step(rhs, c.t_old, c.y_old, c.h, method)?;
+        let at = |t: f64| {
+            if t.to_bits() == c.t_end.to_bits() {
+                c.y_end
+            } else {
+                dense.evaluate(t)
+            }
+        };
+        Ok(Some(ode::brent(
+            |t| (self.g)(&at(t)),
+            c.t_old,
+            c.t_end,
+            c.g_old,
+            c.g_end,
+            tol,
+        )))
+    }
+}
+
+impl<S, G> ode::Observer<STATE_LEN> for SettleWatch<S, G>
+where
+    S: FnMut(f64, &[f64; STATE_LEN]),
+    G: Fn(&[f64; STATE_LEN]) -> f64,
+{
+    const STEPS: bool = true;
+
+    #[inline]
+    fn sample(&mut self, t: f64, y: &[f64; STATE_LEN]) {
+        (self.sample)(t, y)
+    }
+
+    fn step(&mut self, step: &ode::Step<'_, STATE_LEN>) {
+        let g = (self.g)(step.y_new);
+        let s_new = sign(g);
+        let sp = self.sign_prev;
+        if sp > 0 && s_new != sp {
+            self.last = Some(Crossing {
+                t_old: step.t_old,
+                y_old: self.y_prev,
+                h: step.h,
+                t_end: step.t_new,
+                y_end: *step.y_new,
+                g_old: self.g_prev,
+                g_end: g,
+            });
+        }
+        self.g_prev = g;
+        self.sign_prev = if s_new != 0 { s_new } else { -sp };
+        self.y_prev = *step.y_new;
+    }
+}
+
 /// Which model integrates the current segment.
 #[derive(Clone, Copy, Debug)]
 enum Mode {
@@ -1607,7 +1733,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                 let alt_ev = |_t: f64, y: &[f64; STATE_LEN]| alt_fn(y[idx::H]);
                 let speed_ev = |_t: f64, y: &[f64; STATE_LEN]| speed_fn(y);
                 let q_ev = |_t: f64, y: &[f64; STATE_LEN]| q_fn(y);
-                let settle_fn = |_t: f64, y: &[f64; STATE_LEN]| {
+                let settle_g = |y: &[f64; STATE_LEN]| {
                     let a = air_angles(y).1;
                     a * a - settle2
                 };
@@ -1647,12 +1773,6 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                         action: EventAction::Stop,
                     },
                     Event {
-                        name: "aoa_settled",
-                        function: &settle_fn,
-                        direction: Direction::Falling,
-                        action: EventAction::Record,
-                    },
-                    Event {
                         name: "quasi_steady",
                         function: &quasi_fn,
                         direction: Direction::Falling,
@@ -1688,19 +1808,31 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                     alt_next.is_finite(),
                     speed_next.is_finite(),
                     q_next.is_finite(),
-                    true,
                     seg_shape.is_some(),
                 ];
                 let n_events = keep_active(&mut events, &active);
                 let events = &events[..n_events];
-                let sol = ode::integrate(rhs, t, y, t_end, events, &seg_options, output, observer)
-                    .map_err(|source| SimError::Integration { phase, source })?;
+                let mut watch = SettleWatch::new(observer, settle_g, &y);
+                let sol = ode::integrate_observed(
+                    rhs,
+                    t,
+                    y,
+                    t_end,
+                    events,
+                    &seg_options,
+                    output,
+                    &mut watch,
+                )
+                .map_err(|source| SimError::Integration { phase, source })?;
                 add_stats(&mut stats, &sol.stats);
-                for hit in &sol.events {
-                    if hit.name == "aoa_settled" {
-                        settle_entries.push(hit.t);
-                    }
-                }
+                let retake = |t: f64, y: &[f64; STATE_LEN], dy: &mut [f64; STATE_LEN]| {
+                    stats.rhs_evaluations += 1;
+                    model_ref.derivatives(t, y, seg_ref, dy);
+                };
+                let located = watch
+                    .locate_last(retake, seg_options.method, seg_options.event_tolerance_s)
+                    .map_err(|source| SimError::Integration { phase, source })?;
+                settle_entries.extend(located);
                 t = sol.t;
                 y = sol.y;
                 termination = sol.termination;
