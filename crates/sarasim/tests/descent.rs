@@ -718,6 +718,38 @@ fn settling_time_is_the_last_entry_into_the_settled_band() {
 }
 
 #[test]
+fn knacke_opening_load_with_added_mass_converges_with_the_tolerance() {
+    // With added mass the riser load peaks at the end of the filling time, where the ṁ_a V
+    // term drops to 0 and the load jumps down. The peak is that end point's left limit; a
+    // parabola through samples on both sides of the jump once extrapolated it to 10-56 g
+    // depending on the tolerance. Now the peak is a state at the stage end, which carries the
+    // integration's global error: 10 × rtol between rtol 1e-5 and 1e-10.
+    let case = |tol: &str| {
+        let r = sara(&[
+            ("descent.parachutes[0].inflation", "\"knacke\""),
+            ("descent.parachutes[1].inflation", "\"knacke\""),
+            ("descent.added_mass", "\"rocketpy\""),
+            ("descent.rtol", tol),
+            ("descent.atol", tol),
+        ]);
+        (
+            r.summary.get("max_load_g").unwrap(),
+            r.summary.get("opening_load_drag_g").unwrap(),
+        )
+    };
+    let (load_ref, drag_ref) = case("1e-10");
+    let (load, drag) = case("1e-5");
+    assert!(
+        (load / load_ref - 1.0).abs() < 1e-4,
+        "max load {load} g vs {load_ref} g"
+    );
+    assert!(
+        (drag / drag_ref - 1.0).abs() < 1e-4,
+        "drag chute {drag} g vs {drag_ref} g"
+    );
+}
+
+#[test]
 fn quasi_steady_descent_matches_the_full_model() {
     // The slow-manifold model replaces the settled rigid body; it must give the same
     // splashdown (speed 1e-5, time 1e-5, drift 2e-4 + 1 cm) for still air and a power-law wind

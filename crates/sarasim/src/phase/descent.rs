@@ -258,6 +258,12 @@ struct Active {
     fill2_s: f64,
     /// k V_c of the added mass (× ρ gives kg), 0 without.
     added_volume_m3: f64,
+    /// This segment integrates an inflation stage up to its end: the stage's law
+    /// (t/t_f)^j is continued past t_f instead of clamped, so the right-hand side is smooth
+    /// up to and across the segment's end. The end point then has the stage's left limit
+    /// (with added mass the riser load jumps there, the ṁ_a V term falling to 0), and the
+    /// step that overshoots the end before the event stops it sees no kink.
+    inflating: bool,
 }
 
 impl Active {
@@ -284,14 +290,29 @@ impl Active {
 
     fn area(&self, t: f64) -> (f64, f64) {
         if t < self.t_cut {
-            let f = growth_fraction(t - self.t_deploy, self.fill1_s, self.exponent);
-            let r = parachute::growth_rate_1_s(t - self.t_deploy, self.fill1_s, self.exponent);
+            let (f, r) = self.stage(t - self.t_deploy, self.fill1_s);
             (self.area1_m2 * f, self.area1_m2 * r)
         } else {
             let da = self.area0_m2 - self.area1_m2;
-            let f = growth_fraction(t - self.t_cut, self.fill2_s, self.exponent);
-            let r = parachute::growth_rate_1_s(t - self.t_cut, self.fill2_s, self.exponent);
+            let (f, r) = self.stage(t - self.t_cut, self.fill2_s);
             (self.area1_m2 + da * f, da * r)
+        }
+    }
+
+    /// Growth fraction and its rate (1/s) `since` s into a stage of filling time `fill`:
+    /// [`growth_fraction`] and [`parachute::growth_rate_1_s`], continued past the stage end
+    /// when [`Self::inflating`].
+    #[inline]
+    fn stage(&self, since: f64, fill: f64) -> (f64, f64) {
+        if self.inflating && fill > 0.0 && since >= fill {
+            let tau = since / fill;
+            let j = self.exponent;
+            (tau.powf(j), j * tau.powf(j - 1.0) / fill)
+        } else {
+            (
+                growth_fraction(since, fill, self.exponent),
+                parachute::growth_rate_1_s(since, fill, self.exponent),
+            )
         }
     }
 }
@@ -1637,12 +1658,13 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                         r.t_full_open
                     };
                     let fill = if t < a.t_cut { a.fill1_s } else { a.fill2_s };
-                    if fill > 0.0 && stage_end > t + tol_t {
+                    let inflating = fill > 0.0 && stage_end > t + tol_t;
+                    if inflating {
                         h_max = h_max.min(fill / 20.0);
                     }
                     all_open &= r.full_open_done;
                     seg.index[seg.n] = i;
-                    seg.chutes[seg.n] = *a;
+                    seg.chutes[seg.n] = Active { inflating, ..*a };
                     seg.added_mass |= a.added_volume_m3 > 0.0;
                     seg.n += 1;
                 }
