@@ -74,7 +74,8 @@ impl Store {
     }
 }
 
-fn sign(g: f64) -> i8 {
+/// The sign of an event value g as the crossing rules use it: 1, −1, or 0 for an exact zero.
+pub(crate) fn sign(g: f64) -> i8 {
     if g > 0.0 {
         1
     } else if g < 0.0 {

@@ -34,7 +34,7 @@ pub mod dop853;
 pub mod dopri5;
 mod driver;
 
-pub(crate) use driver::brent;
+pub(crate) use driver::{brent, sign};
 pub mod rk4;
 
 /// Which adaptive Runge-Kutta method [`integrate`] uses.

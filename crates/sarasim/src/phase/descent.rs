@@ -52,7 +52,7 @@ use crate::error::SimError;
 use crate::gravity::{EarthShape, G0_M_S2, Gravity};
 use crate::history::{History, Summary};
 use crate::mission::MissionSpec;
-use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
+use crate::ode::{self, Direction, Event, EventAction, Output, Termination, sign};
 use crate::parachute::{self, AddedMass, Inflation, PflanzInput, Reefing, growth_fraction};
 use crate::phase::planar::{self, AirLoads, Diagnostics, Loads, PlanarModel, idx};
 use crate::phase::{PhaseName, PhaseResult};
@@ -1223,16 +1223,6 @@ struct SettleWatch<S, G> {
     sign_prev: i8,
     y_prev: [f64; STATE_LEN],
     last: Option<Crossing>,
-}
-
-fn sign(g: f64) -> i8 {
-    if g > 0.0 {
-        1
-    } else if g < 0.0 {
-        -1
-    } else {
-        0
-    }
 }
 
 impl<S, G> SettleWatch<S, G>
