@@ -1215,7 +1215,9 @@ struct Crossing {
 /// crossings are only bracketed here, with the sign rules of the integrator's events
 /// (`ode` driver: the last non-zero sign, an exact zero counts as reaching the other side), and
 /// the last one is located after the segment ([`Self::locate_last`]): the root an
-/// `EventAction::Record` event would give, without a root search at every half-swing.
+/// `EventAction::Record` event would give (bit for bit, except in a step cut by a `Stop` root,
+/// where the bracket ends at that root: the same root to the event tolerance), without a root
+/// search at every half-swing.
 struct SettleWatch<S, G> {
     sample: S,
     g: G,
