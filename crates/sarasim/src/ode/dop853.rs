@@ -792,7 +792,7 @@ where
                 evaluations: Cell::new(0),
                 failure: Cell::new(None),
             };
-            let stop = tracker.after_step(t, t_new, hs, &y_new, |tq| lazy.evaluate(tq));
+            let stop = tracker.after_step(t, t_new, hs, &y_new, Some(&k13), |tq| lazy.evaluate(tq));
             stats.rhs_evaluations += lazy.evaluations.get();
             if let Some((tf, yf)) = lazy.failure.get() {
                 return Err(OdeError::NonFiniteDerivative {

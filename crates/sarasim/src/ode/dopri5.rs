@@ -546,10 +546,11 @@ where
             let t_new = if last { t_end } else { t + hs };
             let dense = need_dense.then(|| DenseOutput::new(t, hs, &y, &raw.y_new, &raw.k));
             let y_new = raw.y_new;
-            let stop = tracker.after_step(t, t_new, hs, &y_new, |tq| match &dense {
-                Some(d) => d.evaluate(tq),
-                None => y_new,
-            })?;
+            let stop =
+                tracker.after_step(t, t_new, hs, &y_new, Some(&raw.k[6]), |tq| match &dense {
+                    Some(d) => d.evaluate(tq),
+                    None => y_new,
+                })?;
             if let Some(stop) = stop {
                 return Ok(tracker.stopped(stop, stats));
             }

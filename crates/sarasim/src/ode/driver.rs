@@ -214,8 +214,8 @@ where
         })
     }
 
-    /// Handles an accepted step from `t_old` to `t_new` (state `y_new`), taken with the signed
-    /// step size `h`: detects, locates and acts on events, then calls the observer. `interp(t)`
+    /// Handles an accepted step from `t_old` to `t_new` (state `y_new`, derivative `f_new` there
+    /// when the method has it), taken with the signed step size `h`: detects, locates and acts on events, then calls the observer. `interp(t)`
     /// is the step's dense output. Returns the stopping event if one fired.
     pub(crate) fn after_step(
         &mut self,
@@ -223,6 +223,7 @@ where
         t_new: f64,
         h: f64,
         y_new: &[f64; N],
+        f_new: Option<&[f64; N]>,
         interp: impl Fn(f64) -> [f64; N],
     ) -> Result<Option<Stop<N>>, OdeError> {
         let at = |t: f64| {
@@ -297,6 +298,7 @@ where
                     t_new,
                     h,
                     y_new,
+                    f_new,
                     interp: &at,
                 });
             } else {
@@ -306,6 +308,7 @@ where
                     t_new: t_stop,
                     h,
                     y_new: &y_stop,
+                    f_new: None,
                     interp: &at,
                 });
             }

@@ -233,6 +233,10 @@ pub struct Step<'a, const N: usize> {
     pub h: f64,
     /// State at `t_new`.
     pub y_new: &'a [f64; N],
+    /// dy/dt at (`t_new`, `y_new`) when the method evaluated it there (DOPRI5 and DOP853: the
+    /// FSAL stage; RK4: the next step's first stage); `None` for a step cut by a `Stop` root
+    /// and for RK4's last step when nothing needed it.
+    pub f_new: Option<&'a [f64; N]>,
     pub(crate) interp: &'a dyn Fn(f64) -> [f64; N],
 }
 

@@ -141,7 +141,8 @@ where
         stats.accepted_steps += 1;
         let (t_old, y_old, f_new) = (t, y, f);
         let hh = t_new - t_old;
-        let stop = tracker.after_step(t_old, t_new, hh, &y_new, |tq| {
+        let f_end = (step < n_steps || need_f_end).then_some(&f_new);
+        let stop = tracker.after_step(t_old, t_new, hh, &y_new, f_end, |tq| {
             hermite(&y_old, &k1, &y_new, &f_new, (tq - t_old) / hh, hh)
         })?;
         if let Some(stop) = stop {

@@ -55,7 +55,7 @@ use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination, sign};
 use crate::parachute::{self, AddedMass, Inflation, PflanzInput, Reefing, growth_fraction};
 use crate::phase::planar::{self, AirLoads, Diagnostics, Loads, PlanarModel, idx};
-use crate::phase::{PhaseName, PhaseResult};
+use crate::phase::{PhaseName, PhaseResult, extremum};
 use crate::state::{FlightState, wrap_angle};
 use std::cell::Cell;
 
@@ -216,6 +216,10 @@ pub struct DescentParams {
     pub atol: Option<f64>,
     /// Largest step, s.
     pub max_step_s: Option<f64>,
+    /// The method this phase uses instead of the shared one (`None`: the shared
+    /// [`crate::ode::Options::method`]). Scenarios set DOP853 under `method = "auto"`
+    /// ([`crate::scenario::IntegratorConfig::descent_method`]).
+    pub integrator_method: Option<ode::Method>,
     /// History sampling.
     pub history: HistoryMode,
     /// Model once settled.
@@ -234,6 +238,7 @@ impl Default for DescentParams {
             rtol: None,
             atol: None,
             max_step_s: None,
+            integrator_method: None,
             history: HistoryMode::EveryStep,
             settled_model: SettledModel::QuasiSteady,
         }
@@ -1197,50 +1202,105 @@ impl Recorder {
     }
 }
 
-/// A falling crossing of g = α² − α_s² bracketed by one accepted step, to be located later.
+/// A falling crossing of g = α² − α_s² bracketed inside one accepted step, to be located later.
 #[derive(Clone, Copy, Debug)]
 struct Crossing {
+    /// The step: its start, start state and signed size ([`ode::Step::h`]), to take it again.
     t_old: f64,
     y_old: [f64; STATE_LEN],
-    /// The step's signed size ([`ode::Step::h`]) and its end (a `Stop` root may cut it).
     h: f64,
+    /// The bracket [t_lo, t_end] with g(t_lo) ≥ 0 > g(t_end) (or g(t_end) = 0): the step's
+    /// start, or the top of an excursion above the band inside the step; the step's end (a
+    /// `Stop` root may cut it).
+    t_lo: f64,
+    g_lo: f64,
     t_end: f64,
     y_end: [f64; STATE_LEN],
-    g_old: f64,
     g_end: f64,
 }
 
+/// Relative margin under the settling angle within which a step whose ends are both inside
+/// the band is searched for an excursion out of it. The cubic predictor of |α| on the step
+/// errs by about (ω h)⁴/384 of the swing's amplitude (1.3 % at ω h = 1.5, DOP853's longest
+/// steps here) plus the rate's forward difference: 5 % covers both.
+const EXCURSION_MARGIN: f64 = 0.05;
+
+/// Forward-difference step for α̇ along the state derivative, as a fraction of the step.
+const RATE_STEP_FRACTION: f64 = 1e-6;
+
+/// Below this fraction of the settling angle at both ends a step is not examined. Between two
+/// samples of a swing of amplitude A taken ω h apart, the larger |α| is at least
+/// A cos(ω h / 2): ends both below α_s / 2 mean A < α_s for steps up to ω h = 2π/3 (three
+/// steps a period; DOP853 takes about six here, DOPRI5 ten).
+const EXAMINE_FRACTION: f64 = 0.5;
+
+/// Abscissa tolerance of the excursion search, as a fraction of the step. An excursion of
+/// δ rad above α_s lasts ≈ 2 √(2 δ / |α̈|): 1.6 ms for δ = 1e-7 rad on the paper's swing,
+/// against a tolerance of about 1 µs.
+const SEARCH_TOL_FRACTION: f64 = 1e-6;
+
 /// The observer of a full-model segment: the history samples, and the falling crossings of
-/// |α| = α_s (entering the settled band). Only the last crossing enters the summary, so the
-/// crossings are only bracketed here, with the sign rules of the integrator's events
-/// (`ode` driver: the last non-zero sign, an exact zero counts as reaching the other side), and
-/// the last one is located after the segment ([`Self::locate_last`]): the root an
-/// `EventAction::Record` event would give (bit for bit, except in a step cut by a `Stop` root,
-/// where the bracket ends at that root: the same root to the event tolerance), without a root
-/// search at every half-swing.
-struct SettleWatch<S, G> {
+/// |α| = α_s (entering the settled band) for the settling time, which needs only the last one.
+///
+/// - At step ends the crossings are bracketed with the sign rules of the integrator's events
+///   (`ode` driver: the last non-zero sign; an exact zero counts as reaching the other side).
+/// - A step whose ends are both inside the band may still leave it and come back in between,
+///   unseen at its ends (the amplitude grazing α_s; long DOP853 steps). If |α| at an end
+///   reaches [`EXAMINE_FRACTION`] α_s, a cubic Hermite predictor of α (values and rates at
+///   the ends; α̇ by a forward difference along the step-end derivatives, computed only
+///   then) flags whether |α| may come within [`EXCURSION_MARGIN`] of α_s; such a step's
+///   maximum of g is searched on the dense output, and one above 0 brackets a crossing from
+///   there to the step's end. Without a derivative at an end (the segment's start, a step
+///   cut by a `Stop` root) an examined step is searched.
+/// - The last crossing is located after the segment ([`Self::locate_last`]) by the driver's
+///   Brent search on the step taken again ([`ode::retake_step`], the same interpolant): for a
+///   crossing seen at step ends, the root an `EventAction::Record` event would give (bit for
+///   bit, except in a step cut by a `Stop` root, where the bracket ends at that root: the
+///   same root to the event tolerance), without a root search at every half-swing.
+struct SettleWatch<S, A> {
     sample: S,
-    g: G,
+    /// α at a state, and α_s² and α_s.
+    alpha: A,
+    settle2: f64,
+    settle: f64,
+    /// At the last step end: α, the state derivative (none at the segment start and after a
+    /// step the integrator gave none for), g, the last non-zero sign of g, the state and the
+    /// step size that led there.
+    alpha_prev: f64,
+    f_prev: Option<[f64; STATE_LEN]>,
+    h_prev: f64,
     g_prev: f64,
     sign_prev: i8,
     y_prev: [f64; STATE_LEN],
     last: Option<Crossing>,
 }
 
-impl<S, G> SettleWatch<S, G>
+impl<S, A> SettleWatch<S, A>
 where
-    G: Fn(&[f64; STATE_LEN]) -> f64,
+    A: Fn(&[f64; STATE_LEN]) -> f64,
 {
-    fn new(sample: S, g: G, y0: &[f64; STATE_LEN]) -> Self {
-        let g0 = g(y0);
+    fn new(sample: S, alpha: A, settle: f64, y0: &[f64; STATE_LEN]) -> Self {
+        let a0 = alpha(y0);
+        let settle2 = settle * settle;
+        let g0 = a0 * a0 - settle2;
         Self {
             sample,
-            g,
+            alpha,
+            settle2,
+            settle,
+            alpha_prev: a0,
+            f_prev: None,
+            h_prev: 0.0,
             g_prev: g0,
             sign_prev: sign(g0),
             y_prev: *y0,
             last: None,
         }
+    }
+
+    fn g(&self, y: &[f64; STATE_LEN]) -> f64 {
+        let a = (self.alpha)(y);
+        a * a - self.settle2
     }
 
     /// The time of the segment's last crossing, located on the dense output of its step
@@ -1260,8 +1320,8 @@ where
         if sign(c.g_end) == 0 {
             return Ok(Some(c.t_end));
         }
-        if c.g_old == 0.0 {
-            return Ok(Some(c.t_old));
+        if c.g_lo == 0.0 {
+            return Ok(Some(c.t_lo));
         }
         let dense = ode::retake_step(rhs, c.t_old, c.y_old, c.h, method)?;
         let at = |t: f64| {
@@ -1272,20 +1332,50 @@ where
             }
         };
         Ok(Some(ode::brent(
-            |t| (self.g)(&at(t)),
-            c.t_old,
+            |t| self.g(&at(t)),
+            c.t_lo,
             c.t_end,
-            c.g_old,
+            c.g_lo,
             c.g_end,
             tol,
         )))
     }
+
+    /// dα/dt at `y` (where α = `a`) by a forward difference along dy/dt = `f`, with a step
+    /// of [`RATE_STEP_FRACTION`] × `h`.
+    fn rate(&self, y: &[f64; STATE_LEN], a: f64, f: &[f64; STATE_LEN], h: f64) -> f64 {
+        let eps = RATE_STEP_FRACTION * h.abs();
+        let mut yp = *y;
+        for (yi, fi) in yp.iter_mut().zip(f) {
+            *yi += eps * fi;
+        }
+        ((self.alpha)(&yp) - a) / eps
+    }
+
+    /// Whether |α| may come within the margin of α_s inside `step` (ends both inside the
+    /// band, α = `a1` at its end), and where the predicted extreme is (offset from the step
+    /// start).
+    fn may_leave(&self, step: &ode::Step<'_, STATE_LEN>, a1: f64, dt: f64) -> (bool, f64) {
+        let a0 = self.alpha_prev;
+        if a0.abs().max(a1.abs()) < EXAMINE_FRACTION * self.settle {
+            return (false, 0.0);
+        }
+        let (Some(f0), Some(f1)) = (self.f_prev.as_ref(), step.f_new) else {
+            return (true, 0.5 * dt);
+        };
+        let r0 = self.rate(&self.y_prev, a0, f0, self.h_prev);
+        let r1 = self.rate(step.y_new, a1, f1, step.h);
+        let up = extremum::hermite_max(a0, r0, a1, r1, dt);
+        let down = extremum::hermite_max(-a0, -r0, -a1, -r1, dt);
+        let (peak, at) = if up.0 >= down.0 { up } else { down };
+        (peak > self.settle * (1.0 - EXCURSION_MARGIN), at)
+    }
 }
 
-impl<S, G> ode::Observer<STATE_LEN> for SettleWatch<S, G>
+impl<S, A> ode::Observer<STATE_LEN> for SettleWatch<S, A>
 where
     S: FnMut(f64, &[f64; STATE_LEN]),
-    G: Fn(&[f64; STATE_LEN]) -> f64,
+    A: Fn(&[f64; STATE_LEN]) -> f64,
 {
     const STEPS: bool = true;
 
@@ -1295,20 +1385,41 @@ where
     }
 
     fn step(&mut self, step: &ode::Step<'_, STATE_LEN>) {
-        let g = (self.g)(step.y_new);
+        let a = (self.alpha)(step.y_new);
+        let g = a * a - self.settle2;
         let s_new = sign(g);
         let sp = self.sign_prev;
+        let crossing = |t_lo: f64, g_lo: f64| Crossing {
+            t_old: step.t_old,
+            y_old: self.y_prev,
+            h: step.h,
+            t_lo,
+            g_lo,
+            t_end: step.t_new,
+            y_end: *step.y_new,
+            g_end: g,
+        };
         if sp > 0 && s_new != sp {
-            self.last = Some(Crossing {
-                t_old: step.t_old,
-                y_old: self.y_prev,
-                h: step.h,
-                t_end: step.t_new,
-                y_end: *step.y_new,
-                g_old: self.g_prev,
-                g_end: g,
-            });
+            self.last = Some(crossing(step.t_old, self.g_prev));
+        } else if sp < 0 && s_new < 0 {
+            let dt = step.t_new - step.t_old;
+            let (suspect, at) = self.may_leave(step, a, dt);
+            if suspect && dt > 0.0 {
+                let (t_top, g_top) = extremum::brent_max(
+                    |t| self.g(&step.at(t)),
+                    step.t_old,
+                    step.t_new,
+                    step.t_old + at,
+                    SEARCH_TOL_FRACTION * dt,
+                );
+                if g_top > 0.0 {
+                    self.last = Some(crossing(t_top, g_top));
+                }
+            }
         }
+        self.alpha_prev = a;
+        self.f_prev = step.f_new.copied();
+        self.h_prev = step.h;
         self.g_prev = g;
         self.sign_prev = if s_new != 0 { s_new } else { -sp };
         self.y_prev = *step.y_new;
@@ -1447,6 +1558,9 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     if let Some(h) = params.max_step_s {
         options.h_max = options.h_max.min(h);
     }
+    if let Some(m) = params.integrator_method {
+        options.method = m;
+    }
 
     let t0 = start.time_s;
     let t_end = t0 + params.max_duration_s;
@@ -1495,7 +1609,6 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     let mut segments = 0usize;
     let mut mode = Mode::Full;
     let mut quasi_time_s = 0.0;
-    let settle2 = params.settling_aoa_rad * params.settling_aoa_rad;
     let kappa = (100.0 * options.rtol).clamp(SETTLE_TOLERANCE_MIN, SETTLE_TOLERANCE_MAX);
 
     loop {
@@ -1747,10 +1860,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                 let alt_ev = |_t: f64, y: &[f64; STATE_LEN]| alt_fn(y[idx::H]);
                 let speed_ev = |_t: f64, y: &[f64; STATE_LEN]| speed_fn(y);
                 let q_ev = |_t: f64, y: &[f64; STATE_LEN]| q_fn(y);
-                let settle_g = |y: &[f64; STATE_LEN]| {
-                    let a = air_angles(y).1;
-                    a * a - settle2
-                };
+                let alpha_of = |y: &[f64; STATE_LEN]| air_angles(y).1;
                 let quasi_fn = |_t: f64, y: &[f64; STATE_LEN]| match &seg_shape {
                     Some(shape) => model_ref.settle_metric(y, air_angles(y), shape, kappa) - 1.0,
                     None => 1.0,
@@ -1826,7 +1936,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                 ];
                 let n_events = keep_active(&mut events, &active);
                 let events = &events[..n_events];
-                let mut watch = SettleWatch::new(observer, settle_g, &y);
+                let mut watch = SettleWatch::new(observer, alpha_of, params.settling_aoa_rad, &y);
                 let sol = ode::integrate_observed(
                     rhs,
                     t,
