@@ -832,7 +832,7 @@ fn stop_event_state_comes_from_dense_output_and_stats_count_the_step() {
 }
 
 #[test]
-fn retake_step_rebuilds_each_steps_dense_output_bit_for_bit() {
+fn retake_step_rebuilds_each_steps_dense_output_bit_for_bit_and_steps_carry_their_end_derivative() {
     // A step taken again from its start state with `Step::h` gives the interpolant the
     // integration used (what lets an observer bracket crossings and locate only the one it
     // needs afterwards). The right-hand side depends on t, so the stage times matter too.
@@ -850,6 +850,13 @@ fn retake_step_rebuilds_each_steps_dense_output_bit_for_bit() {
         const STEPS: bool = true;
         fn sample(&mut self, _t: f64, _y: &[f64; 2]) {}
         fn step(&mut self, s: &ode::Step<'_, 2>) {
+            // The step-end derivative is f at the step's end (no Stop cuts these steps).
+            let f = s.f_new.expect("DOPRI5 and DOP853 have the FSAL stage");
+            let mut f_end = [0.0; 2];
+            forced(s.t_new, s.y_new, &mut f_end);
+            for i in 0..2 {
+                assert!((f[i] - f_end[i]).abs() <= 1e-12 * f_end[i].abs().max(1.0));
+            }
             let tm = s.t_old + 0.37 * (s.t_new - s.t_old);
             self.seen.push((s.t_old, self.y_prev, s.h, tm, s.at(tm)));
             self.y_prev = *s.y_new;
