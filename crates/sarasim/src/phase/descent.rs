@@ -216,10 +216,6 @@ pub struct DescentParams {
     pub atol: Option<f64>,
     /// Largest step, s.
     pub max_step_s: Option<f64>,
-    /// The method this phase uses instead of the shared one (`None`: the shared
-    /// [`crate::ode::Options::method`]). Scenarios set DOP853 under `method = "auto"`
-    /// ([`crate::scenario::IntegratorConfig::descent_method`]).
-    pub integrator_method: Option<ode::Method>,
     /// History sampling.
     pub history: HistoryMode,
     /// Model once settled.
@@ -238,7 +234,6 @@ impl Default for DescentParams {
             rtol: None,
             atol: None,
             max_step_s: None,
-            integrator_method: None,
             history: HistoryMode::EveryStep,
             settled_model: SettledModel::QuasiSteady,
         }
@@ -293,6 +288,7 @@ impl Active {
         (rx, rz, vax, vaz, vax * vax + vaz * vaz)
     }
 
+    #[inline]
     fn area(&self, t: f64) -> (f64, f64) {
         if t < self.t_cut {
             let (f, r) = self.stage(t - self.t_deploy, self.fill1_s);
@@ -309,7 +305,11 @@ impl Active {
     /// when [`Self::inflating`].
     #[inline]
     fn stage(&self, since: f64, fill: f64) -> (f64, f64) {
-        if self.inflating && fill > 0.0 && since >= fill {
+        if fill <= 0.0 {
+            // instant inflation: what growth_fraction and growth_rate_1_s return
+            return (1.0, 0.0);
+        }
+        if self.inflating && since >= fill {
             let tau = since / fill;
             let j = self.exponent;
             (tau.powf(j), j * tau.powf(j - 1.0) / fill)
@@ -1219,20 +1219,27 @@ struct Crossing {
     g_end: f64,
 }
 
-/// Relative margin under the settling angle within which a step whose ends are both inside
-/// the band is searched for an excursion out of it. The cubic predictor of |α| on the step
-/// errs by about (ω h)⁴/384 of the swing's amplitude (1.3 % at ω h = 1.5, DOP853's longest
-/// steps here) plus the rate's forward difference: 5 % covers both.
+/// Largest phase advance ω h of the swing over one step for which the predictor below is
+/// trusted, and the one assumed until the segment's first two zero crossings of α give the
+/// swing's ω = π / half-period. DOPRI5 at the scenario's rtol 1e-5 takes ω h ≤ 0.92 on the
+/// paper's swing under the drag chute; DOP853 at 5e-5 takes up to 3.4.
+const PREDICTOR_MAX_PHASE: f64 = 1.8;
+
+/// Relative margin under the settling angle within which a trusted step is searched for an
+/// excursion out of the band. The cubic Hermite predictor of α errs by about (ω h)⁴/384 of the
+/// swing's amplitude, 2.7 % at [`PREDICTOR_MAX_PHASE`], plus the rate's forward difference
+/// (≈ 1e-6 relative): 5 % covers both.
 const EXCURSION_MARGIN: f64 = 0.05;
 
 /// Forward-difference step for α̇ along the state derivative, as a fraction of the step.
 const RATE_STEP_FRACTION: f64 = 1e-6;
 
-/// Below this fraction of the settling angle at both ends a step is not examined. Between two
-/// samples of a swing of amplitude A taken ω h apart, the larger |α| is at least
-/// A cos(ω h / 2): ends both below α_s / 2 mean A < α_s for steps up to ω h = 2π/3 (three
-/// steps a period; DOP853 takes about six here, DOPRI5 ten).
-const EXAMINE_FRACTION: f64 = 0.5;
+/// Margin on the sampling bound that decides which steps are examined at all. Between two
+/// samples of a swing of amplitude A taken ω h apart (ω h ≤ π) the larger |α| is at least
+/// A cos(ω h / 2), so a step whose ends are both below α_s cos(ω h / 2) cannot reach α_s. The
+/// bound is lowered by 10 % for the change of ω since it was measured and the swing's
+/// departure from a sinusoid.
+const EXAMINE_MARGIN: f64 = 0.1;
 
 /// Abscissa tolerance of the excursion search, as a fraction of the step. An excursion of
 /// δ rad above α_s lasts ≈ 2 √(2 δ / |α̈|): 1.6 ms for δ = 1e-7 rad on the paper's swing,
@@ -1245,13 +1252,16 @@ const SEARCH_TOL_FRACTION: f64 = 1e-6;
 /// - At step ends the crossings are bracketed with the sign rules of the integrator's events
 ///   (`ode` driver: the last non-zero sign; an exact zero counts as reaching the other side).
 /// - A step whose ends are both inside the band may still leave it and come back in between,
-///   unseen at its ends (the amplitude grazing α_s; long DOP853 steps). If |α| at an end
-///   reaches [`EXAMINE_FRACTION`] α_s, a cubic Hermite predictor of α (values and rates at
-///   the ends; α̇ by a forward difference along the step-end derivatives, computed only
-///   then) flags whether |α| may come within [`EXCURSION_MARGIN`] of α_s; such a step's
-///   maximum of g is searched on the dense output, and one above 0 brackets a crossing from
-///   there to the step's end. Without a derivative at an end (the segment's start, a step
-///   cut by a `Stop` root) an examined step is searched.
+///   unseen at its ends (a swing whose amplitude is just above α_s, long steps). A step is
+///   examined when |α| at an end reaches α_s cos(ω h / 2) less [`EXAMINE_MARGIN`] (ω from the
+///   last half-period of α; [`PREDICTOR_MAX_PHASE`] assumed for ω h until the segment's first
+///   two zero crossings). An examined step up to that phase gets a cubic Hermite predictor of
+///   α (values and rates at the ends; α̇ by a forward difference along the step-end
+///   derivatives, computed only then), which flags whether |α| may come within
+///   [`EXCURSION_MARGIN`] of α_s; a longer one, or one without a derivative at an end (the
+///   segment's start, a step cut by a `Stop` root), is flagged. A flagged step's maximum of g
+///   is searched on the dense output, and one above 0 brackets a crossing from there to the
+///   step's end.
 /// - The last crossing is located after the segment ([`Self::locate_last`]) by the driver's
 ///   Brent search on the step taken again ([`ode::retake_step`], the same interpolant): for a
 ///   crossing seen at step ends, the root an `EventAction::Record` event would give (bit for
@@ -1269,10 +1279,18 @@ struct SettleWatch<S, A> {
     alpha_prev: f64,
     f_prev: Option<[f64; STATE_LEN]>,
     h_prev: f64,
+    /// α̇ at the last step end if it was computed (for the next step), and the one the
+    /// current step computes at its end.
+    rate_prev: Option<f64>,
+    rate_next: Option<f64>,
     g_prev: f64,
     sign_prev: i8,
     y_prev: [f64; STATE_LEN],
     last: Option<Crossing>,
+    /// The last zero crossing of α (linear between step ends) and the swing's angular
+    /// frequency π / (time between the last two), rad/s.
+    zero_prev: Option<f64>,
+    omega: Option<f64>,
 }
 
 impl<S, A> SettleWatch<S, A>
@@ -1291,10 +1309,14 @@ where
             alpha_prev: a0,
             f_prev: None,
             h_prev: 0.0,
+            rate_prev: None,
+            rate_next: None,
             g_prev: g0,
             sign_prev: sign(g0),
             y_prev: *y0,
             last: None,
+            zero_prev: None,
+            omega: None,
         }
     }
 
@@ -1355,16 +1377,25 @@ where
     /// Whether |α| may come within the margin of α_s inside `step` (ends both inside the
     /// band, α = `a1` at its end), and where the predicted extreme is (offset from the step
     /// start).
-    fn may_leave(&self, step: &ode::Step<'_, STATE_LEN>, a1: f64, dt: f64) -> (bool, f64) {
+    fn may_leave(&mut self, step: &ode::Step<'_, STATE_LEN>, a1: f64, dt: f64) -> (bool, f64) {
         let a0 = self.alpha_prev;
-        if a0.abs().max(a1.abs()) < EXAMINE_FRACTION * self.settle {
+        let phase = self.omega.map_or(PREDICTOR_MAX_PHASE, |w| w * dt);
+        let reach = (0.5 * phase.min(std::f64::consts::PI)).cos() * (1.0 - EXAMINE_MARGIN);
+        if a0.abs().max(a1.abs()) < reach * self.settle {
             return (false, 0.0);
+        }
+        if phase > PREDICTOR_MAX_PHASE {
+            return (true, 0.5 * dt);
         }
         let (Some(f0), Some(f1)) = (self.f_prev.as_ref(), step.f_new) else {
             return (true, 0.5 * dt);
         };
-        let r0 = self.rate(&self.y_prev, a0, f0, self.h_prev);
+        let r0 = match self.rate_prev {
+            Some(r) => r,
+            None => self.rate(&self.y_prev, a0, f0, self.h_prev),
+        };
         let r1 = self.rate(step.y_new, a1, f1, step.h);
+        self.rate_next = Some(r1);
         let up = extremum::hermite_max(a0, r0, a1, r1, dt);
         let down = extremum::hermite_max(-a0, -r0, -a1, -r1, dt);
         let (peak, at) = if up.0 >= down.0 { up } else { down };
@@ -1389,9 +1420,10 @@ where
         let g = a * a - self.settle2;
         let s_new = sign(g);
         let sp = self.sign_prev;
+        let y_old = self.y_prev;
         let crossing = |t_lo: f64, g_lo: f64| Crossing {
             t_old: step.t_old,
-            y_old: self.y_prev,
+            y_old,
             h: step.h,
             t_lo,
             g_lo,
@@ -1417,7 +1449,16 @@ where
                 }
             }
         }
+        let a0 = self.alpha_prev;
+        if a0 * a < 0.0 {
+            let t_zero = step.t_old + (step.t_new - step.t_old) * a0 / (a0 - a);
+            if let Some(tz) = self.zero_prev.filter(|&tz| t_zero > tz) {
+                self.omega = Some(std::f64::consts::PI / (t_zero - tz));
+            }
+            self.zero_prev = Some(t_zero);
+        }
         self.alpha_prev = a;
+        self.rate_prev = self.rate_next.take();
         self.f_prev = step.f_new.copied();
         self.h_prev = step.h;
         self.g_prev = g;
@@ -1557,9 +1598,6 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     }
     if let Some(h) = params.max_step_s {
         options.h_max = options.h_max.min(h);
-    }
-    if let Some(m) = params.integrator_method {
-        options.method = m;
     }
 
     let t0 = start.time_s;

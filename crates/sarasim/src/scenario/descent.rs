@@ -715,8 +715,6 @@ impl DescentConfig {
             rtol: self.rtol,
             atol: self.atol,
             max_step_s: self.max_step_s,
-            // set from [integrator] method by the scenario (IntegratorConfig::descent_method)
-            integrator_method: None,
             history,
             settled_model: match self.settled_model {
                 SettledModelConfig::QuasiSteady => SettledModel::QuasiSteady,

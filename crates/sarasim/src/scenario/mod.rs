@@ -148,11 +148,10 @@ impl ScenarioFile {
                 params.integrator_method = self.integrator.stabilization_method();
                 params
             }),
-            descent: self.descent.as_ref().map(|c| {
-                let mut params = c.to_params("descent", checks);
-                params.integrator_method = self.integrator.descent_method();
-                params
-            }),
+            descent: self
+                .descent
+                .as_ref()
+                .map(|c| c.to_params("descent", checks)),
             platform,
             booster,
         }

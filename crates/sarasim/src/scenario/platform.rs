@@ -584,9 +584,8 @@ fn wind_name(kind: WindKind) -> &'static str {
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum MethodConfig {
-    /// The default: DOP853 for the stabilization and descent phases, DOPRI5 for every other
-    /// phase (see [`IntegratorConfig::stabilization_method`] and
-    /// [`IntegratorConfig::descent_method`]).
+    /// The default: DOP853 for the stabilization phase, DOPRI5 for every other phase (see
+    /// [`IntegratorConfig::stabilization_method`]).
     #[default]
     Auto,
     /// Dormand-Prince 5(4) ([`ode::Method::Dopri5`]) in every phase.
@@ -642,30 +641,15 @@ impl IntegratorConfig {
     /// Why stabilization alone: its ~150 s of lightly damped pitch oscillation at rtol 1e-9 is
     /// where the 8th-order method pays, halving the right-hand-side evaluations (20 480 →
     /// 10 450 for scenarios/sara.toml) with a smaller error against an rtol 1e-13 reference
-    /// (3e-7 vs 2e-6). The descent takes DOP853 too ([`Self::descent_method`]). The other
-    /// phases are short or event-driven, where DOP853 costs as much or more; in the
-    /// restrainer its seconds-long steps in slack flight can step over a brief re-tightening
-    /// of the cord (both sign changes of the taut event inside one step), which DOPRI5's
-    /// shorter steps resolve.
+    /// (3e-7 vs 2e-6). The other phases are short, event-driven, or run at rtol 1e-5
+    /// (descent), where DOP853 costs as much or more; in the restrainer its seconds-long
+    /// steps in slack flight can step over a brief re-tightening of the cord (both sign
+    /// changes of the taut event inside one step), which DOPRI5's shorter steps resolve.
     pub fn stabilization_method(&self) -> Option<ode::Method> {
         match self.method {
             None | Some(MethodConfig::Auto) => Some(ode::Method::Dop853),
             Some(_) => None,
         }
-    }
-
-    /// The method the descent uses instead of the shared one: DOP853 under `"auto"` (the
-    /// default), none when a method is named.
-    ///
-    /// Why: the descent's cost is the lightly damped swing under the drag chute. Against an
-    /// rtol 1e-10 reference, DOP853 at rtol 5e-5 keeps every velocity, time and load of
-    /// scenarios/sara.toml's summary within 4e-7 and the settling time within 3e-5 with 928
-    /// evaluations, where DOPRI5 needed 1171 at 1e-5 for 3e-6 and 1e-4 (docs/validation.md,
-    /// Descent). It is the cheaper method since the settling time stopped needing a
-    /// dense-output root search at every half-swing (DOP853's dense output costs three
-    /// evaluations a step).
-    pub fn descent_method(&self) -> Option<ode::Method> {
-        self.stabilization_method()
     }
 
     /// Checks the table and converts it to [`ode::Options`]; `path` is `integrator`.
