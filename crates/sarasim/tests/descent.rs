@@ -692,29 +692,44 @@ fn settling_time_is_the_last_entry_into_the_settled_band() {
     // reading: the 1 ms history of the same run (the rows interpolate the same steps, whose
     // sequence does not depend on the output) has its last downward crossing of 2° there. The
     // rows are linearly interpolated, which errs by ≈ (Δt²/8)|α''/α'| ≈ 1e-6 s here; 1e-5 s.
-    let r = sara(&[
-        ("descent.history", "\"interval\""),
-        ("descent.output_interval_s", "0.001"),
-    ]);
-    let t_settle = r.summary.get("aoa_settling_time_from_start_s").unwrap();
-    let t = col(&r, "t_phase_s");
-    let a = col(&r, "aoa_deg");
-    let mut last_entry = f64::NAN;
-    for i in 1..t.len() {
-        let (a0, a1) = (a[i - 1].abs() - 2.0, a[i].abs() - 2.0);
-        if a0 > 0.0 && a1 <= 0.0 {
-            last_entry = t[i - 1] + (t[i] - t[i - 1]) * a0 / (a0 - a1);
+    // With DOP853 at 5e-5 the last exit (a 2.11° peak, 0.23 s above 2°) lies inside one long
+    // step whose ends are both in the band: only the excursion check inside steps finds it
+    // (without it the summary said 17.97 s against the rows' 18.995 s).
+    for extra in [
+        vec![],
+        vec![
+            ("integrator.method", "\"dop853\""),
+            ("descent.rtol", "5e-5"),
+            ("descent.atol", "5e-5"),
+        ],
+    ] {
+        let mut sets = vec![
+            ("descent.history", "\"interval\""),
+            ("descent.output_interval_s", "0.001"),
+        ];
+        sets.extend(extra.iter().copied());
+        let r = sara(&sets);
+        let t_settle = r.summary.get("aoa_settling_time_from_start_s").unwrap();
+        let t = col(&r, "t_phase_s");
+        let a = col(&r, "aoa_deg");
+        let mut last_entry = f64::NAN;
+        for i in 1..t.len() {
+            let (a0, a1) = (a[i - 1].abs() - 2.0, a[i].abs() - 2.0);
+            if a0 > 0.0 && a1 <= 0.0 {
+                last_entry = t[i - 1] + (t[i] - t[i - 1]) * a0 / (a0 - a1);
+            }
         }
+        // The band is entered several times while the swing decays through 2°: the last counts.
+        let entries = (1..t.len())
+            .filter(|&i| a[i - 1].abs() > 2.0 && a[i].abs() <= 2.0)
+            .count();
+        assert!(entries > 3, "{extra:?}: {entries} entries into the band");
+        assert!(
+            (t_settle - last_entry).abs() < 1e-5,
+            "{extra:?}: settling at {t_settle} s, the 1 ms rows enter the band last at \
+             {last_entry} s"
+        );
     }
-    // The band is entered several times while the swing decays through 2°: the last counts.
-    let entries = (1..t.len())
-        .filter(|&i| a[i - 1].abs() > 2.0 && a[i].abs() <= 2.0)
-        .count();
-    assert!(entries > 3, "{entries} entries into the band");
-    assert!(
-        (t_settle - last_entry).abs() < 1e-5,
-        "settling at {t_settle} s, the 1 ms rows enter the band last at {last_entry} s"
-    );
 }
 
 #[test]
