@@ -9,6 +9,7 @@
 //! `SARASIM_BENCH_QUICK=1` prints min/median of 41 batches instead of running criterion.
 //! `SARASIM_BENCH_RUNS=n` (with an optional `SARASIM_BENCH_CASE=name`) runs each case n times
 //! untimed, for instruction counts: `valgrind --tool=callgrind target/release/deps/descent-*`.
+//! `SARASIM_BENCH_SET='key=value;key=value'` adds `--set` overrides to every case (experiments).
 //! Run briefly: `cargo bench -p sarasim --bench descent -- --warm-up-time 1 --measurement-time 3`.
 
 // `criterion_group!` generates an undocumented public function.
@@ -24,8 +25,12 @@ use sarasim::scenario::Override;
 const SCENARIO: &str = include_str!("../../../scenarios/sara.toml");
 
 fn spec(sets: &[&str]) -> MissionSpec {
+    // Experiments: `SARASIM_BENCH_SET='a=1;b=2'` adds overrides to every case.
+    let extra = std::env::var("SARASIM_BENCH_SET").unwrap_or_default();
     let overrides: Vec<Override> = sets
         .iter()
+        .copied()
+        .chain(extra.split(';').filter(|s| !s.trim().is_empty()))
         .map(|s| match s.parse() {
             Ok(o) => o,
             Err(e) => panic!("bad override {s}: {e}"),

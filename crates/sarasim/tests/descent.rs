@@ -692,15 +692,17 @@ fn settling_time_is_the_last_entry_into_the_settled_band() {
     // reading: the 1 ms history of the same run (the rows interpolate the same steps, whose
     // sequence does not depend on the output) has its last downward crossing of 2° there. The
     // rows are linearly interpolated, which errs by ≈ (Δt²/8)|α''/α'| ≈ 1e-6 s here; 1e-5 s.
-    // With DOP853 at 5e-5 the last exit (a 2.11° peak, 0.23 s above 2°) lies inside one long
-    // step whose ends are both in the band: only the excursion check inside steps finds it
-    // (without it the summary said 17.97 s against the rows' 18.995 s).
+    // Under the scenario's DOP853 at 5e-5 the last exit (a 2.11° peak, 0.23 s above 2°) lies
+    // inside one long step (ω h = 2.7) whose ends are both in the band: only the excursion check
+    // inside steps finds it (without it the summary said 17.97 s against the rows' 18.995 s;
+    // with the trigonometric predictor replaced by the ends' values, 17.97 s too). DOPRI5 at
+    // 1e-5 runs the cubic predictor of short steps.
     for extra in [
         vec![],
         vec![
-            ("integrator.method", "\"dop853\""),
-            ("descent.rtol", "5e-5"),
-            ("descent.atol", "5e-5"),
+            ("integrator.method", "\"dopri5\""),
+            ("descent.rtol", "1e-5"),
+            ("descent.atol", "1e-5"),
         ],
     ] {
         let mut sets = vec![

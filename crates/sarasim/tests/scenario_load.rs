@@ -90,7 +90,8 @@ fn integrator_method_is_selected_by_name_and_unknown_names_are_rejected() {
     let without = SARA.replacen(auto, "", 1);
     for text in [SARA, without.as_str()] {
         let s = load_str(text, "sara.toml", &[]).expect("sara.toml loads");
-        // "auto" (the default): DOP853 for the stabilization phase, DOPRI5 for the others
+        // "auto" (the default): DOP853 for the stabilization and descent phases, DOPRI5 for
+        // the others
         assert_eq!(
             s.spec.integrator.method,
             Method::Dopri5,
@@ -102,6 +103,12 @@ fn integrator_method_is_selected_by_name_and_unknown_names_are_rejected() {
             Some(Method::Dop853),
             "auto: stabilization"
         );
+        let descent = s.spec.descent.as_ref().expect("descent");
+        assert_eq!(
+            descent.integrator_method,
+            Some(Method::Dop853),
+            "auto: descent"
+        );
     }
     for (name, method) in [("dop853", Method::Dop853), ("dopri5", Method::Dopri5)] {
         let text = SARA.replacen(auto, &format!("method = \"{name}\""), 1);
@@ -112,6 +119,8 @@ fn integrator_method_is_selected_by_name_and_unknown_names_are_rejected() {
             stab.integrator_method, None,
             "a named method applies to every phase"
         );
+        let descent = s.spec.descent.as_ref().expect("descent");
+        assert_eq!(descent.integrator_method, None, "and to the descent");
         let set = format!("integrator.method=\"{name}\"");
         let s = load_str(SARA, "sara.toml", &overrides(&[&set])).expect("--set loads");
         assert_eq!(s.spec.integrator.method, method);

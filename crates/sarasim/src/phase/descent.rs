@@ -220,6 +220,11 @@ pub struct DescentParams {
     pub history: HistoryMode,
     /// Model once settled.
     pub settled_model: SettledModel,
+    /// Integration method instead of the mission's shared one, except while a canopy inflates
+    /// (steps capped at t_f/20: DOPRI5 there). `[integrator] method = "auto"` gives DOP853
+    /// ([`crate::scenario::platform::IntegratorConfig::descent_method`]); `None` uses the
+    /// shared method throughout.
+    pub integrator_method: Option<ode::Method>,
 }
 
 impl Default for DescentParams {
@@ -236,6 +241,7 @@ impl Default for DescentParams {
             max_step_s: None,
             history: HistoryMode::EveryStep,
             settled_model: SettledModel::QuasiSteady,
+            integrator_method: None,
         }
     }
 }
@@ -1231,6 +1237,23 @@ const PREDICTOR_MAX_PHASE: f64 = 1.8;
 /// (≈ 1e-6 relative): 5 % covers both.
 const EXCURSION_MARGIN: f64 = 0.05;
 
+/// Largest phase advance ω h for which the trigonometric predictor
+/// ([`extremum::trig_hermite_max`]) is trusted on steps longer than [`PREDICTOR_MAX_PHASE`];
+/// longer steps are searched. Its 2×2 system degenerates at 2π (a full period per step).
+const TRIG_MAX_PHASE: f64 = 4.5;
+
+/// The trigonometric predictor is fitted with ω raised by this fraction. Its error on the
+/// paper's swing (DOP853 at 5e-5, ω h up to 3.8, against the maximum on 100 dense samples a
+/// step) is −1.4 % to +3.1 % of the peak with the measured ω; a larger ω only makes it
+/// over-predict (0 to +6 % at +10 %) while a smaller one under-predicts (−4.8 % at −30 %).
+/// The half-period that gives ω is the previous one, and the swing slows as the speed falls.
+const TRIG_OMEGA_BIAS: f64 = 0.1;
+
+/// Relative margin under the settling angle within which a step that the trigonometric
+/// predictor covers is searched: with [`TRIG_OMEGA_BIAS`] it covers a measured ω up to
+/// about 25 % above the true one (−3.5 % at a factor 0.85).
+const TRIG_MARGIN: f64 = 0.05;
+
 /// Forward-difference step for α̇ along the state derivative, as a fraction of the step.
 const RATE_STEP_FRACTION: f64 = 1e-6;
 
@@ -1384,7 +1407,7 @@ where
         if a0.abs().max(a1.abs()) < reach * self.settle {
             return (false, 0.0);
         }
-        if phase > PREDICTOR_MAX_PHASE {
+        if phase > TRIG_MAX_PHASE {
             return (true, 0.5 * dt);
         }
         let (Some(f0), Some(f1)) = (self.f_prev.as_ref(), step.f_new) else {
@@ -1396,10 +1419,23 @@ where
         };
         let r1 = self.rate(step.y_new, a1, f1, step.h);
         self.rate_next = Some(r1);
-        let up = extremum::hermite_max(a0, r0, a1, r1, dt);
-        let down = extremum::hermite_max(-a0, -r0, -a1, -r1, dt);
+        let (up, down, margin) = match self.omega {
+            Some(w) if phase > PREDICTOR_MAX_PHASE => {
+                let w = w * (1.0 + TRIG_OMEGA_BIAS);
+                (
+                    extremum::trig_hermite_max(a0, r0, a1, r1, dt, w),
+                    extremum::trig_hermite_max(-a0, -r0, -a1, -r1, dt, w),
+                    TRIG_MARGIN,
+                )
+            }
+            _ => (
+                extremum::hermite_max(a0, r0, a1, r1, dt),
+                extremum::hermite_max(-a0, -r0, -a1, -r1, dt),
+                EXCURSION_MARGIN,
+            ),
+        };
         let (peak, at) = if up.0 >= down.0 { up } else { down };
-        (peak > self.settle * (1.0 - EXCURSION_MARGIN), at)
+        (peak > self.settle * (1.0 - margin), at)
     }
 }
 
@@ -1764,6 +1800,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         let mut speed_next = f64::NEG_INFINITY;
         let mut q_next = f64::NEG_INFINITY;
         let mut h_max = options.h_max;
+        let mut any_inflating = false;
         let mut all_open = true;
         let tol_t = EPS_TIME_S * t.abs().max(1.0);
         let mut pending = |tr: &Trigger, after_at: Option<f64>, t_next: &mut f64| {
@@ -1804,6 +1841,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                     let inflating = fill > 0.0 && stage_end > t + tol_t;
                     if inflating {
                         h_max = h_max.min(fill / 20.0);
+                        any_inflating = true;
                     }
                     all_open &= r.full_open_done;
                     seg.index[seg.n] = i;
@@ -1833,6 +1871,15 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         };
         let mut seg_options = options;
         seg_options.h_max = h_max;
+        if let Some(m) = params.integrator_method {
+            // An inflation stage's steps are capped at t_f/20 (for the opening load's
+            // maximum), where the higher order buys nothing and DOP853 costs twice DOPRI5.
+            seg_options.method = if any_inflating {
+                ode::Method::Dopri5
+            } else {
+                m
+            };
+        }
         let output = match params.history {
             HistoryMode::Interval(dt) => Output::Interval(dt),
             _ => Output::EveryStep,

@@ -68,6 +68,63 @@ pub(crate) fn hermite_max(v0: f64, s0: f64, v1: f64, s1: f64, h: f64) -> (f64, f
     best
 }
 
+/// Largest value on [0, h] of the trigonometric Hermite interpolant of (v0, s0) at 0 and
+/// (v1, s1) at `h` (`h` > 0) for the angular frequency `w` (rad/s), and where it is (offset
+/// from the step start):
+///   v(τ) = c + a cos wτ + b sin wτ + d τ,
+/// the four coefficients from the four end conditions. It is exact for a sinusoid of
+/// frequency w about a drifting mean, so unlike [`hermite_max`] its error does not grow with
+/// the phase w h of a step over an oscillation: it comes from the swing's departure from that
+/// form (damping, the change of w). The 2×2 system for (a, b) has determinant
+/// w (2 − 2 cos wh − wh sin wh) ≈ w (wh)⁴/12: well conditioned from w h ≈ 1 up to just below
+/// 2π, where a full period makes (a, b) undetermined. Outside (0, 2π), or for a non-finite
+/// input, it returns the larger end value.
+pub(crate) fn trig_hermite_max(v0: f64, s0: f64, v1: f64, s1: f64, h: f64, w: f64) -> (f64, f64) {
+    let best = if v1 >= v0 { (v1, h) } else { (v0, 0.0) };
+    let phase = w * h;
+    if !(h > 0.0 && phase > 0.0 && phase < 2.0 * std::f64::consts::PI) {
+        return best;
+    }
+    let (sn, cs) = phase.sin_cos();
+    // c = v0 − a, d = s0 − w b, and
+    //   a (cos wh − 1) + b (sin wh − wh) = v1 − v0 − s0 h,
+    //   −a w sin wh + b w (cos wh − 1) = s1 − s0.
+    let (m11, m12) = (cs - 1.0, sn - phase);
+    let (m21, m22) = (-w * sn, w * (cs - 1.0));
+    let (r1, r2) = (v1 - v0 - s0 * h, s1 - s0);
+    let det = m11 * m22 - m12 * m21;
+    if !det.is_finite() || det.abs() <= 1e-300 {
+        return best;
+    }
+    let a = (r1 * m22 - m12 * r2) / det;
+    let b = (m11 * r2 - r1 * m21) / det;
+    let c = v0 - a;
+    let d = s0 - w * b;
+    let v = |t: f64| c + a * (w * t).cos() + b * (w * t).sin() + d * t;
+    // a cos x + b sin x = R cos(x − δ); v' = −R w sin(wτ − δ) + d vanishes at maxima where
+    // wτ − δ = asin(d / (R w)) + 2πk (the branch with v'' = −R w² cos(wτ − δ) < 0).
+    let r = a.hypot(b);
+    let ratio = d / (r * w);
+    let mut best = best;
+    if r > 0.0 && ratio.abs() <= 1.0 {
+        let x0 = b.atan2(a) + ratio.asin();
+        let tau = std::f64::consts::TAU;
+        let k_first = (-x0 / tau).ceil();
+        let mut k = k_first;
+        while k <= k_first + 1.0 {
+            let t = (x0 + k * tau) / w;
+            if t > 0.0 && t < h {
+                let vt = v(t);
+                if vt > best.0 {
+                    best = (vt, t);
+                }
+            }
+            k += 1.0;
+        }
+    }
+    best
+}
+
 /// ∫₀ʰ v dt of the cubic Hermite interpolant: h (v0 + v1)/2 + h² (s0 − s1)/12.
 pub(crate) fn hermite_integral(v0: f64, s0: f64, v1: f64, s1: f64, h: f64) -> f64 {
     0.5 * h * (v0 + v1) + h * h * (s0 - s1) / 12.0
@@ -256,6 +313,35 @@ mod tests {
         // a monotone step: the larger end
         let (m, x) = hermite_max(0.0, 1.0, 1.0, 1.0, 1.0);
         assert_eq!((m, x), (1.0, 1.0));
+    }
+
+    #[test]
+    fn trig_hermite_max_is_exact_for_a_sinusoid_about_a_drifting_mean() {
+        // v = 0.3 + 2 cos(3τ − 0.4) − 0.1 τ over steps up to w h = 6 (almost a period)
+        let w = 3.0;
+        let v = |t: f64| 0.3 + 2.0 * (w * t - 0.4).cos() - 0.1 * t;
+        let s = |t: f64| -2.0 * w * (w * t - 0.4).sin() - 0.1;
+        for &h in &[0.4, 1.0, 1.5, 2.0] {
+            let (m, x) = trig_hermite_max(v(0.0), s(0.0), v(h), s(h), h, w);
+            // the true maximum on [0, h], on a fine grid refined by the derivative's root
+            let grid = (0..=20_000).map(|i| h * i as f64 / 20_000.0);
+            let (_, mut t) = grid
+                .map(|t| (v(t), t))
+                .fold((f64::MIN, 0.0), |b, p| if p.0 > b.0 { p } else { b });
+            if t > 0.0 && t < h {
+                for _ in 0..5 {
+                    t -= s(t) / (-2.0 * w * w * (w * t - 0.4).cos());
+                }
+            }
+            assert!((m - v(t)).abs() < 1e-13, "h {h}: {m} vs {}", v(t));
+            assert!((x - t).abs() < 1e-9, "h {h}: at {x} vs {t}");
+        }
+        // a step with no interior maximum: the larger end
+        // (v falls from τ = 0.2 to 0.6: its maximum at 0.4/3 + 2πk/3 is outside)
+        let (m, x) = trig_hermite_max(v(0.2), s(0.2), v(0.6), s(0.6), 0.4, w);
+        assert_eq!((m, x), (v(0.2), 0.0));
+        // outside (0, 2π) of phase: the larger end
+        assert_eq!(trig_hermite_max(1.0, 0.0, 2.0, 0.0, 3.0, 3.0), (2.0, 3.0));
     }
 
     #[test]

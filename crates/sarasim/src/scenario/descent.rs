@@ -716,6 +716,7 @@ impl DescentConfig {
             atol: self.atol,
             max_step_s: self.max_step_s,
             history,
+            integrator_method: None,
             settled_model: match self.settled_model {
                 SettledModelConfig::QuasiSteady => SettledModel::QuasiSteady,
                 SettledModelConfig::Full => SettledModel::Full,

@@ -148,10 +148,11 @@ impl ScenarioFile {
                 params.integrator_method = self.integrator.stabilization_method();
                 params
             }),
-            descent: self
-                .descent
-                .as_ref()
-                .map(|c| c.to_params("descent", checks)),
+            descent: self.descent.as_ref().map(|c| {
+                let mut params = c.to_params("descent", checks);
+                params.integrator_method = self.integrator.descent_method();
+                params
+            }),
             platform,
             booster,
         }

@@ -584,8 +584,9 @@ fn wind_name(kind: WindKind) -> &'static str {
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum MethodConfig {
-    /// The default: DOP853 for the stabilization phase, DOPRI5 for every other phase (see
-    /// [`IntegratorConfig::stabilization_method`]).
+    /// The default: DOP853 for the stabilization and descent phases, DOPRI5 for every other
+    /// phase (see [`IntegratorConfig::stabilization_method`] and
+    /// [`IntegratorConfig::descent_method`]).
     #[default]
     Auto,
     /// Dormand-Prince 5(4) ([`ode::Method::Dopri5`]) in every phase.
@@ -638,11 +639,11 @@ impl IntegratorConfig {
     /// The method the stabilization phase uses instead of the shared one: DOP853 under
     /// `"auto"` (the default), none when a method is named (it then applies to every phase).
     ///
-    /// Why stabilization alone: its ~150 s of lightly damped pitch oscillation at rtol 1e-9 is
-    /// where the 8th-order method pays, halving the right-hand-side evaluations (20 480 →
-    /// 10 450 for scenarios/sara.toml) with a smaller error against an rtol 1e-13 reference
-    /// (3e-7 vs 2e-6). The other phases are short, event-driven, or run at rtol 1e-5
-    /// (descent), where DOP853 costs as much or more; in the restrainer its seconds-long
+    /// Why stabilization (and the descent, [`Self::descent_method`]): its ~150 s of lightly
+    /// damped pitch oscillation at rtol 1e-9 is where the 8th-order method pays, halving the
+    /// right-hand-side evaluations (20 480 → 10 450 for scenarios/sara.toml) with a smaller
+    /// error against an rtol 1e-13 reference (3e-7 vs 2e-6). The other phases are short or
+    /// event-driven, where DOP853 costs as much or more; in the restrainer its seconds-long
     /// steps in slack flight can step over a brief re-tightening of the cord (both sign
     /// changes of the taut event inside one step), which DOPRI5's shorter steps resolve.
     pub fn stabilization_method(&self) -> Option<ode::Method> {
@@ -650,6 +651,19 @@ impl IntegratorConfig {
             None | Some(MethodConfig::Auto) => Some(ode::Method::Dop853),
             Some(_) => None,
         }
+    }
+
+    /// The method the descent uses instead of the shared one: DOP853 under `"auto"` (the
+    /// default), none when a method is named.
+    ///
+    /// Why: the platform's lightly damped swing under the drag chute takes most of a
+    /// descent's work. At rtol 5e-5 (scenarios/sara.toml) DOP853 is as accurate as DOPRI5 at
+    /// 1e-5 on every velocity, time and load of the summary, with 919 right-hand-side
+    /// evaluations instead of 1171 (docs/validation.md, Descent, "DOPRI5 or DOP853 here").
+    /// Its steps span up to 3.8 rad of the swing, which the settling check covers with a
+    /// trigonometric predictor ([`crate::phase::descent`]).
+    pub fn descent_method(&self) -> Option<ode::Method> {
+        self.stabilization_method()
     }
 
     /// Checks the table and converts it to [`ode::Options`]; `path` is `integrator`.
