@@ -1238,7 +1238,7 @@ const PREDICTOR_MAX_PHASE: f64 = 1.8;
 const EXCURSION_MARGIN: f64 = 0.05;
 
 /// Largest phase advance ω h for which the trigonometric predictor
-/// ([`extremum::trig_hermite_max`]) is trusted on steps longer than [`PREDICTOR_MAX_PHASE`];
+/// ([`extremum::trig_hermite_abs_max`]) is trusted on steps longer than [`PREDICTOR_MAX_PHASE`];
 /// longer steps are searched. Its 2×2 system degenerates at 2π (a full period per step).
 const TRIG_MAX_PHASE: f64 = 4.5;
 
@@ -1419,22 +1419,20 @@ where
         };
         let r1 = self.rate(step.y_new, a1, f1, step.h);
         self.rate_next = Some(r1);
-        let (up, down, margin) = match self.omega {
+        let ((peak, at), margin) = match self.omega {
             Some(w) if phase > PREDICTOR_MAX_PHASE => {
                 let w = w * (1.0 + TRIG_OMEGA_BIAS);
                 (
-                    extremum::trig_hermite_max(a0, r0, a1, r1, dt, w),
-                    extremum::trig_hermite_max(-a0, -r0, -a1, -r1, dt, w),
+                    extremum::trig_hermite_abs_max(a0, r0, a1, r1, dt, w),
                     TRIG_MARGIN,
                 )
             }
-            _ => (
-                extremum::hermite_max(a0, r0, a1, r1, dt),
-                extremum::hermite_max(-a0, -r0, -a1, -r1, dt),
-                EXCURSION_MARGIN,
-            ),
+            _ => {
+                let up = extremum::hermite_max(a0, r0, a1, r1, dt);
+                let down = extremum::hermite_max(-a0, -r0, -a1, -r1, dt);
+                (if up.0 >= down.0 { up } else { down }, EXCURSION_MARGIN)
+            }
         };
-        let (peak, at) = if up.0 >= down.0 { up } else { down };
         (peak > self.settle * (1.0 - margin), at)
     }
 }

@@ -68,7 +68,7 @@ pub(crate) fn hermite_max(v0: f64, s0: f64, v1: f64, s1: f64, h: f64) -> (f64, f
     best
 }
 
-/// Largest value on [0, h] of the trigonometric Hermite interpolant of (v0, s0) at 0 and
+/// Largest |v| on [0, h] of the trigonometric Hermite interpolant of (v0, s0) at 0 and
 /// (v1, s1) at `h` (`h` > 0) for the angular frequency `w` (rad/s), and where it is (offset
 /// from the step start):
 ///   v(τ) = c + a cos wτ + b sin wτ + d τ,
@@ -79,8 +79,23 @@ pub(crate) fn hermite_max(v0: f64, s0: f64, v1: f64, s1: f64, h: f64) -> (f64, f
 /// w (2 − 2 cos wh − wh sin wh) ≈ w (wh)⁴/12: well conditioned from w h ≈ 1 up to just below
 /// 2π, where a full period makes (a, b) undetermined. Outside (0, 2π), or for a non-finite
 /// input, it returns the larger end value.
-pub(crate) fn trig_hermite_max(v0: f64, s0: f64, v1: f64, s1: f64, h: f64, w: f64) -> (f64, f64) {
-    let best = if v1 >= v0 { (v1, h) } else { (v0, 0.0) };
+///
+/// With a cos x + b sin x = R cos(x − δ), v' = −R w sin(wτ − δ) + d vanishes where
+/// sin(wτ − δ) = d/(R w) = σ: maxima at wτ − δ = asin σ + 2πk, where
+/// v = c + d τ + R √(1 − σ²), and minima at π − asin σ + 2πk, where v = c + d τ − R √(1 − σ²).
+pub(crate) fn trig_hermite_abs_max(
+    v0: f64,
+    s0: f64,
+    v1: f64,
+    s1: f64,
+    h: f64,
+    w: f64,
+) -> (f64, f64) {
+    let mut best = if v1.abs() >= v0.abs() {
+        (v1.abs(), h)
+    } else {
+        (v0.abs(), 0.0)
+    };
     let phase = w * h;
     if !(h > 0.0 && phase > 0.0 && phase < 2.0 * std::f64::consts::PI) {
         return best;
@@ -100,26 +115,29 @@ pub(crate) fn trig_hermite_max(v0: f64, s0: f64, v1: f64, s1: f64, h: f64, w: f6
     let b = (m11 * r2 - r1 * m21) / det;
     let c = v0 - a;
     let d = s0 - w * b;
-    let v = |t: f64| c + a * (w * t).cos() + b * (w * t).sin() + d * t;
-    // a cos x + b sin x = R cos(x − δ); v' = −R w sin(wτ − δ) + d vanishes at maxima where
-    // wτ − δ = asin(d / (R w)) + 2πk (the branch with v'' = −R w² cos(wτ − δ) < 0).
     let r = a.hypot(b);
-    let ratio = d / (r * w);
-    let mut best = best;
-    if r > 0.0 && ratio.abs() <= 1.0 {
-        let x0 = b.atan2(a) + ratio.asin();
-        let tau = std::f64::consts::TAU;
+    let sigma = d / (r * w);
+    if !(r > 0.0 && sigma.abs() <= 1.0) {
+        return best;
+    }
+    let delta = b.atan2(a);
+    let asin = sigma.asin();
+    let top = r * (1.0 - sigma * sigma).sqrt();
+    let tau = std::f64::consts::TAU;
+    for (x0, offset) in [
+        (delta + asin, top),
+        (delta + std::f64::consts::PI - asin, -top),
+    ] {
+        // the stationary points x0 + 2πk inside (0, w h): w h < 2π leaves at most two
         let k_first = (-x0 / tau).ceil();
-        let mut k = k_first;
-        while k <= k_first + 1.0 {
+        for k in [k_first, k_first + 1.0] {
             let t = (x0 + k * tau) / w;
             if t > 0.0 && t < h {
-                let vt = v(t);
+                let vt = (c + d * t + offset).abs();
                 if vt > best.0 {
                     best = (vt, t);
                 }
             }
-            k += 1.0;
         }
     }
     best
@@ -316,32 +334,51 @@ mod tests {
     }
 
     #[test]
-    fn trig_hermite_max_is_exact_for_a_sinusoid_about_a_drifting_mean() {
-        // v = 0.3 + 2 cos(3τ − 0.4) − 0.1 τ over steps up to w h = 6 (almost a period)
+    fn trig_hermite_abs_max_is_exact_for_a_sinusoid_about_a_drifting_mean() {
+        // v = 0.3 + 2 cos(3τ − 0.4) − 0.1 τ over steps up to w h = 6 (almost a period); its
+        // largest |v| is a maximum (v ≈ 2.3) or, once a minimum (v ≈ −1.7) is the only
+        // stationary point inside, that minimum
         let w = 3.0;
         let v = |t: f64| 0.3 + 2.0 * (w * t - 0.4).cos() - 0.1 * t;
         let s = |t: f64| -2.0 * w * (w * t - 0.4).sin() - 0.1;
-        for &h in &[0.4, 1.0, 1.5, 2.0] {
-            let (m, x) = trig_hermite_max(v(0.0), s(0.0), v(h), s(h), h, w);
-            // the true maximum on [0, h], on a fine grid refined by the derivative's root
-            let grid = (0..=20_000).map(|i| h * i as f64 / 20_000.0);
+        for &(t0, h) in &[
+            (0.0, 0.4),
+            (0.0, 1.0),
+            (0.0, 1.5),
+            (0.0, 2.0),
+            (0.6, 1.0),
+            (0.9, 0.6),
+        ] {
+            let (m, x) = trig_hermite_abs_max(v(t0), s(t0), v(t0 + h), s(t0 + h), h, w);
+            // the true largest |v| on [t0, t0 + h], on a fine grid refined by Newton on v' = 0
+            let grid = (0..=20_000).map(|i| t0 + h * i as f64 / 20_000.0);
             let (_, mut t) = grid
-                .map(|t| (v(t), t))
+                .map(|t| (v(t).abs(), t))
                 .fold((f64::MIN, 0.0), |b, p| if p.0 > b.0 { p } else { b });
-            if t > 0.0 && t < h {
+            if t > t0 && t < t0 + h {
                 for _ in 0..5 {
                     t -= s(t) / (-2.0 * w * w * (w * t - 0.4).cos());
                 }
             }
-            assert!((m - v(t)).abs() < 1e-13, "h {h}: {m} vs {}", v(t));
-            assert!((x - t).abs() < 1e-9, "h {h}: at {x} vs {t}");
+            assert!(
+                (m - v(t).abs()).abs() < 1e-13,
+                "[{t0}, +{h}]: {m} vs {}",
+                v(t)
+            );
+            assert!(
+                (x - (t - t0)).abs() < 1e-9,
+                "[{t0}, +{h}]: at {x} vs {}",
+                t - t0
+            );
         }
-        // a step with no interior maximum: the larger end
-        // (v falls from τ = 0.2 to 0.6: its maximum at 0.4/3 + 2πk/3 is outside)
-        let (m, x) = trig_hermite_max(v(0.2), s(0.2), v(0.6), s(0.6), 0.4, w);
-        assert_eq!((m, x), (v(0.2), 0.0));
-        // outside (0, 2π) of phase: the larger end
-        assert_eq!(trig_hermite_max(1.0, 0.0, 2.0, 0.0, 3.0, 3.0), (2.0, 3.0));
+        // v falls from τ = 0.2 to 0.6 without a stationary point: the larger |end|
+        let (m, x) = trig_hermite_abs_max(v(0.2), s(0.2), v(0.6), s(0.6), 0.4, w);
+        assert_eq!((m, x), (v(0.2).abs(), 0.0));
+        // outside (0, 2π) of phase: the larger |end|
+        assert_eq!(
+            trig_hermite_abs_max(1.0, 0.0, -2.0, 0.0, 3.0, 3.0),
+            (2.0, 3.0)
+        );
     }
 
     #[test]
