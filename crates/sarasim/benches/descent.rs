@@ -1,7 +1,7 @@
 //! One descent to splashdown: the paper's §8 case (TRAJDIN) exactly as
 //! `sarasim run scenarios/sara.toml --phase descent` runs it, from the scenario's
 //! `[descent.initial]` deployment state (6 km, 135 m/s, α0 = 10°; drag chute from 6 km, main
-//! at 4.5 km; US76, spherical Earth, rtol = atol = 1e-5). Measured with the summary only, with
+//! at 4.5 km; US76, spherical Earth, DOP853 at rtol = atol = 5e-5). Measured with the summary only, with
 //! every step recorded, and with the `--set` variants users switch to (Knacke inflation, a
 //! power-law wind, canopy added mass). The scenario is loaded outside the timing; each case's
 //! right-hand-side evaluation count is printed first.

@@ -1227,8 +1227,9 @@ struct Crossing {
 
 /// Largest phase advance ω h of the swing over one step for which the predictor below is
 /// trusted, and the one assumed until the segment's first two zero crossings of α give the
-/// swing's ω = π / half-period. DOPRI5 at the scenario's rtol 1e-5 takes ω h ≤ 0.92 on the
-/// paper's swing under the drag chute; DOP853 at 5e-5 takes up to 3.4.
+/// swing's ω = π / half-period. DOPRI5 at rtol 1e-5 takes ω h ≤ 0.92 on the paper's swing
+/// under the drag chute; the scenario's DOP853 at 5e-5 takes up to 3.8, which
+/// [`TRIG_MAX_PHASE`] covers.
 const PREDICTOR_MAX_PHASE: f64 = 1.8;
 
 /// Relative margin under the settling angle within which a trusted step is searched for an
