@@ -767,6 +767,36 @@ fn knacke_opening_load_with_added_mass_converges_with_the_tolerance() {
 }
 
 #[test]
+fn knacke_opening_load_of_the_main_inside_its_inflation_converges_with_the_tolerance() {
+    // The main's riser load (Knacke, added mass) peaks inside the inflation, between step
+    // samples 0.09 s apart (capped at t_f/20). The vertex of a parabola through three samples
+    // errs by O(h³) there: 1.9e-4 at rtol 1e-6 and 2.1e-4 at the scenario's 5e-5 against a
+    // 1e-10 run (samples 0.03 s apart). The quartic through five samples, maximised by Newton's
+    // method, errs by O(h⁵): ≤ 9e-6 at every tolerance from 1e-4 to 1e-8. 2e-5.
+    let main = |tol: &str| {
+        sara(&[
+            ("descent.parachutes[0].inflation", "\"knacke\""),
+            ("descent.parachutes[1].inflation", "\"knacke\""),
+            ("descent.added_mass", "\"rocketpy\""),
+            ("descent.history", "\"none\""),
+            ("descent.rtol", tol),
+            ("descent.atol", tol),
+        ])
+        .summary
+        .get("opening_load_main_g")
+        .unwrap()
+    };
+    let reference = main("1e-10");
+    for tol in ["5e-5", "1e-6"] {
+        let load = main(tol);
+        assert!(
+            (load / reference - 1.0).abs() < 2e-5,
+            "rtol {tol}: main opening load {load} g vs {reference} g"
+        );
+    }
+}
+
+#[test]
 fn quasi_steady_descent_matches_the_full_model() {
     // The slow-manifold model replaces the settled rigid body; it must give the same
     // splashdown (speed 1e-5, time 1e-5, drift 2e-4 + 1 cm) for still air and a power-law wind
