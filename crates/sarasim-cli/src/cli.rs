@@ -150,6 +150,8 @@ Examples:
   sarasim sweep scenarios/sara.toml --vary separation.offset_mm=0:60:10 --vary platform.mass_kg=200:300:50";
 
 /// Arguments of `sarasim run`.
+// The field docs are `--help` text (clap prints them as written), not Markdown for rustdoc.
+#[allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// The scenario file (TOML).

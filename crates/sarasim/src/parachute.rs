@@ -3,11 +3,11 @@
 //! added mass of the canopy air. No integrator here; the descent phase
 //! ([`crate::phase::descent`]) uses these laws.
 //!
-//! Equations (`physics.md` §5; Knacke 1991 [C1], an open-source transcription [C3]):
+//! Equations (`physics.md` §5; Knacke 1991 \[C1\], an open-source transcription \[C3\]):
 //! - steady drag D = ½ ρ V² (C_D S)₀, terminal speed V_t = √(2 m g / (ρ Σ C_D S));
 //! - nominal diameter D₀ = √(4 S₀ / π);
 //! - filling time t_f = n D₀ / V_s (Knacke's canopy fill constant n, V_s the speed at line
-//!   stretch), optionally scaled by (ρ₀/ρ)^e with altitude ([C3] uses e = 1);
+//!   stretch), optionally scaled by (ρ₀/ρ)^e with altitude (\[C3\] uses e = 1);
 //! - drag-area growth (C_D S)(t) = (C_D S)₀ (t / t_f)^j for 0 ≤ t ≤ t_f;
 //! - Pflanz's opening load F = C_k q_s (C_D S)₀ with the ballistic mass ratio
 //!   A = 2 m / (ρ (C_D S)₀ V_s t_f), A_lx = (j+2)/(j(j+1)) C_x^((j+1)/j) and
@@ -16,12 +16,12 @@
 //!   horizontal path and constant density, m dV/dt = −½ρV²(C_D S)(t) integrates to
 //!   V/V_s = 1/(1 + τ^(j+1)/(A(j+1))), τ = t/t_f, so F/(q_s (C_D S)₀) = τ^j (V/V_s)². Its
 //!   maximum is at u = τ^(j+1)/(A(j+1)) = j/(j+2) when that τ is reached before the drag area
-//!   stops growing, and at the end of growth otherwise. [C3] lets the growth law run on to
+//!   stops growing, and at the end of growth otherwise. \[C3\] lets the growth law run on to
 //!   C_x (C_D S)₀ (over-inflation), i.e. to τ_x = C_x^(1/j); that is where C_x enters. With
 //!   C_x = 1 the closed form is exactly the peak of the growth law the simulation integrates.
 //! - added mass m_a = k ρ V_c with the canopy volume V_c = (4/3) π R_p² h_p (an ellipsoid of
 //!   radius R_p and axial semi-axis h_p); k either RocketPy's porosity fit
-//!   k = 1.068 (1 − 1.465 λ − 0.25975 λ² + 1.2626 λ³) [C4], or Lamb's coefficient for a
+//!   k = 1.068 (1 − 1.465 λ − 0.25975 λ² + 1.2626 λ³) \[C4\], or Lamb's coefficient for a
 //!   spheroid moving along its axis, k = α₀/(2 − α₀) (Lamb, *Hydrodynamics* §373; k = ½ for a
 //!   sphere; note that one open-source code writes α₀(2 − α₀), which gives 8/9 for a sphere).
 //!
@@ -63,14 +63,14 @@ pub enum FillingLaw {
         /// Fill constant n.
         n: f64,
     },
-    /// t_f = k D₀ / V_s^p ([C3]'s flat-circular law: k = 2.5, p = 0.85; SI units assumed).
+    /// t_f = k D₀ / V_s^p (\[C3\]'s flat-circular law: k = 2.5, p = 0.85; SI units assumed).
     DiameterPower {
         /// Coefficient k.
         coefficient: f64,
         /// Speed exponent p.
         exponent: f64,
     },
-    /// t_f = k (C_D S)₀ / V_s^p ([C3]'s cross law: k = 8.7, p = 0.9; SI units assumed).
+    /// t_f = k (C_D S)₀ / V_s^p (\[C3\]'s cross law: k = 8.7, p = 0.9; SI units assumed).
     DragAreaPower {
         /// Coefficient k.
         coefficient: f64,
@@ -100,8 +100,8 @@ impl FillingLaw {
 
 /// Tabulated constants of a canopy type. Ranges are (low, high); the values are Knacke's
 /// Tables 5-1…5-3 as quoted from memory in `physics.md` §5 (flat circular, ribbon, ringslot,
-/// extended skirt and cross cross-checked against an open-source transcription [C3]): confirm
-/// them in [C1] before relying on them.
+/// extended skirt and cross cross-checked against an open-source transcription \[C3\]): confirm
+/// them in \[C1\] before relying on them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CanopyConstants {
     /// Drag coefficient C_D0 on the nominal area, range.
@@ -278,7 +278,7 @@ pub enum Inflation {
         filling: FillingLaw,
         /// Inflation exponent j (> 0).
         exponent: f64,
-        /// Exponent e of the altitude scaling (ρ₀/ρ)^e of the filling time (0: none; [C3]: 1).
+        /// Exponent e of the altitude scaling (ρ₀/ρ)^e of the filling time (0: none; \[C3\]: 1).
         density_exponent: f64,
     },
 }
@@ -420,7 +420,7 @@ pub struct Reefing {
 }
 
 /// RocketPy's added-mass coefficient versus porosity λ,
-/// k = 1.068 (1 − 1.465 λ − 0.25975 λ² + 1.2626 λ³) [C4]. It includes the air inside the
+/// k = 1.068 (1 − 1.465 λ − 0.25975 λ² + 1.2626 λ³) \[C4\]. It includes the air inside the
 /// cup, which is why it exceeds Lamb's ½ of a sphere at λ = 0.
 pub fn rocketpy_added_mass_coefficient(porosity: f64) -> f64 {
     let l = porosity;

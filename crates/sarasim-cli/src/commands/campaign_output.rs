@@ -1,5 +1,5 @@
 //! What `montecarlo` and `merge` both write: `runs.csv`, `stats.json`, with the cargo feature
-//! `parquet` also `runs.parquet` ([`super::campaign_parquet`]), the plots, and the statistics
+//! `parquet` also `runs.parquet` (`campaign_parquet`), the plots, and the statistics
 //! table they print.
 //!
 //! Plots (SVG, `DIR/plots/`), each drawn only when its columns are in the table:

@@ -140,6 +140,8 @@ impl ShardArg {
 }
 
 /// Arguments of `sarasim montecarlo`.
+// The field docs are `--help` text (clap prints them as written), not Markdown for rustdoc.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, Args)]
 pub struct MontecarloArgs {
     /// The scenario file (TOML), with its [[dispersions]] and [requirements].

@@ -195,7 +195,7 @@ impl Axis {
         self.points[self.points.len() - 1]
     }
 
-    /// The cell `i` and fraction `t` ∈ [0, 1] with x = p[i] + t (p[i+1] − p[i]), x clamped to
+    /// The cell `i` and fraction `t` ∈ [0, 1] with `x = p[i] + t (p[i+1] − p[i])`, x clamped to
     /// the axis; `(0, 0.0)` on a one-point axis.
     pub fn locate(&self, x: f64) -> (usize, f64) {
         let p = &self.points;
@@ -364,7 +364,7 @@ impl<const K: usize> Grid<K> {
         self.mach.points()
     }
 
-    /// Value at grid node (alpha_deg[i], mach[j]).
+    /// Value at grid node (`alpha_deg[i]`, `mach[j]`).
     pub fn node(&self, i: usize, j: usize) -> [f64; K] {
         self.values[j * self.alpha_deg.len() + i]
     }
@@ -670,7 +670,7 @@ const AERO_PARITY: [Parity; 3] = [Parity::Even, Parity::Odd, Parity::Odd];
 
 impl Table {
     /// A table from its grid and coefficients, Mach-major (`values[j * alpha_deg.len() + i]`
-    /// at (alpha_deg[i], mach[j])). See [`Grid::new`] for the checks.
+    /// at (`alpha_deg[i]`, `mach[j]`)). See [`Grid::new`] for the checks.
     pub fn new(
         alpha_deg: Vec<f64>,
         mach: Vec<f64>,
@@ -714,7 +714,7 @@ impl Table {
         &self.grid
     }
 
-    /// Coefficients at node (alpha_deg[i], mach[j]).
+    /// Coefficients at node (`alpha_deg[i]`, `mach[j]`).
     pub fn node(&self, i: usize, j: usize) -> AeroCoefficients {
         let [axial, normal, moment] = self.grid.node(i, j);
         AeroCoefficients {

@@ -5,7 +5,7 @@
 //!
 //! Along the trajectory the recorder ([`ode::Observer`]) follows every accepted step: the
 //! summary's maxima, crossing times and integrals are located inside the steps on the dense
-//! output ([`super::extremum`]; docs/models.md, "Statistics from the steps"), so they do not
+//! output (`phase::extremum`; docs/models.md, "Statistics from the steps"), so they do not
 //! depend on the history's interval, and a run without history (campaigns) gives the same
 //! summary. The history rows, when wanted, are sampled on the grid t0 + k·dt inside the
 //! steps (no allocation in the right-hand side; the history's capacity is reserved up front).

@@ -1,7 +1,7 @@
 //! The restrainer: a tear cord between platform and booster that de-spins the platform after
 //! separation (the paper's RESTR, section 4, eqs 10-11).
 //!
-//! Frame, signs and the platform's trajectory are those of [`separation`]: a free-falling
+//! Frame, signs and the platform's trajectory are those of [`separation`](crate::phase::separation): a free-falling
 //! frame with x along the separation axis, attitudes positive nose-up from x, the platform's
 //! CG trajectory integrated alongside with the cord force on it.
 //!

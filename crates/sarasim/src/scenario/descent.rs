@@ -54,7 +54,7 @@ pub struct DescentConfig {
     /// Added mass of the canopy air: "none", "rocketpy" (porosity fit) or "lamb" (spheroid).
     #[serde(default)]
     pub added_mass: AddedMassModel,
-    /// Whether the platform's own aerodynamics ([aero]) acts during the descent.
+    /// Whether the platform's own aerodynamics (`[aero]`) acts during the descent.
     #[serde(default = "yes")]
     pub platform_aero: bool,
     /// Angle of attack below which the platform counts as settled, deg.
@@ -63,10 +63,10 @@ pub struct DescentConfig {
     /// Longest descent allowed before the run is an error, s.
     #[serde(default = "default_max_duration_s")]
     pub max_duration_s: f64,
-    /// Relative tolerance of the integrator for this phase (overrides [integrator]).
+    /// Relative tolerance of the integrator for this phase (overrides `[integrator]`).
     #[serde(default)]
     pub rtol: Option<f64>,
-    /// Absolute tolerance of the integrator for this phase (overrides [integrator]).
+    /// Absolute tolerance of the integrator for this phase (overrides `[integrator]`).
     #[serde(default)]
     pub atol: Option<f64>,
     /// Largest integration step, s.

@@ -6,7 +6,7 @@
 //!    duplicate keys included, come with a byte span.
 //! 2. Apply the overrides to that tree, in order: each VALUE is parsed as a TOML value (a bare
 //!    word falls back to a string), its spans are moved into the argument's own range of a
-//!    "virtual source" (file text, then every argument; [`SourceMap`]), and it is inserted at
+//!    "virtual source" (file text, then every argument; `SourceMap`), and it is inserted at
 //!    its key path, creating missing tables on the way. Because the tree, not the text, is
 //!    edited, the file's spans stay valid and an override's spans point at the argument.
 //! 3. Deserialize [`ScenarioFile`] from the tree through `serde_path_to_error`: type errors,

@@ -1,5 +1,5 @@
 //! Scenario files: the TOML schema (serde), validation with pointed errors, and conversion into
-//! the SI [`MissionSpec`](crate::mission::MissionSpec).
+//! the SI [`MissionSpec`].
 //!
 //! Config keys may use the units people use (km, mm, degrees) when the key name says so
 //! (`offset_mm`, `altitude_km`, `initial_aoa_deg`); everything is converted to SI here.
