@@ -51,7 +51,9 @@ pub struct FlightState {
     pub downrange_m: f64,
     /// Horizontal distance normal to the trajectory plane (wind drift), m.
     pub crossrange_m: f64,
-    /// Speed relative to the non-rotating Earth, m/s.
+    /// Speed relative to the non-rotating Earth in the trajectory plane, m/s. The descent's
+    /// crossrange drift velocity (under a crosswind) is not part of it: the descent summary's
+    /// `velocity_splashdown_m_s` is the full speed, with it.
     pub velocity_m_s: f64,
     /// Flight-path angle γ above the local horizontal, rad (negative descending).
     pub flight_path_angle_rad: f64,
