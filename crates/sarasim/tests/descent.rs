@@ -696,14 +696,28 @@ fn settling_time_is_the_last_entry_into_the_settled_band() {
     // inside one long step (ω h = 2.7) whose ends are both in the band: only the excursion check
     // inside steps finds it (without it the summary said 17.97 s against the rows' 18.995 s;
     // with the trigonometric predictor replaced by the ends' values, 17.97 s too). DOPRI5 at
-    // 1e-5 runs the cubic predictor of short steps.
-    for extra in [
-        vec![],
-        vec![
-            ("integrator.method", "\"dopri5\""),
-            ("descent.rtol", "1e-5"),
-            ("descent.atol", "1e-5"),
-        ],
+    // 1e-5 runs the cubic predictor of short steps. Two more bands: 1.5° (another peak is the
+    // last exit), and 4° with both risers 5 cm off the axis (a trimmed swing about α_eq ≠ 0,
+    // which the predictor's offset term follows; it settles under the main).
+    for (extra, settle_deg) in [
+        (vec![], 2.0),
+        (
+            vec![
+                ("integrator.method", "\"dopri5\""),
+                ("descent.rtol", "1e-5"),
+                ("descent.atol", "1e-5"),
+            ],
+            2.0,
+        ),
+        (vec![("descent.settling_aoa_deg", "1.5")], 1.5),
+        (
+            vec![
+                ("descent.settling_aoa_deg", "4.0"),
+                ("descent.parachutes[0].attachment_lateral_m", "0.05"),
+                ("descent.parachutes[1].attachment_lateral_m", "0.05"),
+            ],
+            4.0,
+        ),
     ] {
         let mut sets = vec![
             ("descent.history", "\"interval\""),
@@ -716,14 +730,14 @@ fn settling_time_is_the_last_entry_into_the_settled_band() {
         let a = col(&r, "aoa_deg");
         let mut last_entry = f64::NAN;
         for i in 1..t.len() {
-            let (a0, a1) = (a[i - 1].abs() - 2.0, a[i].abs() - 2.0);
+            let (a0, a1) = (a[i - 1].abs() - settle_deg, a[i].abs() - settle_deg);
             if a0 > 0.0 && a1 <= 0.0 {
                 last_entry = t[i - 1] + (t[i] - t[i - 1]) * a0 / (a0 - a1);
             }
         }
-        // The band is entered several times while the swing decays through 2°: the last counts.
+        // The band is entered several times while the swing decays through it: the last counts.
         let entries = (1..t.len())
-            .filter(|&i| a[i - 1].abs() > 2.0 && a[i].abs() <= 2.0)
+            .filter(|&i| a[i - 1].abs() > settle_deg && a[i].abs() <= settle_deg)
             .count();
         assert!(entries > 3, "{extra:?}: {entries} entries into the band");
         assert!(
