@@ -1000,3 +1000,40 @@ fn validation_numbers() {
         }
     }
 }
+
+#[test]
+fn every_step_history_is_filled_between_long_steps_and_leaves_the_summary_alone() {
+    // DOP853's steps span up to 1.4 s of a swing whose period is 0.8-2.2 s: the every-step
+    // history gets rows from the dense output in between (at most 0.1 s and π/6 of the swing
+    // apart), while the peak loads and the settling time still follow the steps, so the
+    // summary equals the summary-only run's (but for the dense-output evaluations).
+    let every = sara(&[]);
+    let none = sara(&[("descent.history", "\"none\"")]);
+    for entry in every.summary.entries() {
+        let (key, value) = (entry.key.as_str(), entry.value);
+        if key == "rhs_evaluations" {
+            continue;
+        }
+        let other = none.summary.get(key).unwrap();
+        assert!(
+            value.to_bits() == other.to_bits() || (value.is_nan() && other.is_nan()),
+            "{key}: {value} with the history, {other} without"
+        );
+    }
+    let t = col(&every, "t_s");
+    let quasi = col(&every, "quasi_steady");
+    let widest = (1..t.len())
+        .filter(|&i| quasi[i] == 0.0)
+        .map(|i| t[i] - t[i - 1])
+        .fold(0.0, f64::max);
+    assert!(
+        widest <= 0.1 + 1e-9,
+        "rows {widest} s apart in the full model"
+    );
+    // under the drag chute the swing has ≥ 12 rows a period: no α step above ~sin(π/12) of 10°
+    let a = col(&every, "aoa_deg");
+    let jump = (1..a.len())
+        .map(|i| (a[i] - a[i - 1]).abs())
+        .fold(0.0, f64::max);
+    assert!(jump < 6.0, "largest α change between rows {jump}°");
+}

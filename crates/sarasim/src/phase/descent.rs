@@ -1258,10 +1258,23 @@ impl Recorder {
         }
     }
 
-    fn sample(&mut self, ts: f64, ys: &[f64; STATE_LEN], e: &Eval, seg: &Segment, quasi: bool) {
-        self.max_load.push(ts, e.load_g);
-        for k in 0..seg.n {
-            self.peaks[seg.index[k]].push(ts, e.tension[k]);
+    /// One history row (when recording) and, unless `fill` (a row filled in from the dense
+    /// output between step ends), one sample of the peak loads: the peaks follow the steps
+    /// only, so the summary does not depend on the history mode.
+    fn sample(
+        &mut self,
+        ts: f64,
+        ys: &[f64; STATE_LEN],
+        e: &Eval,
+        seg: &Segment,
+        quasi: bool,
+        fill: bool,
+    ) {
+        if !fill {
+            self.max_load.push(ts, e.load_g);
+            for k in 0..seg.n {
+                self.peaks[seg.index[k]].push(ts, e.tension[k]);
+            }
         }
         if !self.record {
             return;
@@ -1342,6 +1355,16 @@ const TRIG_OMEGA_BIAS: f64 = 0.1;
 /// about 25 % above the true one (−3.5 % at a factor 0.85).
 const TRIG_MARGIN: f64 = 0.05;
 
+/// Largest time between history rows in the full model with `history = "every_step"`, s: a
+/// step longer than this gets rows in between from its dense output (DOP853 steps span up to
+/// 1.4 s of the swing under the drag chute, whose period falls to 0.8 s at 135 m/s). These
+/// rows are for the history only: the peak loads and the settling time follow the steps.
+const FILL_SPACING_S: f64 = 0.1;
+
+/// Largest phase of the swing between history rows once its ω is measured (π/6: twelve rows
+/// a period).
+const FILL_PHASE: f64 = std::f64::consts::PI / 6.0;
+
 /// Forward-difference step for α̇ along the state derivative, as a fraction of the step.
 const RATE_STEP_FRACTION: f64 = 1e-6;
 
@@ -1402,13 +1425,15 @@ struct SettleWatch<S, A> {
     /// frequency π / (time between the last two), rad/s.
     zero_prev: Option<f64>,
     omega: Option<f64>,
+    /// Fill the history in between step ends ([`FILL_SPACING_S`], [`FILL_PHASE`]).
+    fill_rows: bool,
 }
 
 impl<S, A> SettleWatch<S, A>
 where
     A: Fn(&[f64; STATE_LEN]) -> f64,
 {
-    fn new(sample: S, alpha: A, settle: f64, y0: &[f64; STATE_LEN]) -> Self {
+    fn new(sample: S, alpha: A, settle: f64, y0: &[f64; STATE_LEN], fill_rows: bool) -> Self {
         let a0 = alpha(y0);
         let settle2 = settle * settle;
         let g0 = a0 * a0 - settle2;
@@ -1428,6 +1453,7 @@ where
             last: None,
             zero_prev: None,
             omega: None,
+            fill_rows,
         }
     }
 
@@ -1527,14 +1553,14 @@ where
 
 impl<S, A> ode::Observer<STATE_LEN> for SettleWatch<S, A>
 where
-    S: FnMut(f64, &[f64; STATE_LEN]),
+    S: FnMut(f64, &[f64; STATE_LEN], bool),
     A: Fn(&[f64; STATE_LEN]) -> f64,
 {
     const STEPS: bool = true;
 
     #[inline]
     fn sample(&mut self, t: f64, y: &[f64; STATE_LEN]) {
-        (self.sample)(t, y)
+        (self.sample)(t, y, false)
     }
 
     fn step(&mut self, step: &ode::Step<'_, STATE_LEN>) {
@@ -1586,6 +1612,22 @@ where
         self.g_prev = g;
         self.sign_prev = if s_new != 0 { s_new } else { -sp };
         self.y_prev = *step.y_new;
+        if self.fill_rows {
+            // rows at most FILL_SPACING_S and FILL_PHASE of the swing apart, from the dense
+            // output, before the driver's row at the step end
+            let dt = step.t_new - step.t_old;
+            let spacing = self
+                .omega
+                .map_or(FILL_SPACING_S, |w| FILL_SPACING_S.min(FILL_PHASE / w));
+            let rows = (dt / spacing).ceil();
+            if rows > 1.0 && rows.is_finite() {
+                let m = rows as usize;
+                for k in 1..m {
+                    let tk = step.t_old + dt * k as f64 / m as f64;
+                    (self.sample)(tk, &step.at(tk), true);
+                }
+            }
+        }
     }
 }
 
@@ -2079,10 +2121,10 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                     let value = model_ref.derivatives(t, y, seg_ref, dy);
                     last_rhs.set(Some(At { t, y: *y, value }));
                 };
-                let observer = |ts: f64, ys: &[f64; STATE_LEN]| {
+                let observer = |ts: f64, ys: &[f64; STATE_LEN], fill: bool| {
                     // The first sample of a segment repeats the last of the previous one
                     // unless the configuration jumped there.
-                    if std::mem::take(&mut first) && !discontinuity {
+                    if !fill && std::mem::take(&mut first) && !discontinuity {
                         return;
                     }
                     let e = match At::get(&last_rhs, ts, ys) {
@@ -2092,7 +2134,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                         }
                         None => model_ref.evaluate(ts, ys, seg_ref),
                     };
-                    rec.sample(ts, ys, &e, seg_ref, false);
+                    rec.sample(ts, ys, &e, seg_ref, false, fill);
                 };
                 // Events with nothing pending are constants that can never fire: drop them
                 // (order kept, so simultaneous roots are handled as before) and save their
@@ -2107,7 +2149,9 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                 ];
                 let n_events = keep_active(&mut events, &active);
                 let events = &events[..n_events];
-                let mut watch = SettleWatch::new(observer, alpha_of, params.settling_aoa_rad, &y);
+                let fill_rows = record && matches!(output, Output::EveryStep);
+                let mut watch =
+                    SettleWatch::new(observer, alpha_of, params.settling_aoa_rad, &y, fill_rows);
                 let sol = ode::integrate_observed(
                     rhs,
                     t,
@@ -2211,7 +2255,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                     }
                     let ys = full(zs);
                     let e = model_ref.evaluate(ts, &ys, seg_ref);
-                    rec.sample(ts, &ys, &e, seg_ref, true);
+                    rec.sample(ts, &ys, &e, seg_ref, true, false);
                 };
                 let t_start = t;
                 // The slow manifold's steps are tens of seconds long: a recorded history gets
