@@ -1326,8 +1326,8 @@ struct Crossing {
 }
 
 /// Largest phase advance ω h of the swing over one step for which the predictor below is
-/// trusted, and the one assumed until the segment's first two zero crossings of α give the
-/// swing's ω = π / half-period. DOPRI5 at rtol 1e-5 takes ω h ≤ 0.92 on the paper's swing
+/// trusted, and the one assumed until the segment's first two crossings of α through the
+/// swing's centre give the swing's ω = π / half-period. DOPRI5 at rtol 1e-5 takes ω h ≤ 0.92 on the paper's swing
 /// under the drag chute; the scenario's DOP853 at 5e-5 takes up to 3.8, which
 /// [`TRIG_MAX_PHASE`] covers.
 const PREDICTOR_MAX_PHASE: f64 = 1.8;
@@ -1354,6 +1354,10 @@ const TRIG_OMEGA_BIAS: f64 = 0.1;
 /// predictor covers is searched: with [`TRIG_OMEGA_BIAS`] it covers a measured ω up to
 /// about 25 % above the true one (−3.5 % at a factor 0.85).
 const TRIG_MARGIN: f64 = 0.05;
+
+/// A settled angle of attack below this (rad) is a symmetric system's 0 left by Newton's
+/// iteration ([`Model::equilibrium_alpha`] stops at steps of 1e-12 rad).
+const SWING_CENTER_ZERO_RAD: f64 = 1e-9;
 
 /// Largest time between history rows in the full model with `history = "every_step"`, s: a
 /// step longer than this gets rows in between from its dense output (DOP853 steps span up to
@@ -1388,8 +1392,8 @@ const SEARCH_TOL_FRACTION: f64 = 1e-6;
 /// - A step whose ends are both inside the band may still leave it and come back in between,
 ///   unseen at its ends (a swing whose amplitude is just above α_s, long steps). A step is
 ///   examined when |α| at an end reaches α_s cos(ω h / 2) less [`EXAMINE_MARGIN`] (ω from the
-///   last half-period of α; [`PREDICTOR_MAX_PHASE`] assumed for ω h until the segment's first
-///   two zero crossings). An examined step up to that phase gets a cubic Hermite predictor of
+///   last half-period of α about the swing's centre; [`PREDICTOR_MAX_PHASE`] assumed for ω h
+///   until the segment's first two crossings of it). An examined step up to that phase gets a cubic Hermite predictor of
 ///   α (values and rates at the ends; α̇ by a forward difference along the step-end
 ///   derivatives, computed only then), which flags whether |α| may come within
 ///   [`EXCURSION_MARGIN`] of α_s; a longer one, or one without a derivative at an end (the
@@ -1421,19 +1425,30 @@ struct SettleWatch<S, A> {
     sign_prev: i8,
     y_prev: [f64; STATE_LEN],
     last: Option<Crossing>,
-    /// The last zero crossing of α (linear between step ends) and the swing's angular
-    /// frequency π / (time between the last two), rad/s.
+    /// The last crossing of α through [`Self::center`] (linear between step ends) and the
+    /// swing's angular frequency π / (time between the last two), rad/s.
     zero_prev: Option<f64>,
     omega: Option<f64>,
     /// Fill the history in between step ends ([`FILL_SPACING_S`], [`FILL_PHASE`]).
     fill_rows: bool,
+    /// The swing's centre, rad: the settled angle of attack of the segment's configuration
+    /// (0 for a symmetric system). ω is measured from the crossings of α through it, so a
+    /// trimmed swing that never crosses zero has its ω too.
+    center: f64,
 }
 
 impl<S, A> SettleWatch<S, A>
 where
     A: Fn(&[f64; STATE_LEN]) -> f64,
 {
-    fn new(sample: S, alpha: A, settle: f64, y0: &[f64; STATE_LEN], fill_rows: bool) -> Self {
+    fn new(
+        sample: S,
+        alpha: A,
+        settle: f64,
+        y0: &[f64; STATE_LEN],
+        fill_rows: bool,
+        center: f64,
+    ) -> Self {
         let a0 = alpha(y0);
         let settle2 = settle * settle;
         let g0 = a0 * a0 - settle2;
@@ -1454,6 +1469,7 @@ where
             zero_prev: None,
             omega: None,
             fill_rows,
+            center,
         }
     }
 
@@ -1597,9 +1613,9 @@ where
                 }
             }
         }
-        let a0 = self.alpha_prev;
-        if a0 * a < 0.0 {
-            let t_zero = step.t_old + (step.t_new - step.t_old) * a0 / (a0 - a);
+        let (a0, a1) = (self.alpha_prev - self.center, a - self.center);
+        if a0 * a1 < 0.0 {
+            let t_zero = step.t_old + (step.t_new - step.t_old) * a0 / (a0 - a1);
             if let Some(tz) = self.zero_prev.filter(|&tz| t_zero > tz) {
                 self.omega = Some(std::f64::consts::PI / (t_zero - tz));
             }
@@ -1997,6 +2013,25 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         } else {
             None
         };
+        // The centre of the swing for the settle watch's ω: the settled angle of attack of a
+        // configuration with every canopy open (a symmetric system's is 0 to Newton's
+        // tolerance, taken as 0), else 0.
+        let swing_center = if seg.n > 0 && all_open && matches!(mode, Mode::Full) {
+            let a_eq = match &seg_shape {
+                Some(shape) => shape.alpha_rad,
+                None => {
+                    let alpha0 = model.air_angles(&y).1;
+                    model.learn_shape(t, &y, &seg, alpha0).alpha_rad
+                }
+            };
+            if a_eq.abs() < SWING_CENTER_ZERO_RAD {
+                0.0
+            } else {
+                a_eq
+            }
+        } else {
+            0.0
+        };
         let mut seg_options = options;
         seg_options.h_max = h_max;
         if let Some(m) = params.integrator_method {
@@ -2150,8 +2185,14 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                 let n_events = keep_active(&mut events, &active);
                 let events = &events[..n_events];
                 let fill_rows = record && matches!(output, Output::EveryStep);
-                let mut watch =
-                    SettleWatch::new(observer, alpha_of, params.settling_aoa_rad, &y, fill_rows);
+                let mut watch = SettleWatch::new(
+                    observer,
+                    alpha_of,
+                    params.settling_aoa_rad,
+                    &y,
+                    fill_rows,
+                    swing_center,
+                );
                 let sol = ode::integrate_observed(
                     rhs,
                     t,
