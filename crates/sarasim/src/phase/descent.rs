@@ -1327,9 +1327,9 @@ struct Crossing {
 
 /// Largest phase advance ω h of the swing over one step for which the predictor below is
 /// trusted, and the one assumed until the segment's first two crossings of α through the
-/// swing's centre give the swing's ω = π / half-period. DOPRI5 at rtol 1e-5 takes ω h ≤ 0.92 on the paper's swing
-/// under the drag chute; the scenario's DOP853 at 5e-5 takes up to 3.8, which
-/// [`TRIG_MAX_PHASE`] covers.
+/// swing's centre give the swing's ω = π / half-period. DOPRI5 at rtol 1e-5 takes
+/// ω h ≤ 0.92 on the paper's swing under the drag chute; the scenario's DOP853 at 5e-5 takes
+/// up to 3.8, which [`TRIG_MAX_PHASE`] covers.
 const PREDICTOR_MAX_PHASE: f64 = 1.8;
 
 /// Relative margin under the settling angle within which a trusted step is searched for an
@@ -1393,13 +1393,17 @@ const SEARCH_TOL_FRACTION: f64 = 1e-6;
 ///   unseen at its ends (a swing whose amplitude is just above α_s, long steps). A step is
 ///   examined when |α| at an end reaches α_s cos(ω h / 2) less [`EXAMINE_MARGIN`] (ω from the
 ///   last half-period of α about the swing's centre; [`PREDICTOR_MAX_PHASE`] assumed for ω h
-///   until the segment's first two crossings of it). An examined step up to that phase gets a cubic Hermite predictor of
-///   α (values and rates at the ends; α̇ by a forward difference along the step-end
-///   derivatives, computed only then), which flags whether |α| may come within
-///   [`EXCURSION_MARGIN`] of α_s; a longer one, or one without a derivative at an end (the
-///   segment's start, a step cut by a `Stop` root), is flagged. A flagged step's maximum of g
-///   is searched on the dense output, and one above 0 brackets a crossing from there to the
-///   step's end.
+///   until the segment's first two crossings of it). An examined step up to that phase gets a
+///   cubic Hermite predictor of α (values and rates at the ends; α̇ by a forward difference
+///   along the step-end derivatives, computed only then), which flags whether |α| may come
+///   within [`EXCURSION_MARGIN`] of α_s; a step from there up to [`TRIG_MAX_PHASE`] gets the
+///   trigonometric predictor ([`extremum::trig_hermite_abs_max`], ω raised by
+///   [`TRIG_OMEGA_BIAS`], margin [`TRIG_MARGIN`]); a longer one, or one without a derivative
+///   at an end (the segment's start, a step cut by a `Stop` root), is flagged. A flagged
+///   step's maximum of g is searched on the dense output, and one above 0 brackets a crossing
+///   from there to the step's end.
+/// - With an every-step history it also fills rows in between step ends from the dense
+///   output ([`FILL_SPACING_S`], [`FILL_PHASE`]), for the history only.
 /// - The last crossing is located after the segment ([`Self::locate_last`]) by the driver's
 ///   Brent search on the step taken again ([`ode::retake_step`], the same interpolant): for a
 ///   crossing seen at step ends, the root an `EventAction::Record` event would give (bit for
@@ -2100,6 +2104,17 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
             }
         };
 
+        // Which of a model's six events (ground, the four triggers, its model switch) can fire.
+        let with_triggers = |switch: bool| {
+            [
+                true,
+                t_next.is_finite(),
+                alt_next.is_finite(),
+                speed_next.is_finite(),
+                q_next.is_finite(),
+                switch,
+            ]
+        };
         let termination;
         match mode {
             Mode::Full => {
@@ -2174,14 +2189,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                 // Events with nothing pending are constants that can never fire: drop them
                 // (order kept, so simultaneous roots are handled as before) and save their
                 // evaluation after every step.
-                let active = [
-                    true,
-                    t_next.is_finite(),
-                    alt_next.is_finite(),
-                    speed_next.is_finite(),
-                    q_next.is_finite(),
-                    seg_shape.is_some(),
-                ];
+                let active = with_triggers(seg_shape.is_some());
                 let n_events = keep_active(&mut events, &active);
                 let events = &events[..n_events];
                 let fill_rows = record && matches!(output, Output::EveryStep);
@@ -2305,14 +2313,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                     Output::EveryStep if record => Output::Interval(QUASI_HISTORY_SPACING_S),
                     o => o,
                 };
-                let active = [
-                    true,
-                    t_next.is_finite(),
-                    alt_next.is_finite(),
-                    speed_next.is_finite(),
-                    q_next.is_finite(),
-                    true,
-                ];
+                let active = with_triggers(true);
                 let n_events = keep_active(&mut events, &active);
                 let events = &events[..n_events];
                 let sol = ode::integrate(rhs, t, z0, t_end, events, &seg_options, output, observer)
