@@ -1030,10 +1030,17 @@ fn every_step_history_is_filled_between_long_steps_and_leaves_the_summary_alone(
         widest <= 0.1 + 1e-9,
         "rows {widest} s apart in the full model"
     );
-    // under the drag chute the swing has ≥ 12 rows a period: no α step above ~sin(π/12) of 10°
+    // so α changes between rows by at most 0.1 s × max |α̇|, with α̇ ≈ θ̇ under the canopy
+    // (1 ms rows: max |α̇| 70.9°/s, max |θ̇| 71.0°/s); 10 % for the difference. Drawn from the
+    // step ends alone the swing jumped by 15.1° between rows.
     let a = col(&every, "aoa_deg");
+    let q = col(&every, "pitch_rate_deg_s");
     let jump = (1..a.len())
         .map(|i| (a[i] - a[i - 1]).abs())
         .fold(0.0, f64::max);
-    assert!(jump < 6.0, "largest α change between rows {jump}°");
+    let rate = q.iter().fold(0.0, |m: f64, w| m.max(w.abs()));
+    assert!(
+        jump <= 1.1 * 0.1 * rate,
+        "largest α change between rows {jump}° (max pitch rate {rate}°/s)"
+    );
 }
