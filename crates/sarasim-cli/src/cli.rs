@@ -75,7 +75,7 @@ prints how sarasim compares with the paper (docs/figures.md shows the images).
 Examples:
   sarasim figures
   sarasim figures --out docs/figures
-  sarasim figures --only fig3 --only fig10 --out /tmp/figs";
+  sarasim figures --only fig3 --only fig10 --out figs";
 
 const VALIDATE_LONG_ABOUT: &str = "\
 Run every validation check live: the analytic checks of the models (conservation laws, closed \

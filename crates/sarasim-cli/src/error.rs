@@ -42,7 +42,12 @@ impl From<sarasim::scenario::ScenarioError> for CliError {
 }
 
 impl From<sarasim::SimError> for CliError {
+    /// A phase without a start state is an input error (exit 2); every other failure is a
+    /// simulation failure (exit 1).
     fn from(e: sarasim::SimError) -> Self {
-        CliError::Simulation(e.to_string())
+        match e {
+            sarasim::SimError::NoStartState { .. } => CliError::Input(e.to_string()),
+            e => CliError::Simulation(e.to_string()),
+        }
     }
 }

@@ -2,7 +2,8 @@
 
 use std::fmt::Write as _;
 
-use sarasim::mission::MissionResult;
+use sarasim::mission::{MissionResult, StartSource};
+use sarasim::phase::PhaseName;
 
 /// A value with about six significant digits; exponent notation outside [1e-3, 1e7); `-` for
 /// NaN (a quantity that is undefined for this run).
@@ -29,9 +30,10 @@ pub fn format_value(v: f64) -> String {
     }
 }
 
-/// One block per phase: a header with its time span and sample count, then `key  value` lines
-/// aligned, then its warnings.
-pub fn summary_table(result: &MissionResult) -> String {
+/// One block per phase: a header with its time span, sample count and where it started (from
+/// `starts`: its own `[<phase>.initial]` or the end of the phase before it), then `key  value`
+/// lines aligned, then its warnings.
+pub fn summary_table(result: &MissionResult, starts: &[(PhaseName, StartSource)]) -> String {
     let width = result
         .phases
         .iter()
@@ -53,7 +55,12 @@ pub fn summary_table(result: &MissionResult) -> String {
             ),
             _ => format!("{} samples", r.history.len()),
         };
-        let _ = writeln!(s, "{} ({span})", r.phase);
+        let from = match starts.iter().find(|(p, _)| *p == r.phase).map(|(_, s)| s) {
+            Some(StartSource::Initial) => format!(", from [{}.initial]", r.phase),
+            Some(StartSource::Previous(p)) => format!(", from the end of {p}"),
+            None => String::new(),
+        };
+        let _ = writeln!(s, "{} ({span}{from})", r.phase);
         for e in r.summary.entries() {
             let _ = writeln!(s, "  {:<width$}  {:>14}", e.key, format_value(e.value));
         }

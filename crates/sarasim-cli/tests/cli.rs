@@ -426,3 +426,95 @@ fn aero_table_file_is_read_relative_to_the_scenario_and_matches_the_linear_law()
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("aero.table.file"), "{}", stderr(&o));
 }
+
+/// `text` without the TOML table `[name]` (its header and every line up to the next table).
+fn without_table(text: &str, name: &str) -> String {
+    let header = format!("[{name}]");
+    let mut out = String::new();
+    let mut skipping = false;
+    for line in text.lines() {
+        if line.starts_with('[') {
+            skipping = line.split_whitespace().next() == Some(header.as_str());
+        }
+        if !skipping {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
+}
+
+#[test]
+fn every_phase_of_the_bundled_scenario_runs_alone_from_its_initial_table() {
+    // The README's `--phase coast` and `--phase stab` exited 1 "no start state": sara.toml
+    // ships an [X.initial] for every phase, and the table says where each phase started.
+    for phase in [
+        "separation",
+        "restrainer",
+        "coast",
+        "entry",
+        "stabilization",
+        "descent",
+    ] {
+        let o = sarasim(&["run", SARA_PATH, "--phase", phase]);
+        assert_eq!(o.status.code(), Some(0), "{phase}: {}", stderr(&o));
+        assert!(
+            stdout(&o).contains(&format!("from [{phase}.initial])")),
+            "{phase}: {}",
+            stdout(&o)
+        );
+    }
+    let o = sarasim(&["run", SARA_PATH, "--phase", "entry", "--phase", "stab"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("from the end of entry)"), "{}", stdout(&o));
+}
+
+#[test]
+fn phases_say_where_they_started_in_summary_json() {
+    let dir = scratch("starts");
+    let out = dir.join("out");
+    let o = sarasim(&[
+        "run",
+        SARA_PATH,
+        "--phase",
+        "coast",
+        "--phase",
+        "entry",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(doc["starts"]["coast"], "initial");
+    assert_eq!(doc["starts"]["entry"], "the end of coast");
+}
+
+#[test]
+fn no_start_state_is_an_input_error_naming_the_key_and_the_phases() {
+    let dir = scratch("no-start");
+    let path = write(&dir, "s.toml", &without_table(SARA, "coast.initial"));
+    let o = sarasim(&["run", &path, "--phase", "coast"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("`coast.initial`"), "{e}");
+    assert!(e.contains("--phase restrainer --phase coast"), "{e}");
+    // found before anything runs: nothing written, also for a sweep and a campaign
+    let out = dir.join("out");
+    let o = sarasim(&["run", &path, "--phase", "coast", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!out.exists());
+    let o = sarasim(&[
+        "sweep",
+        &path,
+        "--phase",
+        "coast",
+        "--vary",
+        "coast.drag_coefficient=1:2:1",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = sarasim(&["montecarlo", &path, "--runs", "2", "--phase", "coast"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("coast.initial"), "{}", stderr(&o));
+}

@@ -15,10 +15,12 @@ pub enum SimError {
         #[source]
         source: OdeError,
     },
-    /// The phase has no start state: it is not the first to run and no previous phase ran, and
-    /// the scenario gives no initial state for it.
+    /// The phase has no start state: the phase before it does not run, and the scenario gives
+    /// no initial state for it. An input error: [`crate::mission::start_sources`] finds it
+    /// before anything runs.
     #[error(
-        "{phase} phase: no start state (run the previous phase, or give [{phase}.initial] in the scenario)"
+        "{phase} phase: no start state: the phase before it does not run and the scenario has no \
+         `{phase}.initial` table (add one, or run the phases before it too)"
     )]
     NoStartState {
         /// The phase.

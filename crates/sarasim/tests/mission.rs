@@ -74,3 +74,25 @@ fn requirements_set_on_the_command_line_arrive_in_si() {
     assert!((aoa - 10f64.to_radians()).abs() < 1e-15);
     assert_eq!(r.max_splashdown_speed_m_s, Some(12.0));
 }
+
+#[test]
+fn start_sources_follow_the_chain_and_find_a_missing_start_before_running() {
+    use sarasim::mission::{StartSource, start_sources};
+    use sarasim::phase::PhaseName::*;
+    let spec = load_str(SARA, "sara.toml", &[]).unwrap().spec;
+    assert_eq!(
+        start_sources(&spec, &[Descent, Coast, Entry]).unwrap(),
+        vec![
+            (Coast, StartSource::Initial),
+            (Entry, StartSource::Previous(Coast)),
+            (Descent, StartSource::Initial),
+        ]
+    );
+    let mut bare = spec.clone();
+    bare.coast.as_mut().unwrap().initial = None;
+    assert!(matches!(
+        start_sources(&bare, &[Coast]),
+        Err(sarasim::SimError::NoStartState { phase: Coast })
+    ));
+    assert!(start_sources(&bare, &[Restrainer, Coast]).is_ok());
+}

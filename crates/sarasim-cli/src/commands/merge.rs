@@ -34,8 +34,10 @@ The shards must come from the same campaign (scenario SHA-256, --set overrides, 
 --runs, sarasim version) and hold every run exactly once; otherwise merge fails and says what \
 differs or which runs are missing. The directories may be given in any order.
 
-Examples:
-  sarasim merge mc/shard1 mc/shard2 mc/shard3 --out mc/all
+Examples (two shards, then their merge; the glob does the same):
+  sarasim montecarlo scenarios/sara-mc.toml --runs 1000 --shard 1/2 --out mc/shard_1
+  sarasim montecarlo scenarios/sara-mc.toml --runs 1000 --shard 2/2 --out mc/shard_2
+  sarasim merge mc/shard_1 mc/shard_2 --out mc/all
   sarasim merge mc/shard_* --out mc/all"
 );
 

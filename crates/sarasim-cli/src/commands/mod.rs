@@ -33,14 +33,48 @@ pub mod validate;
 
 use std::io::{self, Write};
 
-use sarasim::mission::MissionSpec;
+use sarasim::mission::{MissionSpec, StartSource};
 use sarasim::phase::PhaseName;
 
 use crate::error::CliError;
 
+/// How each selected phase starts ([`sarasim::mission::start_sources`]); a phase that has no
+/// start state is an input error (exit 2) that names the table to add and the phases to run.
+pub fn phase_starts(
+    spec: &MissionSpec,
+    phases: &[PhaseName],
+) -> Result<Vec<(PhaseName, StartSource)>, CliError> {
+    sarasim::mission::start_sources(spec, phases).map_err(|e| match e {
+        sarasim::SimError::NoStartState { phase } => no_start_state(spec, phase),
+        other => CliError::from(other),
+    })
+}
+
+/// The input error of a phase that cannot start: the key to add, or the phases to run with it.
+pub fn no_start_state(spec: &MissionSpec, phase: PhaseName) -> CliError {
+    // the shortest run that reaches `phase`: back to the nearest phase with its own start
+    let configured = spec.configured_phases();
+    let mut chain = vec![phase];
+    for p in configured.iter().rev().filter(|p| **p < phase) {
+        chain.push(*p);
+        if spec.has_initial(*p) {
+            break;
+        }
+    }
+    chain.reverse();
+    let option: Vec<String> = chain.iter().map(|p| format!("--phase {p}")).collect();
+    CliError::Input(format!(
+        "{phase} phase: no start state: the phase before it does not run and the scenario has \
+         no `{phase}.initial` table. Add `[{phase}.initial]` (altitude_km, velocity_m_s, \
+         flight_path_deg, ...; docs/scenario.md), or run the phases before it too ({}, or no \
+         --phase for the whole flight)",
+        option.join(" ")
+    ))
+}
+
 /// The phases to run: the requested ones in flight order (duplicates dropped), or every phase
-/// the scenario configures. Asking for a phase the scenario has no section for is an input
-/// error.
+/// the scenario configures. Asking for a phase the scenario has no section for, or one that
+/// has no start state ([`phase_starts`]), is an input error.
 pub fn select_phases(
     spec: &MissionSpec,
     requested: &[PhaseName],
@@ -74,6 +108,7 @@ pub fn select_phases(
                 .join(", ")
         )));
     }
+    phase_starts(spec, &phases)?;
     Ok(phases)
 }
 

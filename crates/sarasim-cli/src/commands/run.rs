@@ -1,20 +1,22 @@
 //! `sarasim run SCENARIO [--phase NAME]... [--set KEY=VALUE]... [--out DIR] [--json]`.
 
 use crate::cli::RunArgs;
-use crate::commands::{print_stdout, select_phases};
+use crate::commands::{phase_starts, print_stdout, select_phases};
 use crate::error::CliError;
 use crate::input::ScenarioSource;
 use crate::mission_report::{extend_summary_json, mission_table, write_plots};
 use crate::output::write_run_outputs_with;
 use crate::report::{Provenance, summary_json};
 use crate::table::summary_table;
-use sarasim::mission::{MissionSummary, evaluate};
+use sarasim::mission::{MissionSummary, StartSource, evaluate};
+use sarasim::phase::PhaseName;
 
 /// Loads the scenario, runs the phases, writes the files and prints the summary.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let source = ScenarioSource::read(&args.scenario)?;
     let scenario = source.load(&args.set)?;
     let phases = select_phases(&scenario.spec, &args.phases)?;
+    let starts = phase_starts(&scenario.spec, &phases)?;
     let (result, failure) =
         sarasim::mission::run_partial(&scenario.spec, &phases, &scenario.mission);
     let provenance = Provenance::new(&source, &args.set);
@@ -25,6 +27,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let checks = evaluate(&scenario.requirements, &result);
     let mut doc = summary_json(&result, &provenance);
     extend_summary_json(&mut doc, &mission, &checks);
+    insert_starts(&mut doc, &starts);
     if let Some(dir) = &args.out {
         let written = write_run_outputs_with(dir, &result, &doc)?;
         let plots = write_plots(dir, &result)?;
@@ -51,12 +54,24 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             .map_err(|e| CliError::Output(format!("cannot format the summary: {e}")))?;
         print_stdout(&format!("{text}\n"))
     } else {
-        let mut text = summary_table(&result);
+        let mut text = summary_table(&result, &starts);
         if result.phases.len() > 1 || !checks.is_empty() {
             text.push('\n');
             text.push_str(&mission_table(&mission, &checks));
         }
         print_stdout(&text)
+    }
+}
+
+/// Adds `"starts"` to `summary.json`: for each phase that ran, where it started
+/// (`"initial"` for its own `[<phase>.initial]`, or `"the end of <phase>"`).
+fn insert_starts(doc: &mut serde_json::Value, starts: &[(PhaseName, StartSource)]) {
+    if let Some(map) = doc.as_object_mut() {
+        let starts: serde_json::Map<String, serde_json::Value> = starts
+            .iter()
+            .map(|(p, s)| (p.to_string(), serde_json::Value::from(s.to_string())))
+            .collect();
+        map.insert("starts".to_owned(), serde_json::Value::Object(starts));
     }
 }
 

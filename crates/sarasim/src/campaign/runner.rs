@@ -483,6 +483,11 @@ fn select_phases(
             "the scenario has no [{p}] section, so that phase cannot run"
         )));
     }
+    crate::mission::start_sources(&base.spec, &phases).map_err(|e| {
+        CampaignError::Phases(format!(
+            "{e}: every run would fail; add the phases before it to the --phase list"
+        ))
+    })?;
     Ok(phases)
 }
 

@@ -81,6 +81,22 @@ impl MissionSpec {
         }
     }
 
+    /// True when the scenario gives `phase` its own start state (`[<phase>.initial]`), so that
+    /// it can run without the phase before it.
+    pub fn has_initial(&self, phase: PhaseName) -> bool {
+        match phase {
+            PhaseName::Separation => self.separation.as_ref().is_some_and(|p| p.initial.is_some()),
+            PhaseName::Restrainer => self.restrainer.as_ref().is_some_and(|p| p.initial.is_some()),
+            PhaseName::Coast => self.coast.as_ref().is_some_and(|p| p.initial.is_some()),
+            PhaseName::Entry => self.entry.as_ref().is_some_and(|p| p.initial.is_some()),
+            PhaseName::Stabilization => self
+                .stabilization
+                .as_ref()
+                .is_some_and(|p| p.initial.is_some()),
+            PhaseName::Descent => self.descent.as_ref().is_some_and(|p| p.initial.is_some()),
+        }
+    }
+
     /// The configured phases, in flight order.
     pub fn configured_phases(&self) -> Vec<PhaseName> {
         PhaseName::ALL
@@ -88,6 +104,52 @@ impl MissionSpec {
             .filter(|p| self.has_phase(*p))
             .collect()
     }
+}
+
+/// Where a phase of a run starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StartSource {
+    /// From the end state of this phase, which runs just before it (the previous phase the
+    /// scenario configures).
+    Previous(PhaseName),
+    /// From the scenario's own `[<phase>.initial]` state.
+    Initial,
+}
+
+impl std::fmt::Display for StartSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StartSource::Previous(p) => write!(f, "the end of {p}"),
+            StartSource::Initial => f.write_str("initial"),
+        }
+    }
+}
+
+/// How each of `phases` (sorted into flight order, duplicates dropped) starts in a run of
+/// exactly those phases, by the rule of [`run_with`]: from the end of the previous configured
+/// phase when that one runs too, else from the phase's own `[<phase>.initial]`. A phase that
+/// has neither is [`SimError::NoStartState`], found before anything runs.
+pub fn start_sources(
+    spec: &MissionSpec,
+    phases: &[PhaseName],
+) -> Result<Vec<(PhaseName, StartSource)>, SimError> {
+    let mut order: Vec<PhaseName> = phases.to_vec();
+    order.sort();
+    order.dedup();
+    let configured = spec.configured_phases();
+    let mut out = Vec::with_capacity(order.len());
+    for phase in order.iter().copied() {
+        let previous = configured.iter().rev().find(|p| **p < phase).copied();
+        let source = match previous {
+            Some(p) if order.contains(&p) => StartSource::Previous(p),
+            _ if spec.has_initial(phase) => StartSource::Initial,
+            // an unconfigured phase fails as such when it runs
+            _ if !spec.has_phase(phase) => StartSource::Initial,
+            _ => return Err(SimError::NoStartState { phase }),
+        };
+        out.push((phase, source));
+    }
+    Ok(out)
 }
 
 /// Runs one phase.
