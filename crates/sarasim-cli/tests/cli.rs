@@ -466,7 +466,11 @@ fn every_phase_of_the_bundled_scenario_runs_alone_from_its_initial_table() {
     }
     let o = sarasim(&["run", SARA_PATH, "--phase", "entry", "--phase", "stab"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(stdout(&o).contains("from the end of entry)"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("from the end of entry)"),
+        "{}",
+        stdout(&o)
+    );
 }
 
 #[test]
@@ -485,8 +489,7 @@ fn phases_say_where_they_started_in_summary_json() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let doc: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
-            .unwrap();
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(doc["starts"]["coast"], "initial");
     assert_eq!(doc["starts"]["entry"], "the end of coast");
 }
@@ -502,7 +505,14 @@ fn no_start_state_is_an_input_error_naming_the_key_and_the_phases() {
     assert!(e.contains("--phase restrainer --phase coast"), "{e}");
     // found before anything runs: nothing written, also for a sweep and a campaign
     let out = dir.join("out");
-    let o = sarasim(&["run", &path, "--phase", "coast", "--out", out.to_str().unwrap()]);
+    let o = sarasim(&[
+        "run",
+        &path,
+        "--phase",
+        "coast",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(!out.exists());
     let o = sarasim(&[

@@ -344,11 +344,7 @@ fn help_examples_run() {
     ];
     let mut total = 0;
     for page in pages {
-        let o = Command::new(bin)
-            .args(page)
-            .arg("--help")
-            .output()
-            .unwrap();
+        let o = Command::new(bin).args(page).arg("--help").output().unwrap();
         assert_eq!(o.status.code(), Some(0), "sarasim {page:?} --help");
         let help = String::from_utf8_lossy(&o.stdout).into_owned();
         let examples = help_examples(&help);
@@ -391,7 +387,9 @@ cargo test\n\
 ```\n";
     let (examples, skipped) = markdown_examples(doc);
     assert_eq!(examples.len(), 3, "{examples:?}");
-    assert!(matches!(&examples[0], Example::Script { line: 2, text } if text.contains("--out out")));
+    assert!(
+        matches!(&examples[0], Example::Script { line: 2, text } if text.contains("--out out"))
+    );
     assert!(matches!(
         &examples[1],
         Example::Transcript { command, output, exit: 2, .. }

@@ -85,8 +85,14 @@ impl MissionSpec {
     /// it can run without the phase before it.
     pub fn has_initial(&self, phase: PhaseName) -> bool {
         match phase {
-            PhaseName::Separation => self.separation.as_ref().is_some_and(|p| p.initial.is_some()),
-            PhaseName::Restrainer => self.restrainer.as_ref().is_some_and(|p| p.initial.is_some()),
+            PhaseName::Separation => self
+                .separation
+                .as_ref()
+                .is_some_and(|p| p.initial.is_some()),
+            PhaseName::Restrainer => self
+                .restrainer
+                .as_ref()
+                .is_some_and(|p| p.initial.is_some()),
             PhaseName::Coast => self.coast.as_ref().is_some_and(|p| p.initial.is_some()),
             PhaseName::Entry => self.entry.as_ref().is_some_and(|p| p.initial.is_some()),
             PhaseName::Stabilization => self
