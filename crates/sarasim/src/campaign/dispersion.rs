@@ -83,6 +83,11 @@ pub enum DispersionError {
     /// A `[*]` key names something that is not an array in the scenario.
     #[error("dispersions: '{0}' is not an array in the scenario")]
     NotAnArray(String),
+    /// Two dispersions reach one key (e.g. `a[*].x` and `a[1].x`).
+    #[error(
+        "dispersions: '{0}' is dispersed twice (a `[*]` key and an element of it?); one key, one distribution"
+    )]
+    Twice(String),
     /// The truncation interval is practically never hit.
     #[error(
         "dispersions: '{0}': truncated normal rejected 10000 draws; check min/max against the mean and sigma"
@@ -186,6 +191,9 @@ pub fn expand_keys(
         for key in expand(&d.key, source)? {
             if source.nominal(&key).or(d.nominal).is_none() {
                 return Err(DispersionError::NoNominal(key));
+            }
+            if keys.contains(&key) {
+                return Err(DispersionError::Twice(key));
             }
             keys.push(key);
         }

@@ -243,14 +243,23 @@ impl Campaign {
         self.fast_load
     }
 
-    /// The user's overrides followed by the drawn values as overrides.
+    /// The user's overrides followed by the drawn values as overrides. A user override of a
+    /// dispersed key set its nominal value (already in the document the draw was made from)
+    /// and is dropped, so that the loader sees every key once.
     fn overrides_with(&self, draws: &[(String, f64)]) -> Result<Vec<Override>, String> {
-        let mut overrides = self.spec.overrides.clone();
-        overrides.reserve(draws.len());
+        let mut drawn = Vec::with_capacity(draws.len());
         for (j, (key, value)) in draws.iter().enumerate() {
             let text = toml_number(*value, self.integer_inputs.get(j).copied().unwrap_or(false));
-            overrides.push(Override::new(key, &text).map_err(|e| e.to_string())?);
+            drawn.push(Override::new(key, &text).map_err(|e| e.to_string())?);
         }
+        let mut overrides: Vec<Override> = self
+            .spec
+            .overrides
+            .iter()
+            .filter(|o| !drawn.iter().any(|d| d.path == o.path))
+            .cloned()
+            .collect();
+        overrides.extend(drawn);
         Ok(overrides)
     }
 

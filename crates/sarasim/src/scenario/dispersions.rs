@@ -90,6 +90,15 @@ pub fn to_params(list: &[DispersionConfig], path: &str, checks: &mut Checks) -> 
                 ),
             );
         }
+        if let Some(j) = list[..i].iter().position(|e| e.key.trim() == d.key.trim()) {
+            checks.push(
+                p("key"),
+                format!(
+                    "`{}` is dispersed twice (also by {path}[{j}]); one key, one distribution",
+                    d.key
+                ),
+            );
+        }
         if let Some(n) = d.nominal {
             checks.finite(&p("nominal"), n);
         }

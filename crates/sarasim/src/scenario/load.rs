@@ -4,7 +4,8 @@
 //! Pipeline:
 //! 1. Parse the text into toml's span-preserving tree ([`toml::de::DeTable`]). Syntax errors,
 //!    duplicate keys included, come with a byte span.
-//! 2. Apply the overrides to that tree, in order: each VALUE is parsed as a TOML value (a bare
+//! 2. Apply the overrides to that tree, in order (a key given twice is refused: which value
+//!    was meant would be a guess): each VALUE is parsed as a TOML value (a bare
 //!    word falls back to a string), its spans are moved into the argument's own range of a
 //!    "virtual source" (file text, then every argument; `SourceMap`), and it is inserted at
 //!    its key path, creating missing tables on the way. Because the tree, not the text, is
@@ -213,6 +214,22 @@ fn parse_tree<'i>(
         let base = map.override_base(i);
         let value_base = base + o.value_offset;
         let key_span = base..base + o.value_offset.saturating_sub(1);
+        // Two values for one key: which one the user meant is a guess, so neither is taken.
+        if let Some(j) = overrides[..i].iter().position(|p| p.path == o.path) {
+            let first = map.override_base(j);
+            let label = map
+                .locate(first..first + 1)
+                .map_or_else(|| format!("argument {}", j + 1), |l| l.label);
+            return Err(ScenarioError::Override(Box::new(Diagnostic {
+                key_path: Some(o.path.to_string()),
+                message: format!(
+                    "this key is given twice (also by {label}, `{}`); keep one",
+                    overrides[j].raw
+                ),
+                location: map.locate(key_span.clone()),
+                note: None,
+            })));
+        }
         let value = parse_override_value(o.value()).map_err(|(message, span)| {
             ScenarioError::Override(Box::new(Diagnostic {
                 key_path: Some(o.path.to_string()),
