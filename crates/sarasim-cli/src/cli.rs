@@ -72,9 +72,12 @@ DIR/figN.csv (the plotted points, one row each). The paper's reported values are
 and grey and labelled \"paper\"; sarasim's curves are in colour. For every figure the command \
 prints how sarasim compares with the paper (docs/figures.md shows the images).
 
+DIR belongs to one run (a lock, and a manifest of the files written, as for `sarasim run`): \
+figures an earlier run wrote there and this one does not are removed. A non-empty directory \
+that is not a sarasim output is refused unless --force.
+
 Examples:
   sarasim figures
-  sarasim figures --out docs/figures
   sarasim figures --only fig3 --only fig10 --out figs";
 
 const VALIDATE_LONG_ABOUT: &str = "\
@@ -97,6 +100,10 @@ pub struct FiguresArgs {
     /// Directory for the figure files (created if missing).
     #[arg(long, value_name = "DIR", default_value = "figures")]
     pub out: PathBuf,
+    /// Write into DIR even when it is not empty and holds no sarasim output (no
+    /// DIR/.sarasim-manifest.json); the files already there are left alone.
+    #[arg(long)]
+    pub force: bool,
     /// Only this figure (repeatable): fig3, fig4, fig6, fig7, fig8, fig9, fig10.
     #[arg(long, value_name = "NAME")]
     pub only: Vec<String>,
@@ -127,6 +134,12 @@ as DIR/plots/<name>.svg and .png. The summary adds the mission's figures (flight
 microgravity windows, largest loads and where they occur, deployment and splashdown) and the \
 scenario's [requirements], each met or violated in a named phase.
 
+DIR belongs to one run at a time: a second sarasim writing there is refused (exit 2) while the \
+first runs, and the files an earlier run listed in DIR/.sarasim-manifest.json are replaced or \
+removed, so nothing stale stays beside the new summary (a run whose first phase fails leaves \
+only a summary.json naming the failure). A non-empty directory that is not a sarasim output \
+is refused unless --force.
+
 Examples:
   sarasim run scenarios/sara.toml
   sarasim run scenarios/sara.toml --phase coast --json
@@ -143,7 +156,11 @@ parallel and the rows come out in grid order.
 
 The table (DIR/sweep.csv with --out, else standard output) has the varied keys first, then \
 every summary scalar as `phase.key`, then a `status` column: `ok`, or the error of a point \
-that failed (a failed point is a row, not the end of the sweep).
+that failed (a failed point is a row, not the end of the sweep). A key may be given once: two \
+--vary, or a --set and a --vary, of one key are refused.
+
+With --out, DIR belongs to one run (a lock, and a manifest of the files written, as for \
+`sarasim run`; --force to write into a non-empty directory that is not a sarasim output).
 
 Examples:
   sarasim sweep scenarios/sara.toml --vary separation.offset_mm=0:60:5 --phase separation --out sweep
@@ -169,6 +186,10 @@ pub struct RunArgs {
     /// Write summary.json and one <phase>.csv per phase into DIR (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write into DIR even when it is not empty and holds no sarasim output (no
+    /// DIR/.sarasim-manifest.json); the files already there are left alone.
+    #[arg(long)]
+    pub force: bool,
     /// Print the summary as JSON on standard output instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -183,7 +204,7 @@ pub struct SweepArgs {
     /// A key and its values, KEY=START:STOP:STEP (repeatable; the grid is the product).
     #[arg(long = "vary", value_name = "KEY=START:STOP:STEP", required = true)]
     pub vary: Vec<Vary>,
-    /// Override a scenario key at every point (repeatable); --vary wins over --set.
+    /// Override a scenario key at every point (repeatable; not a key that is also varied).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<Override>,
     /// A phase to run at every point (repeatable). Default: every configured phase.
@@ -192,6 +213,10 @@ pub struct SweepArgs {
     /// Write DIR/sweep.csv (created if missing) instead of printing the table.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write into DIR even when it is not empty and holds no sarasim output (no
+    /// DIR/.sarasim-manifest.json); the files already there are left alone.
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[cfg(test)]

@@ -9,7 +9,8 @@
 //! - [`report`]: pure formatting: summaries → JSON values, histories → CSV into any
 //!   `io::Write`, sweep rows → CSV.
 //! - [`table`]: the human-readable summary table.
-//! - [`output`]: files: atomic writes (temp file in the same directory, then rename).
+//! - [`output`]: files: atomic writes (temp file in the same directory, then rename);
+//!   [`outdir`]: an output directory owned by one run (lock, manifest, no stale files).
 //! - [`commands`]: `run` and `sweep`.
 //! - [`figures`]: the paper's figures from the bundled presets (`sarasim figures`).
 //! - [`plots`]: mission histories → charts; [`mission_report`]: the mission summary,
@@ -22,9 +23,16 @@ pub mod error;
 pub mod figures;
 pub mod input;
 pub mod mission_report;
+pub mod outdir;
 pub mod output;
 pub mod plots;
 pub mod report;
 pub mod table;
 
 pub use error::CliError;
+
+/// The version campaigns and manifests record: the package version, `+`, and 16 hex digits
+/// of a SHA-256 of the model's and the CLI's source (`build.rs`), e.g. `0.1.0+3f9c0a1e5b2d4c67`.
+pub fn build_version() -> &'static str {
+    concat!(env!("CARGO_PKG_VERSION"), "+", env!("SARASIM_BUILD_HASH"))
+}

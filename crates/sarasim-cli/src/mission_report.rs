@@ -12,13 +12,13 @@
 //!   `phase`, `time_s`.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use sarasim::mission::{MissionResult, MissionSummary, RequirementCheck};
 use serde_json::{Map, Value, json};
 
 use crate::error::CliError;
-use crate::output::{ensure_dir, write_atomic};
+use crate::outdir::OutDir;
 use crate::plots;
 use crate::report::{number, summary_object};
 use crate::table::format_value;
@@ -170,23 +170,16 @@ pub fn mission_table(summary: &MissionSummary, checks: &[RequirementCheck]) -> S
 }
 
 /// Writes every mission plot as `DIR/plots/<name>.svg` and `.png`; returns the paths.
-pub fn write_plots(dir: &Path, result: &MissionResult) -> Result<Vec<PathBuf>, CliError> {
-    let plots_dir = dir.join("plots");
+pub fn write_plots(out: &OutDir, result: &MissionResult) -> Result<Vec<PathBuf>, CliError> {
     let list = plots::mission_plots(result);
-    if list.is_empty() {
-        return Ok(Vec::new());
-    }
-    ensure_dir(&plots_dir)?;
     let mut written = Vec::new();
     for p in &list {
         let (svg, png) = plots::render(&p.plot)
             .map_err(|e| CliError::Output(format!("cannot draw the {} plot: {e}", p.name)))?;
-        let svg_path = plots_dir.join(format!("{}.svg", p.name));
-        write_atomic(&svg_path, |w| w.write_all(svg.as_bytes()))?;
-        let png_path = plots_dir.join(format!("{}.png", p.name));
-        write_atomic(&png_path, |w| w.write_all(&png))?;
-        written.push(svg_path);
-        written.push(png_path);
+        written.push(out.write(&format!("plots/{}.svg", p.name), |w| {
+            w.write_all(svg.as_bytes())
+        })?);
+        written.push(out.write(&format!("plots/{}.png", p.name), |w| w.write_all(&png))?);
     }
     Ok(written)
 }

@@ -10,6 +10,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use sarasim::mission::MissionResult;
 
 use crate::error::CliError;
+use crate::outdir::OutDir;
 use crate::report::{self, Provenance};
 
 /// Creates `dir` (and its parents) if missing.
@@ -59,34 +60,36 @@ where
 
 /// Writes `DIR/summary.json` and one `DIR/<phase>.csv` per phase; returns the paths written.
 pub fn write_run_outputs(
-    dir: &Path,
+    out: &OutDir,
     result: &MissionResult,
     provenance: &Provenance,
 ) -> Result<Vec<PathBuf>, CliError> {
-    write_run_outputs_with(dir, result, &report::summary_json(result, provenance))
+    write_run_outputs_with(out, result, &report::summary_json(result, provenance))
 }
 
 /// Writes `doc` as `DIR/summary.json` and one `DIR/<phase>.csv` per phase; returns the paths
-/// written.
+/// written. The summary comes last, so that it never describes histories not yet written.
 pub fn write_run_outputs_with(
-    dir: &Path,
+    out: &OutDir,
     result: &MissionResult,
     doc: &serde_json::Value,
 ) -> Result<Vec<PathBuf>, CliError> {
-    ensure_dir(dir)?;
     let mut written = Vec::new();
     for r in &result.phases {
-        let path = dir.join(format!("{}.csv", r.phase));
-        write_atomic(&path, |w| report::write_history_csv(&r.history, w))?;
-        written.push(path);
+        written.push(out.write(&format!("{}.csv", r.phase), |w| {
+            report::write_history_csv(&r.history, w)
+        })?);
     }
-    let path = dir.join("summary.json");
-    write_atomic(&path, |w| {
+    written.push(write_summary(out, doc)?);
+    Ok(written)
+}
+
+/// Writes `doc` as `DIR/summary.json`; returns its path.
+pub fn write_summary(out: &OutDir, doc: &serde_json::Value) -> Result<PathBuf, CliError> {
+    out.write("summary.json", |w| {
         serde_json::to_writer_pretty(&mut *w, doc)?;
         w.write_all(b"\n")
-    })?;
-    written.push(path);
-    Ok(written)
+    })
 }
 
 #[cfg(test)]

@@ -321,10 +321,9 @@ pub fn descent_speed(result: &MissionResult) -> Chart {
             .key
             .strip_prefix("time_deploy_")
             .and_then(|k| k.strip_suffix("_s"))
+            && e.value.is_finite()
         {
-            if e.value.is_finite() {
-                c = c.vline(e.value, format!("{name} deploys"));
-            }
+            c = c.vline(e.value, format!("{name} deploys"));
         }
     }
     c

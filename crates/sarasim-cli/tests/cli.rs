@@ -286,14 +286,23 @@ fn out_writes_summary_and_history_with_unit_columns() {
     assert!(rows.windows(2).all(|w| w[1][0] >= w[0][0]));
     let h = header.iter().position(|c| *c == "altitude_m").unwrap();
     assert!((rows.last().unwrap()[h] - 100e3).abs() < 1e-3);
-    // Nothing but the results (the plots in their own directory): no temporary files left
-    // behind.
+    // Nothing but the results (the plots in their own directory), the manifest of what was
+    // written and the lock file: no temporary files left behind.
     let mut names: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     names.sort();
-    assert_eq!(names, ["coast.csv", "plots", "summary.json"]);
+    assert_eq!(
+        names,
+        [
+            ".sarasim-manifest.json",
+            ".sarasim.lock",
+            "coast.csv",
+            "plots",
+            "summary.json"
+        ]
+    );
 }
 
 #[test]

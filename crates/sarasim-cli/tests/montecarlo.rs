@@ -130,6 +130,19 @@ fn header(whole: &Path) -> String {
     serde_json::json!({ "campaign": stats["campaign"] }).to_string()
 }
 
+/// Leaves `dir` as a campaign interrupted while writing `partial` would: the partial file and
+/// the manifest that lists it.
+fn interrupted(dir: &Path, partial: &str) {
+    std::fs::create_dir_all(dir).unwrap();
+    std::fs::write(dir.join("runs.partial.jsonl"), partial).unwrap();
+    std::fs::write(
+        dir.join(".sarasim-manifest.json"),
+        r#"{"sarasim_version": "", "command": "montecarlo", "complete": false,
+            "files": ["runs.partial.jsonl"]}"#,
+    )
+    .unwrap();
+}
+
 #[test]
 fn an_interrupted_campaign_resumes_without_rerunning_written_rows() {
     let dir = scratch("mc-resume");
@@ -139,11 +152,10 @@ fn an_interrupted_campaign_resumes_without_rerunning_written_rows() {
 
     // Interrupted after runs 0, 3 and 5 were written, in the middle of writing run 9.
     let resumed = dir.join("resumed");
-    std::fs::create_dir_all(&resumed).unwrap();
     let lines = library_rows(&[0, 3, 5, 9]);
     let cut = &lines[3][..lines[3].len() / 2];
     let partial = format!("{header}\n{}\n{}\n{}\n{cut}", lines[0], lines[1], lines[2]);
-    std::fs::write(resumed.join("runs.partial.jsonl"), partial).unwrap();
+    interrupted(&resumed, &partial);
     let o = mc(&resumed, &[]);
     ok(&o);
     let err = String::from_utf8_lossy(&o.stderr);
@@ -159,22 +171,54 @@ fn an_interrupted_campaign_resumes_without_rerunning_written_rows() {
     );
     assert!(!resumed.join("runs.partial.jsonl").exists());
 
-    // A row already written is taken as it is, not run again: a doctored value survives.
-    let doctored_dir = dir.join("doctored");
-    std::fs::create_dir_all(&doctored_dir).unwrap();
-    let mut row: serde_json::Value = serde_json::from_str(&lines[1]).unwrap();
+    // A row already written is taken as it is, not run again.
+    let kept_dir = dir.join("kept");
+    interrupted(&kept_dir, &format!("{header}\n{}\n", lines[1]));
+    let o = mc(&kept_dir, &[]);
+    ok(&o);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("13 runs in"));
+    assert_eq!(
+        read(&kept_dir.join("runs.csv")),
+        read(&whole.join("runs.csv"))
+    );
+}
+
+#[test]
+fn a_changed_digit_in_the_partial_file_is_detected_and_that_run_flown_again() {
+    // The issue's reproducer: a doctored value in a partial row used to be taken as computed.
+    let dir = scratch("mc-doctored");
+    let whole = dir.join("whole");
+    ok(&mc(&whole, &[]));
+    let header = header(&whole);
+    let lines = library_rows(&[3, 5]);
+    let (sum, body) = lines[0].split_once(' ').unwrap();
+    let mut row: serde_json::Value = serde_json::from_str(body).unwrap();
     assert_eq!(row["outputs"][0][0], "separation.omega_p_rad_s");
-    row["outputs"][0][1] = "12345".into();
-    let doctored = row.to_string();
-    std::fs::write(
-        doctored_dir.join("runs.partial.jsonl"),
-        format!("{header}\n{doctored}\n"),
-    )
-    .unwrap();
-    ok(&mc(&doctored_dir, &[]));
-    let csv = read(&doctored_dir.join("runs.csv"));
-    let row3 = csv.lines().nth(4).unwrap();
-    assert!(row3.starts_with("3,") && row3.contains(",12345"), "{row3}");
+    let value = row["outputs"][0][1].as_str().unwrap().to_owned();
+    // One digit changed, the check sum left as it was.
+    let pos = value.rfind(|c: char| c.is_ascii_digit()).unwrap();
+    let digit = value.as_bytes()[pos] - b'0';
+    let mut changed = value.clone();
+    changed.replace_range(pos..=pos, &((digit + 1) % 10).to_string());
+    row["outputs"][0][1] = changed.into();
+    let doctored = format!("{sum} {row}");
+    let doctored_dir = dir.join("doctored");
+    interrupted(
+        &doctored_dir,
+        &format!("{header}\n{doctored}\n{}\n", lines[1]),
+    );
+    let o = mc(&doctored_dir, &[]);
+    ok(&o);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("resuming: 1 of 14 runs"),
+        "only run 5 is kept: {err}"
+    );
+    assert!(err.contains("13 runs in"), "{err}");
+    assert_eq!(
+        read(&doctored_dir.join("runs.csv")),
+        read(&whole.join("runs.csv"))
+    );
 }
 
 #[test]
@@ -184,8 +228,7 @@ fn a_partial_file_of_another_campaign_is_refused() {
     ok(&mc(&whole, &[]));
     let header = header(&whole);
     let other = dir.join("other");
-    std::fs::create_dir_all(&other).unwrap();
-    std::fs::write(other.join("runs.partial.jsonl"), format!("{header}\n")).unwrap();
+    interrupted(&other, &format!("{header}\n"));
     let o = mc_seed(&other, "99", &[]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);

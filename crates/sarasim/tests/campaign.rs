@@ -209,6 +209,7 @@ fn progress_and_row_hooks_see_every_run() {
         Hooks {
             progress: Some(&progress),
             on_row: Some(&on_row),
+            stop: None,
         },
     );
     assert_eq!(calls.load(Ordering::Relaxed), 9);

@@ -11,13 +11,13 @@
 //! - `g_m_vs_offset.svg`: G_m of the coast against the drawn separation offset.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use sarasim::campaign::{CampaignStats, ResultTable};
 use sarasim_plot::{Bins, Chart, Ellipse, Series, SeriesStyle, histogram, scatter_with_ellipse};
 
 use crate::error::CliError;
-use crate::output::{ensure_dir, write_atomic};
+use crate::outdir::OutDir;
 use crate::table::format_value;
 
 /// The results file.
@@ -32,28 +32,27 @@ pub const DATA_FILES: usize = if cfg!(feature = "parquet") { 3 } else { 2 };
 /// Writes `DIR/runs.csv`, `DIR/stats.json`, with the feature `parquet` `DIR/runs.parquet`, and
 /// the plots; returns the paths written (the [`DATA_FILES`] data files first).
 pub fn write_campaign(
-    dir: &Path,
+    out: &OutDir,
     table: &ResultTable,
     stats: &CampaignStats,
 ) -> Result<Vec<PathBuf>, CliError> {
-    ensure_dir(dir)?;
-    let runs = dir.join(RUNS_CSV);
     let csv = table.to_csv();
-    write_atomic(&runs, |w| w.write_all(csv.as_bytes()))?;
-    let stats_path = dir.join(STATS_JSON);
+    let runs = out.write(RUNS_CSV, |w| w.write_all(csv.as_bytes()))?;
     let json = stats_json(stats)?;
-    write_atomic(&stats_path, |w| w.write_all(json.as_bytes()))?;
+    let stats_path = out.write(STATS_JSON, |w| w.write_all(json.as_bytes()))?;
     let mut written = vec![runs, stats_path];
     #[cfg(feature = "parquet")]
     {
         use super::campaign_parquet::{RUNS_PARQUET, to_parquet};
-        let path = dir.join(RUNS_PARQUET);
-        let bytes = to_parquet(table)
-            .map_err(|e| CliError::Output(format!("cannot encode `{}`: {e}", path.display())))?;
-        write_atomic(&path, |w| w.write_all(&bytes))?;
-        written.push(path);
+        let bytes = to_parquet(table).map_err(|e| {
+            CliError::Output(format!(
+                "cannot encode `{}`: {e}",
+                out.dir().join(RUNS_PARQUET).display()
+            ))
+        })?;
+        written.push(out.write(RUNS_PARQUET, |w| w.write_all(&bytes))?);
     }
-    written.extend(write_plots(dir, table)?);
+    written.extend(write_plots(out, table)?);
     Ok(written)
 }
 
@@ -117,15 +116,14 @@ fn covariance(points: &[(f64, f64)]) -> Option<MeanCovariance> {
     Some(((mx, my), [[xx / d, xy / d], [xy / d, yy / d]]))
 }
 
-fn svg(path: &Path, chart: &Chart) -> Result<(), CliError> {
+fn svg(out: &OutDir, rel: &str, chart: &Chart) -> Result<PathBuf, CliError> {
     let text = sarasim_plot::render_svg(chart)
-        .map_err(|e| CliError::Output(format!("cannot draw {}: {e}", path.display())))?;
-    write_atomic(path, |w| w.write_all(text.as_bytes()))
+        .map_err(|e| CliError::Output(format!("cannot draw {rel}: {e}")))?;
+    out.write(rel, |w| w.write_all(text.as_bytes()))
 }
 
 /// Draws the plots that the table's columns allow into `DIR/plots/`.
-pub fn write_plots(dir: &Path, table: &ResultTable) -> Result<Vec<PathBuf>, CliError> {
-    let plots = dir.join("plots");
+pub fn write_plots(out: &OutDir, table: &ResultTable) -> Result<Vec<PathBuf>, CliError> {
     let mut written = Vec::new();
     let col = |name: &str| table.ok_column(name);
     let has_data = |v: &[f64]| v.iter().any(|x| x.is_finite());
@@ -136,10 +134,8 @@ pub fn write_plots(dir: &Path, table: &ResultTable) -> Result<Vec<PathBuf>, CliE
         let Ok(chart) = histogram(name, label, &values, Bins::Auto) else {
             continue;
         };
-        ensure_dir(&plots)?;
-        let path = plots.join(format!("hist_{}.svg", name.replace('.', "_")));
-        svg(&path, &chart)?;
-        written.push(path);
+        let rel = format!("plots/hist_{}.svg", name.replace('.', "_"));
+        written.push(svg(out, &rel, &chart)?);
     }
     if let (Some(x), Some(y)) = (
         col("mission.downrange_splashdown_m"),
@@ -162,10 +158,7 @@ pub fn write_plots(dir: &Path, table: &ResultTable) -> Result<Vec<PathBuf>, CliE
                     &e,
                     "95 % ellipse",
                 );
-                ensure_dir(&plots)?;
-                let path = plots.join("landing.svg");
-                svg(&path, &chart)?;
-                written.push(path);
+                written.push(svg(out, "plots/landing.svg", &chart)?);
             }
         }
     }
@@ -179,10 +172,7 @@ pub fn write_plots(dir: &Path, table: &ResultTable) -> Result<Vec<PathBuf>, CliE
             )
             .series(Series::styled("runs", pts, SeriesStyle::Markers))
             .hline(1e-5, "1e-5 g");
-            ensure_dir(&plots)?;
-            let path = plots.join("g_m_vs_offset.svg");
-            svg(&path, &chart)?;
-            written.push(path);
+            written.push(svg(out, "plots/g_m_vs_offset.svg", &chart)?);
         }
     }
     Ok(written)

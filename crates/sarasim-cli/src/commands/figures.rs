@@ -1,12 +1,10 @@
 //! `sarasim figures [--out DIR] [--only NAME]...`: the paper's figures from the bundled presets.
 
-use std::path::Path;
-
 use crate::cli::FiguresArgs;
 use crate::commands::print_stdout;
 use crate::error::CliError;
 use crate::figures::{self, NAMES};
-use crate::output::{ensure_dir, write_atomic};
+use crate::outdir::OutDir;
 use crate::plots;
 
 /// Builds and writes every requested figure (SVG, PNG, CSV) and prints how each compares with
@@ -28,14 +26,15 @@ pub fn figures(args: &FiguresArgs) -> Result<(), CliError> {
         }
         v
     };
-    ensure_dir(&args.out)?;
+    let out = OutDir::claim(&args.out, "figures", args.force)?;
+    out.clear_previous(&[])?;
     let mut failures = Vec::new();
     let mut text = String::new();
     for name in selected {
         match figures::build(name)
             .map_err(|e| e.to_string())
             .and_then(|f| {
-                write_figure(&args.out, &f).map_err(|e| e.to_string())?;
+                write_figure(&out, &f).map_err(|e| e.to_string())?;
                 Ok(f)
             }) {
             Ok(f) => {
@@ -53,6 +52,7 @@ pub fn figures(args: &FiguresArgs) -> Result<(), CliError> {
             }
         }
     }
+    out.finish()?;
     print_stdout(&text)?;
     if failures.is_empty() {
         Ok(())
@@ -65,15 +65,12 @@ pub fn figures(args: &FiguresArgs) -> Result<(), CliError> {
     }
 }
 
-fn write_figure(dir: &Path, f: &figures::PaperFigure) -> Result<(), CliError> {
+fn write_figure(out: &OutDir, f: &figures::PaperFigure) -> Result<(), CliError> {
     let (svg, png) = plots::render(&f.plot)
         .map_err(|e| CliError::Output(format!("cannot draw {}: {e}", f.name)))?;
-    write_atomic(&dir.join(format!("{}.svg", f.name)), |w| {
-        w.write_all(svg.as_bytes())
-    })?;
-    write_atomic(&dir.join(format!("{}.png", f.name)), |w| w.write_all(&png))?;
+    out.write(&format!("{}.svg", f.name), |w| w.write_all(svg.as_bytes()))?;
+    out.write(&format!("{}.png", f.name), |w| w.write_all(&png))?;
     let csv = f.table.to_csv();
-    write_atomic(&dir.join(format!("{}.csv", f.name)), |w| {
-        w.write_all(csv.as_bytes())
-    })
+    out.write(&format!("{}.csv", f.name), |w| w.write_all(csv.as_bytes()))?;
+    Ok(())
 }

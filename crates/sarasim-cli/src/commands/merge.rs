@@ -19,6 +19,7 @@ use crate::commands::campaign_output::{
 };
 use crate::commands::print_stdout;
 use crate::error::CliError;
+use crate::outdir::OutDir;
 
 pub(crate) const MERGE_LONG_ABOUT: &str = concat!(
     "\
@@ -32,7 +33,11 @@ files, byte for byte, as one run over all indices.
 
 The shards must come from the same campaign (scenario SHA-256, --set overrides, phases, seed, \
 --runs, sarasim version) and hold every run exactly once; otherwise merge fails and says what \
-differs or which runs are missing. The directories may be given in any order.
+differs or which runs are missing. The directories may be given in any order, and give the \
+same files in every order.
+
+DIR belongs to one run (a lock, and a manifest of the files written, as for `sarasim run`); a \
+non-empty directory that is not a sarasim output is refused unless --force.
 
 Examples (two shards, then their merge; the glob does the same):
   sarasim montecarlo scenarios/sara-mc.toml --runs 1000 --shard 1/2 --out mc/shard_1
@@ -50,6 +55,10 @@ pub struct MergeArgs {
     /// Where to write the merged runs.csv, stats.json and plots.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Write into DIR even when it is not empty and holds no sarasim output (no
+    /// DIR/.sarasim-manifest.json); the files already there are left alone.
+    #[arg(long)]
+    pub force: bool,
 }
 
 fn read(path: &std::path::Path) -> Result<String, CliError> {
@@ -63,6 +72,8 @@ pub fn merge(args: &MergeArgs) -> Result<(), CliError> {
     struct Doc {
         campaign: CampaignInfo,
     }
+    // Taken first, so that a second merge into DIR is refused before any work.
+    let out = OutDir::claim(&args.out, "merge", args.force)?;
     let mut infos: Vec<(PathBuf, CampaignInfo)> = Vec::new();
     let mut tables = Vec::new();
     for dir in &args.dirs {
@@ -100,8 +111,15 @@ pub fn merge(args: &MergeArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::Input(format!("cannot merge: {e}")))?;
     let mut info = first.clone();
     info.shard = "1/1".to_owned();
+    // Shards may name the scenario file differently; the document must not depend on the
+    // order the directories were given in.
+    if let Some(name) = infos.iter().map(|(_, i)| &i.scenario).min() {
+        info.scenario.clone_from(name);
+    }
     let stats = campaign_stats(&info, &table);
-    let written = write_campaign(&args.out, &table, &stats)?;
+    out.clear_previous(&[])?;
+    let written = write_campaign(&out, &table, &stats)?;
+    out.finish()?;
     eprintln!(
         "merged {} shard(s), {} runs: wrote {}",
         args.dirs.len(),

@@ -15,6 +15,7 @@ use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use clap::Args;
@@ -33,7 +34,7 @@ use crate::commands::campaign_output::{DATA_FILES, stats_table, write_campaign};
 use crate::commands::print_stdout;
 use crate::error::CliError;
 use crate::input::{ScenarioSource, sha256_hex};
-use crate::output::{ensure_dir, write_atomic};
+use crate::outdir::OutDir;
 
 /// The partial results file of an interrupted campaign.
 pub const PARTIAL: &str = "runs.partial.jsonl";
@@ -166,14 +167,23 @@ pub struct MontecarloArgs {
     /// DIR/runs.partial.jsonl if an earlier run of this campaign was interrupted.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write into DIR even when it is not empty and holds no sarasim output (no
+    /// DIR/.sarasim-manifest.json); the files already there are left alone.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// The campaign's identity record.
 pub fn campaign_info(source: &ScenarioSource, campaign: &Campaign, shard: Shard) -> CampaignInfo {
     let spec = campaign.spec();
     CampaignInfo {
-        sarasim_version: env!("CARGO_PKG_VERSION").to_owned(),
-        scenario: source.name(),
+        sarasim_version: crate::build_version().to_owned(),
+        // The file name only: the same campaign started as `./s.toml` or `/abs/s.toml` (or
+        // on another machine) is one campaign; the SHA-256 identifies the content.
+        scenario: source
+            .path
+            .file_name()
+            .map_or_else(|| source.name(), |n| n.to_string_lossy().into_owned()),
         scenario_sha256: source.sha256.clone(),
         scenario_files: campaign
             .files_read()
@@ -201,15 +211,28 @@ fn campaign_error(e: CampaignError) -> CliError {
     CliError::Input(e.to_string())
 }
 
-/// The appending side of the partial file, shared by the worker threads.
-struct PartialWriter {
-    w: BufWriter<File>,
+/// The appending side of the partial file, shared by the worker threads. A write error is
+/// kept and raises `stop`, so that the campaign ends at once instead of computing runs it
+/// could not keep.
+struct PartialWriter<'s, W: Write> {
+    w: BufWriter<W>,
     pending: usize,
     last_flush: Instant,
     error: Option<std::io::Error>,
+    stop: &'s AtomicBool,
 }
 
-impl PartialWriter {
+impl<'s, W: Write> PartialWriter<'s, W> {
+    fn new(w: W, stop: &'s AtomicBool) -> Self {
+        PartialWriter {
+            w: BufWriter::new(w),
+            pending: 0,
+            last_flush: Instant::now(),
+            error: None,
+            stop,
+        }
+    }
+
     fn push(&mut self, row: &RunRow) {
         if self.error.is_some() {
             return;
@@ -228,8 +251,51 @@ impl PartialWriter {
         });
         if let Err(e) = r {
             self.error = Some(e);
+            self.stop.store(true, Ordering::Relaxed);
         }
     }
+
+    /// Flushes what is buffered; the first error met, if any.
+    fn close(mut self) -> Result<(), std::io::Error> {
+        let flushed = self.w.flush();
+        match self.error.take() {
+            Some(e) => Err(e),
+            None => flushed,
+        }
+    }
+}
+
+/// Runs `todo`, appending every finished row to `partial` when given; a write error there
+/// stops the campaign (runs under way finish, no new one starts) and is returned with the
+/// rows that were computed.
+fn run_with_partial<W: Write + Send>(
+    campaign: &Campaign,
+    todo: &[u64],
+    partial: Option<W>,
+    progress: &(dyn Fn(u64, u64) + Sync),
+) -> (Vec<RunRow>, Option<std::io::Error>) {
+    let stop = AtomicBool::new(false);
+    let writer = partial.map(|w| Mutex::new(PartialWriter::new(w, &stop)));
+    let on_row = |row: &RunRow| {
+        if let Some(w) = &writer
+            && let Ok(mut w) = w.lock()
+        {
+            w.push(row);
+        }
+    };
+    let rows = campaign.run_indices(
+        todo,
+        Hooks {
+            progress: Some(progress),
+            on_row: Some(&on_row),
+            stop: Some(&stop),
+        },
+    );
+    let error = writer.and_then(|w| match w.into_inner() {
+        Ok(w) => w.close().err(),
+        Err(_) => Some(std::io::Error::other("partial file writer poisoned")),
+    });
+    (rows, error)
 }
 
 /// Reads the complete rows of an earlier, interrupted run of the same campaign from `path`
@@ -335,11 +401,18 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
 
     // Resume from, and then append to, the partial file.
     let mut done: Vec<RunRow> = Vec::new();
-    let mut writer: Option<Mutex<PartialWriter>> = None;
-    let partial_path = args.out.as_ref().map(|d| d.join(PARTIAL));
-    if let (Some(dir), Some(path)) = (&args.out, &partial_path) {
-        ensure_dir(dir)?;
-        if let Some(rows) = read_partial(path, &info, &range)? {
+    let mut partial: Option<File> = None;
+    let out = match &args.out {
+        Some(dir) => Some(OutDir::claim(dir, "montecarlo", args.force)?),
+        None => None,
+    };
+    let partial_path = out.as_ref().map(|o| o.dir().join(PARTIAL));
+    if let (Some(out), Some(path)) = (&out, &partial_path) {
+        // The partial file of the same campaign is continued (checked before anything goes);
+        // everything else an earlier run wrote here is removed.
+        let resumed = read_partial(path, &info, &range)?;
+        out.clear_previous(&[PARTIAL])?;
+        if let Some(rows) = resumed {
             done = rows;
             eprintln!(
                 "resuming: {} of {} runs of this campaign{} already done ({})",
@@ -359,17 +432,12 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
             body.push_str(&row_to_line(r));
             body.push('\n');
         }
-        write_atomic(path, |w| w.write_all(body.as_bytes()))?;
+        out.write(PARTIAL, |w| w.write_all(body.as_bytes()))?;
         let file = OpenOptions::new()
             .append(true)
             .open(path)
             .map_err(|e| CliError::Output(format!("cannot append to `{}`: {e}", path.display())))?;
-        writer = Some(Mutex::new(PartialWriter {
-            w: BufWriter::new(file),
-            pending: 0,
-            last_flush: Instant::now(),
-            error: None,
-        }));
+        partial = Some(file);
     }
     let have: std::collections::HashSet<u64> = done.iter().map(|r| r.index).collect();
     let todo: Vec<u64> = range.clone().filter(|i| !have.contains(i)).collect();
@@ -391,36 +459,21 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
         ProgressBar::hidden()
     };
     let progress = |_: u64, _: u64| bar.inc(1);
-    let on_row = |row: &RunRow| {
-        if let Some(w) = &writer {
-            if let Ok(mut w) = w.lock() {
-                w.push(row);
-            }
-        }
-    };
     let started = Instant::now();
-    let fresh = campaign.run_indices(
-        &todo,
-        Hooks {
-            progress: Some(&progress),
-            on_row: Some(&on_row),
-        },
-    );
+    let (fresh, write_error) = run_with_partial(&campaign, &todo, partial, &progress);
     let elapsed = started.elapsed().as_secs_f64();
     bar.finish_and_clear();
-    if let Some(w) = writer {
-        let mut w = w
-            .into_inner()
-            .map_err(|_| CliError::Output("partial file writer poisoned".to_owned()))?;
-        let flushed = w.w.flush();
-        if let Some(e) = w.error.take().or(flushed.err()) {
-            return Err(CliError::Output(format!(
-                "cannot write `{}`: {e}",
-                partial_path
-                    .as_ref()
-                    .map_or_else(String::new, |p| p.display().to_string())
-            )));
-        }
+    if let Some(e) = write_error {
+        let path = partial_path
+            .as_ref()
+            .map_or_else(String::new, |p| p.display().to_string());
+        return Err(CliError::Output(format!(
+            "cannot write `{path}`: {e}\nthe campaign stopped after {} of its {} runs; the \
+             runs written before the error stay in `{path}`: free space and run the same \
+             command again to resume",
+            done.len() + fresh.len(),
+            range.end - range.start
+        )));
     }
     let n_fresh = fresh.len();
     done.extend(fresh);
@@ -433,10 +486,11 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
             rayon::current_num_threads()
         );
     }
-    if let (Some(dir), Some(path)) = (&args.out, &partial_path) {
-        let written = write_campaign(dir, &table, &stats)?;
-        fs::remove_file(path)
-            .map_err(|e| CliError::Output(format!("cannot remove `{}`: {e}", path.display())))?;
+    if let Some(out) = &out {
+        let dir = out.dir();
+        let written = write_campaign(out, &table, &stats)?;
+        out.remove(PARTIAL)?;
+        out.finish()?;
         eprintln!(
             "wrote {}",
             written
@@ -464,6 +518,88 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A file system that fills up: accepts `room` bytes, then fails like a full disk.
+    struct FullAfter {
+        room: usize,
+        taken: std::sync::Arc<Mutex<Vec<u8>>>,
+    }
+
+    impl Write for FullAfter {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            let mut taken = self.taken.lock().unwrap();
+            let n = buf.len().min(self.room - taken.len());
+            if n == 0 && !buf.is_empty() {
+                return Err(std::io::Error::from(std::io::ErrorKind::StorageFull));
+            }
+            taken.extend_from_slice(&buf[..n]);
+            Ok(n)
+        }
+
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_full_disk_stops_the_campaign_at_once_keeping_the_whole_rows_written() {
+        // The issue's reproducer: the write error surfaced only after every run was computed.
+        let campaign = Campaign::new(CampaignSpec {
+            text: include_str!("../../../../scenarios/sara-mc.toml").to_owned(),
+            origin: "sara-mc.toml".to_owned(),
+            overrides: vec![],
+            phases: vec![PhaseName::Separation],
+            seed: 3,
+            runs: 4000,
+            ..Default::default()
+        })
+        .unwrap();
+        let todo: Vec<u64> = (0..4000).collect();
+        let taken = std::sync::Arc::new(Mutex::new(Vec::new()));
+        let disk = FullAfter {
+            room: 20_000,
+            taken: taken.clone(),
+        };
+        let (rows, error) = run_with_partial(&campaign, &todo, Some(disk), &|_, _| {});
+        let error = error.expect("the write error is reported");
+        assert_eq!(error.kind(), std::io::ErrorKind::StorageFull);
+        let threads = rayon::current_num_threads();
+        // 20 kB hold a few dozen rows; after the error only the runs under way finish (a
+        // buffer's worth of rows, 8 KiB, may have been computed before the first write).
+        assert!(
+            rows.len() < 200 + 4 * threads,
+            "{} of 4000 runs computed after the disk filled up",
+            rows.len()
+        );
+        // What reached the file is whole rows (and one cut short, which resume drops).
+        let text = String::from_utf8(taken.lock().unwrap().clone()).unwrap();
+        let complete: Vec<&str> = text
+            .split_inclusive('\n')
+            .filter(|l| l.ends_with('\n'))
+            .collect();
+        assert!(!complete.is_empty());
+        for line in complete {
+            assert!(row_from_line(line.trim_end()).is_some(), "{line}");
+        }
+    }
+
+    #[test]
+    fn without_a_partial_file_every_run_is_computed() {
+        let campaign = Campaign::new(CampaignSpec {
+            text: include_str!("../../../../scenarios/sara-mc.toml").to_owned(),
+            origin: "sara-mc.toml".to_owned(),
+            overrides: vec![],
+            phases: vec![PhaseName::Separation],
+            seed: 3,
+            runs: 30,
+            ..Default::default()
+        })
+        .unwrap();
+        let todo: Vec<u64> = (0..30).collect();
+        let (rows, error) = run_with_partial::<std::io::Sink>(&campaign, &todo, None, &|_, _| {});
+        assert!(error.is_none());
+        assert_eq!(rows.len(), 30);
+    }
 
     fn env<'a>(vars: &'a [(&'a str, &'a str)]) -> impl Fn(&str) -> Option<String> + 'a {
         move |k| {

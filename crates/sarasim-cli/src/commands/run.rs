@@ -5,6 +5,7 @@ use crate::commands::{phase_starts, print_stdout, select_phases};
 use crate::error::CliError;
 use crate::input::ScenarioSource;
 use crate::mission_report::{extend_summary_json, mission_table, write_plots};
+use crate::outdir::OutDir;
 use crate::output::write_run_outputs_with;
 use crate::report::{Provenance, summary_json};
 use crate::table::summary_table;
@@ -17,20 +18,32 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let scenario = source.load(&args.set)?;
     let phases = select_phases(&scenario.spec, &args.phases)?;
     let starts = phase_starts(&scenario.spec, &phases)?;
+    // The input is valid: this run takes the directory, and what an earlier run wrote there
+    // goes before the first phase starts.
+    let out = match &args.out {
+        Some(dir) => {
+            let out = OutDir::claim(dir, "run", args.force)?;
+            out.clear_previous(&[])?;
+            Some(out)
+        }
+        None => None,
+    };
     let (result, failure) =
         sarasim::mission::run_partial(&scenario.spec, &phases, &scenario.mission);
     let provenance = Provenance::new(&source, &args.set);
     if let Some(error) = failure {
-        return Err(failed(args, &result, &provenance, error));
+        return Err(failed(out.as_ref(), &result, &provenance, error));
     }
     let mission = MissionSummary::of(&result);
     let checks = evaluate(&scenario.requirements, &result);
     let mut doc = summary_json(&result, &provenance);
     extend_summary_json(&mut doc, &mission, &checks);
     insert_starts(&mut doc, &starts);
-    if let Some(dir) = &args.out {
-        let written = write_run_outputs_with(dir, &result, &doc)?;
-        let plots = write_plots(dir, &result)?;
+    if let Some(out) = &out {
+        let dir = out.dir();
+        let written = write_run_outputs_with(out, &result, &doc)?;
+        let plots = write_plots(out, &result)?;
+        out.finish()?;
         if !args.json {
             eprintln!(
                 "wrote {}",
@@ -75,22 +88,20 @@ fn insert_starts(doc: &mut serde_json::Value, starts: &[(PhaseName, StartSource)
     }
 }
 
-/// A phase failed: writes what the phases before it produced (their histories, a
-/// summary.json that names the failure, their plots) when `--out` is given, and returns the
-/// simulation error (exit code 1) with a note of what was written.
+/// A phase failed: with `--out`, writes what the phases before it produced (their histories,
+/// their plots) and a summary.json that names the failure (also when the first phase failed,
+/// so that the directory never shows an earlier run's summary), and returns the simulation
+/// error (exit code 1) with a note of what was written.
 fn failed(
-    args: &RunArgs,
+    out: Option<&OutDir>,
     result: &sarasim::mission::MissionResult,
     provenance: &Provenance,
     error: sarasim::SimError,
 ) -> CliError {
     let message = error.to_string();
-    let Some(dir) = &args.out else {
+    let Some(out) = out else {
         return CliError::Simulation(message);
     };
-    if result.phases.is_empty() {
-        return CliError::Simulation(message);
-    }
     let mut doc = summary_json(result, provenance);
     if let Some(map) = doc.as_object_mut() {
         map.insert(
@@ -99,14 +110,18 @@ fn failed(
         );
     }
     let finished: Vec<String> = result.phases.iter().map(|r| r.phase.to_string()).collect();
-    let wrote = write_run_outputs_with(dir, result, &doc)
-        .and_then(|_| write_plots(dir, result).map(|_| ()));
+    let wrote = write_run_outputs_with(out, result, &doc)
+        .and_then(|_| write_plots(out, result).map(|_| ()))
+        .and_then(|()| out.finish());
+    let dir = out.dir().display();
     match wrote {
+        Ok(()) if finished.is_empty() => CliError::Simulation(format!(
+            "{message}\n(no phase finished; {dir}/summary.json names the failure)"
+        )),
         Ok(()) => CliError::Simulation(format!(
-            "{message}\n(wrote the outputs of the phases that finished, {}, to {}; summary.json \
-             names the failure)",
+            "{message}\n(wrote the outputs of the phases that finished, {}, to {dir}; \
+             summary.json names the failure)",
             finished.join(", "),
-            dir.display()
         )),
         Err(e) => CliError::Simulation(format!(
             "{message}\n(and the finished phases could not be written: {e})"

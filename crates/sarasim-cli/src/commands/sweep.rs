@@ -12,7 +12,7 @@ use crate::cli::SweepArgs;
 use crate::commands::{print_stdout, select_phases};
 use crate::error::CliError;
 use crate::input::ScenarioSource;
-use crate::output::{ensure_dir, write_atomic};
+use crate::outdir::OutDir;
 use crate::report::{Provenance, SweepRow, write_sweep_csv};
 
 /// Most values one `--vary` may produce.
@@ -175,14 +175,23 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
 
     // A key that is not in the schema, or a value of the wrong type, is wrong at every point:
     // report it once, as an input error, instead of a table of identical failures.
-    if let Some(first) = points.first() {
-        if let Err(
+    if let Some(first) = points.first()
+        && let Err(
             e @ (ScenarioError::Syntax(_) | ScenarioError::Schema(_) | ScenarioError::Override(_)),
         ) = source.load(&point_overrides(&args.set, &args.vary, first)?)
-        {
-            return Err(e.into());
-        }
+    {
+        return Err(e.into());
     }
+
+    // The input is valid: this sweep takes the directory before computing its points.
+    let out = match &args.out {
+        Some(dir) => {
+            let out = OutDir::claim(dir, "sweep", args.force)?;
+            out.clear_previous(&[])?;
+            Some(out)
+        }
+        None => None,
+    };
 
     let bar = if std::io::stderr().is_terminal() {
         let bar = ProgressBar::new(points.len() as u64);
@@ -217,11 +226,9 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     bar.finish_and_clear();
 
     let failed = rows.iter().filter(|r| r.outcome.is_err()).count();
-    match &args.out {
-        Some(dir) => {
-            ensure_dir(dir)?;
-            let path = dir.join("sweep.csv");
-            write_atomic(&path, |w| write_sweep_csv(&keys, &rows, w))?;
+    match &out {
+        Some(out) => {
+            let path = out.write("sweep.csv", |w| write_sweep_csv(&keys, &rows, w))?;
             let provenance = Provenance::new(&source, &args.set).to_json();
             let mut provenance = provenance;
             if let Some(obj) = provenance.as_object_mut() {
@@ -235,11 +242,11 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
                     ),
                 );
             }
-            let prov_path = dir.join("provenance.json");
-            write_atomic(&prov_path, |w| {
+            let prov_path = out.write("provenance.json", |w| {
                 serde_json::to_writer_pretty(&mut *w, &provenance)?;
                 w.write_all(b"\n")
             })?;
+            out.finish()?;
             eprintln!(
                 "wrote {} ({} points, {failed} failed) and {}",
                 path.display(),

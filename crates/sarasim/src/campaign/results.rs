@@ -508,9 +508,26 @@ pub fn one_line(message: &str) -> String {
 
 // ---- partial files (resume) ---------------------------------------------------------------
 
-/// One [`RunRow`] as one line of a partial file (JSON, numbers as shortest round-trip strings
-/// so that they parse back bit for bit), without the line end.
+/// FNV-1a, 64 bits, of `bytes`: the check sum of a partial file's line. Every step (xor a
+/// byte, multiply by an odd prime modulo 2⁶⁴) is a bijection of the state, so two lines of
+/// one length that differ in a single byte (a changed digit) always differ in the sum.
+pub fn line_checksum(bytes: &[u8]) -> u64 {
+    const OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+    const PRIME: u64 = 0x0000_0100_0000_01b3;
+    bytes
+        .iter()
+        .fold(OFFSET, |h, b| (h ^ u64::from(*b)).wrapping_mul(PRIME))
+}
+
+/// One [`RunRow`] as one line of a partial file, without the line end: 16 hex digits of
+/// [`line_checksum`] of the rest, a space, and the row as JSON (numbers as shortest
+/// round-trip strings so that they parse back bit for bit).
 pub fn row_to_line(row: &RunRow) -> String {
+    let body = row_json(row);
+    format!("{:016x} {body}", line_checksum(body.as_bytes()))
+}
+
+fn row_json(row: &RunRow) -> String {
     let num = |v: f64| {
         let mut s = String::new();
         push_number(&mut s, v);
@@ -526,9 +543,14 @@ pub fn row_to_line(row: &RunRow) -> String {
     value.to_string()
 }
 
-/// Parses a line written by [`row_to_line`]; `None` when it is not one (e.g. cut short).
+/// Parses a line written by [`row_to_line`]; `None` when it is not one (cut short, or changed
+/// since: its check sum does not match).
 pub fn row_from_line(line: &str) -> Option<RunRow> {
-    let v: serde_json::Value = serde_json::from_str(line).ok()?;
+    let (sum, body) = line.split_once(' ')?;
+    if sum.len() != 16 || u64::from_str_radix(sum, 16).ok()? != line_checksum(body.as_bytes()) {
+        return None;
+    }
+    let v: serde_json::Value = serde_json::from_str(body).ok()?;
     let index = v.get("index")?.as_u64()?;
     let inputs = v
         .get("inputs")?
@@ -673,6 +695,36 @@ mod tests {
             }
             assert!(row_from_line(&line[..line.len() - 1]).is_none());
         }
+    }
+
+    #[test]
+    fn a_changed_digit_in_a_partial_line_is_detected() {
+        let r = row(3, &[("coast.apogee_m", 123_456.789), ("separation.b", 2.0)]);
+        let line = row_to_line(&r);
+        assert!(row_from_line(&line).is_some());
+        // Every digit of the row, changed to each other digit, in turn.
+        let body_start = line.find(' ').unwrap() + 1;
+        let mut tried = 0;
+        for (i, c) in line.char_indices().skip(body_start) {
+            let Some(d) = c.to_digit(10) else { continue };
+            for e in (0..10).filter(|e| *e != d) {
+                let mut changed = line.clone();
+                changed.replace_range(i..i + 1, &e.to_string());
+                assert!(row_from_line(&changed).is_none(), "{changed}");
+                tried += 1;
+            }
+        }
+        assert!(tried > 100, "{tried}");
+        // A line without its sum (an older partial file) is not taken either.
+        assert!(row_from_line(&line[body_start..]).is_none());
+    }
+
+    #[test]
+    fn line_checksum_is_fnv1a_64() {
+        // The FNV-1a test vectors of the algorithm's authors (Fowler, Noll, Vo).
+        assert_eq!(line_checksum(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(line_checksum(b"a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(line_checksum(b"foobar"), 0x8594_4171_f739_67e8);
     }
 
     #[test]

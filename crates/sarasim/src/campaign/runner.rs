@@ -21,7 +21,7 @@
 use std::collections::BTreeMap;
 use std::fmt;
 use std::ops::Range;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
 use rayon::prelude::*;
@@ -139,6 +139,9 @@ pub struct Hooks<'h> {
     pub progress: Option<&'h (dyn Fn(u64, u64) + Sync)>,
     /// Every finished row, in completion order (e.g. to append it to a partial file).
     pub on_row: Option<&'h (dyn Fn(&RunRow) + Sync)>,
+    /// Set to true (e.g. by `on_row` when the partial file cannot be written) to stop: runs
+    /// not yet started are skipped, the ones under way finish.
+    pub stop: Option<&'h AtomicBool>,
 }
 
 /// A prepared campaign: the nominal scenario loaded and checked, the input keys expanded.
@@ -386,13 +389,17 @@ impl Campaign {
     }
 
     /// Runs `indices` in parallel (rayon's current pool) and returns their rows in the order
-    /// of `indices`.
+    /// of `indices`; once `hooks.stop` is set, the indices not yet started are left out.
     pub fn run_indices(&self, indices: &[u64], hooks: Hooks<'_>) -> Vec<RunRow> {
         let total = indices.len() as u64;
         let done = AtomicU64::new(0);
+        let stopped = || hooks.stop.is_some_and(|s| s.load(Ordering::Relaxed));
         indices
             .par_iter()
-            .map(|&i| {
+            .filter_map(|&i| {
+                if stopped() {
+                    return None;
+                }
                 let row = self.run_one(i);
                 if let Some(f) = hooks.on_row {
                     f(&row);
@@ -401,7 +408,7 @@ impl Campaign {
                 if let Some(f) = hooks.progress {
                     f(d, total);
                 }
-                row
+                Some(row)
             })
             .collect()
     }
