@@ -1,6 +1,7 @@
 //! Reading a scenario file: the bytes are read once, hashed (SHA-256, for provenance) and
 //! handed to the library's loader with the `--set` overrides.
 
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use sarasim::scenario::load::load_str_with;
@@ -8,6 +9,71 @@ use sarasim::scenario::{Override, Scenario, ScenarioError};
 use sha2::{Digest, Sha256};
 
 use crate::error::CliError;
+
+/// Largest scenario file, or file a scenario names (an aerodynamic table), that is read:
+/// 16 MiB (the bundled scenarios are a few kB, a fine (α, M) table a few MB).
+pub const MAX_INPUT_BYTES: u64 = 16 * 1024 * 1024;
+
+/// Reads the regular file `path`, at most [`MAX_INPUT_BYTES`] of it. A directory, device or
+/// pipe (`/dev/zero`, a FIFO) is refused before it is opened, so reading never blocks or runs
+/// without end; a bigger file is refused. `what` names the file in messages ("scenario file").
+pub fn read_bounded(path: &Path, what: &str) -> Result<Vec<u8>, String> {
+    let cannot = |e: &dyn std::fmt::Display| format!("cannot read {what} `{}`: {e}", path.display());
+    let meta = std::fs::metadata(path).map_err(|e| cannot(&e))?;
+    let not_regular = || {
+        cannot(&"it is not a regular file (a directory, device or pipe); give the path of a file")
+    };
+    if !meta.is_file() {
+        return Err(not_regular());
+    }
+    let too_big = |len: u64| {
+        cannot(&format!(
+            "it has {len} bytes, more than the limit of {MAX_INPUT_BYTES} (16 MiB)"
+        ))
+    };
+    if meta.len() > MAX_INPUT_BYTES {
+        return Err(too_big(meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(|e| cannot(&e))?;
+    // the path may have changed between the two looks
+    if !file.metadata().map_err(|e| cannot(&e))?.is_file() {
+        return Err(not_regular());
+    }
+    let mut bytes = Vec::new();
+    file.take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| cannot(&e))?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(too_big(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
+/// [`read_bounded`] as UTF-8 text; a non-UTF-8 file is an error naming the line and column of
+/// its first invalid byte.
+pub fn read_text_bounded(path: &Path, what: &str) -> Result<String, String> {
+    let bytes = read_bounded(path, what)?;
+    utf8_text(bytes, &path.display().to_string(), what)
+}
+
+/// `bytes` as text, or why not: the line and column (in characters, from 1) of the first
+/// invalid byte, and its byte offset.
+fn utf8_text(bytes: Vec<u8>, name: &str, what: &str) -> Result<String, String> {
+    String::from_utf8(bytes).map_err(|e| {
+        let offset = e.utf8_error().valid_up_to();
+        let before = &e.as_bytes()[..offset];
+        let line = before.iter().filter(|b| **b == b'\n').count() + 1;
+        let line_start = before
+            .iter()
+            .rposition(|b| *b == b'\n')
+            .map_or(0, |i| i + 1);
+        let column = std::str::from_utf8(&before[line_start..]).map_or(1, |s| s.chars().count() + 1);
+        format!(
+            "{what} `{name}` is not UTF-8 text (invalid byte at {name}:{line}:{column}, byte \
+             offset {offset})"
+        )
+    })
+}
 
 /// A scenario file as read from disk.
 #[derive(Clone, Debug)]
@@ -21,22 +87,13 @@ pub struct ScenarioSource {
 }
 
 impl ScenarioSource {
-    /// Reads `path`. A missing, unreadable or non-UTF-8 file is an input error (exit 2).
+    /// Reads `path` ([`read_bounded`]). A missing, unreadable, non-regular, too big or
+    /// non-UTF-8 file is an input error (exit 2).
     pub fn read(path: &Path) -> Result<Self, CliError> {
-        let bytes = std::fs::read(path).map_err(|e| {
-            CliError::Input(format!(
-                "cannot read scenario file `{}`: {e}",
-                path.display()
-            ))
-        })?;
+        let bytes = read_bounded(path, "scenario file").map_err(CliError::Input)?;
         let sha256 = sha256_hex(&bytes);
-        let text = String::from_utf8(bytes).map_err(|e| {
-            CliError::Input(format!(
-                "scenario file `{}` is not UTF-8 text (invalid byte at offset {})",
-                path.display(),
-                e.utf8_error().valid_up_to()
-            ))
-        })?;
+        let text = utf8_text(bytes, &path.display().to_string(), "scenario file")
+            .map_err(CliError::Input)?;
         Ok(Self {
             path: path.to_owned(),
             text,
@@ -58,10 +115,32 @@ impl ScenarioSource {
             .map(Path::to_path_buf)
             .unwrap_or_default();
         let read = |name: &str| -> Result<String, String> {
-            let p = dir.join(name);
-            std::fs::read_to_string(&p).map_err(|e| format!("cannot read `{}`: {e}", p.display()))
+            read_text_bounded(&dir.join(name), "file")
         };
         load_str_with(&self.text, &self.name(), overrides, &read)
+    }
+
+    /// [`ScenarioSource::load`], printing the scenario's warnings (values outside their
+    /// plausible range, keys the chosen model ignores) on stderr, each located like an error.
+    pub fn load_and_warn(&self, overrides: &[Override]) -> Result<Scenario, ScenarioError> {
+        let scenario = self.load(overrides)?;
+        print_warnings(&scenario);
+        Ok(scenario)
+    }
+
+    /// Prints the warnings of the scenario with `overrides` applied (nothing when it does not
+    /// load: the caller reports that).
+    pub fn warn(&self, overrides: &[Override]) {
+        if let Ok(s) = self.load(overrides) {
+            print_warnings(&s);
+        }
+    }
+}
+
+/// Prints `scenario`'s warnings on stderr, one `warning: ` block each.
+pub fn print_warnings(scenario: &Scenario) {
+    for w in &scenario.warnings {
+        eprintln!("warning: {w}");
     }
 }
 
@@ -85,6 +164,22 @@ mod tests {
             sha256_hex(b"abc"),
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
         );
+    }
+
+    #[test]
+    fn non_utf8_text_is_located_by_line_and_column() {
+        let e = utf8_text(b"a = 1\nb = \"\xc3\xa9\xff\"\n".to_vec(), "s.toml", "scenario file")
+            .unwrap_err();
+        assert!(e.contains("s.toml:2:7"), "{e}");
+        assert!(e.contains("byte offset 13"), "{e}");
+    }
+
+    #[test]
+    fn devices_and_directories_are_refused_without_reading() {
+        let e = read_bounded(Path::new("/dev/zero"), "scenario file").unwrap_err();
+        assert!(e.contains("not a regular file"), "{e}");
+        let e = read_bounded(Path::new("/"), "scenario file").unwrap_err();
+        assert!(e.contains("not a regular file"), "{e}");
     }
 
     #[test]

@@ -15,6 +15,24 @@ pub enum SimError {
         #[source]
         source: OdeError,
     },
+    /// The phase used up its work budget (`integrator.max_rhs_evaluations` right-hand-side
+    /// evaluations) before it ended: the motion is far busier than a capsule's.
+    #[error(
+        "{phase} phase: work budget of {budget} right-hand-side evaluations used up at t = \
+         {time_s} s before the phase ended; likely cause: {hint} (state: {state})"
+    )]
+    WorkBudget {
+        /// The phase.
+        phase: PhaseName,
+        /// Mission time reached, s.
+        time_s: f64,
+        /// The phase's budget.
+        budget: usize,
+        /// What probably made the phase this busy, naming the scenario keys to check.
+        hint: String,
+        /// The state reached, formatted.
+        state: String,
+    },
     /// The phase has no start state: the phase before it does not run, and the scenario gives
     /// no initial state for it. An input error: [`crate::mission::start_sources`] finds it
     /// before anything runs.
@@ -52,6 +70,7 @@ impl SimError {
     pub fn phase(&self) -> PhaseName {
         match self {
             SimError::Integration { phase, .. }
+            | SimError::WorkBudget { phase, .. }
             | SimError::NoStartState { phase }
             | SimError::NotConfigured { phase }
             | SimError::Model { phase, .. } => *phase,

@@ -4,6 +4,10 @@
 //! (`t_s`, `altitude_m`, `rate_rad_s`, `aoa_deg`, ...). A [`Summary`] is an ordered list of named
 //! scalar results (`omega_p_rad_s`, `v_splashdown_m_s`, ...).
 
+/// Most rows [`History::with_capacity`] reserves in advance (a phase's histories are bounded by
+/// the scenario's rows-per-phase limit, `scenario::bounds::MAX_ROWS_PER_PHASE`).
+pub const MAX_PREALLOCATED_ROWS: usize = 1 << 20;
+
 /// A table of time samples. Column names carry their unit (`t_s`, `altitude_m`).
 ///
 /// Stored row-major in one `Vec<f64>` so that pushing a sample does not allocate once the
@@ -23,10 +27,16 @@ impl History {
         }
     }
 
-    /// An empty history with room for `rows` samples.
+    /// An empty history with room for `rows` samples, at most [`MAX_PREALLOCATED_ROWS`] of
+    /// them. The reservation is fallible: when the memory cannot be had, the history starts
+    /// empty and grows as rows come (the scenario's row bounds keep that growth finite).
     pub fn with_capacity<S: AsRef<str>>(columns: &[S], rows: usize) -> Self {
         let mut h = Self::new(columns);
-        h.data.reserve(rows * h.columns.len());
+        let values = rows
+            .min(MAX_PREALLOCATED_ROWS)
+            .saturating_mul(h.columns.len());
+        // a failed reservation leaves the vector empty; rows are still pushed one by one
+        let _ = h.data.try_reserve_exact(values);
         h
     }
 

@@ -368,8 +368,7 @@ fn header_line(info: &CampaignInfo) -> Result<String, CliError> {
 pub fn scenario_files(scenario: &Path) -> Files {
     let dir = scenario.parent().map(Path::to_path_buf).unwrap_or_default();
     Files::new(move |name: &str| {
-        let p = dir.join(name);
-        fs::read_to_string(&p).map_err(|e| format!("cannot read `{}`: {e}", p.display()))
+        crate::input::read_text_bounded(&dir.join(name), "file")
     })
 }
 
@@ -386,6 +385,7 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
         None => Shard::WHOLE,
     };
     let source = ScenarioSource::read(&args.scenario)?;
+    source.warn(&args.set);
     let campaign = Campaign::new(CampaignSpec {
         text: source.text.clone(),
         origin: source.name(),

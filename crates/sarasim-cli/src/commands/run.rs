@@ -15,7 +15,7 @@ use sarasim::phase::PhaseName;
 /// Loads the scenario, runs the phases, writes the files and prints the summary.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let source = ScenarioSource::read(&args.scenario)?;
-    let scenario = source.load(&args.set)?;
+    let scenario = source.load_and_warn(&args.set)?;
     let phases = select_phases(&scenario.spec, &args.phases)?;
     let starts = phase_starts(&scenario.spec, &phases)?;
     // The input is valid: this run takes the directory, and what an earlier run wrote there

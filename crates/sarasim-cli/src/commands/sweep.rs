@@ -168,7 +168,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         )));
     }
     let source = ScenarioSource::read(&args.scenario)?;
-    let base = source.load(&args.set)?;
+    let base = source.load_and_warn(&args.set)?;
     let phases = select_phases(&base.spec, &args.phases)?;
     let keys: Vec<String> = args.vary.iter().map(|v| v.path.to_string()).collect();
     let points = grid(&args.vary);

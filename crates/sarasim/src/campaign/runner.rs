@@ -329,7 +329,19 @@ impl Campaign {
 
     /// Runs one index. Never fails: a failure is the row's status.
     pub fn run_one(&self, index: u64) -> RunRow {
-        let (inputs, mut setup) = match self.draw_and_load(index) {
+        // as for the flight below: a panic while drawing or loading is this run's failure
+        let loaded = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            self.draw_and_load(index)
+        }))
+        .unwrap_or_else(|payload| {
+            Err(self.failed(
+                index,
+                Vec::new(),
+                FailureKind::Load,
+                format!("internal error (panic): {}", panic_text(payload.as_ref())),
+            ))
+        });
+        let (inputs, mut setup) = match loaded {
             Ok(x) => x,
             Err(row) => return row,
         };
@@ -341,12 +353,10 @@ impl Campaign {
             mission::run_with(&setup.spec, &self.phases, &setup.options).map_err(|e| e.to_string())
         }))
         .unwrap_or_else(|payload| {
-            let what = payload
-                .downcast_ref::<&str>()
-                .map(|s| (*s).to_owned())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown".to_owned());
-            Err(format!("internal error (panic): {what}"))
+            Err(format!(
+                "internal error (panic): {}",
+                panic_text(payload.as_ref())
+            ))
         });
         match flown {
             Ok(result) => RunRow {
@@ -466,6 +476,15 @@ impl Campaign {
         }
         out
     }
+}
+
+/// The message of a caught panic.
+fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| (*s).to_owned())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown".to_owned())
 }
 
 /// The run setup of a loaded scenario.

@@ -158,8 +158,45 @@ pub fn start_sources(
     Ok(out)
 }
 
-/// Runs one phase.
+/// Runs one phase. A phase that uses up its work budget
+/// ([`ode::Options::max_rhs_evaluations`]) fails with [`SimError::WorkBudget`], which names
+/// the time reached and the likely cause.
 pub fn run_phase(
+    spec: &MissionSpec,
+    phase: PhaseName,
+    start: Option<&FlightState>,
+) -> Result<PhaseResult, SimError> {
+    run_phase_unmapped(spec, phase, start).map_err(|e| match e {
+        SimError::Integration {
+            phase,
+            source: ode::OdeError::WorkBudgetExhausted { t, state, .. },
+        } => SimError::WorkBudget {
+            phase,
+            time_s: t,
+            budget: spec.integrator.max_rhs_evaluations,
+            hint: work_budget_hint(phase),
+            state: format!("{state:?}"),
+        },
+        other => other,
+    })
+}
+
+/// What most likely made `phase` use up its work budget, naming the keys to check.
+fn work_budget_hint(phase: PhaseName) -> String {
+    let rate = match phase {
+        PhaseName::Entry => format!("{phase}.initial_pitch_rate_rad_s, {phase}.initial"),
+        PhaseName::Restrainer => format!("{phase}.initial.omega_p_rad_s, {phase}.initial"),
+        _ => format!("{phase}.initial"),
+    };
+    format!(
+        "a motion far faster than a capsule's, e.g. a huge pitch rate or speed ({rate}), \
+         tolerances too tight for it (integrator.rtol, integrator.atol), or a very long \
+         {phase}.max_duration_s; raise integrator.max_rhs_evaluations only for a run meant to be \
+         this long"
+    )
+}
+
+fn run_phase_unmapped(
     spec: &MissionSpec,
     phase: PhaseName,
     start: Option<&FlightState>,

@@ -489,6 +489,13 @@ where
                 state: y.to_vec(),
             });
         }
+        if stats.rhs_evaluations >= options.max_rhs_evaluations {
+            return Err(OdeError::WorkBudgetExhausted {
+                t,
+                budget: options.max_rhs_evaluations,
+                state: y.to_vec(),
+            });
+        }
         let remaining = (t_end - t).abs();
         let (h_step, last) = if remaining <= (1.01 * h).min(options.h_max) {
             (remaining, true)

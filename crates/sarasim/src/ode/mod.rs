@@ -266,6 +266,12 @@ pub struct Options {
     pub h_min: f64,
     /// Most steps (accepted + rejected) before failing with [`OdeError::TooManySteps`].
     pub max_steps: usize,
+    /// Most right-hand-side evaluations before failing with
+    /// [`OdeError::WorkBudgetExhausted`]: a bound on the work of one integration that does not
+    /// depend on the machine's speed. A phase that integrates in several pieces passes each
+    /// piece what its earlier pieces left ([`Options::with_evaluations_used`]), so the bound
+    /// holds for the phase as a whole.
+    pub max_rhs_evaluations: usize,
     /// Tolerance on event times, s.
     pub event_tolerance_s: f64,
     /// The Runge-Kutta method used by [`integrate`].
@@ -281,9 +287,24 @@ impl Default for Options {
             h_max: f64::INFINITY,
             h_min: 1e-12,
             max_steps: 1_000_000,
+            max_rhs_evaluations: DEFAULT_MAX_RHS_EVALUATIONS,
             event_tolerance_s: 1e-10,
             method: Method::Dopri5,
         }
+    }
+}
+
+/// Default work budget of one phase, right-hand-side evaluations ([`Options::max_rhs_evaluations`]):
+/// about 400 times what the bundled scenarios' busiest phase needs (stabilisation, ≈ 10⁴), a
+/// few seconds of work on one core.
+pub const DEFAULT_MAX_RHS_EVALUATIONS: usize = 5_000_000;
+
+impl Options {
+    /// These options with `used` evaluations taken from the work budget (for the next piece
+    /// of an integration done in pieces; none left fails at its first step).
+    pub fn with_evaluations_used(mut self, used: usize) -> Self {
+        self.max_rhs_evaluations = self.max_rhs_evaluations.saturating_sub(used);
+        self
     }
 }
 
@@ -441,6 +462,19 @@ pub enum OdeError {
         t: f64,
         /// The limit.
         steps: usize,
+        /// State at `t`.
+        state: Vec<f64>,
+    },
+    /// The work budget [`Options::max_rhs_evaluations`] ran out before `t_end` or a stopping
+    /// event.
+    #[error(
+        "work budget of {budget} right-hand-side evaluations used up at t = {t} s, state {state:?}"
+    )]
+    WorkBudgetExhausted {
+        /// Time reached, s.
+        t: f64,
+        /// The budget this integration had.
+        budget: usize,
         /// State at `t`.
         state: Vec<f64>,
     },

@@ -1056,7 +1056,7 @@ pub(crate) fn fly(
         .min(settings.max_duration_s);
     let rows = settings
         .output_interval_s
-        .map_or(0, |dt| (expected_s / dt) as usize + 16);
+        .map_or(0, |dt| ((expected_s / dt) as usize).saturating_add(16));
     let mut recorder = Recorder {
         ev: Evaluator {
             model,

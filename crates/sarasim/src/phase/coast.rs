@@ -239,7 +239,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     let mut warnings = Vec::new();
     let y0 = planar::to_state(&start);
     let t0 = start.time_s;
-    let rows = (params.max_duration_s.min(2000.0) / params.output_interval_s) as usize + 16;
+    let rows = (params.max_duration_s.min(2000.0) / params.output_interval_s) as usize;
     let mut history = History::with_capacity(&HISTORY_COLUMNS, rows);
     let observer = |t: f64, y: &[f64; planar::N]| {
         let (drag_g, g_m, total) = residual(y);

@@ -1364,6 +1364,9 @@ const SWING_CENTER_ZERO_RAD: f64 = 1e-9;
 /// 1.4 s of the swing under the drag chute, whose period falls to 0.8 s at 135 m/s). These
 /// rows are for the history only: the peak loads and the settling time follow the steps.
 const FILL_SPACING_S: f64 = 0.1;
+/// Most rows filled in between the ends of one step (a bound on the work and memory of a
+/// step whatever the swing's measured frequency).
+const MAX_FILL_ROWS: f64 = 10_000.0;
 
 /// Largest phase of the swing between history rows once its ω is measured (π/6: twelve rows
 /// a period).
@@ -1641,7 +1644,8 @@ where
                 .map_or(FILL_SPACING_S, |w| FILL_SPACING_S.min(FILL_PHASE / w));
             let rows = (dt / spacing).ceil();
             if rows > 1.0 && rows.is_finite() {
-                let m = rows as usize;
+                // at most MAX_FILL_ROWS rows per step, whatever the measured swing
+                let m = rows.min(MAX_FILL_ROWS) as usize;
                 for k in 1..m {
                     let tk = step.t_old + dt * k as f64 / m as f64;
                     (self.sample)(tk, &step.at(tk), true);
@@ -1808,7 +1812,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     let expected_rows = if record {
         match params.history {
             HistoryMode::Interval(dt) if dt > 0.0 => {
-                (params.max_duration_s.min(2000.0) / dt) as usize + 64
+                ((params.max_duration_s.min(2000.0) / dt) as usize).saturating_add(64)
             }
             _ => 1024,
         }
@@ -2036,7 +2040,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         } else {
             0.0
         };
-        let mut seg_options = options;
+        let mut seg_options = options.with_evaluations_used(stats.rhs_evaluations);
         seg_options.h_max = h_max;
         if let Some(m) = params.integrator_method {
             // An inflation stage's steps are capped at t_f/20 (for the opening load's

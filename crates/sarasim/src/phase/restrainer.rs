@@ -608,7 +608,7 @@ pub fn simulate(
     let mut t = t0;
     let mut y = y0;
     let mut regime = classify(model, &y);
-    let rows = (params.max_duration_s / params.output_interval_s) as usize + 64;
+    let rows = (params.max_duration_s / params.output_interval_s) as usize;
     let mut history = History::with_capacity(&HISTORY_COLUMNS, rows);
     let mut omega_min = f64::INFINITY;
     let mut tear_work = 0.0;
@@ -737,7 +737,7 @@ pub fn simulate(
                 ]);
             };
             let torn_before = y[idx::TORN];
-            let mut seg_options = *options;
+            let mut seg_options = options.with_evaluations_used(rhs_evaluations);
             if let Some(h) = h_cap {
                 seg_options.h_max = seg_options.h_max.min(h);
             }

@@ -305,6 +305,17 @@ pub enum Integrator {
     },
 }
 
+impl Integrator {
+    /// The integrator for the next segment, `used` evaluations taken from the phase's work
+    /// budget ([`ode::Options::with_evaluations_used`]).
+    fn after(self, used: usize) -> Self {
+        match self {
+            Integrator::Adaptive(o) => Integrator::Adaptive(o.with_evaluations_used(used)),
+            rk4 => rk4,
+        }
+    }
+}
+
 /// One contact interval of one spring.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactInterval {
@@ -893,7 +904,9 @@ where
             ode::integrate(rhs, t0, y0, t_end, events, &options, output, observer)
         }
         Integrator::Rk4 { step_s } => {
-            let n = ((t_end - t0) / step_s).ceil().max(1.0) as usize;
+            // a step no longer than asked; the count saturates (and the RK4 driver's own
+            // bound applies) for a step that is not a sane fraction of the span
+            let n = ((t_end - t0) / step_s).ceil().clamp(1.0, 1e9) as usize;
             ode::rk4::integrate_fixed(rhs, t0, y0, t_end, n, events)
         }
     }
@@ -957,7 +970,7 @@ pub fn simulate(
     let clearance = |_t: f64, y: &[f64; N]| model.clearance(y);
 
     let rows = if record {
-        ((params.max_duration_s.min(5.0)) / params.output_interval_s) as usize + 64
+        ((params.max_duration_s.min(5.0)) / params.output_interval_s) as usize
     } else {
         0
     };
@@ -1050,7 +1063,7 @@ pub fn simulate(
             Output::None
         };
         let mut sol = segment(
-            integrator,
+            integrator.after(rhs_evaluations),
             rhs,
             t,
             y,
@@ -1064,7 +1077,7 @@ pub fn simulate(
         if record && all_free {
             if let Termination::Event { name: "touch", .. } = sol.termination {
                 sol = segment(
-                    integrator,
+                    integrator.after(rhs_evaluations),
                     rhs,
                     t,
                     y,

@@ -381,6 +381,7 @@ impl AeroConfig {
                     if let Some(text) = read(&p, &cfg.file, checks, read_file) {
                         match Table::from_csv_str(&text) {
                             Ok(t) => {
+                                check_axial_force(&t, &p, &cfg.file, checks);
                                 out.model =
                                     StaticModel::Table(t.with_mach_policy(cfg.mach_policy.into()))
                             }
@@ -407,6 +408,39 @@ impl AeroConfig {
             out.damping = damping_params(d, &format!("{path}.damping"), checks, read_file);
         }
         out
+    }
+}
+
+/// A table's C_A where the flow meets the front of the capsule: at α = 0 the axial force of a
+/// passive body is a drag (C_A < 0 there is an error); below 90° a negative C_A is a warning.
+/// Beyond 90° the flow meets the base and a negative C_A (towards the nose) is expected.
+fn check_axial_force(t: &Table, key: &str, file: &str, checks: &mut Checks) {
+    let alpha = t.grid().alpha_deg();
+    for (j, mach) in t.grid().mach().iter().enumerate() {
+        for (i, a) in alpha.iter().enumerate() {
+            let c_a = t.node(i, j).axial;
+            if c_a >= 0.0 || *a >= 90.0 {
+                continue;
+            }
+            let at = format!("{file}: c_a = {c_a} at alpha_deg = {a}, mach = {mach}");
+            if a.abs() < 1e-9 {
+                checks.push(
+                    key,
+                    format!(
+                        "{at} cannot be a passive capsule's: at zero incidence the axial force \
+                         is a drag, c_a > 0"
+                    ),
+                );
+            } else {
+                checks.warn(
+                    key,
+                    format!(
+                        "{at} is unusual: with the flow on the front of the capsule its axial \
+                         force is a drag, c_a > 0"
+                    ),
+                );
+            }
+        }
     }
 }
 
@@ -446,7 +480,17 @@ fn linear_params(
     for (i, [m, c]) in cfg.axial_vs_mach.iter().enumerate() {
         let p = format!("{path}.axial_vs_mach[{i}]");
         ok &= checks.non_negative(&format!("{p}[0]"), *m);
-        ok &= checks.finite(&format!("{p}[1]"), *c);
+        if checks.finite(&format!("{p}[1]"), *c) && *c < 0.0 {
+            checks.push(
+                format!("{p}[1]"),
+                format!(
+                    "C_A0 = {c} cannot be a passive capsule's: at zero incidence the axial force \
+                     is a drag, C_A0 > 0"
+                ),
+            );
+            ok = false;
+        }
+        ok &= c.is_finite();
         if i > 0 && *m <= cfg.axial_vs_mach[i - 1][0] {
             checks.push(
                 format!("{p}[0]"),

@@ -3,7 +3,7 @@
 
 use serde::Deserialize;
 
-use super::Checks;
+use super::{Checks, bounds};
 use super::state::InitialStateConfig;
 use crate::phase::coast::{
     CoastParams, DEFAULT_DRAG_COEFFICIENT, DEFAULT_ENTRY_ALTITUDE_M, DEFAULT_MAX_DURATION_S,
@@ -60,10 +60,27 @@ impl CoastConfig {
     /// Checks the table and converts it to SI parameters; `path` is its key path (`coast`).
     pub fn to_params(&self, path: &str, checks: &mut Checks) -> CoastParams {
         let p = |k: &str| format!("{path}.{k}");
-        checks.non_negative(&p("drag_coefficient"), self.drag_coefficient);
+        if checks.non_negative(&p("drag_coefficient"), self.drag_coefficient) {
+            // free-molecular flow on a blunt body gives 2-2.7; 10 is no body's
+            bounds::magnitude(
+                checks,
+                &p("drag_coefficient"),
+                self.drag_coefficient,
+                10.0,
+                4.0,
+                "a drag coefficient",
+            );
+        }
         checks.in_range(&p("entry_altitude_km"), self.entry_altitude_km, 0.0, 1000.0);
-        checks.positive(&p("max_duration_s"), self.max_duration_s);
-        checks.positive(&p("output_interval_s"), self.output_interval_s);
+        let duration_ok = checks.positive(&p("max_duration_s"), self.max_duration_s);
+        let interval_ok = checks.positive(&p("output_interval_s"), self.output_interval_s);
+        bounds::check_grid(
+            checks,
+            path,
+            (duration_ok, self.max_duration_s),
+            (interval_ok, self.output_interval_s),
+            true,
+        );
         CoastParams {
             drag_coefficient: self.drag_coefficient,
             entry_altitude_m: self.entry_altitude_km * 1e3,

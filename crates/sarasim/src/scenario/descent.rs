@@ -28,7 +28,7 @@
 
 use serde::Deserialize;
 
-use super::Checks;
+use super::{Checks, bounds};
 use super::state::InitialStateConfig;
 use crate::parachute::{
     self, AddedMass, CanopyType, FillingLaw, Inflation, Reefing, canopy_volume_m3,
@@ -346,18 +346,40 @@ fn trigger(
 ) -> Trigger {
     let k = |s: &str| format!("{path}.{prefix}_{s}");
     if let Some(h) = keys.altitude_m {
-        checks.finite(&k("altitude_m"), h);
+        if checks.finite(&k("altitude_m"), h) {
+            bounds::magnitude(
+                checks,
+                &k("altitude_m"),
+                h,
+                bounds::MAX_ALTITUDE_KM * 1e3,
+                5e4,
+                "a parachute trigger altitude in m",
+            );
+        }
     }
     if let Some(t) = keys.time_s {
-        checks.non_negative(&k("time_s"), t);
+        if checks.non_negative(&k("time_s"), t) {
+            bounds::check_duration(checks, &k("time_s"), t);
+        }
     }
     if let Some(v) = keys.speed_m_s {
-        checks.positive(&k("speed_m_s"), v);
+        if checks.positive(&k("speed_m_s"), v) {
+            bounds::magnitude(
+                checks,
+                &k("speed_m_s"),
+                v,
+                bounds::MAX_SPEED_M_S,
+                1e3,
+                "a parachute trigger speed in m/s",
+            );
+        }
     }
     if let Some(q) = keys.dynamic_pressure_pa {
         checks.positive(&k("dynamic_pressure_pa"), q);
     }
-    checks.non_negative(&k("delay_s"), keys.delay_s);
+    if checks.non_negative(&k("delay_s"), keys.delay_s) {
+        bounds::check_duration(checks, &k("delay_s"), keys.delay_s);
+    }
     let after = match keys.after {
         None => {
             if keys.delay_s != 0.0 {
@@ -430,10 +452,24 @@ impl ParachuteConfig {
 
         // Area and diameter.
         let area = match (self.area_m2, self.diameter_m) {
-            (Some(a), None) => checks.positive(&k("area_m2"), a).then_some(a),
-            (None, Some(d)) => checks
-                .positive(&k("diameter_m"), d)
-                .then_some(std::f64::consts::PI * d * d / 4.0),
+            (Some(a), None) => (checks.positive(&k("area_m2"), a)
+                && checks.physical(
+                    &k("area_m2"),
+                    a,
+                    (1e-4, 1e5),
+                    (0.1, 5e3),
+                    "a canopy's nominal area in m²",
+                ))
+            .then_some(a),
+            (None, Some(d)) => (checks.positive(&k("diameter_m"), d)
+                && checks.physical(
+                    &k("diameter_m"),
+                    d,
+                    (1e-2, 400.0),
+                    (0.3, 80.0),
+                    "a canopy's nominal diameter in m",
+                ))
+            .then_some(std::f64::consts::PI * d * d / 4.0),
             (Some(_), Some(_)) => {
                 checks.push(k("diameter_m"), "give area_m2 or diameter_m, not both");
                 None
@@ -441,7 +477,15 @@ impl ParachuteConfig {
             (None, None) => None,
         };
         let cd = match self.cd {
-            Some(c) => checks.positive(&k("cd"), c).then_some(c),
+            Some(c) => (checks.positive(&k("cd"), c)
+                && checks.physical(
+                    &k("cd"),
+                    c,
+                    (1e-3, 10.0),
+                    (0.2, 2.5),
+                    "a parachute's drag coefficient",
+                ))
+            .then_some(c),
             None => constants.map(|c| c.nominal_drag_coefficient()),
         };
         let area_given = self.area_m2.is_some() || self.diameter_m.is_some();
@@ -449,7 +493,15 @@ impl ParachuteConfig {
             if self.cd.is_some() {
                 checks.push(k("drag_area_m2"), "give drag_area_m2 or cd, not both");
             }
-            if checks.positive(&k("drag_area_m2"), cds) {
+            if checks.positive(&k("drag_area_m2"), cds)
+                && checks.physical(
+                    &k("drag_area_m2"),
+                    cds,
+                    (1e-4, 1e5),
+                    (0.05, 5e3),
+                    "a canopy's drag area in m²",
+                )
+            {
                 cds
             } else {
                 1.0
@@ -476,6 +528,26 @@ impl ParachuteConfig {
         let nominal_area = area.unwrap_or_else(|| drag_area / cd.unwrap_or(1.0));
         let d0 = parachute::nominal_diameter_m(nominal_area.max(0.0));
 
+        // the Knacke constants are checked whatever the inflation model; unused, they warn
+        if self.inflation == InflationConfig::Instant {
+            if let Some(n) = self.fill_constant {
+                checks.positive(&k("fill_constant"), n);
+                checks.ignored(&k("fill_constant"), "with inflation = \"instant\"");
+            }
+            if let Some(j) = self.inflation_exponent {
+                checks.in_range(&k("inflation_exponent"), j, 0.1, 20.0);
+                checks.ignored(&k("inflation_exponent"), "with inflation = \"instant\"");
+            }
+            if self.fill_density_exponent != 0.0 {
+                checks.in_range(
+                    &k("fill_density_exponent"),
+                    self.fill_density_exponent,
+                    0.0,
+                    3.0,
+                );
+                checks.ignored(&k("fill_density_exponent"), "with inflation = \"instant\"");
+            }
+        }
         let inflation = match self.inflation {
             InflationConfig::Instant => Inflation::Instant,
             InflationConfig::Knacke => {
@@ -541,7 +613,9 @@ impl ParachuteConfig {
                         format!("must be below the full drag area {drag_area} m²"),
                     );
                 }
-                checks.positive(&k("reefing_cutter_s"), t);
+                if checks.positive(&k("reefing_cutter_s"), t) {
+                    bounds::check_duration(checks, &k("reefing_cutter_s"), t);
+                }
                 Some(Reefing {
                     drag_area_m2: a,
                     cutter_time_s: t,
@@ -560,18 +634,49 @@ impl ParachuteConfig {
         checks.in_range(&k("porosity"), self.porosity, 0.0, 0.5);
         let radius = match self.canopy_radius_m {
             Some(r) => {
-                checks.positive(&k("canopy_radius_m"), r);
+                if checks.positive(&k("canopy_radius_m"), r) {
+                    bounds::magnitude(
+                        checks,
+                        &k("canopy_radius_m"),
+                        r,
+                        200.0,
+                        40.0,
+                        "an inflated canopy's radius in m",
+                    );
+                }
                 r
             }
             None => 0.5 * d0,
         };
         let height = match self.canopy_height_m {
             Some(h) => {
-                checks.positive(&k("canopy_height_m"), h);
+                if checks.positive(&k("canopy_height_m"), h) {
+                    bounds::magnitude(
+                        checks,
+                        &k("canopy_height_m"),
+                        h,
+                        200.0,
+                        40.0,
+                        "an inflated canopy's height in m",
+                    );
+                }
                 h
             }
             None => radius,
         };
+        if self.porosity != 0.0 && added_mass != AddedMassModel::Rocketpy {
+            checks.ignored(&k("porosity"), "unless added_mass = \"rocketpy\"");
+        }
+        if added_mass == AddedMassModel::None {
+            for (key, given) in [
+                ("canopy_radius_m", self.canopy_radius_m.is_some()),
+                ("canopy_height_m", self.canopy_height_m.is_some()),
+            ] {
+                if given {
+                    checks.ignored(&k(key), "with added_mass = \"none\"");
+                }
+            }
+        }
         let volume = canopy_volume_m3(radius, height);
         let added = match added_mass {
             AddedMassModel::None => AddedMass::None,
@@ -683,7 +788,7 @@ impl DescentConfig {
             .collect();
         checks.in_range(&k("ground_altitude_m"), self.ground_altitude_m, -500.0, 1e4);
         checks.in_range(&k("settling_aoa_deg"), self.settling_aoa_deg, 0.0, 90.0);
-        checks.positive(&k("max_duration_s"), self.max_duration_s);
+        let duration_ok = checks.positive(&k("max_duration_s"), self.max_duration_s);
         if let Some(r) = self.rtol {
             checks.in_range(&k("rtol"), r, 1e-14, 1e-2);
         }
@@ -691,15 +796,38 @@ impl DescentConfig {
             checks.in_range(&k("atol"), a, 1e-14, 1.0);
         }
         if let Some(h) = self.max_step_s {
-            checks.positive(&k("max_step_s"), h);
+            if checks.positive(&k("max_step_s"), h) {
+                bounds::check_duration(checks, &k("max_step_s"), h);
+            }
+        }
+        // checked whatever the history mode; used (and its rows bounded) with "interval" only
+        let interval_ok = checks.positive(&k("output_interval_s"), self.output_interval_s);
+        let interval_used = self.history == HistoryConfig::Interval;
+        bounds::check_grid(
+            checks,
+            path,
+            (duration_ok, self.max_duration_s),
+            (interval_ok, self.output_interval_s),
+            interval_used,
+        );
+        if !interval_used && self.output_interval_s.to_bits() != default_output_interval_s().to_bits()
+        {
+            checks.ignored(&k("output_interval_s"), "unless history = \"interval\"");
+        }
+        if let Some(init) = &self.initial {
+            // parachutes open subsonic; a descent that starts faster than this is unusual
+            checks.plausible(
+                &k("initial.velocity_m_s"),
+                init.velocity_m_s,
+                0.0,
+                400.0,
+                "the speed at the start of a parachute descent in m/s",
+            );
         }
         let history = match self.history {
             HistoryConfig::EveryStep => HistoryMode::EveryStep,
             HistoryConfig::None => HistoryMode::None,
-            HistoryConfig::Interval => {
-                checks.positive(&k("output_interval_s"), self.output_interval_s);
-                HistoryMode::Interval(self.output_interval_s)
-            }
+            HistoryConfig::Interval => HistoryMode::Interval(self.output_interval_s),
         };
         DescentParams {
             initial,

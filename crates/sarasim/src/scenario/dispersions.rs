@@ -117,6 +117,18 @@ pub fn to_params(list: &[DispersionConfig], path: &str, checks: &mut Checks) -> 
                 }
             }
         };
+        if let Some(m) = d.mean_offset {
+            checks.finite(&p("mean_offset"), m);
+            if !matches!(
+                d.distribution,
+                DistributionKind::Normal | DistributionKind::TruncatedNormal
+            ) {
+                checks.ignored(
+                    &p("mean_offset"),
+                    "unless distribution is normal or truncated_normal",
+                );
+            }
+        }
         let distribution = match d.distribution {
             DistributionKind::Normal => {
                 let sigma = need(checks, "sigma", d.sigma);

@@ -4,7 +4,7 @@
 
 use serde::Deserialize;
 
-use super::Checks;
+use super::{Checks, bounds};
 use super::state::InitialStateConfig;
 use crate::phase::atmospheric::SUTTON_GRAVES_EARTH;
 use crate::phase::entry::{DampingMode, EntryParams};
@@ -26,6 +26,28 @@ impl From<PitchDampingConfig> for DampingMode {
             PitchDampingConfig::Aero => DampingMode::Aero,
             PitchDampingConfig::Off => DampingMode::Off,
         }
+    }
+}
+
+/// Checks a Sutton-Graves constant: positive, at most 0.01 kg^0.5/m (an error above), a
+/// warning outside 1e-4 to 1e-3 (Earth 1.74e-4, Mars 1.9e-4).
+pub(crate) fn sutton_graves(checks: &mut Checks, path: &str, k: f64) {
+    if checks.positive(path, k) {
+        bounds::magnitude(
+            checks,
+            path,
+            k,
+            1e-2,
+            1e-3,
+            "a Sutton-Graves constant in kg^0.5/m",
+        );
+        checks.plausible(
+            path,
+            k,
+            1e-4,
+            1e-3,
+            "a Sutton-Graves constant in kg^0.5/m",
+        );
     }
 }
 
@@ -102,7 +124,17 @@ impl EntryConfig {
             checks.in_range(&format!("{path}.initial_aoa_deg"), a, -360.0, 360.0);
         }
         if let Some(w) = self.initial_pitch_rate_rad_s {
-            checks.finite(&format!("{path}.initial_pitch_rate_rad_s"), w);
+            let key = format!("{path}.initial_pitch_rate_rad_s");
+            if checks.finite(&key, w) {
+                bounds::magnitude(
+                    checks,
+                    &key,
+                    w,
+                    bounds::MAX_RATE_RAD_S,
+                    bounds::PLAUSIBLE_RATE_RAD_S,
+                    "a capsule's pitch rate in rad/s",
+                );
+            }
         }
         checks.in_range(
             &format!("{path}.end_altitude_km"),
@@ -110,9 +142,17 @@ impl EntryConfig {
             0.0,
             1000.0,
         );
-        checks.positive(&format!("{path}.output_interval_s"), self.output_interval_s);
-        checks.positive(&format!("{path}.max_duration_s"), self.max_duration_s);
-        checks.positive(&format!("{path}.sutton_graves_k"), self.sutton_graves_k);
+        let interval_ok =
+            checks.positive(&format!("{path}.output_interval_s"), self.output_interval_s);
+        let duration_ok = checks.positive(&format!("{path}.max_duration_s"), self.max_duration_s);
+        bounds::check_grid(
+            checks,
+            path,
+            (duration_ok, self.max_duration_s),
+            (interval_ok, self.output_interval_s),
+            true,
+        );
+        sutton_graves(checks, &format!("{path}.sutton_graves_k"), self.sutton_graves_k);
         EntryParams {
             initial,
             initial_aoa_rad: self.initial_aoa_deg.map(f64::to_radians),

@@ -49,6 +49,10 @@ pub struct Scenario {
     pub mission: crate::mission::MissionOptions,
     /// The `[[dispersions]]` of a Monte Carlo campaign (empty when none).
     pub dispersions: Vec<crate::campaign::dispersion::Dispersion>,
+    /// Warnings about accepted values, located like errors: a value outside its plausible
+    /// range, a key the chosen model ignores (docs/scenario.md, "Ranges"). The caller reports
+    /// them; they do not stop the run.
+    pub warnings: Vec<Diagnostic>,
 }
 
 /// Loads a scenario from TOML `text`. `origin` names the text in error messages (usually the
@@ -95,6 +99,11 @@ pub fn load_str_with(
         .as_deref()
         .map(|d| super::dispersions::to_params(d, "dispersions", &mut checks))
         .unwrap_or_default();
+    let warnings: Vec<Diagnostic> = checks
+        .take_warnings()
+        .iter()
+        .map(|w| locate_issue(w, &tree, &map))
+        .collect();
     if let Err(issues) = checks.finish(()) {
         return Err(ScenarioError::Invalid(
             issues
@@ -111,6 +120,7 @@ pub fn load_str_with(
         requirements,
         mission,
         dispersions,
+        warnings,
     })
 }
 

@@ -14,6 +14,7 @@
 //! pipeline is described in [`load`].
 
 pub mod aero;
+pub mod bounds;
 pub mod check;
 pub mod coast;
 pub mod descent;
@@ -108,6 +109,16 @@ impl ScenarioFile {
         checks: &mut Checks,
         read_file: &dyn Fn(&str) -> Result<String, String>,
     ) -> MissionSpec {
+        let spec = self.sections_to_spec(checks, read_file);
+        bounds::check_time_grids(&spec, checks);
+        spec
+    }
+
+    fn sections_to_spec(
+        &self,
+        checks: &mut Checks,
+        read_file: &dyn Fn(&str) -> Result<String, String>,
+    ) -> MissionSpec {
         let platform = self.platform.to_params("platform", checks);
         let booster = self
             .booster
@@ -133,10 +144,29 @@ impl ScenarioFile {
                 let ctx = aero::AeroContext::from_platform(&platform);
                 c.to_params_with("aero", checks, &ctx, read_file)
             }),
-            separation: self
-                .separation
-                .as_ref()
-                .map(|c| c.to_params("separation", checks)),
+            separation: self.separation.as_ref().map(|c| {
+                let params = c.to_params("separation", checks);
+                // the offset rule x0 in [0, 2R] with R the joint's default, the platform's
+                // radius (an explicit joint_radius_m is checked by the section)
+                let r = platform.radius_m;
+                if c.joint_radius_m.is_none()
+                    && r.is_finite()
+                    && r > 0.0
+                    && c.offset_mm.is_finite()
+                    && c.offset_mm > 2e3 * r
+                {
+                    checks.push(
+                        "separation.offset_mm",
+                        format!(
+                            "must be at most the joint diameter 2R = {} mm (got {}; R is \
+                             platform.radius_m, or set separation.joint_radius_m)",
+                            2e3 * r,
+                            c.offset_mm
+                        ),
+                    );
+                }
+                params
+            }),
             restrainer: self
                 .restrainer
                 .as_ref()

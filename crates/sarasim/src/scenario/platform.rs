@@ -30,6 +30,8 @@ pub const MAX_MASS_KG: f64 = 1e6;
 pub const MAX_INERTIA_KG_M2: f64 = 1e9;
 /// Largest length (radius, length, distance) accepted for the vehicle, m.
 pub const MAX_VEHICLE_LENGTH_M: f64 = 1e3;
+/// Largest `integrator.max_rhs_evaluations` accepted: 10⁹ evaluations are minutes of work.
+pub const MAX_RHS_EVALUATIONS: u64 = 1_000_000_000;
 
 // ---- [platform] --------------------------------------------------------------------------
 
@@ -83,11 +85,20 @@ impl PlatformConfig {
             .reference_area_m2
             .unwrap_or(std::f64::consts::PI * self.radius_m * self.radius_m);
         if let Some(s) = self.reference_area_m2 {
-            checks.positive_at_most(
+            if checks.positive_at_most(
                 &p("reference_area_m2"),
                 s,
                 MAX_VEHICLE_LENGTH_M * MAX_VEHICLE_LENGTH_M,
-            );
+            ) {
+                // 1 cm² is no capsule's; SARA's is 0.79 m², Orion's 20 m²
+                checks.physical(
+                    &p("reference_area_m2"),
+                    s,
+                    (1e-4, MAX_VEHICLE_LENGTH_M * MAX_VEHICLE_LENGTH_M),
+                    (1e-2, 100.0),
+                    "a capsule's reference area in m²",
+                );
+            }
         }
         let cg_from_nose_m = self.cg_from_nose_m.unwrap_or(0.5 * self.length_m);
         if let Some(x) = self.cg_from_nose_m {
@@ -385,7 +396,16 @@ impl EnvironmentConfig {
         }
         let earth_radius_m = self.earth_radius_km.unwrap_or(EARTH_RADIUS_M / 1e3) * 1e3;
         if let Some(r) = self.earth_radius_km {
-            checks.positive_at_most(&p("earth_radius_km"), r, 1e6);
+            if checks.positive_at_most(&p("earth_radius_km"), r, 1e6) {
+                // the model is Earth's: its mean radius 6371 km, polar 6357, equatorial 6378
+                checks.physical(
+                    &p("earth_radius_km"),
+                    r,
+                    (1e3, 1e5),
+                    (6350.0, 6400.0),
+                    "Earth's radius in km",
+                );
+            }
         }
         let gravity = match self.gravity {
             GravityKind::InverseSquare => Gravity::InverseSquare {
@@ -627,6 +647,9 @@ pub struct IntegratorConfig {
     /// Most steps (accepted and rejected) per integration.
     #[serde(default)]
     pub max_steps: Option<u64>,
+    /// Work budget of each phase, right-hand-side evaluations (default 5 000 000).
+    #[serde(default)]
+    pub max_rhs_evaluations: Option<u64>,
     /// Tolerance on located event times, s.
     #[serde(default)]
     pub event_tolerance_s: Option<f64>,
@@ -704,6 +727,16 @@ impl IntegratorConfig {
                 );
             }
         }
+        if let Some(n) = self.max_rhs_evaluations {
+            if n == 0 {
+                checks.push(p("max_rhs_evaluations"), "must be >= 1 (got 0)");
+            } else if n > MAX_RHS_EVALUATIONS {
+                checks.push(
+                    p("max_rhs_evaluations"),
+                    format!("{n} is absurd (limit {MAX_RHS_EVALUATIONS} evaluations per phase)"),
+                );
+            }
+        }
         if let Some(t) = self.event_tolerance_s {
             checks.positive_at_most(&p("event_tolerance_s"), t, 1.0);
         }
@@ -717,6 +750,10 @@ impl IntegratorConfig {
                 .max_steps
                 .map(|n| usize::try_from(n).unwrap_or(usize::MAX))
                 .unwrap_or(d.max_steps),
+            max_rhs_evaluations: self
+                .max_rhs_evaluations
+                .map(|n| usize::try_from(n).unwrap_or(usize::MAX))
+                .unwrap_or(d.max_rhs_evaluations),
             event_tolerance_s: self.event_tolerance_s.unwrap_or(d.event_tolerance_s),
             method: self.method.map_or(d.method, ode::Method::from),
         }

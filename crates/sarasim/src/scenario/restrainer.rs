@@ -2,7 +2,7 @@
 
 use serde::Deserialize;
 
-use super::Checks;
+use super::{Checks, bounds};
 use super::state::InitialStateConfig;
 use crate::phase::restrainer::{
     DEFAULT_FORCE_N, DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, DEFAULT_STIFFNESS_N_M,
@@ -161,14 +161,25 @@ impl RestrainerInitialConfig {
         }
         .to_state(path, checks);
         let p = |k: &str| format!("{path}.{k}");
-        for (k, v) in [
-            ("omega_b_rad_s", self.omega_b_rad_s),
-            ("v_p_m_s", self.v_p_m_s),
-            ("v_b_m_s", self.v_b_m_s),
-            ("x_p_mm", self.x_p_mm),
-            ("x_b_mm", self.x_b_mm),
+        // (limit, plausible, what): the relative motion after separation is slow (the paper:
+        // 0.3 m/s, 0.48 rad/s, 12 mm)
+        let rate = (
+            bounds::MAX_RATE_RAD_S,
+            bounds::PLAUSIBLE_RATE_RAD_S,
+            "a pitch rate in rad/s",
+        );
+        let speed = (1e3, 10.0, "a relative speed of platform and booster in m/s");
+        let offset = (1e5, 1e4, "a displacement since mating in mm");
+        for (k, v, (max, plausible, what)) in [
+            ("omega_b_rad_s", self.omega_b_rad_s, rate),
+            ("v_p_m_s", self.v_p_m_s, speed),
+            ("v_b_m_s", self.v_b_m_s, speed),
+            ("x_p_mm", self.x_p_mm, offset),
+            ("x_b_mm", self.x_b_mm, offset),
         ] {
-            checks.finite(&p(k), v);
+            if checks.finite(&p(k), v) {
+                bounds::magnitude(checks, &p(k), v, max, plausible, what);
+            }
         }
         for (k, v) in [
             ("alpha_p_rad", self.alpha_p_rad),
@@ -200,9 +211,36 @@ impl RestrainerConfig {
     /// Checks the table and converts it to SI parameters; `path` is its key path (`restrainer`).
     pub fn to_params(&self, path: &str, checks: &mut Checks) -> RestrainerParams {
         let p = |k: &str| format!("{path}.{k}");
-        checks.positive(&p("force_n"), self.force_n);
-        checks.positive(&p("tear_length_m"), self.tear_length_m);
-        checks.positive(&p("stiffness_n_m"), self.stiffness_n_m);
+        if checks.positive(&p("force_n"), self.force_n) {
+            bounds::magnitude(
+                checks,
+                &p("force_n"),
+                self.force_n,
+                1e6,
+                1e4,
+                "a restrainer cord's tearing force in N",
+            );
+        }
+        if checks.positive(&p("tear_length_m"), self.tear_length_m) {
+            bounds::magnitude(
+                checks,
+                &p("tear_length_m"),
+                self.tear_length_m,
+                1e4,
+                100.0,
+                "a restrainer cord's tear length in m",
+            );
+        }
+        if checks.positive(&p("stiffness_n_m"), self.stiffness_n_m) {
+            bounds::magnitude(
+                checks,
+                &p("stiffness_n_m"),
+                self.stiffness_n_m,
+                1e10,
+                1e8,
+                "a cord's stiffness in N/m",
+            );
+        }
         if let Some(l) = self.free_length_m {
             checks.non_negative(&p("free_length_m"), l);
         }
@@ -215,8 +253,15 @@ impl RestrainerConfig {
                 checks.finite(&format!("{}[1]", p(k)), y);
             }
         }
-        checks.positive(&p("max_duration_s"), self.max_duration_s);
-        checks.positive(&p("output_interval_s"), self.output_interval_s);
+        let duration_ok = checks.positive(&p("max_duration_s"), self.max_duration_s);
+        let interval_ok = checks.positive(&p("output_interval_s"), self.output_interval_s);
+        bounds::check_grid(
+            checks,
+            path,
+            (duration_ok, self.max_duration_s),
+            (interval_ok, self.output_interval_s),
+            true,
+        );
         RestrainerParams {
             model: match self.model {
                 RestrainerModelKind::Paper => RestrainerModel::Paper,

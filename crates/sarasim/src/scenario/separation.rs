@@ -5,7 +5,7 @@
 
 use serde::Deserialize;
 
-use super::Checks;
+use super::{Checks, bounds};
 use super::state::InitialStateConfig;
 use crate::phase::separation::{
     DEFAULT_COMPRESSION_M, DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, DEFAULT_SPRING_COUNT,
@@ -142,10 +142,36 @@ impl SeparationConfig {
                 format!("must be in [1, {MAX_SPRINGS}] (got {n})"),
             );
         }
-        checks.positive(&p("spring_force_n"), self.spring_force_n);
+        if checks.positive(&p("spring_force_n"), self.spring_force_n) {
+            // the paper's springs push with 410 N each
+            bounds::magnitude(
+                checks,
+                &p("spring_force_n"),
+                self.spring_force_n,
+                1e6,
+                1e4,
+                "a separation spring's force in N",
+            );
+        }
         let compression_ok =
-            checks.positive(&p("spring_compression_mm"), self.spring_compression_mm);
+            checks.positive(&p("spring_compression_mm"), self.spring_compression_mm)
+                && bounds::magnitude(
+                    checks,
+                    &p("spring_compression_mm"),
+                    self.spring_compression_mm,
+                    1e4,
+                    500.0,
+                    "a separation spring's compression in mm",
+                );
         if checks.positive(&p("stroke_mm"), self.stroke_mm)
+            && bounds::magnitude(
+                checks,
+                &p("stroke_mm"),
+                self.stroke_mm,
+                1e4,
+                500.0,
+                "a pin stroke in mm",
+            )
             && compression_ok
             && self.stroke_mm > self.spring_compression_mm
         {
@@ -159,7 +185,16 @@ impl SeparationConfig {
             );
         }
         if let Some(r) = self.joint_radius_m {
-            checks.positive(&p("joint_radius_m"), r);
+            if checks.positive(&p("joint_radius_m"), r) {
+                bounds::magnitude(
+                    checks,
+                    &p("joint_radius_m"),
+                    r,
+                    super::platform::MAX_VEHICLE_LENGTH_M,
+                    10.0,
+                    "a joint radius in m",
+                );
+            }
         }
         checks.non_negative(&p("offset_mm"), self.offset_mm);
         if let Some(r) = self.joint_radius_m {
@@ -175,11 +210,53 @@ impl SeparationConfig {
             }
         }
         if let Some(d) = self.platform_cg_to_joint_m {
-            checks.finite(&p("platform_cg_to_joint_m"), d);
+            if checks.finite(&p("platform_cg_to_joint_m"), d) {
+                bounds::magnitude(
+                    checks,
+                    &p("platform_cg_to_joint_m"),
+                    d,
+                    super::platform::MAX_VEHICLE_LENGTH_M,
+                    20.0,
+                    "a distance on the vehicle in m",
+                );
+            }
         }
-        checks.finite(&p("booster_cg_to_joint_m"), self.booster_cg_to_joint_m);
-        checks.positive(&p("max_duration_s"), self.max_duration_s);
-        checks.positive(&p("output_interval_s"), self.output_interval_s);
+        if checks.finite(&p("booster_cg_to_joint_m"), self.booster_cg_to_joint_m) {
+            bounds::magnitude(
+                checks,
+                &p("booster_cg_to_joint_m"),
+                self.booster_cg_to_joint_m,
+                super::platform::MAX_VEHICLE_LENGTH_M,
+                20.0,
+                "a distance on the vehicle in m",
+            );
+        }
+        if self.model == SeparationModelKind::Paper {
+            if self.platform_cg_to_joint_m.is_some() {
+                checks.ignored(&p("platform_cg_to_joint_m"), "with model = \"paper\"");
+            }
+            if self.booster_cg_to_joint_m != 0.0 {
+                checks.ignored(&p("booster_cg_to_joint_m"), "with model = \"paper\"");
+            }
+        }
+        if let Some(init) = &self.initial {
+            if init.pitch_rate_rad_s != 0.0 {
+                checks.ignored(
+                    &p("initial.pitch_rate_rad_s"),
+                    "by separation: the mated stack starts with the bodies' relative state of \
+                     the spring model, not a pitch rate",
+                );
+            }
+        }
+        let duration_ok = checks.positive(&p("max_duration_s"), self.max_duration_s);
+        let interval_ok = checks.positive(&p("output_interval_s"), self.output_interval_s);
+        bounds::check_grid(
+            checks,
+            path,
+            (duration_ok, self.max_duration_s),
+            (interval_ok, self.output_interval_s),
+            true,
+        );
 
         let n_ok = (1..=MAX_SPRINGS).contains(&n);
         let len_check = |checks: &mut Checks, key: &str, len: usize| {
@@ -211,7 +288,9 @@ impl SeparationConfig {
                 &format!("{path}.force_scales[{j}]"),
             );
             if let Some((s, key)) = scale {
-                if checks.non_negative(&key, s) {
+                if checks.non_negative(&key, s)
+                    && bounds::magnitude(checks, &key, s, 100.0, 2.0, "a spring force factor")
+                {
                     spring.force_scale = s;
                 }
             }
@@ -225,7 +304,16 @@ impl SeparationConfig {
                 &format!("{path}.release_delays_ms[{j}]"),
             );
             if let Some((d, key)) = delay {
-                if checks.non_negative(&key, d) {
+                if checks.non_negative(&key, d)
+                    && bounds::magnitude(
+                        checks,
+                        &key,
+                        d,
+                        1e6,
+                        1e3,
+                        "a spring release delay in ms",
+                    )
+                {
                     spring.release_delay_s = d * 1e-3;
                 }
             }

@@ -4,7 +4,7 @@
 
 use serde::Deserialize;
 
-use super::Checks;
+use super::{Checks, bounds};
 use super::entry::{
     PitchDampingConfig, default_max_duration_s, default_output_interval_s, default_sutton_graves_k,
 };
@@ -42,6 +42,15 @@ impl From<EnvelopeFormConfig> for EnvelopeForm {
             EnvelopeFormConfig::Allen => EnvelopeForm::Allen,
             EnvelopeFormConfig::Paper => EnvelopeForm::Paper,
         }
+    }
+}
+
+fn envelope_form_name(f: EnvelopeFormConfig) -> &'static str {
+    match f {
+        EnvelopeFormConfig::None => "none",
+        EnvelopeFormConfig::TobakAllen => "tobak_allen",
+        EnvelopeFormConfig::Allen => "allen",
+        EnvelopeFormConfig::Paper => "paper",
     }
 }
 
@@ -142,9 +151,17 @@ impl StabilizationConfig {
                 format!("must be <= 180 (got {})", self.settling_threshold_deg),
             );
         }
-        checks.positive(&format!("{path}.output_interval_s"), self.output_interval_s);
-        checks.positive(&format!("{path}.max_duration_s"), self.max_duration_s);
-        checks.positive(&format!("{path}.sutton_graves_k"), self.sutton_graves_k);
+        let interval_ok =
+            checks.positive(&format!("{path}.output_interval_s"), self.output_interval_s);
+        let duration_ok = checks.positive(&format!("{path}.max_duration_s"), self.max_duration_s);
+        bounds::check_grid(
+            checks,
+            path,
+            (duration_ok, self.max_duration_s),
+            (interval_ok, self.output_interval_s),
+            true,
+        );
+        super::entry::sutton_graves(checks, &format!("{path}.sutton_graves_k"), self.sutton_graves_k);
         if let Some(r) = self.rtol {
             checks.in_range(&format!("{path}.rtol"), r, 1e-14, 0.1);
         }
@@ -154,13 +171,59 @@ impl StabilizationConfig {
         let e = &self.envelope;
         let ep = format!("{path}.envelope");
         if let Some(h) = e.scale_height_km {
-            checks.positive(&format!("{ep}.scale_height_km"), h);
+            if checks.positive(&format!("{ep}.scale_height_km"), h) {
+                bounds::magnitude(
+                    checks,
+                    &format!("{ep}.scale_height_km"),
+                    h,
+                    1000.0,
+                    20.0,
+                    "an atmosphere's scale height in km",
+                );
+            }
         }
         if let Some(w) = e.entry_rate_rad_s {
-            checks.finite(&format!("{ep}.entry_rate_rad_s"), w);
+            if checks.finite(&format!("{ep}.entry_rate_rad_s"), w) {
+                bounds::magnitude(
+                    checks,
+                    &format!("{ep}.entry_rate_rad_s"),
+                    w,
+                    bounds::MAX_RATE_RAD_S,
+                    bounds::PLAUSIBLE_RATE_RAD_S,
+                    "a capsule's pitch rate in rad/s",
+                );
+            }
         }
         if let Some(v) = e.entry_velocity_m_s {
-            checks.positive(&format!("{ep}.entry_velocity_m_s"), v);
+            if checks.positive(&format!("{ep}.entry_velocity_m_s"), v) {
+                bounds::magnitude(
+                    checks,
+                    &format!("{ep}.entry_velocity_m_s"),
+                    v,
+                    bounds::MAX_SPEED_M_S,
+                    bounds::PLAUSIBLE_SPEED_M_S,
+                    "a capsule's speed in m/s",
+                );
+            }
+        }
+        // the envelope's inputs that the chosen form does not read
+        let uses = |key: &str| match e.form {
+            EnvelopeFormConfig::None | EnvelopeFormConfig::TobakAllen => false,
+            EnvelopeFormConfig::Paper => matches!(key, "scale_height_km" | "entry_rate_rad_s"),
+            EnvelopeFormConfig::Allen => true,
+        };
+        for (key, given) in [
+            ("scale_height_km", e.scale_height_km.is_some()),
+            ("entry_rate_rad_s", e.entry_rate_rad_s.is_some()),
+            ("entry_velocity_m_s", e.entry_velocity_m_s.is_some()),
+            ("entry_flight_path_deg", e.entry_flight_path_deg.is_some()),
+        ] {
+            if given && !uses(key) {
+                checks.ignored(
+                    &format!("{ep}.{key}"),
+                    &format!("with form = \"{}\"", envelope_form_name(e.form)),
+                );
+            }
         }
         if let Some(g) = e.entry_flight_path_deg {
             if checks.in_range(&format!("{ep}.entry_flight_path_deg"), g, -90.0, 0.0) && g >= 0.0 {

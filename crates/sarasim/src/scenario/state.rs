@@ -3,6 +3,10 @@
 use serde::Deserialize;
 
 use super::Checks;
+use super::bounds::{
+    MAX_ALTITUDE_KM, MAX_RATE_RAD_S, MAX_SPEED_M_S, MAX_START_TIME_S, PLAUSIBLE_ALTITUDE_KM,
+    PLAUSIBLE_RATE_RAD_S, PLAUSIBLE_SPEED_M_S, magnitude,
+};
 use crate::state::FlightState;
 
 /// A flight state in config units. Angles in degrees, positions in km.
@@ -36,21 +40,76 @@ pub struct InitialStateConfig {
 impl InitialStateConfig {
     /// Checks and converts to SI. `path` is the key path of this table (`entry.initial`).
     pub fn to_state(&self, path: &str, checks: &mut Checks) -> FlightState {
-        checks.non_negative(&format!("{path}.time_s"), self.time_s);
-        checks.in_range(&format!("{path}.altitude_km"), self.altitude_km, -1.0, 1e5);
-        checks.finite(&format!("{path}.downrange_km"), self.downrange_km);
-        checks.non_negative(&format!("{path}.velocity_m_s"), self.velocity_m_s);
-        checks.in_range(
-            &format!("{path}.flight_path_deg"),
-            self.flight_path_deg,
-            -90.0,
-            90.0,
-        );
-        if let Some(p) = self.pitch_deg {
-            checks.finite(&format!("{path}.pitch_deg"), p);
+        let k = |key: &str| format!("{path}.{key}");
+        if checks.non_negative(&k("time_s"), self.time_s) && self.time_s > MAX_START_TIME_S {
+            checks.push(
+                k("time_s"),
+                format!(
+                    "{:e} s is too late a mission time to start at (limit {MAX_START_TIME_S:e} s)",
+                    self.time_s
+                ),
+            );
         }
-        checks.finite(&format!("{path}.aoa_deg"), self.aoa_deg);
-        checks.finite(&format!("{path}.pitch_rate_rad_s"), self.pitch_rate_rad_s);
+        if checks.in_range(&k("altitude_km"), self.altitude_km, -1.0, 1e5) {
+            if self.altitude_km > MAX_ALTITUDE_KM {
+                checks.push(
+                    k("altitude_km"),
+                    format!(
+                        "{} km is above the top of the atmosphere model ({MAX_ALTITUDE_KM} km): \
+                         metres typed as km?",
+                        self.altitude_km
+                    ),
+                );
+            } else {
+                checks.plausible(
+                    &k("altitude_km"),
+                    self.altitude_km,
+                    -1.0,
+                    PLAUSIBLE_ALTITUDE_KM,
+                    "a sub-orbital capsule's altitude in km",
+                );
+            }
+        }
+        if checks.finite(&k("downrange_km"), self.downrange_km) {
+            // half of Earth's circumference
+            magnitude(
+                checks,
+                &k("downrange_km"),
+                self.downrange_km,
+                20_040.0,
+                5_000.0,
+                "a downrange distance in km",
+            );
+        }
+        if checks.non_negative(&k("velocity_m_s"), self.velocity_m_s) {
+            magnitude(
+                checks,
+                &k("velocity_m_s"),
+                self.velocity_m_s,
+                MAX_SPEED_M_S,
+                PLAUSIBLE_SPEED_M_S,
+                "a sub-orbital capsule's speed in m/s",
+            );
+        }
+        checks.in_range(&k("flight_path_deg"), self.flight_path_deg, -90.0, 90.0);
+        if let Some(p) = self.pitch_deg {
+            if checks.finite(&k("pitch_deg"), p) {
+                magnitude(checks, &k("pitch_deg"), p, 720.0, 360.0, "an angle in deg");
+            }
+        }
+        if checks.finite(&k("aoa_deg"), self.aoa_deg) {
+            magnitude(checks, &k("aoa_deg"), self.aoa_deg, 720.0, 360.0, "an angle in deg");
+        }
+        if checks.finite(&k("pitch_rate_rad_s"), self.pitch_rate_rad_s) {
+            magnitude(
+                checks,
+                &k("pitch_rate_rad_s"),
+                self.pitch_rate_rad_s,
+                MAX_RATE_RAD_S,
+                PLAUSIBLE_RATE_RAD_S,
+                "a capsule's pitch rate in rad/s",
+            );
+        }
         let gamma = self.flight_path_deg.to_radians();
         FlightState {
             time_s: self.time_s,

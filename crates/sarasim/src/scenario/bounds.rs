@@ -1,0 +1,256 @@
+//! Bounds on the sizes and grids a scenario asks for, checked when it is loaded so that no run
+//! allocates, loops or samples without limit (listed in docs/scenario.md, "Bounds").
+//!
+//! - Every phase lasts at most [`MAX_PHASE_DURATION_S`] (`max_duration_s`).
+//! - Every sampled history has at most [`MAX_ROWS_PER_PHASE`] rows: `max_duration_s /
+//!   output_interval_s` must not exceed it.
+//! - Every output interval is at least [`MIN_INTERVAL_ULPS`] units in the last place of the
+//!   latest mission time the phase can reach (the largest `initial.time_s` of the scenario
+//!   plus the `max_duration_s` of every configured phase up to and including this one):
+//!   below that, `t0 + k dt` stops advancing or advances unevenly in floating point.
+//! - Mission times (`initial.time_s`) are at most [`MAX_START_TIME_S`].
+//!
+//! The work of a phase is bounded at run time by `integrator.max_rhs_evaluations`.
+
+use super::Checks;
+use crate::mission::MissionSpec;
+use crate::phase::PhaseName;
+use crate::phase::descent::HistoryMode;
+
+/// Most rows of one phase's sampled history (`max_duration_s / output_interval_s`).
+pub const MAX_ROWS_PER_PHASE: f64 = 1e6;
+
+/// Longest `max_duration_s` of any phase, s (about 28 h; a sub-orbital flight lasts minutes).
+pub const MAX_PHASE_DURATION_S: f64 = 1e5;
+
+/// Smallest output interval, in units in the last place (ULP) of the latest mission time the
+/// phase can reach: 2¹⁶, so that successive samples are distinct and evenly spaced to 2·10⁻⁵.
+pub const MIN_INTERVAL_ULPS: f64 = 65_536.0;
+
+/// Latest mission time a phase may start at (`initial.time_s`), s (about 11.6 days).
+pub const MAX_START_TIME_S: f64 = 1e6;
+
+/// Fastest speed a state may have, m/s: Earth's escape speed at the surface (a faster capsule
+/// would not come back; the scenario is an input error).
+pub const MAX_SPEED_M_S: f64 = 11_200.0;
+
+/// Fastest plausible speed, m/s: about the circular orbital speed (a sub-orbital capsule is
+/// slower; faster is a warning).
+pub const PLAUSIBLE_SPEED_M_S: f64 = 8_000.0;
+
+/// Largest pitch rate a state may have, rad/s (16 turns a second would break any capsule).
+pub const MAX_RATE_RAD_S: f64 = 100.0;
+
+/// Largest plausible pitch rate, rad/s (SARA's rates are 0.01-0.5 rad/s; faster is a warning).
+pub const PLAUSIBLE_RATE_RAD_S: f64 = 10.0;
+
+/// Highest altitude of a state or an end condition, km: the top of the US 1976 atmosphere.
+pub const MAX_ALTITUDE_KM: f64 = 1000.0;
+
+/// Highest plausible altitude, km (above a sub-orbital apogee; higher is a warning).
+pub const PLAUSIBLE_ALTITUDE_KM: f64 = 500.0;
+
+/// A magnitude bound on an already finite value: an error when |value| > `max` (it cannot be
+/// `what`), a warning when |value| > `plausible`. Returns whether it is accepted.
+pub fn magnitude(
+    checks: &mut Checks,
+    path: &str,
+    value: f64,
+    max: f64,
+    plausible: f64,
+    what: &str,
+) -> bool {
+    if !value.is_finite() {
+        return false;
+    }
+    if value.abs() > max {
+        checks.push(
+            path,
+            format!("{value:e} cannot be {what}: its magnitude must be at most {max:e}"),
+        );
+        return false;
+    }
+    if value.abs() > plausible {
+        checks.warn(
+            path,
+            format!(
+                "{value} is unusual for {what} (plausible magnitude up to {plausible}); check the value and its unit"
+            ),
+        );
+    }
+    true
+}
+
+/// After the positivity checks of a phase `path` (`duration_ok`, `interval_ok`): its
+/// `max_duration_s` against [`MAX_PHASE_DURATION_S`] and, when `interval_used`, its history's
+/// row count against [`MAX_ROWS_PER_PHASE`].
+pub fn check_grid(
+    checks: &mut Checks,
+    path: &str,
+    (duration_ok, duration_s): (bool, f64),
+    (interval_ok, interval_s): (bool, f64),
+    interval_used: bool,
+) {
+    let duration_key = format!("{path}.max_duration_s");
+    if duration_ok && check_duration(checks, &duration_key, duration_s) && interval_ok && interval_used
+    {
+        check_rows(
+            checks,
+            &format!("{path}.output_interval_s"),
+            interval_s,
+            "max_duration_s",
+            duration_s,
+        );
+    }
+}
+
+/// Checks a phase's `max_duration_s` against [`MAX_PHASE_DURATION_S`] (`path` is the key of
+/// the duration, its value already checked to be positive).
+pub fn check_duration(checks: &mut Checks, path: &str, duration_s: f64) -> bool {
+    if duration_s.is_finite() && duration_s > MAX_PHASE_DURATION_S {
+        checks.push(
+            path,
+            format!(
+                "{duration_s:e} s is longer than any phase of a capsule's flight (limit \
+                 {MAX_PHASE_DURATION_S:e} s)"
+            ),
+        );
+        return false;
+    }
+    true
+}
+
+/// Checks the row count `duration_s / interval_s` of a phase's history against
+/// [`MAX_ROWS_PER_PHASE`]; `path` is the interval's key. Both values must already be positive.
+pub fn check_rows(
+    checks: &mut Checks,
+    path: &str,
+    interval_s: f64,
+    duration_key: &str,
+    duration_s: f64,
+) -> bool {
+    if !(interval_s > 0.0 && duration_s > 0.0) {
+        return false;
+    }
+    let rows = duration_s / interval_s;
+    if !(rows <= MAX_ROWS_PER_PHASE) {
+        checks.push(
+            path,
+            format!(
+                "{interval_s:e} s gives {rows:.3e} history rows over {duration_key} = \
+                 {duration_s} s (limit {MAX_ROWS_PER_PHASE:e} rows per phase): sample less \
+                 often or shorten the phase"
+            ),
+        );
+        return false;
+    }
+    true
+}
+
+/// The unit in the last place of `x` (> 0, finite), s.
+fn ulp(x: f64) -> f64 {
+    let x = x.abs();
+    f64::from_bits(x.to_bits() + 1) - x
+}
+
+/// Checks every phase's output interval against [`MIN_INTERVAL_ULPS`] ULPs of the latest
+/// mission time the phase can reach (the scenario's latest `initial.time_s` plus the
+/// durations of the configured phases up to this one). Run after the sections were converted.
+pub fn check_time_grids(spec: &MissionSpec, checks: &mut Checks) {
+    let mut latest_start: f64 = 0.0;
+    let mut grids: Vec<(PhaseName, f64, Option<f64>)> = Vec::new();
+    if let Some(p) = &spec.separation {
+        latest_start = latest_start.max(p.initial.map_or(0.0, |s| s.time_s));
+        grids.push((
+            PhaseName::Separation,
+            p.max_duration_s,
+            Some(p.output_interval_s),
+        ));
+    }
+    if let Some(p) = &spec.restrainer {
+        let t = p.initial.as_ref().map_or(0.0, |s| s.trajectory.time_s);
+        latest_start = latest_start.max(t);
+        grids.push((
+            PhaseName::Restrainer,
+            p.max_duration_s,
+            Some(p.output_interval_s),
+        ));
+    }
+    if let Some(p) = &spec.coast {
+        latest_start = latest_start.max(p.initial.map_or(0.0, |s| s.time_s));
+        grids.push((PhaseName::Coast, p.max_duration_s, Some(p.output_interval_s)));
+    }
+    if let Some(p) = &spec.entry {
+        latest_start = latest_start.max(p.initial.map_or(0.0, |s| s.time_s));
+        grids.push((PhaseName::Entry, p.max_duration_s, Some(p.output_interval_s)));
+    }
+    if let Some(p) = &spec.stabilization {
+        latest_start = latest_start.max(p.initial.map_or(0.0, |s| s.time_s));
+        grids.push((
+            PhaseName::Stabilization,
+            p.max_duration_s,
+            Some(p.output_interval_s),
+        ));
+    }
+    if let Some(p) = &spec.descent {
+        latest_start = latest_start.max(p.initial.map_or(0.0, |s| s.time_s));
+        let dt = match p.history {
+            HistoryMode::Interval(dt) => Some(dt),
+            _ => None,
+        };
+        grids.push((PhaseName::Descent, p.max_duration_s, dt));
+    }
+    if !latest_start.is_finite() {
+        return;
+    }
+    let mut elapsed = latest_start;
+    for (phase, duration, interval) in grids {
+        if !(duration.is_finite() && duration > 0.0) {
+            continue;
+        }
+        elapsed += duration;
+        // an interval the row bound rejects is reported there, not twice
+        let Some(dt) = interval
+            .filter(|dt| dt.is_finite() && *dt > 0.0 && duration / dt <= MAX_ROWS_PER_PHASE)
+        else {
+            continue;
+        };
+        let min = MIN_INTERVAL_ULPS * ulp(elapsed.max(1.0));
+        if dt < min {
+            checks.push(
+                format!("{phase}.output_interval_s"),
+                format!(
+                    "{dt:e} s is too fine for mission times up to {elapsed} s: successive \
+                     samples would not be distinct in floating point (at least {min:.3e} s, \
+                     {MIN_INTERVAL_ULPS} units in the last place)"
+                ),
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ulp_of_one_is_machine_epsilon() {
+        assert_eq!(ulp(1.0).to_bits(), f64::EPSILON.to_bits());
+        assert_eq!(ulp(1024.0).to_bits(), (1024.0 * f64::EPSILON).to_bits());
+    }
+
+    #[test]
+    fn rows_bound_names_the_interval_and_counts_the_rows() {
+        let mut c = Checks::new();
+        assert!(check_rows(&mut c, "coast.output_interval_s", 1.0, "max_duration_s", 7200.0));
+        assert!(!check_rows(
+            &mut c,
+            "coast.output_interval_s",
+            1e-6,
+            "max_duration_s",
+            7200.0
+        ));
+        assert_eq!(c.issues()[0].path, "coast.output_interval_s");
+        assert!(c.issues()[0].message.contains("7.200e9 history rows"), "{:?}", c.issues());
+    }
+}
