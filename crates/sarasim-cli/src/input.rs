@@ -18,7 +18,8 @@ pub const MAX_INPUT_BYTES: u64 = 16 * 1024 * 1024;
 /// pipe (`/dev/zero`, a FIFO) is refused before it is opened, so reading never blocks or runs
 /// without end; a bigger file is refused. `what` names the file in messages ("scenario file").
 pub fn read_bounded(path: &Path, what: &str) -> Result<Vec<u8>, String> {
-    let cannot = |e: &dyn std::fmt::Display| format!("cannot read {what} `{}`: {e}", path.display());
+    let cannot =
+        |e: &dyn std::fmt::Display| format!("cannot read {what} `{}`: {e}", path.display());
     let meta = std::fs::metadata(path).map_err(|e| cannot(&e))?;
     let not_regular = || {
         cannot(&"it is not a regular file (a directory, device or pipe); give the path of a file")
@@ -67,7 +68,8 @@ fn utf8_text(bytes: Vec<u8>, name: &str, what: &str) -> Result<String, String> {
             .iter()
             .rposition(|b| *b == b'\n')
             .map_or(0, |i| i + 1);
-        let column = std::str::from_utf8(&before[line_start..]).map_or(1, |s| s.chars().count() + 1);
+        let column =
+            std::str::from_utf8(&before[line_start..]).map_or(1, |s| s.chars().count() + 1);
         format!(
             "{what} `{name}` is not UTF-8 text (invalid byte at {name}:{line}:{column}, byte \
              offset {offset})"
@@ -114,9 +116,8 @@ impl ScenarioSource {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_default();
-        let read = |name: &str| -> Result<String, String> {
-            read_text_bounded(&dir.join(name), "file")
-        };
+        let read =
+            |name: &str| -> Result<String, String> { read_text_bounded(&dir.join(name), "file") };
         load_str_with(&self.text, &self.name(), overrides, &read)
     }
 
@@ -168,8 +169,12 @@ mod tests {
 
     #[test]
     fn non_utf8_text_is_located_by_line_and_column() {
-        let e = utf8_text(b"a = 1\nb = \"\xc3\xa9\xff\"\n".to_vec(), "s.toml", "scenario file")
-            .unwrap_err();
+        let e = utf8_text(
+            b"a = 1\nb = \"\xc3\xa9\xff\"\n".to_vec(),
+            "s.toml",
+            "scenario file",
+        )
+        .unwrap_err();
         assert!(e.contains("s.toml:2:7"), "{e}");
         assert!(e.contains("byte offset 13"), "{e}");
     }

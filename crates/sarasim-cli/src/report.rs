@@ -91,6 +91,21 @@ pub fn summary_json(result: &MissionResult, provenance: &Provenance) -> Value {
     Value::Object(doc)
 }
 
+/// Adds the scenario's load-time warnings (a value outside its plausible range, a key the
+/// chosen model ignores) to `doc`'s `warnings`, as `"scenario: `key`: message"`, before the
+/// phases' own.
+pub fn add_scenario_warnings(doc: &mut Value, warnings: &[sarasim::scenario::Diagnostic]) {
+    if let Some(Value::Array(list)) = doc.get_mut("warnings") {
+        let scenario = warnings.iter().map(|w| {
+            let key = w.key_path.as_deref().unwrap_or_default();
+            Value::from(format!("scenario: `{key}`: {}", w.message))
+        });
+        let phases = std::mem::take(list);
+        list.extend(scenario);
+        list.extend(phases);
+    }
+}
+
 /// A number for a CSV cell: the shortest text that reads back to the same `f64` (`{:?}`,
 /// which switches to exponent notation for very large and small magnitudes); NaN (and the
 /// infinities, which no summary should hold) as an empty cell.

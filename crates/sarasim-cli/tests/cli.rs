@@ -537,3 +537,88 @@ fn no_start_state_is_an_input_error_naming_the_key_and_the_phases() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("coast.initial"), "{}", stderr(&o));
 }
+
+#[test]
+fn run_refuses_dev_zero_and_a_fifo_at_once() {
+    // `run /dev/zero` read until memory ran out; a FIFO blocked forever
+    let o = sarasim(&["run", "/dev/zero"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("not a regular file"), "{}", stderr(&o));
+    let dir = scratch("fifo");
+    let fifo = dir.join("s.toml");
+    let made = Command::new("mkfifo").arg(&fifo).status();
+    if made.is_ok_and(|s| s.success()) {
+        let o = sarasim(&["run", &fifo.display().to_string()]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(stderr(&o).contains("not a regular file"), "{}", stderr(&o));
+    }
+}
+
+#[test]
+fn non_utf8_scenario_is_located_by_line_and_column() {
+    let dir = scratch("non-utf8");
+    let mut bytes = b"name = \"ok\"\n# caf".to_vec();
+    bytes.push(0xe9); // Latin-1 e-acute
+    bytes.extend_from_slice(b"\n");
+    let path = dir.join("s.toml");
+    std::fs::write(&path, &bytes).unwrap();
+    let o = sarasim(&["run", &path.display().to_string()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("not UTF-8") && e.contains("s.toml:2:6"), "{e}");
+}
+
+#[test]
+fn an_unbounded_history_grid_exits_2_at_the_set_argument() {
+    // panicked with "capacity overflow" (exit 101)
+    let o = sarasim(&[
+        "run",
+        SARA_PATH,
+        "--phase",
+        "separation",
+        "--set",
+        "separation.output_interval_s=1e-18",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("separation.output_interval_s") && e.contains("--set argument 1"),
+        "{e}"
+    );
+}
+
+#[test]
+fn an_ignored_key_runs_with_a_located_warning() {
+    let o = sarasim(&[
+        "run",
+        SARA_PATH,
+        "--phase",
+        "separation",
+        "--set",
+        "separation.initial.pitch_rate_rad_s=0.1",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("warning: `separation.initial.pitch_rate_rad_s`: is ignored"),
+        "{e}"
+    );
+    assert!(e.contains("--set argument 1"), "{e}");
+    // and in summary.json's warnings, with the phases' own
+    let o = sarasim(&[
+        "run",
+        SARA_PATH,
+        "--phase",
+        "separation",
+        "--json",
+        "--set",
+        "separation.initial.pitch_rate_rad_s=0.1",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let first = doc["warnings"][0].as_str().unwrap_or_default();
+    assert!(
+        first.starts_with("scenario: `separation.initial.pitch_rate_rad_s`: is ignored"),
+        "{doc}"
+    );
+}

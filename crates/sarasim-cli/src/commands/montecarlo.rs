@@ -367,9 +367,7 @@ fn header_line(info: &CampaignInfo) -> Result<String, CliError> {
 /// Files the scenario names, read relative to its directory (as `sarasim run` does).
 pub fn scenario_files(scenario: &Path) -> Files {
     let dir = scenario.parent().map(Path::to_path_buf).unwrap_or_default();
-    Files::new(move |name: &str| {
-        crate::input::read_text_bounded(&dir.join(name), "file")
-    })
+    Files::new(move |name: &str| crate::input::read_text_bounded(&dir.join(name), "file"))
 }
 
 /// Runs the campaign (or its shard), writes the files and prints the statistics.

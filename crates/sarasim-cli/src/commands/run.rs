@@ -7,7 +7,7 @@ use crate::input::ScenarioSource;
 use crate::mission_report::{extend_summary_json, mission_table, write_plots};
 use crate::outdir::OutDir;
 use crate::output::write_run_outputs_with;
-use crate::report::{Provenance, summary_json};
+use crate::report::{Provenance, add_scenario_warnings, summary_json};
 use crate::table::summary_table;
 use sarasim::mission::{MissionSummary, StartSource, evaluate};
 use sarasim::phase::PhaseName;
@@ -37,6 +37,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let mission = MissionSummary::of(&result);
     let checks = evaluate(&scenario.requirements, &result);
     let mut doc = summary_json(&result, &provenance);
+    add_scenario_warnings(&mut doc, &scenario.warnings);
     extend_summary_json(&mut doc, &mission, &checks);
     insert_starts(&mut doc, &starts);
     if let Some(out) = &out {

@@ -330,17 +330,16 @@ impl Campaign {
     /// Runs one index. Never fails: a failure is the row's status.
     pub fn run_one(&self, index: u64) -> RunRow {
         // as for the flight below: a panic while drawing or loading is this run's failure
-        let loaded = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            self.draw_and_load(index)
-        }))
-        .unwrap_or_else(|payload| {
-            Err(self.failed(
-                index,
-                Vec::new(),
-                FailureKind::Load,
-                format!("internal error (panic): {}", panic_text(payload.as_ref())),
-            ))
-        });
+        let loaded =
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.draw_and_load(index)))
+                .unwrap_or_else(|payload| {
+                    Err(self.failed(
+                        index,
+                        Vec::new(),
+                        FailureKind::Load,
+                        format!("internal error (panic): {}", panic_text(payload.as_ref())),
+                    ))
+                });
         let (inputs, mut setup) = match loaded {
             Ok(x) => x,
             Err(row) => return row,

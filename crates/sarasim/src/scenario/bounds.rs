@@ -18,7 +18,7 @@ use crate::phase::PhaseName;
 use crate::phase::descent::HistoryMode;
 
 /// Most rows of one phase's sampled history (`max_duration_s / output_interval_s`).
-pub const MAX_ROWS_PER_PHASE: f64 = 1e6;
+pub const MAX_ROWS_PER_PHASE: f64 = 1e7;
 
 /// Longest `max_duration_s` of any phase, s (about 28 h; a sub-orbital flight lasts minutes).
 pub const MAX_PHASE_DURATION_S: f64 = 1e5;
@@ -92,7 +92,10 @@ pub fn check_grid(
     interval_used: bool,
 ) {
     let duration_key = format!("{path}.max_duration_s");
-    if duration_ok && check_duration(checks, &duration_key, duration_s) && interval_ok && interval_used
+    if duration_ok
+        && check_duration(checks, &duration_key, duration_s)
+        && interval_ok
+        && interval_used
     {
         check_rows(
             checks,
@@ -133,7 +136,7 @@ pub fn check_rows(
         return false;
     }
     let rows = duration_s / interval_s;
-    if !(rows <= MAX_ROWS_PER_PHASE) {
+    if rows > MAX_ROWS_PER_PHASE || rows.is_nan() {
         checks.push(
             path,
             format!(
@@ -178,11 +181,19 @@ pub fn check_time_grids(spec: &MissionSpec, checks: &mut Checks) {
     }
     if let Some(p) = &spec.coast {
         latest_start = latest_start.max(p.initial.map_or(0.0, |s| s.time_s));
-        grids.push((PhaseName::Coast, p.max_duration_s, Some(p.output_interval_s)));
+        grids.push((
+            PhaseName::Coast,
+            p.max_duration_s,
+            Some(p.output_interval_s),
+        ));
     }
     if let Some(p) = &spec.entry {
         latest_start = latest_start.max(p.initial.map_or(0.0, |s| s.time_s));
-        grids.push((PhaseName::Entry, p.max_duration_s, Some(p.output_interval_s)));
+        grids.push((
+            PhaseName::Entry,
+            p.max_duration_s,
+            Some(p.output_interval_s),
+        ));
     }
     if let Some(p) = &spec.stabilization {
         latest_start = latest_start.max(p.initial.map_or(0.0, |s| s.time_s));
@@ -242,7 +253,13 @@ mod tests {
     #[test]
     fn rows_bound_names_the_interval_and_counts_the_rows() {
         let mut c = Checks::new();
-        assert!(check_rows(&mut c, "coast.output_interval_s", 1.0, "max_duration_s", 7200.0));
+        assert!(check_rows(
+            &mut c,
+            "coast.output_interval_s",
+            1.0,
+            "max_duration_s",
+            7200.0
+        ));
         assert!(!check_rows(
             &mut c,
             "coast.output_interval_s",
@@ -251,6 +268,10 @@ mod tests {
             7200.0
         ));
         assert_eq!(c.issues()[0].path, "coast.output_interval_s");
-        assert!(c.issues()[0].message.contains("7.200e9 history rows"), "{:?}", c.issues());
+        assert!(
+            c.issues()[0].message.contains("7.200e9 history rows"),
+            "{:?}",
+            c.issues()
+        );
     }
 }

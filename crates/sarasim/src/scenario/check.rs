@@ -63,10 +63,9 @@ impl Checks {
         std::mem::take(&mut self.warnings)
     }
 
-    /// The value must be finite and in [`lo`, `hi`], the range where it can be physical at
-    /// all (an error outside, naming `what`); a warning when it is outside the plausible
-    /// range [`plo`, `phi`] of a capsule's flight. Returns whether it is accepted.
-    #[allow(clippy::too_many_arguments)]
+    /// The value must be finite and in `lo..=hi`, the range where it can be physical at all
+    /// (an error outside, naming `what`); a warning when it is outside the plausible range
+    /// `plo..=phi` of a capsule's flight. Returns whether it is accepted.
     pub fn physical(
         &mut self,
         path: &str,
@@ -89,8 +88,7 @@ impl Checks {
         true
     }
 
-    /// A warning when the (finite) value is outside the plausible range [`lo`, `hi`] for
-    /// `what`.
+    /// A warning when the (finite) value is outside the plausible range `lo..=hi` for `what`.
     pub fn plausible(&mut self, path: &str, value: f64, lo: f64, hi: f64, what: &str) {
         if value.is_finite() && (value < lo || value > hi) {
             self.warn(
@@ -212,7 +210,11 @@ mod tests {
         assert!(c.warnings()[0].message.contains("unusual"));
         assert!(!c.physical("v", 1e9, (0.0, 11_200.0), (0.0, 8_000.0), what));
         assert_eq!(c.issues()[0].path, "v");
-        assert!(c.issues()[0].message.contains("cannot be a speed"), "{:?}", c.issues());
+        assert!(
+            c.issues()[0].message.contains("cannot be a speed"),
+            "{:?}",
+            c.issues()
+        );
         assert!(!c.physical("v", f64::NAN, (0.0, 1.0), (0.0, 1.0), what));
         assert_eq!(c.issues().len(), 2);
     }

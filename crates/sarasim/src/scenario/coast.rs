@@ -3,8 +3,8 @@
 
 use serde::Deserialize;
 
-use super::{Checks, bounds};
 use super::state::InitialStateConfig;
+use super::{Checks, bounds};
 use crate::phase::coast::{
     CoastParams, DEFAULT_DRAG_COEFFICIENT, DEFAULT_ENTRY_ALTITUDE_M, DEFAULT_MAX_DURATION_S,
     DEFAULT_OUTPUT_INTERVAL_S,

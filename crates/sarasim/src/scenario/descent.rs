@@ -28,8 +28,8 @@
 
 use serde::Deserialize;
 
-use super::{Checks, bounds};
 use super::state::InitialStateConfig;
+use super::{Checks, bounds};
 use crate::parachute::{
     self, AddedMass, CanopyType, FillingLaw, Inflation, Reefing, canopy_volume_m3,
 };
@@ -810,7 +810,8 @@ impl DescentConfig {
             (interval_ok, self.output_interval_s),
             interval_used,
         );
-        if !interval_used && self.output_interval_s.to_bits() != default_output_interval_s().to_bits()
+        if !interval_used
+            && self.output_interval_s.to_bits() != default_output_interval_s().to_bits()
         {
             checks.ignored(&k("output_interval_s"), "unless history = \"interval\"");
         }

@@ -4,8 +4,8 @@
 
 use serde::Deserialize;
 
-use super::{Checks, bounds};
 use super::state::InitialStateConfig;
+use super::{Checks, bounds};
 use crate::phase::atmospheric::SUTTON_GRAVES_EARTH;
 use crate::phase::entry::{DampingMode, EntryParams};
 
@@ -38,16 +38,10 @@ pub(crate) fn sutton_graves(checks: &mut Checks, path: &str, k: f64) {
             path,
             k,
             1e-2,
-            1e-3,
+            1e-2,
             "a Sutton-Graves constant in kg^0.5/m",
         );
-        checks.plausible(
-            path,
-            k,
-            1e-4,
-            1e-3,
-            "a Sutton-Graves constant in kg^0.5/m",
-        );
+        checks.plausible(path, k, 1e-4, 1e-3, "a Sutton-Graves constant in kg^0.5/m");
     }
 }
 
@@ -152,7 +146,11 @@ impl EntryConfig {
             (interval_ok, self.output_interval_s),
             true,
         );
-        sutton_graves(checks, &format!("{path}.sutton_graves_k"), self.sutton_graves_k);
+        sutton_graves(
+            checks,
+            &format!("{path}.sutton_graves_k"),
+            self.sutton_graves_k,
+        );
         EntryParams {
             initial,
             initial_aoa_rad: self.initial_aoa_deg.map(f64::to_radians),

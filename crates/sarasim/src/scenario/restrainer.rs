@@ -2,8 +2,8 @@
 
 use serde::Deserialize;
 
-use super::{Checks, bounds};
 use super::state::InitialStateConfig;
+use super::{Checks, bounds};
 use crate::phase::restrainer::{
     DEFAULT_FORCE_N, DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, DEFAULT_STIFFNESS_N_M,
     DEFAULT_TEAR_LENGTH_M, RelativeInitial, RestrainerInitial, RestrainerModel, RestrainerParams,

@@ -5,8 +5,8 @@
 
 use serde::Deserialize;
 
-use super::{Checks, bounds};
 use super::state::InitialStateConfig;
+use super::{Checks, bounds};
 use crate::phase::separation::{
     DEFAULT_COMPRESSION_M, DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, DEFAULT_SPRING_COUNT,
     DEFAULT_SPRING_FORCE_N, DEFAULT_STROKE_M, SeparationModel, SeparationParams, SpringParams,
@@ -153,16 +153,16 @@ impl SeparationConfig {
                 "a separation spring's force in N",
             );
         }
-        let compression_ok =
-            checks.positive(&p("spring_compression_mm"), self.spring_compression_mm)
-                && bounds::magnitude(
-                    checks,
-                    &p("spring_compression_mm"),
-                    self.spring_compression_mm,
-                    1e4,
-                    500.0,
-                    "a separation spring's compression in mm",
-                );
+        let compression_ok = checks
+            .positive(&p("spring_compression_mm"), self.spring_compression_mm)
+            && bounds::magnitude(
+                checks,
+                &p("spring_compression_mm"),
+                self.spring_compression_mm,
+                1e4,
+                500.0,
+                "a separation spring's compression in mm",
+            );
         if checks.positive(&p("stroke_mm"), self.stroke_mm)
             && bounds::magnitude(
                 checks,
@@ -305,14 +305,7 @@ impl SeparationConfig {
             );
             if let Some((d, key)) = delay {
                 if checks.non_negative(&key, d)
-                    && bounds::magnitude(
-                        checks,
-                        &key,
-                        d,
-                        1e6,
-                        1e3,
-                        "a spring release delay in ms",
-                    )
+                    && bounds::magnitude(checks, &key, d, 1e6, 1e3, "a spring release delay in ms")
                 {
                     spring.release_delay_s = d * 1e-3;
                 }

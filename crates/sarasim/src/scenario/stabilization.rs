@@ -4,11 +4,11 @@
 
 use serde::Deserialize;
 
-use super::{Checks, bounds};
 use super::entry::{
     PitchDampingConfig, default_max_duration_s, default_output_interval_s, default_sutton_graves_k,
 };
 use super::state::InitialStateConfig;
+use super::{Checks, bounds};
 use crate::phase::stabilization::{EnvelopeForm, EnvelopeSettings, StabilizationParams};
 
 fn default_end_altitude_km() -> f64 {
@@ -161,7 +161,11 @@ impl StabilizationConfig {
             (interval_ok, self.output_interval_s),
             true,
         );
-        super::entry::sutton_graves(checks, &format!("{path}.sutton_graves_k"), self.sutton_graves_k);
+        super::entry::sutton_graves(
+            checks,
+            &format!("{path}.sutton_graves_k"),
+            self.sutton_graves_k,
+        );
         if let Some(r) = self.rtol {
             checks.in_range(&format!("{path}.rtol"), r, 1e-14, 0.1);
         }

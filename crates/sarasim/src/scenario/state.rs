@@ -98,7 +98,14 @@ impl InitialStateConfig {
             }
         }
         if checks.finite(&k("aoa_deg"), self.aoa_deg) {
-            magnitude(checks, &k("aoa_deg"), self.aoa_deg, 720.0, 360.0, "an angle in deg");
+            magnitude(
+                checks,
+                &k("aoa_deg"),
+                self.aoa_deg,
+                720.0,
+                360.0,
+                "an angle in deg",
+            );
         }
         if checks.finite(&k("pitch_rate_rad_s"), self.pitch_rate_rad_s) {
             magnitude(
