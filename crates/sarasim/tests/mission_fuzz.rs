@@ -291,7 +291,7 @@ fn build(scenario: usize, mutations: &[Mutation]) -> Case {
             }
             Mutation::SetScaled(k, j) => {
                 let (path, i) = &keys[k % keys.len()];
-                if let Some((_, v)) = number_in(&original.lines().nth(*i).unwrap_or_default()) {
+                if let Some((_, v)) = number_in(original.lines().nth(*i).unwrap_or_default()) {
                     let scaled = v * 10f64.powi(SCALES[j % SCALES.len()]);
                     if let Ok(o) = format!("{path}={scaled:e}").parse() {
                         overrides.push(o);
