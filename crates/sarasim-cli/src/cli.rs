@@ -11,6 +11,7 @@ use sarasim::scenario::Override;
 use crate::commands::merge::{MERGE_LONG_ABOUT, MergeArgs};
 use crate::commands::montecarlo::{MONTECARLO_LONG_ABOUT, MontecarloArgs};
 use crate::commands::sweep::Vary;
+use crate::plots::PlotFormats;
 
 const ABOUT: &str = "Flight dynamics of recoverable sub-orbital capsules (the SARA platform)";
 
@@ -68,7 +69,8 @@ pub enum Command {
 const FIGURES_LONG_ABOUT: &str = "\
 Regenerate the paper's Figures 3, 4, 6, 7, 8, 9 and 10 from the bundled presets \
 (scenarios/paper/fig*.toml, compiled into the binary), each as DIR/figN.svg, DIR/figN.png and \
-DIR/figN.csv (the plotted points, one row each). The paper's reported values are drawn in black \
+DIR/figN.csv (the plotted points, one row each; --plots svg, png or none writes only one kind \
+of image, or none). The paper's reported values are drawn in black \
 and grey and labelled \"paper\"; sarasim's curves are in colour. For every figure the command \
 prints how sarasim compares with the paper (docs/figures.md shows the images).
 
@@ -78,7 +80,8 @@ that is not a sarasim output is refused unless --force.
 
 Examples:
   sarasim figures
-  sarasim figures --only fig3 --only fig10 --out figs";
+  sarasim figures --only fig3 --only fig10 --out figs
+  sarasim figures --only fig10 --plots png --out figs";
 
 const VALIDATE_LONG_ABOUT: &str = "\
 Run every validation check live: the analytic checks of the models (conservation laws, closed \
@@ -107,6 +110,9 @@ pub struct FiguresArgs {
     /// Only this figure (repeatable): fig3, fig4, fig6, fig7, fig8, fig9, fig10.
     #[arg(long, value_name = "NAME")]
     pub only: Vec<String>,
+    /// Which image files to write beside each CSV: svg, png, both or none.
+    #[arg(long, value_name = "KIND", value_enum, default_value_t = PlotFormats::Both)]
+    pub plots: PlotFormats,
 }
 
 /// Arguments of `sarasim validate`.
@@ -130,7 +136,8 @@ with its scalar results; NaN is null; plus a provenance object: sarasim version,
 and SHA-256, overrides) and DIR/<phase>.csv (the time history; column names carry units: t_s, \
 altitude_m, ...). Files are replaced atomically. It also writes the mission plots (altitude, \
 speed, angle of attack, pitch rate, loads, residual acceleration, descent speed and an overview) \
-as DIR/plots/<name>.svg and .png. The summary adds the mission's figures (flight time, \
+as DIR/plots/<name>.svg and .png (--plots svg, png or none writes only one kind or none; \
+the PNG is the SVG rasterised at twice its size, drawn in parallel). The summary adds the mission's figures (flight time, \
 microgravity windows, largest loads and where they occur, deployment and splashdown) and the \
 scenario's [requirements], each met or violated in a named phase.
 
@@ -144,6 +151,7 @@ Examples:
   sarasim run scenarios/sara.toml
   sarasim run scenarios/sara.toml --phase coast --json
   sarasim run scenarios/sara.toml --phase separ --set separation.offset_mm=35 --out out
+  sarasim run scenarios/sara.toml --out out --plots svg
   sarasim run scenarios/sara.toml --set 'environment.wind={ model = \"constant\", speed_m_s = 5 }'";
 
 const SWEEP_LONG_ABOUT: &str = "\
@@ -193,6 +201,9 @@ pub struct RunArgs {
     /// Print the summary as JSON on standard output instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Which plot files to write with --out: svg, png, both or none.
+    #[arg(long, value_name = "KIND", value_enum, default_value_t = PlotFormats::Both)]
+    pub plots: PlotFormats,
 }
 
 /// Arguments of `sarasim sweep`.

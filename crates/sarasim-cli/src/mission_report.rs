@@ -19,7 +19,7 @@ use serde_json::{Map, Value, json};
 
 use crate::error::CliError;
 use crate::outdir::OutDir;
-use crate::plots;
+use crate::plots::{self, PlotFormats};
 use crate::report::{number, summary_object};
 use crate::table::format_value;
 
@@ -169,19 +169,14 @@ pub fn mission_table(summary: &MissionSummary, checks: &[RequirementCheck]) -> S
     out
 }
 
-/// Writes every mission plot as `DIR/plots/<name>.svg` and `.png`; returns the paths.
-pub fn write_plots(out: &OutDir, result: &MissionResult) -> Result<Vec<PathBuf>, CliError> {
-    let list = plots::mission_plots(result);
-    let mut written = Vec::new();
-    for p in &list {
-        let (svg, png) = plots::render(&p.plot)
-            .map_err(|e| CliError::Output(format!("cannot draw the {} plot: {e}", p.name)))?;
-        written.push(out.write(&format!("plots/{}.svg", p.name), |w| {
-            w.write_all(svg.as_bytes())
-        })?);
-        written.push(out.write(&format!("plots/{}.png", p.name), |w| w.write_all(&png))?);
-    }
-    Ok(written)
+/// Writes every mission plot as `DIR/plots/<name>.svg` and/or `.png` (as `formats` says),
+/// drawn in parallel; returns the paths.
+pub fn write_plots(
+    out: &OutDir,
+    result: &MissionResult,
+    formats: PlotFormats,
+) -> Result<Vec<PathBuf>, CliError> {
+    plots::write_all(out, "plots", &plots::mission_plots(result), formats)
 }
 
 #[cfg(test)]

@@ -284,6 +284,32 @@ impl OutDir {
         Ok(path)
     }
 
+    /// Records several names at once, in order, with one manifest update (see [`Self::record`]);
+    /// returns their paths. The caller then writes them, e.g. in parallel.
+    pub fn record_all(&self, rels: &[String]) -> Result<Vec<PathBuf>, CliError> {
+        let mut paths = Vec::with_capacity(rels.len());
+        for rel in rels {
+            let path = self.contained(rel).ok_or_else(|| {
+                CliError::Output(format!("`{rel}` is not a path inside the output directory"))
+            })?;
+            if let Some(parent) = path.parent() {
+                ensure_dir(parent)?;
+            }
+            paths.push(path);
+        }
+        let mut current = self.lock_current()?;
+        let before = current.files.len();
+        for rel in rels {
+            if !current.files.iter().any(|f| f == rel) {
+                current.files.push(rel.clone());
+            }
+        }
+        if current.files.len() > before {
+            self.persist(&current)?;
+        }
+        Ok(paths)
+    }
+
     /// Writes `DIR/rel` atomically ([`write_atomic`]) after recording it; returns its path.
     pub fn write<F>(&self, rel: &str, fill: F) -> Result<PathBuf, CliError>
     where

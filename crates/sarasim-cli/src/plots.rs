@@ -1,5 +1,5 @@
 //! Mission plots: the phases' history columns turned into [`sarasim_plot`] charts, written by
-//! `sarasim run --out DIR` into `DIR/plots/` as SVG and PNG.
+//! `sarasim run --out DIR` into `DIR/plots/` as SVG and PNG (`--plots` chooses).
 //!
 //! One chart per quantity, against mission time, one series per phase (so the phase is read
 //! from the colour as well as from the dashed vertical markers at the phase boundaries):
@@ -18,20 +18,67 @@
 //! - `overview`: a 2 × 3 figure of altitude, speed, angle of attack, loads, residual
 //!   acceleration and descent speed.
 //!
-//! A chart whose columns no phase produced is left out. The functions here are pure (no file
-//! I/O); [`render`] turns a plot into SVG text and PNG bytes.
+//! A chart whose columns no phase produced is left out. The chart builders are pure (no file
+//! I/O); [`render`] turns a plot into SVG text and PNG bytes (the SVG rasterised), and
+//! [`write_all`] draws a list of plots in parallel and writes their files.
 
 use sarasim::History;
 use sarasim::mission::MissionResult;
 use sarasim::phase::{PhaseName, PhaseResult};
 use sarasim_plot::{Chart, Colour, Figure, PlotError, Series, SeriesStyle};
 
-/// PNG size of a single chart, pixels (twice the SVG's 960 × 600).
-pub const CHART_PNG_SIZE: (u32, u32) = (1920, 1200);
+use crate::error::CliError;
+use crate::outdir::OutDir;
+use crate::output::write_atomic;
+
+/// PNG pixels per SVG pixel of a single chart: its 960 × 600 SVG is rasterised at
+/// 1920 × 1200.
+pub const CHART_PNG_SCALE: f64 = 2.0;
 /// SVG size of the overview figure, pixels.
 pub const OVERVIEW_SVG_SIZE: (u32, u32) = (1600, 1500);
-/// PNG size of the overview figure, pixels.
-pub const OVERVIEW_PNG_SIZE: (u32, u32) = (2400, 2250);
+/// PNG pixels per SVG pixel of the overview figure (2400 × 2250).
+pub const OVERVIEW_PNG_SCALE: f64 = 1.5;
+
+/// Which plot files a command writes (`--plots`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlotFormats {
+    /// Only `<name>.svg`.
+    Svg,
+    /// Only `<name>.png`.
+    Png,
+    /// Both `<name>.svg` and `<name>.png`.
+    #[default]
+    Both,
+    /// No plots.
+    None,
+}
+
+impl PlotFormats {
+    /// Whether SVG files are written.
+    pub fn svg(self) -> bool {
+        matches!(self, Self::Svg | Self::Both)
+    }
+
+    /// Whether PNG files are written.
+    pub fn png(self) -> bool {
+        matches!(self, Self::Png | Self::Both)
+    }
+
+    /// Whether any plot file is written.
+    pub fn any(self) -> bool {
+        self != Self::None
+    }
+
+    /// What the files are called in messages: "SVG", "PNG", "SVG and PNG" (empty for none).
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::Svg => "SVG",
+            Self::Png => "PNG",
+            Self::Both => "SVG and PNG",
+            Self::None => "",
+        }
+    }
+}
 
 /// A plot to write: a single chart or a multi-panel figure.
 #[derive(Clone, Debug, PartialEq)]
@@ -46,23 +93,82 @@ pub enum Plot {
 #[derive(Clone, Debug, PartialEq)]
 pub struct NamedPlot {
     /// File stem.
-    pub name: &'static str,
+    pub name: String,
     /// What to draw.
     pub plot: Plot,
 }
 
-/// The SVG text and PNG bytes of a plot.
-pub fn render(plot: &Plot) -> Result<(String, Vec<u8>), PlotError> {
-    match plot {
-        Plot::Chart(c) => Ok((
-            sarasim_plot::render_svg(c)?,
-            sarasim_plot::render_png(c, CHART_PNG_SIZE.0, CHART_PNG_SIZE.1)?,
-        )),
-        Plot::Figure(f) => Ok((
-            sarasim_plot::render_figure_svg(f, OVERVIEW_SVG_SIZE.0, OVERVIEW_SVG_SIZE.1)?,
-            sarasim_plot::render_figure_png(f, OVERVIEW_PNG_SIZE.0, OVERVIEW_PNG_SIZE.1)?,
-        )),
+/// The files of one plot: the SVG text and the PNG bytes, each when asked for.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Rendered {
+    /// The SVG document.
+    pub svg: Option<String>,
+    /// The PNG image: the SVG document rasterised ([`CHART_PNG_SCALE`],
+    /// [`OVERVIEW_PNG_SCALE`]).
+    pub png: Option<Vec<u8>>,
+}
+
+/// Draws a plot in the formats asked for. The PNG is the SVG document itself rasterised, so
+/// the two files show the same picture.
+pub fn render(plot: &Plot, formats: PlotFormats) -> Result<Rendered, PlotError> {
+    if !formats.any() {
+        return Ok(Rendered::default());
     }
+    let (svg, scale) = match plot {
+        Plot::Chart(c) => (sarasim_plot::render_svg(c)?, CHART_PNG_SCALE),
+        Plot::Figure(f) => (
+            sarasim_plot::render_figure_svg(f, OVERVIEW_SVG_SIZE.0, OVERVIEW_SVG_SIZE.1)?,
+            OVERVIEW_PNG_SCALE,
+        ),
+    };
+    let png = if formats.png() {
+        Some(sarasim_plot::rasterise_svg(&svg, scale)?)
+    } else {
+        None
+    };
+    Ok(Rendered {
+        svg: formats.svg().then_some(svg),
+        png,
+    })
+}
+
+/// Draws `plots` in parallel and writes `DIR/<sub>/<name>.svg` and/or `.png` for each; returns
+/// the paths written, in the order of `plots` (SVG before PNG). Every name is recorded in the
+/// directory's manifest first (one update, in this order), then the files are drawn and
+/// written atomically on rayon's pool.
+pub fn write_all(
+    out: &OutDir,
+    sub: &str,
+    plots: &[NamedPlot],
+    formats: PlotFormats,
+) -> Result<Vec<std::path::PathBuf>, CliError> {
+    use rayon::prelude::*;
+
+    if plots.is_empty() || !formats.any() {
+        return Ok(Vec::new());
+    }
+    let kinds: Vec<&str> = [(formats.svg(), "svg"), (formats.png(), "png")]
+        .into_iter()
+        .filter_map(|(wanted, ext)| wanted.then_some(ext))
+        .collect();
+    let names: Vec<String> = plots
+        .iter()
+        .flat_map(|p| kinds.iter().map(move |ext| format!("{sub}/{}.{ext}", p.name)))
+        .collect();
+    let paths = out.record_all(&names)?;
+    plots
+        .par_iter()
+        .zip(paths.par_chunks(kinds.len()))
+        .try_for_each(|(p, paths)| -> Result<(), CliError> {
+            let files = render(&p.plot, formats)
+                .map_err(|e| CliError::Output(format!("cannot draw the {} plot: {e}", p.name)))?;
+            let bytes = [files.svg.map(String::into_bytes), files.png];
+            for (path, data) in paths.iter().zip(bytes.into_iter().flatten()) {
+                write_atomic(path, |w| w.write_all(&data))?;
+            }
+            Ok(())
+        })?;
+    Ok(paths)
 }
 
 /// The fixed colour of each phase, so that every chart uses the same one.
@@ -355,13 +461,13 @@ pub fn mission_plots(result: &MissionResult) -> Vec<NamedPlot> {
         .into_iter()
         .filter(|(_, c)| has_data(c))
         .map(|(name, c)| NamedPlot {
-            name,
+            name: name.to_owned(),
             plot: Plot::Chart(c),
         })
         .collect();
     if !overview.charts.is_empty() {
         out.push(NamedPlot {
-            name: "overview",
+            name: "overview".to_owned(),
             plot: Plot::Figure(overview),
         });
     }
@@ -470,12 +576,20 @@ mod tests {
     fn plots_without_data_are_left_out_and_everything_renders() {
         let m = mission();
         let plots = mission_plots(&m);
-        let names: Vec<&str> = plots.iter().map(|p| p.name).collect();
+        let names: Vec<&str> = plots.iter().map(|p| p.name.as_str()).collect();
         assert!(!names.contains(&"pitch_rate"), "{names:?}");
         assert!(names.contains(&"overview"));
-        let (svg, png) = render(&plots[0].plot).unwrap();
-        assert!(svg.contains("Altitude"));
-        assert_eq!(&png[..4], b"\x89PNG");
+        let both = render(&plots[0].plot, PlotFormats::Both).unwrap();
+        assert!(both.svg.as_deref().unwrap().contains("Altitude"));
+        assert_eq!(&both.png.as_deref().unwrap()[..4], b"\x89PNG");
+        let svg_only = render(&plots[0].plot, PlotFormats::Svg).unwrap();
+        assert_eq!((svg_only.svg, svg_only.png), (both.svg, None));
+        let png_only = render(&plots[0].plot, PlotFormats::Png).unwrap();
+        assert_eq!((png_only.svg, png_only.png), (None, both.png));
+        assert_eq!(
+            render(&plots[0].plot, PlotFormats::None).unwrap(),
+            Rendered::default()
+        );
         assert!(mission_plots(&MissionResult::default()).is_empty());
     }
 }

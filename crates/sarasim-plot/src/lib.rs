@@ -1,9 +1,10 @@
 //! # sarasim-plot
 //!
-//! Publication-quality charts for sarasim as SVG and PNG, with no system libraries: drawing is
-//! done by [plotters](https://docs.rs/plotters) (SVG and bitmap backends), text by its
-//! ab_glyph renderer with a bundled DejaVu Sans font (so layout and PNG pixels are the same
-//! on every machine), PNG encoding by the `png` crate.
+//! Publication-quality charts for sarasim as SVG and PNG, with no system libraries: charts
+//! are drawn as SVG by [plotters](https://docs.rs/plotters) (text measured with its ab_glyph
+//! renderer and a bundled DejaVu Sans font), and a PNG is that SVG document rasterised by
+//! [resvg](https://docs.rs/resvg) with the same bundled font, so the two formats show the same
+//! picture and PNG pixels are the same on every machine. PNG encoding is the `png` crate's.
 //!
 //! The library is pure: it turns a [`Chart`] (or a multi-panel [`Figure`]) into bytes, a
 //! string, or writes to an [`std::io::Write`]; it never chooses paths, prints or reads files.
@@ -23,7 +24,10 @@
 //! ## Sizes
 //! Charts are designed at 960 × 600; other sizes scale text and lines with
 //! `√(width·height / (960·600))`, so `render_png(&chart, 1920, 1200)` looks like the SVG at
-//! twice the pixel density. PNGs are drawn 3× supersampled and box-filtered for smooth lines.
+//! twice the pixel density. [`rasterise_svg`] turns any SVG document (e.g. one written by
+//! [`render_svg`]) into a PNG at a chosen scale: `rasterise_svg(&render_svg(&chart)?, 2.0)`
+//! is a 1920 × 1200 PNG of exactly the picture the 960 × 600 SVG shows. Rasterisation
+//! anti-aliases (resvg), so no supersampled canvas is needed.
 //!
 //! ## Example
 //! ```
@@ -43,6 +47,9 @@
 //! assert!(svg.contains("Angle of attack"));
 //! let png = render_png(&chart, 480, 300)?;
 //! assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+//! // The SVG document itself, rasterised at twice its size (1920 × 1200 pixels).
+//! let png_of_svg = sarasim_plot::rasterise_svg(&svg, 2.0)?;
+//! assert_eq!(&png_of_svg[16..24], &[0, 0, 7, 128, 0, 0, 4, 176]);
 //!
 //! // Residual acceleration on a log axis with the microgravity levels.
 //! let g = Chart::new("Residual acceleration", "time (s)", "acceleration (g)")
@@ -78,7 +85,7 @@ pub use ellipse::{Ellipse, scatter_with_ellipse};
 pub use figure::Figure;
 pub use histogram::{Bins, Histogram, MAX_BINS, histogram};
 pub use palette::Colour;
-pub use raster::{MAX_SIDE, MIN_SIDE};
+pub use raster::{MAX_SIDE, MIN_SIDE, rasterise_svg};
 
 /// Size of the SVG written by [`render_svg`], pixels (width, height).
 pub const DEFAULT_SIZE: (u32, u32) = (960, 600);
@@ -114,6 +121,12 @@ pub enum PlotError {
     /// Invalid histogram bins.
     #[error("invalid histogram bins: {0}")]
     InvalidBins(String),
+    /// A rasterisation scale that is not a positive finite number.
+    #[error("invalid rasterisation scale {0}: it must be a positive finite number")]
+    InvalidScale(f64),
+    /// An SVG document that could not be parsed for rasterisation.
+    #[error("cannot read the SVG document: {0}")]
+    Svg(String),
     /// Invalid ellipse parameters.
     #[error("invalid ellipse: {0}")]
     InvalidEllipse(String),
@@ -143,12 +156,10 @@ pub fn render_svg_sized(chart: &Chart, width: u32, height: u32) -> Result<String
     })
 }
 
-/// Renders a chart as a PNG image of `width` × `height` pixels.
+/// Renders a chart as a PNG image of `width` × `height` pixels: the chart laid out at that
+/// size ([`render_svg_sized`]) and rasterised.
 pub fn render_png(chart: &Chart, width: u32, height: u32) -> Result<Vec<u8>, PlotError> {
-    font::ensure_registered()?;
-    raster::render(width, height, |root, k| {
-        render::draw_chart(root, chart, render::scale_for(width, height) * k)
-    })
+    raster::rasterise_at(&render_svg_sized(chart, width, height)?, width, height)
 }
 
 /// Writes [`render_svg`]'s output to `out`.
@@ -175,12 +186,10 @@ pub fn render_figure_svg(figure: &Figure, width: u32, height: u32) -> Result<Str
     })
 }
 
-/// Renders a multi-panel figure as a PNG image of the given size (pixels).
+/// Renders a multi-panel figure as a PNG image of the given size (pixels): the figure laid
+/// out at that size ([`render_figure_svg`]) and rasterised.
 pub fn render_figure_png(figure: &Figure, width: u32, height: u32) -> Result<Vec<u8>, PlotError> {
-    font::ensure_registered()?;
-    raster::render(width, height, |root, k| {
-        draw_figure(root, figure, width, height, k)
-    })
+    raster::rasterise_at(&render_figure_svg(figure, width, height)?, width, height)
 }
 
 /// Integer pixel coordinates are all plotters' SVG backend writes, so documents are drawn on
@@ -215,7 +224,7 @@ where
     }
 }
 
-/// Draws a figure's panels in their grid. `k` is the supersampling factor of the canvas.
+/// Draws a figure's panels in their grid. `k` is the oversampling of the SVG canvas.
 fn draw_figure<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     figure: &Figure,

@@ -1,7 +1,7 @@
-//! Drawing a [`Chart`] onto any plotters backend (SVG or bitmap).
+//! Drawing a [`Chart`] onto a plotters backend (the SVG one; PNGs are that SVG rasterised).
 //!
 //! All sizes below are in *nominal pixels* of a 960 × 600 chart and are multiplied by a
-//! `scale` so a bigger image (or the supersampled PNG canvas) keeps the same proportions.
+//! `scale` so a bigger image (or the oversampled SVG canvas) keeps the same proportions.
 //! Data are mapped to axis space first (log10 on log axes, see [`crate::axis`]), split into
 //! runs at skipped points, clipped to the plot rectangle (Liang–Barsky) and thinned to one
 //! vertex per quarter pixel, so plotters only ever sees finite, in-range coordinates.

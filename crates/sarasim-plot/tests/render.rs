@@ -184,17 +184,25 @@ fn png_has_the_requested_size_and_is_not_blank() {
         fraction > 0.03 && fraction < 0.6,
         "non-white fraction {fraction}"
     );
-    // The blue series is there, anti-aliased: fully blue pixels and blended ones.
-    let near = |p: &[u8], c: [u8; 3], tol: i32| {
-        p.iter()
-            .zip(c)
-            .all(|(&a, b)| (i32::from(a) - i32::from(b)).abs() <= tol)
-    };
-    let blue = pixels
+    // The blue series is there, anti-aliased: pixels of its exact colour along the middle of
+    // the stroke and blends with the white background at its edges.
+    let channel = |p: &[u8], c: usize| i32::from(p[c]);
+    let exact = pixels
         .chunks_exact(3)
-        .filter(|p| near(p, [0x00, 0x72, 0xB2], 12))
+        .filter(|p| {
+            (channel(p, 0) - 0x00).abs() <= 12
+                && (channel(p, 1) - 0x72).abs() <= 12
+                && (channel(p, 2) - 0xB2).abs() <= 12
+        })
         .count();
-    assert!(blue > 300, "blue pixels {blue}");
+    let blended = pixels
+        .chunks_exact(3)
+        .filter(|p| channel(p, 0) > 40 && channel(p, 2) - channel(p, 0) > 30)
+        .count();
+    assert!(
+        exact > 100 && blended > 300,
+        "blue pixels: {exact} exact, {blended} blended"
+    );
 }
 
 #[test]

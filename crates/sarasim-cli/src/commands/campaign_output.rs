@@ -2,13 +2,14 @@
 //! `parquet` also `runs.parquet` (`campaign_parquet`), the plots, and the statistics
 //! table they print.
 //!
-//! Plots (SVG, `DIR/plots/`), each drawn only when its columns are in the table:
-//! - `hist_<column>.svg`: histograms of the main outputs (pitch rate after separation, G_m,
+//! Plots (`DIR/plots/`, SVG and PNG or as `--plots` says, drawn in parallel), each drawn only
+//! when its columns are in the table:
+//! - `hist_<column>`: histograms of the main outputs (pitch rate after separation, G_m,
 //!   apogee, lateral and axial loads, angle of attack at deployment, splashdown speed and
 //!   downrange);
-//! - `landing.svg`: the splashdown points (downrange, crossrange from the start, km)
+//! - `landing`: the splashdown points (downrange, crossrange from the start, km)
 //!   with their 95 % dispersion ellipse from the sample covariance (k = √χ²₂(0.95) = 2.4477);
-//! - `g_m_vs_offset.svg`: G_m of the coast against the drawn separation offset.
+//! - `g_m_vs_offset`: G_m of the coast against the drawn separation offset.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -18,6 +19,7 @@ use sarasim_plot::{Bins, Chart, Ellipse, Series, SeriesStyle, histogram, scatter
 
 use crate::error::CliError;
 use crate::outdir::OutDir;
+use crate::plots::{self, NamedPlot, Plot, PlotFormats};
 use crate::table::format_value;
 
 /// The results file.
@@ -30,11 +32,12 @@ pub const STATS_JSON: &str = "stats.json";
 pub const DATA_FILES: usize = if cfg!(feature = "parquet") { 3 } else { 2 };
 
 /// Writes `DIR/runs.csv`, `DIR/stats.json`, with the feature `parquet` `DIR/runs.parquet`, and
-/// the plots; returns the paths written (the [`DATA_FILES`] data files first).
+/// the plots in `formats`; returns the paths written (the [`DATA_FILES`] data files first).
 pub fn write_campaign(
     out: &OutDir,
     table: &ResultTable,
     stats: &CampaignStats,
+    formats: PlotFormats,
 ) -> Result<Vec<PathBuf>, CliError> {
     let csv = table.to_csv();
     let runs = out.write(RUNS_CSV, |w| w.write_all(csv.as_bytes()))?;
@@ -52,7 +55,7 @@ pub fn write_campaign(
         })?;
         written.push(out.write(RUNS_PARQUET, |w| w.write_all(&bytes))?);
     }
-    written.extend(write_plots(out, table)?);
+    written.extend(write_plots(out, table, formats)?);
     Ok(written)
 }
 
@@ -116,15 +119,15 @@ fn covariance(points: &[(f64, f64)]) -> Option<MeanCovariance> {
     Some(((mx, my), [[xx / d, xy / d], [xy / d, yy / d]]))
 }
 
-fn svg(out: &OutDir, rel: &str, chart: &Chart) -> Result<PathBuf, CliError> {
-    let text = sarasim_plot::render_svg(chart)
-        .map_err(|e| CliError::Output(format!("cannot draw {rel}: {e}")))?;
-    out.write(rel, |w| w.write_all(text.as_bytes()))
-}
-
-/// Draws the plots that the table's columns allow into `DIR/plots/`.
-pub fn write_plots(out: &OutDir, table: &ResultTable) -> Result<Vec<PathBuf>, CliError> {
-    let mut written = Vec::new();
+/// The campaign plots that the table's columns allow.
+pub fn campaign_plots(table: &ResultTable) -> Vec<NamedPlot> {
+    let mut out = Vec::new();
+    let mut add = |name: String, chart: Chart| {
+        out.push(NamedPlot {
+            name,
+            plot: Plot::Chart(chart),
+        });
+    };
     let col = |name: &str| table.ok_column(name);
     let has_data = |v: &[f64]| v.iter().any(|x| x.is_finite());
     for (name, label) in HISTOGRAMS {
@@ -134,8 +137,7 @@ pub fn write_plots(out: &OutDir, table: &ResultTable) -> Result<Vec<PathBuf>, Cl
         let Ok(chart) = histogram(name, label, &values, Bins::Auto) else {
             continue;
         };
-        let rel = format!("plots/hist_{}.svg", name.replace('.', "_"));
-        written.push(svg(out, &rel, &chart)?);
+        add(format!("hist_{}", name.replace('.', "_")), chart);
     }
     if let (Some(x), Some(y)) = (
         col("mission.downrange_splashdown_m"),
@@ -145,21 +147,19 @@ pub fn write_plots(out: &OutDir, table: &ResultTable) -> Result<Vec<PathBuf>, Cl
             .into_iter()
             .map(|(a, b)| (a / 1000.0, b / 1000.0))
             .collect();
+        if let Some(e) =
+            covariance(&km).and_then(|(m, c)| Ellipse::from_covariance(m, c, K_95_2D).ok())
         {
-            if let Some(e) =
-                covariance(&km).and_then(|(m, c)| Ellipse::from_covariance(m, c, K_95_2D).ok())
-            {
-                let chart = scatter_with_ellipse(
-                    "Landing points",
-                    "downrange (km)",
-                    "crossrange (km)",
-                    "runs",
-                    km,
-                    &e,
-                    "95 % ellipse",
-                );
-                written.push(svg(out, "plots/landing.svg", &chart)?);
-            }
+            let chart = scatter_with_ellipse(
+                "Landing points",
+                "downrange (km)",
+                "crossrange (km)",
+                "runs",
+                km,
+                &e,
+                "95 % ellipse",
+            );
+            add("landing".to_owned(), chart);
         }
     }
     if let (Some(x), Some(y)) = (col("separation.offset_mm"), col("mission.max_g_m")) {
@@ -172,10 +172,19 @@ pub fn write_plots(out: &OutDir, table: &ResultTable) -> Result<Vec<PathBuf>, Cl
             )
             .series(Series::styled("runs", pts, SeriesStyle::Markers))
             .hline(1e-5, "1e-5 g");
-            written.push(svg(out, "plots/g_m_vs_offset.svg", &chart)?);
+            add("g_m_vs_offset".to_owned(), chart);
         }
     }
-    Ok(written)
+    out
+}
+
+/// Draws the plots that the table's columns allow into `DIR/plots/`, in `formats`.
+pub fn write_plots(
+    out: &OutDir,
+    table: &ResultTable,
+    formats: PlotFormats,
+) -> Result<Vec<PathBuf>, CliError> {
+    plots::write_all(out, "plots", &campaign_plots(table), formats)
 }
 
 /// The printed statistics: run counts, then one line per input and output (count, mean, σ,

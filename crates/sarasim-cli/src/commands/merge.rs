@@ -20,6 +20,7 @@ use crate::commands::campaign_output::{
 use crate::commands::print_stdout;
 use crate::error::CliError;
 use crate::outdir::OutDir;
+use crate::plots::PlotFormats;
 
 pub(crate) const MERGE_LONG_ABOUT: &str = concat!(
     "\
@@ -43,7 +44,8 @@ Examples (two shards, then their merge; the glob does the same):
   sarasim montecarlo scenarios/sara-mc.toml --runs 1000 --shard 1/2 --out mc/shard_1
   sarasim montecarlo scenarios/sara-mc.toml --runs 1000 --shard 2/2 --out mc/shard_2
   sarasim merge mc/shard_1 mc/shard_2 --out mc/all
-  sarasim merge mc/shard_* --out mc/all"
+  sarasim merge mc/shard_* --out mc/all
+  sarasim merge mc/shard_1 mc/shard_2 --out mc/all --plots svg"
 );
 
 /// Arguments of `sarasim merge`.
@@ -59,6 +61,9 @@ pub struct MergeArgs {
     /// DIR/.sarasim-manifest.json); the files already there are left alone.
     #[arg(long)]
     pub force: bool,
+    /// Which plot files to write: svg, png, both or none.
+    #[arg(long, value_name = "KIND", value_enum, default_value_t = PlotFormats::Both)]
+    pub plots: PlotFormats,
 }
 
 fn read(path: &std::path::Path) -> Result<String, CliError> {
@@ -118,7 +123,7 @@ pub fn merge(args: &MergeArgs) -> Result<(), CliError> {
     }
     let stats = campaign_stats(&info, &table);
     out.clear_previous(&[])?;
-    let written = write_campaign(&out, &table, &stats)?;
+    let written = write_campaign(&out, &table, &stats, args.plots)?;
     out.finish()?;
     eprintln!(
         "merged {} shard(s), {} runs: wrote {}",

@@ -35,6 +35,7 @@ use crate::commands::print_stdout;
 use crate::error::CliError;
 use crate::input::{ScenarioSource, sha256_hex};
 use crate::outdir::OutDir;
+use crate::plots::PlotFormats;
 
 /// The partial results file of an interrupted campaign.
 pub const PARTIAL: &str = "runs.partial.jsonl";
@@ -60,8 +61,9 @@ With --out DIR it writes DIR/runs.csv (one row per run: index, drawn inputs, eve
 scalar as phase.key, the mission's end state, requirement verdicts req.<name>, status, error), \
 DIR/stats.json (mean, std, min, max, percentiles 1/5/50/95/99 of every input and output, and \
 for each [requirements] limit the probability of meeting it with a 95 % Wilson interval, over \
-the ok runs) and plots in DIR/plots/. The statistics table is printed in any case. A progress \
-bar is shown on a terminal.
+the ok runs) and plots in DIR/plots/ (histograms of the main outputs, the landing points with \
+their 95 % ellipse, G_m against the separation offset; SVG and PNG, or as --plots says). The \
+statistics table is printed in any case. A progress bar is shown on a terminal.
 
 ",
     parquet_help!(),
@@ -79,7 +81,8 @@ Examples:
   sarasim montecarlo scenarios/sara-mc.toml --runs 10000 --out mc
   sarasim montecarlo scenarios/sara-mc.toml --runs 1000 --phase separation --phase restrainer --phase coast
   sarasim montecarlo scenarios/sara-mc.toml --runs 10000 --shard 2/3 --out mc/shard2
-  sarasim montecarlo scenarios/sara-mc.toml --runs 500 --seed 7 --set platform.mass_kg=220 --out mc7"
+  sarasim montecarlo scenarios/sara-mc.toml --runs 500 --seed 7 --set platform.mass_kg=220 --out mc7
+  sarasim montecarlo scenarios/sara-mc.toml --runs 200 --plots none --out mc-data"
 );
 
 /// `--shard`: a fixed K/M, or `slurm` for the job array's task.
@@ -171,6 +174,9 @@ pub struct MontecarloArgs {
     /// DIR/.sarasim-manifest.json); the files already there are left alone.
     #[arg(long)]
     pub force: bool,
+    /// Which plot files to write with --out: svg, png, both or none.
+    #[arg(long, value_name = "KIND", value_enum, default_value_t = PlotFormats::Both)]
+    pub plots: PlotFormats,
 }
 
 /// The campaign's identity record.
@@ -486,7 +492,7 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
     }
     if let Some(out) = &out {
         let dir = out.dir();
-        let written = write_campaign(out, &table, &stats)?;
+        let written = write_campaign(out, &table, &stats, args.plots)?;
         out.remove(PARTIAL)?;
         out.finish()?;
         eprintln!(

@@ -1,4 +1,5 @@
-//! `sarasim run SCENARIO [--phase NAME]... [--set KEY=VALUE]... [--out DIR] [--json]`.
+//! `sarasim run SCENARIO [--phase NAME]... [--set KEY=VALUE]... [--out DIR] [--json]
+//! [--plots svg|png|both|none]`.
 
 use crate::cli::RunArgs;
 use crate::commands::{phase_starts, print_stdout, select_phases};
@@ -7,6 +8,7 @@ use crate::input::ScenarioSource;
 use crate::mission_report::{extend_summary_json, mission_table, write_plots};
 use crate::outdir::OutDir;
 use crate::output::write_run_outputs_with;
+use crate::plots::PlotFormats;
 use crate::report::{Provenance, add_scenario_warnings, summary_json};
 use crate::table::summary_table;
 use sarasim::mission::{MissionSummary, StartSource, evaluate};
@@ -32,7 +34,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         sarasim::mission::run_partial(&scenario.spec, &phases, &scenario.mission);
     let provenance = Provenance::new(&source, &args.set);
     if let Some(error) = failure {
-        return Err(failed(out.as_ref(), &result, &provenance, error));
+        return Err(failed(out.as_ref(), &result, &provenance, error, args.plots));
     }
     let mission = MissionSummary::of(&result);
     let checks = evaluate(&scenario.requirements, &result);
@@ -43,7 +45,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     if let Some(out) = &out {
         let dir = out.dir();
         let written = write_run_outputs_with(out, &result, &doc)?;
-        let plots = write_plots(out, &result)?;
+        let plots = write_plots(out, &result, args.plots)?;
         out.finish()?;
         if !args.json {
             eprintln!(
@@ -56,8 +58,9 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             );
             if !plots.is_empty() {
                 eprintln!(
-                    "wrote {} plot files (SVG and PNG) to {}",
+                    "wrote {} plot files ({}) to {}",
                     plots.len(),
+                    args.plots.describe(),
                     dir.join("plots").display()
                 );
             }
@@ -98,6 +101,7 @@ fn failed(
     result: &sarasim::mission::MissionResult,
     provenance: &Provenance,
     error: sarasim::SimError,
+    formats: PlotFormats,
 ) -> CliError {
     let message = error.to_string();
     let Some(out) = out else {
@@ -112,7 +116,7 @@ fn failed(
     }
     let finished: Vec<String> = result.phases.iter().map(|r| r.phase.to_string()).collect();
     let wrote = write_run_outputs_with(out, result, &doc)
-        .and_then(|_| write_plots(out, result).map(|_| ()))
+        .and_then(|_| write_plots(out, result, formats).map(|_| ()))
         .and_then(|()| out.finish());
     let dir = out.dir().display();
     match wrote {
