@@ -25,6 +25,9 @@ use sarasim_cli::plots::{
     self, CHART_PNG_SCALE, NamedPlot, OVERVIEW_PNG_SCALE, OVERVIEW_SVG_SIZE, Plot, PlotFormats,
 };
 
+/// One timed case: returns a size so the work cannot be optimised away.
+type Case<'a> = Box<dyn Fn() -> usize + 'a>;
+
 const SCENARIO: &str = include_str!("../../../scenarios/sara.toml");
 
 fn svg_of(plot: &Plot) -> String {
@@ -72,7 +75,7 @@ fn bench_plots(c: &mut Criterion) {
         .map(|p| (svg_of(&p.plot), scale_of(&p.plot)))
         .collect();
 
-    let cases: Vec<(&str, Box<dyn Fn() -> usize + '_>)> = vec![
+    let cases: Vec<(&str, Case<'_>)> = vec![
         (
             "mission_plots_svg",
             Box::new(|| list.iter().map(|p| svg_of(&p.plot).len()).sum()),

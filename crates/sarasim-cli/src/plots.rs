@@ -153,7 +153,11 @@ pub fn write_all(
         .collect();
     let names: Vec<String> = plots
         .iter()
-        .flat_map(|p| kinds.iter().map(move |ext| format!("{sub}/{}.{ext}", p.name)))
+        .flat_map(|p| {
+            kinds
+                .iter()
+                .map(move |ext| format!("{sub}/{}.{ext}", p.name))
+        })
         .collect();
     let paths = out.record_all(&names)?;
     plots

@@ -192,8 +192,11 @@ fn disagreements(svg: &str, png: &(u32, u32, Vec<u8>)) -> Vec<String> {
     problems
 }
 
+/// A straight piece of a path, from one vertex to the next.
+type Segment = ((f64, f64), (f64, f64));
+
 /// Stroke width and segments (PNG pixels) of the polylines stroked with `hex`.
-fn path_of(lines: &[Polyline], hex: &str, k: f64) -> (f64, Vec<((f64, f64), (f64, f64))>) {
+fn path_of(lines: &[Polyline], hex: &str, k: f64) -> (f64, Vec<Segment>) {
     let mine: Vec<&Polyline> = lines.iter().filter(|l| l.stroke == hex).collect();
     let width = mine.first().map_or(0.0, |l| l.width * k);
     let segments = mine

@@ -190,7 +190,7 @@ fn png_has_the_requested_size_and_is_not_blank() {
     let exact = pixels
         .chunks_exact(3)
         .filter(|p| {
-            (channel(p, 0) - 0x00).abs() <= 12
+            channel(p, 0) <= 12
                 && (channel(p, 1) - 0x72).abs() <= 12
                 && (channel(p, 2) - 0xB2).abs() <= 12
         })

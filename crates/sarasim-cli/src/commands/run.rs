@@ -34,7 +34,13 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         sarasim::mission::run_partial(&scenario.spec, &phases, &scenario.mission);
     let provenance = Provenance::new(&source, &args.set);
     if let Some(error) = failure {
-        return Err(failed(out.as_ref(), &result, &provenance, error, args.plots));
+        return Err(failed(
+            out.as_ref(),
+            &result,
+            &provenance,
+            error,
+            args.plots,
+        ));
     }
     let mission = MissionSummary::of(&result);
     let checks = evaluate(&scenario.requirements, &result);
