@@ -126,9 +126,14 @@ one ended in. With --phase, only the named phases run (still in flight order); a
 predecessor did not run starts from its own [<phase>.initial] state.
 
 With --out DIR, sarasim writes DIR/summary.json (one object per phase, keyed by phase name, \
-with its scalar results; NaN is null; plus a provenance object: sarasim version, scenario path \
-and SHA-256, overrides) and DIR/<phase>.csv (the time history; column names carry units: t_s, \
-altitude_m, ...). Files are replaced atomically. It also writes the mission plots (altitude, \
+with its scalar results; NaN is null; a starts object, where each phase started; and a \
+provenance object: sarasim version, scenario path and SHA-256, overrides) and DIR/<phase>.csv (the time history; \
+column names carry units: t_s, altitude_m, ...; angles in degrees wrapped to (-180, 180], \
+rates in rad/s), and DIR/mission.csv (the whole flight in one table: t_s, phase, t_phase_s, \
+altitude_m, downrange_m, velocity_m_s, flight_path_deg, pitch_deg, aoa_deg, \
+pitch_rate_rad_s). Every column and summary key is explained in docs/outputs.md; in a phase's \
+summary, times count from the phase's start except mission_time_start_s and \
+mission_time_end_s. Files are replaced atomically. It also writes the mission plots (altitude, \
 speed, angle of attack, pitch rate, loads, residual acceleration, descent speed and an overview) \
 as DIR/plots/<name>.svg and .png. The summary adds the mission's figures (flight time, \
 microgravity windows, largest loads and where they occur, deployment and splashdown) and the \
@@ -183,7 +188,8 @@ pub struct RunArgs {
     /// descent.parachutes[1].cd=0.8. VALUE is a TOML value; a bare word is a string.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<Override>,
-    /// Write summary.json and one <phase>.csv per phase into DIR (created if missing).
+    /// Write summary.json, one <phase>.csv per phase and mission.csv into DIR (created if
+    /// missing).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Write into DIR even when it is not empty and holds no sarasim output (no

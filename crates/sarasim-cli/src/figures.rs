@@ -113,7 +113,12 @@ fn fig3() -> Result<PaperFigure, FigureError> {
         "initial offset x0 (mm)",
         "platform rate |ω_p| (rad/s)",
     );
-    let mut table = Table::new(&["series", "x0_mm", "omega_p_rad_s", "omega_b_rad_s"]);
+    let mut table = Table::new(&[
+        "series",
+        "x0_mm",
+        "pitch_rate_rad_s",
+        "booster_pitch_rate_rad_s",
+    ]);
     let colours = [Colour::Blue, Colour::Vermillion];
     for (k, model) in SEPARATION_MODELS.iter().enumerate() {
         let label = separation_label(model);
@@ -191,13 +196,13 @@ fn fig4() -> Result<PaperFigure, FigureError> {
         "altitude (km)",
         "platform rate ω_p (rad/s)",
     );
-    let mut table = Table::new(&["series", "t_s", "altitude_km", "omega_p_rad_s"]);
+    let mut table = Table::new(&["series", "t_s", "altitude_km", "pitch_rate_rad_s"]);
     let colours = [Colour::Vermillion, Colour::Blue];
     let mut comparison = Vec::new();
     for (k, (model, run)) in RESTRAINER_MODELS.iter().zip(&d.runs).enumerate() {
         let label = restrainer_label(model);
-        let t = since_start(run, "omega_p_rad_s", 1.0);
-        let h = xy(run, "altitude_m", 1e-3, "omega_p_rad_s", 1.0);
+        let t = since_start(run, "pitch_rate_rad_s", 1.0);
+        let h = xy(run, "altitude_m", 1e-3, "pitch_rate_rad_s", 1.0);
         for (a, b) in t.iter().zip(&h) {
             table.push(model, &[a.0, b.0, a.1]);
         }
@@ -208,8 +213,8 @@ fn fig4() -> Result<PaperFigure, FigureError> {
         comparison.push(format!(
             "{model}: ω_p {w0:+.4} → {:+.4} rad/s (smallest |ω_p| {:.4}), cord torn {:.2} m of 10 m, \
              ends at {:.1} km after {:.1} s{} (paper: 0.114 → 0.0153 rad/s from 125 to 140 km)",
-            g("omega_p_end_rad_s"),
-            g("omega_p_min_rad_s"),
+            g("pitch_rate_end_rad_s"),
+            g("min_abs_pitch_rate_rad_s"),
             g("torn_length_m"),
             g("altitude_end_m") / 1e3,
             g("duration_s"),

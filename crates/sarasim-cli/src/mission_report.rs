@@ -90,7 +90,7 @@ pub fn extend_summary_json(doc: &mut Value, summary: &MissionSummary, checks: &[
 pub fn mission_table(summary: &MissionSummary, checks: &[RequirementCheck]) -> String {
     let mut s = String::new();
     let at = |phase: sarasim::phase::PhaseName, t: f64| {
-        format!("  ({phase}, t = {} s)", format_value(t))
+        format!("  ({phase}, mission t = {} s)", format_value(t))
     };
     let mut line = |key: &str, value: f64, note: String| {
         let _ = writeln!(s, "  {key:<32}  {:>14}{note}", format_value(value));
@@ -154,7 +154,7 @@ pub fn mission_table(summary: &MissionSummary, checks: &[RequirementCheck]) -> S
             };
             let place = c
                 .phase
-                .map(|p| format!(" in {p} at t = {} s", format_value(c.time_s)))
+                .map(|p| format!(" in {p} at mission t = {} s", format_value(c.time_s)))
                 .unwrap_or_default();
             let _ = writeln!(
                 out,

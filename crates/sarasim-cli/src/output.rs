@@ -67,7 +67,8 @@ pub fn write_run_outputs(
     write_run_outputs_with(out, result, &report::summary_json(result, provenance))
 }
 
-/// Writes `doc` as `DIR/summary.json` and one `DIR/<phase>.csv` per phase; returns the paths
+/// Writes `doc` as `DIR/summary.json`, one `DIR/<phase>.csv` per phase and the whole flight's
+/// common columns as `DIR/mission.csv` ([`report::write_mission_csv`]); returns the paths
 /// written. The summary comes last, so that it never describes histories not yet written.
 pub fn write_run_outputs_with(
     out: &OutDir,
@@ -80,6 +81,9 @@ pub fn write_run_outputs_with(
             report::write_history_csv(&r.history, w)
         })?);
     }
+    written.push(out.write("mission.csv", |w| {
+        report::write_mission_csv(result, w)
+    })?);
     written.push(write_summary(out, doc)?);
     Ok(written)
 }

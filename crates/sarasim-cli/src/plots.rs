@@ -7,8 +7,7 @@
 //! - `speed`: `velocity_m_s` on a log axis (1.5 km/s at separation to 10 m/s under the main);
 //! - `aoa`: `aoa_deg` of entry, stabilisation and descent, with the energy amplitude
 //!   `aoa_amplitude_deg` (±, dashed) and the analytic envelope `envelope_aoa_deg` (±, dotted);
-//! - `pitch_rate`: `omega_p_rad_s` (separation, restrainer), `pitch_rate_rad_s` (coast, entry,
-//!   stabilisation), `pitch_rate_deg_s` (descent, converted to rad/s);
+//! - `pitch_rate`: `pitch_rate_rad_s` of every phase;
 //! - `loads`: `axial_g` and `lateral_g` (eq 21) of the atmospheric phases and the descent's
 //!   parachute load `load_g`;
 //! - `residual_acceleration`: `g_residual` and the rotational part `g_m` (eq 12) of the
@@ -236,11 +235,7 @@ pub fn pitch_rate(result: &MissionResult) -> Chart {
     let c = per_phase(
         c,
         result,
-        &[
-            ("omega_p_rad_s", 1.0),
-            ("pitch_rate_rad_s", 1.0),
-            ("pitch_rate_deg_s", std::f64::consts::PI / 180.0),
-        ],
+        &[("pitch_rate_rad_s", 1.0)],
         "",
         SeriesStyle::Line,
     );

@@ -131,6 +131,61 @@ pub fn write_history_csv<W: Write>(history: &History, w: W) -> io::Result<()> {
     out.flush()
 }
 
+/// The columns of `mission.csv`: mission time, the phase, the time since the phase began, then
+/// the quantities every phase's history has, under the same names.
+pub const MISSION_COLUMNS: [&str; 10] = [
+    "t_s",
+    "phase",
+    "t_phase_s",
+    "altitude_m",
+    "downrange_m",
+    "velocity_m_s",
+    "flight_path_deg",
+    "pitch_deg",
+    "aoa_deg",
+    "pitch_rate_rad_s",
+];
+
+/// Writes the whole flight as one CSV table ([`MISSION_COLUMNS`]): every history row of every
+/// phase, in flight order. A phase boundary appears twice, as the last row of one phase and the
+/// first of the next. `t_phase_s` counts from the phase's `mission_time_start_s` (its first
+/// row when the summary lacks it); a column a phase does not record is an empty cell.
+pub fn write_mission_csv<W: Write>(result: &MissionResult, w: W) -> io::Result<()> {
+    let mut out = csv::Writer::from_writer(w);
+    out.write_record(MISSION_COLUMNS)
+        .map_err(io::Error::other)?;
+    let mut cells: Vec<String> = Vec::with_capacity(MISSION_COLUMNS.len());
+    for r in &result.phases {
+        let h = &r.history;
+        let Some(t) = h.column_index("t_s") else {
+            continue;
+        };
+        let index: Vec<Option<usize>> = MISSION_COLUMNS[3..]
+            .iter()
+            .map(|c| h.column_index(c))
+            .collect();
+        let t0 = r
+            .summary
+            .get(sarasim::mission::MISSION_TIME_START)
+            .filter(|v| v.is_finite())
+            .or_else(|| h.row(0).map(|row| row[t]))
+            .unwrap_or(f64::NAN);
+        for row in h.rows() {
+            cells.clear();
+            cells.push(csv_number(row[t]));
+            cells.push(r.phase.to_string());
+            cells.push(csv_number(row[t] - t0));
+            cells.extend(
+                index
+                    .iter()
+                    .map(|j| j.map_or(String::new(), |j| csv_number(row[j]))),
+            );
+            out.write_record(&cells).map_err(io::Error::other)?;
+        }
+    }
+    out.flush()
+}
+
 /// One point of a sweep: the values of the varied keys (as given to the loader) and what the
 /// run produced, or why it failed.
 #[derive(Clone, Debug)]

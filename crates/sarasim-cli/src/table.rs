@@ -30,9 +30,10 @@ pub fn format_value(v: f64) -> String {
     }
 }
 
-/// One block per phase: a header with its time span, sample count and where it started (from
-/// `starts`: its own `[<phase>.initial]` or the end of the phase before it), then `key  value`
-/// lines aligned, then its warnings.
+/// One block per phase: a header with its mission-time span, sample count and where it started
+/// (from `starts`: its own `[<phase>.initial]` or the end of the phase before it), then
+/// `key  value` lines aligned (every time among them counts from the phase's start, but
+/// `mission_time_start_s` and `mission_time_end_s`), then its warnings.
 pub fn summary_table(result: &MissionResult, starts: &[(PhaseName, StartSource)]) -> String {
     let width = result
         .phases
@@ -48,7 +49,7 @@ pub fn summary_table(result: &MissionResult, starts: &[(PhaseName, StartSource)]
         let t = r.history.column_index("t_s");
         let span = match (t, r.history.row(0), r.history.last()) {
             (Some(j), Some(first), Some(last)) => format!(
-                "t = {} .. {} s, {} samples",
+                "mission t = {} .. {} s, {} samples",
                 format_value(first[j]),
                 format_value(last[j]),
                 r.history.len()

@@ -299,6 +299,7 @@ fn out_writes_summary_and_history_with_unit_columns() {
             ".sarasim-manifest.json",
             ".sarasim.lock",
             "coast.csv",
+            "mission.csv",
             "plots",
             "summary.json"
         ]
@@ -621,4 +622,102 @@ fn an_ignored_key_runs_with_a_located_warning() {
         first.starts_with("scenario: `separation.initial.pitch_rate_rad_s`: is ignored"),
         "{doc}"
     );
+
+const OUTPUTS_MD: &str = include_str!("../../../docs/outputs.md");
+
+#[test]
+fn mission_csv_holds_every_phase_with_the_common_columns() {
+    let dir = scratch("mission-csv");
+    let out = dir.join("out");
+    let o = sarasim(&["run", SARA_PATH, "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(out.join("mission.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t_s,phase,t_phase_s,altitude_m,downrange_m,velocity_m_s,flight_path_deg,pitch_deg,\
+         aoa_deg,pitch_rate_rad_s"
+    );
+    let mut phases: Vec<String> = Vec::new();
+    let mut rows = 0;
+    let mut last_t = f64::NEG_INFINITY;
+    for line in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        assert_eq!(cells.len(), 10, "{line}");
+        assert!(
+            cells.iter().all(|c| !c.is_empty()),
+            "every phase has every column: {line}"
+        );
+        let t: f64 = cells[0].parse().unwrap();
+        assert!(t >= last_t, "mission time goes forward: {line}");
+        last_t = t;
+        if phases.last().map(String::as_str) != Some(cells[1]) {
+            phases.push(cells[1].to_owned());
+            assert_eq!(
+                cells[2], "0.0",
+                "each phase's first row is its time 0: {line}"
+            );
+        }
+        rows += 1;
+    }
+    assert_eq!(
+        phases,
+        [
+            "separation",
+            "restrainer",
+            "coast",
+            "entry",
+            "stabilization",
+            "descent"
+        ]
+    );
+    // every row of every phase file, once
+    let per_phase: usize = phases
+        .iter()
+        .map(|p| {
+            let t = std::fs::read_to_string(out.join(format!("{p}.csv"))).unwrap();
+            t.lines().count() - 1
+        })
+        .sum();
+    assert_eq!(rows, per_phase);
+}
+
+#[test]
+fn outputs_md_documents_every_column_and_summary_key() {
+    let dir = scratch("outputs-doc");
+    let out = dir.join("out");
+    let o = sarasim(&["run", SARA_PATH, "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // a parachute's name (drag, main) stands for `<name>` in the docs' per-parachute keys
+    let generic = |name: &str| {
+        name.replace("_drag_", "_<name>_")
+            .replace("_main_", "_<name>_")
+    };
+    let mut names: Vec<String> = Vec::new();
+    for entry in std::fs::read_dir(&out).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "csv") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            names.extend(text.lines().next().unwrap().split(',').map(str::to_owned));
+        }
+    }
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for (block, value) in doc.as_object().unwrap() {
+        if ["warnings", "provenance", "starts", "requirements"].contains(&block.as_str()) {
+            continue;
+        }
+        names.extend(value.as_object().unwrap().keys().cloned());
+    }
+    names.sort();
+    names.dedup();
+    assert!(names.len() > 100, "{names:?}");
+    let missing: Vec<&String> = names
+        .iter()
+        .filter(|n| {
+            !OUTPUTS_MD.contains(&format!("`{n}`"))
+                && !OUTPUTS_MD.contains(&format!("`{}`", generic(n)))
+        })
+        .collect();
+    assert!(missing.is_empty(), "docs/outputs.md lacks {missing:?}");
 }

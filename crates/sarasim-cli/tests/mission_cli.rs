@@ -110,7 +110,7 @@ fn figures_writes_svg_png_and_csv_and_rejects_unknown_names() {
         }
     }
     let csv = std::fs::read_to_string(dir.join("fig3.csv")).unwrap();
-    assert!(csv.starts_with("series,x0_mm,omega_p_rad_s,omega_b_rad_s\n"));
+    assert!(csv.starts_with("series,x0_mm,pitch_rate_rad_s,booster_pitch_rate_rad_s\n"));
     assert_eq!(csv.lines().count(), 1 + 2 * 61);
     let svg = std::fs::read_to_string(dir.join("fig10.svg")).unwrap();
     assert!(svg.contains("paper"), "paper marks labelled");

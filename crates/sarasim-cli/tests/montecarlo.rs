@@ -193,7 +193,7 @@ fn a_changed_digit_in_the_partial_file_is_detected_and_that_run_flown_again() {
     let lines = library_rows(&[3, 5]);
     let (sum, body) = lines[0].split_once(' ').unwrap();
     let mut row: serde_json::Value = serde_json::from_str(body).unwrap();
-    assert_eq!(row["outputs"][0][0], "separation.omega_p_rad_s");
+    assert_eq!(row["outputs"][0][0], "separation.pitch_rate_end_rad_s");
     let value = row["outputs"][0][1].as_str().unwrap().to_owned();
     // One digit changed, the check sum left as it was.
     let pos = value.rfind(|c: char| c.is_ascii_digit()).unwrap();

@@ -34,11 +34,11 @@ fn separate(model: &str, offset_mm: f64) -> [f64; 7] {
     let r = separation::run(&spec, None).expect("separation");
     let g = |k: &str| r.summary.get(k).unwrap_or(f64::NAN);
     [
-        g("omega_p_rad_s"),
-        g("omega_b_rad_s"),
-        g("v_rel_m_s"),
-        g("alpha_p_rad"),
-        g("alpha_b_rad"),
+        g("pitch_rate_end_rad_s"),
+        g("booster_pitch_rate_end_rad_s"),
+        g("relative_velocity_m_s"),
+        g("platform_tilt_end_deg").to_radians(),
+        g("booster_tilt_end_deg").to_radians(),
         g("duration_s"),
         g("springs_in_contact"),
     ]
@@ -163,8 +163,8 @@ fn main() {
                 };
                 println!(
                     "| {start} | {model} | {f:.0} | {w0:+.4} | {:+.4} | {:.4} | {:.3} | {:.2} | {:.1} | {end} |",
-                    g("omega_p_end_rad_s"),
-                    g("omega_p_min_rad_s"),
+                    g("pitch_rate_end_rad_s"),
+                    g("min_abs_pitch_rate_rad_s"),
                     g("torn_length_m"),
                     g("duration_s"),
                     g("altitude_end_m") / 1e3

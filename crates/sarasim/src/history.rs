@@ -1,8 +1,8 @@
 //! Time histories and scalar summaries: the common output of every flight phase.
 //!
 //! A [`History`] is a table of samples: one column per quantity, its name carrying the unit
-//! (`t_s`, `altitude_m`, `rate_rad_s`, `aoa_deg`, ...). A [`Summary`] is an ordered list of named
-//! scalar results (`omega_p_rad_s`, `v_splashdown_m_s`, ...).
+//! (`t_s`, `altitude_m`, `pitch_rate_rad_s`, `aoa_deg`, ...). A [`Summary`] is an ordered list of named
+//! scalar results (`pitch_rate_end_rad_s`, `velocity_splashdown_m_s`, ...).
 
 /// Most rows [`History::with_capacity`] reserves in advance (a phase's histories are bounded by
 /// the scenario's rows-per-phase limit, `scenario::bounds::MAX_ROWS_PER_PHASE`).
@@ -116,10 +116,10 @@ impl History {
     }
 }
 
-/// One named scalar result of a phase. The key carries the unit (`v_rel_m_s`).
+/// One named scalar result of a phase. The key carries the unit (`relative_velocity_m_s`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SummaryEntry {
-    /// Key with unit suffix, e.g. `omega_p_rad_s`.
+    /// Key with unit suffix, e.g. `pitch_rate_end_rad_s`.
     pub key: String,
     /// The value in the unit the key names. NaN when the quantity is undefined for this run
     /// (e.g. the time of an event that did not happen); writers print NaN as an empty cell /

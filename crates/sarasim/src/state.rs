@@ -86,6 +86,12 @@ pub fn wrap_angle(a: f64) -> f64 {
     w
 }
 
+/// An angle in radians as degrees wrapped to (−180°, 180°]: how every `_deg` angle of the
+/// outputs is written.
+pub fn wrapped_deg(a: f64) -> f64 {
+    wrap_angle(a).to_degrees()
+}
+
 impl fmt::Display for FlightState {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(

@@ -45,7 +45,7 @@ fn results_do_not_depend_on_the_thread_count() {
     let t = ResultTable::from_csv(&one, c.inputs().len()).unwrap();
     assert_eq!(t.rows.len(), 24);
     assert!(t.rows.iter().all(|r| r.status.is_ok()), "{one}");
-    let rate = t.ok_column("separation.omega_p_rad_s").unwrap();
+    let rate = t.ok_column("separation.pitch_rate_end_rad_s").unwrap();
     assert!(rate.windows(2).all(|w| w[0].to_bits() != w[1].to_bits()));
 }
 

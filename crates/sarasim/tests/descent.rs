@@ -1034,7 +1034,10 @@ fn every_step_history_is_filled_between_long_steps_and_leaves_the_summary_alone(
     // (1 ms rows: max |α̇| 70.9°/s, max |θ̇| 71.0°/s); 10 % for the difference. Drawn from the
     // step ends alone the swing jumped by 15.1° between rows.
     let a = col(&every, "aoa_deg");
-    let q = col(&every, "pitch_rate_deg_s");
+    let q: Vec<f64> = col(&every, "pitch_rate_rad_s")
+        .iter()
+        .map(|w| w.to_degrees())
+        .collect();
     let jump = (1..a.len())
         .map(|i| (a[i] - a[i - 1]).abs())
         .fold(0.0, f64::max);

@@ -96,3 +96,95 @@ fn start_sources_follow_the_chain_and_find_a_missing_start_before_running() {
     ));
     assert!(start_sources(&bare, &[Restrainer, Coast]).is_ok());
 }
+
+/// The columns every phase's history has, under the same names (mission.csv's).
+const COMMON: [&str; 8] = [
+    "t_s",
+    "altitude_m",
+    "downrange_m",
+    "velocity_m_s",
+    "flight_path_deg",
+    "pitch_deg",
+    "aoa_deg",
+    "pitch_rate_rad_s",
+];
+
+fn nominal_mission() -> sarasim::mission::MissionResult {
+    let s = load_str(SARA, "sara.toml", &[]).unwrap();
+    let phases = s.spec.configured_phases();
+    sarasim::mission::run_with(&s.spec, &phases, &s.mission).unwrap()
+}
+
+#[test]
+fn every_angle_of_every_phase_is_wrapped_to_the_half_open_interval() {
+    // descent.csv began at pitch_deg = -450.06 and jumped to -90 when the quasi-steady model
+    // took over: every `_deg` output is in (-180, 180].
+    let m = nominal_mission();
+    assert_eq!(m.phases.len(), 6);
+    for r in &m.phases {
+        for (j, c) in r.history.columns().iter().enumerate() {
+            if !c.ends_with("_deg") {
+                continue;
+            }
+            for row in r.history.rows() {
+                let a = row[j];
+                assert!(a > -180.0 && a <= 180.0, "{}: {c} = {a}", r.phase);
+            }
+        }
+        for e in r.summary.entries() {
+            if e.key.ends_with("_deg") && e.value.is_finite() {
+                assert!(
+                    e.value > -180.0 && e.value <= 180.0,
+                    "{}: {} = {}",
+                    r.phase,
+                    e.key,
+                    e.value
+                );
+            }
+        }
+    }
+    let d = m.phase(sarasim::phase::PhaseName::Descent).unwrap();
+    let pitch = d.history.column("pitch_deg").unwrap();
+    assert!((pitch[0] + 90.06).abs() < 0.01, "{}", pitch[0]);
+}
+
+#[test]
+fn one_quantity_has_one_name_and_joins_up_across_phase_boundaries() {
+    // Pitch rate was omega_p_rad_s, then pitch_rate_rad_s, then pitch_rate_deg_s; attitude
+    // alpha_p_rad, then pitch_deg. Every phase now has the common columns, in the same units,
+    // so each phase's first row continues the previous phase's last row.
+    let m = nominal_mission();
+    for r in &m.phases {
+        for c in COMMON {
+            assert!(r.history.column_index(c).is_some(), "{}: no {c}", r.phase);
+        }
+        for c in r.history.columns() {
+            assert!(
+                !c.ends_with("_deg_s") && !c.ends_with("_rad"),
+                "{}: {c}",
+                r.phase
+            );
+        }
+    }
+    for w in m.phases.windows(2) {
+        let (a, b) = (w[0].history.last().unwrap(), w[1].history.row(0).unwrap());
+        for c in COMMON {
+            let (x, y) = (
+                a[w[0].history.column_index(c).unwrap()],
+                b[w[1].history.column_index(c).unwrap()],
+            );
+            // one quantity, one unit: the hand-over state is the same state (to the last
+            // digits of the phases' own conversions)
+            let tol = 1e-9 * x.abs().max(1.0);
+            assert!(
+                (x - y).abs() <= tol,
+                "{c}: {} ends at {x}, {} starts at {y}",
+                w[0].phase,
+                w[1].phase
+            );
+        }
+        let end = w[0].summary.get("mission_time_end_s").unwrap();
+        let start = w[1].summary.get("mission_time_start_s").unwrap();
+        assert_eq!(end, start, "{} -> {}", w[0].phase, w[1].phase);
+    }
+}

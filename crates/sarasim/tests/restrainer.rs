@@ -178,8 +178,8 @@ fn tether_releases_at_the_tear_length() {
     assert_eq!(
         keys,
         [
-            "omega_p_end_rad_s",
-            "omega_p_min_rad_s",
+            "pitch_rate_end_rad_s",
+            "min_abs_pitch_rate_rad_s",
             "torn_length_m",
             "duration_s",
             "altitude_end_m",
@@ -239,10 +239,12 @@ fn restrainer_starts_from_the_separation_end_state() {
     let p = s.restrainer.as_ref().unwrap();
     let (model, y0, traj, _) = restrainer::setup(&s, p, Some(&sep.end)).unwrap();
     assert!((traj.time_s - sep.end.time_s).abs() < 1e-15);
-    assert!((y0[body::WP] - sep.summary.get("omega_p_rad_s").unwrap()).abs() < 1e-15);
-    assert!((y0[body::WB] - sep.summary.get("omega_b_rad_s").unwrap()).abs() < 1e-15);
+    assert!((y0[body::WP] - sep.summary.get("pitch_rate_end_rad_s").unwrap()).abs() < 1e-15);
+    assert!(
+        (y0[body::WB] - sep.summary.get("booster_pitch_rate_end_rad_s").unwrap()).abs() < 1e-15
+    );
     let v_rel = y0[body::VXP] - y0[body::VXB];
-    assert!((v_rel - sep.summary.get("v_rel_m_s").unwrap()).abs() < 1e-12);
+    assert!((v_rel - sep.summary.get("relative_velocity_m_s").unwrap()).abs() < 1e-12);
     assert!((y0[idx::TH] - sep.end.altitude_m).abs() < 1e-9);
     // The axis direction is recovered: 80° less the turn of the local horizontal.
     let turn = sep.end.downrange_m / s.environment.earth_radius_m;
@@ -278,7 +280,7 @@ fn brief_tearing_excursion_is_not_stepped_over_by_long_steps() {
             .spec;
         let r = mission::run_phase(&spec, PhaseName::Restrainer, None).expect("restrainer runs");
         (
-            r.summary.get("omega_p_end_rad_s").expect("omega_p_end"),
+            r.summary.get("pitch_rate_end_rad_s").expect("omega_p_end"),
             r.summary.get("torn_length_m").expect("torn length"),
         )
     };

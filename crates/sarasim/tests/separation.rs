@@ -268,13 +268,13 @@ fn end_state_adds_the_separation_velocity_to_the_trajectory() {
     assert!(b.separation_rate_m_s > 0.0);
     assert!((r.summary.get("kinetic_energy_j").unwrap() - model.kinetic_energy(y)).abs() < 1e-9);
     let keys = [
-        "omega_p_rad_s",
-        "omega_b_rad_s",
+        "pitch_rate_end_rad_s",
+        "booster_pitch_rate_end_rad_s",
         "v_p_m_s",
         "v_b_m_s",
-        "v_rel_m_s",
-        "alpha_p_rad",
-        "alpha_b_rad",
+        "relative_velocity_m_s",
+        "platform_tilt_end_deg",
+        "booster_tilt_end_deg",
         "duration_s",
         "spring_energy_j",
         "kinetic_energy_j",
@@ -381,7 +381,7 @@ fn paper_model_with_skew_beyond_twice_the_stroke_ends_at_once() {
     let s = spec(params(SeparationModel::Paper, 55.0));
     let r = separation::run(&s, Some(&stack())).unwrap();
     assert!(r.summary.get("duration_s").unwrap().abs() < 1e-15);
-    assert!(r.summary.get("omega_p_rad_s").unwrap().abs() < 1e-15);
+    assert!(r.summary.get("pitch_rate_end_rad_s").unwrap().abs() < 1e-15);
     assert!(
         r.warnings.iter().any(|w| w.contains("x0 ≥ 2 x_m")),
         "{:?}",

@@ -66,7 +66,7 @@ pub fn stats_json(stats: &CampaignStats) -> Result<String, CliError> {
 /// The main outputs, histogrammed when present: (column, axis label).
 const HISTOGRAMS: [(&str, &str); 8] = [
     (
-        "separation.omega_p_rad_s",
+        "separation.pitch_rate_end_rad_s",
         "platform pitch rate after separation (rad/s)",
     ),
     (

@@ -194,7 +194,7 @@ mod tests {
                 -0.0,
                 &[
                     ("coast.apogee_m", 1.0),
-                    ("separation.omega_p_rad_s", 0.1 + 0.2),
+                    ("separation.pitch_rate_end_rad_s", 0.1 + 0.2),
                 ],
             ),
             RunRow {

@@ -103,6 +103,23 @@ impl MissionSpec {
         }
     }
 
+    /// The mission time of `phase`'s own `[<phase>.initial]` state, if it has one.
+    pub fn initial_time_s(&self, phase: PhaseName) -> Option<f64> {
+        match phase {
+            PhaseName::Separation => self.separation.as_ref()?.initial.map(|s| s.time_s),
+            PhaseName::Restrainer => self
+                .restrainer
+                .as_ref()?
+                .initial
+                .as_ref()
+                .map(|i| i.trajectory.time_s),
+            PhaseName::Coast => self.coast.as_ref()?.initial.map(|s| s.time_s),
+            PhaseName::Entry => self.entry.as_ref()?.initial.map(|s| s.time_s),
+            PhaseName::Stabilization => self.stabilization.as_ref()?.initial.map(|s| s.time_s),
+            PhaseName::Descent => self.descent.as_ref()?.initial.map(|s| s.time_s),
+        }
+    }
+
     /// The configured phases, in flight order.
     pub fn configured_phases(&self) -> Vec<PhaseName> {
         PhaseName::ALL
@@ -111,6 +128,11 @@ impl MissionSpec {
             .collect()
     }
 }
+
+/// The summary key of a phase's start, as a mission time (s), set by [`run_with`].
+pub const MISSION_TIME_START: &str = "mission_time_start_s";
+/// The summary key of a phase's end, as a mission time (s), set by [`run_with`].
+pub const MISSION_TIME_END: &str = "mission_time_end_s";
 
 /// Where a phase of a run starts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -251,6 +273,11 @@ pub fn run(spec: &MissionSpec, phases: &[PhaseName]) -> Result<MissionResult, Si
 /// configures (so a scenario without a restrainer chains separation → coast); otherwise it
 /// starts from its own initial state.
 ///
+/// Every time in a phase's summary counts from that phase's start, except the two this
+/// function appends to each: `mission_time_start_s` and `mission_time_end_s`, the mission
+/// times at which the phase started and ended (so an event's mission time is
+/// `mission_time_start_s` plus its phase time).
+///
 /// When a phase that tracks the booster (its end state carries [`FlightState::booster`]) hands
 /// over to one that does not, the booster's straight-line relative motion is checked over the
 /// next phase's duration ([`booster::approach`]); a return within
@@ -292,6 +319,13 @@ pub fn run_partial(
             Ok(r) => r,
             Err(e) => return (result, Some(e)),
         };
+        let t_start = start
+            .as_ref()
+            .map(|s| s.time_s)
+            .or_else(|| spec.initial_time_s(phase))
+            .unwrap_or(f64::NAN);
+        r.summary.set(MISSION_TIME_START, t_start);
+        r.summary.set(MISSION_TIME_END, r.end.time_s);
         if let Some(from) = start.as_ref() {
             if let (Some(b), None) = (from.booster.as_ref(), r.end.booster.as_ref()) {
                 let horizon = r.end.time_s - from.time_s;

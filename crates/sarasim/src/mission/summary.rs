@@ -152,7 +152,8 @@ impl MissionSummary {
 
     /// The summary as named scalars (unit-suffixed keys, NaN where undefined), for the
     /// writers: `flight_time_s`, `time_below_1e-4_g_s`, `time_below_1e-5_g_s`, `max_g_m`,
-    /// `max_axial_g`, `time_max_axial_g_s`, `max_lateral_g`, `time_max_lateral_g_s`,
+    /// `max_axial_g`, `mission_time_max_axial_g_s`, `max_lateral_g`,
+    /// `mission_time_max_lateral_g_s` (mission times),
     /// `aoa_at_deployment_deg`, `aoa_amplitude_at_deployment_deg`,
     /// `velocity_at_deployment_m_s`, `altitude_at_deployment_m`, `velocity_splashdown_m_s`,
     /// `downrange_splashdown_m`, `crossrange_splashdown_m`. The phases where the extrema occur
@@ -172,12 +173,12 @@ impl MissionSummary {
         s.set("max_g_m", self.max_g_m.map_or(nan, |e| e.value));
         s.set("max_axial_g", self.max_axial_g.map_or(nan, |e| e.value));
         s.set(
-            "time_max_axial_g_s",
+            "mission_time_max_axial_g_s",
             self.max_axial_g.map_or(nan, |e| e.time_s),
         );
         s.set("max_lateral_g", self.max_lateral_g.map_or(nan, |e| e.value));
         s.set(
-            "time_max_lateral_g_s",
+            "mission_time_max_lateral_g_s",
             self.max_lateral_g.map_or(nan, |e| e.time_s),
         );
         let d = self.deployment;
@@ -404,7 +405,7 @@ pub(crate) mod tests {
     pub(crate) fn synthetic_mission() -> MissionResult {
         let sep = phase(
             PhaseName::Separation,
-            &["omega_p_rad_s"],
+            &["pitch_rate_rad_s"],
             &[0.0, 0.5],
             |_, _| 0.1,
         );

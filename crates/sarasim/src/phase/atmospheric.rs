@@ -44,7 +44,7 @@ use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::PhaseName;
 use crate::phase::extremum::{Peak, bisect, brent_max, hermite_integral, hermite_partial_integral};
 use crate::phase::planar::{self, AirLoads, Loads, N, PlanarModel, idx};
-use crate::state::{FlightState, wrap_angle};
+use crate::state::{FlightState, wrapped_deg};
 
 /// Sutton-Graves constant for Earth air, kg^½/m (q̇ in W/m² with ρ in kg/m³, r_n in m, V in m/s).
 pub const SUTTON_GRAVES_EARTH: f64 = 1.7415e-4;
@@ -921,9 +921,9 @@ impl Recorder<'_> {
         } else {
             y[idx::W].atan2(y[idx::U])
         };
-        r[4] = gamma.to_degrees();
-        r[5] = wrap_angle(y[idx::THETA]).to_degrees();
-        r[6] = pt.alpha.to_degrees();
+        r[4] = wrapped_deg(gamma);
+        r[5] = wrapped_deg(y[idx::THETA]);
+        r[6] = wrapped_deg(pt.alpha);
         r[7] = pt.amplitude.to_degrees();
         r[8] = y[idx::OMEGA];
         r[9] = pt.mach;

@@ -32,7 +32,7 @@ use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::microgravity;
 use crate::phase::planar::{self, idx};
 use crate::phase::{PhaseName, PhaseResult};
-use crate::state::FlightState;
+use crate::state::{FlightState, wrapped_deg};
 
 /// Default drag coefficient: a blunt body in free-molecular flow (`physics.md` §3: 2–2.1).
 pub const DEFAULT_DRAG_COEFFICIENT: f64 = 2.0;
@@ -156,13 +156,14 @@ impl<'a> PointMass<'a> {
 }
 
 /// Column names of the coast history.
-pub const HISTORY_COLUMNS: [&str; 11] = [
+pub const HISTORY_COLUMNS: [&str; 12] = [
     "t_s",
     "altitude_m",
     "downrange_m",
     "velocity_m_s",
     "flight_path_deg",
     "pitch_deg",
+    "aoa_deg",
     "pitch_rate_rad_s",
     "density_kg_m3",
     "drag_g",
@@ -248,8 +249,9 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
             y[idx::H],
             y[idx::X],
             y[idx::U].hypot(y[idx::W]),
-            y[idx::W].atan2(y[idx::U]).to_degrees(),
-            y[idx::THETA].to_degrees(),
+            wrapped_deg(y[idx::W].atan2(y[idx::U])),
+            wrapped_deg(y[idx::THETA]),
+            wrapped_deg(y[idx::THETA] - y[idx::W].atan2(y[idx::U])),
             y[idx::OMEGA],
             spec.environment.atmosphere.density_kg_m3(y[idx::H]),
             drag_g,

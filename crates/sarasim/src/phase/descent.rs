@@ -56,7 +56,7 @@ use crate::ode::{self, Direction, Event, EventAction, Output, Termination, sign}
 use crate::parachute::{self, AddedMass, Inflation, PflanzInput, Reefing, growth_fraction};
 use crate::phase::planar::{self, AirLoads, Diagnostics, Loads, PlanarModel, idx};
 use crate::phase::{PhaseName, PhaseResult, extremum};
-use crate::state::{FlightState, wrap_angle};
+use crate::state::{FlightState, wrap_angle, wrapped_deg};
 use std::cell::Cell;
 
 /// Most parachutes a descent can carry (fixed-size arrays keep the right-hand side free of
@@ -1230,7 +1230,7 @@ const BASE_COLUMNS: [&str; 17] = [
     "flight_path_deg",
     "aoa_deg",
     "pitch_deg",
-    "pitch_rate_deg_s",
+    "pitch_rate_rad_s",
     "dynamic_pressure_pa",
     "load_g",
     "drag_area_m2",
@@ -1292,10 +1292,10 @@ impl Recorder {
         row[5] = (u * u + w * w + v * v).sqrt();
         row[6] = w;
         row[7] = va;
-        row[8] = w.atan2(u).to_degrees();
-        row[9] = e.d.alpha_rad.to_degrees();
-        row[10] = ys[idx::THETA].to_degrees();
-        row[11] = ys[idx::OMEGA].to_degrees();
+        row[8] = wrapped_deg(w.atan2(u));
+        row[9] = wrapped_deg(e.d.alpha_rad);
+        row[10] = wrapped_deg(ys[idx::THETA]);
+        row[11] = ys[idx::OMEGA];
         row[12] = 0.5 * e.density * va * va;
         row[13] = e.load_g;
         row[14] = e.drag_area_m2;

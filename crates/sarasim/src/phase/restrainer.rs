@@ -40,7 +40,7 @@ use crate::phase::coast::{self, PointMass};
 use crate::phase::microgravity;
 use crate::phase::separation::idx as body;
 use crate::phase::{PhaseName, PhaseResult};
-use crate::state::{BoosterState, FlightState};
+use crate::state::{BoosterState, FlightState, wrapped_deg};
 
 /// Number of state components: 12 rigid-body ([`separation::idx`](crate::phase::separation::idx)
 /// layout), the torn length, 4 for the platform's trajectory.
@@ -176,13 +176,22 @@ pub enum Regime {
 }
 
 /// Column names of the restrainer history.
-pub const HISTORY_COLUMNS: [&str; 12] = [
+///
+/// The first eight are the platform's trajectory and attitude under the names every phase uses
+/// (angles wrapped to (−180°, 180°]); `platform_tilt_deg` and `booster_tilt_deg` are the
+/// bodies' angles α_p, α_b from the stack's axis before separation (eqs 10-11).
+pub const HISTORY_COLUMNS: [&str; 17] = [
     "t_s",
     "altitude_m",
-    "alpha_p_rad",
-    "omega_p_rad_s",
-    "alpha_b_rad",
-    "omega_b_rad_s",
+    "downrange_m",
+    "velocity_m_s",
+    "flight_path_deg",
+    "pitch_deg",
+    "aoa_deg",
+    "pitch_rate_rad_s",
+    "platform_tilt_deg",
+    "booster_tilt_deg",
+    "booster_pitch_rate_rad_s",
     "distance_m",
     "relative_velocity_m_s",
     "tension_n",
@@ -531,8 +540,8 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         _ => {}
     }
     let mut summary = Summary::new();
-    summary.set("omega_p_end_rad_s", y[body::WP]);
-    summary.set("omega_p_min_rad_s", outcome.omega_p_min_rad_s);
+    summary.set("pitch_rate_end_rad_s", y[body::WP]);
+    summary.set("min_abs_pitch_rate_rad_s", outcome.omega_p_min_rad_s);
     summary.set("torn_length_m", y[idx::TORN]);
     summary.set("duration_s", outcome.t_end - outcome.t0);
     summary.set("altitude_end_m", y[idx::TH]);
@@ -720,12 +729,19 @@ pub fn simulate(
                     l.torque_p / model.j_p,
                     drag,
                 );
+                let gamma = y[idx::TW].atan2(y[idx::TU]);
+                let pitch = model.axis_angle(y) + y[body::AP];
                 history.push(&[
                     t,
                     y[idx::TH],
-                    y[body::AP],
+                    y[idx::TX],
+                    v,
+                    wrapped_deg(gamma),
+                    wrapped_deg(pitch),
+                    wrapped_deg(pitch - gamma),
                     y[body::WP],
-                    y[body::AB],
+                    wrapped_deg(y[body::AP]),
+                    wrapped_deg(y[body::AB]),
                     y[body::WB],
                     ((y[body::XP] - y[body::XB]).powi(2) + (y[body::YP] - y[body::YB]).powi(2))
                         .sqrt(),

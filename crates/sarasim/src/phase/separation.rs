@@ -76,7 +76,7 @@ use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::coast::{self, PointMass};
 use crate::phase::{PhaseName, PhaseResult};
-use crate::state::{BoosterState, FlightState};
+use crate::state::{BoosterState, FlightState, wrapped_deg};
 
 /// Number of state components: 6 per body and 4 for the platform's trajectory.
 pub const N: usize = 16;
@@ -365,17 +365,26 @@ pub struct Outcome {
 }
 
 /// Column names of the separation history.
-pub const HISTORY_COLUMNS: [&str; 13] = [
+///
+/// The first eight are the platform's trajectory and attitude under the names every phase uses
+/// (angles wrapped to (−180°, 180°]); `platform_tilt_deg` and `booster_tilt_deg` are the
+/// bodies' angles α_p, α_b from the stack's axis before separation (eqs 1-9).
+pub const HISTORY_COLUMNS: [&str; 18] = [
     "t_s",
     "altitude_m",
+    "downrange_m",
+    "velocity_m_s",
+    "flight_path_deg",
+    "pitch_deg",
+    "aoa_deg",
+    "pitch_rate_rad_s",
     "x_p_m",
     "x_b_m",
     "v_p_m_s",
     "v_b_m_s",
-    "alpha_p_rad",
-    "omega_p_rad_s",
-    "alpha_b_rad",
-    "omega_b_rad_s",
+    "platform_tilt_deg",
+    "booster_tilt_deg",
+    "booster_pitch_rate_rad_s",
     "gap_min_m",
     "springs_in_contact",
     "spring_force_n",
@@ -812,17 +821,18 @@ pub fn result(model: &Model<'_>, start: &FlightState, outcome: Outcome) -> Phase
     }
 }
 
-/// The separation summary (keys of the issue: `omega_p_rad_s`, ..., `springs_in_contact`).
+/// The separation summary: the bodies' state at the end (`pitch_rate_end_rad_s` is the
+/// platform's ω_p of Fig 3), the energies and the springs.
 pub fn summary(model: &Model<'_>, outcome: &Outcome) -> Summary {
     let y = &outcome.y_end;
     let mut s = Summary::new();
-    s.set("omega_p_rad_s", y[idx::WP]);
-    s.set("omega_b_rad_s", y[idx::WB]);
+    s.set("pitch_rate_end_rad_s", y[idx::WP]);
+    s.set("booster_pitch_rate_end_rad_s", y[idx::WB]);
     s.set("v_p_m_s", y[idx::VXP]);
     s.set("v_b_m_s", y[idx::VXB]);
-    s.set("v_rel_m_s", y[idx::VXP] - y[idx::VXB]);
-    s.set("alpha_p_rad", y[idx::AP]);
-    s.set("alpha_b_rad", y[idx::AB]);
+    s.set("relative_velocity_m_s", y[idx::VXP] - y[idx::VXB]);
+    s.set("platform_tilt_end_deg", wrapped_deg(y[idx::AP]));
+    s.set("booster_tilt_end_deg", wrapped_deg(y[idx::AB]));
     s.set("duration_s", outcome.t_end - outcome.t0);
     s.set("spring_energy_j", outcome.spring_energy_j);
     s.set("kinetic_energy_j", model.kinetic_energy(y));
@@ -864,16 +874,24 @@ impl Sampler<'_, '_> {
         }
         *self.min_gap = self.min_gap.min(g_min);
         if self.history.last().is_none_or(|r| r[0] < t) {
+            let (u, w) = (y[idx::TU], y[idx::TW]);
+            let gamma = w.atan2(u);
+            let pitch = self.model.axis_angle(y) + y[idx::AP];
             self.history.push(&[
                 t,
                 y[idx::TH],
+                y[idx::TX],
+                u.hypot(w),
+                wrapped_deg(gamma),
+                wrapped_deg(pitch),
+                wrapped_deg(pitch - gamma),
+                y[idx::WP],
                 y[idx::XP] - self.x0.0,
                 y[idx::XB] - self.x0.1,
                 y[idx::VXP],
                 y[idx::VXB],
-                y[idx::AP],
-                y[idx::WP],
-                y[idx::AB],
+                wrapped_deg(y[idx::AP]),
+                wrapped_deg(y[idx::AB]),
                 y[idx::WB],
                 g_min,
                 count,

@@ -161,8 +161,12 @@ pub fn fig3() -> Result<Fig3, FigureError> {
                 ],
             )?;
             let r = separation::run(&spec, None).map_err(sim("scenarios/paper/fig3.toml"))?;
-            omega_p[k].push(r.summary.get("omega_p_rad_s").unwrap_or(f64::NAN));
-            omega_b[k].push(r.summary.get("omega_b_rad_s").unwrap_or(f64::NAN));
+            omega_p[k].push(r.summary.get("pitch_rate_end_rad_s").unwrap_or(f64::NAN));
+            omega_b[k].push(
+                r.summary
+                    .get("booster_pitch_rate_end_rad_s")
+                    .unwrap_or(f64::NAN),
+            );
         }
     }
     Ok(Fig3 {
@@ -257,7 +261,7 @@ pub fn fig6() -> Result<Fig6, FigureError> {
                     // Not expected: the coast reports it. Eq 12 from the separation's rate.
                     let w = r
                         .phase(PhaseName::Separation)
-                        .and_then(|s| s.summary.get("omega_p_rad_s"))
+                        .and_then(|s| s.summary.get("pitch_rate_end_rad_s"))
                         .unwrap_or(f64::NAN);
                     microgravity::g_m(spec.platform.experiment_distance_m, w)
                 });

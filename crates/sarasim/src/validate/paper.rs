@@ -185,7 +185,7 @@ fn restrainer_rows(out: &mut Vec<Check>) {
         match (run("paper", force), run("tether", force)) {
             (Ok(p), Ok(t)) => {
                 let g = |r: &PhaseResult, k: &str| r.summary.get(k).unwrap_or(f64::NAN);
-                let w = g(&p, "omega_p_end_rad_s").abs();
+                let w = g(&p, "pitch_rate_end_rad_s").abs();
                 let alt = g(&p, "altitude_end_m") / 1e3;
                 out.push(row::paper(
                     id,
@@ -195,7 +195,7 @@ fn restrainer_rows(out: &mut Vec<Check>) {
                     format!(
                         "eqs 10-11: {w:.4} rad/s when the cord stops at {alt:.1} km; tether: {:.4} \
                          rad/s after {:.0} s, not released",
-                        g(&t, "omega_p_end_rad_s").abs(),
+                        g(&t, "pitch_rate_end_rad_s").abs(),
                         g(&t, "duration_s")
                     ),
                     "±10 %",

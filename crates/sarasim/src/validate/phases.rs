@@ -124,7 +124,7 @@ fn separation_checks(out: &mut Vec<Check>) {
             let mu = spec.platform.mass_kg * b.mass_kg / (spec.platform.mass_kg + b.mass_kg);
             let expected = (2.0 * e / mu).sqrt();
             let r = separation::run(&spec, None).map_err(|e| e.to_string())?;
-            let got = r.summary.get("v_rel_m_s").unwrap_or(f64::NAN);
+            let got = r.summary.get("relative_velocity_m_s").unwrap_or(f64::NAN);
             values.push((got, expected));
         }
         let err = values
