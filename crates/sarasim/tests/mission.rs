@@ -185,6 +185,13 @@ fn one_quantity_has_one_name_and_joins_up_across_phase_boundaries() {
         }
         let end = w[0].summary.get("mission_time_end_s").unwrap();
         let start = w[1].summary.get("mission_time_start_s").unwrap();
-        assert_eq!(end, start, "{} -> {}", w[0].phase, w[1].phase);
+        // the same f64: the end state's time is the next phase's start time
+        assert_eq!(
+            end.to_bits(),
+            start.to_bits(),
+            "{} -> {}: {end} vs {start}",
+            w[0].phase,
+            w[1].phase
+        );
     }
 }
