@@ -52,7 +52,7 @@ fn whole_flight_writes_summary_requirements_and_plots() {
         "descent",
     ] {
         assert!(
-            stdout.contains(&format!("{phase} (t = ")),
+            stdout.contains(&format!("{phase} (mission t = ")),
             "{phase} missing:\n{stdout}"
         );
         assert!(dir.join(format!("{phase}.csv")).is_file(), "{phase}.csv");
