@@ -81,9 +81,7 @@ pub fn write_run_outputs_with(
             report::write_history_csv(&r.history, w)
         })?);
     }
-    written.push(out.write("mission.csv", |w| {
-        report::write_mission_csv(result, w)
-    })?);
+    written.push(out.write("mission.csv", |w| report::write_mission_csv(result, w))?);
     written.push(write_summary(out, doc)?);
     Ok(written)
 }
