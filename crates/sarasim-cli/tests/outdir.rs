@@ -157,6 +157,7 @@ fn a_descent_run_over_a_full_run_leaves_no_stale_files() {
             ".sarasim-manifest.json",
             ".sarasim.lock",
             "descent.csv",
+            "mission.csv",
             "my-notes.txt",
             "plots",
             "summary.json"
@@ -277,6 +278,7 @@ fn a_killed_writer_leaves_a_manifest_that_lists_what_it_wrote() {
             [
                 ".sarasim-manifest.json",
                 ".sarasim.lock",
+                "mission.csv",
                 "plots",
                 "separation.csv",
                 "summary.json"
