@@ -622,6 +622,7 @@ fn an_ignored_key_runs_with_a_located_warning() {
         first.starts_with("scenario: `separation.initial.pitch_rate_rad_s`: is ignored"),
         "{doc}"
     );
+}
 
 const OUTPUTS_MD: &str = include_str!("../../../docs/outputs.md");
 
