@@ -103,6 +103,57 @@ impl Wind {
         };
         [speed * dir[0], speed * dir[1]]
     }
+
+    /// The height above the ground above which the profile is held constant (a kink of the
+    /// profile), if it has one.
+    pub fn top_height_m(&self) -> Option<f64> {
+        match *self {
+            Wind::PowerLaw { top_height_m, .. } if top_height_m.is_finite() => Some(top_height_m),
+            _ => None,
+        }
+    }
+
+    /// The profile's shear at `height_m` above the ground: (du/dz, d²u/dz²), each resolved
+    /// like [`Wind::velocity_m_s`] into (downrange, crossrange), in 1/s and 1/(m s).
+    ///
+    /// For the power law, du/dz = α u/z and d²u/dz² = α(α − 1) u/z² below the top (0 above
+    /// it, where the speed is held; at z_top itself the derivatives from above). `None` where
+    /// the profile has no finite shear: a power law with 0 < α < 1 and u_ref > 0 at and below
+    /// the ground, since its shear α u/z grows without bound as z → 0⁺ (the speed itself falls
+    /// continuously to 0). A caller that needs the shear in the last metres above the ground
+    /// must treat that layer as singular, not read the wind's 0 below the ground as still air.
+    pub fn shear(&self, height_m: f64) -> Option<([f64; 2], [f64; 2])> {
+        let (first, second, dir) = match *self {
+            Wind::None | Wind::Constant { .. } => return Some(([0.0; 2], [0.0; 2])),
+            Wind::PowerLaw {
+                reference_speed_m_s,
+                exponent,
+                towards,
+                top_height_m,
+                ..
+            } => {
+                if height_m <= 0.0 {
+                    if exponent > 0.0 && exponent < 1.0 && reference_speed_m_s > 0.0 {
+                        return None;
+                    }
+                    // α = 0 (uniform above the ground), α ≥ 1 or no wind: the limit from
+                    // above is finite; the ground itself is below every caller's interest
+                    (0.0, 0.0, towards)
+                } else if height_m >= top_height_m {
+                    (0.0, 0.0, towards)
+                } else {
+                    let u = self.velocity_m_s(height_m);
+                    let speed = u[0].hypot(u[1]);
+                    let first = exponent * speed / height_m;
+                    (first, (exponent - 1.0) * first / height_m, towards)
+                }
+            }
+        };
+        Some((
+            [first * dir[0], first * dir[1]],
+            [second * dir[0], second * dir[1]],
+        ))
+    }
 }
 
 #[cfg(test)]
@@ -159,6 +210,54 @@ mod tests {
                 let lns = z.ln().abs() + z_ref.ln().abs();
                 let bound = f64::EPSILON * (4.0 + 2.0 * alpha * lns);
                 assert!(rel <= bound, "z {z} m, z_ref {z_ref} m, α {alpha}: {rel:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn power_law_shear_matches_finite_differences_and_is_singular_at_the_ground() {
+        let w = Wind::power_law(9.0, 10.0, 1.0 / 7.0, 1.2, 1000.0);
+        for z in [0.5, 3.0, 19.5, 200.0, 999.0] {
+            let (d1, d2) = w.shear(z).unwrap();
+            // central differences of the velocity itself, step z/1000 (errors O(1e-6))
+            let hstep = z * 1e-3;
+            let (up, mid, dn) = (
+                w.velocity_m_s(z + hstep),
+                w.velocity_m_s(z),
+                w.velocity_m_s(z - hstep),
+            );
+            for k in 0..2 {
+                let fd1 = (up[k] - dn[k]) / (2.0 * hstep);
+                let fd2 = (up[k] - 2.0 * mid[k] + dn[k]) / (hstep * hstep);
+                assert!(
+                    (d1[k] - fd1).abs() <= 1e-5 * d1[k].abs() + 1e-12,
+                    "z {z}: {d1:?}"
+                );
+                assert!(
+                    (d2[k] - fd2).abs() <= 1e-4 * d2[k].abs() + 1e-9,
+                    "z {z}: {d2:?}"
+                );
+            }
+        }
+        // held above the top: no shear; the shear α u/z has no bound as z → 0⁺
+        assert_eq!(w.shear(1500.0), Some(([0.0; 2], [0.0; 2])));
+        assert!(w.shear(0.0).is_none() && w.shear(-3.0).is_none());
+        // still air, a constant wind and a uniform (α = 0) profile have none anywhere
+        let uniform = Wind::power_law(9.0, 10.0, 0.0, 0.0, f64::INFINITY);
+        for wind in [
+            Wind::None,
+            Wind::Constant {
+                speed_m_s: 4.0,
+                towards: towards(0.3),
+            },
+            uniform,
+        ] {
+            for z in [-1.0, 0.0, 5.0] {
+                assert_eq!(
+                    wind.shear(z),
+                    Some(([0.0; 2], [0.0; 2])),
+                    "{wind:?} at {z} m"
+                );
             }
         }
     }

@@ -976,6 +976,17 @@ const SETTLE_TOLERANCE_MAX: f64 = 1e-3;
 /// density-gradient correction ε and the wind-shear tilt) must stay below this; the neglected
 /// terms are of its square (≤ 1e-4).
 const QUASI_STEADY_LIMIT: f64 = 1e-2;
+/// The quasi-steady model takes over only where the expansion parameters are below this
+/// (half [`QUASI_STEADY_LIMIT`]): a margin, so that it never starts where it would hand back
+/// at once, nor switch to and fro where a parameter hovers at the limit.
+const QUASI_STEADY_ENTRY: f64 = 0.5 * QUASI_STEADY_LIMIT;
+/// Longest step of the quasi-steady model, s (200-300 m of descent). Its right-hand side is a
+/// function of the altitude alone, but longer steps were accepted with errors far above the
+/// tolerance: at rtol 1e-7, 40 s steps put a 17 m/s-wind descent 0.025 s late at 1 km (the
+/// step error estimate is not to be trusted over many cells of the atmosphere's piecewise
+/// interpolation); capped at 20 s it agrees with rtol 1e-9 to 2 µs. Cheap: about 20 steps of
+/// a right-hand side without the rigid body.
+const QUASI_MAX_STEP_S: f64 = 20.0;
 /// Largest spacing of history rows on the slow manifold (`history = "every_step"`), s.
 const QUASI_HISTORY_SPACING_S: f64 = 2.0;
 
@@ -1130,15 +1141,14 @@ impl Model<'_> {
         let eps = m_eff / m * vt * vt * dln_vt / (2.0 * g);
         let v = vt * (1.0 + eps);
         let w0 = env.wind.velocity_m_s(h - ground);
-        let wp = env.wind.velocity_m_s(h + 1.0 - ground);
-        let wm = env.wind.velocity_m_s(h - 1.0 - ground);
-        let shear = |k: usize| {
-            let d1 = 0.5 * (wp[k] - wm[k]);
-            let d2 = wp[k] - 2.0 * w0[k] + wm[k];
-            (d1, d2)
+        // The profile's own derivatives. Where it has no finite shear (a power law at and
+        // below the ground: α u/z grows without bound as z → 0⁺) the manifold does not exist:
+        // the metric is infinite there, so a long slow step that reaches the ground cannot
+        // skip the singular layer above it (the wind's 0 below the ground is not still air).
+        let (singular, ([dwx, dwy], [d2wx, d2wy])) = match env.wind.shear(h - ground) {
+            Some(s) => (false, s),
+            None => (true, ([0.0; 2], [0.0; 2])),
         };
-        let (dwx, d2wx) = shear(0);
-        let (dwy, d2wy) = shear(1);
         // First pass: ḣ ≈ −V cos ψ-ish; the slow horizontal accelerations.
         let w_est = -v;
         let (ax, ay) = (dwx * w_est, dwy * w_est);
@@ -1157,10 +1167,13 @@ impl Model<'_> {
                 0.0
             }
         };
-        let metric = eps
-            .abs()
-            .max(ax.abs() / g * (1.0 + second(dwx, d2wx)))
-            .max(ay.abs() / g * (m_eff / m) * (1.0 + second(dwy, d2wy)));
+        let metric = if singular {
+            f64::INFINITY
+        } else {
+            eps.abs()
+                .max(ax.abs() / g * (1.0 + second(dwx, d2wx)))
+                .max(ay.abs() / g * (m_eff / m) * (1.0 + second(dwy, d2wy)))
+        };
         Slow {
             u: w0[0] + v * cg,
             w: v * sg,
@@ -1177,7 +1190,8 @@ impl Model<'_> {
     }
 
     /// How far the full state is from settled on the slow manifold of `shape`, in units of
-    /// the settling tolerance `kappa` (< 1: settled): velocities, rotation and angle of attack.
+    /// the settling tolerance `kappa` (< 1: settled): velocities, rotation and angle of attack;
+    /// and the manifold's expansion parameter in units of [`QUASI_STEADY_ENTRY`].
     /// `angles` = [`Self::air_angles`] at `y`.
     fn settle_metric(
         &self,
@@ -1199,12 +1213,45 @@ impl Model<'_> {
             .abs()
             .max((y[idx::W] - s.w).abs())
             .max((y[CROSS_V] - s.v).abs());
-        (dv / v).max(attitude) / kappa
+        // Settled, and on a manifold valid with a margin: never switch where the model
+        // would hand back at once (capped: the event function must stay finite).
+        ((dv / v).max(attitude) / kappa).max(s.metric.min(1.0) / QUASI_STEADY_ENTRY)
     }
 
-    /// dz/dt of the quasi-steady model, z = [x, h, y].
-    fn slow_derivatives(&self, z: &[f64; 3], shape: &Shape, dz: &mut [f64; 3]) {
-        let s = self.slow(z[1], shape);
+    /// The altitude below which the first-order manifold of `shape` is invalid under a wind
+    /// profile with a singular layer at the ground (a power law: its shear α u/z has no bound
+    /// as z → 0⁺, so the expansion parameter reaches [`QUASI_STEADY_LIMIT`] at some height):
+    /// the highest such altitude below `h_valid` (where the manifold is valid), by bisection
+    /// to 1 µm; the parameter falls with height below the profile's top, as α u/z and
+    /// V² (1 − α)/(g z) do. −∞ for a profile without one (the model may run to the ground).
+    fn validity_floor(&self, shape: &Shape, h_valid: f64) -> f64 {
+        let ground = self.planar.ground_altitude_m;
+        if self.planar.environment.wind.shear(0.0).is_some() {
+            return f64::NEG_INFINITY;
+        }
+        // invalid at lo (the ground: no finite shear), valid at hi
+        let (mut lo, mut hi) = (ground, h_valid);
+        for _ in 0..100 {
+            if hi - lo <= 1e-6 {
+                break;
+            }
+            let mid = 0.5 * (lo + hi);
+            if self.slow(mid, shape).metric >= QUASI_STEADY_LIMIT {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        hi
+    }
+
+    /// dz/dt of the quasi-steady model, z = [x, h, y], with the manifold taken no lower than
+    /// `floor_m` ([`Self::validity_floor`]): the stages of a long step that probe below the
+    /// floor see the rates there, a continuous continuation, instead of the manifold's
+    /// blow-up and the profile's jump to still air below the ground, so the step that ends
+    /// the model at the floor is as accurate as any other.
+    fn slow_derivatives(&self, z: &[f64; 3], shape: &Shape, floor_m: f64, dz: &mut [f64; 3]) {
+        let s = self.slow(z[1].max(floor_m), shape);
         let env = self.planar.environment;
         dz[0] = match env.shape {
             crate::gravity::EarthShape::Spherical => {
@@ -2234,7 +2281,13 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                 } = termination
                 {
                     let alpha0 = seg_shape.map_or(0.0, |s| s.alpha_rad);
-                    mode = Mode::QuasiSteady(model.learn_shape(t, &y, &seg, alpha0));
+                    let shape = model.learn_shape(t, &y, &seg, alpha0);
+                    // The shape learnt here is the settle check's to O(κ): take over only if
+                    // its manifold is valid too (else the full model goes on; its settle
+                    // event cannot fire again before the state has left the manifold).
+                    if model.slow(y[idx::H], &shape).metric < QUASI_STEADY_LIMIT {
+                        mode = Mode::QuasiSteady(shape);
+                    }
                 }
             }
             Mode::QuasiSteady(shape) => {
@@ -2257,9 +2310,23 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                         1.0
                     }
                 };
+                // Capped at 1 (every metric above it is as invalid): the metric is infinite
+                // where the manifold does not exist and an event function must stay finite.
                 let valid_fn = |_t: f64, z: &[f64; 3]| {
-                    model_ref.slow(z[1], &shape).metric - QUASI_STEADY_LIMIT
+                    model_ref.slow(z[1], &shape).metric.min(1.0) - QUASI_STEADY_LIMIT
                 };
+                // The manifold's validity floor, and the wind profile's top (a kink of the
+                // wind, where the shear lag jumps) between it and here: no step crosses
+                // either (the model stops at the floor, and goes on from the top).
+                let floor = model_ref.validity_floor(&shape, y[idx::H]);
+                let wind_top = spec
+                    .environment
+                    .wind
+                    .top_height_m()
+                    .map(|z_top| ground + z_top)
+                    .filter(|&h| h < y[idx::H] - EPS_ALTITUDE_M && h > floor);
+                let floor_fn = |_t: f64, z: &[f64; 3]| z[1] - floor;
+                let top_fn = |_t: f64, z: &[f64; 3]| wind_top.map_or(1.0, |h| z[1] - h);
                 let mut events = [
                     Event {
                         name: "ground",
@@ -2297,10 +2364,22 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                         direction: Direction::Rising,
                         action: EventAction::Stop,
                     },
+                    Event {
+                        name: "quasi_steady_floor",
+                        function: &floor_fn,
+                        direction: Direction::Falling,
+                        action: EventAction::Stop,
+                    },
+                    Event {
+                        name: "wind_top",
+                        function: &top_fn,
+                        direction: Direction::Falling,
+                        action: EventAction::Stop,
+                    },
                 ];
                 let mut first = true;
                 let rhs = |_t: f64, z: &[f64; 3], dz: &mut [f64; 3]| {
-                    model_ref.slow_derivatives(z, &shape, dz);
+                    model_ref.slow_derivatives(z, &shape, floor, dz);
                 };
                 let observer = |ts: f64, zs: &[f64; 3]| {
                     if std::mem::take(&mut first) {
@@ -2317,19 +2396,38 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
                     Output::EveryStep if record => Output::Interval(QUASI_HISTORY_SPACING_S),
                     o => o,
                 };
-                let active = with_triggers(true);
+                let [a0, a1, a2, a3, a4, a5] = with_triggers(true);
+                let active = [
+                    a0,
+                    a1,
+                    a2,
+                    a3,
+                    a4,
+                    a5,
+                    floor.is_finite(),
+                    wind_top.is_some(),
+                ];
                 let n_events = keep_active(&mut events, &active);
                 let events = &events[..n_events];
-                let sol = ode::integrate(rhs, t, z0, t_end, events, &seg_options, output, observer)
-                    .map_err(|source| SimError::Integration { phase, source })?;
+                let mut slow_options = seg_options;
+                slow_options.h_max = slow_options.h_max.min(QUASI_MAX_STEP_S);
+                let sol =
+                    ode::integrate(rhs, t, z0, t_end, events, &slow_options, output, observer)
+                        .map_err(|source| SimError::Integration { phase, source })?;
                 add_stats(&mut stats, &sol.stats);
                 t = sol.t;
                 y = full(&sol.y);
                 quasi_time_s += t - t_start;
                 termination = sol.termination;
-                // Whatever stopped it, the full model takes over (a trigger changes the
-                // configuration; the ground ends the phase).
-                mode = Mode::Full;
+                // The model goes on below the wind's top with the same shape; whatever else
+                // stopped it, the full model takes over (a trigger changes the configuration,
+                // the manifold's validity ends, the ground ends the phase).
+                mode = match termination {
+                    Termination::Event {
+                        name: "wind_top", ..
+                    } => Mode::QuasiSteady(shape),
+                    _ => Mode::Full,
+                };
             }
         }
         segments += 1;
