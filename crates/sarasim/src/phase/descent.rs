@@ -42,7 +42,10 @@
 //! rigid body: V = V_t (1 + ε), V_t = √(2 m g/(ρ A)), ε = (m + m_a)/m · V_t² (d ln V_t/dh)/(2g),
 //! the relative wind turned from the vertical by the wind-shear acceleration, θ = γ_a + α_eq
 //! (α_eq from the moment balance by Newton's method). Any trigger, or an expansion parameter
-//! above 1e-2, hands back to the full model. docs/models.md (Descent) has the derivations.
+//! above 1e-2, hands back to the full model; under a power-law wind the parameter has no bound
+//! at the surface (the shear α u/z), so the model stops at the height where it reaches 1e-2,
+//! found before it starts, and the full model flies the surface layer. docs/models.md
+//! (Descent) has the derivations.
 //!
 //! Units SI, angles in radians; history columns and summary keys carry their units.
 
