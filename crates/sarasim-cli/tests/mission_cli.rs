@@ -140,7 +140,28 @@ fn validate_passes_and_lists_every_row_as_json() {
     );
     let table = sarasim(&["validate"]);
     assert_eq!(table.status.code(), Some(0));
-    assert!(String::from_utf8_lossy(&table.stdout).starts_with("| kind | claim |"));
+    let table = String::from_utf8_lossy(&table.stdout);
+    assert!(table.starts_with("| kind | claim |"));
+    assert_eq!(
+        readme_validate_table(),
+        table.trim_end(),
+        "README.md's validate table differs from `sarasim validate`: paste the command's output"
+    );
+}
+
+/// The block of README.md from the validate table's header to its "N checks: ..." line.
+fn readme_validate_table() -> String {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md"))
+        .expect("README.md");
+    let start = readme
+        .find("| kind | claim |")
+        .expect("README.md has the validate table");
+    let rest = &readme[start..];
+    let end = rest
+        .find(" checks: ")
+        .and_then(|i| rest[i..].find('\n').map(|j| i + j))
+        .unwrap_or(rest.len());
+    rest[..end].trim_end().to_owned()
 }
 
 #[test]

@@ -10,6 +10,8 @@
 //!   a missing input), the row is [`Status::NotReproducible`] with that reason in one line; such
 //!   rows never fail the run. A paper claim outside its tolerance without a known reason is
 //!   [`Status::Fail`] (reported, but still not an exit-code failure: the paper is not the code).
+//!   A row whose pass would follow from its own inputs (a statement the paper does not make,
+//!   checked with a value chosen to satisfy it) is [`Status::NotAClaim`], with the reason.
 //!
 //! Each row names its claim, the paper's value (or the reference's), sarasim's value, the
 //! tolerance and the status, and the heading of `docs/validation.md` that explains it. A check
@@ -55,23 +57,27 @@ pub enum Status {
     Fail(String),
     /// A paper claim that the paper's own data cannot reproduce, with the reason.
     NotReproducible(String),
+    /// Not a claim of the paper, or one whose test would only restate an input chosen to meet
+    /// it; shown for information, with the reason.
+    NotAClaim(String),
 }
 
 impl Status {
-    /// `pass`, `fail` or `not reproducible`.
+    /// `pass`, `fail`, `not reproducible` or `not a claim`.
     pub fn as_str(&self) -> &'static str {
         match self {
             Status::Pass => "pass",
             Status::Fail(_) => "fail",
             Status::NotReproducible(_) => "not reproducible",
+            Status::NotAClaim(_) => "not a claim",
         }
     }
 
-    /// The reason of a `fail` or `not reproducible` row (empty for `pass`).
+    /// The reason of a `fail`, `not reproducible` or `not a claim` row (empty for `pass`).
     pub fn reason(&self) -> &str {
         match self {
             Status::Pass => "",
-            Status::Fail(r) | Status::NotReproducible(r) => r,
+            Status::Fail(r) | Status::NotReproducible(r) | Status::NotAClaim(r) => r,
         }
     }
 }
@@ -120,7 +126,8 @@ impl Report {
             .collect()
     }
 
-    /// Number of rows with the given status name (`pass`, `fail`, `not reproducible`).
+    /// Number of rows with the given status name (`pass`, `fail`, `not reproducible`,
+    /// `not a claim`).
     pub fn count(&self, status: &str) -> usize {
         self.checks
             .iter()
@@ -220,6 +227,27 @@ pub(crate) mod row {
             value: value.into(),
             tolerance: tolerance.into(),
             status,
+            section,
+        }
+    }
+
+    /// A paper row that is not a claim to test (see [`Status::NotAClaim`]), with the reason.
+    pub fn not_a_claim(
+        id: &'static str,
+        section: &'static str,
+        claim: impl Into<String>,
+        reference: impl Into<String>,
+        value: impl Into<String>,
+        reason: impl Into<String>,
+    ) -> Check {
+        Check {
+            id,
+            kind: Kind::Paper,
+            claim: claim.into(),
+            reference: reference.into(),
+            value: value.into(),
+            tolerance: "–".to_owned(),
+            status: Status::NotAClaim(reason.into()),
             section,
         }
     }

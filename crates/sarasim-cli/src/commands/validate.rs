@@ -55,6 +55,7 @@ pub fn report_json(report: &Report) -> Value {
             "pass": report.count("pass"),
             "fail": report.count("fail"),
             "not reproducible": report.count("not reproducible"),
+            "not a claim": report.count("not a claim"),
             "analytic failures": report.analytic_failures().len(),
         }
     })
@@ -82,12 +83,13 @@ pub fn report_table(report: &Report) -> String {
         ));
     }
     s.push_str(&format!(
-        "\n{} checks: {} pass, {} fail ({} analytic), {} not reproducible\n",
+        "\n{} checks: {} pass, {} fail ({} analytic), {} not reproducible, {} not a claim\n",
         report.checks.len(),
         report.count("pass"),
         report.count("fail"),
         report.analytic_failures().len(),
         report.count("not reproducible"),
+        report.count("not a claim"),
     ));
     s
 }

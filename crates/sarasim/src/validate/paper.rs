@@ -41,8 +41,8 @@ pub(super) fn checks(out: &mut Vec<Check>) {
         )),
     }
     state_consistency_row(out);
-    restrainer_rows(out);
-    eq12_rows(out);
+    let claims = restrainer_rows(out);
+    eq12_rows(out, &claims);
     match figures::fig6() {
         Ok(f) => fig6_rows(out, &f),
         Err(e) => out.push(row::error(
@@ -118,23 +118,83 @@ fn fig3_rows(out: &mut Vec<Check>, f: &Fig3) {
              pin-stop model peaks at 34 mm but lower",
         ),
     ));
-    let decreasing = (0..2).all(|k| f.omega_p_rad_s[k][60].abs() < f.omega_p_rad_s[k][40].abs());
-    out.push(row::paper(
+    out.push(decrease_row(f));
+}
+
+/// The steps of the Fig 3 sweep past 40 mm over which |ω_p| of model `k` does not fall:
+/// (from, to) offsets in mm and the relative rise.
+fn rises_past_40_mm(f: &Fig3, k: usize) -> Vec<(f64, f64, f64)> {
+    let w = &f.omega_p_rad_s[k];
+    f.offsets_mm
+        .windows(2)
+        .zip(w.windows(2))
+        .filter(|(x, _)| x[0] >= 40.0)
+        .filter(|(_, w)| w[1].abs() > w[0].abs())
+        .map(|(x, w)| (x[0], x[1], w[1].abs() / w[0].abs() - 1.0))
+        .collect()
+}
+
+/// |ω_p| of model `k` at the sweep point `x_mm` (the sweep's offsets are whole millimetres).
+fn abs_rate_at(f: &Fig3, k: usize, x_mm: f64) -> f64 {
+    f.offsets_mm
+        .iter()
+        .position(|&o| (o - x_mm).abs() < 1e-9)
+        .map_or(f64::NAN, |i| f.omega_p_rad_s[k][i].abs())
+}
+
+/// "For x0 > 40 mm the platform rotation decreases" (section 3): |ω_p| must fall over every
+/// step of the sweep from 40 to 60 mm, not only between its ends.
+fn decrease_row(f: &Fig3) -> Check {
+    let describe = |k: usize| -> String {
+        let w = |x: f64| abs_rate_at(f, k, x);
+        let rises = rises_past_40_mm(f, k);
+        let rise_text = match (rises.first(), rises.last()) {
+            (Some(&(a, _, _)), Some(&(_, b, _))) => {
+                let worst = rises.iter().map(|r| r.2).fold(0.0, f64::max);
+                format!(
+                    "rising over {a:.0}-{b:.0} mm (up to +{:.1} % a step)",
+                    worst * 100.0
+                )
+            }
+            _ => "falling at every step".to_owned(),
+        };
+        // The offset from which the springs give no rotation at all (to the sweep's end).
+        let zero_from = f
+            .offsets_mm
+            .iter()
+            .zip(&f.omega_p_rad_s[k])
+            .rev()
+            .take_while(|&(&x, w)| x >= 40.0 && *w == 0.0)
+            .last()
+            .map(|(x, _)| format!(", 0 from {x:.0} mm"))
+            .unwrap_or_default();
+        format!("{:.4} → {:.4}, {rise_text}{zero_from}", w(40.0), w(60.0))
+    };
+    let rises = rises_past_40_mm(f, PAPER_MODEL);
+    let (x_peak, w_peak) = f.peak(PAPER_MODEL);
+    let w40 = abs_rate_at(f, PAPER_MODEL, 40.0);
+    // A rise past 40 mm is explained when it is the climb to the peak of the row above.
+    let reason = (x_peak > 40.0 && rises.iter().all(|r| r.1 <= x_peak)).then(|| {
+        format!(
+            "eqs 1-9 with the paper's data rise by {:.1} % from 40 mm to their peak at \
+             {x_peak:.0} mm (the row above) before they fall",
+            (w_peak / w40 - 1.0) * 100.0
+        )
+    });
+    row::paper(
         "paper.fig3.decrease",
         SEPARATION,
         "the rate decreases for x0 > 40 mm",
-        "decreasing",
+        "|ω_p| falls at every step from 40 to 60 mm",
         format!(
-            "|ω_p| 40 → 60 mm: {:.4} → {:.4} (eqs 1-9), {:.4} → {:.4} (pin-stop) rad/s",
-            f.omega_p_rad_s[PAPER_MODEL][40].abs(),
-            f.omega_p_rad_s[PAPER_MODEL][60].abs(),
-            f.omega_p_rad_s[PIN_STOP][40].abs(),
-            f.omega_p_rad_s[PIN_STOP][60].abs()
+            "|ω_p| 40 → 60 mm, rad/s: {} (eqs 1-9); {} (pin-stop)",
+            describe(PAPER_MODEL),
+            describe(PIN_STOP)
         ),
-        "qualitative",
-        decreasing,
-        None,
-    ));
+        "every 1 mm step of the sweep",
+        rises.is_empty(),
+        reason.as_deref(),
+    )
 }
 
 /// The paper's RESTR initial conditions (section 4) as one separated state: equal and
@@ -154,54 +214,137 @@ fn state_consistency_row(out: &mut Vec<Check>) {
     ));
 }
 
-fn restrainer_rows(out: &mut Vec<Check>) {
-    let run = |model: &str, force: f64| -> Result<PhaseResult, String> {
+/// Where the paper's Fig 4 claim is read: the end of the climb "from 125 to 140 km".
+const RESTRAINER_END_ALTITUDE_M: f64 = 140e3;
+
+/// The value of `column` where the platform first climbs through `altitude_m`, linearly
+/// interpolated between history rows; `None` if the history never gets there.
+fn value_at_altitude(h: &History, column: &str, altitude_m: f64) -> Option<f64> {
+    let (i, j) = (h.column_index("altitude_m")?, h.column_index(column)?);
+    let mut prev: Option<&[f64]> = None;
+    for r in h.rows() {
+        if r[i] >= altitude_m {
+            return Some(match prev {
+                Some(p) if r[i] > p[i] => {
+                    p[j] + (r[j] - p[j]) * (altitude_m - p[i]) / (r[i] - p[i])
+                }
+                _ => r[j],
+            });
+        }
+        prev = Some(r);
+    }
+    None
+}
+
+/// One restrainer claim's runs, read at 140 km.
+struct RestrainerClaim {
+    /// F_R, N; one of the two the rows run, 10 N or 40 N.
+    force_n: u32,
+    /// |ω_p| of eqs 10-11 at 140 km, rad/s.
+    paper_rad_s: f64,
+    /// |ω_p| of the tether at 140 km, rad/s (NaN if the run never got there).
+    tether_rad_s: f64,
+    l_m: f64,
+}
+
+/// The energy and pendulum facts of eqs 10-11 from the preset's section 4 state: why the cord
+/// cannot tear through and why |ω_p| swings instead of decaying.
+fn restrainer_reason(spec: &mission::MissionSpec) -> Option<String> {
+    let r = spec.restrainer.as_ref()?;
+    let rel = &r.initial.as_ref()?.relative;
+    let (m_p, m_b) = (spec.platform.mass_kg, spec.booster.as_ref()?.mass_kg);
+    let mu = m_p * m_b / (m_p + m_b);
+    let v_rel = rel.v_p_m_s - rel.v_b_m_s;
+    let kinetic_j = 0.5 * mu * v_rel * v_rel;
+    let work_j = r.force_n * r.tear_length_m;
+    // ½ J ω² + F_R l_R (1 − cos α) is conserved by eq 11: |ω_p| is largest at α = 0.
+    let omega_max = (rel.omega_p_rad_s.powi(2)
+        + 2.0 * work_j / spec.platform.pitch_inertia_kg_m2 * (1.0 - rel.alpha_p_rad.cos()))
+    .sqrt();
+    (work_j > kinetic_j).then(|| {
+        format!(
+            "the cord cannot tear through: F_R l_R = {work_j:.0} J exceeds the {kinetic_j:.1} J \
+             of relative motion, and eq 11 is a pendulum (|ω_p| swings between 0 and \
+             {omega_max:.3} rad/s), so the rate left is wherever the swing is when the cord stops"
+        )
+    })
+}
+
+fn restrainer_rows(out: &mut Vec<Check>) -> Vec<RestrainerClaim> {
+    let run = |model: &str, force: u32| -> Result<(mission::MissionSpec, PhaseResult), String> {
         let spec = load(
             "fig4",
             &[
                 ("restrainer.model", format!("\"{model}\"")),
-                ("restrainer.force_n", format!("{force}")),
+                ("restrainer.force_n", format!("{force}.0")),
             ],
         )
         .map_err(|e| e.to_string())?;
-        restrainer::run(&spec, None).map_err(|e| e.to_string())
+        let r = restrainer::run(&spec, None).map_err(|e| e.to_string())?;
+        Ok((spec, r))
     };
-    let reason = "the cord cannot tear through: F_R l_R exceeds the 18.7 J of relative motion, \
-                  and eq 11 is a pendulum (|ω_p| swings between 0 and 0.117 rad/s)";
+    let mut claims = Vec::new();
     for (id, claim, force, target) in [
         (
             "paper.fig4.restrainer_10n",
             "restrainer F_R = 10 N, l_R = 10 m: ω_p 0.114 → 0.0153 rad/s from 125 to 140 km (Fig 4)",
-            10.0,
+            10,
             0.0153,
         ),
         (
             "paper.sec5.restrainer_40n",
             "restrainer F_R = 40 N: ω_p ≈ 0.005 rad/s (section 5)",
-            40.0,
+            40,
             0.005,
         ),
     ] {
         match (run("paper", force), run("tether", force)) {
-            (Ok(p), Ok(t)) => {
+            (Ok((spec, p)), Ok((_, t))) => {
                 let g = |r: &PhaseResult, k: &str| r.summary.get(k).unwrap_or(f64::NAN);
-                let w = g(&p, "omega_p_end_rad_s").abs();
-                let alt = g(&p, "altitude_end_m") / 1e3;
+                let alt_end = g(&p, "altitude_end_m");
+                // Past the point where the cord stops the rate is constant (no torque in vacuum).
+                let w = value_at_altitude(&p.history, "omega_p_rad_s", RESTRAINER_END_ALTITUDE_M)
+                    .unwrap_or_else(|| g(&p, "omega_p_end_rad_s"))
+                    .abs();
+                let w_t = value_at_altitude(&t.history, "omega_p_rad_s", RESTRAINER_END_ALTITUDE_M)
+                    .map_or(f64::NAN, f64::abs);
+                let tear_length = spec
+                    .restrainer
+                    .as_ref()
+                    .map_or(f64::NAN, |r| r.tear_length_m);
+                let tether_end = if g(&t, "torn_length_m") < tear_length {
+                    format!("not released after {:.0} s", g(&t, "duration_s"))
+                } else {
+                    format!("released at {:.1} km", g(&t, "altitude_end_m") / 1e3)
+                };
+                let paper_text = if alt_end < RESTRAINER_END_ALTITUDE_M {
+                    format!(
+                        "{w:.4} rad/s at 140 km (constant once the cord stops tearing at \
+                         {:.1} km)",
+                        alt_end / 1e3
+                    )
+                } else {
+                    format!("{w:.4} rad/s at 140 km")
+                };
+                let reason = restrainer_reason(&spec);
                 out.push(row::paper(
                     id,
                     RESTRAINER,
                     claim,
                     format!("{target} rad/s"),
                     format!(
-                        "eqs 10-11: {w:.4} rad/s when the cord stops at {alt:.1} km; tether: {:.4} \
-                         rad/s after {:.0} s, not released",
-                        g(&t, "omega_p_end_rad_s").abs(),
-                        g(&t, "duration_s")
+                        "eqs 10-11: {paper_text}; tether: {w_t:.4} rad/s at 140 km ({tether_end})"
                     ),
                     "±10 %",
-                    within(w, target, 0.1) && alt <= 141.0,
-                    Some(reason),
+                    within(w, target, 0.1),
+                    reason.as_deref(),
                 ));
+                claims.push(RestrainerClaim {
+                    force_n: force,
+                    paper_rad_s: w,
+                    tether_rad_s: w_t,
+                    l_m: spec.platform.experiment_distance_m,
+                });
             }
             (Err(e), _) | (_, Err(e)) => out.push(row::error(
                 id,
@@ -213,34 +356,62 @@ fn restrainer_rows(out: &mut Vec<Check>) {
             )),
         }
     }
+    claims
 }
 
-fn eq12_rows(out: &mut Vec<Check>) {
-    let l_m = 0.4;
-    for (id, claim, omega, target) in [
+/// Eq 12 on the rates the restrainer rows compute (the chain eqs 10-11 → eq 12), not on the
+/// paper's own rates: those only check the arithmetic, which the value also shows.
+fn eq12_rows(out: &mut Vec<Check>, claims: &[RestrainerClaim]) {
+    for (id, claim, force, omega, target) in [
         (
             "paper.sec5.g_m_restrained",
-            "with the restrainer G_m = 1e-5 for ω_p = 0.0153 rad/s (eq 12, l_m = 0.4 m)",
+            "with the restrainer G_m = 1e-5 (for ω_p = 0.0153 rad/s; eq 12, l_m = 0.4 m)",
+            10,
             0.0153,
             1e-5,
         ),
         (
             "paper.sec5.g_m_40n",
-            "F_R = 40 N: ω_p ≈ 0.005 rad/s gives G_m ≈ 1e-6 (eq 12)",
+            "with F_R = 40 N (ω_p ≈ 0.005 rad/s) G_m ≈ 1e-6 (eq 12)",
+            40,
             0.005,
             1e-6,
         ),
     ] {
-        let g = microgravity::g_m(l_m, omega);
+        let Some(c) = claims.iter().find(|c| c.force_n == force) else {
+            out.push(row::error(
+                id,
+                Kind::Paper,
+                COAST,
+                claim,
+                format!("{target:.0e}"),
+                "the restrainer run failed (row above)",
+            ));
+            continue;
+        };
+        let g = microgravity::g_m(c.l_m, c.paper_rad_s);
+        let reason = format!(
+            "eqs 10-11 leave {:.4} rad/s at 140 km, not {omega} (the restrainer row above); \
+             eq 12 itself holds: {omega} rad/s gives {:.2e}",
+            c.paper_rad_s,
+            microgravity::g_m(c.l_m, omega)
+        );
         out.push(row::paper(
             id,
             COAST,
             claim,
             format!("{target:.0e}"),
-            format!("{g:.3e}"),
+            format!(
+                "{g:.3e} from the eqs 10-11 rate {:.4} rad/s; tether {:.3e} ({:.4} rad/s); the \
+                 paper's {omega} rad/s: {:.3e}",
+                c.paper_rad_s,
+                microgravity::g_m(c.l_m, c.tether_rad_s),
+                c.tether_rad_s,
+                microgravity::g_m(c.l_m, omega)
+            ),
             "±10 % (a round number)",
             within(g, target, 0.1),
-            None,
+            Some(&reason),
         ));
     }
 }
@@ -296,7 +467,8 @@ fn fig6_rows(out: &mut Vec<Check>, f: &Fig6) {
 }
 
 fn apogee_row(out: &mut Vec<Check>) {
-    let claim = "separation at 125 km, 1544.5 m/s, 80° (the 1999 design) reaches about 250 km";
+    let claim =
+        "separation at 125 km, 1544.5 m/s, 80° (the presets' 1999 design) reaches about 250 km";
     let r = load("fig6", &[])
         .map_err(|e| e.to_string())
         .and_then(|spec| {
@@ -309,15 +481,15 @@ fn apogee_row(out: &mut Vec<Check>) {
                 .phase(PhaseName::Coast)
                 .and_then(|c| c.summary.get("apogee_m"))
                 .unwrap_or(f64::NAN);
-            out.push(row::paper(
+            out.push(row::not_a_claim(
                 "paper.sec2.apogee",
                 COAST,
                 claim,
-                "≈ 250 km",
+                "none (the paper gives neither an apogee nor a separation speed)",
                 format!("{:.2} km", apogee / 1e3),
-                "±2 %",
-                within(apogee, 250e3, 0.02),
-                None,
+                "the presets' 1544.5 m/s was chosen so that this separation reaches 250 km, so \
+                 the apogee restates an input; the coast itself is checked by the analytic \
+                 vacuum-apogee row",
             ));
         }
         Err(e) => out.push(row::error(
@@ -362,23 +534,46 @@ fn fig7_rows(out: &mut Vec<Check>, cases: &[EntryCase]) {
         ok,
         None,
     ));
-    let amplitude = summary_values(cases, |c| {
-        c.entry
-            .summary
-            .get("aoa_amplitude_end_deg")
-            .unwrap_or(f64::NAN)
-    });
-    let ok = amplitude.iter().all(|a| (10.0..=90.0).contains(a));
-    out.push(row::paper(
+    out.push(fig7_amplitude_row(cases));
+}
+
+/// "The oscillation amplitude has values from 10° up to 90°" (section 6, Fig 7): the smallest
+/// amplitude over the figure's span (the amplitudes at 50 km) and the largest (the first swings)
+/// must reach the two ends, each within ±10 % (round numbers of the text).
+fn fig7_amplitude_row(cases: &[EntryCase]) -> Check {
+    let get = |k: &'static str| {
+        summary_values(cases, move |c| c.entry.summary.get(k).unwrap_or(f64::NAN))
+    };
+    let at_50 = get("aoa_amplitude_end_deg");
+    let first = get("aoa_first_swing_deg");
+    let smallest = at_50.iter().chain(&first).copied().fold(f64::NAN, f64::min);
+    let largest = at_50.iter().chain(&first).copied().fold(f64::NAN, f64::max);
+    let low_ok = within(smallest, 10.0, 0.1);
+    let high_ok = within(largest, 90.0, 0.1);
+    let all_finite = at_50.iter().chain(&first).all(|a| a.is_finite());
+    let missed = match (low_ok, high_ok) {
+        (false, false) => format!("neither end: {smallest:.1}° to {largest:.1}°"),
+        (false, true) => format!("no case comes below {smallest:.1}° by 50 km"),
+        _ => format!("no case swings beyond {largest:.1}°"),
+    };
+    let reason = format!(
+        "{missed}; the amplitudes are set by C_m(α) at large angles, which the paper does not \
+         give (Krasnov's method); the presets extend eq 17 as C_m ∝ sin α"
+    );
+    row::paper(
         "paper.fig7.amplitude",
         ENTRY,
         "the oscillation amplitude is 10-90°, depending on the initial angle of attack (Fig 7)",
-        "10-90°",
-        format!("at 50 km: {}", list(&amplitude, 1, "°")),
-        "inside 10-90°",
-        ok,
-        None,
-    ));
+        "from 10° up to 90°",
+        format!(
+            "first swing {}; at 50 km {}",
+            list(&first, 1, "°"),
+            list(&at_50, 1, "°")
+        ),
+        "smallest 10° ± 10 %, largest 90° ± 10 %",
+        all_finite && low_ok && high_ok,
+        all_finite.then_some(reason.as_str()),
+    )
 }
 
 fn fig8_9_rows(out: &mut Vec<Check>, cases: &[EntryCase]) {
@@ -425,15 +620,29 @@ fn fig8_9_rows(out: &mut Vec<Check>, cases: &[EntryCase]) {
         None,
     ));
     let v6 = summary_values(cases, stab("velocity_end_m_s"));
+    // The speed at 6 km is the subsonic terminal speed, set by the platform's subsonic C_A0,
+    // which the paper does not give: the presets' value was chosen from this very claim.
+    let c_a0 = load("fig8", &[])
+        .ok()
+        .and_then(|spec| spec.aero)
+        .map_or(f64::NAN, |a| a.coefficients(0.0, 0.3).drag(0.0));
+    let inside = v6.iter().all(|v| (120.0..=140.0).contains(v));
     out.push(row::paper(
         "paper.sec2.velocity_6km",
         STABILIZATION,
         "at 6 km the platform flies at about 120-140 m/s (section 2)",
         "120-140 m/s",
-        list(&v6, 1, " m/s"),
+        format!(
+            "{} (inside: {}), with the presets' subsonic C_A0 = {c_a0:.2}",
+            list(&v6, 1, " m/s"),
+            if inside { "yes" } else { "no" }
+        ),
         "inside 120-140 m/s",
-        v6.iter().all(|v| (120.0..=140.0).contains(v)),
-        None,
+        false,
+        Some(
+            "the paper gives no subsonic drag for the platform: the presets' C_A0 was chosen so \
+             that the speed at 6 km lands in 120-140 m/s, so the value restates that input",
+        ),
     ));
 }
 
@@ -484,18 +693,184 @@ fn fig10_rows(out: &mut Vec<Check>, d: &PhaseResult) {
         (10.0..=12.0).contains(&v),
         None,
     ));
-    let after_main = g("aoa_settling_time_s");
-    out.push(row::paper(
+    out.push(fig10_settling_row(d));
+}
+
+/// "The time of the system stabilization is not more than 5 s" (section 8), which the paper
+/// ties to the small angle of attack at the drag chute's deployment: counted from there. After
+/// the main opens |α| stays inside the band, so a time counted from the main is 0 whatever the
+/// model; the value shows it, with the largest |α| after the main.
+fn fig10_settling_row(d: &PhaseResult) -> Check {
+    let g = |k: &str| d.summary.get(k).unwrap_or(f64::NAN);
+    let from_start = g("aoa_settling_time_from_start_s");
+    let t_main = g("time_main_open_s");
+    let h = &d.history;
+    let max_after_main = match (h.column_index("t_s"), h.column_index("aoa_deg")) {
+        (Some(i), Some(j)) => {
+            let t0 = h.row(0).map_or(f64::NAN, |r| r[i]);
+            h.rows()
+                .filter(|r| r[i] - t0 >= t_main)
+                .map(|r| r[j].abs())
+                .fold(f64::NAN, f64::max)
+        }
+        _ => f64::NAN,
+    };
+    let reason = format!(
+        "from α0 = 10° at the drag chute's deployment |α| enters the 2° band for good after \
+         {from_start:.1} s: the swing's damping grows with the riser attachment's distance behind \
+         the CG, which the paper does not give (nor the riser or the canopy's dynamics)"
+    );
+    row::paper(
         "paper.sec8.stabilisation",
         DESCENT,
         "the platform-parachute system stabilises within 5 s (section 8)",
         "≤ 5 s",
         format!(
-            "{after_main:.1} s after the main opens; {:.1} s from the drag-chute deployment (|α| < 2°)",
-            g("aoa_settling_time_from_start_s")
+            "{from_start:.1} s from the drag chute's deployment (|α| < 2°); after the main opens \
+             |α| ≤ {max_after_main:.2}° (so {:.1} s counted from there, by construction)",
+            g("aoa_settling_time_s")
         ),
-        "≤ 5 s (after the main opens)",
-        after_main.is_finite() && after_main <= 5.0,
-        None,
-    ));
+        "≤ 5 s (from the drag chute's deployment at α0 = 10°)",
+        from_start.is_finite() && from_start <= 5.0,
+        from_start.is_finite().then_some(reason.as_str()),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::history::Summary;
+    use crate::state::FlightState;
+    use crate::validate::Status;
+
+    fn fig3_with(paper: impl Fn(f64) -> f64, pin: impl Fn(f64) -> f64) -> Fig3 {
+        let x = figures::offsets_mm();
+        let series = |f: &dyn Fn(f64) -> f64| x.iter().map(|&v| f(v)).collect::<Vec<_>>();
+        let mut omega_p = [Vec::new(), Vec::new()];
+        omega_p[PAPER_MODEL] = series(&paper);
+        omega_p[PIN_STOP] = series(&pin);
+        Fig3 {
+            omega_b_rad_s: [vec![0.0; x.len()], vec![0.0; x.len()]],
+            offsets_mm: x,
+            omega_p_rad_s: omega_p,
+        }
+    }
+
+    fn phase(summary: &[(&str, f64)], history: History) -> PhaseResult {
+        let mut s = Summary::new();
+        for &(k, v) in summary {
+            s.set(k, v);
+        }
+        PhaseResult {
+            phase: PhaseName::Entry,
+            history,
+            summary: s,
+            end: FlightState::default(),
+            warnings: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn the_decrease_row_checks_every_step_past_40_mm_not_only_the_ends() {
+        // Falls from 40 to 60 mm overall, but rises between 50 and 52 mm.
+        let bump = |x: f64| {
+            -(0.2 - x / 1000.0
+                + if (51.0..=52.0).contains(&x) {
+                    0.05
+                } else {
+                    0.0
+                })
+        };
+        let f = fig3_with(bump, bump);
+        let row = decrease_row(&f);
+        assert!(matches!(row.status, Status::Fail(_)), "{row}");
+        // A climb to a peak past 40 mm is the known reason (the peak row); falling after it.
+        let peaked = |x: f64| -(0.1 - ((x - 43.0) / 100.0).powi(2));
+        let row = decrease_row(&fig3_with(peaked, peaked));
+        assert!(matches!(row.status, Status::NotReproducible(_)), "{row}");
+        assert!(row.status.reason().contains("43 mm"), "{row}");
+        let falling = |x: f64| -(0.2 - x / 1000.0);
+        assert_eq!(
+            decrease_row(&fig3_with(falling, falling)).status,
+            Status::Pass
+        );
+    }
+
+    #[test]
+    fn the_fig7_amplitude_row_needs_both_ends_of_10_to_90_deg() {
+        let case = |at_50: f64, first: f64| EntryCase {
+            aoa0_deg: 0.0,
+            entry: phase(
+                &[
+                    ("aoa_amplitude_end_deg", at_50),
+                    ("aoa_first_swing_deg", first),
+                ],
+                History::new(&["t_s"]),
+            ),
+            stabilization: None,
+        };
+        // The old test accepted any amplitudes inside 10-90°.
+        let inside = [case(17.9, 30.5), case(36.1, 59.4), case(63.2, 89.3)];
+        let row = fig7_amplitude_row(&inside);
+        assert!(matches!(row.status, Status::NotReproducible(_)), "{row}");
+        assert!(row.status.reason().contains("17.9°"), "{row}");
+        let spanning = [case(10.4, 30.0), case(40.0, 60.0), case(60.0, 88.0)];
+        assert_eq!(fig7_amplitude_row(&spanning).status, Status::Pass);
+    }
+
+    #[test]
+    fn the_descent_settling_row_counts_from_the_drag_chute_deployment() {
+        let mut h = History::new(&["t_s", "aoa_deg"]);
+        for (t, a) in [(0.0, 10.0), (10.0, -3.0), (30.0, 0.5), (40.0, -0.3)] {
+            h.push(&[t, a]);
+        }
+        let d = |from_start: f64| {
+            phase(
+                &[
+                    ("aoa_settling_time_s", 0.0),
+                    ("aoa_settling_time_from_start_s", from_start),
+                    ("time_main_open_s", 28.0),
+                ],
+                h.clone(),
+            )
+        };
+        let row = fig10_settling_row(&d(19.0));
+        assert!(matches!(row.status, Status::NotReproducible(_)), "{row}");
+        assert!(row.value.contains("|α| ≤ 0.50°"), "{row}");
+        assert_eq!(fig10_settling_row(&d(4.0)).status, Status::Pass);
+    }
+
+    #[test]
+    fn eq12_rows_take_the_rate_the_restrainer_rows_compute() {
+        let claims = |w10: f64, w40: f64| {
+            [(10, w10), (40, w40)].map(|(force_n, w)| RestrainerClaim {
+                force_n,
+                paper_rad_s: w,
+                tether_rad_s: w,
+                l_m: 0.4,
+            })
+        };
+        let mut out = Vec::new();
+        eq12_rows(&mut out, &claims(0.0529, 0.0947));
+        assert!(
+            out.iter()
+                .all(|c| matches!(c.status, Status::NotReproducible(_))),
+            "{out:?}"
+        );
+        assert!(out[0].value.starts_with("1.141e-4"), "{}", out[0]);
+        let mut out = Vec::new();
+        eq12_rows(&mut out, &claims(0.0153, 0.005));
+        assert!(out.iter().all(|c| c.status == Status::Pass), "{out:?}");
+    }
+
+    #[test]
+    fn value_at_altitude_interpolates_the_first_climb_through_it() {
+        let mut h = History::new(&["t_s", "altitude_m", "omega_p_rad_s"]);
+        for (t, z, w) in [(0.0, 125e3, 0.1), (1.0, 135e3, 0.08), (2.0, 145e3, 0.04)] {
+            h.push(&[t, z, w]);
+        }
+        let w = value_at_altitude(&h, "omega_p_rad_s", 140e3).unwrap();
+        assert!((w - 0.06).abs() < 1e-15, "{w}");
+        assert_eq!(value_at_altitude(&h, "omega_p_rad_s", 150e3), None);
+    }
 }
