@@ -3,7 +3,7 @@
 //! added mass of the canopy air. No integrator here; the descent phase
 //! ([`crate::phase::descent`]) uses these laws.
 //!
-//! Equations (`physics.md` §5; Knacke 1991 \[C1\], an open-source transcription \[C3\]):
+//! Equations (`docs/references.md` §5; Knacke 1991 \[C1\], an open-source transcription \[C3\]):
 //! - steady drag D = ½ ρ V² (C_D S)₀, terminal speed V_t = √(2 m g / (ρ Σ C_D S));
 //! - nominal diameter D₀ = √(4 S₀ / π);
 //! - filling time t_f = n D₀ / V_s (Knacke's canopy fill constant n, V_s the speed at line
@@ -34,7 +34,7 @@ use std::str::FromStr;
 /// Sea-level density used by the altitude scaling of the filling time, kg/m³.
 pub const SEA_LEVEL_DENSITY_KG_M3: f64 = 1.225;
 
-/// Parachute canopy types with tabulated constants (`physics.md` §5 table).
+/// Parachute canopy types with tabulated constants (`docs/references.md` §5 table).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum CanopyType {
     /// Flat circular (solid cloth).
@@ -99,9 +99,10 @@ impl FillingLaw {
 }
 
 /// Tabulated constants of a canopy type. Ranges are (low, high); the values are Knacke's
-/// Tables 5-1…5-3 as quoted from memory in `physics.md` §5 (flat circular, ribbon, ringslot,
-/// extended skirt and cross cross-checked against an open-source transcription \[C3\]): confirm
-/// them in \[C1\] before relying on them.
+/// Tables 5-1…5-3 \[C1\] as listed in `docs/references.md` §5. The flat circular, ribbon,
+/// ringslot, extended skirt and cross rows agree with an open-source transcription \[C3\];
+/// the conical, ringsail and disk-gap-band rows have not been checked against a published
+/// copy ([`CanopyType::has_checked_constants`]), and have no filling law or exponent.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CanopyConstants {
     /// Drag coefficient C_D0 on the nominal area, range.
@@ -141,6 +142,21 @@ impl CanopyType {
         CanopyType::Cross,
     ];
 
+    /// True when the type's constants agree with a published copy of Knacke's tables
+    /// (`docs/references.md` §5): flat circular, extended skirt, ribbon, ringslot and cross.
+    /// The scenario loader takes C_D from the type only for these; conical, ringsail and
+    /// disk-gap-band need an explicit `cd`.
+    pub fn has_checked_constants(self) -> bool {
+        matches!(
+            self,
+            CanopyType::FlatCircular
+                | CanopyType::ExtendedSkirt
+                | CanopyType::Ribbon
+                | CanopyType::Ringslot
+                | CanopyType::Cross
+        )
+    }
+
     /// The name used in scenarios (`flat_circular`, `ribbon`, ...).
     pub fn as_str(self) -> &'static str {
         match self {
@@ -155,7 +171,7 @@ impl CanopyType {
         }
     }
 
-    /// Tabulated constants (`physics.md` §5). "–" entries of the table are `None`.
+    /// Tabulated constants (`docs/references.md` §5). "–" entries of the table are `None`.
     pub fn constants(self) -> CanopyConstants {
         use FillingLaw::*;
         let c = |cd: (f64, f64),
@@ -379,7 +395,7 @@ pub struct PflanzResult {
     pub peak_speed_m_s: f64,
 }
 
-/// Pflanz's closed form (`physics.md` §5; derivation in the module header). Assumes a
+/// Pflanz's closed form (`docs/references.md` §5; derivation in the module header). Assumes a
 /// horizontal deployment without gravity, constant density and a point mass.
 pub fn pflanz(input: &PflanzInput) -> PflanzResult {
     let j = input.exponent;
@@ -639,7 +655,7 @@ mod tests {
 
     #[test]
     fn terminal_velocity_of_the_papers_drag_chute() {
-        // physics.md §1: 215 kg, C_D S = 0.55·4 + 0.5·0.785, ρ(4.5 km) = 0.77704 → 45.8 m/s.
+        // docs/references.md §1: 215 kg, C_D S = 0.55·4 + 0.5·0.785, ρ(4.5 km) = 0.77704 → 45.8 m/s.
         let v = terminal_velocity_m_s(215.0, 9.80665, 0.77704, 0.55 * 4.0 + 0.5 * 0.785);
         assert!((v - 45.8).abs() < 0.05, "{v}");
         let d = drag_n(0.77704, v, 0.55 * 4.0 + 0.5 * 0.785);

@@ -1,12 +1,12 @@
 //! Atmosphere models against independent references.
 //!
-//! - US76 against the reference table of physics.md §2 (copied into
+//! - US76 against the reference table of docs/references.md §2 (copied into
 //!   `tests/data/us1976-reference.csv`, compiled in with `include_str!`): every row, every
 //!   quantity, at the tolerances stated and justified in docs/validation.md.
 //! - Structural properties: continuity at every layer and segment boundary, monotonic
 //!   density, the density fast path equal to the full lookup, out-of-range behaviour.
 //! - The exponential model (paper eq 16): ρ* at H*, the scale height, hydrostatic balance,
-//!   and the least-squares fits of physics.md recomputed from US76.
+//!   and the least-squares fits of docs/references.md recomputed from US76.
 
 use sarasim::atmosphere::us1976::{self, R_AIR_J_KG_K, R_STAR_J_KMOL_K};
 use sarasim::atmosphere::{Atmosphere, AtmosphereModel, AtmosphereState, Exponential, Us1976};
@@ -63,7 +63,7 @@ fn quantities(s: &AtmosphereState) -> [f64; 5] {
 const NAMES: [&str; 5] = ["T", "p", "rho", "a", "mu"];
 
 #[test]
-fn reference_table_has_every_row_of_physics_md() {
+fn reference_table_has_every_row_of_the_references() {
     let z: Vec<f64> = reference_rows().iter().map(|r| r.z_km).collect();
     let expected = [
         0.0, 1.0, 5.0, 11.0, 20.0, 32.0, 47.0, 51.0, 71.0, 86.0, 90.0, 100.0, 110.0, 120.0, 150.0,
@@ -95,7 +95,7 @@ fn layer_equations_match_reference_rows_below_86km() {
     }
 }
 
-/// The pitfall of physics.md: 11 km geometric is 10.981 km' geopotential, still in layer 0.
+/// The pitfall of docs/references.md: 11 km geometric is 10.981 km' geopotential, still in layer 0.
 #[test]
 fn eleven_km_geometric_is_below_the_tropopause() {
     let air = Us1976::new();
@@ -169,7 +169,7 @@ fn node_rows_above_86km_match_to_1e_4() {
 }
 
 /// Rows of the official table between nodes (90, 110, 120 km): T from the standard's formula
-/// to 1e-4; p and ρ within the cubic-Hermite interpolation error, which physics.md bounds by
+/// to 1e-4; p and ρ within the cubic-Hermite interpolation error, which docs/references.md bounds by
 /// 0.7 % (measured here: 0.70 % for ρ at 90 km, 0.64 % for p at 110 km). Tolerance 0.75 %.
 #[test]
 fn hermite_rows_between_nodes_match_within_interpolation_error() {
@@ -199,7 +199,7 @@ fn hermite_rows_between_nodes_match_within_interpolation_error() {
     assert!(worst > 5e-3, "worst Hermite error {worst:.2e}");
 }
 
-/// The pitfall of physics.md: the PyPI package `ussa1976` 0.3.4 deviates from the official
+/// The pitfall of docs/references.md: the PyPI package `ussa1976` 0.3.4 deviates from the official
 /// values by ≈ +1 % (120 km), +2.5 % (150 km) and +6.7 % (500 km) in ρ. Those numbers are
 /// not the standard, and this implementation must not agree with them.
 #[test]
@@ -514,7 +514,7 @@ fn exponential_isothermal_atmosphere_is_hydrostatic() {
 }
 
 /// Least squares of ln ρ_US76 against H on a 1 km grid reproduce the constants that
-/// physics.md lists, to one unit of the last digit it prints (ρ* 1e-5 kg/m³, γ 1e-4 /km;
+/// docs/references.md lists, to one unit of the last digit it prints (ρ* 1e-5 kg/m³, γ 1e-4 /km;
 /// the 0-100 km fit includes 86-100 km, where the result depends on the interpolation
 /// between nodes: 0.14365 /km here).
 #[test]

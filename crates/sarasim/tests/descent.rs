@@ -42,7 +42,7 @@ fn platform() -> Platform {
     }
 }
 
-/// The paper's linear aerodynamics with subsonic C_A0 = 0.5 (physics.md §1).
+/// The paper's linear aerodynamics with subsonic C_A0 = 0.5 (docs/references.md §1).
 fn paper_aero() -> Aerodynamics {
     Aerodynamics {
         model: StaticModel::Linear(Linear {
@@ -652,7 +652,7 @@ fn paper_fig10_drag_chute_gives_about_45_m_s_after_27_s_with_the_platform_drag()
     // §8: "During 27 s the platform with the drag parachute decelerates to a velocity of
     // 45 m/s." The paper's two digits: within 3 % of 45 m/s and 10 % of 27 s. It needs the
     // platform's own drag: the drag chute alone (C_D S = 2.2 m²) has a terminal speed of
-    // 50 m/s at 4.5 km, the platform's C_A0 S adds ≈0.43 m² (physics.md §1: 45.8 m/s).
+    // 50 m/s at 4.5 km, the platform's C_A0 S adds ≈0.43 m² (docs/references.md §1: 45.8 m/s).
     let r = sara(&[]);
     let v = r.summary.get("velocity_at_main_open_m_s").unwrap();
     let t = r.summary.get("time_main_open_s").unwrap();

@@ -1,6 +1,6 @@
 //! Physics checks of the entry (ENTRY) and stabilisation (STAB) phases against independent
 //! results: Allen & Eggers (1958) ballistic entry, the small-angle pitch frequency, the
-//! Tobak & Allen (1958) and Allen (1957) oscillation envelopes (`physics.md` §4), and the
+//! Tobak & Allen (1958) and Allen (1957) oscillation envelopes (`docs/references.md` §4), and the
 //! Sutton-Graves heat load integrated in closed form.
 //!
 //! Every case runs the public phase functions on a `MissionSpec` built here, in the
@@ -391,7 +391,7 @@ fn allen_capture_envelope_from_an_entry_rate_matches_the_numerical_amplitude() {
     // Allen's capture of a slow rotation: with ω = ω_E e^(λt/2), λ = β V_E sinγ, the linear
     // pitch equation is Bessel's of order 0 in z = 2ω/λ, and the solution that starts as a pure
     // rate θ̇_E is α = B Y₀(z), B = π θ̇_E/λ, whose envelope for z ≫ 1 is
-    // (θ̇_E/V_E)[2π² J/(β² sin²γ |C_mα| ρ S l)]^¼ exp{−Sρ/(4mβ sinγ) ξ} (physics.md §4).
+    // (θ̇_E/V_E)[2π² J/(β² sin²γ |C_mα| ρ S l)]^¼ exp{−Sρ/(4mβ sinγ) ξ} (docs/references.md §4).
     // The platform starts at z = 0.02 in the state of that solution: α = B Y₀(z) to leading
     // order (2B/π)(ln(z/2) + γ_Euler), α̇ = θ̇_E. (Starting at α = 0 instead adds a J₀ part and
     // a larger amplitude: the captured amplitude depends on the attitude at entry.)

@@ -34,11 +34,11 @@
 //! Limits: local inclination only (no shock interaction, no shading of one part of the body
 //! by another, which matters for concave profiles); no base pressure (Cp = 0 in the shadow),
 //! so C_A is a forebody value; no viscous or rarefied effects (the sine-squared bridging of
-//! physics.md §3 is not implemented, since coefficients are functions of (α, M) only).
+//! docs/references.md §3 is not implemented, since coefficients are functions of (α, M) only).
 //! Meaningful for M ≳ 3; below that it is an extrapolation.
 //!
 //! References: Bertin, Hypersonic Aerothermodynamics (1994) eqs 6.7-6.8; Clark & Trimmer cone
-//! closed forms; physics.md §3. Units: SI, radians (degrees only in table grids).
+//! closed forms; docs/references.md §3. Units: SI, radians (degrees only in table grids).
 
 use std::f64::consts::PI;
 use std::io::{self, Write};
@@ -513,7 +513,7 @@ mod tests {
         assert!((CpMax::Classical.at(7.0) - 2.0).abs() < 1e-15);
     }
 
-    /// Clark & Trimmer lateral-surface closed forms for Cp_max = 2 (physics.md §3).
+    /// Clark & Trimmer lateral-surface closed forms for Cp_max = 2 (docs/references.md §3).
     fn clark_trimmer(delta: f64, alpha: f64, t0: f64) -> (f64, f64) {
         let (sa, ca) = alpha.sin_cos();
         let (sd, cd) = delta.sin_cos();
@@ -713,7 +713,7 @@ mod tests {
             let cs = shifted.coefficients(a, f64::INFINITY);
             assert!(rel(cs.moment, -c.normal * (rn - 0.5) / 1.0, want_a) < 1e-3);
         }
-        // The Apollo-like example of physics.md §3: C_A(0) = 1.68.
+        // The Apollo-like example of docs/references.md §3: C_A(0) = 1.68.
         let c = m.coefficients(0.0, f64::INFINITY);
         assert!((c.axial - 1.68).abs() < 0.005, "{}", c.axial);
     }

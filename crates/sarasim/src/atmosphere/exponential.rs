@@ -2,7 +2,7 @@
 //!
 //! H is the geometric altitude, H* the characteristic altitude (the paper: 45 km), ρ* the
 //! density there and γ = 1/H_s the inverse scale height (the paper's "atmosphere parameter",
-//! 1/m). Source: Yaroshevsky 1988 via the reference paper; constants from physics.md §2.
+//! 1/m). Source: Yaroshevsky 1988 via the reference paper; constants from docs/references.md §2.
 //!
 //! Eq 16 gives only density. The entry phase also needs a Mach number, so the model carries
 //! an **isothermal temperature** T (a documented extension, not in the paper):
@@ -14,7 +14,7 @@
 //! - [`Exponential::with_temperature_k`] sets any other constant T (then p = ρRT is no
 //!   longer hydrostatic with g₀, which matters to nobody who uses only ρ and a).
 //!
-//! Constructors for the fits of physics.md §2 (least squares of ln ρ_US76 on a 1 km grid):
+//! Constructors for the fits of docs/references.md §2 (least squares of ln ρ_US76 on a 1 km grid):
 //! - [`Exponential::paper_fit_20_80km`]: ρ* = 2.31e-3 kg/m³, γ = 0.1368 /km (H_s = 7.31 km)
 //! - [`Exponential::paper_fit_0_100km`]: ρ* = 2.35e-3 kg/m³, γ = 0.1437 /km (H_s = 6.96 km)
 //! - [`Exponential::exact_at_45km`]: ρ* = ρ_US76(45 km) = 1.966e-3 kg/m³, with the 20-80 km

@@ -1,6 +1,6 @@
 //! U.S. Standard Atmosphere 1976 (COESA, NASA-TM-X-74335), −5 to 1000 km geometric altitude.
 //!
-//! Input is the geometric altitude Z (m). Everything below follows physics.md §2; the
+//! Input is the geometric altitude Z (m). Everything below follows docs/references.md §2; the
 //! references there are \[A1\] (PDAS atmos76 / bigtables, Carmichael & Pietrobon) and \[A2\]
 //! (poliastro `coesa76`).
 //!
@@ -23,7 +23,7 @@
 //! **86-1000 km.** Kinetic temperature from the standard's four formulas (isothermal to
 //! 91 km, elliptical 91-110 km, linear 110-120 km, exponential approach to T∞ = 1000 K above
 //! 120 km). Pressure and density by cubic-Hermite interpolation of ln p and ln ρ on the node
-//! table of \[A1\] (option (a) of physics.md): the node values are reproduced exactly, between
+//! table of \[A1\] (option (a) of docs/references.md §2): the node values are reproduced exactly, between
 //! nodes the error is ≤ 0.7 % (see docs/validation.md). The 86 km node takes the exact value of
 //! the layer equations (it differs from the rounded table value by 1.2e-6 in p and 2.6e-5 in
 //! ρ) so that p and ρ are continuous at 86 km.
@@ -135,7 +135,7 @@ const T_INF_K: f64 = 1000.0;
 const T_120_K: f64 = 360.0;
 const LAMBDA_T_1_KM: f64 = 0.01875;
 
-/// One row of the node table above 86 km (\[A1\], physics.md §2).
+/// One row of the node table above 86 km (\[A1\], docs/references.md §2).
 #[derive(Clone, Copy, Debug)]
 struct Node {
     /// Geometric altitude, km.

@@ -26,7 +26,7 @@
 //!   kg^½/m for Earth air, r_n the nose radius; the heat load ∫ q̇ dt by the corrected
 //!   trapezoid rule over the steps (Gauss-Legendre panels of the dense output on long steps).
 //! - **Load factors**: axial C_A q S / (m g0) and lateral G_l = C_N q S / (m g0) (eq 21).
-//! - Optionally the **analytic amplitude envelope** ([`EnvelopeForm`], `physics.md` §4).
+//! - Optionally the **analytic amplitude envelope** ([`EnvelopeForm`], `docs/references.md` §4).
 //!
 //! Aerodynamic tables with the `error` Mach policy are checked at every step end; the first
 //! step end outside the table ends the phase with [`SimError::Model`] at that time.
@@ -80,7 +80,7 @@ pub enum EnvelopeForm {
     /// α₁ (ρ₁/ρ)^¼ exp{−S(ρ − ρ₁)/(4 m β sinγ) [C_Lα − C_D − (m l²/J)(C_mq + C_mα̇)]}.
     #[default]
     TobakAllen,
-    /// Allen's capture solution from the entry rate θ̇_E (the corrected eq 20, `physics.md`
+    /// Allen's capture solution from the entry rate θ̇_E (the corrected eq 20, `docs/references.md`
     /// §4): α_env = (θ̇_E/V_E) [2π² J / (β² sin²γ_E |C_mα| ρ S l)]^¼
     /// exp{−S ρ/(4 m β sinγ_E) [C_Lα − C_D − (m l²/J)(C_mq + C_mα̇)]}, with the entry-interface
     /// speed V_E and path angle γ_E, evaluated at the local density.

@@ -12,7 +12,7 @@
 //!   torque outside the atmosphere, so the inertial rate is constant)
 //!
 //! Drag a_d = ρ(h) V² C_D S / (2 m) with the US76 density (or whatever atmosphere the scenario
-//! chose), C_D ≈ 2 for a blunt body in free-molecular flow (`physics.md` §3), S the platform's
+//! chose), C_D ≈ 2 for a blunt body in free-molecular flow (`docs/references.md` §3), S the platform's
 //! reference area. The flat-Earth option drops the 1/r terms. Units SI.
 //!
 //! Events: apogee (w = 0, recorded), 100 km crossings (recorded), the microgravity thresholds
@@ -34,7 +34,7 @@ use crate::phase::planar::{self, idx};
 use crate::phase::{PhaseName, PhaseResult};
 use crate::state::FlightState;
 
-/// Default drag coefficient: a blunt body in free-molecular flow (`physics.md` §3: 2–2.1).
+/// Default drag coefficient: a blunt body in free-molecular flow (`docs/references.md` §3: 2–2.1).
 pub const DEFAULT_DRAG_COEFFICIENT: f64 = 2.0;
 /// Default entry-interface altitude, m.
 pub const DEFAULT_ENTRY_ALTITUDE_M: f64 = 100e3;

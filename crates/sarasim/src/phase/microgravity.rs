@@ -11,7 +11,7 @@
 //! experiment relative to the flight direction is not modelled, so the total is the upper bound
 //! `g_residual = (√(a_c² + a_t²) + a_d) / g0` (rotation terms added as the orthogonal vectors they
 //! are, drag added as if aligned with them). Gravity gradient (≈ 3 g0 l_m / R_E ≈ 2e-7 at
-//! l_m = 0.4 m, `physics.md` §7) is below every threshold of interest and is not included.
+//! l_m = 0.4 m, `docs/references.md` §7) is below every threshold of interest and is not included.
 //!
 //! Pure functions, usable on any history (restrainer, coast, a mission).
 
@@ -114,9 +114,9 @@ fn time_where(t: &[f64], v: &[f64], f: impl Fn(f64) -> f64, below: bool) -> f64 
 mod tests {
     use super::*;
 
-    /// physics.md §7 test values: ω = 0.0153 rad/s, l_m = 0.4 m → 9.5e-6; ω = 0.114 → 5.3e-4.
+    /// docs/references.md §7 test values: ω = 0.0153 rad/s, l_m = 0.4 m → 9.5e-6; ω = 0.114 → 5.3e-4.
     #[test]
-    fn g_m_matches_physics_md_test_values() {
+    fn g_m_matches_the_reference_test_values() {
         let restrained = g_m(0.4, 0.0153);
         assert!((restrained - 9.5e-6).abs() < 0.05e-6, "{restrained}");
         let free = g_m(0.4, 0.114);
@@ -125,10 +125,10 @@ mod tests {
         assert!((restrained - 0.4 * 0.0153_f64.powi(2) / 9.80665).abs() < 1e-18);
     }
 
-    /// physics.md §7 drag budget: V = 2.2 km/s, C_D = 2, S = 0.785 m², m = 290 kg gives
+    /// docs/references.md §7 drag budget: V = 2.2 km/s, C_D = 2, S = 0.785 m², m = 290 kg gives
     /// 1.3e-4 g at 110 km (ρ = 9.708e-8 kg/m³, the US76 table value).
     #[test]
-    fn drag_deceleration_matches_physics_md_budget() {
+    fn drag_deceleration_matches_the_reference_budget() {
         let a = drag_acceleration_m_s2(9.708e-8, 2200.0, 2.0, 0.785, 290.0);
         let g = a / G0_M_S2;
         assert!((g - 1.3e-4).abs() < 0.05e-4, "{g}");

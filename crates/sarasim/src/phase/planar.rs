@@ -28,7 +28,7 @@
 //! - J d²θ/dt² = q S l [C_m + (C_mq + C_mα̇) θ̇ l / V] (eqs 14 and 18; eq 14 is second order)
 //!
 //! so with zero lift and the 1/r terms dropped they reduce to the paper's eqs 13-15 and 18 with
-//! their typos corrected (`physics.md` §9), except that the paper writes eq 18 for α rather
+//! their typos corrected (`docs/references.md` §9), except that the paper writes eq 18 for α rather
 //! than θ, i.e. drops γ̈ (exact on its straight path).
 //!
 //! Air data (density, Mach, dynamic pressure) is evaluated at every altitude; the aerodynamic

@@ -5,7 +5,7 @@
 //! with the pitch-damping moment of eqs 18-19, q S l (C_mq + C_mα̇) ω l / V (the paper's
 //! |dm_z/dΩ| = 0.1; a damping moment needs the signed value −0.1). Along the trajectory the
 //! phase writes, next to the numerical (energy-based) amplitude `aoa_amplitude_deg`, the
-//! analytic envelope `envelope_aoa_deg` of eq 20 as corrected in `physics.md` §4
+//! analytic envelope `envelope_aoa_deg` of eq 20 as corrected in `docs/references.md` §4
 //! ([`EnvelopeForm::TobakAllen`] by default, [`EnvelopeForm::Allen`], or the paper's printed
 //! reading [`EnvelopeForm::Paper`]), the Sutton-Graves heat flux and the lateral load factor
 //! G_l = C_N q S / (m g0) (eq 21).
@@ -32,7 +32,7 @@ pub use crate::phase::atmospheric::{DampingMode, EnvelopeForm};
 
 /// Scale height used by the [`EnvelopeForm::Allen`] and [`EnvelopeForm::Paper`] envelopes
 /// when neither the scenario nor an exponential atmosphere gives one, m: the least-squares fit
-/// of the US76 density over 0-100 km (`physics.md` §2: 6.96 km).
+/// of the US76 density over 0-100 km (`docs/references.md` §2: 6.96 km).
 pub const DEFAULT_SCALE_HEIGHT_M: f64 = 7.0e3;
 
 /// The analytic envelope as configured; unset entry values are taken from the entry phase's

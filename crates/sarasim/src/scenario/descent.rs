@@ -164,7 +164,7 @@ pub enum InflationConfig {
     Knacke,
 }
 
-/// Canopy type names (`physics.md` §5 table).
+/// Canopy type names (`docs/references.md` §5 table).
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum CanopyTypeConfig {
@@ -448,7 +448,15 @@ impl ParachuteConfig {
                 format!("duplicate parachute name '{}'", self.name),
             );
         }
-        let constants = self.canopy_type.map(|t| CanopyType::from(t).constants());
+        let canopy = self.canopy_type.map(CanopyType::from);
+        let constants = canopy.map(CanopyType::constants);
+        // The type's name and why it gives no constant, for the errors below.
+        let unchecked = canopy.filter(|t| !t.has_checked_constants()).map(|t| {
+            format!(
+                "type `{}` has no published constants in docs/references.md §5",
+                t.as_str()
+            )
+        });
 
         // Area and diameter.
         let area = match (self.area_m2, self.diameter_m) {
@@ -486,6 +494,16 @@ impl ParachuteConfig {
                     "a parachute's drag coefficient",
                 ))
             .then_some(c),
+            None if unchecked.is_some() && self.drag_area_m2.is_none() => {
+                checks.push(
+                    k("cd"),
+                    format!(
+                        "missing: {} (give cd)",
+                        unchecked.as_deref().unwrap_or_default()
+                    ),
+                );
+                Some(1.0)
+            }
             None => constants.map(|c| c.nominal_drag_coefficient()),
         };
         let area_given = self.area_m2.is_some() || self.diameter_m.is_some();
@@ -561,7 +579,14 @@ impl ParachuteConfig {
                         None => {
                             checks.push(
                                 k("fill_constant"),
-                                "knacke inflation needs fill_constant (or a type that tabulates it)",
+                                match &unchecked {
+                                    Some(why) => {
+                                        format!("knacke inflation needs fill_constant: {why}")
+                                    }
+                                    None => "knacke inflation needs fill_constant (or a type \
+                                             that tabulates it)"
+                                        .to_owned(),
+                                },
                             );
                             FillingLaw::FillConstant { n: 1.0 }
                         }
@@ -577,7 +602,14 @@ impl ParachuteConfig {
                         None => {
                             checks.push(
                                 k("inflation_exponent"),
-                                "knacke inflation needs inflation_exponent (or a type that tabulates it)",
+                                match &unchecked {
+                                    Some(why) => {
+                                        format!("knacke inflation needs inflation_exponent: {why}")
+                                    }
+                                    None => "knacke inflation needs inflation_exponent (or a \
+                                             type that tabulates it)"
+                                        .to_owned(),
+                                },
                             );
                             1.0
                         }
@@ -923,6 +955,33 @@ mod tests {
             "{paths:?}"
         );
         assert!(paths.contains(&"descent.parachutes[0].release_after".to_string()));
+    }
+
+    #[test]
+    fn types_without_published_constants_need_an_explicit_cd_and_say_why() {
+        for t in ["conical", "ringsail", "disk_gap_band"] {
+            let mut c = Checks::new();
+            let bad = PAPER
+                .replace("type = \"extended_skirt\"", &format!("type = \"{t}\""))
+                .replace("cd = 0.8", "");
+            parse(&bad).to_params("descent", &mut c);
+            let issue = c
+                .issues()
+                .iter()
+                .find(|i| i.path == "descent.parachutes[1].cd")
+                .unwrap_or_else(|| panic!("{t}: {:?}", c.issues()));
+            assert!(
+                issue
+                    .message
+                    .contains(&format!("type `{t}` has no published constants")),
+                "{}",
+                issue.message
+            );
+        }
+        // A checked type still gives C_D when cd is absent.
+        let mut c = Checks::new();
+        parse(&PAPER.replace("cd = 0.8", "")).to_params("descent", &mut c);
+        assert!(c.issues().is_empty(), "{:?}", c.issues());
     }
 
     #[test]

@@ -242,7 +242,7 @@ pub enum AtmosphereKind {
 }
 
 /// Default ρ* of the exponential atmosphere, kg/m³: the least-squares fit of eq 16 to US76
-/// over 20-80 km (`physics.md` §2).
+/// over 20-80 km (`docs/references.md` §2).
 pub const DEFAULT_EXPONENTIAL_DENSITY_KG_M3: f64 = 2.31e-3;
 /// Default H* of the exponential atmosphere, km (the paper's "usually 45 km").
 pub const DEFAULT_EXPONENTIAL_ALTITUDE_KM: f64 = 45.0;
@@ -554,7 +554,7 @@ impl WindTable {
             WindKind::PowerLaw => {
                 let speed = required("reference_speed_m_s", self.reference_speed_m_s, checks);
                 let height = required("reference_height_m", self.reference_height_m, checks);
-                // 1/7 is the neutral-atmosphere Hellmann exponent (physics.md §8).
+                // 1/7 is the neutral-atmosphere Hellmann exponent (docs/references.md §8).
                 let exponent = self.exponent.unwrap_or(1.0 / 7.0);
                 if self.reference_speed_m_s.is_some() {
                     checks.in_range(&p("reference_speed_m_s"), speed, 0.0, MAX_WIND_M_S);

@@ -1,4 +1,4 @@
-//! US Standard Atmosphere 1976 against the reference table of physics.md §2 (the copy in
+//! US Standard Atmosphere 1976 against the reference table of docs/references.md §2 (the copy in
 //! `tests/data/us1976-reference.csv`), at the tolerances of docs/validation.md ("Atmosphere
 //! and gravity"), and the paper's eq 16 at its reference altitude.
 
@@ -74,7 +74,7 @@ pub(super) fn checks(out: &mut Vec<Check>) {
             id,
             SECTION,
             claim,
-            "physics.md §2 table",
+            "docs/references.md §2 table",
             format!("worst {err:.1e} ({} at {z} km)", NAMES[k]),
             tolerance,
             err,
