@@ -29,7 +29,7 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
         } else if ["md", "rs", "toml", "sh", "csv"]
             .iter()
             .any(|x| p.extension().is_some_and(|e| e == *x))
-            || p.parent().is_some_and(|d| d.ends_with(".ci"))
+            || p.parent().and_then(Path::file_name) == Some(".ci".as_ref())
         {
             out.push(p);
         }
