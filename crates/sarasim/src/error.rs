@@ -76,4 +76,61 @@ impl SimError {
             | SimError::Model { phase, .. } => *phase,
         }
     }
+
+    /// The time of the failure, s (phase or mission time, as the phase's history counts it),
+    /// when the failure happened during the integration or inside a model; `None` when the
+    /// phase could not start.
+    pub fn time_s(&self) -> Option<f64> {
+        match self {
+            SimError::Integration { source, .. } => source.time_s(),
+            SimError::Model { time_s, .. } => Some(*time_s),
+            SimError::NoStartState { .. } | SimError::NotConfigured { .. } => None,
+        }
+    }
+
+    /// The state at the failure, as the message prints it (the integrator's state vector, or
+    /// the model's formatted state); `None` when the phase could not start.
+    pub fn state(&self) -> Option<String> {
+        match self {
+            SimError::Integration { source, .. } => source.state().map(|s| format!("{s:?}")),
+            SimError::Model { state, .. } => Some(state.clone()),
+            SimError::NoStartState { .. } | SimError::NotConfigured { .. } => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn time_and_state_come_from_the_integrator_or_the_model_and_are_none_before_a_start() {
+        let ode = SimError::Integration {
+            phase: PhaseName::Coast,
+            source: OdeError::TooManySteps {
+                t: 12.5,
+                steps: 3,
+                state: vec![1.0, 2.0],
+            },
+        };
+        assert_eq!(ode.time_s(), Some(12.5));
+        assert_eq!(ode.state().as_deref(), Some("[1.0, 2.0]"));
+        let model = SimError::Model {
+            phase: PhaseName::Restrainer,
+            time_s: 3.0,
+            message: "no booster".into(),
+            state: "h = 1 m".into(),
+        };
+        assert_eq!(model.time_s(), Some(3.0));
+        assert_eq!(model.state().as_deref(), Some("h = 1 m"));
+        let none = SimError::NoStartState {
+            phase: PhaseName::Entry,
+        };
+        assert_eq!((none.time_s(), none.state()), (None, None));
+        let bad_input = SimError::Integration {
+            phase: PhaseName::Entry,
+            source: OdeError::InvalidInput("rtol".into()),
+        };
+        assert_eq!(bad_input.time_s(), None);
+    }
 }

@@ -159,29 +159,97 @@ fn run_point(
     })
 }
 
+/// A checked sweep, ready to run: the base scenario loads, the phases can run, the grid is
+/// within [`MAX_POINTS`] and its first point's keys and value types load. `sarasim sweep` and
+/// the Python package both run sweeps through it (check, then [`SweepPlan::run`]).
+pub struct SweepPlan<'a> {
+    source: &'a ScenarioSource,
+    set: &'a [Override],
+    vary: &'a [Vary],
+    phases: Vec<sarasim::phase::PhaseName>,
+    points: Vec<Vec<String>>,
+}
+
+impl<'a> SweepPlan<'a> {
+    /// Checks the sweep of the grid of `vary` over `source` loaded with `set`. A key that is
+    /// not in the schema, or a value of the wrong type, is wrong at every point: it is an
+    /// input error here, not a table of identical failures.
+    pub fn new(
+        source: &'a ScenarioSource,
+        set: &'a [Override],
+        vary: &'a [Vary],
+        requested_phases: &[sarasim::phase::PhaseName],
+    ) -> Result<Self, CliError> {
+        let total: f64 = vary.iter().map(|v| v.values.len() as f64).product();
+        if total > MAX_POINTS as f64 {
+            return Err(CliError::Input(format!(
+                "the grid has {total} points (at most {MAX_POINTS})"
+            )));
+        }
+        let base = source.load(set)?;
+        let phases = select_phases(&base.spec, requested_phases)?;
+        let points = grid(vary);
+        if let Some(first) = points.first()
+            && let Err(
+                e @ (ScenarioError::Syntax(_)
+                | ScenarioError::Schema(_)
+                | ScenarioError::Override(_)),
+            ) = source.load(&point_overrides(set, vary, first)?)
+        {
+            return Err(e.into());
+        }
+        Ok(SweepPlan {
+            source,
+            set,
+            vary,
+            phases,
+            points,
+        })
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// True for a grid without points.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// Runs every point in parallel on rayon's current pool; rows in grid order, so the table
+    /// does not depend on the thread count. `tick` is called from the worker threads after
+    /// every finished point.
+    pub fn run(&self, tick: &(dyn Fn() + Sync)) -> Vec<SweepRow> {
+        self.points
+            .par_iter()
+            .map(|point| {
+                let outcome = point_overrides(self.set, self.vary, point)
+                    .map_err(|e| e.to_string())
+                    .and_then(|ov| self.source.load(&ov).map_err(|e| e.brief()))
+                    .and_then(|s| {
+                        // the table holds the summaries only, which do not depend on the rows
+                        let mut spec = s.spec;
+                        spec.summaries_only();
+                        run_point(&spec, &self.phases)
+                    });
+                tick();
+                SweepRow {
+                    values: point.clone(),
+                    outcome,
+                }
+            })
+            .collect()
+    }
+}
+
 /// Runs the sweep and writes (or prints) its table.
 pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
-    let total: f64 = args.vary.iter().map(|v| v.values.len() as f64).product();
-    if total > MAX_POINTS as f64 {
-        return Err(CliError::Input(format!(
-            "the grid has {total} points (at most {MAX_POINTS})"
-        )));
-    }
     let source = ScenarioSource::read(&args.scenario)?;
-    let base = source.load_and_warn(&args.set)?;
-    let phases = select_phases(&base.spec, &args.phases)?;
+    // the scenario's warnings (values outside their plausible range, ...), once
+    source.warn(&args.set);
+    let plan = SweepPlan::new(&source, &args.set, &args.vary, &args.phases)?;
     let keys: Vec<String> = args.vary.iter().map(|v| v.path.to_string()).collect();
-    let points = grid(&args.vary);
-
-    // A key that is not in the schema, or a value of the wrong type, is wrong at every point:
-    // report it once, as an input error, instead of a table of identical failures.
-    if let Some(first) = points.first()
-        && let Err(
-            e @ (ScenarioError::Syntax(_) | ScenarioError::Schema(_) | ScenarioError::Override(_)),
-        ) = source.load(&point_overrides(&args.set, &args.vary, first)?)
-    {
-        return Err(e.into());
-    }
 
     // The input is valid: this sweep takes the directory before computing its points.
     let out = match &args.out {
@@ -194,7 +262,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     };
 
     let bar = if std::io::stderr().is_terminal() {
-        let bar = ProgressBar::new(points.len() as u64);
+        let bar = ProgressBar::new(plan.len() as u64);
         if let Ok(style) = ProgressStyle::with_template(
             "{spinner} sweep [{bar:30}] {pos}/{len} points, {per_sec}, ETA {eta}",
         ) {
@@ -204,25 +272,8 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     } else {
         ProgressBar::hidden()
     };
-    let rows: Vec<SweepRow> = points
-        .par_iter()
-        .map(|point| {
-            let outcome = point_overrides(&args.set, &args.vary, point)
-                .map_err(|e| e.to_string())
-                .and_then(|ov| source.load(&ov).map_err(|e| e.brief()))
-                .and_then(|s| {
-                    // the table holds the summaries only, which do not depend on the rows
-                    let mut spec = s.spec;
-                    spec.summaries_only();
-                    run_point(&spec, &phases)
-                });
-            bar.inc(1);
-            SweepRow {
-                values: point.clone(),
-                outcome,
-            }
-        })
-        .collect();
+    let tick = || bar.inc(1);
+    let rows = plan.run(&tick);
     bar.finish_and_clear();
 
     let failed = rows.iter().filter(|r| r.outcome.is_err()).count();

@@ -492,3 +492,27 @@ pub enum OdeError {
     #[error("invalid integrator input: {0}")]
     InvalidInput(String),
 }
+
+impl OdeError {
+    /// The time at which the integration stopped, s; `None` for unusable input.
+    pub fn time_s(&self) -> Option<f64> {
+        match self {
+            OdeError::StepSizeUnderflow { t, .. }
+            | OdeError::NonFiniteDerivative { t, .. }
+            | OdeError::TooManySteps { t, .. }
+            | OdeError::NonFiniteEvent { t, .. } => Some(*t),
+            OdeError::InvalidInput(_) => None,
+        }
+    }
+
+    /// The state at [`OdeError::time_s`]; `None` for unusable input.
+    pub fn state(&self) -> Option<&[f64]> {
+        match self {
+            OdeError::StepSizeUnderflow { state, .. }
+            | OdeError::NonFiniteDerivative { state, .. }
+            | OdeError::TooManySteps { state, .. }
+            | OdeError::NonFiniteEvent { state, .. } => Some(state),
+            OdeError::InvalidInput(_) => None,
+        }
+    }
+}
