@@ -7,7 +7,8 @@
 //!   of `scenarios/`, with the built `sarasim` first on `PATH`. The blocks of one document run
 //!   in document order in the same directory (a later block may use an earlier one's output).
 //!   A block that calls a program the test does not provide (cargo, a batch scheduler, GNU
-//!   parallel, duckdb: [`FOREIGN`]) is a recipe for that program and is left out.
+//!   parallel, duckdb, python3 and pip: [`FOREIGN`]) is a recipe for that program and is left
+//!   out.
 //! - A ```` ```console ```` block is a transcript: each `$ command` line runs the same way and
 //!   the lines under it, up to the next `$`, must appear, in order and contiguous, in its
 //!   standard output or its standard error; `$ echo $?` is followed by the exit code the
@@ -39,6 +40,12 @@ const FOREIGN: &[&str] = &[
     "condor_wait",
     "parallel",
     "duckdb",
+    // The Python package's set-up and one-liners: crates/sarasim-py/tests (pytest, run by
+    // .ci/run in a virtual environment) runs them.
+    "python3",
+    "pip",
+    ".venv/bin/python",
+    ".venv/bin/pip",
 ];
 
 fn repo() -> PathBuf {

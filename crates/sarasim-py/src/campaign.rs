@@ -8,7 +8,6 @@ use std::time::Duration;
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
-use sarasim::campaign::runner::Files;
 use sarasim::campaign::shard::Shard;
 use sarasim::campaign::{
     Campaign, CampaignError, CampaignSpec, CampaignStats, Hooks, ResultTable, campaign_stats,
@@ -20,7 +19,7 @@ use sarasim_cli::report::{SweepRow, write_sweep_csv};
 
 use crate::convert::{Column, columns_to_dict, csv_columns, data_frame, json_to_py, value_text};
 use crate::errors::{cli_error, input_error, scenario_error};
-use crate::{Scenario, TEXT_ORIGIN, phase_names};
+use crate::{Scenario, phase_names};
 
 /// How often the progress callback is called at most, while runs go on.
 const PROGRESS_PERIOD: Duration = Duration::from_millis(100);
@@ -278,11 +277,6 @@ pub fn montecarlo(
     }
     let shard = shard_arg(py, shard)?;
     let source = &scenario.source;
-    let files = if source.name() == TEXT_ORIGIN {
-        scenario_files(std::path::Path::new(""))
-    } else {
-        scenario_files(&source.path)
-    };
     let spec = CampaignSpec {
         text: source.text.clone(),
         origin: source.name(),
@@ -290,7 +284,8 @@ pub fn montecarlo(
         phases: phase_names(py, phases)?,
         seed,
         runs,
-        files: Files::clone(&files),
+        // relative to the file's directory; a text's "<string>" has none: the current one
+        files: scenario_files(&source.path),
     };
     let campaign = py
         .detach(|| Campaign::new(spec))

@@ -214,23 +214,15 @@ fn load(
         }
     };
     let set = overrides(py, set)?;
+    // files the scenario names: relative to its directory ("<string>" has none: the current one)
     let loaded = py
-        .detach(|| load_source(&source, &set))
+        .detach(|| source.load(&set))
         .map_err(|e| scenario_error(py, &e))?;
     Ok(Scenario {
         source,
         set,
         loaded,
     })
-}
-
-/// Loads `source` as the CLI does: files relative to the scenario's directory, except for a
-/// text, whose files are relative to the current directory.
-pub(crate) fn load_source(
-    source: &ScenarioSource,
-    set: &[Override],
-) -> Result<sarasim::scenario::Scenario, sarasim::scenario::ScenarioError> {
-    source.load(set)
 }
 
 /// Runs every validation check live (the analytic checks of the models and the paper's
