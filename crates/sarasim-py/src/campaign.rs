@@ -14,7 +14,8 @@ use sarasim::campaign::{
 };
 use sarasim_cli::commands::campaign_output::{stats_json, stats_table, write_campaign};
 use sarasim_cli::commands::montecarlo::{MAX_RUNS, campaign_info, scenario_files};
-use sarasim_cli::commands::sweep::{Vary, run_sweep};
+use sarasim_cli::commands::sweep::{SweepPlan, Vary};
+use sarasim_cli::outdir::OutDir;
 use sarasim_cli::report::{SweepRow, write_sweep_csv};
 
 use crate::convert::{Column, columns_to_dict, csv_columns, data_frame, json_to_py, value_text};
@@ -203,10 +204,19 @@ impl MonteCarlo {
     }
 
     /// Writes what `sarasim montecarlo --out DIR` writes: DIR/runs.csv, DIR/stats.json and
-    /// the plots in DIR/plots/. Returns the paths written (list of str).
-    fn write(&self, py: Python<'_>, out_dir: PathBuf) -> PyResult<Vec<String>> {
+    /// the plots in DIR/plots/, claiming the directory as Mission.write does (force=True
+    /// for a non-empty directory that is not a sarasim output). Returns the paths written
+    /// (list of str).
+    #[pyo3(signature = (out_dir, force=false))]
+    fn write(&self, py: Python<'_>, out_dir: PathBuf, force: bool) -> PyResult<Vec<String>> {
         let written = py
-            .detach(|| write_campaign(&out_dir, &self.table, &self.stats))
+            .detach(|| {
+                let out = OutDir::claim(&out_dir, "montecarlo", force)?;
+                out.clear_previous(&[])?;
+                let w = write_campaign(&out, &self.table, &self.stats)?;
+                out.finish()?;
+                Ok(w)
+            })
             .map_err(|e| cli_error(py, e))?;
         Ok(written.iter().map(|p| p.display().to_string()).collect())
     }
@@ -420,19 +430,14 @@ pub fn sweep(
     let keys: Vec<String> = vary.iter().map(|v| v.path.to_string()).collect();
     let set = scenario.overrides_with(py, set)?;
     let phases = phase_names(py, phases)?;
-    let total: f64 = vary.iter().map(|v| v.values.len() as f64).product();
-    let rows = run_parallel(
-        py,
-        total.min(u64::MAX as f64) as u64,
-        threads,
-        progress,
-        |counter| {
-            let tick = || {
-                counter.fetch_add(1, Ordering::Relaxed);
-            };
-            run_sweep(&scenario.source, &set, &vary, &phases, &tick)
-        },
-    )?
-    .map_err(|e| cli_error(py, e))?;
+    let plan = py
+        .detach(|| SweepPlan::new(&scenario.source, &set, &vary, &phases))
+        .map_err(|e| cli_error(py, e))?;
+    let rows = run_parallel(py, plan.len() as u64, threads, progress, |counter| {
+        let tick = || {
+            counter.fetch_add(1, Ordering::Relaxed);
+        };
+        plan.run(&tick)
+    })?;
     Ok(Sweep { keys, rows })
 }

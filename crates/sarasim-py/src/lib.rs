@@ -18,7 +18,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use sarasim::phase::PhaseName;
 use sarasim::scenario::Override;
-use sarasim_cli::commands::select_phases;
+use sarasim_cli::commands::{phase_starts, select_phases};
 use sarasim_cli::input::{ScenarioSource, sha256_hex};
 
 use crate::convert::{json_to_py, value_text};
@@ -74,10 +74,18 @@ impl Scenario {
     fn run(&self, py: Python<'_>, phases: Option<Vec<String>>) -> PyResult<Mission> {
         let requested = phase_names(py, phases)?;
         let phases = select_phases(&self.loaded.spec, &requested).map_err(|e| cli_error(py, e))?;
+        let starts = phase_starts(&self.loaded.spec, &phases).map_err(|e| cli_error(py, e))?;
         let (result, failure) = py.detach(|| {
             sarasim::mission::run_partial(&self.loaded.spec, &phases, &self.loaded.mission)
         });
-        let mission = Mission::new(result, &self.source, &self.set, &self.loaded.requirements);
+        let mission = Mission::new(
+            result,
+            &self.source,
+            &self.set,
+            &self.loaded.requirements,
+            &self.loaded.warnings,
+            &starts,
+        );
         match failure {
             None => Ok(mission),
             Some(error) => {

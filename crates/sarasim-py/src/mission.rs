@@ -5,11 +5,13 @@ use std::path::PathBuf;
 use pyo3::exceptions::{PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sarasim::mission::{MissionResult, MissionSummary, Requirements, evaluate};
+use sarasim::mission::{MissionResult, MissionSummary, Requirements, StartSource, evaluate};
 use sarasim::phase::PhaseName;
 use sarasim::scenario::Override;
+use sarasim_cli::commands::run::run_summary_json;
 use sarasim_cli::input::ScenarioSource;
-use sarasim_cli::mission_report::{extend_summary_json, write_plots};
+use sarasim_cli::mission_report::write_plots;
+use sarasim_cli::outdir::OutDir;
 use sarasim_cli::output::write_run_outputs_with;
 use sarasim_cli::report::{Provenance, summary_json, write_history_csv};
 use serde_json::Value;
@@ -35,13 +37,22 @@ impl Mission {
         source: &ScenarioSource,
         set: &[Override],
         requirements: &Requirements,
+        warnings: &[sarasim::scenario::Diagnostic],
+        starts: &[(PhaseName, StartSource)],
     ) -> Self {
-        let mut doc = summary_json(&result, &Provenance::new(source, set));
-        if !result.phases.is_empty() {
+        let provenance = Provenance::new(source, set);
+        let doc = if result.phases.is_empty() {
+            summary_json(&result, &provenance)
+        } else {
             let summary = MissionSummary::of(&result);
             let checks = evaluate(requirements, &result);
-            extend_summary_json(&mut doc, &summary, &checks);
-        }
+            let ran: Vec<(PhaseName, StartSource)> = starts
+                .iter()
+                .filter(|(p, _)| result.phases.iter().any(|r| r.phase == *p))
+                .copied()
+                .collect();
+            run_summary_json(&result, &provenance, warnings, &summary, &checks, &ran)
+        };
         Mission { result, doc }
     }
 
@@ -157,16 +168,28 @@ impl Mission {
     }
 
     /// Writes what `sarasim run --out DIR` writes: DIR/summary.json, one DIR/PHASE.csv per
-    /// phase and, with plots=True, the plots in DIR/plots/ (SVG and PNG). Every file is
-    /// written whole or not at all. Returns the paths written (list of str).
-    #[pyo3(signature = (out_dir, plots=true))]
-    fn write(&self, py: Python<'_>, out_dir: PathBuf, plots: bool) -> PyResult<Vec<String>> {
+    /// phase and, with plots=True, the plots in DIR/plots/ (SVG and PNG). As for the CLI, the
+    /// directory belongs to one writer at a time, what an earlier sarasim run wrote there is
+    /// removed first, and a non-empty directory that is not a sarasim output is refused
+    /// (ScenarioError) unless force=True. Every file is written whole or not at all. Returns
+    /// the paths written (list of str).
+    #[pyo3(signature = (out_dir, plots=true, force=false))]
+    fn write(
+        &self,
+        py: Python<'_>,
+        out_dir: PathBuf,
+        plots: bool,
+        force: bool,
+    ) -> PyResult<Vec<String>> {
         let written = py
             .detach(|| {
-                let mut w = write_run_outputs_with(&out_dir, &self.result, &self.doc)?;
+                let out = OutDir::claim(&out_dir, "run", force)?;
+                out.clear_previous(&[])?;
+                let mut w = write_run_outputs_with(&out, &self.result, &self.doc)?;
                 if plots {
-                    w.extend(write_plots(&out_dir, &self.result)?);
+                    w.extend(write_plots(&out, &self.result)?);
                 }
+                out.finish()?;
                 Ok(w)
             })
             .map_err(|e| cli_error(py, e))?;

@@ -17,7 +17,8 @@ def mission():
 
 def test_summary_is_summary_json_as_nested_dicts(mission):
     s = mission.summary
-    assert list(s) == mission.phases + ["warnings", "mission", "requirements", "provenance"]
+    assert list(s)[: len(mission.phases)] == mission.phases
+    assert {"warnings", "mission", "requirements", "provenance"} <= set(s)
     v = s["descent"]["velocity_splashdown_m_s"]
     assert isinstance(v, float) and 9.0 < v < 12.0
     assert all(isinstance(x, float) or x is None for x in s["coast"].values())

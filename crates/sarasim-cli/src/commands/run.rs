@@ -9,7 +9,7 @@ use crate::outdir::OutDir;
 use crate::output::write_run_outputs_with;
 use crate::report::{Provenance, add_scenario_warnings, summary_json};
 use crate::table::summary_table;
-use sarasim::mission::{MissionSummary, StartSource, evaluate};
+use sarasim::mission::{MissionResult, MissionSummary, RequirementCheck, StartSource, evaluate};
 use sarasim::phase::PhaseName;
 
 /// Loads the scenario, runs the phases, writes the files and prints the summary.
@@ -36,10 +36,14 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     }
     let mission = MissionSummary::of(&result);
     let checks = evaluate(&scenario.requirements, &result);
-    let mut doc = summary_json(&result, &provenance);
-    add_scenario_warnings(&mut doc, &scenario.warnings);
-    extend_summary_json(&mut doc, &mission, &checks);
-    insert_starts(&mut doc, &starts);
+    let doc = run_summary_json(
+        &result,
+        &provenance,
+        &scenario.warnings,
+        &mission,
+        &checks,
+        &starts,
+    );
     if let Some(out) = &out {
         let dir = out.dir();
         let written = write_run_outputs_with(out, &result, &doc)?;
@@ -75,6 +79,25 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         }
         print_stdout(&text)
     }
+}
+
+/// The `summary.json` document of a finished run: the phases, warnings (the scenario's, then
+/// the phases'), mission figures,
+/// requirement checks, where each phase started and the provenance. `sarasim run` writes it
+/// (and prints it with `--json`); the Python package's `Mission.summary` is this document.
+pub fn run_summary_json(
+    result: &MissionResult,
+    provenance: &Provenance,
+    scenario_warnings: &[sarasim::scenario::Diagnostic],
+    mission: &MissionSummary,
+    checks: &[RequirementCheck],
+    starts: &[(PhaseName, StartSource)],
+) -> serde_json::Value {
+    let mut doc = summary_json(result, provenance);
+    add_scenario_warnings(&mut doc, scenario_warnings);
+    extend_summary_json(&mut doc, mission, checks);
+    insert_starts(&mut doc, starts);
+    doc
 }
 
 /// Adds `"starts"` to `summary.json`: for each phase that ran, where it started
