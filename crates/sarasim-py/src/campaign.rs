@@ -2,7 +2,7 @@
 //! progress callback fed from the main thread, results as numpy columns and the CLI's files.
 
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Duration;
 
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
@@ -28,14 +28,15 @@ const PROGRESS_PERIOD: Duration = Duration::from_millis(100);
 /// Runs `work` on a scoped thread (in a pool of `threads` threads, or rayon's global pool)
 /// with the GIL released. Meanwhile this thread reports the counter `work` advances to
 /// `progress`: `progress.update(n)` for a tqdm-like object (it has `update`), else
-/// `progress(done, total)`. An exception raised by `progress` stops the reports and is raised
-/// once the work is done.
+/// `progress(done, total)`. An exception raised by `progress`, or a signal's (Ctrl-C), sets
+/// the stop flag `work` is given (a campaign then starts no more runs) and is raised once the
+/// work is done.
 fn run_parallel<T: Send>(
     py: Python<'_>,
     total: u64,
     threads: Option<usize>,
     progress: Option<&Bound<'_, PyAny>>,
-    work: impl FnOnce(&AtomicU64) -> T + Send,
+    work: impl FnOnce(&AtomicU64, &AtomicBool) -> T + Send,
 ) -> PyResult<T> {
     let pool = match threads {
         None => None,
@@ -60,28 +61,37 @@ fn run_parallel<T: Send>(
         }
     };
     let counter = AtomicU64::new(0);
+    let stop = AtomicBool::new(false);
     let (joined, reported) = py.detach(|| {
         std::thread::scope(|s| {
             let handle = s.spawn(|| match &pool {
-                Some(p) => p.install(|| work(&counter)),
-                None => work(&counter),
+                Some(p) => p.install(|| work(&counter, &stop)),
+                None => work(&counter, &stop),
             });
             let mut shown = 0u64;
             let mut reported: PyResult<()> = Ok(());
             loop {
                 let finished = handle.is_finished();
                 let done = counter.load(Ordering::Relaxed);
-                if let Some((cb, is_tqdm)) = &callback {
-                    if done != shown && reported.is_ok() {
-                        reported = Python::attach(|py| {
-                            let cb = cb.bind(py);
-                            if *is_tqdm {
-                                cb.call_method1("update", (done - shown,)).map(|_| ())
-                            } else {
-                                cb.call1((done, total)).map(|_| ())
+                if reported.is_ok() {
+                    reported = Python::attach(|py| {
+                        py.check_signals()?;
+                        match &callback {
+                            Some((cb, is_tqdm)) if done != shown => {
+                                let cb = cb.bind(py);
+                                let delta = done - shown;
+                                shown = done;
+                                if *is_tqdm {
+                                    cb.call_method1("update", (delta,)).map(|_| ())
+                                } else {
+                                    cb.call1((done, total)).map(|_| ())
+                                }
                             }
-                        });
-                        shown = done;
+                            _ => Ok(()),
+                        }
+                    });
+                    if reported.is_err() {
+                        stop.store(true, Ordering::Relaxed);
                     }
                 }
                 if finished {
@@ -303,18 +313,25 @@ pub fn montecarlo(
     let info = campaign_info(source, &campaign, shard);
     let range = campaign.shard_range(shard);
     let indices: Vec<u64> = range.collect();
-    let rows = run_parallel(py, indices.len() as u64, threads, progress, |counter| {
-        let tick = |_: u64, _: u64| {
-            counter.fetch_add(1, Ordering::Relaxed);
-        };
-        campaign.run_indices(
-            &indices,
-            Hooks {
-                progress: Some(&tick),
-                on_row: None,
-            },
-        )
-    })?;
+    let rows = run_parallel(
+        py,
+        indices.len() as u64,
+        threads,
+        progress,
+        |counter, stop| {
+            let tick = |_: u64, _: u64| {
+                counter.fetch_add(1, Ordering::Relaxed);
+            };
+            campaign.run_indices(
+                &indices,
+                Hooks {
+                    progress: Some(&tick),
+                    on_row: None,
+                    stop: Some(stop),
+                },
+            )
+        },
+    )?;
     let table = ResultTable::from_rows(campaign.inputs(), rows);
     let stats = campaign_stats(&info, &table);
     Ok(MonteCarlo { table, stats })
@@ -433,7 +450,7 @@ pub fn sweep(
     let plan = py
         .detach(|| SweepPlan::new(&scenario.source, &set, &vary, &phases))
         .map_err(|e| cli_error(py, e))?;
-    let rows = run_parallel(py, plan.len() as u64, threads, progress, |counter| {
+    let rows = run_parallel(py, plan.len() as u64, threads, progress, |counter, _| {
         let tick = || {
             counter.fetch_add(1, Ordering::Relaxed);
         };
