@@ -83,7 +83,7 @@ impl SimError {
     pub fn time_s(&self) -> Option<f64> {
         match self {
             SimError::Integration { source, .. } => source.time_s(),
-            SimError::Model { time_s, .. } => Some(*time_s),
+            SimError::Model { time_s, .. } | SimError::WorkBudget { time_s, .. } => Some(*time_s),
             SimError::NoStartState { .. } | SimError::NotConfigured { .. } => None,
         }
     }
@@ -93,7 +93,9 @@ impl SimError {
     pub fn state(&self) -> Option<String> {
         match self {
             SimError::Integration { source, .. } => source.state().map(|s| format!("{s:?}")),
-            SimError::Model { state, .. } => Some(state.clone()),
+            SimError::Model { state, .. } | SimError::WorkBudget { state, .. } => {
+                Some(state.clone())
+            }
             SimError::NoStartState { .. } | SimError::NotConfigured { .. } => None,
         }
     }

@@ -500,6 +500,7 @@ impl OdeError {
             OdeError::StepSizeUnderflow { t, .. }
             | OdeError::NonFiniteDerivative { t, .. }
             | OdeError::TooManySteps { t, .. }
+            | OdeError::WorkBudgetExhausted { t, .. }
             | OdeError::NonFiniteEvent { t, .. } => Some(*t),
             OdeError::InvalidInput(_) => None,
         }
@@ -511,6 +512,7 @@ impl OdeError {
             OdeError::StepSizeUnderflow { state, .. }
             | OdeError::NonFiniteDerivative { state, .. }
             | OdeError::TooManySteps { state, .. }
+            | OdeError::WorkBudgetExhausted { state, .. }
             | OdeError::NonFiniteEvent { state, .. } => Some(state),
             OdeError::InvalidInput(_) => None,
         }
