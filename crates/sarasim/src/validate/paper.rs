@@ -303,11 +303,13 @@ fn restrainer_rows(out: &mut Vec<Check>) -> Vec<RestrainerClaim> {
                 let g = |r: &PhaseResult, k: &str| r.summary.get(k).unwrap_or(f64::NAN);
                 let alt_end = g(&p, "altitude_end_m");
                 // Past the point where the cord stops the rate is constant (no torque in vacuum).
-                let w = value_at_altitude(&p.history, "pitch_rate_rad_s", RESTRAINER_END_ALTITUDE_M)
-                    .unwrap_or_else(|| g(&p, "pitch_rate_end_rad_s"))
-                    .abs();
-                let w_t = value_at_altitude(&t.history, "pitch_rate_rad_s", RESTRAINER_END_ALTITUDE_M)
-                    .map_or(f64::NAN, f64::abs);
+                let w =
+                    value_at_altitude(&p.history, "pitch_rate_rad_s", RESTRAINER_END_ALTITUDE_M)
+                        .unwrap_or_else(|| g(&p, "pitch_rate_end_rad_s"))
+                        .abs();
+                let w_t =
+                    value_at_altitude(&t.history, "pitch_rate_rad_s", RESTRAINER_END_ALTITUDE_M)
+                        .map_or(f64::NAN, f64::abs);
                 let tear_length = spec
                     .restrainer
                     .as_ref()
