@@ -42,11 +42,11 @@ fig.savefig(out / "descent.png", dpi=100)
 sweep = sarasim.sweep(scenario, {"separation.offset_mm": "0:60:5"}, phases=["separation"])
 table = sweep.table
 fig, ax = plt.subplots(figsize=(7, 4))
-ax.plot(table["separation.offset_mm"], table["separation.omega_p_rad_s"], "o-")
+ax.plot(table["separation.offset_mm"], table["separation.pitch_rate_end_rad_s"], "o-")
 ax.set_xlabel("separation offset x0 (mm)")
 ax.set_ylabel("platform pitch rate (rad/s)")
 fig.savefig(out / "offset_sweep.png", dpi=100)
-best = table["separation.offset_mm"][abs(table["separation.omega_p_rad_s"]).argmax()]
+best = table["separation.offset_mm"][abs(table["separation.pitch_rate_end_rad_s"]).argmax()]
 print(f"largest pitch rate at x0 = {best:g} mm")
 
 # 4. A small Monte Carlo campaign over sara-mc.toml's dispersions, as a DataFrame.

@@ -261,7 +261,7 @@ fn campaigns_write_png_plots_and_merge_honours_plots() {
     };
     run(&[], &out);
     let files = plot_files(&whole);
-    let hist = "hist_separation_omega_p_rad_s";
+    let hist = "hist_separation_pitch_rate_end_rad_s";
     for ext in ["svg", "png"] {
         assert!(files.contains(&format!("{hist}.{ext}")), "{files:?}");
     }

@@ -147,9 +147,9 @@ def test_sweep_over_a_range_and_a_list():
     t = by_range.table
     assert np.array_equal(t["separation.offset_mm"], [0.0, 20.0, 40.0, 60.0])
     assert list(t["status"]) == ["ok"] * 4
-    rate = t["separation.omega_p_rad_s"]
+    rate = t["separation.pitch_rate_end_rad_s"]
     one = sarasim.load(SARA, set={"separation.offset_mm": 40}).run(phases=["separation"])
-    assert rate[2] == one.summary["separation"]["omega_p_rad_s"]
+    assert rate[2] == one.summary["separation"]["pitch_rate_end_rad_s"]
     assert "Sweep" in repr(by_range)
 
 
@@ -170,7 +170,7 @@ def test_sweep_failed_points_are_rows_and_bad_keys_are_errors():
     s = sarasim.load(SARA)
     t = sarasim.sweep(s, {"platform.mass_kg": [215.0, -1.0]}, phases=["separation"]).table
     assert t["status"][0] == "ok" and "mass_kg" in t["status"][1]
-    assert np.isnan(t["separation.omega_p_rad_s"][1])
+    assert np.isnan(t["separation.pitch_rate_end_rad_s"][1])
     with pytest.raises(sarasim.ScenarioError):
         sarasim.sweep(s, {"separation.no_such_key": "0:1:1"})
     with pytest.raises(sarasim.ScenarioError):

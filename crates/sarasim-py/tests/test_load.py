@@ -28,8 +28,8 @@ def test_set_overrides_change_the_run_and_are_recorded():
     assert sarasim.load(SARA, set={"separation.offset_mm": 35}).overrides == [
         "separation.offset_mm=35"
     ]
-    a = base.summary["separation"]["omega_p_rad_s"]
-    b = moved.summary["separation"]["omega_p_rad_s"]
+    a = base.summary["separation"]["pitch_rate_end_rad_s"]
+    b = moved.summary["separation"]["pitch_rate_end_rad_s"]
     assert a != b
     assert moved.summary["provenance"]["overrides"] == ["separation.offset_mm=20"]
 
