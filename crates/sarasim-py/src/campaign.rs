@@ -223,7 +223,12 @@ impl MonteCarlo {
             .detach(|| {
                 let out = OutDir::claim(&out_dir, "montecarlo", force)?;
                 out.clear_previous(&[])?;
-                let w = write_campaign(&out, &self.table, &self.stats)?;
+                let w = write_campaign(
+                    &out,
+                    &self.table,
+                    &self.stats,
+                    sarasim_cli::plots::PlotFormats::Both,
+                )?;
                 out.finish()?;
                 Ok(w)
             })

@@ -187,7 +187,11 @@ impl Mission {
                 out.clear_previous(&[])?;
                 let mut w = write_run_outputs_with(&out, &self.result, &self.doc)?;
                 if plots {
-                    w.extend(write_plots(&out, &self.result)?);
+                    w.extend(write_plots(
+                        &out,
+                        &self.result,
+                        sarasim_cli::plots::PlotFormats::Both,
+                    )?);
                 }
                 out.finish()?;
                 Ok(w)
