@@ -200,5 +200,7 @@ def test_validate_runs_every_check_and_none_fails():
     report = sarasim.validate()
     counts = report["counts"]
     assert counts["analytic failures"] == 0
-    assert len(report["checks"]) == counts["pass"] + counts["fail"] + counts["not reproducible"]
+    assert len(report["checks"]) == (
+        counts["pass"] + counts["fail"] + counts["not reproducible"] + counts["not a claim"]
+    )
     assert {"id", "kind", "claim", "status"} <= set(report["checks"][0])

@@ -21,7 +21,7 @@ def test_run_writes_the_cli_files_byte_for_byte(cli, tmp_path):
     mission = sarasim.load(SARA, set={"separation.offset_mm": 35}).run()
     written = mission.write(tmp_path / "py", plots=False)
     names = sorted(p.rsplit("/", 1)[-1] for p in written)
-    assert names == sorted(f"{p}.csv" for p in mission.phases) + ["summary.json"]
+    assert names == sorted([f"{p}.csv" for p in mission.phases] + ["mission.csv"]) + ["summary.json"]
     for name in names:
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
     assert mission.summary_json() == (tmp_path / "cli" / "summary.json").read_text()
