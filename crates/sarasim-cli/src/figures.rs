@@ -431,7 +431,7 @@ fn fig8_or_9(amplitude: bool) -> Result<PaperFigure, FigureError> {
                 c.aoa0_deg,
                 g("aoa_amplitude_start_deg"),
                 g("aoa_amplitude_end_deg"),
-                g("envelope_aoa_end_deg"),
+                g("envelope_aoa_amplitude_end_deg"),
                 g("settling_time_s"),
             ));
         } else {

@@ -71,7 +71,7 @@ fn run_case(title: &str, extra: &[(&str, &str)]) -> Result<(), String> {
             fmt(ge("aoa_amplitude_end_deg"), 1),
             fmt(gs("settling_time_s"), 1),
             fmt(gs("aoa_amplitude_end_deg"), 2),
-            fmt(gs("envelope_aoa_end_deg"), 2),
+            fmt(gs("envelope_aoa_amplitude_end_deg"), 2),
             fmt(gs("max_lateral_g"), 2),
             fmt(gs("lateral_g_at_max_q"), 2),
             fmt(gs("aoa_amplitude_at_max_q_deg"), 1),

@@ -40,7 +40,7 @@ fn separate(model: &str, offset_mm: f64) -> [f64; 7] {
         g("platform_tilt_end_deg").to_radians(),
         g("booster_tilt_end_deg").to_radians(),
         g("duration_s"),
-        g("springs_in_contact"),
+        g("springs_touched"),
     ]
 }
 

@@ -381,7 +381,7 @@ fn tobak_allen_envelope_matches_the_numerical_amplitude_within_2_percent() {
     assert!(worst_column < 0.02, "envelope column off by {worst_column}");
     let end = result
         .summary
-        .get("envelope_aoa_end_deg")
+        .get("envelope_aoa_amplitude_end_deg")
         .unwrap_or(f64::NAN);
     assert!((end - env[env.len() - 1]).abs() < 1e-12);
 }
@@ -830,4 +830,35 @@ fn load_maxima_are_located_between_the_samples() {
             t[i]
         );
     }
+}
+
+#[test]
+fn a_platform_that_tumbles_through_the_whole_entry_is_never_captured() {
+    // 1 rad/s at 96 km, entry ended at 90 km: the rotation's energy is thirty times the
+    // restoring moment's barrier there, so the platform tumbles to the end. time_capture_s
+    // was 0 ("never tumbled"); it is NaN (never captured) with captured = 0.
+    let text = include_str!("../../../scenarios/sara.toml");
+    let entry = |sets: &[(&str, &str)]| {
+        let o: Vec<_> = sets
+            .iter()
+            .map(|(k, v)| sarasim::scenario::Override::new(k, v).unwrap())
+            .collect();
+        let sc = sarasim::scenario::load_str(text, "scenarios/sara.toml", &o).unwrap();
+        let r = sarasim::mission::run(&sc.spec, &[sarasim::phase::PhaseName::Entry]).unwrap();
+        r.phase(sarasim::phase::PhaseName::Entry)
+            .unwrap()
+            .summary
+            .clone()
+    };
+    let tumbling = entry(&[
+        ("entry.end_altitude_km", "90"),
+        ("entry.initial.pitch_rate_rad_s", "1.0"),
+    ]);
+    assert_eq!(tumbling.get("aoa_amplitude_end_deg"), Some(180.0));
+    assert!(tumbling.get("time_capture_s").unwrap().is_nan());
+    assert_eq!(tumbling.get("captured"), Some(0.0));
+    // the bundled entry (120°, 0.0153 rad/s) oscillates by the end: captured
+    let nominal = entry(&[]);
+    assert!(nominal.get("time_capture_s").unwrap().is_finite());
+    assert_eq!(nominal.get("captured"), Some(1.0));
 }

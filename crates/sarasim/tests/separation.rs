@@ -278,7 +278,7 @@ fn end_state_adds_the_separation_velocity_to_the_trajectory() {
         "duration_s",
         "spring_energy_j",
         "kinetic_energy_j",
-        "springs_in_contact",
+        "springs_touched",
         "rhs_evaluations",
     ];
     let got: Vec<&str> = r.summary.entries().iter().map(|e| e.key.as_str()).collect();
@@ -387,4 +387,23 @@ fn paper_model_with_skew_beyond_twice_the_stroke_ends_at_once() {
         "{:?}",
         r.warnings
     );
+}
+
+#[test]
+fn springs_touched_counts_delayed_springs_that_never_pushed_at_the_start() {
+    // Every spring released 3 ms after the start (a campaign's delays): none pushes at the
+    // start, all twelve push later (zero offset: they are all compressed alike). The summary
+    // reports the twelve, not the zero at the start that every campaign run used to show.
+    let mut p = params(SeparationModel::PinStop, 0.0);
+    assert_eq!(p.springs.len(), 12);
+    for spring in p.springs.iter_mut() {
+        spring.release_delay_s = 3e-3;
+    }
+    let spec = spec(p);
+    let (model, out) = outcome(&spec);
+    assert_eq!(out.springs_in_contact_start, 0);
+    assert_eq!(out.springs_touched, 12);
+    let summary = separation::summary(&model, &out);
+    assert_eq!(summary.get("springs_touched"), Some(12.0));
+    assert_eq!(summary.get("springs_in_contact"), None);
 }

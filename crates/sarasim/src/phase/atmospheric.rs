@@ -167,7 +167,8 @@ pub(crate) struct FlightStats {
     pub first_swing_rad: f64,
     /// Right-hand-side evaluations of the integration.
     pub rhs_evaluations: usize,
-    /// Last time the platform was tumbling (amplitude 180°); 0 if never.
+    /// Last time the platform was tumbling (amplitude 180°): 0 if it never tumbled, NaN if
+    /// it was still tumbling at the phase end (never captured).
     pub time_capture_s: f64,
     /// Time after which the amplitude stays below the threshold; NaN if it ends above.
     pub settling_time_s: f64,
@@ -663,9 +664,7 @@ impl Recorder<'_> {
         st.first_swing_rad = f64::NAN;
         self.ever_above = n.p.amplitude >= self.ev.settings.settling_threshold_rad;
         self.settled_at = if self.ever_above { f64::NAN } else { t };
-        if n.p.amplitude < PI {
-            st.time_capture_s = 0.0;
-        }
+        st.time_capture_s = if n.p.amplitude < PI { 0.0 } else { f64::NAN };
         for (peak, (value, _)) in self.peaks.iter_mut().zip(TRACKED) {
             peak.point(t, value(&n.p));
         }
@@ -804,6 +803,9 @@ impl Recorder<'_> {
         let amp_at = |t: f64| ev.point(t, &s.at(t), Level::Full).0.amplitude;
         if p0.amplitude >= PI && p1.amplitude < PI {
             self.stats.time_capture_s = bisect(|t| amp_at(t) >= PI, t0, t1, root_tol) - self.t0;
+        } else if p1.amplitude >= PI {
+            // tumbling (again) at the step end: not captured unless it falls below 180° later
+            self.stats.time_capture_s = f64::NAN;
         }
         // settling: the last downward crossing of the threshold by the amplitude
         let thr = self.ev.settings.settling_threshold_rad;

@@ -137,6 +137,12 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     summary.set("time_first_aoa_zero_s", st.time_first_aoa_zero_s);
     summary.set("aoa_first_swing_deg", st.first_swing_rad.to_degrees());
     summary.set("time_capture_s", st.time_capture_s);
+    // 1 when the rotation was captured into an oscillation (or never was a tumble), 0 when
+    // the platform still tumbles at the end (then time_capture_s is NaN: null, an empty cell)
+    summary.set(
+        "captured",
+        if st.time_capture_s.is_nan() { 0.0 } else { 1.0 },
+    );
     summary.set("max_axial_g", st.max_axial_g);
     summary.set("time_max_axial_g_s", st.time_max_axial_g_s);
     summary.set("max_lateral_g", st.max_lateral_g);

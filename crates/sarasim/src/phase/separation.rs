@@ -346,6 +346,8 @@ pub struct Outcome {
     pub spring_energy_j: f64,
     /// Springs in contact (pushing) at the start.
     pub springs_in_contact_start: usize,
+    /// Springs that were in contact (pushed) at any time of the phase.
+    pub springs_touched: usize,
     /// Contact intervals (pin-stop; the paper model's springs act over the whole phase and give
     /// one interval each from their release).
     pub contacts: Vec<ContactInterval>,
@@ -822,7 +824,7 @@ pub fn result(model: &Model<'_>, start: &FlightState, outcome: Outcome) -> Phase
 }
 
 /// The separation summary: the bodies' state at the end (`pitch_rate_end_rad_s` is the
-/// platform's ω_p of Fig 3), the energies and the springs.
+/// platform's ω_p of Fig 3), the energies and the springs (`springs_touched`: how many ever pushed).
 pub fn summary(model: &Model<'_>, outcome: &Outcome) -> Summary {
     let y = &outcome.y_end;
     let mut s = Summary::new();
@@ -836,10 +838,9 @@ pub fn summary(model: &Model<'_>, outcome: &Outcome) -> Summary {
     s.set("duration_s", outcome.t_end - outcome.t0);
     s.set("spring_energy_j", outcome.spring_energy_j);
     s.set("kinetic_energy_j", model.kinetic_energy(y));
-    s.set(
-        "springs_in_contact",
-        outcome.springs_in_contact_start as f64,
-    );
+    // every spring that pushed at some time: with release delays none is in contact at the
+    // start, so the count at the start said nothing
+    s.set("springs_touched", outcome.springs_touched as f64);
     s.set("rhs_evaluations", outcome.rhs_evaluations as f64);
     s
 }
@@ -1233,6 +1234,13 @@ pub fn simulate(
         y_end,
         spring_energy_j: work,
         springs_in_contact_start,
+        springs_touched: {
+            let mut touched = vec![false; n];
+            for c in &contacts {
+                touched[c.spring] = true;
+            }
+            touched.iter().filter(|t| **t).count()
+        },
         contacts,
         min_gap_m: min_gap,
         rim_passes,

@@ -189,7 +189,12 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         st.amplitude_start_rad.to_degrees(),
     );
     summary.set("aoa_amplitude_end_deg", st.amplitude_end_rad.to_degrees());
-    summary.set("envelope_aoa_end_deg", st.envelope_end_rad.to_degrees());
+    // The Tobak-Allen envelope is a bound on |α|, an amplitude like aoa_amplitude_end_deg:
+    // 180° means tumbling, so the formula's values above it are reported as 180°.
+    summary.set(
+        "envelope_aoa_amplitude_end_deg",
+        st.envelope_end_rad.min(std::f64::consts::PI).to_degrees(),
+    );
     summary.set("aoa_end_deg", st.aoa_end_rad.to_degrees());
     summary.set("settling_time_s", st.settling_time_s);
     summary.set("max_lateral_g", st.max_lateral_g);
