@@ -493,6 +493,7 @@ mod tests {
             summary: Summary::new(),
             end: FlightState::default(),
             warnings: Vec::new(),
+            solver: Default::default(),
         }
     }
 

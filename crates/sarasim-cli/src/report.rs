@@ -13,6 +13,7 @@ use std::io::{self, Write};
 use sarasim::History;
 use sarasim::Summary;
 use sarasim::mission::MissionResult;
+use sarasim::campaign::runner::SOLVER_PREFIX;
 use sarasim::scenario::Override;
 use serde_json::{Map, Value, json};
 
@@ -68,7 +69,8 @@ pub fn summary_object(summary: &Summary) -> Map<String, Value> {
 }
 
 /// The whole `summary.json` document: one object per phase that ran (flight order), the
-/// phases' warnings (`"phase: message"`) and the provenance.
+/// phases' warnings (`"phase: message"`), the integrator's work per phase (`solver`, kept
+/// apart from the physical results) and the provenance.
 pub fn summary_json(result: &MissionResult, provenance: &Provenance) -> Value {
     let mut doc = Map::new();
     for r in &result.phases {
@@ -87,7 +89,21 @@ pub fn summary_json(result: &MissionResult, provenance: &Provenance) -> Value {
         })
         .collect();
     doc.insert("warnings".to_owned(), Value::Array(warnings));
+    doc.insert("solver".to_owned(), solver_json(result));
     doc.insert("provenance".to_owned(), provenance.to_json());
+    Value::Object(doc)
+}
+
+/// The integrator's work per phase (`{"entry": {"rhs_evaluations": 2790}, ...}`): solver
+/// diagnostics, kept apart from the phases' physical results.
+pub fn solver_json(result: &MissionResult) -> Value {
+    let mut doc = Map::new();
+    for r in &result.phases {
+        doc.insert(
+            r.phase.to_string(),
+            Value::Object(summary_object(&r.solver.to_summary())),
+        );
+    }
     Value::Object(doc)
 }
 
@@ -197,9 +213,10 @@ pub struct SweepRow {
 }
 
 /// The `phase.key` columns of every summary scalar over the successful rows, in the order
-/// they first appear.
+/// they first appear, then the integrator's work as `solver.phase.key`.
 pub fn summary_columns(rows: &[SweepRow]) -> Vec<String> {
     let mut cols: Vec<String> = Vec::new();
+    let mut solver: Vec<String> = Vec::new();
     for row in rows {
         if let Ok(result) = &row.outcome {
             for r in &result.phases {
@@ -209,10 +226,32 @@ pub fn summary_columns(rows: &[SweepRow]) -> Vec<String> {
                         cols.push(name);
                     }
                 }
+                for e in r.solver.to_summary().entries() {
+                    let name = format!("{SOLVER_PREFIX}{}.{}", r.phase, e.key);
+                    if !solver.contains(&name) {
+                        solver.push(name);
+                    }
+                }
             }
         }
     }
+    cols.extend(solver);
     cols
+}
+
+/// The value of a [`summary_columns`] column in `result`.
+pub fn summary_value(result: &MissionResult, column: &str) -> Option<f64> {
+    let (solver, column) = match column.strip_prefix(SOLVER_PREFIX) {
+        Some(rest) => (true, rest),
+        None => (false, column),
+    };
+    let (phase, key) = column.split_once('.').unwrap_or((column, ""));
+    let r = result.phases.iter().find(|r| r.phase.as_str() == phase)?;
+    if solver {
+        r.solver.to_summary().get(key)
+    } else {
+        r.summary.get(key)
+    }
 }
 
 /// Writes a sweep table: the varied keys, every summary scalar as `phase.key`, and `status`
@@ -232,12 +271,7 @@ pub fn write_sweep_csv<W: Write>(keys: &[String], rows: &[SweepRow], w: W) -> io
         match &row.outcome {
             Ok(result) => {
                 for c in &cols {
-                    let (phase, key) = c.split_once('.').unwrap_or((c, ""));
-                    let v = result
-                        .phases
-                        .iter()
-                        .find(|r| r.phase.as_str() == phase)
-                        .and_then(|r| r.summary.get(key));
+                    let v = summary_value(result, c);
                     cells.push(v.map_or(String::new(), csv_number));
                 }
                 cells.push("ok".to_owned());
@@ -273,6 +307,7 @@ mod tests {
                 summary: s,
                 end: FlightState::default(),
                 warnings: vec!["booster near".into()],
+                solver: Default::default(),
             }],
         }
     }

@@ -267,6 +267,9 @@ fn out_writes_summary_and_history_with_unit_columns() {
     };
     assert_eq!(summary["provenance"]["scenario_sha256"], sha.as_str());
     assert!(summary["coast"]["apogee_m"].is_number());
+    // the solver's work is apart from the physical results
+    assert!(summary["coast"].get("rhs_evaluations").is_none());
+    assert!(summary["solver"]["coast"]["rhs_evaluations"].as_f64().unwrap() > 10.0);
 
     let csv = std::fs::read_to_string(out.join("coast.csv")).unwrap();
     let mut lines = csv.lines();

@@ -276,6 +276,19 @@ fn requirement_verdicts_follow_the_mission_values_and_feed_the_stats() {
     assert!(t.rows.iter().all(|r| r.status.is_ok()));
     let stats = campaign_stats(&info(&c), &t);
     assert_eq!(stats.requirements.len(), 4);
+    // the integrator's work is a solver diagnostic: its own columns and stats block, never
+    // among the physical outputs
+    assert!(
+        stats
+            .outputs
+            .iter()
+            .all(|o| !o.name.contains("rhs_evaluations")),
+        "a solver count among the outputs"
+    );
+    let solver: Vec<&str> = stats.solver.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(solver.len(), 6, "{solver:?}");
+    assert!(solver.contains(&"solver.entry.rhs_evaluations"), "{solver:?}");
+    assert!(stats.solver.iter().all(|o| o.min.unwrap() > 0.0));
     for (req, s) in c.requirements().iter().zip(&stats.requirements) {
         let values = t.ok_column(&req.outputs[0]).unwrap();
         let verdicts = t.ok_column(&req.column()).unwrap();
@@ -327,9 +340,6 @@ fn a_campaign_row_is_the_full_run_of_its_draw() {
     }
     assert!(expected.len() > 100);
     for (key, value) in expected {
-        if key.ends_with("rhs_evaluations") {
-            continue; // DOP853 forms its dense output for the history rows only
-        }
         let got = row
             .outputs
             .iter()

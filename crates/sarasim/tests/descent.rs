@@ -898,7 +898,7 @@ fn validation_numbers() {
             g(&r, "pflanz_load_main_n") / (215.0 * G),
             g(&r, "aoa_settling_time_from_start_s"),
             g(&r, "aoa_settling_time_s"),
-            g(&r, "rhs_evaluations"),
+            r.solver.rhs_evaluations,
         );
     }
     let sc = sarasim::scenario::load_str(SARA, "sara", &[]).unwrap();
@@ -955,7 +955,7 @@ fn validation_numbers() {
         println!(
             "| {tol} | {} | {} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1e} |",
             m.trim_matches('"'),
-            g(&r, "rhs_evaluations"),
+            r.solver.rhs_evaluations,
             e("velocity_at_main_open_m_s"),
             e("velocity_splashdown_m_s"),
             e("time_splashdown_s"),
@@ -1011,9 +1011,6 @@ fn every_step_history_is_filled_between_long_steps_and_leaves_the_summary_alone(
     let none = sara(&[("descent.history", "\"none\"")]);
     for entry in every.summary.entries() {
         let (key, value) = (entry.key.as_str(), entry.value);
-        if key == "rhs_evaluations" {
-            continue;
-        }
         let other = none.summary.get(key).unwrap();
         assert!(
             value.to_bits() == other.to_bits() || (value.is_nan() && other.is_nan()),

@@ -698,8 +698,8 @@ fn stabilization_at_the_scenario_tolerance_is_converged() {
         "stabilization.atol=1e-11",
     ]));
     let (n_coarse, n_fine) = (
-        coarse.summary.get("rhs_evaluations").expect("count"),
-        fine.summary.get("rhs_evaluations").expect("count"),
+        coarse.solver.rhs_evaluations as f64,
+        fine.solver.rhs_evaluations as f64,
     );
     assert!(
         n_fine > 1.5 * n_coarse,
@@ -707,9 +707,6 @@ fn stabilization_at_the_scenario_tolerance_is_converged() {
     );
     let mut checked = 0;
     for e in coarse.summary.entries() {
-        if e.key == "rhs_evaluations" {
-            continue;
-        }
         let reference = fine.summary.get(&e.key).expect("same keys");
         if reference.is_nan() {
             assert!(e.value.is_nan(), "{}", e.key);
@@ -764,9 +761,6 @@ fn summaries_do_not_depend_on_the_output_interval_or_the_history() {
     for (label, other) in [("0.7 / 1.3 s rows", &coarse), ("no history", &without)] {
         for (a, b) in reference.phases.iter().zip(&other.phases) {
             for e in a.summary.entries() {
-                if e.key == "rhs_evaluations" {
-                    continue; // DOP853 forms its dense output for the rows only
-                }
                 let v = b.summary.get(&e.key).expect("same keys");
                 assert!(
                     v.to_bits() == e.value.to_bits(),

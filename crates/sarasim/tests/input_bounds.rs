@@ -391,7 +391,7 @@ fn a_phase_in_pieces_shares_one_budget() {
     // bounds their sum, so a budget below the nominal total fails in a later segment
     let s = load(&[]).unwrap();
     let r = mission::run_phase(&s.spec, PhaseName::Separation, None).unwrap();
-    let used = r.summary.get("rhs_evaluations").unwrap() as usize;
+    let used = r.solver.rhs_evaluations;
     let half = used / 2;
     let s = load(&[&format!("integrator.max_rhs_evaluations={half}")]).unwrap();
     let e = mission::run_phase(&s.spec, PhaseName::Separation, None).expect_err("half budget");

@@ -183,7 +183,6 @@ fn tether_releases_at_the_tear_length() {
             "torn_length_m",
             "duration_s",
             "altitude_end_m",
-            "rhs_evaluations"
         ]
     );
     // The altitude comes from the trajectory: it rose from 125 km.

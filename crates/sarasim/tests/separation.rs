@@ -279,7 +279,6 @@ fn end_state_adds_the_separation_velocity_to_the_trajectory() {
         "spring_energy_j",
         "kinetic_energy_j",
         "springs_touched",
-        "rhs_evaluations",
     ];
     let got: Vec<&str> = r.summary.entries().iter().map(|e| e.key.as_str()).collect();
     assert_eq!(got, keys);

@@ -211,8 +211,13 @@ pub struct CampaignStats {
     pub runs: RunCounts,
     /// Statistics of the drawn inputs over the ok runs.
     pub inputs: Vec<ColumnStats>,
-    /// Statistics of every output column (but the verdicts) over the ok runs.
+    /// Statistics of every output column (but the verdicts and the solver's work) over the
+    /// ok runs.
     pub outputs: Vec<ColumnStats>,
+    /// Statistics of the integrator's work (`solver.phase.rhs_evaluations`) over the ok runs:
+    /// numerical diagnostics, kept apart from the physical outputs.
+    #[serde(default)]
+    pub solver: Vec<ColumnStats>,
     /// Probability of meeting each requirement.
     pub requirements: Vec<RequirementStats>,
 }
@@ -239,7 +244,16 @@ pub fn campaign_stats(info: &CampaignInfo, table: &ResultTable) -> CampaignStats
     let outputs = table
         .outputs
         .iter()
-        .filter(|c| !c.starts_with(super::requirements::COLUMN_PREFIX))
+        .filter(|c| {
+            !c.starts_with(super::requirements::COLUMN_PREFIX)
+                && !c.starts_with(super::runner::SOLVER_PREFIX)
+        })
+        .map(|c| ColumnStats::of(c, &column(c)))
+        .collect();
+    let solver = table
+        .outputs
+        .iter()
+        .filter(|c| c.starts_with(super::runner::SOLVER_PREFIX))
         .map(|c| ColumnStats::of(c, &column(c)))
         .collect();
     let requirements = info
@@ -271,6 +285,7 @@ pub fn campaign_stats(info: &CampaignInfo, table: &ResultTable) -> CampaignStats
         },
         inputs,
         outputs,
+        solver,
         requirements,
     }
 }

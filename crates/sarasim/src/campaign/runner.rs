@@ -40,6 +40,9 @@ use crate::scenario::{
     load_str_with,
 };
 
+/// Prefix of the output columns that hold the integrator's work (`solver.entry.rhs_evaluations`).
+pub const SOLVER_PREFIX: &str = "solver.";
+
 /// Reads a file a scenario names (an aerodynamic table), by the name written in the scenario.
 pub type FileReader = dyn Fn(&str) -> Result<String, String> + Send + Sync;
 
@@ -444,13 +447,15 @@ impl Campaign {
 
     /// Every summary scalar as `phase.key`, the mission summary
     /// ([`MissionSummary::to_summary`]) as `mission.key`, and the requirement verdicts of
-    /// [`evaluate`] as `req.<name>` (1 met, 0 violated, NaN not evaluated).
+    /// [`evaluate`] as `req.<name>` (1 met, 0 violated, NaN not evaluated), then the
+    /// integrator's work as `solver.phase.key` (solver diagnostics, apart from the physics).
     fn outputs(&self, result: &MissionResult) -> Vec<(String, f64)> {
         let mission = MissionSummary::of(result).to_summary();
         let mut out: Vec<(String, f64)> = Vec::with_capacity(
             result.phases.iter().map(|p| p.summary.len()).sum::<usize>()
                 + mission.len()
-                + self.requirements.len(),
+                + self.requirements.len()
+                + result.phases.len(),
         );
         for p in &result.phases {
             for e in p.summary.entries() {
@@ -472,6 +477,12 @@ impl Campaign {
                 Some(Verdict::NotEvaluated) | None => f64::NAN,
             };
             out.push((c.column(), v));
+        }
+        for p in &result.phases {
+            out.push((
+                format!("{SOLVER_PREFIX}{}.rhs_evaluations", p.phase),
+                p.solver.rhs_evaluations as f64,
+            ));
         }
         out
     }

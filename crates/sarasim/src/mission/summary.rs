@@ -392,6 +392,7 @@ pub(crate) mod tests {
                 ..FlightState::default()
             },
             warnings: Vec::new(),
+            solver: Default::default(),
         }
     }
 

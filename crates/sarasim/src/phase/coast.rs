@@ -31,7 +31,7 @@ use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::microgravity;
 use crate::phase::planar::{self, idx};
-use crate::phase::{PhaseName, PhaseResult};
+use crate::phase::{PhaseName, PhaseResult, SolverStats};
 use crate::state::{FlightState, wrapped_deg};
 
 /// Default drag coefficient: a blunt body in free-molecular flow (`docs/references.md` §3: 2–2.1).
@@ -318,7 +318,6 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     let g_total = column("g_residual");
     let mut summary = Summary::new();
     summary.set("apogee_m", apogee_m);
-    summary.set("rhs_evaluations", sol.stats.rhs_evaluations as f64);
     summary.set("time_to_apogee_s", time_to_apogee_s);
     summary.set(
         "time_above_100km_s",
@@ -357,6 +356,9 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
             ..end
         },
         warnings,
+        solver: SolverStats {
+            rhs_evaluations: sol.stats.rhs_evaluations,
+        },
     })
 }
 

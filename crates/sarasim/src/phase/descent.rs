@@ -58,7 +58,7 @@ use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination, sign};
 use crate::parachute::{self, AddedMass, Inflation, PflanzInput, Reefing, growth_fraction};
 use crate::phase::planar::{self, AirLoads, Diagnostics, Loads, PlanarModel, idx};
-use crate::phase::{PhaseName, PhaseResult, extremum};
+use crate::phase::{PhaseName, PhaseResult, SolverStats, extremum};
 use crate::state::{FlightState, wrap_angle, wrapped_deg};
 use std::cell::Cell;
 
@@ -2557,7 +2557,6 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     summary.set("drift_downrange_m", dx);
     summary.set("drift_crossrange_m", dyc);
     summary.set("quasi_steady_time_s", quasi_time_s);
-    summary.set("rhs_evaluations", stats.rhs_evaluations as f64);
 
     Ok(PhaseResult {
         phase,
@@ -2565,6 +2564,9 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         summary,
         end,
         warnings,
+        solver: SolverStats {
+            rhs_evaluations: stats.rhs_evaluations,
+        },
     })
 }
 

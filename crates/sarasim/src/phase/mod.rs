@@ -117,6 +117,26 @@ pub struct PhaseResult {
     pub end: FlightState,
     /// Warnings for the user (e.g. the booster came back close to the platform).
     pub warnings: Vec<String>,
+    /// The integrator's work: diagnostics of the numerical method, kept apart from the
+    /// physical results in [`PhaseResult::summary`].
+    pub solver: SolverStats,
+}
+
+/// The integrator's work in one phase (every piece it integrated in, a recorded re-run
+/// included).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SolverStats {
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: usize,
+}
+
+impl SolverStats {
+    /// As named scalars (`rhs_evaluations`), for the writers' `solver` blocks and columns.
+    pub fn to_summary(&self) -> Summary {
+        let mut s = Summary::new();
+        s.set("rhs_evaluations", self.rhs_evaluations as f64);
+        s
+    }
 }
 
 #[cfg(test)]

@@ -39,7 +39,7 @@ use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::coast::{self, PointMass};
 use crate::phase::microgravity;
 use crate::phase::separation::idx as body;
-use crate::phase::{PhaseName, PhaseResult};
+use crate::phase::{PhaseName, PhaseResult, SolverStats};
 use crate::state::{BoosterState, FlightState, wrapped_deg};
 
 /// Number of state components: 12 rigid-body ([`separation::idx`](crate::phase::separation::idx)
@@ -545,7 +545,6 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     summary.set("torn_length_m", y[idx::TORN]);
     summary.set("duration_s", outcome.t_end - outcome.t0);
     summary.set("altitude_end_m", y[idx::TH]);
-    summary.set("rhs_evaluations", outcome.rhs_evaluations as f64);
     let (u, w) = (y[idx::TU], y[idx::TW]);
     let end = FlightState {
         time_s: outcome.t_end,
@@ -574,6 +573,9 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         summary,
         end,
         warnings,
+        solver: SolverStats {
+            rhs_evaluations: outcome.rhs_evaluations,
+        },
     })
 }
 

@@ -75,7 +75,7 @@ use crate::history::{History, Summary};
 use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::coast::{self, PointMass};
-use crate::phase::{PhaseName, PhaseResult};
+use crate::phase::{PhaseName, PhaseResult, SolverStats};
 use crate::state::{BoosterState, FlightState, wrapped_deg};
 
 /// Number of state components: 6 per body and 4 for the platform's trajectory.
@@ -820,6 +820,9 @@ pub fn result(model: &Model<'_>, start: &FlightState, outcome: Outcome) -> Phase
         summary,
         end,
         warnings,
+        solver: SolverStats {
+            rhs_evaluations: outcome.rhs_evaluations,
+        },
     }
 }
 
@@ -841,7 +844,6 @@ pub fn summary(model: &Model<'_>, outcome: &Outcome) -> Summary {
     // every spring that pushed at some time: with release delays none is in contact at the
     // start, so the count at the start said nothing
     s.set("springs_touched", outcome.springs_touched as f64);
-    s.set("rhs_evaluations", outcome.rhs_evaluations as f64);
     s
 }
 

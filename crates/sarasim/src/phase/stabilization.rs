@@ -25,7 +25,7 @@ use crate::history::Summary;
 use crate::mission::MissionSpec;
 use crate::ode;
 use crate::phase::atmospheric::{self, EnvelopeParams, FlightSettings, SUTTON_GRAVES_EARTH};
-use crate::phase::{PhaseName, PhaseResult};
+use crate::phase::{PhaseName, PhaseResult, SolverStats};
 use crate::state::FlightState;
 
 pub use crate::phase::atmospheric::{DampingMode, EnvelopeForm};
@@ -218,7 +218,6 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     summary.set("velocity_end_m_s", st.velocity_end_m_s);
     summary.set("mach_end", st.mach_end);
     summary.set("duration_s", st.duration_s);
-    summary.set("rhs_evaluations", st.rhs_evaluations as f64);
     summary.set("max_heat_flux_w_m2", st.max_heat_flux_w_m2);
     summary.set("heat_load_j_m2", st.heat_load_j_m2);
     Ok(PhaseResult {
@@ -227,5 +226,8 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         summary,
         end: flight.end,
         warnings: flight.warnings,
+        solver: SolverStats {
+            rhs_evaluations: st.rhs_evaluations,
+        },
     })
 }

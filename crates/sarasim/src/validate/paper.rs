@@ -769,6 +769,7 @@ mod tests {
             summary: s,
             end: FlightState::default(),
             warnings: Vec::new(),
+            solver: Default::default(),
         }
     }
 
