@@ -33,6 +33,8 @@ fn spec(model: SeparationModel, offset_m: f64) -> MissionSpec {
             mass_kg: 178.5,
             pitch_inertia_kg_m2: 51.75,
             radius_m: 0.5,
+            length_m: 1.65,
+            cg_from_front_m: 0.825,
         }),
         integrator: ode::Options::default(),
         aero: None,

@@ -32,4 +32,24 @@ pub struct Booster {
     pub pitch_inertia_kg_m2: f64,
     /// Radius of the joint, m (the paper uses the platform's R).
     pub radius_m: f64,
+    /// Length from the front face (the joint) to the aft end, m: the outline the contact
+    /// with the platform uses (a cylinder of `radius_m`).
+    pub length_m: f64,
+    /// Distance from the CG forward to the front face, m: where the joint and the restrainer
+    /// cord's booster end sit.
+    pub cg_from_front_m: f64,
+}
+
+impl Booster {
+    /// Length of a uniform solid cylinder of radius `radius_m`, mass `mass_kg` with pitch
+    /// inertia `pitch_inertia_kg_m2` about its centre, J = m (R²/4 + L²/12), m; `None` when
+    /// J/m ≤ R²/4 (no such cylinder).
+    pub fn solid_cylinder_length_m(
+        mass_kg: f64,
+        pitch_inertia_kg_m2: f64,
+        radius_m: f64,
+    ) -> Option<f64> {
+        let l2 = 12.0 * (pitch_inertia_kg_m2 / mass_kg - radius_m * radius_m / 4.0);
+        (l2 > 0.0 && l2.is_finite()).then(|| l2.sqrt())
+    }
 }

@@ -96,3 +96,34 @@ fn start_sources_follow_the_chain_and_find_a_missing_start_before_running() {
     ));
     assert!(start_sources(&bare, &[Restrainer, Coast]).is_ok());
 }
+
+/// `sarasim run scenarios/sara.toml` is a physically valid flight: the restrainer's cord is torn
+/// through (its booster end on the booster's front face, so the tension turns the booster
+/// too), the bodies never touch, the coast's G_m from the pitch rate stays below the paper's
+/// 1e-5 for a useful window, and no phase warns (the old nominal cord was never released, the
+/// booster overlapped the platform by 0.45 m and G_m stayed above 1e-5 for the whole coast).
+#[test]
+fn nominal_sara_mission_is_a_valid_flight_without_warnings() {
+    use sarasim::mission;
+    use sarasim::phase::PhaseName;
+    let spec = load_str(SARA, "sara.toml", &[]).expect("loads").spec;
+    let b = spec.booster.as_ref().unwrap();
+    assert!((b.cg_from_front_m - b.length_m / 2.0).abs() < 1e-15 && b.cg_from_front_m > 0.5);
+    let m = mission::run(&spec, &PhaseName::ALL).expect("flies");
+    for p in &m.phases {
+        assert!(p.warnings.is_empty(), "{}: {:?}", p.phase, p.warnings);
+    }
+    let r = m.phase(PhaseName::Restrainer).unwrap();
+    assert_eq!(r.summary.get("impacts"), Some(0.0));
+    assert!(r.summary.get("release_time_s").is_some_and(|t| t > 0.0));
+    let sep = m.phase(PhaseName::Separation).unwrap();
+    // The cord's pull on the booster's front face changes its rate (at its CG it could not).
+    let w_b0 = sep.summary.get("omega_b_rad_s").unwrap();
+    let w_b1 = r.end.booster.unwrap().pitch_rate_rad_s;
+    assert!((w_b1 - w_b0).abs() > 0.05, "{w_b0} -> {w_b1}");
+    let coast = m.phase(PhaseName::Coast).unwrap();
+    let g_m = coast.summary.get("g_m_rotation").unwrap();
+    assert!(g_m < 1e-5, "{g_m}");
+    assert!(coast.summary.get("time_below_1e-5_g_s").unwrap() > 250.0);
+    assert!(m.phase(PhaseName::Descent).is_some());
+}

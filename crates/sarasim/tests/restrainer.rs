@@ -33,6 +33,8 @@ fn spec(params: RestrainerParams) -> MissionSpec {
             mass_kg: 178.5,
             pitch_inertia_kg_m2: 51.75,
             radius_m: 0.5,
+            length_m: 1.65,
+            cg_from_front_m: 0.825,
         }),
         integrator: ode::Options {
             rtol: 1e-12,
@@ -295,4 +297,22 @@ fn brief_tearing_excursion_is_not_stepped_over_by_long_steps() {
             "{method}: torn {torn} vs {torn_ref}"
         );
     }
+}
+
+/// The cord's default ends are where a real cord is fixed: A at the centre of the platform's
+/// aft face (d_p behind its CG), B at the centre of the booster's front face
+/// (`booster.cg_from_front_m` ahead of its CG), so the tension has a lever on both bodies and
+/// turns the booster too (with B at the booster's CG, ω_b could never change).
+#[test]
+fn default_cord_ends_are_on_the_facing_faces_and_torque_both_bodies() {
+    let s = spec(params(RestrainerModel::Tether));
+    let p = s.restrainer.as_ref().unwrap();
+    let (model, _, _, mated) = restrainer::setup(&s, p, None).unwrap();
+    assert_eq!(model.attach_p, (-0.875, 0.0));
+    assert_eq!(model.attach_b, (0.825, 0.0));
+    // Mated: the platform's base on the booster's face.
+    assert!((mated - (0.875 + 0.825)).abs() < 1e-15);
+    let (_, out) = simulate(&s);
+    assert!((out.y_end[body::WB] - out.y0[body::WB]).abs() > 1e-2);
+    assert!(out.min_depth_m > -1e-6);
 }

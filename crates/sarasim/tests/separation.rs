@@ -35,6 +35,8 @@ fn spec(params: SeparationParams) -> MissionSpec {
             mass_kg: 178.5,
             pitch_inertia_kg_m2: 51.75,
             radius_m: 0.5,
+            length_m: 1.65,
+            cg_from_front_m: 0.825,
         }),
         integrator: ode::Options {
             rtol: 1e-12,
@@ -347,13 +349,15 @@ fn sara_scenario_runs_separation_restrainer_coast() {
     let apogee = coast.summary.get("apogee_m").unwrap();
     assert!((245e3..255e3).contains(&apogee), "{apogee}");
     assert!((coast.end.altitude_m - 100e3).abs() < 1e-3);
-    // The paper's cord cannot be torn through with this energy: the restrainer says so.
+    // The nominal cord is torn through (the paper's 10 N one could not be) and leaves the
+    // platform slow enough for G_m < 1e-5 (eq 12) over the coast; no phase warns.
     let r = m.phase(PhaseName::Restrainer).unwrap();
-    assert!(
-        r.warnings.iter().any(|w| w.contains("not released")),
-        "{:?}",
-        r.warnings
-    );
+    assert!(r.summary.get("release_time_s").is_some_and(f64::is_finite));
+    assert!(coast.summary.get("g_m_rotation").unwrap() < 1e-5);
+    assert!(coast.summary.get("time_below_1e-5_g_s").unwrap() > 250.0);
+    for p in &m.phases {
+        assert!(p.warnings.is_empty(), "{}: {:?}", p.phase, p.warnings);
+    }
 }
 
 /// The bundled `scenarios/sara-2015.toml` (290 kg, the later design) loads and flies

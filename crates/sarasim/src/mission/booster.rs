@@ -62,8 +62,9 @@ pub fn warning(a: &Approach, distance_m: f64, after: &str) -> String {
     let v = a.closing_speed_m_s;
     if gap <= 0.0 {
         format!(
-            "the booster overlaps the platform at the end of the {after} (axial gap {gap:.3} m: \
-             contact between the bodies is not modelled) and is still closing at {v:.4} m/s"
+            "the booster is level with or ahead of the platform's base along the separation \
+             axis at the end of the {after} (axial gap {gap:.3} m) and still closing at {v:.4} \
+             m/s: the coast does not model the booster"
         )
     } else if a.time_after_s <= 0.0 {
         format!(
@@ -114,7 +115,7 @@ mod tests {
         assert!(a.time_after_s.abs() < 1e-15);
         assert!(warning(&a, 2.0, "restrainer").contains("within 2 m"));
         let overlap = approach(&booster(-0.4, -0.06), 2.0, 1.0).unwrap();
-        assert!(warning(&overlap, 2.0, "restrainer").contains("overlaps"));
+        assert!(warning(&overlap, 2.0, "restrainer").contains("level with or ahead"));
         let later = approach(&booster(10.0, -0.05), 2.0, 400.0).unwrap();
         assert!(warning(&later, 2.0, "restrainer").contains("160.0 s after"));
     }

@@ -6,6 +6,7 @@
 
 pub mod atmospheric;
 pub mod coast;
+pub mod contact;
 pub mod descent;
 pub mod entry;
 pub(crate) mod extremum;

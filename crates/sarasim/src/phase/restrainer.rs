@@ -37,6 +37,7 @@ use crate::history::{History, Summary};
 use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::coast::{self, PointMass};
+use crate::phase::contact::{self, Contact, Outline, PAIRS};
 use crate::phase::microgravity;
 use crate::phase::separation::idx as body;
 use crate::phase::{PhaseName, PhaseResult};
@@ -71,6 +72,10 @@ pub const DEFAULT_STIFFNESS_N_M: f64 = 5000.0;
 pub const DEFAULT_MAX_DURATION_S: f64 = 60.0;
 /// Default history interval, s.
 pub const DEFAULT_OUTPUT_INTERVAL_S: f64 = 0.02;
+/// Longest step while the bodies are within reach of each other, s: at the relative speeds
+/// here (below 1 m/s) a corner moves at most a centimetre a step, so that a contact is not
+/// stepped over (the closest-approach events catch the rest).
+const NEAR_STEP_S: f64 = 0.01;
 /// Most regime changes before the phase fails.
 const MAX_SEGMENTS: usize = 100_000;
 /// Below this cord rate (m/s) a segment is taken to start at a maximum of the extension (the
@@ -107,7 +112,8 @@ pub struct RelativeInitial {
     pub omega_p_rad_s: f64,
     /// Booster pitch rate, rad/s.
     pub omega_b_rad_s: f64,
-    /// Axial distance of the CGs when mated, m; `None`: such that A and B coincide when mated.
+    /// Axial distance of the CGs when mated, m; `None`: d_p + d_b, the platform's base on the
+    /// booster's front face.
     pub mated_cg_distance_m: Option<f64>,
 }
 
@@ -139,6 +145,9 @@ pub struct RestrainerParams {
     /// Tether: B in booster body coordinates from its CG, m; `None`: the centre of the booster's
     /// front face.
     pub booster_attachment_m: Option<[f64; 2]>,
+    /// Tether: coefficient of restitution e of a platform-booster impact
+    /// ([`contact`](crate::phase::contact)).
+    pub restitution: f64,
     /// Longest phase, s.
     pub max_duration_s: f64,
     /// History sampling interval, s.
@@ -157,6 +166,7 @@ impl Default for RestrainerParams {
             free_length_m: None,
             platform_attachment_m: None,
             booster_attachment_m: None,
+            restitution: contact::DEFAULT_RESTITUTION,
             max_duration_s: DEFAULT_MAX_DURATION_S,
             output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
             initial: None,
@@ -173,6 +183,8 @@ pub enum Regime {
     Elastic,
     /// Tension F_R, the cord tears.
     Tearing,
+    /// Torn through (l_t = l_R): no cord any more; the bodies fly free until out of reach.
+    Released,
 }
 
 /// Column names of the restrainer history.
@@ -233,6 +245,8 @@ pub struct Model<'a> {
     pub beta0: f64,
     /// Downrange at the start, m.
     pub x0_downrange_m: f64,
+    /// Contact between the bodies (tether model).
+    pub contact: Contact,
 }
 
 /// Loads of the cord on the bodies.
@@ -315,11 +329,13 @@ impl<'a> Model<'a> {
                 }
             }
             // a slack cord pulls on nothing: skip its geometry (the loads are all zero)
-            RestrainerModel::Tether if regime == Regime::Slack => Loads::default(),
+            RestrainerModel::Tether if matches!(regime, Regime::Slack | Regime::Released) => {
+                Loads::default()
+            }
             RestrainerModel::Tether => {
                 let (ra, rb, l, n) = self.cord(y);
                 let tension = match regime {
-                    Regime::Slack => 0.0,
+                    Regime::Slack | Regime::Released => 0.0,
                     Regime::Elastic => self.stiffness_n_m * (l - self.free_length_m - y[idx::TORN]),
                     Regime::Tearing => self.force_n,
                 };
@@ -404,6 +420,13 @@ pub struct Outcome {
     pub rhs_evaluations: usize,
     /// Mated CG distance used for `separation_distance_m`, m.
     pub mated_cg_distance_m: f64,
+    /// When the cord was torn through (mission time), s.
+    pub release_time_s: Option<f64>,
+    /// The impacts between the bodies, in time order.
+    pub impacts: Vec<contact::Impact>,
+    /// The smallest penetration of a corner into the other body met at the samples and
+    /// events, m (negative: the outlines overlapped by that much).
+    pub min_depth_m: f64,
     /// History.
     pub history: History,
 }
@@ -426,7 +449,9 @@ pub fn setup<'a>(
     let d_p = sep
         .and_then(|s| s.platform_cg_to_joint_m)
         .unwrap_or(p.length_m - p.cg_from_nose_m);
-    let d_b = sep.map_or(0.0, |s| s.booster_cg_to_joint_m);
+    let d_b = sep
+        .and_then(|s| s.booster_cg_to_joint_m)
+        .unwrap_or(booster.cg_from_front_m);
     let attach_p = params.platform_attachment_m.unwrap_or([-d_p, 0.0]);
     let attach_b = params.booster_attachment_m.unwrap_or([d_b, 0.0]);
     let mut y = [0.0; N];
@@ -455,7 +480,7 @@ pub fn setup<'a>(
         }
         (None, Some(init)) => {
             let r = init.relative;
-            mated = r.mated_cg_distance_m.unwrap_or(attach_b[0] - attach_p[0]);
+            mated = r.mated_cg_distance_m.unwrap_or(d_p + d_b);
             y[body::XP] = mated + r.x_p_m;
             y[body::XB] = r.x_b_m;
             y[body::VXP] = r.v_p_m_s;
@@ -486,6 +511,25 @@ pub fn setup<'a>(
         trajectory: PointMass::platform(spec, coast::drag_coefficient(spec)),
         beta0: trajectory.pitch_rad - alpha_p,
         x0_downrange_m: trajectory.downrange_m,
+        contact: Contact {
+            bodies: crate::phase::separation::TwoBodies {
+                m_p: p.mass_kg,
+                m_b: booster.mass_kg,
+                j_p: p.pitch_inertia_kg_m2,
+                j_b: booster.pitch_inertia_kg_m2,
+            },
+            platform: Outline {
+                fore_m: p.cg_from_nose_m,
+                aft_m: d_p,
+                radius_m: p.radius_m,
+            },
+            booster: Outline {
+                fore_m: d_b,
+                aft_m: (booster.length_m - d_b).max(0.0),
+                radius_m: booster.radius_m,
+            },
+            restitution: params.restitution,
+        },
     };
     model.free_length_m = params
         .free_length_m
@@ -514,12 +558,31 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     )?;
     let y = &outcome.y_end;
     let mut warnings = Vec::new();
+    let overlap = if model.kind == RestrainerModel::Tether {
+        -model.contact.min_depth(&outcome.y0)
+    } else {
+        0.0
+    };
+    if overlap > contact::CONTACT_TOLERANCE_M {
+        warnings.push(format!(
+            "the platform and the booster overlap by {:.3} mm at the start of the restrainer \
+             (the start state does not fit the bodies' outlines): the contact lets that overlap \
+             open but not deepen",
+            overlap * 1e3
+        ));
+    }
     match outcome.end_reason {
         "stall" => warnings.push(format!(
             "the cord stopped tearing after {:.3} m of {} m: the relative motion was absorbed \
              before release, and the platform and booster now drift together",
             y[idx::TORN],
             model.tear_length_m
+        )),
+        "max_duration" if outcome.release_time_s.is_some() => warnings.push(format!(
+            "the cord was torn through, but the booster was still within reach of the platform \
+             (CG distance below the sum of the bodies' bounding radii, or closing) at the end \
+             of restrainer.max_duration_s = {} s; the coast does not model it",
+            params.max_duration_s
         )),
         "max_duration" => warnings.push(format!(
             "the cord was not released within restrainer.max_duration_s = {} s (torn {:.3} m \
@@ -530,12 +593,36 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         )),
         _ => {}
     }
+    if outcome.min_depth_m < -1e-6 - overlap {
+        warnings.push(format!(
+            "a corner of one body went {:.3} mm into the other (the contact tolerance is \
+             1e-6 m)",
+            -outcome.min_depth_m * 1e3
+        ));
+    }
     let mut summary = Summary::new();
     summary.set("omega_p_end_rad_s", y[body::WP]);
     summary.set("omega_p_min_rad_s", outcome.omega_p_min_rad_s);
     summary.set("torn_length_m", y[idx::TORN]);
     summary.set("duration_s", outcome.t_end - outcome.t0);
     summary.set("altitude_end_m", y[idx::TH]);
+    summary.set(
+        "release_time_s",
+        outcome.release_time_s.map_or(f64::NAN, |t| t - outcome.t0),
+    );
+    summary.set("impacts", outcome.impacts.len() as f64);
+    summary.set(
+        "max_impact_speed_m_s",
+        outcome
+            .impacts
+            .iter()
+            .map(|i| i.speed_m_s)
+            .fold(0.0, f64::max),
+    );
+    summary.set(
+        "impact_energy_loss_j",
+        outcome.impacts.iter().map(|i| i.energy_loss_j).sum::<f64>(),
+    );
     summary.set("rhs_evaluations", outcome.rhs_evaluations as f64);
     let (u, w) = (y[idx::TU], y[idx::TW]);
     let end = FlightState {
@@ -566,6 +653,26 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         end,
         warnings,
     })
+}
+
+/// The error of a contact the event loop could not resolve: pair `k` found `depth` inside.
+fn unresolved_contact(t: f64, y: &[f64; N], k: usize, depth: f64) -> SimError {
+    let (who, other) = if k < 4 {
+        ("platform", "booster")
+    } else {
+        ("booster", "platform")
+    };
+    SimError::Model {
+        phase: PhaseName::Restrainer,
+        time_s: t,
+        message: format!(
+            "a corner of the {who} went {:.3} mm into the {other}: a contact between the \
+             bodies that the restrainer could not resolve (the phase stops rather than fly one \
+             body through the other)",
+            -depth * 1e3
+        ),
+        state: format!("{y:?}"),
+    }
 }
 
 /// The regime the cord is in at `y`, from its extension and rate (tether), or whether it tears
@@ -634,8 +741,37 @@ pub fn simulate(
     let peak = |_t: f64, y: &[f64; N]| model.cord_rate(y);
     // (t, y, history rows, omega_min) at the start of the current slack or elastic segment,
     // and the step cap of a retry
-    let mut segment_start: Option<(f64, [f64; N], usize, f64)> = None;
+    let mut segment_start: Option<(f64, [f64; N], usize, f64, f64)> = None;
     let mut h_cap: Option<f64> = None;
+    // Contact (tether): each pair's event fires when its penetration falls below its floor
+    // (0, or a little below a corner that was left resting on a side).
+    let tether = model.kind == RestrainerModel::Tether;
+    let c = model.contact;
+    let mut floor = [0.0; PAIRS];
+    if tether {
+        // corners that start inside the other body (a start state that does not fit the
+        // outlines) may come out, but not go deeper
+        for (k, f) in floor.iter_mut().enumerate() {
+            *f = c.depth(k, &y).min(0.0);
+        }
+    }
+    // a retry of a segment in which a corner went in and out between two steps: the step cap
+    let mut contact_cap: Option<f64> = None;
+    // Pairs whose closest-approach event stopped the integration at a jump of their rate (the
+    // touched side of the outline changing) rather than at a minimum: not re-armed until time
+    // moves on, so that the jump is not found again at once.
+    let mut skip_approach = [false; PAIRS];
+    let mut skip_time = f64::NAN;
+    let mut resting_impacts = 0;
+    let mut impacts = Vec::new();
+    let mut min_depth = if tether {
+        c.min_depth(&y).max(0.0)
+    } else {
+        f64::INFINITY
+    };
+    let mut release_time_s = None;
+    let clear = move |_t: f64, y: &[f64; N]| c.clearance(y);
+    let closest = |_t: f64, y: &[f64; N]| Contact::distance_rate(y);
 
     if model.kind == RestrainerModel::Paper && regime != Regime::Tearing {
         end_reason = "stall";
@@ -653,7 +789,7 @@ pub fn simulate(
             }
             let reg = regime;
             let omega_dot = move |_t: f64, y: &[f64; N]| model.loads(reg, y).torque_p;
-            let mut events: Vec<Event<'_, N>> = Vec::with_capacity(4);
+            let mut events: Vec<Event<'_, N>> = Vec::with_capacity(6 + PAIRS);
             let stop = |name, function, direction| Event {
                 name,
                 function,
@@ -673,7 +809,7 @@ pub fn simulate(
                         events.push(stop("extension_peak", &peak, Direction::Falling));
                     }
                     if segment_start.is_none() {
-                        segment_start = Some((t, y, history.len(), omega_min));
+                        segment_start = Some((t, y, history.len(), omega_min, min_depth));
                     }
                 }
                 (RestrainerModel::Tether, Regime::Elastic) => {
@@ -685,13 +821,71 @@ pub fn simulate(
                         events.push(stop("extension_peak", &peak, Direction::Falling));
                     }
                     if segment_start.is_none() {
-                        segment_start = Some((t, y, history.len(), omega_min));
+                        segment_start = Some((t, y, history.len(), omega_min, min_depth));
                     }
                 }
                 (RestrainerModel::Tether, Regime::Tearing) => {
                     events.push(stop("unload", &unload, Direction::Falling));
                     events.push(stop("release", &release, Direction::Rising));
                 }
+                (RestrainerModel::Tether, Regime::Released) => {
+                    events.push(stop("clear", &clear, Direction::Rising));
+                    events.push(stop("closest", &closest, Direction::Rising));
+                }
+            }
+            let contact_fns: Vec<Box<dyn Fn(f64, &[f64; N]) -> f64>> = if tether {
+                (0..PAIRS)
+                    .map(|k| {
+                        let f = floor[k];
+                        Box::new(move |_t: f64, y: &[f64; N]| c.depth(k, y) - f) as Box<_>
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            for f in &contact_fns {
+                events.push(stop("contact", &**f, Direction::Falling));
+            }
+            // Each pair's closest approach (its normal rate rising through zero): a corner that
+            // went in and out between two steps shows there as a depth below its floor.
+            // Only while the bodies are within reach (a "reach" event restarts the integration
+            // when they come within it), and not for a pair that starts at such a minimum (it
+            // would be found again at once).
+            let near = tether && c.clearance(&y) < 0.0;
+            if skip_time.to_bits() != t.to_bits() {
+                skip_approach = [false; PAIRS];
+            }
+            let approach_pairs: Vec<usize> = (0..PAIRS)
+                .filter(|k| {
+                    near && !skip_approach[*k]
+                        && c.normal_velocity(*k, &y).0.abs() > PEAK_RATE_FLOOR_M_S
+                })
+                .collect();
+            let approach_start = events.len();
+            let approach_fns: Vec<Box<dyn Fn(f64, &[f64; N]) -> f64>> = approach_pairs
+                .iter()
+                .map(|&k| {
+                    Box::new(move |_t: f64, y: &[f64; N]| c.normal_velocity(k, y).0) as Box<_>
+                })
+                .collect();
+            for f in &approach_fns {
+                events.push(stop("closest_corner", &**f, Direction::Rising));
+            }
+            if tether && !near && regime != Regime::Released {
+                events.push(stop("reach", &clear, Direction::Falling));
+            }
+            // Corners let below the surface (resting, or overlapping at the start): their floor
+            // goes back to zero once they are out.
+            let out_fns: Vec<Box<dyn Fn(f64, &[f64; N]) -> f64>> = (0..PAIRS)
+                .filter(|k| tether && floor[*k] < 0.0)
+                .map(|k| {
+                    Box::new(move |_t: f64, y: &[f64; N]| {
+                        c.depth(k, y) - contact::CONTACT_TOLERANCE_M
+                    }) as Box<_>
+                })
+                .collect();
+            for f in &out_fns {
+                events.push(stop("corner_out", &**f, Direction::Rising));
             }
             events.push(Event {
                 name: "omega_p_zero",
@@ -705,9 +899,22 @@ pub fn simulate(
                 direction: Direction::Both,
                 action: EventAction::Record,
             });
+            if tether {
+                // a corner deeper than its floor at a segment start: a contact that was not
+                // resolved; the phase stops rather than fly one body through the other
+                if let Some(k) =
+                    (0..PAIRS).find(|&k| c.depth(k, &y) < floor[k] - contact::CONTACT_TOLERANCE_M)
+                {
+                    return Err(unresolved_contact(t, &y, k, c.depth(k, &y)));
+                }
+            }
+            let call_start = (t, y, history.len(), omega_min, min_depth);
             let rhs = |_t: f64, y: &[f64; N], dy: &mut [f64; N]| model.derivatives(reg, y, dy);
             let observer = |t: f64, y: &[f64; N]| {
                 omega_min = omega_min.min(y[body::WP].abs());
+                if tether {
+                    min_depth = min_depth.min(c.min_depth(y));
+                }
                 if history.last().is_some_and(|r| r[0] >= t) {
                     return;
                 }
@@ -741,6 +948,12 @@ pub fn simulate(
             if let Some(h) = h_cap {
                 seg_options.h_max = seg_options.h_max.min(h);
             }
+            if let Some(h) = contact_cap {
+                seg_options.h_max = seg_options.h_max.min(h);
+            }
+            if near {
+                seg_options.h_max = seg_options.h_max.min(NEAR_STEP_S);
+            }
             let sol = ode::integrate(
                 rhs,
                 t,
@@ -758,16 +971,77 @@ pub fn simulate(
             if regime == Regime::Tearing {
                 tear_work += model.force_n * (y[idx::TORN] - torn_before);
             }
-            let name = match sol.termination {
+            let (name, index) = match sol.termination {
                 Termination::EndTime => {
                     end_reason = "max_duration";
                     break;
                 }
-                Termination::Event { name, .. } => name,
+                Termination::Event { name, index } => (name, index),
             };
+            if name == "closest_corner" {
+                if let Some(&k) = index
+                    .checked_sub(approach_start)
+                    .and_then(|i| approach_pairs.get(i))
+                {
+                    if c.normal_velocity(k, &y).0 < 0.0 {
+                        skip_approach[k] = true;
+                        skip_time = t;
+                    }
+                }
+                let (t_s0, ..) = call_start;
+                let missed = (0..PAIRS).any(|k| {
+                    c.depth(k, &y) < floor[k] - contact::CONTACT_TOLERANCE_M
+                });
+                // at most three refinements (steps of 1/4096 of the integration)
+                let refinable = contact_cap.is_none_or(|h| h > (t - t_s0) / 4096.0 * 1.5);
+                if missed && !refinable {
+                    let k = (0..PAIRS)
+                        .find(|&k| c.depth(k, &y) < floor[k] - contact::CONTACT_TOLERANCE_M)
+                        .unwrap_or(0);
+                    return Err(unresolved_contact(t, &y, k, c.depth(k, &y)));
+                }
+                if missed {
+                    // fly this integration again with shorter steps
+                    let (t_s, y_s, rows, om, md) = call_start;
+                    let cap = contact_cap.map_or((t - t_s) / 16.0, |h| h / 16.0);
+                    if cap.is_nan() || cap <= options.h_min {
+                        return Err(SimError::Model {
+                            phase,
+                            time_s: t,
+                            message: "a contact between the bodies cannot be resolved (step cap \
+                                      below h_min)"
+                                .to_owned(),
+                            state: format!("{y:?}"),
+                        });
+                    }
+                    if regime == Regime::Tearing {
+                        tear_work -= model.force_n * (y[idx::TORN] - torn_before);
+                    }
+                    (t, y) = (t_s, y_s);
+                    history.truncate(rows);
+                    omega_min = om;
+                    min_depth = md;
+                    contact_cap = Some(cap);
+                } else {
+                    contact_cap = None;
+                }
+                continue;
+            }
+            contact_cap = None;
+            if name == "reach" {
+                continue;
+            }
+            if name == "corner_out" {
+                for (k, f) in floor.iter_mut().enumerate() {
+                    if c.depth(k, &y) > 0.0 {
+                        *f = 0.0;
+                    }
+                }
+                continue;
+            }
             if name == "extension_peak" {
-                let (t_s, y_s, rows, om) =
-                    segment_start.unwrap_or((t, y, history.len(), omega_min));
+                let (t_s, y_s, rows, om, md) =
+                    segment_start.unwrap_or((t, y, history.len(), omega_min, min_depth));
                 // past the threshold by more than round-off, and not the segment's start (a
                 // segment that begins at an unload point begins at a maximum)
                 let missed = t - t_s > 10.0 * options.event_tolerance_s
@@ -791,6 +1065,7 @@ pub fn simulate(
                     (t, y) = (t_s, y_s);
                     history.truncate(rows);
                     omega_min = om;
+                    min_depth = md;
                     h_cap = Some(cap);
                 } else {
                     // a maximum below the threshold: go on, a new segment from here
@@ -801,10 +1076,60 @@ pub fn simulate(
             }
             segment_start = None;
             h_cap = None;
-            regime = match name {
-                "release" => {
+            if tether {
+                // floors of corners clearly apart again go back to zero
+                for (k, f) in floor.iter_mut().enumerate() {
+                    if c.depth(k, &y) > contact::CONTACT_TOLERANCE_M {
+                        *f = 0.0;
+                    }
+                }
+            }
+            if name == "contact" {
+                let new = c.resolve(&mut y);
+                let mut resting = false;
+                for i in &new {
+                    if c.restitution * i.speed_m_s < contact::RESTING_SPEED_M_S {
+                        resting = true;
+                        floor[i.pair] = c.depth(i.pair, &y).min(0.0) - contact::RESTING_DEPTH_M;
+                    }
+                }
+                resting_impacts = if resting { resting_impacts + 1 } else { 0 };
+                if resting_impacts > contact::MAX_RESTING_IMPACTS {
+                    return Err(SimError::Model {
+                        phase,
+                        time_s: t,
+                        message: format!(
+                            "the platform and the booster came to rest against each other \
+                             ({} impacts slower than {} m/s in a row): resting contact is not \
+                             modelled",
+                            resting_impacts,
+                            contact::RESTING_SPEED_M_S
+                        ),
+                        state: format!("{y:?}"),
+                    });
+                }
+                impacts.extend(new);
+                if regime == Regime::Tearing && model.cord_rate(&y) < 0.0 {
+                    // the impact turned the cord's ends towards each other: it unloads
+                    regime = Regime::Elastic;
+                }
+                continue;
+            }
+            if name == "clear" || name == "closest" {
+                if c.out_of_reach(&y) {
                     end_reason = "release";
                     break;
+                }
+                continue;
+            }
+            regime = match name {
+                "release" => {
+                    release_time_s = Some(t);
+                    if !tether || c.out_of_reach(&y) {
+                        end_reason = "release";
+                        break;
+                    }
+                    Regime::Released
                 }
                 "stall" => {
                     end_reason = "stall";
@@ -827,6 +1152,9 @@ pub fn simulate(
         tear_work_j: tear_work,
         rhs_evaluations,
         mated_cg_distance_m,
+        release_time_s,
+        impacts,
+        min_depth_m: min_depth,
         history,
     })
 }

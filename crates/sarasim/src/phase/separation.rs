@@ -120,7 +120,7 @@ pub mod idx {
 /// Masses and pitch inertias of the platform and the booster, for the bookkeeping of any state
 /// laid out as [`idx`] (the separation's, and the restrainer's first components).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct TwoBodies {
+pub struct TwoBodies {
     /// Platform mass, kg.
     pub m_p: f64,
     /// Booster mass, kg.
@@ -262,9 +262,10 @@ pub struct SeparationParams {
     /// Distance d_p from the platform's CG back to its base (joint) plane, m; `None`: the
     /// platform's length minus its CG distance from the nose.
     pub platform_cg_to_joint_m: Option<f64>,
-    /// Distance d_b from the booster's CG forward to its front face, m. Does not change the
-    /// separation dynamics (the booster's forces are along its own axis); it places the bodies.
-    pub booster_cg_to_joint_m: f64,
+    /// Distance d_b from the booster's CG forward to its front face, m; `None`: the booster's
+    /// [`Booster::cg_from_front_m`](crate::vehicle::Booster). Does not change the separation
+    /// dynamics (the booster's forces are along its own axis); it places the bodies.
+    pub booster_cg_to_joint_m: Option<f64>,
     /// Longest separation before the phase fails, s.
     pub max_duration_s: f64,
     /// History sampling interval, s.
@@ -285,7 +286,7 @@ impl Default for SeparationParams {
             stroke_m: DEFAULT_STROKE_M,
             joint_radius_m: None,
             platform_cg_to_joint_m: None,
-            booster_cg_to_joint_m: 0.0,
+            booster_cg_to_joint_m: None,
             max_duration_s: DEFAULT_MAX_DURATION_S,
             output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
             initial: None,
@@ -435,6 +436,11 @@ pub struct Model<'a> {
     pub alpha0: f64,
     /// Paper model: x_p(0) = R sin α0, m.
     pub paper_xp0: f64,
+    /// Added to the axial CG offset handed to the next phase, m: 0 for pin-stop (its bodies
+    /// are placed with their real CG-to-face distances); for the paper model, whose CGs sit on
+    /// the joint plane, the real d_p + d_b, so that the restrainer gets the bodies where they
+    /// are.
+    pub handover_offset_m: f64,
     /// Platform trajectory model.
     pub trajectory: PointMass<'a>,
     /// Angle of the x axis above the local horizontal at the start, rad.
@@ -487,7 +493,9 @@ impl<'a> Model<'a> {
             SeparationModel::Paper => 0.0,
         };
         let d_b = match params.model {
-            SeparationModel::PinStop => params.booster_cg_to_joint_m,
+            SeparationModel::PinStop => params
+                .booster_cg_to_joint_m
+                .unwrap_or(booster.cg_from_front_m),
             SeparationModel::Paper => 0.0,
         };
         Ok(Self {
@@ -508,6 +516,17 @@ impl<'a> Model<'a> {
             delay: params.springs.iter().map(|s| s.release_delay_s).collect(),
             alpha0,
             paper_xp0: r * alpha0.sin(),
+            handover_offset_m: match params.model {
+                SeparationModel::PinStop => 0.0,
+                SeparationModel::Paper => {
+                    params
+                        .platform_cg_to_joint_m
+                        .unwrap_or(p.length_m - p.cg_from_nose_m)
+                        + params
+                            .booster_cg_to_joint_m
+                            .unwrap_or(booster.cg_from_front_m)
+                }
+            },
             trajectory: PointMass::platform(spec, coast::drag_coefficient(spec)),
             beta0: start.pitch_rad,
             x0_downrange_m: start.downrange_m,
@@ -797,7 +816,7 @@ pub fn result(model: &Model<'_>, start: &FlightState, outcome: Outcome) -> Phase
             pitch_rad: y[idx::AB],
             pitch_rate_rad_s: y[idx::WB],
             platform_pitch_rad: y[idx::AP],
-            cg_offset_axial_m: y[idx::XP] - y[idx::XB],
+            cg_offset_axial_m: y[idx::XP] - y[idx::XB] + model.handover_offset_m,
             cg_offset_lateral_m: y[idx::YP] - y[idx::YB],
             cg_rate_axial_m_s: y[idx::VXP] - y[idx::VXB],
             cg_rate_lateral_m_s: y[idx::VYP] - y[idx::VYB],

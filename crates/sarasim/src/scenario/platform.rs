@@ -155,6 +155,13 @@ pub struct BoosterConfig {
     /// Radius of the joint, m (default: the platform's `radius_m`, as in the paper).
     #[serde(default)]
     pub radius_m: Option<f64>,
+    /// Length from the front face to the aft end, m (default: the uniform solid cylinder of
+    /// this mass, inertia and radius, L = √(12 (J_b/m_b − R²/4))).
+    #[serde(default)]
+    pub length_m: Option<f64>,
+    /// Distance from the CG forward to the front face, m (default: `length_m / 2`).
+    #[serde(default)]
+    pub cg_from_front_m: Option<f64>,
 }
 
 impl BoosterConfig {
@@ -171,10 +178,39 @@ impl BoosterConfig {
         if let Some(r) = self.radius_m {
             checks.positive_at_most(&p("radius_m"), r, MAX_VEHICLE_LENGTH_M);
         }
+        let radius_m = self.radius_m.unwrap_or(platform_radius_m);
+        let length_m = match self.length_m {
+            Some(l) => {
+                checks.positive_at_most(&p("length_m"), l, MAX_VEHICLE_LENGTH_M);
+                l
+            }
+            None => Booster::solid_cylinder_length_m(
+                self.mass_kg,
+                self.pitch_inertia_kg_m2,
+                radius_m,
+            )
+            .unwrap_or_else(|| {
+                checks.push(
+                    p("length_m"),
+                    "has no default here: the pitch inertia is below that of a flat disc \
+                     (J_b/m_b ≤ R²/4), so no solid cylinder fits; give the booster's length",
+                );
+                2.0 * radius_m
+            }),
+        };
+        let cg_from_front_m = match self.cg_from_front_m {
+            Some(d) => {
+                checks.in_range(&p("cg_from_front_m"), d, 0.0, length_m);
+                d
+            }
+            None => length_m / 2.0,
+        };
         Booster {
             mass_kg: self.mass_kg,
             pitch_inertia_kg_m2: self.pitch_inertia_kg_m2,
-            radius_m: self.radius_m.unwrap_or(platform_radius_m),
+            radius_m,
+            length_m,
+            cg_from_front_m,
         }
     }
 }

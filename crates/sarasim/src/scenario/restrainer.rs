@@ -102,6 +102,9 @@ pub struct RestrainerConfig {
     /// centre).
     #[serde(default)]
     pub booster_attachment_m: Option<[f64; 2]>,
+    /// Tether: coefficient of restitution of a platform-booster impact, in [0, 1].
+    #[serde(default = "default_restitution")]
+    pub restitution: f64,
     /// Longest phase, s.
     #[serde(default = "default_max_duration")]
     pub max_duration_s: f64,
@@ -122,6 +125,9 @@ fn default_tear_length() -> f64 {
 fn default_stiffness() -> f64 {
     DEFAULT_STIFFNESS_N_M
 }
+fn default_restitution() -> f64 {
+    crate::phase::contact::DEFAULT_RESTITUTION
+}
 fn default_max_duration() -> f64 {
     DEFAULT_MAX_DURATION_S
 }
@@ -139,6 +145,7 @@ impl Default for RestrainerConfig {
             free_length_m: None,
             platform_attachment_m: None,
             booster_attachment_m: None,
+            restitution: default_restitution(),
             max_duration_s: DEFAULT_MAX_DURATION_S,
             output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
             initial: None,
@@ -253,6 +260,7 @@ impl RestrainerConfig {
                 checks.finite(&format!("{}[1]", p(k)), y);
             }
         }
+        checks.in_range(&p("restitution"), self.restitution, 0.0, 1.0);
         let duration_ok = checks.positive(&p("max_duration_s"), self.max_duration_s);
         let interval_ok = checks.positive(&p("output_interval_s"), self.output_interval_s);
         bounds::check_grid(
@@ -273,6 +281,7 @@ impl RestrainerConfig {
             free_length_m: self.free_length_m,
             platform_attachment_m: self.platform_attachment_m,
             booster_attachment_m: self.booster_attachment_m,
+            restitution: self.restitution,
             max_duration_s: self.max_duration_s,
             output_interval_s: self.output_interval_s,
             initial: self

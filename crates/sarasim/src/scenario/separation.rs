@@ -67,9 +67,10 @@ pub struct SeparationConfig {
     /// `length_m − cg_from_nose_m`). Pin-stop model only.
     #[serde(default)]
     pub platform_cg_to_joint_m: Option<f64>,
-    /// Distance from the booster's CG forward to its front face, m (default 0). Pin-stop only.
+    /// Distance from the booster's CG forward to its front face, m (default: the booster's
+    /// `cg_from_front_m`). Pin-stop only.
     #[serde(default)]
-    pub booster_cg_to_joint_m: f64,
+    pub booster_cg_to_joint_m: Option<f64>,
     /// Per-spring force scales, whole-array form (length N).
     #[serde(default)]
     pub force_scales: Option<Vec<f64>>,
@@ -120,7 +121,7 @@ impl Default for SeparationConfig {
             stroke_mm: default_stroke_mm(),
             joint_radius_m: None,
             platform_cg_to_joint_m: None,
-            booster_cg_to_joint_m: 0.0,
+            booster_cg_to_joint_m: None,
             force_scales: None,
             release_delays_ms: None,
             springs: None,
@@ -221,21 +222,23 @@ impl SeparationConfig {
                 );
             }
         }
-        if checks.finite(&p("booster_cg_to_joint_m"), self.booster_cg_to_joint_m) {
-            bounds::magnitude(
-                checks,
-                &p("booster_cg_to_joint_m"),
-                self.booster_cg_to_joint_m,
-                super::platform::MAX_VEHICLE_LENGTH_M,
-                20.0,
-                "a distance on the vehicle in m",
-            );
+        if let Some(d) = self.booster_cg_to_joint_m {
+            if checks.finite(&p("booster_cg_to_joint_m"), d) {
+                bounds::magnitude(
+                    checks,
+                    &p("booster_cg_to_joint_m"),
+                    d,
+                    super::platform::MAX_VEHICLE_LENGTH_M,
+                    20.0,
+                    "a distance on the vehicle in m",
+                );
+            }
         }
         if self.model == SeparationModelKind::Paper {
             if self.platform_cg_to_joint_m.is_some() {
                 checks.ignored(&p("platform_cg_to_joint_m"), "with model = \"paper\"");
             }
-            if self.booster_cg_to_joint_m != 0.0 {
+            if self.booster_cg_to_joint_m.is_some_and(|d| d != 0.0) {
                 checks.ignored(&p("booster_cg_to_joint_m"), "with model = \"paper\"");
             }
         }
