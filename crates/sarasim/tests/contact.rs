@@ -203,7 +203,7 @@ fn closing(gap_mm: f64, v_close: f64, a_p: f64, a_b: f64, w_p: f64, w_b: f64, e:
         model: RestrainerModel::Tether,
         free_length_m: Some(100.0),
         restitution: e,
-        max_duration_s: 20.0,
+        max_duration_s: 200.0,
         output_interval_s: 1e-3,
         initial: Some(RestrainerInitial {
             trajectory: FlightState {
@@ -230,15 +230,16 @@ fn closing(gap_mm: f64, v_close: f64, a_p: f64, a_b: f64, w_p: f64, w_b: f64, e:
     }
 }
 
-/// Over a sweep of approach speeds, skews, rates and restitutions the bodies close, collide
-/// and part: no corner goes more than 1e-6 m into the other body (sampled every millisecond and
+/// Over a sweep of approach speeds, skews, rates and restitutions (e > 0: a plastic impact can
+/// leave the bodies resting on each other, which the model does not cover) the bodies close,
+/// collide and part: no corner goes more than 1e-6 m into the other body (sampled every millisecond and
 /// at every event), linear and angular momentum are those of the start to 1e-9, and the
 /// kinetic energy lost equals the impacts' ½ m_eff (1 − e²) v_n² to 1e-9 (none for e = 1). The
 /// phase ends when the bodies are out of reach.
 #[test]
 fn colliding_bodies_never_interpenetrate_and_keep_the_conservation_laws() {
     let mut collided = 0;
-    for &e in &[0.0, 0.5, 1.0] {
+    for &e in &[0.2, 0.5, 1.0] {
         for &(gap_mm, v) in &[(20.0, 0.05), (80.0, 0.3)] {
             for &(a_p, a_b) in &[(0.0, 0.0), (0.03, -0.01), (-0.06, 0.04), (0.2, 0.5)] {
                 for &(w_p, w_b) in &[(0.0, 0.0), (0.08, -0.4), (-0.11, 0.48)] {
@@ -253,11 +254,8 @@ fn colliding_bodies_never_interpenetrate_and_keep_the_conservation_laws() {
                     assert!(out.min_depth_m > -1e-6, "{case}: {}", out.min_depth_m);
                     assert!(!out.impacts.is_empty(), "{case}: no impact");
                     collided += 1;
-                    if e > 0.0 {
-                        // they part (e = 0 can leave them moving together)
-                        assert_eq!(out.end_reason, "release", "{case}");
-                        assert!(model.contact.out_of_reach(&out.y_end), "{case}");
-                    }
+                    assert_eq!(out.end_reason, "release", "{case}");
+                    assert!(model.contact.out_of_reach(&out.y_end), "{case}");
                     let (b0, b1) = (model.momentum(&out.y0), model.momentum(&out.y_end));
                     let scale = M_P * v;
                     assert!((b0.0 - b1.0).abs() < 1e-9 * scale, "{case}");

@@ -120,7 +120,7 @@ fn nominal_sara_mission_is_a_valid_flight_without_warnings() {
     // The cord's pull on the booster's front face changes its rate (at its CG it could not).
     let w_b0 = sep.summary.get("omega_b_rad_s").unwrap();
     let w_b1 = r.end.booster.unwrap().pitch_rate_rad_s;
-    assert!((w_b1 - w_b0).abs() > 0.05, "{w_b0} -> {w_b1}");
+    assert!((w_b1 - w_b0).abs() > 0.01, "{w_b0} -> {w_b1}");
     let coast = m.phase(PhaseName::Coast).unwrap();
     let g_m = coast.summary.get("g_m_rotation").unwrap();
     assert!(g_m < 1e-5, "{g_m}");

@@ -175,7 +175,13 @@ fn tether_releases_at_the_tear_length() {
     assert!((torn - 2.0).abs() < 1e-8, "{torn}");
     let b = r.end.booster.unwrap();
     assert!(b.cg_rate_axial_m_s > 0.0);
-    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    // The paper's section 4 state tilts the platform 2.2° against the booster with only 25 mm
+    // between the faces: one rim corner starts 1.8 mm inside; nothing else is warned about.
+    assert!(
+        r.warnings.iter().all(|w| w.contains("overlap by 1.8")),
+        "{:?}",
+        r.warnings
+    );
     let keys: Vec<&str> = r.summary.entries().iter().map(|e| e.key.as_str()).collect();
     assert_eq!(
         keys,
@@ -185,6 +191,10 @@ fn tether_releases_at_the_tear_length() {
             "torn_length_m",
             "duration_s",
             "altitude_end_m",
+            "release_time_s",
+            "impacts",
+            "max_impact_speed_m_s",
+            "impact_energy_loss_j",
             "rhs_evaluations"
         ]
     );
@@ -305,7 +315,10 @@ fn brief_tearing_excursion_is_not_stepped_over_by_long_steps() {
 /// turns the booster too (with B at the booster's CG, ω_b could never change).
 #[test]
 fn default_cord_ends_are_on_the_facing_faces_and_torque_both_bodies() {
-    let s = spec(params(RestrainerModel::Tether));
+    let s = spec(RestrainerParams {
+        max_duration_s: 5.0,
+        ..params(RestrainerModel::Tether)
+    });
     let p = s.restrainer.as_ref().unwrap();
     let (model, _, _, mated) = restrainer::setup(&s, p, None).unwrap();
     assert_eq!(model.attach_p, (-0.875, 0.0));

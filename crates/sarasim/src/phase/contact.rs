@@ -60,6 +60,8 @@ pub const RESTING_DEPTH_M: f64 = 1e-7;
 pub const MAX_RESTING_IMPACTS: usize = 20;
 /// Number of corner-outline pairs: 4 platform corners, 4 booster corners.
 pub const PAIRS: usize = 8;
+/// Approach speeds below this are round-off (a plastic impact leaves exactly zero), m/s.
+pub const IMPACT_SPEED_FLOOR_M_S: f64 = 1e-12;
 /// Most sequential impulses at one instant.
 const MAX_PASSES: usize = 200;
 
@@ -290,7 +292,7 @@ impl Contact {
         let s = self.pair(k, y);
         let normal = self.contact_normal(&s, y);
         let (vn, m_eff) = self.normal_velocity_along(&s, normal, y);
-        if vn >= 0.0 {
+        if vn >= -IMPACT_SPEED_FLOOR_M_S {
             return None;
         }
         let e = self.restitution;

@@ -871,8 +871,12 @@ pub fn simulate(
             for f in &approach_fns {
                 events.push(stop("closest_corner", &**f, Direction::Rising));
             }
-            if tether && !near && regime != Regime::Released {
-                events.push(stop("reach", &clear, Direction::Falling));
+            if tether && regime != Regime::Released {
+                if near {
+                    events.push(stop("out_of_reach", &clear, Direction::Rising));
+                } else {
+                    events.push(stop("reach", &clear, Direction::Falling));
+                }
             }
             // Corners let below the surface (resting, or overlapping at the start): their floor
             // goes back to zero once they are out.
@@ -1028,7 +1032,7 @@ pub fn simulate(
                 continue;
             }
             contact_cap = None;
-            if name == "reach" {
+            if name == "reach" || name == "out_of_reach" {
                 continue;
             }
             if name == "corner_out" {
