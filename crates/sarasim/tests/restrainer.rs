@@ -325,7 +325,9 @@ fn default_cord_ends_are_on_the_facing_faces_and_torque_both_bodies() {
     assert_eq!(model.attach_b, (0.825, 0.0));
     // Mated: the platform's base on the booster's face.
     assert!((mated - (0.875 + 0.825)).abs() < 1e-15);
-    let (_, out) = simulate(&s);
+    let (model, out) = simulate(&s);
     assert!((out.y_end[body::WB] - out.y0[body::WB]).abs() > 1e-2);
-    assert!(out.min_depth_m > -1e-6);
+    // The paper's state starts a rim corner 1.8 mm inside; the overlap never deepens.
+    let start = model.contact.min_depth(&out.y0);
+    assert!(start > -2e-3 && out.min_depth_m > start - 1e-6);
 }

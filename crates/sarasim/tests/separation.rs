@@ -67,6 +67,9 @@ fn params(model: SeparationModel, offset_mm: f64) -> SeparationParams {
     SeparationParams {
         model,
         offset_m: offset_mm * 1e-3,
+        // the face at the booster's CG, as these cases were designed (a face ahead of the CG
+        // swings with the booster's rotation: the light-booster re-contact case depends on it)
+        booster_cg_to_joint_m: Some(0.0),
         ..SeparationParams::default()
     }
 }

@@ -244,7 +244,9 @@ impl Contact {
 
     /// The smallest penetration over all pairs, m (negative: the outlines overlap).
     pub fn min_depth(&self, y: &[f64]) -> f64 {
-        (0..PAIRS).map(|k| self.depth(k, y)).fold(f64::INFINITY, f64::min)
+        (0..PAIRS)
+            .map(|k| self.depth(k, y))
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Normal relative velocity of pair `k` (positive: separating), m/s, and its effective

@@ -559,7 +559,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     let y = &outcome.y_end;
     let mut warnings = Vec::new();
     let overlap = if model.kind == RestrainerModel::Tether {
-        -model.contact.min_depth(&outcome.y0)
+        (-model.contact.min_depth(&outcome.y0)).max(0.0)
     } else {
         0.0
     };
@@ -762,6 +762,7 @@ pub fn simulate(
     // moves on, so that the jump is not found again at once.
     let mut skip_approach = [false; PAIRS];
     let mut skip_time = f64::NAN;
+    let mut last_event = "none";
     let mut resting_impacts = 0;
     let mut impacts = Vec::new();
     let mut min_depth = if tether {
@@ -783,7 +784,10 @@ pub fn simulate(
                 return Err(SimError::Model {
                     phase,
                     time_s: t,
-                    message: format!("more than {MAX_SEGMENTS} cord regime changes"),
+                    message: format!(
+                        "more than {MAX_SEGMENTS} cord regime changes or contact events (the \
+                         last: {last_event})"
+                    ),
                     state: format!("{y:?}"),
                 });
             }
@@ -851,7 +855,13 @@ pub fn simulate(
             // Only while the bodies are within reach (a "reach" event restarts the integration
             // when they come within it), and not for a pair that starts at such a minimum (it
             // would be found again at once).
-            let near = tether && c.clearance(&y) < 0.0;
+            // (hysteresis: right after crossing the reach, on the side it crossed to)
+            let near = tether
+                && match last_event {
+                    "out_of_reach" => false,
+                    "reach" => true,
+                    _ => c.clearance(&y) < 0.0,
+                };
             if skip_time.to_bits() != t.to_bits() {
                 skip_approach = [false; PAIRS];
             }
@@ -982,6 +992,7 @@ pub fn simulate(
                 }
                 Termination::Event { name, index } => (name, index),
             };
+            last_event = name;
             if name == "closest_corner" {
                 if let Some(&k) = index
                     .checked_sub(approach_start)
@@ -993,9 +1004,8 @@ pub fn simulate(
                     }
                 }
                 let (t_s0, ..) = call_start;
-                let missed = (0..PAIRS).any(|k| {
-                    c.depth(k, &y) < floor[k] - contact::CONTACT_TOLERANCE_M
-                });
+                let missed =
+                    (0..PAIRS).any(|k| c.depth(k, &y) < floor[k] - contact::CONTACT_TOLERANCE_M);
                 // at most three refinements (steps of 1/4096 of the integration)
                 let refinable = contact_cap.is_none_or(|h| h > (t - t_s0) / 4096.0 * 1.5);
                 if missed && !refinable {

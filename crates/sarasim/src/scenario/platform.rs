@@ -184,19 +184,17 @@ impl BoosterConfig {
                 checks.positive_at_most(&p("length_m"), l, MAX_VEHICLE_LENGTH_M);
                 l
             }
-            None => Booster::solid_cylinder_length_m(
-                self.mass_kg,
-                self.pitch_inertia_kg_m2,
-                radius_m,
-            )
-            .unwrap_or_else(|| {
-                checks.push(
-                    p("length_m"),
-                    "has no default here: the pitch inertia is below that of a flat disc \
+            None => {
+                Booster::solid_cylinder_length_m(self.mass_kg, self.pitch_inertia_kg_m2, radius_m)
+                    .unwrap_or_else(|| {
+                        checks.push(
+                            p("length_m"),
+                            "has no default here: the pitch inertia is below that of a flat disc \
                      (J_b/m_b ≤ R²/4), so no solid cylinder fits; give the booster's length",
-                );
-                2.0 * radius_m
-            }),
+                        );
+                        2.0 * radius_m
+                    })
+            }
         };
         let cg_from_front_m = match self.cg_from_front_m {
             Some(d) => {
