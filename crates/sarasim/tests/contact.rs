@@ -92,7 +92,7 @@ fn impact_conserves_momentum_and_loses_energy_per_restitution() {
         assert!((tb.angular_momentum(&y0) - tb.angular_momentum(&y)).abs() < 1e-12);
         let loss = tb.kinetic_energy(&y0) - tb.kinetic_energy(&y);
         let expected = 0.5 * m_eff * (1.0 - e * e) * vn * vn;
-        if e == 1.0 {
+        if e > 0.999 {
             assert!(loss.abs() < 1e-9 * tb.kinetic_energy(&y0), "{loss}");
         } else {
             assert!(rel(loss, expected) < 1e-9, "e {e}: {loss} vs {expected}");
@@ -259,7 +259,7 @@ fn colliding_bodies_never_interpenetrate_and_keep_the_conservation_laws() {
     let mut collided = 0;
     for &e in &[0.2, 0.5, 1.0] {
         for &(gap_mm, v) in &[(20.0, 0.05), (80.0, 0.3)] {
-            for &(a_p, a_b) in &[(0.0, 0.0), (0.03, -0.01), (-0.06, 0.04), (0.2, 0.5)] {
+            for &(a_p, a_b) in &[(0.0f64, 0.0f64), (0.03, -0.01), (-0.06, 0.04), (0.2, 0.5)] {
                 for &(w_p, w_b) in &[(0.0, 0.0), (0.08, -0.4), (-0.11, 0.48)] {
                     // the tilted faces start apart at their rims too
                     let gap_mm = gap_mm + 550.0 * (a_p.abs() + a_b.abs());
@@ -293,7 +293,7 @@ fn colliding_bodies_never_interpenetrate_and_keep_the_conservation_laws() {
                         "{case}: {} vs {lost}",
                         k0 - k1
                     );
-                    if e == 1.0 {
+                    if e > 0.999 {
                         assert!((k0 - k1).abs() < 1e-9 * k0, "{case}");
                     }
                 }

@@ -655,6 +655,9 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
     })
 }
 
+/// A boxed event function of the restrainer state.
+type EventFn<'a> = Box<dyn Fn(f64, &[f64; N]) -> f64 + 'a>;
+
 /// The error of a contact the event loop could not resolve: pair `k` found `depth` inside.
 fn unresolved_contact(t: f64, y: &[f64; N], k: usize, depth: f64) -> SimError {
     let (who, other) = if k < 4 {
@@ -837,7 +840,7 @@ pub fn simulate(
                     events.push(stop("closest", &closest, Direction::Rising));
                 }
             }
-            let contact_fns: Vec<Box<dyn Fn(f64, &[f64; N]) -> f64>> = if tether {
+            let contact_fns: Vec<EventFn<'_>> = if tether {
                 (0..PAIRS)
                     .map(|k| {
                         let f = floor[k];
@@ -872,7 +875,7 @@ pub fn simulate(
                 })
                 .collect();
             let approach_start = events.len();
-            let approach_fns: Vec<Box<dyn Fn(f64, &[f64; N]) -> f64>> = approach_pairs
+            let approach_fns: Vec<EventFn<'_>> = approach_pairs
                 .iter()
                 .map(|&k| {
                     Box::new(move |_t: f64, y: &[f64; N]| c.normal_velocity(k, y).0) as Box<_>
@@ -890,7 +893,7 @@ pub fn simulate(
             }
             // Corners let below the surface (resting, or overlapping at the start): their floor
             // goes back to zero once they are out.
-            let out_fns: Vec<Box<dyn Fn(f64, &[f64; N]) -> f64>> = (0..PAIRS)
+            let out_fns: Vec<EventFn<'_>> = (0..PAIRS)
                 .filter(|k| tether && floor[*k] < 0.0)
                 .map(|k| {
                     Box::new(move |_t: f64, y: &[f64; N]| {
