@@ -146,7 +146,7 @@ pub struct RestrainerParams {
     /// front face.
     pub booster_attachment_m: Option<[f64; 2]>,
     /// Tether: coefficient of restitution e of a platform-booster impact
-    /// ([`contact`](crate::phase::contact)).
+    /// ([`contact`]).
     pub restitution: f64,
     /// Longest phase, s.
     pub max_duration_s: f64,
