@@ -33,6 +33,8 @@ fn spec(params: RestrainerParams) -> MissionSpec {
             mass_kg: 178.5,
             pitch_inertia_kg_m2: 51.75,
             radius_m: 0.5,
+            length_m: 1.65,
+            cg_from_front_m: 0.825,
         }),
         integrator: ode::Options {
             rtol: 1e-12,
@@ -173,7 +175,13 @@ fn tether_releases_at_the_tear_length() {
     assert!((torn - 2.0).abs() < 1e-8, "{torn}");
     let b = r.end.booster.unwrap();
     assert!(b.cg_rate_axial_m_s > 0.0);
-    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    // The paper's section 4 state tilts the platform 2.2° against the booster with only 25 mm
+    // between the faces: one rim corner starts 1.8 mm inside; nothing else is warned about.
+    assert!(
+        r.warnings.iter().all(|w| w.contains("overlap by 1.8")),
+        "{:?}",
+        r.warnings
+    );
     let keys: Vec<&str> = r.summary.entries().iter().map(|e| e.key.as_str()).collect();
     assert_eq!(
         keys,
@@ -183,6 +191,10 @@ fn tether_releases_at_the_tear_length() {
             "torn_length_m",
             "duration_s",
             "altitude_end_m",
+            "release_time_s",
+            "impacts",
+            "max_impact_speed_m_s",
+            "impact_energy_loss_j",
         ]
     );
     // The altitude comes from the trajectory: it rose from 125 km.
@@ -296,4 +308,27 @@ fn brief_tearing_excursion_is_not_stepped_over_by_long_steps() {
             "{method}: torn {torn} vs {torn_ref}"
         );
     }
+}
+
+/// The cord's default ends are where a real cord is fixed: A at the centre of the platform's
+/// aft face (d_p behind its CG), B at the centre of the booster's front face
+/// (`booster.cg_from_front_m` ahead of its CG), so the tension has a lever on both bodies and
+/// turns the booster too (with B at the booster's CG, ω_b could never change).
+#[test]
+fn default_cord_ends_are_on_the_facing_faces_and_torque_both_bodies() {
+    let s = spec(RestrainerParams {
+        max_duration_s: 5.0,
+        ..params(RestrainerModel::Tether)
+    });
+    let p = s.restrainer.as_ref().unwrap();
+    let (model, _, _, mated) = restrainer::setup(&s, p, None).unwrap();
+    assert_eq!(model.attach_p, (-0.875, 0.0));
+    assert_eq!(model.attach_b, (0.825, 0.0));
+    // Mated: the platform's base on the booster's face.
+    assert!((mated - (0.875 + 0.825)).abs() < 1e-15);
+    let (model, out) = simulate(&s);
+    assert!((out.y_end[body::WB] - out.y0[body::WB]).abs() > 1e-2);
+    // The paper's state starts a rim corner 1.8 mm inside; the overlap never deepens.
+    let start = model.contact.min_depth(&out.y0);
+    assert!(start > -2e-3 && out.min_depth_m > start - 1e-6);
 }
