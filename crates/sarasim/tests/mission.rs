@@ -145,7 +145,12 @@ fn every_angle_of_every_phase_is_wrapped_to_the_half_open_interval() {
     }
     let d = m.phase(sarasim::phase::PhaseName::Descent).unwrap();
     let pitch = d.history.column("pitch_deg").unwrap();
-    assert!((pitch[0] + 90.06).abs() < 0.01, "{}", pitch[0]);
+    // nose down at the drogue's deployment (α ≈ 0.5° on a path ≈ 89.5° below the horizon),
+    // one turn's worth of 360° multiples away from the -450 it used to print
+    let stab = m.phase(sarasim::phase::PhaseName::Stabilization).unwrap();
+    let stab_pitch = stab.history.column("pitch_deg").unwrap();
+    assert_eq!(pitch[0].to_bits(), stab_pitch.last().unwrap().to_bits());
+    assert!((pitch[0] + 90.0).abs() < 2.0, "{}", pitch[0]);
 }
 
 #[test]

@@ -270,6 +270,30 @@ fn set_changes_a_value_and_creates_missing_tables() {
 }
 
 #[test]
+fn a_booster_outline_without_a_default_is_an_error_only_where_a_phase_uses_it() {
+    // J_b/m_b = 0.2 m² < R²/4 = 0.25 m²: no solid cylinder has this inertia, so the length has
+    // no default; the separation's springs and the restrainer's contact need the outline
+    let sara_flat = SARA.replace("length_m = 1.65\n", "");
+    let flat = [
+        "booster.mass_kg=100",
+        "booster.pitch_inertia_kg_m2=20",
+        "booster.radius_m=1",
+    ];
+    let e = load_err(&sara_flat, &flat);
+    assert!(
+        e.to_string().contains("booster.length_m") && e.to_string().contains("no solid cylinder"),
+        "{e}"
+    );
+    let s = load_str(
+        &sara_flat,
+        "sara.toml",
+        &overrides(&[flat[0], flat[1], flat[2], "booster.length_m=3"]),
+    )
+    .unwrap();
+    assert_eq!(s.spec.booster.unwrap().length_m, 3.0);
+}
+
+#[test]
 fn set_with_bad_value_points_at_the_argument() {
     let e = load_err(SARA, &["platform.radius_m=1", "platform.mass_kg=-5"]);
     let (d, path, line, col) = single(&e);

@@ -123,7 +123,10 @@ impl ScenarioFile {
         let booster = self
             .booster
             .as_ref()
-            .map(|b| b.to_params("booster", platform.radius_m, checks));
+            .map(|b| {
+                let needs_length = self.separation.is_some() || self.restrainer.is_some();
+                b.to_params("booster", platform.radius_m, needs_length, checks)
+            });
         if self.booster.is_none() {
             for (section, present) in [
                 ("separation", self.separation.is_some()),

@@ -167,7 +167,17 @@ pub struct BoosterConfig {
 impl BoosterConfig {
     /// Checks the table and converts it to a [`Booster`]; `path` is its key path (`booster`),
     /// `platform_radius_m` the default joint radius.
-    pub fn to_params(&self, path: &str, platform_radius_m: f64, checks: &mut Checks) -> Booster {
+    ///
+    /// `needs_length`: a phase uses the booster's outline (separation, restrainer); without
+    /// one, a length that has no default is not an error (the booster then has the outline
+    /// of a cylinder as long as it is wide, which nothing reads).
+    pub fn to_params(
+        &self,
+        path: &str,
+        platform_radius_m: f64,
+        needs_length: bool,
+        checks: &mut Checks,
+    ) -> Booster {
         let p = |key: &str| format!("{path}.{key}");
         checks.positive_at_most(&p("mass_kg"), self.mass_kg, MAX_MASS_KG);
         checks.positive_at_most(
@@ -187,11 +197,14 @@ impl BoosterConfig {
             None => {
                 Booster::solid_cylinder_length_m(self.mass_kg, self.pitch_inertia_kg_m2, radius_m)
                     .unwrap_or_else(|| {
-                        checks.push(
-                            p("length_m"),
-                            "has no default here: the pitch inertia is below that of a flat disc \
-                     (J_b/m_b ≤ R²/4), so no solid cylinder fits; give the booster's length",
-                        );
+                        if needs_length {
+                            checks.push(
+                                p("length_m"),
+                                "has no default here: the pitch inertia is below that of a flat \
+                                 disc (J_b/m_b ≤ R²/4), so no solid cylinder fits; give the \
+                                 booster's length",
+                            );
+                        }
                         2.0 * radius_m
                     })
             }
