@@ -307,7 +307,9 @@ mod tests {
                 summary: s,
                 end: FlightState::default(),
                 warnings: vec!["booster near".into()],
-                solver: Default::default(),
+                solver: sarasim::phase::SolverStats {
+                    rhs_evaluations: 42,
+                },
             }],
         }
     }
@@ -326,7 +328,10 @@ mod tests {
         assert_eq!(v["warnings"][0], "coast: booster near");
         assert_eq!(v["provenance"]["overrides"][0], "a=1");
         let keys: Vec<_> = v.as_object().unwrap().keys().cloned().collect();
-        assert_eq!(keys, ["coast", "warnings", "provenance"]);
+        assert_eq!(keys, ["coast", "warnings", "solver", "provenance"]);
+        // the solver's work is apart from the physical results
+        assert!(v["coast"].get("rhs_evaluations").is_none());
+        assert_eq!(v["solver"]["coast"]["rhs_evaluations"].as_f64(), Some(42.0));
     }
 
     #[test]
@@ -356,8 +361,11 @@ mod tests {
         write_sweep_csv(&["x.y".into()], &rows, &mut buf).unwrap();
         let text = String::from_utf8(buf).unwrap();
         let lines: Vec<_> = text.lines().collect();
-        assert_eq!(lines[0], "x.y,coast.apogee_m,coast.time_missing_s,status");
-        assert_eq!(lines[1], "0,250000.0,,ok");
-        assert_eq!(lines[2], "5,,,\"coast phase: bad, really | bad\"");
+        assert_eq!(
+            lines[0],
+            "x.y,coast.apogee_m,coast.time_missing_s,solver.coast.rhs_evaluations,status"
+        );
+        assert_eq!(lines[1], "0,250000.0,,42.0,ok");
+        assert_eq!(lines[2], "5,,,,\"coast phase: bad, really | bad\"");
     }
 }

@@ -711,6 +711,13 @@ fn outputs_md_documents_every_column_and_summary_key() {
         if ["warnings", "provenance", "starts", "requirements"].contains(&block.as_str()) {
             continue;
         }
+        if block == "solver" {
+            // one object per phase: the solver's keys are documented once
+            for phase in value.as_object().unwrap().values() {
+                names.extend(phase.as_object().unwrap().keys().cloned());
+            }
+            continue;
+        }
         names.extend(value.as_object().unwrap().keys().cloned());
     }
     names.sort();
