@@ -12,8 +12,8 @@ use std::io::{self, Write};
 
 use sarasim::History;
 use sarasim::Summary;
-use sarasim::mission::MissionResult;
 use sarasim::campaign::runner::SOLVER_PREFIX;
+use sarasim::mission::MissionResult;
 use sarasim::scenario::Override;
 use serde_json::{Map, Value, json};
 

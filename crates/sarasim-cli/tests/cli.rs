@@ -269,7 +269,12 @@ fn out_writes_summary_and_history_with_unit_columns() {
     assert!(summary["coast"]["apogee_m"].is_number());
     // the solver's work is apart from the physical results
     assert!(summary["coast"].get("rhs_evaluations").is_none());
-    assert!(summary["solver"]["coast"]["rhs_evaluations"].as_f64().unwrap() > 10.0);
+    assert!(
+        summary["solver"]["coast"]["rhs_evaluations"]
+            .as_f64()
+            .unwrap()
+            > 10.0
+    );
 
     let csv = std::fs::read_to_string(out.join("coast.csv")).unwrap();
     let mut lines = csv.lines();

@@ -287,7 +287,10 @@ fn requirement_verdicts_follow_the_mission_values_and_feed_the_stats() {
     );
     let solver: Vec<&str> = stats.solver.iter().map(|o| o.name.as_str()).collect();
     assert_eq!(solver.len(), 6, "{solver:?}");
-    assert!(solver.contains(&"solver.entry.rhs_evaluations"), "{solver:?}");
+    assert!(
+        solver.contains(&"solver.entry.rhs_evaluations"),
+        "{solver:?}"
+    );
     assert!(stats.solver.iter().all(|o| o.min.unwrap() > 0.0));
     for (req, s) in c.requirements().iter().zip(&stats.requirements) {
         let values = t.ok_column(&req.outputs[0]).unwrap();

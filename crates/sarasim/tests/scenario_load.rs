@@ -290,7 +290,7 @@ fn a_booster_outline_without_a_default_is_an_error_only_where_a_phase_uses_it() 
         &overrides(&[flat[0], flat[1], flat[2], "booster.length_m=3"]),
     )
     .unwrap();
-    assert_eq!(s.spec.booster.unwrap().length_m, 3.0);
+    assert!((s.spec.booster.unwrap().length_m - 3.0).abs() < 1e-15);
 }
 
 #[test]

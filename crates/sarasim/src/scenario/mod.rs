@@ -120,13 +120,10 @@ impl ScenarioFile {
         read_file: &dyn Fn(&str) -> Result<String, String>,
     ) -> MissionSpec {
         let platform = self.platform.to_params("platform", checks);
-        let booster = self
-            .booster
-            .as_ref()
-            .map(|b| {
-                let needs_length = self.separation.is_some() || self.restrainer.is_some();
-                b.to_params("booster", platform.radius_m, needs_length, checks)
-            });
+        let booster = self.booster.as_ref().map(|b| {
+            let needs_length = self.separation.is_some() || self.restrainer.is_some();
+            b.to_params("booster", platform.radius_m, needs_length, checks)
+        });
         if self.booster.is_none() {
             for (section, present) in [
                 ("separation", self.separation.is_some()),
