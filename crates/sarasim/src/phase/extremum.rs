@@ -11,6 +11,9 @@
 //! - [`Peak`]: the running maximum; a step whose predicted maximum comes within a margin of
 //!   it is searched with [`brent_max`] on the step's dense output, so the maximum is exact to
 //!   the integration's accuracy;
+//! - [`SampledPeak`]: a [`Peak`] of a quantity known only at the step ends (no rate, no dense
+//!   output: the descent's riser loads), refined by the polynomial through the samples around
+//!   each local maximum;
 //! - [`hermite_integral`]: ∫ v dt over the step by the corrected trapezoid rule
 //!   h (v₀ + v₁)/2 + h² (v̇₀ − v̇₁)/12, exact for cubics;
 //! - [`bisect`]: the crossing of a predicate (or the sign change of a function) inside the
@@ -316,6 +319,148 @@ impl Peak {
     }
 }
 
+/// Samples a [`SampledPeak`] keeps: a local maximum and up to two samples on each side.
+const PEAK_WINDOW: usize = 5;
+
+/// A [`Peak`] of a quantity known only at samples (the integrator's steps, no rate): refined at
+/// each
+/// local maximum by the interpolating polynomial through it and up to two samples on each
+/// side (quartic inside a segment, cubic or parabola near its ends), whose maximum between the
+/// neighbouring samples is found by Newton's method on p' = 0 from the vertex of the parabola
+/// through the three nearest samples.
+///
+/// Why more than the parabola: the vertex of a parabola through three samples spaced h apart
+/// errs by O(h³ |v‴|) relative to the true maximum, ≈ 2e-4 for the main's opening load with
+/// Knacke inflation and added mass (a smooth peak inside the inflation, steps capped at t_f/20),
+/// which made that load scatter with the tolerance. The quartic's error is O(h⁵ |v⁽⁵⁾|).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SampledPeak {
+    /// The maximum so far.
+    pub peak: Peak,
+    /// The window of the latest samples: times, values, how many.
+    t: [f64; PEAK_WINDOW],
+    v: [f64; PEAK_WINDOW],
+    n: usize,
+}
+
+impl Default for SampledPeak {
+    fn default() -> Self {
+        Self {
+            peak: Peak::default(),
+            t: [0.0; PEAK_WINDOW],
+            v: [0.0; PEAK_WINDOW],
+            n: 0,
+        }
+    }
+}
+
+impl SampledPeak {
+    /// Takes the sample `v` at `t` (after the window's last).
+    pub(crate) fn push(&mut self, t: f64, v: f64) {
+        self.peak.point(t, v);
+        if self.n == PEAK_WINDOW {
+            self.t.copy_within(1.., 0);
+            self.v.copy_within(1.., 0);
+        } else {
+            self.n += 1;
+        }
+        self.t[self.n - 1] = t;
+        self.v[self.n - 1] = v;
+        // the sample that now has two later neighbours (and at least one earlier)
+        if self.n >= 4 {
+            self.refine(self.n - 3);
+        }
+    }
+
+    /// Refines the maximum with sample `c` of the window if it is a local maximum (it has a
+    /// neighbour on each side).
+    fn refine(&mut self, c: usize) {
+        let (t0, t1, t2) = (self.t[c - 1], self.t[c], self.t[c + 1]);
+        let (v0, v1, v2) = (self.v[c - 1], self.v[c], self.v[c + 1]);
+        if !(v1 >= v0 && v1 > v2 && t1 > t0 && t2 > t1) {
+            return;
+        }
+        let d1 = (v1 - v0) / (t1 - t0);
+        let d2 = (v2 - v1) / (t2 - t1);
+        let curv = (d2 - d1) / (t2 - t0);
+        if curv >= 0.0 {
+            return;
+        }
+        // v(t) = v1 + b (t − t1) + curv (t − t1)², b from the two slopes.
+        let b = d1 + curv * (t1 - t0);
+        let tv = t1 - b / (2.0 * curv);
+        if !(tv > t0 && tv < t2) {
+            return;
+        }
+        let mut best = (tv, v1 + b * (tv - t1) + curv * (tv - t1) * (tv - t1));
+        let lo = c.saturating_sub(2);
+        let hi = (c + 2).min(self.n - 1);
+        if hi - lo >= 3 {
+            if let Some(q) = newton_max(&self.t[lo..=hi], &self.v[lo..=hi], tv, t0, t2) {
+                best = q;
+            }
+        }
+        self.peak.point(best.0, best.1);
+    }
+
+    /// Refines with the last sample that has a later neighbour, then forgets the samples (not
+    /// the maximum): a discontinuity follows, or the integration has ended.
+    pub(crate) fn break_window(&mut self) {
+        if self.n >= 3 {
+            self.refine(self.n - 2);
+        }
+        self.n = 0;
+    }
+}
+
+/// The maximum in (`a`, `b`) of the polynomial through the points (`ts`, `vs`) (2 to
+/// [`PEAK_WINDOW`] of them, `ts` strictly increasing), by Newton's method on p' = 0 from `x0`:
+/// (t, p(t)), or `None` if an iterate leaves the interval or meets p'' ≥ 0, or after 12
+/// iterations without convergence.
+fn newton_max(ts: &[f64], vs: &[f64], x0: f64, a: f64, b: f64) -> Option<(f64, f64)> {
+    let k = ts.len();
+    // Newton's divided differences in place: p = c0 + (x − t0)(c1 + (x − t1)(c2 + …)).
+    let mut c = [0.0; PEAK_WINDOW];
+    c[..k].copy_from_slice(vs);
+    for j in 1..k {
+        for i in (j..k).rev() {
+            let dt = ts[i] - ts[i - j];
+            if dt <= 0.0 {
+                return None;
+            }
+            c[i] = (c[i] - c[i - 1]) / dt;
+        }
+    }
+    // p, p' and p'' by Horner's scheme on the Newton form
+    let eval = |x: f64| {
+        let (mut p, mut d1, mut d2) = (c[k - 1], 0.0, 0.0);
+        for i in (0..k - 1).rev() {
+            let dx = x - ts[i];
+            d2 = d2 * dx + 2.0 * d1;
+            d1 = d1 * dx + p;
+            p = p * dx + c[i];
+        }
+        (p, d1, d2)
+    };
+    let tol = 1e-12 * (b - a).abs();
+    let mut x = x0;
+    for _ in 0..12 {
+        let (_, d1, d2) = eval(x);
+        if d2.is_nan() || d2 >= 0.0 {
+            return None;
+        }
+        let step = d1 / d2;
+        x -= step;
+        if !(x > a && x < b) {
+            return None;
+        }
+        if step.abs() <= tol {
+            return Some((x, eval(x).0));
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -441,5 +586,32 @@ mod tests {
     fn bisect_finds_the_last_inside_time() {
         let t = bisect(|t| t < 0.3141, 0.0, 1.0, 1e-12);
         assert!((t - 0.3141).abs() < 1e-11);
+    }
+
+    #[test]
+    fn peak_of_samples_is_exact_for_a_quartic_and_refined_at_the_window_end() {
+        // v = 5 − (t − 1.23)² − 0.3 (t − 1.23)³ + 0.2 (t − 1.23)⁴: maximum 5 at t = 1.23, a
+        // quartic the five-sample fit reproduces exactly whatever the (uneven) sample times
+        let v = |t: f64| {
+            let x = t - 1.23;
+            5.0 - x * x - 0.3 * x * x * x + 0.2 * x * x * x * x
+        };
+        let times = [0.5, 0.81, 1.1, 1.3, 1.62, 1.9, 2.3];
+        let mut p = SampledPeak::default();
+        for &t in &times {
+            p.push(t, v(t));
+        }
+        assert!((p.peak.max - 5.0).abs() < 1e-13, "{}", p.peak.max);
+        assert!((p.peak.t_max - 1.23).abs() < 1e-7, "{}", p.peak.t_max);
+        // the same maximum at the last sample but one of a window: refined when the window
+        // breaks, from the four samples around it (a cubic: close, not exact)
+        let mut p = SampledPeak::default();
+        for &t in &times[..5] {
+            p.push(t, v(t));
+        }
+        assert!(p.peak.max < 4.999, "not refined yet: {}", p.peak.max);
+        p.break_window();
+        assert!((p.peak.max - 5.0).abs() < 1e-3, "{}", p.peak.max);
+        assert!(p.peak.max > v(1.3), "{}", p.peak.max);
     }
 }

@@ -1,6 +1,10 @@
-//! The state of each parachute during a run: its inflation schedule and its status.
+//! The state of each parachute during a run: its inflation schedule and its status, and the
+//! attached canopies of a segment.
 
-use crate::parachute::{self, growth_fraction};
+use super::params::ParachuteSpec;
+use super::riser::Segment;
+use super::triggers::EPS_TIME_S;
+use crate::parachute::{self, AddedMass, growth_fraction};
 
 /// The inflation schedule of an attached parachute, everything the right-hand side needs.
 #[derive(Clone, Copy, Debug, Default)]
@@ -84,6 +88,7 @@ impl Active {
     }
 }
 
+/// Where a parachute is in its life.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Status {
     Stowed,
@@ -108,4 +113,102 @@ pub(super) struct ChuteRun {
     pub(super) deploy_speed_m_s: f64,
     pub(super) deploy_altitude_m: f64,
     pub(super) deploy_density_kg_m3: f64,
+}
+
+impl ChuteRun {
+    /// A stowed parachute `c` on a platform whose base is `base_behind_cg_m` behind the CG.
+    pub(super) fn stowed(c: &ParachuteSpec, base_behind_cg_m: f64) -> Self {
+        Self {
+            status: Status::Stowed,
+            active: Active {
+                r_axial_m: -c.attachment.behind_cg_m.unwrap_or(base_behind_cg_m),
+                r_normal_m: c.attachment.lateral_m,
+                area0_m2: c.drag_area_m2,
+                area1_m2: c.reefing.map_or(c.drag_area_m2, |r| r.drag_area_m2),
+                exponent: c.inflation.exponent(),
+                t_cut: f64::INFINITY,
+                added_volume_m3: match c.added_mass {
+                    AddedMass::None => 0.0,
+                    AddedMass::Coefficient {
+                        coefficient,
+                        volume_m3,
+                    } => coefficient * volume_m3,
+                },
+                ..Active::default()
+            },
+            deploy_after_at: None,
+            release_after_at: None,
+            t_full_open: f64::NAN,
+            full_open_done: false,
+            cut_done: false,
+            t_release: f64::NAN,
+            deploy_speed_m_s: f64::NAN,
+            deploy_altitude_m: f64::NAN,
+            deploy_density_kg_m3: f64::NAN,
+        }
+    }
+
+    /// Whether the parachute has been deployed (attached or released).
+    pub(super) fn deployed(&self) -> bool {
+        self.status != Status::Stowed
+    }
+}
+
+/// The attached canopies of a segment starting at `t`, and what their inflation asks of the
+/// integrator.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Attached {
+    pub(super) seg: Segment,
+    /// The earliest end of an inflation stage or reefing cut after `t` (∞ when none), s.
+    pub(super) next_stage_s: f64,
+    /// The step cap: `h_max`, or t_f/20 of an inflating stage, s.
+    pub(super) h_max: f64,
+    /// A canopy is inflating.
+    pub(super) any_inflating: bool,
+    /// Every attached canopy is fully open.
+    pub(super) all_open: bool,
+}
+
+impl Attached {
+    /// The attached canopies of `runs` at `t`, with the step cap `h_max` of the integrator.
+    pub(super) fn at(runs: &[ChuteRun], t: f64, h_max: f64) -> Self {
+        let mut out = Self {
+            seg: Segment::default(),
+            next_stage_s: f64::INFINITY,
+            h_max,
+            any_inflating: false,
+            all_open: true,
+        };
+        let tol_t = EPS_TIME_S * t.abs().max(1.0);
+        for (i, r) in runs.iter().enumerate() {
+            if r.status != Status::Attached {
+                continue;
+            }
+            let a = &r.active;
+            for tk in [a.t_deploy + a.fill1_s, a.t_cut, r.t_full_open] {
+                if tk.is_finite() && tk > t + tol_t {
+                    out.next_stage_s = out.next_stage_s.min(tk);
+                }
+            }
+            // Resolve the opening: at least ~20 steps over an inflation stage.
+            let stage_end = if t < a.t_cut {
+                a.t_deploy + a.fill1_s
+            } else {
+                r.t_full_open
+            };
+            let fill = if t < a.t_cut { a.fill1_s } else { a.fill2_s };
+            let inflating = fill > 0.0 && stage_end > t + tol_t;
+            if inflating {
+                out.h_max = out.h_max.min(fill / 20.0);
+                out.any_inflating = true;
+            }
+            out.all_open &= r.full_open_done;
+            let seg = &mut out.seg;
+            seg.index[seg.n] = i;
+            seg.chutes[seg.n] = Active { inflating, ..*a };
+            seg.added_mass |= a.added_volume_m3 > 0.0;
+            seg.n += 1;
+        }
+        out
+    }
 }

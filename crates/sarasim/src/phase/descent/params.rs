@@ -133,7 +133,7 @@ pub struct ParachuteSpec {
 pub struct DescentParams {
     /// Start state when the phase runs first.
     pub initial: Option<FlightState>,
-    /// The parachutes (at most [`MAX_PARACHUTES`]).
+    /// The parachutes (at most [`MAX_PARACHUTES`](super::MAX_PARACHUTES)).
     pub parachutes: Vec<ParachuteSpec>,
     /// Ground (sea) altitude where the phase ends, m.
     pub ground_altitude_m: f64,

@@ -3,10 +3,13 @@
 
 use super::canopy::Active;
 use super::{CROSS, CROSS_V, MAX_PARACHUTES, STATE_LEN};
+use crate::aero::Aerodynamics;
 use crate::atmosphere::Atmosphere;
+use crate::environment::Environment;
 use crate::gravity::{EarthShape, G0_M_S2, Gravity};
 use crate::phase::planar::{self, AirLoads, Diagnostics, Loads, PlanarModel, idx};
 use crate::state::wrap_angle;
+use crate::vehicle::Platform;
 
 /// The attached parachutes during one integration segment (fixed size, copied into the RHS).
 #[derive(Clone, Copy, Debug, Default)]
@@ -85,6 +88,33 @@ pub(super) struct Model<'a> {
     /// 1/m and 1/J_p (the right-hand side multiplies).
     pub(super) inv_mass_1_kg: f64,
     pub(super) inv_inertia_1_kg_m2: f64,
+}
+
+impl<'a> Model<'a> {
+    /// The descent model of `platform` in `environment` with the aerodynamics `aero` (none
+    /// when `aero_on` is false: then `aero` is a model with no force), ending at
+    /// `ground_altitude_m`.
+    pub(super) fn new(
+        environment: &'a Environment,
+        platform: &'a Platform,
+        aero: &'a Aerodynamics,
+        aero_on: bool,
+        ground_altitude_m: f64,
+    ) -> Self {
+        Self {
+            planar: PlanarModel {
+                environment,
+                platform,
+                aero,
+                ground_altitude_m,
+            },
+            aero_on,
+            mass_kg: platform.mass_kg,
+            inertia_kg_m2: platform.pitch_inertia_kg_m2,
+            inv_mass_1_kg: 1.0 / platform.mass_kg,
+            inv_inertia_1_kg_m2: 1.0 / platform.pitch_inertia_kg_m2,
+        }
+    }
 }
 
 impl Model<'_> {
@@ -467,7 +497,6 @@ pub(super) fn solve_in_place(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
     use crate::mission::MissionSpec;
     use crate::phase::descent::PlatformAero;
 
@@ -501,35 +530,14 @@ mod tests {
         for sets in cases {
             let spec = spec(sets);
             let aero_on = spec.descent.as_ref().map(|d| d.platform_aero) == Some(PlatformAero::On);
-            let no_aero = Aerodynamics {
-                model: StaticModel::Linear(Linear {
-                    normal_slope_per_rad: 0.0,
-                    cp_behind_cg_m: 0.0,
-                    reference_length_m: 1.0,
-                    axial_vs_mach: vec![(0.0, 0.0)],
-                }),
-                damping: PitchDamping::None,
-                activation_altitude_m: f64::NEG_INFINITY,
-            };
+            let no_aero = super::super::no_aerodynamics();
             let aero = if aero_on {
                 spec.aero.as_ref().unwrap_or(&no_aero)
             } else {
                 &no_aero
             };
             let p = &spec.platform;
-            let model = Model {
-                planar: PlanarModel {
-                    environment: &spec.environment,
-                    platform: p,
-                    aero,
-                    ground_altitude_m: 0.0,
-                },
-                aero_on,
-                mass_kg: p.mass_kg,
-                inertia_kg_m2: p.pitch_inertia_kg_m2,
-                inv_mass_1_kg: 1.0 / p.mass_kg,
-                inv_inertia_1_kg_m2: 1.0 / p.pitch_inertia_kg_m2,
-            };
+            let model = Model::new(&spec.environment, p, aero, aero_on, 0.0);
             let mut seg = Segment {
                 n: 2,
                 ..Segment::default()
