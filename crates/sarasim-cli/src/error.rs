@@ -12,6 +12,9 @@ pub enum CliError {
     Simulation(String),
     /// Results could not be written. Exit code 1.
     Output(String),
+    /// Stopped by Ctrl-C (SIGINT) before the end; the message says what was kept and how to
+    /// go on. Exit code 130 (128 + SIGINT, as a shell reports a process ended by it).
+    Interrupted(String),
 }
 
 impl CliError {
@@ -20,6 +23,7 @@ impl CliError {
         match self {
             CliError::Input(_) => 2,
             CliError::Simulation(_) | CliError::Output(_) => 1,
+            CliError::Interrupted(_) => 130,
         }
     }
 }
@@ -27,7 +31,7 @@ impl CliError {
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            CliError::Input(m) | CliError::Output(m) => f.write_str(m),
+            CliError::Input(m) | CliError::Output(m) | CliError::Interrupted(m) => f.write_str(m),
             CliError::Simulation(m) => write!(f, "simulation failed: {m}"),
         }
     }

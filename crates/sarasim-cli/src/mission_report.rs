@@ -7,9 +7,10 @@
 //! - `"mission"`: the summary's scalars (unit-suffixed keys, NaN as `null`) plus
 //!   `phase_max_axial_g`, `phase_max_lateral_g` and `phase_deployment` (phase names, `null`
 //!   when undefined);
-//! - `"requirements"`: one object per limit the scenario sets: `name`, `limit`, `value`, `unit`
-//!   (the angle in degrees, as its key says), `verdict` (`met`, `violated`, `not evaluated`),
-//!   `phase`, `time_s`.
+//! - `"requirements"`: one object per limit the scenario sets: `name`, `output` (the column it
+//!   bounds), `sense` (`max`, `min`), `limit`, `value`, `unit` (the shorthands'; the angle in
+//!   degrees, as its key says; empty for a `[[requirements.limits]]` entry, whose output names
+//!   its unit), `verdict` (`met`, `violated`, `not evaluated`), `phase`, `time_s`.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -60,6 +61,8 @@ pub fn requirements_json(checks: &[RequirementCheck]) -> Value {
                 let (limit, value, unit) = display_units(c);
                 json!({
                     "name": c.name,
+                    "output": c.output,
+                    "sense": c.sense.as_str(),
                     "limit": number(limit),
                     "value": number(value),
                     "unit": unit,
@@ -137,6 +140,16 @@ pub fn mission_table(summary: &MissionSummary, checks: &[RequirementCheck]) -> S
     match summary.splashdown {
         Some(sd) => {
             line("velocity_splashdown_m_s", sd.speed_m_s, String::new());
+            line(
+                "vertical_speed_splashdown_m_s",
+                sd.vertical_speed_m_s,
+                String::new(),
+            );
+            line(
+                "horizontal_speed_splashdown_m_s",
+                sd.horizontal_speed_m_s,
+                String::new(),
+            );
             line("downrange_splashdown_m", sd.downrange_m, String::new());
             line("crossrange_splashdown_m", sd.crossrange_m, String::new());
         }
@@ -158,9 +171,13 @@ pub fn mission_table(summary: &MissionSummary, checks: &[RequirementCheck]) -> S
                 .unwrap_or_default();
             let _ = writeln!(
                 out,
-                "  {:<28} {:<13} limit {}{unit}, value {}{unit}{place}",
+                "  {:<28} {:<13} {} {}{unit}, value {}{unit}{place}",
                 c.name,
                 c.verdict.as_str(),
+                match c.sense {
+                    sarasim::mission::Sense::Max => "limit",
+                    sarasim::mission::Sense::Min => "lower limit",
+                },
                 format_value(limit),
                 format_value(value),
             );

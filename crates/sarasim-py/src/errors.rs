@@ -101,5 +101,6 @@ pub fn cli_error(py: Python<'_>, e: CliError) -> PyErr {
         CliError::Input(m) => input_error(py, &m, None),
         CliError::Output(m) => PyOSError::new_err(m),
         CliError::Simulation(m) => PyRuntimeError::new_err(m),
+        CliError::Interrupted(m) => pyo3::exceptions::PyKeyboardInterrupt::new_err(m),
     }
 }

@@ -11,16 +11,15 @@
 //!   with their 95 % dispersion ellipse from the sample covariance (k = √χ²₂(0.95) = 2.4477);
 //! - `g_m_vs_offset`: G_m of the coast against the drawn separation offset.
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use sarasim::campaign::{CampaignStats, ResultTable};
 use sarasim_plot::{Bins, Chart, Ellipse, Series, SeriesStyle, histogram, scatter_with_ellipse};
 
+pub use super::campaign_summary::stats_table;
 use crate::error::CliError;
 use crate::outdir::OutDir;
 use crate::plots::{self, NamedPlot, Plot, PlotFormats};
-use crate::table::format_value;
 
 /// The results file.
 pub const RUNS_CSV: &str = "runs.csv";
@@ -185,86 +184,6 @@ pub fn write_plots(
     formats: PlotFormats,
 ) -> Result<Vec<PathBuf>, CliError> {
     plots::write_all(out, "plots", &campaign_plots(table), formats)
-}
-
-/// The printed statistics: run counts, then one line per input and output (count, mean, σ,
-/// min, percentiles, max), then the requirements with their 95 % intervals.
-pub fn stats_table(stats: &CampaignStats) -> String {
-    let mut s = String::new();
-    let r = &stats.runs;
-    let failed: usize = r.failed.iter().map(|(_, n)| n).sum();
-    let _ = write!(s, "{} runs: {} ok, {failed} failed", r.total, r.ok);
-    if failed > 0 {
-        let parts: Vec<String> = r.failed.iter().map(|(k, n)| format!("{n} {k}")).collect();
-        let _ = write!(s, " ({})", parts.join(", "));
-    }
-    s.push('\n');
-    let width = stats
-        .inputs
-        .iter()
-        .chain(&stats.outputs)
-        .map(|c| c.name.len())
-        .max()
-        .unwrap_or(0)
-        .max(6);
-    let f = |v: Option<f64>| v.map_or_else(|| "-".to_owned(), format_value);
-    for (title, list) in [("inputs", &stats.inputs), ("outputs", &stats.outputs)] {
-        if list.is_empty() {
-            continue;
-        }
-        let _ = writeln!(
-            s,
-            "\n{title:<width$}  {:>6} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",
-            "n", "mean", "std", "min", "p1", "p5", "p50", "p95", "p99", "max"
-        );
-        for c in list {
-            let _ = writeln!(
-                s,
-                "{:<width$}  {:>6} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",
-                c.name,
-                c.count,
-                f(c.mean),
-                f(c.std),
-                f(c.min),
-                f(c.p1),
-                f(c.p5),
-                f(c.p50),
-                f(c.p95),
-                f(c.p99),
-                f(c.max)
-            );
-        }
-    }
-    if !stats.requirements.is_empty() {
-        s.push_str("\nrequirements (probability of meeting, 95 % Wilson interval)\n");
-        for q in &stats.requirements {
-            if q.trials == 0 {
-                let _ = writeln!(
-                    s,
-                    "  {} <= {}: not evaluated (no ok run measured {})",
-                    q.name,
-                    format_value(q.limit),
-                    q.outputs.join(" or ")
-                );
-                continue;
-            }
-            let p = q
-                .probability
-                .map_or_else(|| "-".to_owned(), |p| format!("{p:.4}"));
-            let _ = writeln!(
-                s,
-                "  {} <= {}: {p} [{:.4}, {:.4}] ({}/{} runs; {})",
-                q.name,
-                format_value(q.limit),
-                q.lower_95,
-                q.upper_95,
-                q.successes,
-                q.trials,
-                q.outputs.join(", ")
-            );
-        }
-    }
-    s
 }
 
 #[cfg(test)]

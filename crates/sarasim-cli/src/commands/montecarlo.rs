@@ -30,7 +30,8 @@ use sarasim::campaign::{
 use sarasim::phase::PhaseName;
 use sarasim::scenario::Override;
 
-use crate::commands::campaign_output::{DATA_FILES, stats_table, write_campaign};
+use crate::commands::campaign_output::{DATA_FILES, stats_json, write_campaign};
+use crate::commands::campaign_summary::{Figures, summary_text};
 use crate::commands::print_stdout;
 use crate::error::CliError;
 use crate::input::{ScenarioSource, sha256_hex};
@@ -177,6 +178,24 @@ pub struct MontecarloArgs {
     /// Which plot files to write with --out: svg, png, both or none.
     #[arg(long, value_name = "KIND", value_enum, default_value_t = PlotFormats::Both)]
     pub plots: PlotFormats,
+    /// Print the statistics of every input and output, not only the key figures (the
+    /// requirements' outputs and the mission block).
+    #[arg(long, conflicts_with_all = ["json", "quiet"])]
+    pub all: bool,
+    /// Print stats.json's document instead of the summary.
+    #[arg(long, conflicts_with = "quiet")]
+    pub json: bool,
+    /// Print only the run counts and the requirements; no progress, no notes on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Seconds between two progress lines when stderr is not a terminal (a batch log).
+    #[arg(long, value_name = "SECONDS", default_value_t = 5.0)]
+    pub progress_every: f64,
+    /// Fly run I alone, with its drawn values, as `sarasim run` would: full histories,
+    /// summary.json and plots in --out DIR (required). Its summary values are row I of the
+    /// campaign's runs.csv.
+    #[arg(long, value_name = "I", requires = "out", conflicts_with_all = ["shard", "all", "quiet"])]
+    pub replay: Option<u64>,
 }
 
 /// The campaign's identity record.
@@ -271,18 +290,39 @@ impl<'s, W: Write> PartialWriter<'s, W> {
     }
 }
 
+/// What [`run_with_partial`] ran: the rows, the error writing the partial file, and the
+/// error of a requirement on an output the runs do not have.
+struct Ran {
+    rows: Vec<RunRow>,
+    write_error: Option<std::io::Error>,
+    requirement_error: Option<String>,
+}
+
 /// Runs `todo`, appending every finished row to `partial` when given; a write error there
 /// stops the campaign (runs under way finish, no new one starts) and is returned with the
-/// rows that were computed.
+/// rows that were computed. The first ok row is checked against the requirements' outputs
+/// ([`Campaign::check_row`]; `checked` when an earlier row already was): an unknown output
+/// stops the campaign too.
 fn run_with_partial<W: Write + Send>(
     campaign: &Campaign,
     todo: &[u64],
     partial: Option<W>,
     progress: &(dyn Fn(u64, u64) + Sync),
-) -> (Vec<RunRow>, Option<std::io::Error>) {
-    let stop = AtomicBool::new(false);
-    let writer = partial.map(|w| Mutex::new(PartialWriter::new(w, &stop)));
+    checked: bool,
+    stop: &AtomicBool,
+) -> Ran {
+    let writer = partial.map(|w| Mutex::new(PartialWriter::new(w, stop)));
+    let checked = AtomicBool::new(checked);
+    let requirement_error: Mutex<Option<String>> = Mutex::new(None);
     let on_row = |row: &RunRow| {
+        if row.status.is_ok() && !checked.swap(true, Ordering::Relaxed) {
+            if let Err(e) = campaign.check_row(row) {
+                if let Ok(mut slot) = requirement_error.lock() {
+                    *slot = Some(e);
+                }
+                stop.store(true, Ordering::Relaxed);
+            }
+        }
         if let Some(w) = &writer
             && let Ok(mut w) = w.lock()
         {
@@ -294,14 +334,18 @@ fn run_with_partial<W: Write + Send>(
         Hooks {
             progress: Some(progress),
             on_row: Some(&on_row),
-            stop: Some(&stop),
+            stop: Some(stop),
         },
     );
-    let error = writer.and_then(|w| match w.into_inner() {
+    let write_error = writer.and_then(|w| match w.into_inner() {
         Ok(w) => w.close().err(),
         Err(_) => Some(std::io::Error::other("partial file writer poisoned")),
     });
-    (rows, error)
+    Ran {
+        rows,
+        write_error,
+        requirement_error: requirement_error.into_inner().ok().flatten(),
+    }
 }
 
 /// Reads the complete rows of an earlier, interrupted run of the same campaign from `path`
@@ -376,6 +420,129 @@ pub fn scenario_files(scenario: &Path) -> Files {
     Files::new(move |name: &str| crate::input::read_text_bounded(&dir.join(name), "file"))
 }
 
+/// Progress on stderr: a bar on a terminal, else a plain line every `every` seconds
+/// (`sarasim: 1200/10000 runs (12 %), 8.1 s, ETA 59 s`), or nothing.
+struct Progress {
+    bar: Option<ProgressBar>,
+    lines: Option<Mutex<Instant>>,
+    every: Duration,
+    started: Instant,
+    total: u64,
+    before: u64,
+    done: std::sync::atomic::AtomicU64,
+}
+
+impl Progress {
+    fn new(total: u64, before: u64, every_s: f64, quiet: bool) -> Self {
+        let terminal = std::io::stderr().is_terminal();
+        let bar = (!quiet && terminal).then(|| {
+            let bar = ProgressBar::new(total);
+            if let Ok(style) = ProgressStyle::with_template(
+                "{spinner} montecarlo [{bar:30}] {pos}/{len} runs, {rate}, ETA {eta}",
+            ) {
+                let rate = |s: &ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = write!(w, "{:.0} runs/s", s.per_sec());
+                };
+                bar.set_style(style.with_key("rate", rate).progress_chars("=> "));
+            }
+            bar.set_position(before);
+            bar.reset_eta();
+            bar
+        });
+        let now = Instant::now();
+        Progress {
+            bar,
+            lines: (!quiet && !terminal).then(|| Mutex::new(now)),
+            every: Duration::from_secs_f64(every_s),
+            started: now,
+            total,
+            before,
+            done: std::sync::atomic::AtomicU64::new(0),
+        }
+    }
+
+    /// One more run finished.
+    fn tick(&self) {
+        let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        if let Some(bar) = &self.bar {
+            bar.inc(1);
+        }
+        if let Some(last) = &self.lines
+            && let Ok(mut last) = last.try_lock()
+            && last.elapsed() >= self.every
+        {
+            *last = Instant::now();
+            eprintln!("{}", self.line(done));
+        }
+    }
+
+    /// The plain progress line after `done` runs of this invocation.
+    fn line(&self, done: u64) -> String {
+        let elapsed = self.started.elapsed().as_secs_f64();
+        let all = self.before + done;
+        let left = self.total.saturating_sub(all);
+        let eta = if done > 0 {
+            format!(", ETA {:.0} s", elapsed / done as f64 * left as f64)
+        } else {
+            String::new()
+        };
+        format!(
+            "sarasim: {all}/{} runs ({:.0} %), {elapsed:.1} s{eta}",
+            self.total,
+            100.0 * all as f64 / self.total.max(1) as f64
+        )
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+/// Ctrl-C (SIGINT) sets `flag` while registered; a second Ctrl-C ends the process at once.
+struct Interrupt {
+    ids: Vec<signal_hook::SigId>,
+}
+
+impl Interrupt {
+    fn register(flag: &std::sync::Arc<AtomicBool>) -> Self {
+        use signal_hook::consts::SIGINT;
+        let mut ids = Vec::new();
+        // The order matters: the shutdown checks the flag before the second handler sets it.
+        if let Ok(id) = signal_hook::flag::register_conditional_shutdown(SIGINT, 130, flag.clone())
+        {
+            ids.push(id);
+        }
+        if let Ok(id) = signal_hook::flag::register(SIGINT, flag.clone()) {
+            ids.push(id);
+        }
+        Interrupt { ids }
+    }
+}
+
+impl Drop for Interrupt {
+    fn drop(&mut self) {
+        for id in self.ids.drain(..) {
+            signal_hook::low_level::unregister(id);
+        }
+    }
+}
+
+/// The command line that resumes this campaign (the arguments as given).
+fn resume_command() -> String {
+    let args: Vec<String> = std::env::args()
+        .map(|a| {
+            if a.is_empty() || a.contains(|c: char| c.is_whitespace() || "'\"$`\\*?".contains(c)) {
+                format!("'{}'", a.replace('\'', "'\\''"))
+            } else {
+                a
+            }
+        })
+        .collect();
+    args.join(" ")
+}
+
 /// Runs the campaign (or its shard), writes the files and prints the statistics.
 pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
     if args.runs == 0 || args.runs > MAX_RUNS {
@@ -384,12 +551,20 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
             args.runs
         )));
     }
+    if !(args.progress_every.is_finite() && args.progress_every >= 0.0) {
+        return Err(CliError::Input(format!(
+            "--progress-every must be a number of seconds >= 0 (got {})",
+            args.progress_every
+        )));
+    }
     let shard = match args.shard {
         Some(s) => s.resolve(|k| std::env::var(k).ok())?,
         None => Shard::WHOLE,
     };
     let source = ScenarioSource::read(&args.scenario)?;
-    source.warn(&args.set);
+    if !args.quiet {
+        source.warn(&args.set);
+    }
     let campaign = Campaign::new(CampaignSpec {
         text: source.text.clone(),
         origin: source.name(),
@@ -400,8 +575,16 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
         files: scenario_files(&source.path),
     })
     .map_err(campaign_error)?;
+    if let Some(index) = args.replay {
+        return replay(args, &campaign, index);
+    }
     let info = campaign_info(&source, &campaign, shard);
     let range = campaign.shard_range(shard);
+    let note = |text: &str| {
+        if !args.quiet {
+            eprintln!("{text}");
+        }
+    };
 
     // Resume from, and then append to, the partial file.
     let mut done: Vec<RunRow> = Vec::new();
@@ -418,7 +601,7 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
         out.clear_previous(&[PARTIAL])?;
         if let Some(rows) = resumed {
             done = rows;
-            eprintln!(
+            note(&format!(
                 "resuming: {} of {} runs of this campaign{} already done ({})",
                 done.len(),
                 range.end - range.start,
@@ -428,7 +611,7 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
                     format!(" (shard {shard})")
                 },
                 path.display()
-            );
+            ));
         }
         let header = header_line(&info)?;
         let mut body = header;
@@ -443,59 +626,81 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
             .map_err(|e| CliError::Output(format!("cannot append to `{}`: {e}", path.display())))?;
         partial = Some(file);
     }
+    // A resumed campaign checks its requirements' outputs on the rows it already has.
+    let first_ok = done.iter().find(|r| r.status.is_ok());
+    if let Some(row) = first_ok {
+        campaign.check_row(row).map_err(CliError::Input)?;
+    }
     let have: std::collections::HashSet<u64> = done.iter().map(|r| r.index).collect();
     let todo: Vec<u64> = range.clone().filter(|i| !have.contains(i)).collect();
 
-    let bar = if std::io::stderr().is_terminal() {
-        let bar = ProgressBar::new(range.end - range.start);
-        if let Ok(style) = ProgressStyle::with_template(
-            "{spinner} montecarlo [{bar:30}] {pos}/{len} runs, {rate}, ETA {eta}",
-        ) {
-            let rate = |s: &ProgressState, w: &mut dyn std::fmt::Write| {
-                let _ = write!(w, "{:.0} runs/s", s.per_sec());
-            };
-            bar.set_style(style.with_key("rate", rate).progress_chars("=> "));
-        }
-        bar.set_position(done.len() as u64);
-        bar.reset_eta();
-        bar
-    } else {
-        ProgressBar::hidden()
-    };
-    let progress = |_: u64, _: u64| bar.inc(1);
+    let progress = Progress::new(
+        range.end - range.start,
+        done.len() as u64,
+        args.progress_every,
+        args.quiet,
+    );
+    let tick = |_: u64, _: u64| progress.tick();
+    let stop = std::sync::Arc::new(AtomicBool::new(false));
+    let interrupt = Interrupt::register(&stop);
     let started = Instant::now();
-    let (fresh, write_error) = run_with_partial(&campaign, &todo, partial, &progress);
+    let ran = run_with_partial(&campaign, &todo, partial, &tick, first_ok.is_some(), &stop);
+    drop(interrupt);
     let elapsed = started.elapsed().as_secs_f64();
-    bar.finish_and_clear();
-    if let Some(e) = write_error {
-        let path = partial_path
-            .as_ref()
-            .map_or_else(String::new, |p| p.display().to_string());
+    progress.finish();
+    let partial_text = partial_path
+        .as_ref()
+        .map_or_else(String::new, |p| p.display().to_string());
+    if let Some(e) = ran.write_error {
         return Err(CliError::Output(format!(
-            "cannot write `{path}`: {e}\nthe campaign stopped after {} of its {} runs; the \
-             runs written before the error stay in `{path}`: free space and run the same \
-             command again to resume",
-            done.len() + fresh.len(),
+            "cannot write `{partial_text}`: {e}\nthe campaign stopped after {} of its {} runs; \
+             the runs written before the error stay in `{partial_text}`: free space and run the \
+             same command again to resume",
+            done.len() + ran.rows.len(),
             range.end - range.start
         )));
     }
+    if let Some(e) = ran.requirement_error {
+        // The scenario must change, so these runs could not be resumed: nothing is kept.
+        if let Some(out) = &out {
+            out.remove(PARTIAL)?;
+        }
+        return Err(CliError::Input(e));
+    }
+    let fresh = ran.rows;
     let n_fresh = fresh.len();
+    let total_done = done.len() + n_fresh;
+    if total_done < todo.len() + done.len() {
+        // Only Ctrl-C stops the runs short otherwise.
+        let total = range.end - range.start;
+        return Err(CliError::Interrupted(match &out {
+            Some(_) => format!(
+                "interrupted: {total_done} of {total} runs done, kept in `{partial_text}`; \
+                 to resume, run the same command again:\n  {}",
+                resume_command()
+            ),
+            None => format!(
+                "interrupted: {total_done} of {total} runs done, none kept (no --out); with \
+                 --out DIR a campaign keeps every finished run and resumes (docs/cluster.md)"
+            ),
+        }));
+    }
     done.extend(fresh);
     let table = ResultTable::from_rows(campaign.inputs(), done);
     let stats = campaign_stats(&info, &table);
     if n_fresh > 0 {
-        eprintln!(
+        note(&format!(
             "{n_fresh} runs in {elapsed:.2} s ({:.0} runs/s, {} threads)",
             n_fresh as f64 / elapsed.max(1e-9),
             rayon::current_num_threads()
-        );
+        ));
     }
     if let Some(out) = &out {
         let dir = out.dir();
         let written = write_campaign(out, &table, &stats, args.plots)?;
         out.remove(PARTIAL)?;
         out.finish()?;
-        eprintln!(
+        note(&format!(
             "wrote {}",
             written
                 .iter()
@@ -507,16 +712,64 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
                     0 => String::new(),
                     n => format!(" and {n} plots in {}", dir.join("plots").display()),
                 }
-        );
+        ));
     }
     let failed = stats.runs.total - stats.runs.ok;
     if failed > 0 {
-        eprintln!(
+        note(&format!(
             "{failed} of {} runs failed (see the status and error columns)",
             stats.runs.total
+        ));
+    }
+    if args.json {
+        print_stdout(&stats_json(&stats)?)
+    } else {
+        let figures = if args.quiet {
+            Figures::None
+        } else if args.all {
+            Figures::All
+        } else {
+            Figures::Key
+        };
+        print_stdout(&summary_text(&stats, figures))
+    }
+}
+
+/// `--replay I`: run I of the campaign, flown alone with its drawn values as `sarasim run`
+/// with the user's `--set` and the draws as `--set` flies it.
+fn replay(args: &MontecarloArgs, campaign: &Campaign, index: u64) -> Result<(), CliError> {
+    if index >= args.runs {
+        return Err(CliError::Input(format!(
+            "--replay {index}: the campaign's runs are 0 to {} (--runs {})",
+            args.runs - 1,
+            args.runs
+        )));
+    }
+    let set = campaign.run_overrides(index).map_err(|row| {
+        CliError::Input(format!(
+            "--replay {index}: run {index} of this campaign does not fly ({}: {})",
+            row.status.as_str(),
+            row.status.message()
+        ))
+    })?;
+    if !args.json {
+        let shown: Vec<String> = set.iter().map(|o| format!("--set '{}'", o.raw)).collect();
+        eprintln!(
+            "replaying run {index} (seed {}): sarasim run {} {}",
+            args.seed,
+            args.scenario.display(),
+            shown.join(" ")
         );
     }
-    print_stdout(&stats_table(&stats))
+    crate::commands::run::run(&crate::cli::RunArgs {
+        scenario: args.scenario.clone(),
+        phases: args.phases.clone(),
+        set,
+        out: args.out.clone(),
+        force: args.force,
+        json: args.json,
+        plots: args.plots,
+    })
 }
 
 #[cfg(test)]
@@ -564,8 +817,10 @@ mod tests {
             room: 20_000,
             taken: taken.clone(),
         };
-        let (rows, error) = run_with_partial(&campaign, &todo, Some(disk), &|_, _| {});
-        let error = error.expect("the write error is reported");
+        let stop = AtomicBool::new(false);
+        let ran = run_with_partial(&campaign, &todo, Some(disk), &|_, _| {}, false, &stop);
+        let rows = ran.rows;
+        let error = ran.write_error.expect("the write error is reported");
         assert_eq!(error.kind(), std::io::ErrorKind::StorageFull);
         let threads = rayon::current_num_threads();
         // 20 kB hold a few dozen rows; after the error only the runs under way finish (a
@@ -600,9 +855,11 @@ mod tests {
         })
         .unwrap();
         let todo: Vec<u64> = (0..30).collect();
-        let (rows, error) = run_with_partial::<std::io::Sink>(&campaign, &todo, None, &|_, _| {});
-        assert!(error.is_none());
-        assert_eq!(rows.len(), 30);
+        let stop = AtomicBool::new(false);
+        let ran =
+            run_with_partial::<std::io::Sink>(&campaign, &todo, None, &|_, _| {}, false, &stop);
+        assert!(ran.write_error.is_none() && ran.requirement_error.is_none());
+        assert_eq!(ran.rows.len(), 30);
     }
 
     fn env<'a>(vars: &'a [(&'a str, &'a str)]) -> impl Fn(&str) -> Option<String> + 'a {

@@ -43,6 +43,10 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         ));
     }
     let mission = MissionSummary::of(&result);
+    // A limit on a summary key its phase does not report is an input error, known only now
+    // that the phase has run (its keys depend on the configuration).
+    sarasim::mission::requirements::check_outputs(&scenario.requirements, &result)
+        .map_err(CliError::Input)?;
     let checks = evaluate(&scenario.requirements, &result);
     let doc = run_summary_json(
         &result,

@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::requirements::RequirementCheck;
 use super::results::{ResultTable, RunStatus};
 use super::stats::{describe, wilson};
+use crate::mission::Sense;
 
 /// Which campaign a result belongs to.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -57,6 +58,9 @@ pub struct RequirementInfo {
     pub name: String,
     /// Its limit (config units).
     pub limit: f64,
+    /// Upper (`max`) or lower (`min`) bound.
+    #[serde(default)]
+    pub sense: Sense,
     /// The output columns compared with it.
     pub outputs: Vec<String>,
 }
@@ -66,6 +70,7 @@ impl From<&RequirementCheck> for RequirementInfo {
         RequirementInfo {
             name: c.name.clone(),
             limit: c.limit,
+            sense: c.sense,
             outputs: c.outputs.clone(),
         }
     }
@@ -177,6 +182,9 @@ pub struct RequirementStats {
     pub name: String,
     /// The limit (config units).
     pub limit: f64,
+    /// Upper (`max`) or lower (`min`) bound.
+    #[serde(default)]
+    pub sense: Sense,
     /// The output columns compared with it.
     pub outputs: Vec<String>,
     /// Ok runs that met it.
@@ -267,6 +275,7 @@ pub fn campaign_stats(info: &CampaignInfo, table: &ResultTable) -> CampaignStats
             RequirementStats {
                 name: r.name.clone(),
                 limit: r.limit,
+                sense: r.sense,
                 outputs: r.outputs.clone(),
                 successes,
                 trials,

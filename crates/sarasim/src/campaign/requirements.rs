@@ -6,16 +6,17 @@
 //! (1 met, 0 violated, empty when not evaluated, e.g. when the phase that measures it did not
 //! run), so that a merged or resumed campaign counts them without re-running anything:
 //!
-//! | requirement | value (output column) |
-//! | --- | --- |
-//! | `max_g_m` | `mission.max_g_m`: largest G_m (eq 12) during the coast |
-//! | `max_lateral_g` | `mission.max_lateral_g`: largest lateral load factor (eq 21) of any phase |
-//! | `max_aoa_at_deployment_deg` | `mission.aoa_amplitude_at_deployment_deg` |
-//! | `max_splashdown_speed_m_s` | `mission.velocity_splashdown_m_s` |
+//! Each requirement bounds one output column (`mission.*` or `phase.key`): the four shorthand
+//! keys of `[requirements]` bound `mission.max_g_m`, `mission.max_lateral_g`,
+//! `mission.aoa_amplitude_at_deployment_deg` and `mission.velocity_splashdown_m_s` from above;
+//! `[[requirements.limits]]` bound any output from above or below
+//! ([`crate::mission::requirements`]).
 
 use serde::Serialize;
 
-use crate::mission::Requirements;
+use crate::mission::requirements::check_outputs_with;
+use crate::mission::{Requirements, Sense};
+use crate::phase::PhaseName;
 
 /// The prefix of the requirement verdict columns.
 pub const COLUMN_PREFIX: &str = "req.";
@@ -23,10 +24,12 @@ pub const COLUMN_PREFIX: &str = "req.";
 /// One requirement as a campaign checks it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RequirementCheck {
-    /// The `[requirements]` key (`max_g_m`), in config units.
+    /// The `[requirements]` key (`max_g_m`) or the limit's name.
     pub name: String,
-    /// The limit, in the unit of `name` (degrees for the angle of attack).
+    /// The limit, in the unit of the output column (degrees for the angle of attack).
     pub limit: f64,
+    /// Upper or lower bound.
+    pub sense: Sense,
     /// The output columns holding the value the limit applies to.
     pub outputs: Vec<String>,
 }
@@ -38,35 +41,34 @@ impl RequirementCheck {
     }
 }
 
-/// The checks of every limit that `requirements` sets, in the table's order.
+/// The checks of every limit that `requirements` sets, in evaluation order.
 pub fn checks(requirements: &Requirements) -> Vec<RequirementCheck> {
-    let mut out = Vec::new();
-    let mut add = |name: &str, limit: Option<f64>, outputs: &[&str]| {
-        if let Some(limit) = limit {
-            out.push(RequirementCheck {
-                name: name.to_owned(),
-                limit,
-                outputs: outputs.iter().map(|s| (*s).to_owned()).collect(),
-            });
-        }
-    };
-    add("max_g_m", requirements.max_g_m, &["mission.max_g_m"]);
-    add(
-        "max_lateral_g",
-        requirements.max_lateral_g,
-        &["mission.max_lateral_g"],
-    );
-    add(
-        "max_aoa_at_deployment_deg",
-        requirements.max_aoa_at_deployment_rad.map(f64::to_degrees),
-        &["mission.aoa_amplitude_at_deployment_deg"],
-    );
-    add(
-        "max_splashdown_speed_m_s",
-        requirements.max_splashdown_speed_m_s,
-        &["mission.velocity_splashdown_m_s"],
-    );
-    out
+    requirements
+        .outputs()
+        .into_iter()
+        .map(|(name, output, sense, limit)| RequirementCheck {
+            name,
+            limit,
+            sense,
+            outputs: vec![output],
+        })
+        .collect()
+}
+
+/// Checks that every limit of `requirements` names an output column of `row`'s phases, for
+/// the phases that ran in it (a row with no output of a phase does not tell).
+pub fn check_row_outputs(
+    requirements: &Requirements,
+    outputs: &[(String, f64)],
+) -> Result<(), String> {
+    check_outputs_with(requirements, |phase: PhaseName| {
+        let prefix = format!("{phase}.");
+        let keys: Vec<String> = outputs
+            .iter()
+            .filter_map(|(k, _)| k.strip_prefix(&prefix).map(str::to_owned))
+            .collect();
+        (!keys.is_empty()).then_some(keys)
+    })
 }
 
 #[cfg(test)]
@@ -82,11 +84,12 @@ mod tests {
             max_lateral_g: Some(2.0),
             max_aoa_at_deployment_rad: Some(10f64.to_radians()),
             max_splashdown_speed_m_s: Some(12.0),
+            limits: Vec::new(),
         };
         let c = checks(&req);
         let names: Vec<&str> = c.iter().map(|c| c.name.as_str()).collect();
-        let evaluated: Vec<&str> = evaluate(&req, &MissionResult::default())
-            .iter()
+        let evaluated: Vec<String> = evaluate(&req, &MissionResult::default())
+            .into_iter()
             .map(|v| v.name)
             .collect();
         assert_eq!(names, evaluated);
@@ -94,5 +97,28 @@ mod tests {
         // Config units: the angle in degrees.
         assert!((c[2].limit - 10.0).abs() < 1e-12);
         assert!(checks(&Requirements::default()).is_empty());
+    }
+
+    #[test]
+    fn a_row_without_the_limited_key_of_a_phase_that_ran_is_an_error_naming_its_keys() {
+        let req = Requirements {
+            limits: vec![crate::mission::OutputLimit {
+                name: "x".into(),
+                output: "descent.opening_load_mian_n".into(),
+                sense: Sense::Max,
+                bound: 1.0,
+            }],
+            ..Requirements::default()
+        };
+        let row = vec![
+            ("descent.opening_load_main_n".to_owned(), 2.0),
+            ("mission.max_g_m".to_owned(), 1e-6),
+        ];
+        let e = check_row_outputs(&req, &row).unwrap_err();
+        assert!(e.contains("requirements.limits[0].output"), "{e}");
+        assert!(e.contains("`opening_load_mian_n`"), "{e}");
+        assert!(e.contains("its keys: opening_load_main_n"), "{e}");
+        // A row where the descent did not run (a failed run, or --phase) does not tell.
+        assert!(check_row_outputs(&req, &row[1..]).is_ok());
     }
 }

@@ -287,7 +287,7 @@ impl Campaign {
         let read = |name: &str| self.spec.files.read(name);
         let spec = file.to_spec_with(&mut checks, &read);
         if let Some(r) = &file.requirements {
-            r.to_params("requirements", &mut checks);
+            r.to_params("requirements", &mut checks, &spec.configured_phases());
         }
         let options = file
             .mission
@@ -323,6 +323,14 @@ impl Campaign {
     /// The requirement checks of the scenario's `[requirements]`.
     pub fn requirements(&self) -> &[RequirementCheck] {
         &self.requirements
+    }
+
+    /// Checks that every `[[requirements.limits]]` output is a column of `row`, for the phases
+    /// that ran in it: an unknown summary key is known only once a run has flown the phase
+    /// (its keys depend on the configuration). The error names the unknown outputs and the
+    /// keys of their phases.
+    pub fn check_row(&self, row: &RunRow) -> Result<(), String> {
+        super::requirements::check_row_outputs(&self.limits, &row.outputs)
     }
 
     /// The run indices shard `shard` owns.
@@ -377,6 +385,20 @@ impl Campaign {
     /// the same summaries without the histories.
     pub fn run_setup(&self, index: u64) -> Result<RunSetup, RunRow> {
         self.draw_and_load(index).map(|(_, setup)| setup)
+    }
+
+    /// The overrides that make [`load_str_with`] load run `index`: the user's followed by the
+    /// drawn values (a user override of a dispersed key is left out: it set the nominal value
+    /// the draw was made about). Loading the scenario text with them and flying the campaign's
+    /// phases is run `index` (the same spec as the campaign's: this is the path the campaign
+    /// falls back to). The failed row when the draw fails.
+    pub fn run_overrides(&self, index: u64) -> Result<Vec<Override>, RunRow> {
+        let mut rng = run_rng(self.spec.seed, index);
+        let draws = sample(&self.dispersions, &self.document, &mut rng)
+            .map_err(|e| self.failed(index, Vec::new(), FailureKind::Sample, e.to_string()))?;
+        let inputs: Vec<f64> = draws.iter().map(|(_, v)| *v).collect();
+        self.overrides_with(&draws)
+            .map_err(|e| self.failed(index, inputs, FailureKind::Sample, e))
     }
 
     /// Draws run `index`'s values and loads the scenario with them.

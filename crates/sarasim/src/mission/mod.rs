@@ -9,7 +9,7 @@ pub mod booster;
 pub mod requirements;
 pub mod summary;
 
-pub use requirements::{RequirementCheck, Requirements, Verdict, evaluate};
+pub use requirements::{OutputLimit, RequirementCheck, Requirements, Sense, Verdict, evaluate};
 pub use summary::MissionSummary;
 
 use crate::environment::Environment;

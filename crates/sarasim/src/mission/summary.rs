@@ -67,6 +67,12 @@ pub struct Splashdown {
     pub time_s: f64,
     /// Speed at splashdown, m/s.
     pub speed_m_s: f64,
+    /// Its vertical part, a speed (positive), m/s: the descent's
+    /// `vertical_speed_splashdown_m_s` (NaN when the descent reports none).
+    pub vertical_speed_m_s: f64,
+    /// Its horizontal part (downrange and crossrange, the drift), m/s: the descent's
+    /// `horizontal_speed_splashdown_m_s` (NaN when the descent reports none).
+    pub horizontal_speed_m_s: f64,
     /// Ground distance from the mission's start point along the trajectory plane, m.
     pub downrange_m: f64,
     /// Distance normal to the trajectory plane (wind drift), m.
@@ -144,6 +150,14 @@ impl MissionSummary {
                     .summary
                     .get("velocity_splashdown_m_s")
                     .unwrap_or(d.end.velocity_m_s),
+                vertical_speed_m_s: d
+                    .summary
+                    .get("vertical_speed_splashdown_m_s")
+                    .unwrap_or(f64::NAN),
+                horizontal_speed_m_s: d
+                    .summary
+                    .get("horizontal_speed_splashdown_m_s")
+                    .unwrap_or(f64::NAN),
                 downrange_m: d.end.downrange_m,
                 crossrange_m: d.end.crossrange_m,
             }),
@@ -156,6 +170,7 @@ impl MissionSummary {
     /// `mission_time_max_lateral_g_s` (mission times),
     /// `aoa_at_deployment_deg`, `aoa_amplitude_at_deployment_deg`,
     /// `velocity_at_deployment_m_s`, `altitude_at_deployment_m`, `velocity_splashdown_m_s`,
+    /// `vertical_speed_splashdown_m_s`, `horizontal_speed_splashdown_m_s`,
     /// `downrange_splashdown_m`, `crossrange_splashdown_m`. The phases where the extrema occur
     /// are in the struct's fields.
     pub fn to_summary(&self) -> Summary {
@@ -194,6 +209,14 @@ impl MissionSummary {
         s.set("altitude_at_deployment_m", d.map_or(nan, |d| d.altitude_m));
         let sd = self.splashdown;
         s.set("velocity_splashdown_m_s", sd.map_or(nan, |s| s.speed_m_s));
+        s.set(
+            "vertical_speed_splashdown_m_s",
+            sd.map_or(nan, |s| s.vertical_speed_m_s),
+        );
+        s.set(
+            "horizontal_speed_splashdown_m_s",
+            sd.map_or(nan, |s| s.horizontal_speed_m_s),
+        );
         s.set("downrange_splashdown_m", sd.map_or(nan, |s| s.downrange_m));
         s.set(
             "crossrange_splashdown_m",

@@ -87,7 +87,7 @@ pub fn load_str_with(
     let requirements = file
         .requirements
         .as_ref()
-        .map(|r| r.to_params("requirements", &mut checks))
+        .map(|r| r.to_params("requirements", &mut checks, &spec.configured_phases()))
         .unwrap_or_default();
     let mission = file
         .mission

@@ -113,6 +113,8 @@ pub(super) struct ChuteRun {
     pub(super) deploy_speed_m_s: f64,
     pub(super) deploy_altitude_m: f64,
     pub(super) deploy_density_kg_m3: f64,
+    /// Dynamic pressure of the airspeed at deployment (line stretch), Pa.
+    pub(super) deploy_dynamic_pressure_pa: f64,
 }
 
 impl ChuteRun {
@@ -145,6 +147,7 @@ impl ChuteRun {
             deploy_speed_m_s: f64::NAN,
             deploy_altitude_m: f64::NAN,
             deploy_density_kg_m3: f64::NAN,
+            deploy_dynamic_pressure_pa: f64::NAN,
         }
     }
 

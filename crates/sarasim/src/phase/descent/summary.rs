@@ -58,6 +58,11 @@ pub(super) fn summary(o: &Outcome) -> Summary {
     );
     summary.set("velocity_splashdown_m_s", speed(y));
     summary.set("vertical_velocity_splashdown_m_s", y[idx::W]);
+    summary.set("vertical_speed_splashdown_m_s", y[idx::W].abs());
+    summary.set(
+        "horizontal_speed_splashdown_m_s",
+        y[idx::U].hypot(y[CROSS_V]),
+    );
     summary.set("time_splashdown_s", t - t0);
     let max_load = &rec.max_load.peak;
     summary.set(
@@ -77,6 +82,10 @@ pub(super) fn summary(o: &Outcome) -> Summary {
         summary.set(format!("time_deploy_{n}_s"), nan_if(r.active.t_deploy - t0));
         summary.set(format!("altitude_deploy_{n}_m"), r.deploy_altitude_m);
         summary.set(format!("velocity_deploy_{n}_m_s"), r.deploy_speed_m_s);
+        summary.set(
+            format!("dynamic_pressure_deploy_{n}_pa"),
+            r.deploy_dynamic_pressure_pa,
+        );
         summary.set(format!("filling_time_{n}_s"), nan_if(r.active.fill1_s));
         let opening = &rec.peaks[i].peak;
         let peak = if deployed && opening.max.is_finite() {

@@ -104,6 +104,7 @@ pub(super) fn fire_due(
                         (y[idx::U].powi(2) + y[idx::W].powi(2) + y[super::CROSS_V].powi(2)).sqrt();
                     r.deploy_altitude_m = y[idx::H];
                     r.deploy_density_kg_m3 = rho_now;
+                    r.deploy_dynamic_pressure_pa = now.dynamic_pressure_pa;
                     if c.reefing.is_none() {
                         r.t_full_open = t + fill1;
                     }

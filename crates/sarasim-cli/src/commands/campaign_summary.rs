@@ -1,0 +1,258 @@
+//! The campaign summary `sarasim montecarlo` and `sarasim merge` print: what an engineer reads
+//! first, within 100 columns.
+//!
+//! 1. The run counts.
+//! 2. The requirements: for each, the probability of meeting it with its 95 % Wilson interval,
+//!    the runs that met it, and what it bounds (`mission.max_g_m <= 1e-05`).
+//! 3. The key figures: mean, σ, p1, p99, min and max of the requirements' outputs and of the
+//!    mission block (`mission.*`), grouped by phase; with `--all` (or in `stats.json`) every
+//!    input and output.
+//!
+//! Numbers have four significant digits (`format_compact`), nine characters at most, so that a
+//! row is a key of at most [`KEY_WIDTH`] characters and six columns of ten: 99 columns. A
+//! longer key takes a line of its own, its numbers on the next.
+
+use std::fmt::Write as _;
+
+use sarasim::campaign::CampaignStats;
+use sarasim::campaign::report::ColumnStats;
+
+/// Width of the key column (its two-blank indent included).
+pub const KEY_WIDTH: usize = 39;
+
+/// The widest line [`stats_table`] writes (but for a requirement's description, which is wrapped
+/// at this width too).
+pub const MAX_WIDTH: usize = 99;
+
+/// Which figures the summary lists.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Figures {
+    /// The requirements' outputs and the mission block.
+    Key,
+    /// Every input and output.
+    All,
+    /// None: the run counts and the requirements only.
+    None,
+}
+
+/// `v` with four significant digits in at most nine characters: fixed notation for
+/// 1e-3 ≤ |v| < 1e5 (`12.35`, `-0.001234`, `98765`), else `1.235e-5`; NaN as `-`.
+pub fn format_compact(v: f64) -> String {
+    if v.is_nan() {
+        return "-".to_owned();
+    }
+    if v.is_infinite() {
+        return if v > 0.0 { "inf" } else { "-inf" }.to_owned();
+    }
+    let a = v.abs();
+    if a == 0.0 {
+        return "0".to_owned();
+    }
+    let fixed = |digits: usize| {
+        let s = format!("{v:.digits$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            s
+        }
+    };
+    if (1e-3..1e5).contains(&a) {
+        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
+        let s = fixed(digits);
+        // Rounding may carry into a fifth integer digit (99999.5 → "100000"): exponent form.
+        if s.trim_start_matches('-')
+            .split('.')
+            .next()
+            .map_or(0, str::len)
+            <= 5
+        {
+            return s;
+        }
+    }
+    // "1.235e-5": the mantissa without trailing zeros ("1.200e3" → "1.2e3"); three digits
+    // when four do not fit ("-4.57e-12").
+    let exp = |digits: usize| {
+        let e = format!("{v:.digits$e}");
+        match e.split_once('e') {
+            Some((m, x)) if m.contains('.') => {
+                format!("{}e{x}", m.trim_end_matches('0').trim_end_matches('.'))
+            }
+            _ => e,
+        }
+    };
+    let e = exp(3);
+    if e.len() <= 9 { e } else { exp(2) }
+}
+
+/// The summary of `stats` (run counts, requirements, then the `figures`).
+pub fn summary_text(stats: &CampaignStats, figures: Figures) -> String {
+    let mut s = String::new();
+    let r = &stats.runs;
+    let failed: usize = r.failed.iter().map(|(_, n)| n).sum();
+    let _ = write!(s, "{} runs: {} ok, {failed} failed", r.total, r.ok);
+    if failed > 0 {
+        let parts: Vec<String> = r.failed.iter().map(|(k, n)| format!("{n} {k}")).collect();
+        let _ = write!(s, " ({})", parts.join(", "));
+    }
+    let _ = writeln!(s, " (seed {})", stats.campaign.seed);
+    if !stats.requirements.is_empty() {
+        s.push_str(
+            "\nrequirements: probability of meeting [95 % Wilson interval], runs met/evaluated\n",
+        );
+        let counts_width = stats
+            .requirements
+            .iter()
+            .map(|q| format!("{}/{}", q.successes, q.trials).len())
+            .max()
+            .unwrap_or(0);
+        for q in &stats.requirements {
+            let output = q.outputs.join(", ");
+            let bound = format!(
+                "{output} {} {}",
+                match q.sense {
+                    sarasim::mission::Sense::Max => "<=",
+                    sarasim::mission::Sense::Min => ">=",
+                },
+                q.limit
+            );
+            let default_name = format!("{output}.{}", q.sense.as_str());
+            let what = if q.name == default_name {
+                bound
+            } else {
+                format!("{}: {bound}", q.name)
+            };
+            let figures = if q.trials == 0 {
+                "not evaluated (no ok run measured it)".to_owned()
+            } else {
+                let p = q
+                    .probability
+                    .map_or_else(|| "-".to_owned(), |p| format!("{p:.4}"));
+                let counts = format!("{}/{}", q.successes, q.trials);
+                format!(
+                    "{p} [{:.4}, {:.4}] {counts:>counts_width$}",
+                    q.lower_95, q.upper_95
+                )
+            };
+            let line = format!("  {figures}  {what}");
+            if line.chars().count() <= MAX_WIDTH {
+                let _ = writeln!(s, "{line}");
+            } else {
+                let _ = writeln!(s, "  {figures}\n      {what}");
+            }
+        }
+    }
+    let columns: Vec<&ColumnStats> = match figures {
+        Figures::None => Vec::new(),
+        Figures::All => stats.inputs.iter().chain(&stats.outputs).collect(),
+        Figures::Key => {
+            let mut names: Vec<&str> = Vec::new();
+            for q in &stats.requirements {
+                for o in &q.outputs {
+                    if !names.contains(&o.as_str()) {
+                        names.push(o);
+                    }
+                }
+            }
+            let mut cols: Vec<&ColumnStats> = names
+                .iter()
+                .filter_map(|n| stats.outputs.iter().find(|c| c.name == *n))
+                .collect();
+            for c in &stats.outputs {
+                if c.name.starts_with("mission.")
+                    && c.count > 0
+                    && !names.contains(&c.name.as_str())
+                {
+                    cols.push(c);
+                }
+            }
+            // Grouped by phase in flight order (the requirements' outputs first within each).
+            let rank = |c: &ColumnStats| {
+                stats
+                    .outputs
+                    .iter()
+                    .position(|o| o.name.split('.').next() == c.name.split('.').next())
+                    .unwrap_or(usize::MAX)
+            };
+            cols.sort_by_key(|c| rank(c));
+            cols
+        }
+    };
+    if !columns.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n{:<KEY_WIDTH$}{:>10}{:>10}{:>10}{:>10}{:>10}{:>10}",
+            match figures {
+                Figures::All => "every input and output",
+                _ => "key figures (--all: every output)",
+            },
+            "mean",
+            "σ",
+            "p1",
+            "p99",
+            "min",
+            "max"
+        );
+        let mut group = "";
+        for c in columns {
+            let is_input = stats.inputs.iter().any(|i| std::ptr::eq(i, c));
+            let (head, key) = if is_input {
+                ("inputs", c.name.as_str())
+            } else {
+                c.name.split_once('.').unwrap_or(("", c.name.as_str()))
+            };
+            if head != group {
+                let _ = writeln!(s, "{head}");
+                group = head;
+            }
+            let f = |v: Option<f64>| v.map_or_else(|| "-".to_owned(), format_compact);
+            let numbers = format!(
+                "{:>10}{:>10}{:>10}{:>10}{:>10}{:>10}",
+                f(c.mean),
+                f(c.std),
+                f(c.p1),
+                f(c.p99),
+                f(c.min),
+                f(c.max)
+            );
+            let label = format!("  {key}");
+            if label.chars().count() < KEY_WIDTH {
+                let _ = writeln!(s, "{label:<KEY_WIDTH$}{numbers}");
+            } else {
+                let _ = writeln!(s, "{label}\n{:<KEY_WIDTH$}{numbers}", "");
+            }
+        }
+    }
+    s
+}
+
+/// The summary `sarasim montecarlo` prints by default: counts, requirements, key figures.
+pub fn stats_table(stats: &CampaignStats) -> String {
+    summary_text(stats, Figures::Key)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn compact_numbers_have_four_significant_digits_in_nine_characters() {
+        let cases = [
+            (12.3456, "12.35"),
+            (-0.001_234_5, "-0.001234"),
+            (98_765.4, "98765"),
+            (99_999.7, "1e5"),
+            (123_456.0, "1.235e5"),
+            (1.2e-5, "1.2e-5"),
+            (-4.5678e-12, "-4.57e-12"),
+            (0.0, "0"),
+            (1.0, "1"),
+            (f64::NAN, "-"),
+        ];
+        for (v, want) in cases {
+            assert_eq!(format_compact(v), want, "{v}");
+        }
+        for v in [-9.999_99e-100, -123_456_789.0, -0.001_000_01, -99_999.4] {
+            assert!(format_compact(v).len() <= 9, "{v}: {}", format_compact(v));
+        }
+    }
+}
