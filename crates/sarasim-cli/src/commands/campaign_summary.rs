@@ -255,4 +255,174 @@ mod tests {
             assert!(format_compact(v).len() <= 9, "{v}: {}", format_compact(v));
         }
     }
+
+    use sarasim::campaign::report::{CampaignInfo, RequirementStats, RunCounts};
+    use sarasim::mission::Sense;
+
+    fn column(name: &str, values: [f64; 6]) -> ColumnStats {
+        let [mean, std, p1, p99, min, max] = values;
+        ColumnStats {
+            name: name.to_owned(),
+            count: 1000,
+            mean: Some(mean),
+            std: Some(std),
+            min: Some(min),
+            max: Some(max),
+            p1: Some(p1),
+            p5: Some(p1),
+            p50: Some(mean),
+            p95: Some(p99),
+            p99: Some(p99),
+        }
+    }
+
+    fn requirement(
+        name: &str,
+        output: &str,
+        sense: Sense,
+        limit: f64,
+        k: usize,
+    ) -> RequirementStats {
+        let w = sarasim::campaign::stats::wilson(k, 998);
+        RequirementStats {
+            name: name.to_owned(),
+            limit,
+            sense,
+            outputs: vec![output.to_owned()],
+            successes: k,
+            trials: 998,
+            probability: Some(w.estimate),
+            lower_95: w.lower,
+            upper_95: w.upper,
+        }
+    }
+
+    /// A campaign of 1000 runs, 2 of them failed, with a shorthand, a named limit with a long
+    /// description, and a lower bound.
+    fn stats() -> CampaignStats {
+        CampaignStats {
+            campaign: CampaignInfo {
+                sarasim_version: "0.1.0".into(),
+                scenario: "capsule-mc.toml".into(),
+                scenario_sha256: String::new(),
+                scenario_files: vec![],
+                overrides: vec![],
+                phases: vec!["descent".into()],
+                seed: 7,
+                runs: 1000,
+                shard: "1/1".into(),
+                inputs: vec!["descent.parachutes[1].cd".into()],
+                requirements: vec![],
+            },
+            runs: RunCounts {
+                total: 1000,
+                ok: 998,
+                failed: vec![("sim_error".into(), 2)],
+            },
+            inputs: vec![column(
+                "descent.parachutes[1].cd",
+                [0.8, 0.04, 0.71, 0.89, 0.68, 0.93],
+            )],
+            outputs: vec![
+                column(
+                    "descent.opening_load_main_n",
+                    [43_512.3, 2_104.77, 38_990.0, 48_877.1, 37_001.0, 51_230.9],
+                ),
+                column(
+                    "descent.dynamic_pressure_deploy_drogue_pa",
+                    [2_841.0, 95.3, 2_611.2, 3_060.0, 2_590.0, 3_101.7],
+                ),
+                column(
+                    "descent.time_splashdown_s",
+                    [412.5, 9.1, 391.0, 433.3, 388.8, 440.2],
+                ),
+                column(
+                    "mission.max_g_m",
+                    [1.234e-5, 3.1e-6, 6.7e-6, 2.1e-5, 6.2e-6, 2.2e-5],
+                ),
+                column(
+                    "mission.vertical_speed_splashdown_m_s",
+                    [7.61, 0.21, 7.12, 8.09, 7.02, 8.2],
+                ),
+                column(
+                    "mission.crossrange_splashdown_m",
+                    [-1_053.0, 2_583.0, -5_704.0, 4_027.0, -5_714.0, 4_113.0],
+                ),
+            ],
+            requirements: vec![
+                requirement("max_g_m", "mission.max_g_m", Sense::Max, 1e-5, 180),
+                requirement(
+                    "descent.opening_load_main_n.max",
+                    "descent.opening_load_main_n",
+                    Sense::Max,
+                    50e3,
+                    994,
+                ),
+                requirement(
+                    "vertical_splashdown_speed_of_the_capsule",
+                    "mission.vertical_speed_splashdown_m_s",
+                    Sense::Max,
+                    8.0,
+                    985,
+                ),
+                requirement(
+                    "descent.dynamic_pressure_deploy_drogue_pa.min",
+                    "descent.dynamic_pressure_deploy_drogue_pa",
+                    Sense::Min,
+                    2500.0,
+                    998,
+                ),
+            ],
+        }
+    }
+
+    #[test]
+    fn the_compact_summary_is_this_text() {
+        // Wilson's interval of 180/998 at z = 1.96, by hand: centre (p + z²/2n)/(1 + z²/n)
+        // = 0.18159, half-width z √(p(1 − p)/n + z²/4n²)/(1 + z²/n) = 0.02384.
+        let want = "\
+1000 runs: 998 ok, 2 failed (2 sim_error) (seed 7)
+
+requirements: probability of meeting [95 % Wilson interval], runs met/evaluated
+  0.1804 [0.1577, 0.2054] 180/998  max_g_m: mission.max_g_m <= 0.00001
+  0.9960 [0.9897, 0.9984] 994/998  descent.opening_load_main_n <= 50000
+  0.9870 [0.9778, 0.9924] 985/998
+      vertical_splashdown_speed_of_the_capsule: mission.vertical_speed_splashdown_m_s <= 8
+  1.0000 [0.9962, 1.0000] 998/998  descent.dynamic_pressure_deploy_drogue_pa >= 2500
+
+key figures (--all: every output)            mean         σ        p1       p99       min       max
+descent
+  opening_load_main_n                       43512      2105     38990     48877     37001     51231
+  dynamic_pressure_deploy_drogue_pa          2841      95.3      2611      3060      2590      3102
+mission
+  max_g_m                                1.234e-5    3.1e-6    6.7e-6    2.1e-5    6.2e-6    2.2e-5
+  vertical_speed_splashdown_m_s              7.61      0.21      7.12      8.09      7.02       8.2
+  crossrange_splashdown_m                   -1053      2583     -5704      4027     -5714      4113
+";
+        let got = stats_table(&stats());
+        assert_eq!(got, want, "\n{got}");
+        assert!(got.lines().all(|l| l.chars().count() <= MAX_WIDTH));
+    }
+
+    #[test]
+    fn every_figure_and_only_the_counts_and_requirements() {
+        let all = summary_text(&stats(), Figures::All);
+        assert!(all.contains("inputs\n  descent.parachutes[1].cd "), "{all}");
+        assert!(all.contains("  time_splashdown_s "), "{all}");
+        // A key too long for its column takes a line of its own, the numbers the next.
+        let s = stats();
+        let mut long = s.clone();
+        long.outputs[0].name = format!("descent.{}", "x".repeat(40));
+        let text = summary_text(&long, Figures::All);
+        assert!(
+            text.contains(&format!("  {}\n{:39}     43512", "x".repeat(40), "")),
+            "{text}"
+        );
+        let none = summary_text(&s, Figures::None);
+        assert!(
+            none.ends_with("descent.dynamic_pressure_deploy_drogue_pa >= 2500\n"),
+            "{none}"
+        );
+        assert!(!none.contains("key figures"));
+    }
 }

@@ -63,8 +63,18 @@ scalar as phase.key, the mission's end state, requirement verdicts req.<name>, s
 DIR/stats.json (mean, std, min, max, percentiles 1/5/50/95/99 of every input and output, and \
 for each [requirements] limit the probability of meeting it with a 95 % Wilson interval, over \
 the ok runs) and plots in DIR/plots/ (histograms of the main outputs, the landing points with \
-their 95 % ellipse, G_m against the separation offset; SVG and PNG, or as --plots says). The \
-statistics table is printed in any case. A progress bar is shown on a terminal.
+their 95 % ellipse, G_m against the separation offset; SVG and PNG, or as --plots says).
+
+It prints, within 100 columns: the run counts, each requirement's probability with its 95 % \
+interval, then the key figures (mean, σ, p1, p99, min, max) of the requirements' outputs and of \
+the mission block; --all lists every input and output, --json prints stats.json's document, \
+--quiet only the counts and the requirements. Progress goes to stderr: a bar on a terminal, a \
+line every --progress-every seconds otherwise (a batch log). Ctrl-C stops the runs, keeps the \
+finished ones in DIR/runs.partial.jsonl and prints the command that resumes (exit code 130).
+
+--replay I flies run I alone with its drawn values and writes into --out DIR what `sarasim run` \
+writes (every phase's history, mission.csv, summary.json with the draws as --set overrides, \
+plots); its summary values are row I of runs.csv: the worst case of a campaign, seen whole.
 
 ",
     parquet_help!(),
@@ -83,7 +93,8 @@ Examples:
   sarasim montecarlo scenarios/sara-mc.toml --runs 1000 --phase separation --phase restrainer --phase coast
   sarasim montecarlo scenarios/sara-mc.toml --runs 10000 --shard 2/3 --out mc/shard2
   sarasim montecarlo scenarios/sara-mc.toml --runs 500 --seed 7 --set platform.mass_kg=220 --out mc7
-  sarasim montecarlo scenarios/sara-mc.toml --runs 200 --plots none --out mc-data"
+  sarasim montecarlo scenarios/sara-mc.toml --runs 200 --plots none --out mc-data
+  sarasim montecarlo scenarios/sara-mc.toml --runs 200 --replay 7 --out mc-run7"
 );
 
 /// `--shard`: a fixed K/M, or `slurm` for the job array's task.
@@ -493,9 +504,14 @@ impl Progress {
         )
     }
 
+    /// Clears the bar; in a log, the last line (every run of this invocation counted).
     fn finish(&self) {
         if let Some(bar) = &self.bar {
             bar.finish_and_clear();
+        }
+        let done = self.done.load(Ordering::Relaxed);
+        if self.lines.is_some() && done > 0 {
+            eprintln!("{}", self.line(done));
         }
     }
 }
