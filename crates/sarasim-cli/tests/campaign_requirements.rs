@@ -290,7 +290,7 @@ fn ctrl_c_stops_the_campaign_keeps_its_runs_and_says_how_to_resume() {
     assert!(e.contains("to resume, run the same command again"), "{e}");
     assert!(e.contains("montecarlo"), "the command is printed: {e}");
     let kept = read(&partial).lines().count() - 1;
-    assert!(kept >= 50 && kept < 20000, "{kept}");
+    assert!((50..20000).contains(&kept), "{kept}");
     assert!(!out.join("runs.csv").exists());
     // Resuming with a smaller campaign is another campaign; the same command goes on.
     let o = sarasim(&args);

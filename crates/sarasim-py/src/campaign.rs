@@ -337,6 +337,12 @@ pub fn montecarlo(
             )
         },
     )?;
+    // A [[requirements.limits]] output its phase does not report (known once a run flew it).
+    if let Some(row) = rows.iter().find(|r| r.status.is_ok()) {
+        campaign
+            .check_row(row)
+            .map_err(|e| input_error(py, &e, None))?;
+    }
     let table = ResultTable::from_rows(campaign.inputs(), rows);
     let stats = campaign_stats(&info, &table);
     Ok(MonteCarlo { table, stats })

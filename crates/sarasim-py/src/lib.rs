@@ -78,6 +78,11 @@ impl Scenario {
         let (result, failure) = py.detach(|| {
             sarasim::mission::run_partial(&self.loaded.spec, &phases, &self.loaded.mission)
         });
+        if failure.is_none() {
+            // A [[requirements.limits]] output its phase does not report, as `sarasim run`.
+            sarasim::mission::requirements::check_outputs(&self.loaded.requirements, &result)
+                .map_err(|e| input_error(py, &e, None))?;
+        }
         let mission = Mission::new(
             result,
             &self.source,

@@ -24,6 +24,7 @@ macro_rules! parquet_help {
 pub mod campaign_output;
 #[cfg(feature = "parquet")]
 pub mod campaign_parquet;
+pub mod campaign_progress;
 pub mod campaign_summary;
 pub mod figures;
 pub mod merge;

@@ -11,7 +11,7 @@
 //! partial file is removed at the end. A partial file of another campaign is an error.
 
 use std::fs::{self, File, OpenOptions};
-use std::io::{BufWriter, IsTerminal, Write};
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::sync::Mutex;
@@ -19,7 +19,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressState, ProgressStyle};
 use sarasim::campaign::report::{FileHash, RequirementInfo};
 use sarasim::campaign::results::{row_from_line, row_to_line};
 use sarasim::campaign::runner::Files;
@@ -31,6 +30,7 @@ use sarasim::phase::PhaseName;
 use sarasim::scenario::Override;
 
 use crate::commands::campaign_output::{DATA_FILES, stats_json, write_campaign};
+use crate::commands::campaign_progress::{Interrupt, Progress, resume_command};
 use crate::commands::campaign_summary::{Figures, summary_text};
 use crate::commands::print_stdout;
 use crate::error::CliError;
@@ -326,13 +326,14 @@ fn run_with_partial<W: Write + Send>(
     let checked = AtomicBool::new(checked);
     let requirement_error: Mutex<Option<String>> = Mutex::new(None);
     let on_row = |row: &RunRow| {
-        if row.status.is_ok() && !checked.swap(true, Ordering::Relaxed) {
-            if let Err(e) = campaign.check_row(row) {
-                if let Ok(mut slot) = requirement_error.lock() {
-                    *slot = Some(e);
-                }
-                stop.store(true, Ordering::Relaxed);
+        if row.status.is_ok()
+            && !checked.swap(true, Ordering::Relaxed)
+            && let Err(e) = campaign.check_row(row)
+        {
+            if let Ok(mut slot) = requirement_error.lock() {
+                *slot = Some(e);
             }
+            stop.store(true, Ordering::Relaxed);
         }
         if let Some(w) = &writer
             && let Ok(mut w) = w.lock()
@@ -429,134 +430,6 @@ fn header_line(info: &CampaignInfo) -> Result<String, CliError> {
 pub fn scenario_files(scenario: &Path) -> Files {
     let dir = scenario.parent().map(Path::to_path_buf).unwrap_or_default();
     Files::new(move |name: &str| crate::input::read_text_bounded(&dir.join(name), "file"))
-}
-
-/// Progress on stderr: a bar on a terminal, else a plain line every `every` seconds
-/// (`sarasim: 1200/10000 runs (12 %), 8.1 s, ETA 59 s`), or nothing.
-struct Progress {
-    bar: Option<ProgressBar>,
-    lines: Option<Mutex<Instant>>,
-    every: Duration,
-    started: Instant,
-    total: u64,
-    before: u64,
-    done: std::sync::atomic::AtomicU64,
-}
-
-impl Progress {
-    fn new(total: u64, before: u64, every_s: f64, quiet: bool) -> Self {
-        let terminal = std::io::stderr().is_terminal();
-        let bar = (!quiet && terminal).then(|| {
-            let bar = ProgressBar::new(total);
-            if let Ok(style) = ProgressStyle::with_template(
-                "{spinner} montecarlo [{bar:30}] {pos}/{len} runs, {rate}, ETA {eta}",
-            ) {
-                let rate = |s: &ProgressState, w: &mut dyn std::fmt::Write| {
-                    let _ = write!(w, "{:.0} runs/s", s.per_sec());
-                };
-                bar.set_style(style.with_key("rate", rate).progress_chars("=> "));
-            }
-            bar.set_position(before);
-            bar.reset_eta();
-            bar
-        });
-        let now = Instant::now();
-        Progress {
-            bar,
-            lines: (!quiet && !terminal).then(|| Mutex::new(now)),
-            every: Duration::from_secs_f64(every_s),
-            started: now,
-            total,
-            before,
-            done: std::sync::atomic::AtomicU64::new(0),
-        }
-    }
-
-    /// One more run finished.
-    fn tick(&self) {
-        let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
-        if let Some(bar) = &self.bar {
-            bar.inc(1);
-        }
-        if let Some(last) = &self.lines
-            && let Ok(mut last) = last.try_lock()
-            && last.elapsed() >= self.every
-        {
-            *last = Instant::now();
-            eprintln!("{}", self.line(done));
-        }
-    }
-
-    /// The plain progress line after `done` runs of this invocation.
-    fn line(&self, done: u64) -> String {
-        let elapsed = self.started.elapsed().as_secs_f64();
-        let all = self.before + done;
-        let left = self.total.saturating_sub(all);
-        let eta = if done > 0 {
-            format!(", ETA {:.0} s", elapsed / done as f64 * left as f64)
-        } else {
-            String::new()
-        };
-        format!(
-            "sarasim: {all}/{} runs ({:.0} %), {elapsed:.1} s{eta}",
-            self.total,
-            100.0 * all as f64 / self.total.max(1) as f64
-        )
-    }
-
-    /// Clears the bar; in a log, the last line (every run of this invocation counted).
-    fn finish(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
-        }
-        let done = self.done.load(Ordering::Relaxed);
-        if self.lines.is_some() && done > 0 {
-            eprintln!("{}", self.line(done));
-        }
-    }
-}
-
-/// Ctrl-C (SIGINT) sets `flag` while registered; a second Ctrl-C ends the process at once.
-struct Interrupt {
-    ids: Vec<signal_hook::SigId>,
-}
-
-impl Interrupt {
-    fn register(flag: &std::sync::Arc<AtomicBool>) -> Self {
-        use signal_hook::consts::SIGINT;
-        let mut ids = Vec::new();
-        // The order matters: the shutdown checks the flag before the second handler sets it.
-        if let Ok(id) = signal_hook::flag::register_conditional_shutdown(SIGINT, 130, flag.clone())
-        {
-            ids.push(id);
-        }
-        if let Ok(id) = signal_hook::flag::register(SIGINT, flag.clone()) {
-            ids.push(id);
-        }
-        Interrupt { ids }
-    }
-}
-
-impl Drop for Interrupt {
-    fn drop(&mut self) {
-        for id in self.ids.drain(..) {
-            signal_hook::low_level::unregister(id);
-        }
-    }
-}
-
-/// The command line that resumes this campaign (the arguments as given).
-fn resume_command() -> String {
-    let args: Vec<String> = std::env::args()
-        .map(|a| {
-            if a.is_empty() || a.contains(|c: char| c.is_whitespace() || "'\"$`\\*?".contains(c)) {
-                format!("'{}'", a.replace('\'', "'\\''"))
-            } else {
-                a
-            }
-        })
-        .collect();
-    args.join(" ")
 }
 
 /// Runs the campaign (or its shard), writes the files and prints the statistics.
