@@ -99,15 +99,16 @@ fn a_set_of_a_dispersed_key_still_sets_its_nominal() {
         "separation",
         "--set",
         "platform.mass_kg=400",
+        "--all",
     ]);
     let out = String::from_utf8_lossy(&o.stdout).into_owned();
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(out.contains("3 runs: 3 ok"), "{out}");
     let mass = out
         .lines()
-        .find(|l| l.starts_with("platform.mass_kg"))
+        .find(|l| l.starts_with("  platform.mass_kg "))
         .unwrap_or_else(|| panic!("{out}"));
-    let mean: f64 = mass.split_whitespace().nth(2).unwrap().parse().unwrap();
+    let mean: f64 = mass.split_whitespace().nth(1).unwrap().parse().unwrap();
     assert!((mean - 400.0).abs() < 20.0, "{mass}");
 }
 

@@ -5,8 +5,8 @@
 //! 2. The requirements: for each, the probability of meeting it with its 95 % Wilson interval,
 //!    the runs that met it, and what it bounds (`mission.max_g_m <= 1e-05`).
 //! 3. The key figures: mean, σ, p1, p99, min and max of the requirements' outputs and of the
-//!    mission block (`mission.*`), grouped by phase; with `--all` (or in `stats.json`) every
-//!    input and output.
+//!    mission block (`mission.*`) that some ok run measured, grouped by phase; with `--all` (or
+//!    in `stats.json`) every input and output.
 //!
 //! Numbers have four significant digits (`format_compact`), nine characters at most, so that a
 //! row is a key of at most [`KEY_WIDTH`] characters and six columns of ten: 99 columns. A
@@ -122,7 +122,8 @@ pub fn summary_text(stats: &CampaignStats, figures: Figures) -> String {
                 format!("{}: {bound}", q.name)
             };
             let figures = if q.trials == 0 {
-                "not evaluated (no ok run measured it)".to_owned()
+                // as wide as "p [lo, hi] k/n"
+                format!("{:<w$}", "not evaluated", w = 24 + counts_width)
             } else {
                 let p = q
                     .probability
@@ -155,7 +156,7 @@ pub fn summary_text(stats: &CampaignStats, figures: Figures) -> String {
             }
             let mut cols: Vec<&ColumnStats> = names
                 .iter()
-                .filter_map(|n| stats.outputs.iter().find(|c| c.name == *n))
+                .filter_map(|n| stats.outputs.iter().find(|c| c.name == *n && c.count > 0))
                 .collect();
             for c in &stats.outputs {
                 if c.name.starts_with("mission.")
@@ -418,6 +419,19 @@ mission
             text.contains(&format!("  {}\n{:39}     43512", "x".repeat(40), "")),
             "{text}"
         );
+        // A requirement no ok run measured: said so, and its output has no key-figure row.
+        let mut unmeasured = s.clone();
+        unmeasured.requirements[0].trials = 0;
+        unmeasured.requirements[0].successes = 0;
+        unmeasured.outputs[3].count = 0;
+        let text = stats_table(&unmeasured);
+        assert!(
+            text.contains(
+                "  not evaluated                    max_g_m: mission.max_g_m <= 0.00001\n"
+            ),
+            "{text}"
+        );
+        assert!(!text.contains("  max_g_m "), "{text}");
         let none = summary_text(&s, Figures::None);
         assert!(
             none.ends_with("descent.dynamic_pressure_deploy_drogue_pa >= 2500\n"),
