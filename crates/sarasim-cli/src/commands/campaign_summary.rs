@@ -374,6 +374,10 @@ mod tests {
                     998,
                 ),
             ],
+            solver: vec![column(
+                "solver.descent.rhs_evaluations",
+                [1e3, 10.0, 980.0, 1020.0, 975.0, 1030.0],
+            )],
         }
     }
 
