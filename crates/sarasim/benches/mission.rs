@@ -29,7 +29,7 @@ fn bench_mission(c: &mut Criterion) {
     let everywhere = |method| {
         let mut s = spec.clone();
         s.integrator.method = method;
-        if let Some(st) = s.stabilization.as_mut() {
+        if let Some(st) = s.stabilization_mut() {
             st.integrator_method = None;
         }
         s

@@ -9,7 +9,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use sarasim::environment::Environment;
-use sarasim::mission::MissionSpec;
+use sarasim::mission::{MissionSpec, PhaseSpec};
 use sarasim::ode;
 use sarasim::phase::separation::{self, SeparationModel, SeparationParams};
 use sarasim::state::FlightState;
@@ -38,16 +38,11 @@ fn spec(model: SeparationModel, offset_m: f64) -> MissionSpec {
         }),
         integrator: ode::Options::default(),
         aero: None,
-        separation: Some(SeparationParams {
+        phases: vec![PhaseSpec::Separation(SeparationParams {
             model,
             offset_m,
             ..SeparationParams::default()
-        }),
-        restrainer: None,
-        coast: None,
-        entry: None,
-        stabilization: None,
-        descent: None,
+        })],
     }
 }
 
@@ -65,7 +60,10 @@ fn benches(c: &mut Criterion) {
     let start = stack();
     let one = spec(SeparationModel::PinStop, 0.035);
     c.bench_function("separation_pin_stop_x0_35mm", |b| {
-        b.iter(|| separation::run(black_box(&one), Some(&start)).map(|r| r.summary.len()))
+        let params = one.separation().expect("separation");
+        b.iter(|| {
+            separation::run(&black_box(&one).context(), params, &start).map(|r| r.summary.len())
+        })
     });
     for model in [SeparationModel::PinStop, SeparationModel::Paper] {
         let specs: Vec<MissionSpec> = (0..=30).map(|i| spec(model, 2e-3 * i as f64)).collect();
@@ -73,7 +71,9 @@ fn benches(c: &mut Criterion) {
             b.iter(|| {
                 let mut best = 0.0f64;
                 for s in &specs {
-                    if let Ok(r) = separation::run(black_box(s), Some(&start)) {
+                    let s = black_box(s);
+                    let params = s.separation().expect("separation");
+                    if let Ok(r) = separation::run(&s.context(), params, &start) {
                         best = best.max(r.end.pitch_rate_rad_s.abs());
                     }
                 }

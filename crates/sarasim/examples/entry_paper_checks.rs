@@ -124,7 +124,7 @@ fn main() -> Result<(), String> {
             a.activation_altitude_m / 1e3
         );
     }
-    if let Some(e) = &spec.entry {
+    if let Some(e) = spec.entry() {
         println!(
             "- entry: damping {:?}, start {}",
             e.damping,

@@ -5,7 +5,7 @@
 //! Run: `cargo run --release -p sarasim --example paper_checks_sep`
 
 use sarasim::mission::{self, MissionSpec};
-use sarasim::phase::{PhaseName, coast, microgravity, restrainer, separation};
+use sarasim::phase::{PhaseName, microgravity};
 use sarasim::scenario::{Override, load_str};
 
 const SARA: &str = include_str!("../../../scenarios/sara.toml");
@@ -31,7 +31,8 @@ fn sep_spec(model: &str, offset_mm: f64) -> MissionSpec {
 /// (ω_p, ω_b, v_rel, α_p, α_b, duration, springs in contact) at the end of the separation.
 fn separate(model: &str, offset_mm: f64) -> [f64; 7] {
     let spec = sep_spec(model, offset_mm);
-    let r = separation::run(&spec, None).expect("separation");
+    let r = sarasim::mission::run_phase(&spec, sarasim::phase::PhaseName::Separation, None)
+        .expect("separation");
     let g = |k: &str| r.summary.get(k).unwrap_or(f64::NAN);
     [
         g("pitch_rate_end_rad_s"),
@@ -146,11 +147,26 @@ fn main() {
                 }
                 let spec = load(&o);
                 let (w0, r) = if sep_model.is_empty() {
-                    let r = restrainer::run(&spec, None).expect("restrainer");
+                    let r = sarasim::mission::run_phase(
+                        &spec,
+                        sarasim::phase::PhaseName::Restrainer,
+                        None,
+                    )
+                    .expect("restrainer");
                     (0.114, r)
                 } else {
-                    let s = separation::run(&spec, None).expect("separation");
-                    let r = restrainer::run(&spec, Some(&s.end)).expect("restrainer");
+                    let s = sarasim::mission::run_phase(
+                        &spec,
+                        sarasim::phase::PhaseName::Separation,
+                        None,
+                    )
+                    .expect("separation");
+                    let r = sarasim::mission::run_phase(
+                        &spec,
+                        sarasim::phase::PhaseName::Restrainer,
+                        Some(&s.end),
+                    )
+                    .expect("restrainer");
                     (s.end.pitch_rate_rad_s, r)
                 };
                 let g = |k: &str| r.summary.get(k).unwrap_or(f64::NAN);
@@ -223,7 +239,7 @@ fn main() {
         if with_restrainer {
             phases.insert(1, PhaseName::Restrainer);
         } else {
-            spec.restrainer = None;
+            spec.remove_phase(PhaseName::Restrainer);
         }
         let m = mission::run(&spec, &phases).expect("mission");
         let c = m.phase(PhaseName::Coast).expect("coast ran");
@@ -243,7 +259,12 @@ fn main() {
     }
     let mut vac = load(&[]);
     vac.environment.atmosphere = sarasim::atmosphere::AtmosphereModel::Vacuum;
-    let c = coast::run(&vac, spec_initial(&vac).as_ref()).expect("coast");
+    let c = sarasim::mission::run_phase(
+        &vac,
+        sarasim::phase::PhaseName::Coast,
+        spec_initial(&vac).as_ref(),
+    )
+    .expect("coast");
     println!(
         "vacuum coast from [separation.initial]: apogee {:.2} km",
         c.summary.get("apogee_m").unwrap_or(f64::NAN) / 1e3
@@ -252,5 +273,5 @@ fn main() {
 
 /// The separation's configured start state.
 fn spec_initial(spec: &MissionSpec) -> Option<sarasim::state::FlightState> {
-    spec.separation.as_ref().and_then(|s| s.initial)
+    spec.separation().and_then(|s| s.initial)
 }

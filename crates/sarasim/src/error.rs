@@ -1,7 +1,7 @@
 //! Simulation errors: what failed, in which phase, at what time and state.
 
 use crate::ode::OdeError;
-use crate::phase::PhaseName;
+use crate::phase_name::PhaseName;
 
 /// A simulation failure. The CLI maps it to exit code 1.
 #[derive(Debug, thiserror::Error)]
@@ -34,7 +34,7 @@ pub enum SimError {
         state: String,
     },
     /// The phase has no start state: the phase before it does not run, and the scenario gives
-    /// no initial state for it. An input error: [`crate::mission::start_sources`] finds it
+    /// no initial state for it. An input error: the mission's `start_sources` finds it
     /// before anything runs.
     #[error(
         "{phase} phase: no start state: the phase before it does not run and the scenario has no \

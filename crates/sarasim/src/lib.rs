@@ -6,20 +6,28 @@
 //! entry (ENTRY), stabilisation of the pitch oscillation (STAB) and the descent under parachutes
 //! (TRAJDIN).
 //!
-//! Layers, each knowing only the ones below it (see `ARCHITECTURE.md`):
-//! 1. [`ode`]: integrators (Dormand-Prince 5(4) with events, fixed-step RK4). No physics.
-//! 2. [`atmosphere`], [`gravity`], [`aero`]: environment and aerodynamic models.
-//! 3. [`vehicle`]: mass properties and geometry, plain data.
-//! 4. [`phase`]: one module per flight phase: equations of motion plus end events.
-//! 5. [`mission`]: chains the phases.
+//! Layers, each knowing only the ones below it (see `ARCHITECTURE.md`; `tests/layers.rs`
+//! checks the rules that have broken before):
+//! 0. [`phase_name`], [`state`], [`history`], [`error`]: names and shared types.
+//! 1. [`ode`]: integrators (Dormand-Prince 5(4) and 8(5,3) with events, fixed-step RK4). No
+//!    physics.
+//! 2. [`atmosphere`], [`gravity`], [`wind`], [`environment`], [`aero`]: environment and
+//!    aerodynamic models.
+//! 3. [`vehicle`], [`parachute`]: mass properties, geometry, canopies, plain data;
+//!    [`dispersion`]: what a campaign varies, plain data.
+//! 4. [`phase`]: one module per flight phase, `run(context, params, start)`; a phase never
+//!    sees the mission.
+//! 5. [`mission`]: the phases as an ordered list, chained.
 //! 6. [`scenario`]: the TOML schema, its validation and conversion to SI model parameters.
-//! 7. [`campaign`]: Monte Carlo campaigns over scenarios (dispersions, shards, statistics).
+//! 7. [`campaign`]: Monte Carlo campaigns over scenarios (shards, statistics); [`validate`]:
+//!    the checks of `sarasim validate`.
 //!
 //! Everything inside is SI, angles in radians. The library never prints, reads files or exits.
 
 pub mod aero;
 pub mod atmosphere;
 pub mod campaign;
+pub mod dispersion;
 pub mod environment;
 pub mod error;
 pub mod gravity;
@@ -28,6 +36,7 @@ pub mod mission;
 pub mod ode;
 pub mod parachute;
 pub mod phase;
+pub mod phase_name;
 pub mod scenario;
 pub mod state;
 pub mod validate;

@@ -4,7 +4,7 @@
 
 use sarasim::atmosphere::AtmosphereModel;
 use sarasim::environment::Environment;
-use sarasim::mission::MissionSpec;
+use sarasim::mission::{MissionSpec, PhaseSpec};
 use sarasim::ode;
 use sarasim::phase::contact::{CORNER_INSET_M, Contact, Outline};
 use sarasim::phase::restrainer::{
@@ -197,12 +197,7 @@ fn spec(params: RestrainerParams) -> MissionSpec {
             ..ode::Options::default()
         },
         aero: None,
-        separation: None,
-        restrainer: Some(params),
-        coast: None,
-        entry: None,
-        stabilization: None,
-        descent: None,
+        phases: vec![PhaseSpec::Restrainer(params)],
     }
 }
 
@@ -266,8 +261,9 @@ fn colliding_bodies_never_interpenetrate_and_keep_the_conservation_laws() {
                     // the tilted faces start apart at their rims too
                     let gap_mm = gap_mm + 550.0 * (a_p.abs() + a_b.abs());
                     let s = spec(closing(gap_mm, v, a_p, a_b, w_p, w_b, e));
-                    let p = s.restrainer.as_ref().unwrap();
-                    let (model, y0, traj, mated) = restrainer::setup(&s, p, None).unwrap();
+                    let p = s.restrainer().unwrap();
+                    let (model, y0, traj, mated) =
+                        restrainer::setup(&s.context(), p, None).unwrap();
                     let case = format!("e {e}, gap {gap_mm}, v {v}, α {a_p} {a_b}, ω {w_p} {w_b}");
                     let out = match restrainer::simulate(
                         &model,
@@ -338,14 +334,14 @@ fn colliding_bodies_never_interpenetrate_and_keep_the_conservation_laws() {
 #[test]
 fn overlapping_start_is_warned_and_never_deepens() {
     let s = spec(closing(-10.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.5));
-    let r = restrainer::run(&s, None).unwrap();
+    let r = sarasim::mission::run_phase(&s, sarasim::phase::PhaseName::Restrainer, None).unwrap();
     assert!(
         r.warnings.iter().any(|w| w.contains("overlap by")),
         "{:?}",
         r.warnings
     );
-    let p = s.restrainer.as_ref().unwrap();
-    let (model, y0, traj, mated) = restrainer::setup(&s, p, None).unwrap();
+    let p = s.restrainer().unwrap();
+    let (model, y0, traj, mated) = restrainer::setup(&s.context(), p, None).unwrap();
     let start = model.contact.min_depth(&y0);
     assert!(start < -1e-4, "{start}");
     let out = restrainer::simulate(&model, p, &s.integrator, y0, traj.time_s, mated, 0.4).unwrap();

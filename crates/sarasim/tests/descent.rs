@@ -14,13 +14,13 @@ use sarasim::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
 use sarasim::atmosphere::{Atmosphere, AtmosphereModel, Exponential, Us1976};
 use sarasim::environment::Environment;
 use sarasim::gravity::{EarthShape, Gravity};
-use sarasim::mission::MissionSpec;
+use sarasim::mission::{MissionSpec, PhaseSpec};
 use sarasim::ode;
 use sarasim::parachute::{self, AddedMass, FillingLaw, Inflation, PflanzInput};
 use sarasim::phase::PhaseResult;
 use sarasim::phase::descent::{
     AfterEvent, Attachment, ChuteEvent, DescentParams, HistoryMode, ParachuteSpec, PlatformAero,
-    SettledModel, Trigger, run,
+    SettledModel, Trigger,
 };
 use sarasim::state::FlightState;
 use sarasim::vehicle::Platform;
@@ -82,12 +82,7 @@ fn spec(
             ..ode::Options::default()
         },
         aero: Some(paper_aero()),
-        separation: None,
-        restrainer: None,
-        coast: None,
-        entry: None,
-        stabilization: None,
-        descent: None,
+        phases: Vec::new(),
     }
 }
 
@@ -133,8 +128,8 @@ fn params(initial: FlightState, chutes: Vec<ParachuteSpec>) -> DescentParams {
 }
 
 fn run_descent(mut s: MissionSpec, p: DescentParams) -> PhaseResult {
-    s.descent = Some(p);
-    run(&s, None).expect("descent runs")
+    s.set_phase(PhaseSpec::Descent(p));
+    sarasim::mission::run_phase(&s, sarasim::phase::PhaseName::Descent, None).expect("descent runs")
 }
 
 fn col(r: &PhaseResult, name: &str) -> Vec<f64> {
@@ -378,8 +373,9 @@ fn pendulum_period_and_damping_match_the_linearised_riser_model() {
         flight_path_angle_rad: w0.atan2(u0),
         ..init
     });
-    s.descent = Some(pr);
-    let r = run(&s, None).expect("runs");
+    s.set_phase(PhaseSpec::Descent(pr));
+    let r =
+        sarasim::mission::run_phase(&s, sarasim::phase::PhaseName::Descent, None).expect("runs");
     let t = col(&r, "t_phase_s");
     let pitch = col(&r, "pitch_deg");
     let mut worst: f64 = 0.0;
@@ -566,16 +562,18 @@ fn added_mass_adds_to_the_decelerated_inertia() {
         let mut pr = params(state(1000.0, v_s, -90.0, 0.0), chutes);
         pr.platform_aero = PlatformAero::Off;
         pr.ground_altitude_m = 1000.0 - dist;
-        s.descent = Some(pr);
-        let r = run(&s, None).expect("runs");
+        s.set_phase(PhaseSpec::Descent(pr));
+        let r = sarasim::mission::run_phase(&s, sarasim::phase::PhaseName::Descent, None)
+            .expect("runs");
         let t = r.summary.get("time_splashdown_s").unwrap();
         assert!((t / t_land - 1.0).abs() < 1e-7, "{t}");
     }
     let mut pr = params(state(1000.0, v_s, -90.0, 0.0), vec![c]);
     pr.platform_aero = PlatformAero::Off;
     pr.ground_altitude_m = 1000.0 - dist;
-    s.descent = Some(pr);
-    let r = run(&s, None).expect("runs");
+    s.set_phase(PhaseSpec::Descent(pr));
+    let r =
+        sarasim::mission::run_phase(&s, sarasim::phase::PhaseName::Descent, None).expect("runs");
     // The riser carries m/(m + m_a) of the drag: the opening load is q_s (C_D S) m/(m + m_a).
     let load = r.summary.get("opening_load_main_n").unwrap();
     let expect = 0.5 * rho * v_s * v_s * 32.0 * m / (m + ma);
@@ -644,7 +642,8 @@ fn sara(overrides: &[(&str, &str)]) -> PhaseResult {
         .map(|(k, v)| sarasim::scenario::Override::new(k, v).expect("override"))
         .collect();
     let sc = sarasim::scenario::load_str(SARA, "scenarios/sara.toml", &o).expect("sara.toml loads");
-    run(&sc.spec, None).expect("descent runs")
+    sarasim::mission::run_phase(&sc.spec, sarasim::phase::PhaseName::Descent, None)
+        .expect("descent runs")
 }
 
 #[test]
@@ -1086,7 +1085,9 @@ fn quasi_steady_splashdown_of_campaign_run_4847_matches_the_full_model() {
         o.push(sarasim::scenario::Override::new("descent.settled_model", model).unwrap());
         o.push(sarasim::scenario::Override::new("descent.history", "\"none\"").unwrap());
         let sc = sarasim::scenario::load_str(SARA_MC, "scenarios/sara-mc.toml", &o).unwrap();
-        run(&sc.spec, Some(&start)).expect("descent runs").summary
+        sarasim::mission::run_phase(&sc.spec, sarasim::phase::PhaseName::Descent, Some(&start))
+            .expect("descent runs")
+            .summary
     };
     let (quasi, full) = (splashdown("\"quasi_steady\""), splashdown("\"full\""));
     let v = |s: &sarasim::Summary| s.get("velocity_splashdown_m_s").unwrap();

@@ -14,10 +14,10 @@ use sarasim::atmosphere::{AtmosphereModel, Exponential};
 use sarasim::environment::Environment;
 use sarasim::gravity::{EarthShape, Gravity};
 use sarasim::history::History;
-use sarasim::mission::MissionSpec;
+use sarasim::mission::{MissionSpec, PhaseSpec};
 use sarasim::ode;
-use sarasim::phase::entry::{self, DampingMode, EntryParams};
-use sarasim::phase::stabilization::{self, EnvelopeForm, EnvelopeSettings, StabilizationParams};
+use sarasim::phase::entry::{DampingMode, EntryParams};
+use sarasim::phase::stabilization::{EnvelopeForm, EnvelopeSettings, StabilizationParams};
 use sarasim::state::FlightState;
 use sarasim::vehicle::Platform;
 use sarasim::wind::Wind;
@@ -89,12 +89,7 @@ fn spec(mass_kg: f64, axial: f64, damping: f64) -> MissionSpec {
             ..ode::Options::default()
         },
         aero: Some(aero(axial, damping)),
-        separation: None,
-        restrainer: None,
-        coast: None,
-        entry: None,
-        stabilization: None,
-        descent: None,
+        phases: Vec::new(),
     }
 }
 
@@ -152,12 +147,13 @@ fn ballistic_entry() -> BallisticCase {
     let (m, cd) = (215.0, 1.0);
     let mut spec = spec(m, cd, 0.0);
     let start = state(120e3, 2300.0, -75.0, 0.0, 0.0);
-    spec.entry = Some(EntryParams {
+    spec.set_phase(PhaseSpec::Entry(EntryParams {
         initial: Some(start),
         end_altitude_m: 5e3,
         ..EntryParams::default()
-    });
-    let result = entry::run(&spec, None).expect("ballistic entry runs");
+    }));
+    let result = sarasim::mission::run_phase(&spec, sarasim::phase::PhaseName::Entry, None)
+        .expect("ballistic entry runs");
     BallisticCase {
         ballistic_kg_m2: m / (cd * spec.platform.reference_area_m2),
         spec,
@@ -273,14 +269,15 @@ fn small_angle_pitch_frequency_is_sqrt_c_m_alpha_q_s_l_over_j() {
     // sine law's period is longer by α₀²/16 ≈ 5e-6 only.
     let mut spec = spec(1e9, 1.0, 0.0);
     let (h0, v0) = (40e3, 1000.0);
-    spec.entry = Some(EntryParams {
+    spec.set_phase(PhaseSpec::Entry(EntryParams {
         initial: Some(state(h0, v0, 0.0, 0.5, 0.0)),
         end_altitude_m: 0.0,
         max_duration_s: 60.0,
         damping: DampingMode::Off,
         ..EntryParams::default()
-    });
-    let result = entry::run(&spec, None).expect("level flight runs");
+    }));
+    let result = sarasim::mission::run_phase(&spec, sarasim::phase::PhaseName::Entry, None)
+        .expect("level flight runs");
     assert_eq!(
         result.warnings.len(),
         1,
@@ -333,12 +330,13 @@ fn tobak_allen_envelope_matches_the_numerical_amplitude_within_2_percent() {
     let (m, cd, damping) = (215.0, 1.0, -0.1);
     let mut spec = spec(m, cd, damping);
     let (h1, v1, path) = (45e3, 2300.0, -75.0_f64);
-    spec.stabilization = Some(StabilizationParams {
+    spec.set_phase(PhaseSpec::Stabilization(StabilizationParams {
         initial: Some(state(h1, v1, path, 5.0, 0.0)),
         end_altitude_m: 20e3,
         ..StabilizationParams::default()
-    });
-    let result = stabilization::run(&spec, None).expect("oscillating entry runs");
+    }));
+    let result = sarasim::mission::run_phase(&spec, sarasim::phase::PhaseName::Stabilization, None)
+        .expect("oscillating entry runs");
     let h = &result.history;
     let (alt, amp, env) = (
         column(h, "altitude_m"),
@@ -409,7 +407,7 @@ fn allen_capture_envelope_from_an_entry_rate_matches_the_numerical_amplitude() {
     let h1 = H_STAR_M - SCALE_HEIGHT_M * (rho1 / RHO_STAR).ln();
     let b = PI * rate / lambda;
     let alpha1 = 2.0 * b / PI * ((z1 / 2.0).ln() + 0.577_215_664_901_532_9);
-    spec.stabilization = Some(StabilizationParams {
+    spec.set_phase(PhaseSpec::Stabilization(StabilizationParams {
         initial: Some(state(h1, v1, path, alpha1.to_degrees(), rate)),
         end_altitude_m: 25e3,
         envelope: EnvelopeSettings {
@@ -420,8 +418,9 @@ fn allen_capture_envelope_from_an_entry_rate_matches_the_numerical_amplitude() {
             entry_flight_path_rad: Some(path.to_radians()),
         },
         ..StabilizationParams::default()
-    });
-    let result = stabilization::run(&spec, None).expect("capture run");
+    }));
+    let result = sarasim::mission::run_phase(&spec, sarasim::phase::PhaseName::Stabilization, None)
+        .expect("capture run");
     let h = &result.history;
     let (q, amp, env) = (
         column(h, "dynamic_pressure_pa"),
@@ -457,7 +456,7 @@ fn paper_envelope_differs_from_allen_by_the_printed_constant_speed_and_slope() {
     let (h1, v1, path, rate) = (60e3, 2300.0, -75.0, 0.0153);
     let run = |form| {
         let mut spec = spec(m, cd, damping);
-        spec.stabilization = Some(StabilizationParams {
+        spec.set_phase(PhaseSpec::Stabilization(StabilizationParams {
             // α = 0 and no rate: no lift, so the local path angle is exactly the entry one
             initial: Some(state(h1, v1, path, 0.0, 0.0)),
             end_altitude_m: 30e3,
@@ -469,8 +468,9 @@ fn paper_envelope_differs_from_allen_by_the_printed_constant_speed_and_slope() {
                 entry_flight_path_rad: Some(path.to_radians()),
             },
             ..StabilizationParams::default()
-        });
-        let r = stabilization::run(&spec, None).expect("run");
+        }));
+        let r = sarasim::mission::run_phase(&spec, sarasim::phase::PhaseName::Stabilization, None)
+            .expect("run");
         let s = spec.platform.reference_area_m2;
         (r.history, s)
     };
@@ -504,12 +504,13 @@ fn angle_of_attack_wraps_through_180_deg_while_tumbling_in_vacuum() {
     let mut spec = spec(215.0, 1.0, 0.0);
     spec.environment.atmosphere = AtmosphereModel::Vacuum;
     let rate = 1.0;
-    spec.entry = Some(EntryParams {
+    spec.set_phase(PhaseSpec::Entry(EntryParams {
         initial: Some(state(120e3, 2000.0, -90.0, 170.0, rate)),
         end_altitude_m: 100e3,
         ..EntryParams::default()
-    });
-    let result = entry::run(&spec, None).expect("tumble runs");
+    }));
+    let result = sarasim::mission::run_phase(&spec, sarasim::phase::PhaseName::Entry, None)
+        .expect("tumble runs");
     let h = &result.history;
     let (t, a, amp) = (
         column(h, "t_s"),
@@ -542,16 +543,17 @@ fn angle_of_attack_wraps_through_180_deg_while_tumbling_in_vacuum() {
 #[test]
 fn entry_overrides_the_incoming_angle_of_attack_and_keeps_its_rate() {
     let mut spec = spec(215.0, 1.0, 0.0);
-    spec.entry = Some(EntryParams {
+    spec.set_phase(PhaseSpec::Entry(EntryParams {
         initial_aoa_rad: Some(120f64.to_radians()),
         end_altitude_m: 90e3,
         ..EntryParams::default()
-    });
+    }));
     let incoming = FlightState {
         time_s: 400.0,
         ..state(100e3, 2200.0, -75.0, 3.0, 0.0153)
     };
-    let r = entry::run(&spec, Some(&incoming)).expect("runs");
+    let r = sarasim::mission::run_phase(&spec, sarasim::phase::PhaseName::Entry, Some(&incoming))
+        .expect("runs");
     let aoa0 = r.summary.get("aoa_start_deg").unwrap_or(f64::NAN);
     assert!((aoa0 - 120.0).abs() < 1e-9);
     let h = &r.history;
@@ -562,9 +564,9 @@ fn entry_overrides_the_incoming_angle_of_attack_and_keeps_its_rate() {
     assert!((column(h, "pitch_rate_rad_s")[0] - 0.0153).abs() < 1e-15);
     // no start state at all is an error, not a panic
     let mut bare = spec.clone();
-    bare.entry = Some(EntryParams::default());
+    bare.set_phase(PhaseSpec::Entry(EntryParams::default()));
     assert!(matches!(
-        entry::run(&bare, None),
+        sarasim::mission::run_phase(&bare, sarasim::phase::PhaseName::Entry, None),
         Err(sarasim::SimError::NoStartState { .. })
     ));
 }
@@ -575,14 +577,15 @@ fn energy_amplitude_is_conserved_through_a_large_swing_at_frozen_dynamic_pressur
     // with q frozen (1e9 kg flying level) the energy-based amplitude must stay at 120° at every
     // sample, through the fast passage at α = 0, and the first swing must reach 120°.
     let mut spec = spec(1e9, 1.0, 0.0);
-    spec.entry = Some(EntryParams {
+    spec.set_phase(PhaseSpec::Entry(EntryParams {
         initial: Some(state(40e3, 1000.0, 0.0, 120.0, 0.0)),
         end_altitude_m: 0.0,
         max_duration_s: 30.0,
         damping: DampingMode::Off,
         ..EntryParams::default()
-    });
-    let result = entry::run(&spec, None).expect("level flight runs");
+    }));
+    let result = sarasim::mission::run_phase(&spec, sarasim::phase::PhaseName::Entry, None)
+        .expect("level flight runs");
     for a in column(&result.history, "aoa_amplitude_deg") {
         assert!((a - 120.0).abs() < 1e-3, "amplitude {a}");
     }
@@ -650,12 +653,12 @@ fn leaving_an_error_policy_mach_table_ends_the_phase_with_an_error() {
     if let Some(a) = spec.aero.as_mut() {
         a.model = StaticModel::Table(table);
     }
-    spec.entry = Some(EntryParams {
+    spec.set_phase(PhaseSpec::Entry(EntryParams {
         initial: Some(state(80e3, 2300.0, -75.0, 0.0, 0.0)),
         end_altitude_m: 5e3,
         ..EntryParams::default()
-    });
-    match entry::run(&spec, None) {
+    }));
+    match sarasim::mission::run_phase(&spec, sarasim::phase::PhaseName::Entry, None) {
         Err(sarasim::SimError::Model { message, .. }) => {
             assert!(message.contains("Mach"), "{message}");
         }
@@ -682,7 +685,7 @@ fn stabilization_at_the_scenario_tolerance_is_converged() {
             .spec
     };
     let nominal = spec(&[]);
-    let stab = nominal.stabilization.as_ref().expect("stabilization");
+    let stab = nominal.stabilization().expect("stabilization");
     assert_eq!(
         (stab.rtol, stab.atol),
         (Some(1e-8), Some(1e-8)),

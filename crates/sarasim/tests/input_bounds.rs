@@ -375,7 +375,7 @@ fn an_exhausted_work_budget_names_the_phase_the_time_and_the_likely_cause() {
     };
     assert_eq!(*phase, PhaseName::Entry);
     assert_eq!(*budget, 500);
-    let start = s.spec.entry.as_ref().unwrap().initial.unwrap().time_s;
+    let start = s.spec.entry().unwrap().initial.unwrap().time_s;
     assert!(*time_s > start, "{e}");
     let m = e.to_string();
     assert!(m.starts_with("entry phase: work budget of 500"), "{m}");

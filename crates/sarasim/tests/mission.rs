@@ -89,7 +89,7 @@ fn start_sources_follow_the_chain_and_find_a_missing_start_before_running() {
         ]
     );
     let mut bare = spec.clone();
-    bare.coast.as_mut().unwrap().initial = None;
+    bare.coast_mut().unwrap().initial = None;
     assert!(matches!(
         start_sources(&bare, &[Coast]),
         Err(sarasim::SimError::NoStartState { phase: Coast })

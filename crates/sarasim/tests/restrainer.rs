@@ -3,12 +3,12 @@
 
 use sarasim::atmosphere::AtmosphereModel;
 use sarasim::environment::Environment;
-use sarasim::mission::MissionSpec;
+use sarasim::mission::{MissionSpec, PhaseSpec};
 use sarasim::ode;
 use sarasim::phase::restrainer::{
     self, RelativeInitial, RestrainerInitial, RestrainerModel, RestrainerParams, idx,
 };
-use sarasim::phase::separation::{self, SeparationParams, idx as body};
+use sarasim::phase::separation::{SeparationParams, idx as body};
 use sarasim::state::FlightState;
 use sarasim::vehicle::{Booster, Platform};
 
@@ -42,12 +42,7 @@ fn spec(params: RestrainerParams) -> MissionSpec {
             ..ode::Options::default()
         },
         aero: None,
-        separation: None,
-        restrainer: Some(params),
-        coast: None,
-        entry: None,
-        stabilization: None,
-        descent: None,
+        phases: vec![PhaseSpec::Restrainer(params)],
     }
 }
 
@@ -88,8 +83,8 @@ fn params(model: RestrainerModel) -> RestrainerParams {
 }
 
 fn simulate(spec: &MissionSpec) -> (restrainer::Model<'_>, restrainer::Outcome) {
-    let p = spec.restrainer.as_ref().unwrap();
-    let (model, y0, traj, mated) = restrainer::setup(spec, p, None).unwrap();
+    let p = spec.restrainer().unwrap();
+    let (model, y0, traj, mated) = restrainer::setup(&spec.context(), p, None).unwrap();
     let out = restrainer::simulate(
         &model,
         p,
@@ -170,7 +165,7 @@ fn tether_releases_at_the_tear_length() {
         tear_length_m: 2.0,
         ..params(RestrainerModel::Tether)
     });
-    let r = restrainer::run(&s, None).unwrap();
+    let r = sarasim::mission::run_phase(&s, sarasim::phase::PhaseName::Restrainer, None).unwrap();
     let torn = r.summary.get("torn_length_m").unwrap();
     assert!((torn - 2.0).abs() < 1e-8, "{torn}");
     let b = r.end.booster.unwrap();
@@ -235,10 +230,10 @@ fn restrainer_starts_from_the_separation_end_state() {
         max_duration_s: 2.0,
         ..RestrainerParams::default()
     });
-    s.separation = Some(SeparationParams {
+    s.set_phase(PhaseSpec::Separation(SeparationParams {
         offset_m: 0.035,
         ..SeparationParams::default()
-    });
+    }));
     let stack = FlightState {
         altitude_m: 125e3,
         velocity_m_s: 1544.5,
@@ -246,9 +241,10 @@ fn restrainer_starts_from_the_separation_end_state() {
         pitch_rad: 80f64.to_radians(),
         ..FlightState::default()
     };
-    let sep = separation::run(&s, Some(&stack)).unwrap();
-    let p = s.restrainer.as_ref().unwrap();
-    let (model, y0, traj, _) = restrainer::setup(&s, p, Some(&sep.end)).unwrap();
+    let sep = sarasim::mission::run_phase(&s, sarasim::phase::PhaseName::Separation, Some(&stack))
+        .unwrap();
+    let p = s.restrainer().unwrap();
+    let (model, y0, traj, _) = restrainer::setup(&s.context(), p, Some(&sep.end)).unwrap();
     assert!((traj.time_s - sep.end.time_s).abs() < 1e-15);
     assert!((y0[body::WP] - sep.summary.get("pitch_rate_end_rad_s").unwrap()).abs() < 1e-15);
     assert!(
@@ -263,7 +259,8 @@ fn restrainer_starts_from_the_separation_end_state() {
     assert!((model.beta0 - (80f64.to_radians() - turn)).abs() < 1e-12);
     // Default free length: taut at the start.
     assert!(model.extension(&y0).abs() < 1e-15);
-    let r = restrainer::run(&s, Some(&sep.end)).unwrap();
+    let r = sarasim::mission::run_phase(&s, sarasim::phase::PhaseName::Restrainer, Some(&sep.end))
+        .unwrap();
     assert!(r.end.time_s > sep.end.time_s);
 }
 
@@ -320,8 +317,8 @@ fn default_cord_ends_are_on_the_facing_faces_and_torque_both_bodies() {
         max_duration_s: 5.0,
         ..params(RestrainerModel::Tether)
     });
-    let p = s.restrainer.as_ref().unwrap();
-    let (model, _, _, mated) = restrainer::setup(&s, p, None).unwrap();
+    let p = s.restrainer().unwrap();
+    let (model, _, _, mated) = restrainer::setup(&s.context(), p, None).unwrap();
     assert_eq!(model.attach_p, (-0.875, 0.0));
     assert_eq!(model.attach_b, (0.825, 0.0));
     // Mated: the platform's base on the booster's face.

@@ -97,13 +97,13 @@ fn integrator_method_is_selected_by_name_and_unknown_names_are_rejected() {
             Method::Dopri5,
             "auto: the shared method"
         );
-        let stab = s.spec.stabilization.as_ref().expect("stabilization");
+        let stab = s.spec.stabilization().expect("stabilization");
         assert_eq!(
             stab.integrator_method,
             Some(Method::Dop853),
             "auto: stabilization"
         );
-        let descent = s.spec.descent.as_ref().expect("descent");
+        let descent = s.spec.descent().expect("descent");
         assert_eq!(
             descent.integrator_method,
             Some(Method::Dop853),
@@ -114,21 +114,18 @@ fn integrator_method_is_selected_by_name_and_unknown_names_are_rejected() {
         let text = SARA.replacen(auto, &format!("method = \"{name}\""), 1);
         let s = load_str(&text, "sara.toml", &[]).expect("loads");
         assert_eq!(s.spec.integrator.method, method);
-        let stab = s.spec.stabilization.as_ref().expect("stabilization");
+        let stab = s.spec.stabilization().expect("stabilization");
         assert_eq!(
             stab.integrator_method, None,
             "a named method applies to every phase"
         );
-        let descent = s.spec.descent.as_ref().expect("descent");
+        let descent = s.spec.descent().expect("descent");
         assert_eq!(descent.integrator_method, None, "and to the descent");
         let set = format!("integrator.method=\"{name}\"");
         let s = load_str(SARA, "sara.toml", &overrides(&[&set])).expect("--set loads");
         assert_eq!(s.spec.integrator.method, method);
         assert_eq!(
-            s.spec
-                .stabilization
-                .as_ref()
-                .and_then(|p| p.integrator_method),
+            s.spec.stabilization().and_then(|p| p.integrator_method),
             None
         );
     }

@@ -4,7 +4,7 @@
 use sarasim::atmosphere::AtmosphereModel;
 use sarasim::environment::Environment;
 use sarasim::gravity::{EarthShape, Gravity};
-use sarasim::mission::MissionSpec;
+use sarasim::mission::{MissionSpec, PhaseSpec};
 use sarasim::ode;
 use sarasim::phase::separation::{
     self, Integrator, Model, SeparationModel, SeparationParams, SpringParams, idx,
@@ -44,12 +44,7 @@ fn spec(params: SeparationParams) -> MissionSpec {
             ..ode::Options::default()
         },
         aero: None,
-        separation: Some(params),
-        restrainer: None,
-        coast: None,
-        entry: None,
-        stabilization: None,
-        descent: None,
+        phases: vec![PhaseSpec::Separation(params)],
     }
 }
 
@@ -75,8 +70,8 @@ fn params(model: SeparationModel, offset_mm: f64) -> SeparationParams {
 }
 
 fn outcome(spec: &MissionSpec) -> (Model<'_>, separation::Outcome) {
-    let p = spec.separation.as_ref().unwrap();
-    let model = Model::new(spec, p, &stack()).unwrap();
+    let p = spec.separation().unwrap();
+    let model = Model::new(&spec.context(), p, &stack()).unwrap();
     let out = separation::simulate(
         &model,
         p,
@@ -198,8 +193,8 @@ fn zero_offset_gives_analytic_velocity_time_and_no_rotation() {
 fn initial_extension_follows_the_skew_geometry() {
     for model_kind in [SeparationModel::PinStop, SeparationModel::Paper] {
         let spec = spec(params(model_kind, 40.0));
-        let p = spec.separation.as_ref().unwrap();
-        let model = Model::new(&spec, p, &stack()).unwrap();
+        let p = spec.separation().unwrap();
+        let model = Model::new(&spec.context(), p, &stack()).unwrap();
         let y0 = model.initial_bodies();
         let a0 = (0.04f64 / 1.0).asin();
         for j in 0..12 {
@@ -218,8 +213,8 @@ fn initial_extension_follows_the_skew_geometry() {
 #[test]
 fn adaptive_result_matches_rk4_convergence() {
     let spec = spec(params(SeparationModel::PinStop, 35.0));
-    let p = spec.separation.as_ref().unwrap();
-    let model = Model::new(&spec, p, &stack()).unwrap();
+    let p = spec.separation().unwrap();
+    let model = Model::new(&spec.context(), p, &stack()).unwrap();
     let reference = separation::simulate(
         &model,
         p,
@@ -254,7 +249,8 @@ fn end_state_adds_the_separation_velocity_to_the_trajectory() {
     let mut s = spec(params(SeparationModel::PinStop, 35.0));
     s.environment.shape = EarthShape::Flat;
     s.environment.gravity = Gravity::Constant { g_m_s2: 9.5 };
-    let r = separation::run(&s, Some(&stack())).unwrap();
+    let r = sarasim::mission::run_phase(&s, sarasim::phase::PhaseName::Separation, Some(&stack()))
+        .unwrap();
     let (model, out) = outcome(&s);
     let y = &out.y_end;
     let beta = 80f64.to_radians();
@@ -321,7 +317,7 @@ fn sara_scenario_runs_separation_restrainer_coast() {
     const SARA: &str = include_str!("../../../scenarios/sara.toml");
     let o = [Override::new("separation.springs[3].force_scale", "0.95").unwrap()];
     let spec = load_str(SARA, "sara.toml", &o).unwrap().spec;
-    let springs = &spec.separation.as_ref().unwrap().springs;
+    let springs = &spec.separation().unwrap().springs;
     assert!((springs[3].force_scale - 0.95).abs() < 1e-15);
     assert!((springs[2].force_scale - 1.0).abs() < 1e-15);
     let phases = [
@@ -385,7 +381,8 @@ fn sara_2015_scenario_reaches_its_planned_apogee() {
 #[test]
 fn paper_model_with_skew_beyond_twice_the_stroke_ends_at_once() {
     let s = spec(params(SeparationModel::Paper, 55.0));
-    let r = separation::run(&s, Some(&stack())).unwrap();
+    let r = sarasim::mission::run_phase(&s, sarasim::phase::PhaseName::Separation, Some(&stack()))
+        .unwrap();
     assert!(r.summary.get("duration_s").unwrap().abs() < 1e-15);
     assert!(r.summary.get("pitch_rate_end_rad_s").unwrap().abs() < 1e-15);
     assert!(

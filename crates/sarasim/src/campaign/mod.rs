@@ -11,7 +11,7 @@
 //! - [`requirements`]: requirement verdicts from the summary scalars.
 //! - [`report`]: the campaign's identity and its `stats.json` document.
 
-pub mod dispersion;
+pub use crate::dispersion;
 pub mod report;
 pub mod requirements;
 pub mod results;
@@ -19,6 +19,9 @@ pub mod rng;
 pub mod runner;
 pub mod shard;
 pub mod stats;
+
+#[cfg(test)]
+mod dispersion_tests;
 
 pub use report::{CampaignInfo, CampaignStats, campaign_stats};
 pub use results::{ResultTable, RunRow, RunStatus};

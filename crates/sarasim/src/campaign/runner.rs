@@ -26,11 +26,11 @@ use std::sync::{Arc, Mutex};
 
 use rayon::prelude::*;
 
-use super::dispersion::{Dispersion, DispersionError, expand_keys, sample};
 use super::requirements::{RequirementCheck, checks};
 use super::results::{FailureKind, RunRow, RunStatus, one_line};
 use super::rng::run_rng;
 use super::shard::Shard;
+use crate::dispersion::{Dispersion, DispersionError, expand_keys, sample};
 use crate::mission::requirements::{Verdict, evaluate};
 use crate::mission::summary::MissionSummary;
 use crate::mission::{self, MissionOptions, MissionResult, MissionSpec, Requirements};

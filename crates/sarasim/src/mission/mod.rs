@@ -15,9 +15,110 @@ pub use summary::MissionSummary;
 use crate::environment::Environment;
 use crate::error::SimError;
 use crate::ode;
-use crate::phase::{self, PhaseName, PhaseResult};
+use crate::phase::coast::CoastParams;
+use crate::phase::descent::DescentParams;
+use crate::phase::entry::EntryParams;
+use crate::phase::restrainer::RestrainerParams;
+use crate::phase::separation::SeparationParams;
+use crate::phase::stabilization::StabilizationParams;
+use crate::phase::{self, PhaseContext, PhaseName, PhaseResult};
 use crate::state::FlightState;
 use crate::vehicle::{Booster, Platform};
+
+/// One phase of a mission with its parameters: the elements of [`MissionSpec::phases`].
+/// Adding a phase is one variant here; the compiler then lists every match to extend.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PhaseSpec {
+    /// Spring separation (SEPAR).
+    Separation(SeparationParams),
+    /// Restrainer cord (RESTR).
+    Restrainer(RestrainerParams),
+    /// Exo-atmospheric coast.
+    Coast(CoastParams),
+    /// Atmospheric entry (ENTRY).
+    Entry(EntryParams),
+    /// Stabilisation (STAB).
+    Stabilization(StabilizationParams),
+    /// Parachute descent (TRAJDIN).
+    Descent(DescentParams),
+}
+
+impl PhaseSpec {
+    /// Which phase.
+    pub fn name(&self) -> PhaseName {
+        match self {
+            PhaseSpec::Separation(_) => PhaseName::Separation,
+            PhaseSpec::Restrainer(_) => PhaseName::Restrainer,
+            PhaseSpec::Coast(_) => PhaseName::Coast,
+            PhaseSpec::Entry(_) => PhaseName::Entry,
+            PhaseSpec::Stabilization(_) => PhaseName::Stabilization,
+            PhaseSpec::Descent(_) => PhaseName::Descent,
+        }
+    }
+
+    /// True when the phase has its own start state (`[<phase>.initial]`), so that it can run
+    /// without the phase before it.
+    pub fn has_initial(&self) -> bool {
+        match self {
+            PhaseSpec::Restrainer(p) => p.initial.is_some(),
+            _ => self.initial_state().is_some(),
+        }
+    }
+
+    /// The mission time of the phase's own `[<phase>.initial]` state, if it has one.
+    pub fn initial_time_s(&self) -> Option<f64> {
+        match self {
+            PhaseSpec::Restrainer(p) => p.initial.as_ref().map(|i| i.trajectory.time_s),
+            _ => self.initial_state().map(|s| s.time_s),
+        }
+    }
+
+    /// The phase's own start state as a [`FlightState`] (every phase but the restrainer, whose
+    /// initial state also holds the two bodies' relative motion).
+    fn initial_state(&self) -> Option<&FlightState> {
+        match self {
+            PhaseSpec::Separation(p) => p.initial.as_ref(),
+            PhaseSpec::Restrainer(_) => None,
+            PhaseSpec::Coast(p) => p.initial.as_ref(),
+            PhaseSpec::Entry(p) => p.initial.as_ref(),
+            PhaseSpec::Stabilization(p) => p.initial.as_ref(),
+            PhaseSpec::Descent(p) => p.initial.as_ref(),
+        }
+    }
+
+    /// Runs the phase from `start` (the previous phase's end), or from its own initial state
+    /// when `start` is `None`; neither is [`SimError::NoStartState`].
+    fn run(
+        &self,
+        ctx: &PhaseContext<'_>,
+        start: Option<&FlightState>,
+    ) -> Result<PhaseResult, SimError> {
+        let phase = self.name();
+        fn or_initial<'s>(
+            start: Option<&'s FlightState>,
+            initial: Option<&'s FlightState>,
+            phase: PhaseName,
+        ) -> Result<&'s FlightState, SimError> {
+            start.or(initial).ok_or(SimError::NoStartState { phase })
+        }
+        let from = |initial| or_initial(start, initial, phase);
+        match self {
+            PhaseSpec::Separation(p) => phase::separation::run(ctx, p, from(p.initial.as_ref())?),
+            PhaseSpec::Restrainer(p) => {
+                if start.is_none() && p.initial.is_none() {
+                    return Err(SimError::NoStartState { phase });
+                }
+                phase::restrainer::run(ctx, p, start)
+            }
+            PhaseSpec::Coast(p) => phase::coast::run(ctx, p, from(p.initial.as_ref())?),
+            PhaseSpec::Entry(p) => phase::entry::run(ctx, p, from(p.initial.as_ref())?),
+            PhaseSpec::Stabilization(p) => {
+                phase::stabilization::run(ctx, p, from(p.initial.as_ref())?)
+            }
+            PhaseSpec::Descent(p) => phase::descent::run(ctx, p, from(p.initial.as_ref())?),
+        }
+    }
+}
 
 /// Everything a mission needs, in SI units: built from a scenario file by
 /// [`crate::scenario`], or directly in code.
@@ -33,36 +134,123 @@ pub struct MissionSpec {
     pub integrator: ode::Options,
     /// The platform's aerodynamics (entry, stabilisation, descent).
     pub aero: Option<crate::aero::Aerodynamics>,
-    /// Separation parameters, when the scenario has that phase.
-    pub separation: Option<phase::separation::SeparationParams>,
-    /// Restrainer parameters.
-    pub restrainer: Option<phase::restrainer::RestrainerParams>,
-    /// Coast parameters.
-    pub coast: Option<phase::coast::CoastParams>,
-    /// Entry parameters.
-    pub entry: Option<phase::entry::EntryParams>,
-    /// Stabilisation parameters.
-    pub stabilization: Option<phase::stabilization::StabilizationParams>,
-    /// Descent parameters.
-    pub descent: Option<phase::descent::DescentParams>,
+    /// The configured phases, in flight order, at most one of each (keep them so with
+    /// [`MissionSpec::set_phase`]).
+    pub phases: Vec<PhaseSpec>,
+}
+
+/// The accessors of one phase's parameters in [`MissionSpec::phases`].
+macro_rules! phase_accessors {
+    ($($variant:ident, $params:ty, $get:ident, $get_mut:ident;)*) => {
+        $(
+            #[doc = concat!("The `", stringify!($get), "` phase's parameters, if configured.")]
+            pub fn $get(&self) -> Option<&$params> {
+                self.phases.iter().find_map(|p| match p {
+                    PhaseSpec::$variant(x) => Some(x),
+                    _ => None,
+                })
+            }
+
+            #[doc = concat!("The `", stringify!($get), "` phase's parameters, mutable.")]
+            pub fn $get_mut(&mut self) -> Option<&mut $params> {
+                self.phases.iter_mut().find_map(|p| match p {
+                    PhaseSpec::$variant(x) => Some(x),
+                    _ => None,
+                })
+            }
+        )*
+    };
 }
 
 impl MissionSpec {
+    /// The parts of the spec a phase reads besides its own parameters.
+    pub fn context(&self) -> PhaseContext<'_> {
+        PhaseContext {
+            environment: &self.environment,
+            platform: &self.platform,
+            booster: self.booster.as_ref(),
+            aero: self.aero.as_ref(),
+            integrator: &self.integrator,
+        }
+    }
+
+    phase_accessors! {
+        Separation, SeparationParams, separation, separation_mut;
+        Restrainer, RestrainerParams, restrainer, restrainer_mut;
+        Coast, CoastParams, coast, coast_mut;
+        Entry, EntryParams, entry, entry_mut;
+        Stabilization, StabilizationParams, stabilization, stabilization_mut;
+        Descent, DescentParams, descent, descent_mut;
+    }
+
+    /// The spec of `phase`, if configured.
+    pub fn phase(&self, phase: PhaseName) -> Option<&PhaseSpec> {
+        self.phases.iter().find(|p| p.name() == phase)
+    }
+
+    /// Configures a phase: replaces the one of the same name, or inserts it in flight order;
+    /// then [`MissionSpec::resolve_shared_inputs`] again, as the phases changed.
+    pub fn set_phase(&mut self, spec: PhaseSpec) {
+        let name = spec.name();
+        match self.phases.iter().position(|p| p.name() >= name) {
+            Some(i) if self.phases[i].name() == name => self.phases[i] = spec,
+            Some(i) => self.phases.insert(i, spec),
+            None => self.phases.push(spec),
+        }
+        self.resolve_shared_inputs();
+    }
+
+    /// Removes `phase` from the mission (no effect when it is not configured); then
+    /// [`MissionSpec::resolve_shared_inputs`] again.
+    pub fn remove_phase(&mut self, phase: PhaseName) {
+        self.phases.retain(|p| p.name() != phase);
+        self.resolve_shared_inputs();
+    }
+
+    /// Resolves what a phase needs of the others into its own parameters, once (the scenario
+    /// calls it when it builds the spec; code that builds or edits a spec by hand calls it
+    /// after): the separation's joint geometry into the restrainer's, the coast's drag
+    /// coefficient into the separation's and the restrainer's trajectory, the entry's
+    /// interface state into the stabilisation's envelope inputs. [`MissionSpec::set_phase`] and
+    /// [`MissionSpec::remove_phase`] call it; after editing a phase through its `_mut`
+    /// accessor, call it again.
+    pub fn resolve_shared_inputs(&mut self) {
+        let joint = self
+            .separation()
+            .map(|s| (s.platform_cg_to_joint_m, s.booster_cg_to_joint_m));
+        let drag = self
+            .coast()
+            .map_or(phase::coast::DEFAULT_DRAG_COEFFICIENT, |c| {
+                c.drag_coefficient
+            });
+        let interface = self.entry().and_then(|e| e.interface_state());
+        if let Some(s) = self.separation_mut() {
+            s.trajectory_drag_coefficient = drag;
+        }
+        if let Some(r) = self.restrainer_mut() {
+            (r.platform_cg_to_joint_m, r.booster_cg_to_joint_m) = joint.unwrap_or((None, None));
+            r.trajectory_drag_coefficient = drag;
+        }
+        if let Some(st) = self.stabilization_mut() {
+            st.entry_interface = interface;
+        }
+    }
+
     /// Switches off the history sampling of the phases whose summaries do not read it (entry,
     /// stabilisation: every summary value is located inside the integration steps; descent with
     /// `history = "every_step"`: its statistics follow every step with or without rows).
-    /// Campaigns, which keep only
-    /// the summaries, run this way: the results are the same, the work and memory less.
+    /// Campaigns, which keep only the summaries, run this way: the results are the same, the
+    /// work and memory less.
     pub fn summaries_only(&mut self) {
-        if let Some(e) = self.entry.as_mut() {
+        if let Some(e) = self.entry_mut() {
             e.history = false;
         }
-        if let Some(s) = self.stabilization.as_mut() {
+        if let Some(s) = self.stabilization_mut() {
             s.history = false;
         }
         // the descent's statistics follow every step with "every_step" rows or none, but
         // its rows with "interval": that mode is left as it is
-        if let Some(d) = self.descent.as_mut() {
+        if let Some(d) = self.descent_mut() {
             if d.history == phase::descent::HistoryMode::EveryStep {
                 d.history = phase::descent::HistoryMode::None;
             }
@@ -71,61 +259,23 @@ impl MissionSpec {
 
     /// True when the scenario configures `phase`.
     pub fn has_phase(&self, phase: PhaseName) -> bool {
-        match phase {
-            PhaseName::Separation => self.separation.is_some(),
-            PhaseName::Restrainer => self.restrainer.is_some(),
-            PhaseName::Coast => self.coast.is_some(),
-            PhaseName::Entry => self.entry.is_some(),
-            PhaseName::Stabilization => self.stabilization.is_some(),
-            PhaseName::Descent => self.descent.is_some(),
-        }
+        self.phase(phase).is_some()
     }
 
     /// True when the scenario gives `phase` its own start state (`[<phase>.initial]`), so that
     /// it can run without the phase before it.
     pub fn has_initial(&self, phase: PhaseName) -> bool {
-        match phase {
-            PhaseName::Separation => self
-                .separation
-                .as_ref()
-                .is_some_and(|p| p.initial.is_some()),
-            PhaseName::Restrainer => self
-                .restrainer
-                .as_ref()
-                .is_some_and(|p| p.initial.is_some()),
-            PhaseName::Coast => self.coast.as_ref().is_some_and(|p| p.initial.is_some()),
-            PhaseName::Entry => self.entry.as_ref().is_some_and(|p| p.initial.is_some()),
-            PhaseName::Stabilization => self
-                .stabilization
-                .as_ref()
-                .is_some_and(|p| p.initial.is_some()),
-            PhaseName::Descent => self.descent.as_ref().is_some_and(|p| p.initial.is_some()),
-        }
+        self.phase(phase).is_some_and(PhaseSpec::has_initial)
     }
 
     /// The mission time of `phase`'s own `[<phase>.initial]` state, if it has one.
     pub fn initial_time_s(&self, phase: PhaseName) -> Option<f64> {
-        match phase {
-            PhaseName::Separation => self.separation.as_ref()?.initial.map(|s| s.time_s),
-            PhaseName::Restrainer => self
-                .restrainer
-                .as_ref()?
-                .initial
-                .as_ref()
-                .map(|i| i.trajectory.time_s),
-            PhaseName::Coast => self.coast.as_ref()?.initial.map(|s| s.time_s),
-            PhaseName::Entry => self.entry.as_ref()?.initial.map(|s| s.time_s),
-            PhaseName::Stabilization => self.stabilization.as_ref()?.initial.map(|s| s.time_s),
-            PhaseName::Descent => self.descent.as_ref()?.initial.map(|s| s.time_s),
-        }
+        self.phase(phase)?.initial_time_s()
     }
 
     /// The configured phases, in flight order.
     pub fn configured_phases(&self) -> Vec<PhaseName> {
-        PhaseName::ALL
-            .into_iter()
-            .filter(|p| self.has_phase(*p))
-            .collect()
+        self.phases.iter().map(PhaseSpec::name).collect()
     }
 }
 
@@ -223,14 +373,9 @@ fn run_phase_unmapped(
     phase: PhaseName,
     start: Option<&FlightState>,
 ) -> Result<PhaseResult, SimError> {
-    match phase {
-        PhaseName::Separation => phase::separation::run(spec, start),
-        PhaseName::Restrainer => phase::restrainer::run(spec, start),
-        PhaseName::Coast => phase::coast::run(spec, start),
-        PhaseName::Entry => phase::entry::run(spec, start),
-        PhaseName::Stabilization => phase::stabilization::run(spec, start),
-        PhaseName::Descent => phase::descent::run(spec, start),
-    }
+    spec.phase(phase)
+        .ok_or(SimError::NotConfigured { phase })?
+        .run(&spec.context(), start)
 }
 
 /// The results of the phases that ran, in flight order.

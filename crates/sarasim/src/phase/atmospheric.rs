@@ -39,11 +39,10 @@ use crate::aero::{Aerodynamics, MachOutOfRange, PitchDamping, StaticModel};
 use crate::error::SimError;
 use crate::gravity::G0_M_S2;
 use crate::history::History;
-use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
-use crate::phase::PhaseName;
 use crate::phase::extremum::{Peak, bisect, brent_max, hermite_integral, hermite_partial_integral};
 use crate::phase::planar::{self, AirLoads, Loads, N, PlanarModel, idx};
+use crate::phase::{PhaseContext, PhaseName};
 use crate::state::{FlightState, wrapped_deg};
 
 /// Sutton-Graves constant for Earth air, kg^½/m (q̇ in W/m² with ρ in kg/m³, r_n in m, V in m/s).
@@ -1003,7 +1002,7 @@ impl ode::Observer<N> for Recorder<'_> {
 /// Integrates the planar equations from `start` until the altitude falls through
 /// `settings.end_altitude_m` (or `max_duration_s` passes), recording the history.
 pub(crate) fn fly(
-    spec: &MissionSpec,
+    ctx: &PhaseContext<'_>,
     settings: &FlightSettings,
     start: &FlightState,
 ) -> Result<Flight, SimError> {
@@ -1014,7 +1013,7 @@ pub(crate) fn fly(
         message,
         state: start.to_string(),
     };
-    let Some(aero) = spec.aero.as_ref() else {
+    let Some(aero) = ctx.aero else {
         return Err(model_error(format!(
             "the {phase} phase needs the platform's aerodynamics: add an [aero] section"
         )));
@@ -1035,12 +1034,12 @@ pub(crate) fn fly(
         },
     };
     let model = PlanarModel {
-        environment: &spec.environment,
-        platform: &spec.platform,
+        environment: ctx.environment,
+        platform: ctx.platform,
         aero: &aero_used,
         ground_altitude_m: 0.0,
     };
-    let nose_radius_m = spec.platform.nose_radius_m;
+    let nose_radius_m = ctx.platform.nose_radius_m;
     if nose_radius_m.is_nan() || nose_radius_m <= 0.0 {
         warnings.push(format!(
             "platform nose radius is {nose_radius_m} m: the heat flux is not computed"
@@ -1094,7 +1093,7 @@ pub(crate) fn fly(
     }];
     let y0 = planar::to_state(start);
     let t0 = start.time_s;
-    let mut options = spec.integrator;
+    let mut options = *ctx.integrator;
     if let Some(method) = settings.integrator_method {
         options.method = method;
     }

@@ -27,12 +27,12 @@ use crate::environment::Environment;
 use crate::error::SimError;
 use crate::gravity::EarthShape;
 use crate::history::{History, Summary};
-use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::microgravity;
 use crate::phase::planar::{self, idx};
-use crate::phase::{PhaseName, PhaseResult, SolverStats};
+use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
 use crate::state::{FlightState, wrapped_deg};
+use crate::vehicle::Platform;
 
 /// Default drag coefficient: a blunt body in free-molecular flow (`docs/references.md` §3: 2–2.1).
 pub const DEFAULT_DRAG_COEFFICIENT: f64 = 2.0;
@@ -74,14 +74,6 @@ impl Default for CoastParams {
     }
 }
 
-/// The drag coefficient the exo-atmospheric phases use: the coast's when configured, else
-/// [`DEFAULT_DRAG_COEFFICIENT`].
-pub fn drag_coefficient(spec: &MissionSpec) -> f64 {
-    spec.coast
-        .as_ref()
-        .map_or(DEFAULT_DRAG_COEFFICIENT, |c| c.drag_coefficient)
-}
-
 /// Point-mass translational dynamics over the configured Earth, state `[x, h, u, w]` (the first
 /// four components of [`planar`]'s state).
 #[derive(Clone, Copy, Debug)]
@@ -94,11 +86,15 @@ pub struct PointMass<'a> {
 
 impl<'a> PointMass<'a> {
     /// The platform's point mass: C_D S / m from the platform and `drag_coefficient`.
-    pub fn platform(spec: &'a MissionSpec, drag_coefficient: f64) -> Self {
+    pub fn platform(
+        environment: &'a Environment,
+        platform: &Platform,
+        drag_coefficient: f64,
+    ) -> Self {
         Self {
-            environment: &spec.environment,
-            drag_area_per_mass_m2_kg: drag_coefficient * spec.platform.reference_area_m2
-                / spec.platform.mass_kg,
+            environment,
+            drag_area_per_mass_m2_kg: drag_coefficient * platform.reference_area_m2
+                / platform.mass_kg,
         }
     }
 
@@ -171,20 +167,16 @@ pub const HISTORY_COLUMNS: [&str; 12] = [
     "g_residual",
 ];
 
-/// Runs the coast phase from `start` (the previous phase's end state), or from
-/// `[coast.initial]` when `start` is `None`.
-pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResult, SimError> {
+/// Runs the coast phase from `start` (the previous phase's end state, or `[coast.initial]`).
+pub fn run(
+    ctx: &PhaseContext<'_>,
+    params: &CoastParams,
+    start: &FlightState,
+) -> Result<PhaseResult, SimError> {
     let phase = PhaseName::Coast;
-    let params = spec
-        .coast
-        .as_ref()
-        .ok_or(SimError::NotConfigured { phase })?;
-    let start = start
-        .copied()
-        .or(params.initial)
-        .ok_or(SimError::NoStartState { phase })?;
-    let model = PointMass::platform(spec, params.drag_coefficient);
-    let l_m = spec.platform.experiment_distance_m;
+    let start = *start;
+    let model = PointMass::platform(ctx.environment, ctx.platform, params.drag_coefficient);
+    let l_m = ctx.platform.experiment_distance_m;
     let omega = start.pitch_rate_rad_s;
     let g_rotation = microgravity::g_m(l_m, omega);
     let residual = |y: &[f64; planar::N]| -> (f64, f64, f64) {
@@ -253,7 +245,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
             wrapped_deg(y[idx::THETA]),
             wrapped_deg(y[idx::THETA] - y[idx::W].atan2(y[idx::U])),
             y[idx::OMEGA],
-            spec.environment.atmosphere.density_kg_m3(y[idx::H]),
+            ctx.environment.atmosphere.density_kg_m3(y[idx::H]),
             drag_g,
             g_m,
             total,
@@ -271,7 +263,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
             y0,
             t0,
             &[],
-            &spec.integrator,
+            ctx.integrator,
             Output::EveryStep,
             observer,
         )
@@ -282,7 +274,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
             y0,
             t0 + params.max_duration_s,
             &events,
-            &spec.integrator,
+            ctx.integrator,
             Output::Interval(params.output_interval_s),
             observer,
         )
@@ -369,36 +361,48 @@ mod tests {
     use crate::gravity::{EARTH_RADIUS_M, G0_M_S2, Gravity};
     use crate::vehicle::Platform;
 
-    pub(crate) fn vacuum_spec() -> MissionSpec {
-        MissionSpec {
-            environment: Environment {
-                atmosphere: AtmosphereModel::Vacuum,
-                ..Environment::default()
-            },
-            platform: Platform {
-                mass_kg: 215.0,
-                pitch_inertia_kg_m2: 225.0,
-                radius_m: 0.5,
-                length_m: 1.75,
-                reference_length_m: 1.75,
-                reference_area_m2: std::f64::consts::PI * 0.25,
-                cg_from_nose_m: 0.875,
-                nose_radius_m: 0.25,
-                experiment_distance_m: 0.4,
-            },
-            booster: None,
-            integrator: ode::Options {
-                rtol: 1e-12,
-                atol: 1e-9,
-                ..ode::Options::default()
-            },
-            aero: None,
-            separation: None,
-            restrainer: None,
-            coast: Some(CoastParams::default()),
-            entry: None,
-            stabilization: None,
-            descent: None,
+    /// A vacuum coast's context: the SARA platform over a spherical Earth, tight tolerances.
+    struct Vacuum {
+        environment: Environment,
+        platform: Platform,
+        integrator: ode::Options,
+    }
+
+    impl Vacuum {
+        fn new() -> Self {
+            Self {
+                environment: Environment {
+                    atmosphere: AtmosphereModel::Vacuum,
+                    ..Environment::default()
+                },
+                platform: Platform {
+                    mass_kg: 215.0,
+                    pitch_inertia_kg_m2: 225.0,
+                    radius_m: 0.5,
+                    length_m: 1.75,
+                    reference_length_m: 1.75,
+                    reference_area_m2: std::f64::consts::PI * 0.25,
+                    cg_from_nose_m: 0.875,
+                    nose_radius_m: 0.25,
+                    experiment_distance_m: 0.4,
+                },
+                integrator: ode::Options {
+                    rtol: 1e-12,
+                    atol: 1e-9,
+                    ..ode::Options::default()
+                },
+            }
+        }
+
+        fn run(&self, start: &FlightState) -> Result<PhaseResult, SimError> {
+            let ctx = PhaseContext {
+                environment: &self.environment,
+                platform: &self.platform,
+                booster: None,
+                aero: None,
+                integrator: &self.integrator,
+            };
+            run(&ctx, &CoastParams::default(), start)
         }
     }
 
@@ -416,9 +420,8 @@ mod tests {
     /// Vertical launch in vacuum over a spherical Earth: v²/2 = g0 R_E² (1/(R_E+h0) − 1/(R_E+h_a)).
     #[test]
     fn vacuum_vertical_apogee_matches_energy_solution() {
-        let spec = vacuum_spec();
         let (h0, v0) = (125e3, 1544.5);
-        let r = run(&spec, Some(&state(h0, v0, 90.0, 0.0))).unwrap();
+        let r = Vacuum::new().run(&state(h0, v0, 90.0, 0.0)).unwrap();
         let mu = G0_M_S2 * EARTH_RADIUS_M * EARTH_RADIUS_M;
         let r_a = 1.0 / (1.0 / (EARTH_RADIUS_M + h0) - v0 * v0 / (2.0 * mu));
         let h_a = r_a - EARTH_RADIUS_M;
@@ -436,9 +439,8 @@ mod tests {
     /// momentum conservation (the conic), and the rate carried unchanged.
     #[test]
     fn vacuum_inclined_apogee_matches_conic() {
-        let spec = vacuum_spec();
         let (h0, v0, g0deg) = (125e3, 1544.5, 80.0_f64);
-        let r = run(&spec, Some(&state(h0, v0, g0deg, 0.0153))).unwrap();
+        let r = Vacuum::new().run(&state(h0, v0, g0deg, 0.0153)).unwrap();
         let mu = G0_M_S2 * EARTH_RADIUS_M * EARTH_RADIUS_M;
         let r0 = EARTH_RADIUS_M + h0;
         let energy = 0.5 * v0 * v0 - mu / r0;
@@ -465,11 +467,11 @@ mod tests {
     /// With a constant gravity on a flat Earth the coast is the textbook parabola.
     #[test]
     fn flat_earth_constant_gravity_is_a_parabola() {
-        let mut spec = vacuum_spec();
-        spec.environment.shape = EarthShape::Flat;
-        spec.environment.gravity = Gravity::Constant { g_m_s2: 9.8 };
+        let mut flat = Vacuum::new();
+        flat.environment.shape = EarthShape::Flat;
+        flat.environment.gravity = Gravity::Constant { g_m_s2: 9.8 };
         let (h0, v0, gam) = (125e3, 1500.0, 60.0_f64.to_radians());
-        let r = run(&spec, Some(&state(h0, v0, gam.to_degrees(), 0.01))).unwrap();
+        let r = flat.run(&state(h0, v0, gam.to_degrees(), 0.01)).unwrap();
         let w0 = v0 * gam.sin();
         let apogee = h0 + w0 * w0 / (2.0 * 9.8);
         assert!((r.summary.get("apogee_m").unwrap() - apogee).abs() < 1e-6);

@@ -23,11 +23,10 @@
 
 use crate::error::SimError;
 use crate::history::Summary;
-use crate::mission::MissionSpec;
 use crate::phase::atmospheric::{
     self, EnvelopeForm, EnvelopeParams, FlightSettings, SUTTON_GRAVES_EARTH,
 };
-use crate::phase::{PhaseName, PhaseResult, SolverStats};
+use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
 use crate::state::FlightState;
 
 pub use crate::phase::atmospheric::DampingMode;
@@ -92,18 +91,15 @@ impl EntryParams {
     }
 }
 
-/// Runs the entry phase from `start` (the previous phase's end state), or from the initial
-/// state of its own parameters when `start` is `None`.
-pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResult, SimError> {
+/// Runs the entry phase from `start` (the previous phase's end state, or `[entry.initial]`),
+/// with the entry's own overrides of the attitude applied.
+pub fn run(
+    ctx: &PhaseContext<'_>,
+    params: &EntryParams,
+    start: &FlightState,
+) -> Result<PhaseResult, SimError> {
     let phase = PhaseName::Entry;
-    let params = spec
-        .entry
-        .as_ref()
-        .ok_or(SimError::NotConfigured { phase })?;
-    let incoming = start
-        .or(params.initial.as_ref())
-        .ok_or(SimError::NoStartState { phase })?;
-    let start_state = params.apply_overrides(incoming);
+    let start_state = params.apply_overrides(start);
     let settings = FlightSettings {
         phase,
         end_altitude_m: params.end_altitude_m,
@@ -116,12 +112,12 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
             ..EnvelopeParams::default()
         },
         settling_threshold_rad: 10f64.to_radians(),
-        crossing_tolerance_s: spec.integrator.event_tolerance_s,
+        crossing_tolerance_s: ctx.integrator.event_tolerance_s,
         integrator_method: None,
         rtol: None,
         atol: None,
     };
-    let flight = atmospheric::fly(spec, &settings, &start_state)?;
+    let flight = atmospheric::fly(ctx, &settings, &start_state)?;
     let st = &flight.stats;
     let mut summary = Summary::new();
     summary.set(

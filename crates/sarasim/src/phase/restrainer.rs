@@ -34,13 +34,12 @@
 
 use crate::error::SimError;
 use crate::history::{History, Summary};
-use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::coast::{self, PointMass};
 use crate::phase::contact::{self, Contact, Outline, PAIRS};
 use crate::phase::microgravity;
 use crate::phase::separation::idx as body;
-use crate::phase::{PhaseName, PhaseResult, SolverStats};
+use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
 use crate::state::{BoosterState, FlightState, wrapped_deg};
 
 /// Number of state components: 12 rigid-body ([`separation::idx`](crate::phase::separation::idx)
@@ -154,6 +153,17 @@ pub struct RestrainerParams {
     pub output_interval_s: f64,
     /// Start state when the restrainer runs first.
     pub initial: Option<RestrainerInitial>,
+    /// Axial distance from the platform's CG back to the joint plane, m, when the separation
+    /// gives one (its `platform_cg_to_joint_m`, set by the scenario; default: the platform's
+    /// base, `length_m − cg_from_nose_m`).
+    pub platform_cg_to_joint_m: Option<f64>,
+    /// Axial distance from the booster's CG forward to the joint plane, m, when the separation
+    /// gives one (default: the booster's `cg_from_front_m`).
+    pub booster_cg_to_joint_m: Option<f64>,
+    /// Drag coefficient of the platform's point-mass trajectory during the phase (the coast's
+    /// `drag_coefficient` when the scenario has a coast, set by the scenario; default
+    /// [`coast::DEFAULT_DRAG_COEFFICIENT`]).
+    pub trajectory_drag_coefficient: f64,
 }
 
 impl Default for RestrainerParams {
@@ -170,6 +180,9 @@ impl Default for RestrainerParams {
             max_duration_s: DEFAULT_MAX_DURATION_S,
             output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
             initial: None,
+            platform_cg_to_joint_m: None,
+            booster_cg_to_joint_m: None,
+            trajectory_drag_coefficient: coast::DEFAULT_DRAG_COEFFICIENT,
         }
     }
 }
@@ -442,24 +455,23 @@ pub struct Outcome {
 
 /// Sets up the model and the initial state.
 pub fn setup<'a>(
-    spec: &'a MissionSpec,
+    ctx: &PhaseContext<'a>,
     params: &RestrainerParams,
     start: Option<&FlightState>,
 ) -> Result<(Model<'a>, [f64; N], FlightState, f64), SimError> {
     let phase = PhaseName::Restrainer;
-    let booster = spec.booster.as_ref().ok_or(SimError::Model {
+    let booster = ctx.booster.ok_or(SimError::Model {
         phase,
         time_s: start.map_or(0.0, |s| s.time_s),
         message: "the restrainer needs the booster's mass properties ([booster])".to_owned(),
         state: String::new(),
     })?;
-    let p = &spec.platform;
-    let sep = spec.separation.as_ref();
-    let d_p = sep
-        .and_then(|s| s.platform_cg_to_joint_m)
+    let p = ctx.platform;
+    let d_p = params
+        .platform_cg_to_joint_m
         .unwrap_or(p.length_m - p.cg_from_nose_m);
-    let d_b = sep
-        .and_then(|s| s.booster_cg_to_joint_m)
+    let d_b = params
+        .booster_cg_to_joint_m
         .unwrap_or(booster.cg_from_front_m);
     let attach_p = params.platform_attachment_m.unwrap_or([-d_p, 0.0]);
     let attach_b = params.booster_attachment_m.unwrap_or([d_b, 0.0]);
@@ -517,7 +529,11 @@ pub fn setup<'a>(
         free_length_m: 0.0,
         attach_p: (attach_p[0], attach_p[1]),
         attach_b: (attach_b[0], attach_b[1]),
-        trajectory: PointMass::platform(spec, coast::drag_coefficient(spec)),
+        trajectory: PointMass::platform(
+            ctx.environment,
+            ctx.platform,
+            params.trajectory_drag_coefficient,
+        ),
         beta0: trajectory.pitch_rad - alpha_p,
         x0_downrange_m: trajectory.downrange_m,
         contact: Contact {
@@ -548,18 +564,18 @@ pub fn setup<'a>(
 
 /// Runs the restrainer phase from `start` (the separation's end state), or from
 /// `[restrainer.initial]` when `start` is `None`.
-pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResult, SimError> {
+pub fn run(
+    ctx: &PhaseContext<'_>,
+    params: &RestrainerParams,
+    start: Option<&FlightState>,
+) -> Result<PhaseResult, SimError> {
     let phase = PhaseName::Restrainer;
-    let params = spec
-        .restrainer
-        .as_ref()
-        .ok_or(SimError::NotConfigured { phase })?;
-    let (model, y0, trajectory, mated) = setup(spec, params, start)?;
-    let l_m = spec.platform.experiment_distance_m;
+    let (model, y0, trajectory, mated) = setup(ctx, params, start)?;
+    let l_m = ctx.platform.experiment_distance_m;
     let outcome = simulate(
         &model,
         params,
-        &spec.integrator,
+        ctx.integrator,
         y0,
         trajectory.time_s,
         mated,

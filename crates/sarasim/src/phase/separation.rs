@@ -72,10 +72,9 @@
 
 use crate::error::SimError;
 use crate::history::{History, Summary};
-use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::coast::{self, PointMass};
-use crate::phase::{PhaseName, PhaseResult, SolverStats};
+use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
 use crate::state::{BoosterState, FlightState, wrapped_deg};
 
 /// Number of state components: 6 per body and 4 for the platform's trajectory.
@@ -273,6 +272,10 @@ pub struct SeparationParams {
     /// The stack's trajectory state at the start when separation runs first
     /// (`[separation.initial]`).
     pub initial: Option<FlightState>,
+    /// Drag coefficient of the platform's point-mass trajectory during the phase (the coast's
+    /// `drag_coefficient` when the scenario has a coast, set by the scenario; default
+    /// [`coast::DEFAULT_DRAG_COEFFICIENT`]).
+    pub trajectory_drag_coefficient: f64,
 }
 
 impl Default for SeparationParams {
@@ -290,6 +293,7 @@ impl Default for SeparationParams {
             max_duration_s: DEFAULT_MAX_DURATION_S,
             output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
             initial: None,
+            trajectory_drag_coefficient: coast::DEFAULT_DRAG_COEFFICIENT,
         }
     }
 }
@@ -461,20 +465,20 @@ pub struct Model<'a> {
 }
 
 impl<'a> Model<'a> {
-    /// Resolves the parameters against the platform and booster of `spec`.
+    /// Resolves the parameters against the platform and booster of `ctx`.
     pub fn new(
-        spec: &'a MissionSpec,
+        ctx: &PhaseContext<'a>,
         params: &SeparationParams,
         start: &FlightState,
     ) -> Result<Self, SimError> {
         let phase = PhaseName::Separation;
-        let booster = spec.booster.as_ref().ok_or_else(|| SimError::Model {
+        let booster = ctx.booster.ok_or_else(|| SimError::Model {
             phase,
             time_s: start.time_s,
             message: "separation needs the booster's mass properties ([booster])".to_owned(),
             state: start.to_string(),
         })?;
-        let p = &spec.platform;
+        let p = ctx.platform;
         let r = params.joint_radius_m.unwrap_or(p.radius_m);
         let n = params.springs.len();
         let bad = |message: String| SimError::Model {
@@ -538,7 +542,11 @@ impl<'a> Model<'a> {
                             .unwrap_or(booster.cg_from_front_m)
                 }
             },
-            trajectory: PointMass::platform(spec, coast::drag_coefficient(spec)),
+            trajectory: PointMass::platform(
+                ctx.environment,
+                ctx.platform,
+                params.trajectory_drag_coefficient,
+            ),
             beta0: start.pitch_rad,
             x0_downrange_m: start.downrange_m,
         })
@@ -755,24 +763,19 @@ impl<'a> Model<'a> {
     }
 }
 
-/// Runs the separation phase from `start` (the stack's state), or from `[separation.initial]`
-/// when `start` is `None`.
-pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResult, SimError> {
-    let phase = PhaseName::Separation;
-    let params = spec
-        .separation
-        .as_ref()
-        .ok_or(SimError::NotConfigured { phase })?;
-    let start = start
-        .copied()
-        .or(params.initial)
-        .ok_or(SimError::NoStartState { phase })?;
-    let model = Model::new(spec, params, &start)?;
+/// Runs the separation phase from `start` (the stack's state, or `[separation.initial]`).
+pub fn run(
+    ctx: &PhaseContext<'_>,
+    params: &SeparationParams,
+    start: &FlightState,
+) -> Result<PhaseResult, SimError> {
+    let start = *start;
+    let model = Model::new(ctx, params, &start)?;
     let outcome = simulate(
         &model,
         params,
         &start,
-        Integrator::Adaptive(spec.integrator),
+        Integrator::Adaptive(*ctx.integrator),
         true,
     )?;
     Ok(result(&model, &start, outcome))

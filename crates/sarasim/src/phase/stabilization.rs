@@ -22,10 +22,9 @@
 use crate::atmosphere::AtmosphereModel;
 use crate::error::SimError;
 use crate::history::Summary;
-use crate::mission::MissionSpec;
 use crate::ode;
 use crate::phase::atmospheric::{self, EnvelopeParams, FlightSettings, SUTTON_GRAVES_EARTH};
-use crate::phase::{PhaseName, PhaseResult, SolverStats};
+use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
 use crate::state::FlightState;
 
 pub use crate::phase::atmospheric::{DampingMode, EnvelopeForm};
@@ -86,6 +85,9 @@ pub struct StabilizationParams {
     pub rtol: Option<f64>,
     /// Absolute tolerance for this phase instead of the mission's (default `None`).
     pub atol: Option<f64>,
+    /// The entry's configured interface state (`[entry.initial]` with the entry's overrides),
+    /// the envelope's default inputs: set by the scenario from the entry section.
+    pub entry_interface: Option<FlightState>,
 }
 
 impl Default for StabilizationParams {
@@ -103,16 +105,18 @@ impl Default for StabilizationParams {
             integrator_method: None,
             rtol: None,
             atol: None,
+            entry_interface: None,
         }
     }
 }
 
 /// Resolves the envelope inputs: explicit values, else the environment and the entry phase's
-/// configured interface state.
+/// configured interface state ([`StabilizationParams::entry_interface`]).
 fn resolve_envelope(
-    spec: &MissionSpec,
-    settings: &EnvelopeSettings,
+    ctx: &PhaseContext<'_>,
+    params: &StabilizationParams,
 ) -> Result<EnvelopeParams, String> {
+    let settings = &params.envelope;
     let mut p = EnvelopeParams {
         form: settings.form,
         ..EnvelopeParams::default()
@@ -120,12 +124,12 @@ fn resolve_envelope(
     if !matches!(settings.form, EnvelopeForm::Allen | EnvelopeForm::Paper) {
         return Ok(p);
     }
-    p.inverse_scale_height_1_m = match (settings.scale_height_m, &spec.environment.atmosphere) {
+    p.inverse_scale_height_1_m = match (settings.scale_height_m, &ctx.environment.atmosphere) {
         (Some(h), _) => 1.0 / h,
         (None, AtmosphereModel::Exponential(e)) => e.inverse_scale_height_1_m,
         (None, _) => 1.0 / DEFAULT_SCALE_HEIGHT_M,
     };
-    let interface = spec.entry.as_ref().and_then(|e| e.interface_state());
+    let interface = params.entry_interface;
     let missing = |key: &str| {
         format!(
             "the {:?} envelope needs stabilization.envelope.{key} (or an [entry.initial] state)",
@@ -150,18 +154,16 @@ fn resolve_envelope(
     Ok(p)
 }
 
-/// Runs the stabilization phase from `start` (the previous phase's end state), or from the initial
-/// state of its own parameters when `start` is `None`.
-pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResult, SimError> {
+/// Runs the stabilization phase from `start` (the previous phase's end state, or
+/// `[stabilization.initial]`).
+pub fn run(
+    ctx: &PhaseContext<'_>,
+    params: &StabilizationParams,
+    start: &FlightState,
+) -> Result<PhaseResult, SimError> {
     let phase = PhaseName::Stabilization;
-    let params = spec
-        .stabilization
-        .as_ref()
-        .ok_or(SimError::NotConfigured { phase })?;
-    let start_state = *start
-        .or(params.initial.as_ref())
-        .ok_or(SimError::NoStartState { phase })?;
-    let envelope = resolve_envelope(spec, &params.envelope).map_err(|message| SimError::Model {
+    let start_state = *start;
+    let envelope = resolve_envelope(ctx, params).map_err(|message| SimError::Model {
         phase,
         time_s: start_state.time_s,
         message,
@@ -176,12 +178,12 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         sutton_graves_k: params.sutton_graves_k,
         envelope,
         settling_threshold_rad: params.settling_threshold_rad,
-        crossing_tolerance_s: spec.integrator.event_tolerance_s,
+        crossing_tolerance_s: ctx.integrator.event_tolerance_s,
         integrator_method: params.integrator_method,
         rtol: params.rtol,
         atol: params.atol,
     };
-    let flight = atmospheric::fly(spec, &settings, &start_state)?;
+    let flight = atmospheric::fly(ctx, &settings, &start_state)?;
     let st = &flight.stats;
     let mut summary = Summary::new();
     summary.set(

@@ -13,7 +13,7 @@
 //! The work of a phase is bounded at run time by `integrator.max_rhs_evaluations`.
 
 use super::Checks;
-use crate::mission::MissionSpec;
+use crate::mission::{MissionSpec, PhaseSpec};
 use crate::phase::PhaseName;
 use crate::phase::descent::HistoryMode;
 
@@ -162,54 +162,44 @@ fn ulp(x: f64) -> f64 {
 pub fn check_time_grids(spec: &MissionSpec, checks: &mut Checks) {
     let mut latest_start: f64 = 0.0;
     let mut grids: Vec<(PhaseName, f64, Option<f64>)> = Vec::new();
-    if let Some(p) = &spec.separation {
-        latest_start = latest_start.max(p.initial.map_or(0.0, |s| s.time_s));
-        grids.push((
-            PhaseName::Separation,
-            p.max_duration_s,
-            Some(p.output_interval_s),
-        ));
-    }
-    if let Some(p) = &spec.restrainer {
-        let t = p.initial.as_ref().map_or(0.0, |s| s.trajectory.time_s);
-        latest_start = latest_start.max(t);
-        grids.push((
-            PhaseName::Restrainer,
-            p.max_duration_s,
-            Some(p.output_interval_s),
-        ));
-    }
-    if let Some(p) = &spec.coast {
-        latest_start = latest_start.max(p.initial.map_or(0.0, |s| s.time_s));
-        grids.push((
-            PhaseName::Coast,
-            p.max_duration_s,
-            Some(p.output_interval_s),
-        ));
-    }
-    if let Some(p) = &spec.entry {
-        latest_start = latest_start.max(p.initial.map_or(0.0, |s| s.time_s));
-        grids.push((
-            PhaseName::Entry,
-            p.max_duration_s,
-            Some(p.output_interval_s),
-        ));
-    }
-    if let Some(p) = &spec.stabilization {
-        latest_start = latest_start.max(p.initial.map_or(0.0, |s| s.time_s));
-        grids.push((
-            PhaseName::Stabilization,
-            p.max_duration_s,
-            Some(p.output_interval_s),
-        ));
-    }
-    if let Some(p) = &spec.descent {
-        latest_start = latest_start.max(p.initial.map_or(0.0, |s| s.time_s));
-        let dt = match p.history {
-            HistoryMode::Interval(dt) => Some(dt),
-            _ => None,
+    for phase in &spec.phases {
+        let (start_s, duration_s, interval_s) = match phase {
+            PhaseSpec::Separation(p) => (
+                p.initial.map_or(0.0, |s| s.time_s),
+                p.max_duration_s,
+                Some(p.output_interval_s),
+            ),
+            PhaseSpec::Restrainer(p) => (
+                p.initial.as_ref().map_or(0.0, |s| s.trajectory.time_s),
+                p.max_duration_s,
+                Some(p.output_interval_s),
+            ),
+            PhaseSpec::Coast(p) => (
+                p.initial.map_or(0.0, |s| s.time_s),
+                p.max_duration_s,
+                Some(p.output_interval_s),
+            ),
+            PhaseSpec::Entry(p) => (
+                p.initial.map_or(0.0, |s| s.time_s),
+                p.max_duration_s,
+                Some(p.output_interval_s),
+            ),
+            PhaseSpec::Stabilization(p) => (
+                p.initial.map_or(0.0, |s| s.time_s),
+                p.max_duration_s,
+                Some(p.output_interval_s),
+            ),
+            PhaseSpec::Descent(p) => (
+                p.initial.map_or(0.0, |s| s.time_s),
+                p.max_duration_s,
+                match p.history {
+                    HistoryMode::Interval(dt) => Some(dt),
+                    _ => None,
+                },
+            ),
         };
-        grids.push((PhaseName::Descent, p.max_duration_s, dt));
+        latest_start = latest_start.max(start_s);
+        grids.push((phase.name(), duration_s, interval_s));
     }
     if !latest_start.is_finite() {
         return;

@@ -1,5 +1,5 @@
 //! `[[dispersions]]`: the scenario keys a Monte Carlo campaign varies, and their distributions
-//! (see [`crate::campaign::dispersion`] for the sampling).
+//! (see [`crate::dispersion`] for the sampling).
 //!
 //! ```toml
 //! [[dispersions]]
@@ -19,7 +19,7 @@ use serde::Deserialize;
 
 use super::Checks;
 use super::load_path::KeyPath;
-use crate::campaign::dispersion::{Dispersion, Distribution};
+use crate::dispersion::{Dispersion, Distribution};
 
 /// The kind of distribution.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]

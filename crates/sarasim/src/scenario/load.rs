@@ -48,7 +48,7 @@ pub struct Scenario {
     /// The `[mission]` options (defaults when the scenario has no such table).
     pub mission: crate::mission::MissionOptions,
     /// The `[[dispersions]]` of a Monte Carlo campaign (empty when none).
-    pub dispersions: Vec<crate::campaign::dispersion::Dispersion>,
+    pub dispersions: Vec<crate::dispersion::Dispersion>,
     /// Warnings about accepted values, located like errors: a value outside its plausible
     /// range, a key the chosen model ignores (docs/scenario.md, "Ranges"). The caller reports
     /// them; they do not stop the run.
@@ -187,7 +187,7 @@ impl Document {
     }
 }
 
-impl crate::campaign::dispersion::NominalSource for Document {
+impl crate::dispersion::NominalSource for Document {
     fn nominal(&self, path: &str) -> Option<f64> {
         self.number(path)
     }

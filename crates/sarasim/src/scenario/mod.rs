@@ -38,7 +38,7 @@ pub use load_path::{KeyPath, KeyPathError, Override, OverrideError, Segment};
 
 use serde::Deserialize;
 
-use crate::mission::MissionSpec;
+use crate::mission::{MissionSpec, PhaseSpec};
 
 /// The scenario file as written (config units). Every section but `platform` is optional; a
 /// phase runs only when its section is present.
@@ -137,54 +137,70 @@ impl ScenarioFile {
                 }
             }
         }
-        MissionSpec {
-            environment: self.environment.to_params("environment", checks),
-            integrator: self.integrator.to_params("integrator", checks),
-            aero: self.aero.as_ref().map(|c| {
-                let ctx = aero::AeroContext::from_platform(&platform);
-                c.to_params_with("aero", checks, &ctx, read_file)
-            }),
-            separation: self.separation.as_ref().map(|c| {
-                let params = c.to_params("separation", checks);
-                // the offset rule x0 in [0, 2R] with R the joint's default, the platform's
-                // radius (an explicit joint_radius_m is checked by the section)
-                let r = platform.radius_m;
-                if c.joint_radius_m.is_none()
-                    && r.is_finite()
-                    && r > 0.0
-                    && c.offset_mm.is_finite()
-                    && c.offset_mm > 2e3 * r
-                {
-                    checks.push(
-                        "separation.offset_mm",
-                        format!(
-                            "must be at most the joint diameter 2R = {} mm (got {}; R is \
-                             platform.radius_m, or set separation.joint_radius_m)",
-                            2e3 * r,
-                            c.offset_mm
-                        ),
-                    );
-                }
-                params
-            }),
-            restrainer: self
-                .restrainer
-                .as_ref()
-                .map(|c| c.to_params("restrainer", checks)),
-            coast: self.coast.as_ref().map(|c| c.to_params("coast", checks)),
-            entry: self.entry.as_ref().map(|c| c.to_params("entry", checks)),
-            stabilization: self.stabilization.as_ref().map(|c| {
-                let mut params = c.to_params("stabilization", checks);
-                params.integrator_method = self.integrator.stabilization_method();
-                params
-            }),
-            descent: self.descent.as_ref().map(|c| {
-                let mut params = c.to_params("descent", checks);
-                params.integrator_method = self.integrator.descent_method();
-                params
-            }),
+        // in this order, so that the diagnostics come in the order of the sections
+        let environment = self.environment.to_params("environment", checks);
+        let integrator = self.integrator.to_params("integrator", checks);
+        let aero = self.aero.as_ref().map(|c| {
+            let ctx = aero::AeroContext::from_platform(&platform);
+            c.to_params_with("aero", checks, &ctx, read_file)
+        });
+        let separation = self.separation.as_ref().map(|c| {
+            let params = c.to_params("separation", checks);
+            // the offset rule x0 in [0, 2R] with R the joint's default, the platform's
+            // radius (an explicit joint_radius_m is checked by the section)
+            let r = platform.radius_m;
+            if c.joint_radius_m.is_none()
+                && r.is_finite()
+                && r > 0.0
+                && c.offset_mm.is_finite()
+                && c.offset_mm > 2e3 * r
+            {
+                checks.push(
+                    "separation.offset_mm",
+                    format!(
+                        "must be at most the joint diameter 2R = {} mm (got {}; R is \
+                         platform.radius_m, or set separation.joint_radius_m)",
+                        2e3 * r,
+                        c.offset_mm
+                    ),
+                );
+            }
+            PhaseSpec::Separation(params)
+        });
+        let restrainer = self
+            .restrainer
+            .as_ref()
+            .map(|c| PhaseSpec::Restrainer(c.to_params("restrainer", checks)));
+        let coast = self
+            .coast
+            .as_ref()
+            .map(|c| PhaseSpec::Coast(c.to_params("coast", checks)));
+        let entry = self
+            .entry
+            .as_ref()
+            .map(|c| PhaseSpec::Entry(c.to_params("entry", checks)));
+        let stabilization = self.stabilization.as_ref().map(|c| {
+            let mut params = c.to_params("stabilization", checks);
+            params.integrator_method = self.integrator.stabilization_method();
+            PhaseSpec::Stabilization(params)
+        });
+        let descent = self.descent.as_ref().map(|c| {
+            let mut params = c.to_params("descent", checks);
+            params.integrator_method = self.integrator.descent_method();
+            PhaseSpec::Descent(params)
+        });
+        let mut spec = MissionSpec {
+            environment,
+            integrator,
+            aero,
+            phases: [separation, restrainer, coast, entry, stabilization, descent]
+                .into_iter()
+                .flatten()
+                .collect(),
             platform,
             booster,
-        }
+        };
+        spec.resolve_shared_inputs();
+        spec
     }
 }

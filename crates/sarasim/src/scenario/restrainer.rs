@@ -288,6 +288,8 @@ impl RestrainerConfig {
                 .initial
                 .as_ref()
                 .map(|i| i.to_initial(&p("initial"), checks)),
+            // resolved from the other sections by MissionSpec::resolve_shared_inputs
+            ..RestrainerParams::default()
         }
     }
 }

@@ -339,6 +339,8 @@ impl SeparationConfig {
                 .initial
                 .as_ref()
                 .map(|i| i.to_state(&p("initial"), checks)),
+            // resolved from the coast by MissionSpec::resolve_shared_inputs
+            ..SeparationParams::default()
         }
     }
 }

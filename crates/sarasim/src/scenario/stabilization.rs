@@ -257,6 +257,8 @@ impl StabilizationConfig {
             integrator_method: None,
             rtol: self.rtol,
             atol: self.atol,
+            // resolved from the entry by MissionSpec::resolve_shared_inputs
+            ..StabilizationParams::default()
         }
     }
 }

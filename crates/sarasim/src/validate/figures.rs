@@ -16,7 +16,7 @@
 
 use crate::error::SimError;
 use crate::mission::{self, MissionSpec};
-use crate::phase::{PhaseName, PhaseResult, microgravity, restrainer, separation};
+use crate::phase::{PhaseName, PhaseResult, microgravity};
 use crate::scenario::{self, Override};
 
 /// The presets, by figure: (name, path in the repository, TOML text).
@@ -160,7 +160,8 @@ pub fn fig3() -> Result<Fig3, FigureError> {
                     ("separation.offset_mm", format!("{x0}")),
                 ],
             )?;
-            let r = separation::run(&spec, None).map_err(sim("scenarios/paper/fig3.toml"))?;
+            let r = mission::run_phase(&spec, PhaseName::Separation, None)
+                .map_err(sim("scenarios/paper/fig3.toml"))?;
             omega_p[k].push(r.summary.get("pitch_rate_end_rad_s").unwrap_or(f64::NAN));
             omega_b[k].push(
                 r.summary
@@ -188,7 +189,10 @@ pub fn fig4() -> Result<Fig4, FigureError> {
     let mut runs = Vec::new();
     for model in RESTRAINER_MODELS {
         let spec = load("fig4", &[("restrainer.model", format!("\"{model}\""))])?;
-        runs.push(restrainer::run(&spec, None).map_err(sim("scenarios/paper/fig4.toml"))?);
+        runs.push(
+            mission::run_phase(&spec, PhaseName::Restrainer, None)
+                .map_err(sim("scenarios/paper/fig4.toml"))?,
+        );
     }
     Ok(Fig4 { runs })
 }

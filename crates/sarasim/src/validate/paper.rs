@@ -11,7 +11,7 @@ use super::figures::{self, EntryCase, Fig3, Fig6, load};
 use super::{Check, Kind, row};
 use crate::history::History;
 use crate::mission;
-use crate::phase::{PhaseName, PhaseResult, microgravity, restrainer};
+use crate::phase::{PhaseName, PhaseResult, microgravity};
 
 const SEPARATION: &str = "Separation (paper §3, Fig 3)";
 const RESTRAINER: &str = "Restrainer (paper §4, Fig 4)";
@@ -250,7 +250,7 @@ struct RestrainerClaim {
 /// The energy and pendulum facts of eqs 10-11 from the preset's section 4 state: why the cord
 /// cannot tear through and why |ω_p| swings instead of decaying.
 fn restrainer_reason(spec: &mission::MissionSpec) -> Option<String> {
-    let r = spec.restrainer.as_ref()?;
+    let r = spec.restrainer()?;
     let rel = &r.initial.as_ref()?.relative;
     let (m_p, m_b) = (spec.platform.mass_kg, spec.booster.as_ref()?.mass_kg);
     let mu = m_p * m_b / (m_p + m_b);
@@ -280,7 +280,8 @@ fn restrainer_rows(out: &mut Vec<Check>) -> Vec<RestrainerClaim> {
             ],
         )
         .map_err(|e| e.to_string())?;
-        let r = restrainer::run(&spec, None).map_err(|e| e.to_string())?;
+        let r =
+            mission::run_phase(&spec, PhaseName::Restrainer, None).map_err(|e| e.to_string())?;
         Ok((spec, r))
     };
     let mut claims = Vec::new();
@@ -310,10 +311,7 @@ fn restrainer_rows(out: &mut Vec<Check>) -> Vec<RestrainerClaim> {
                 let w_t =
                     value_at_altitude(&t.history, "pitch_rate_rad_s", RESTRAINER_END_ALTITUDE_M)
                         .map_or(f64::NAN, f64::abs);
-                let tear_length = spec
-                    .restrainer
-                    .as_ref()
-                    .map_or(f64::NAN, |r| r.tear_length_m);
+                let tear_length = spec.restrainer().map_or(f64::NAN, |r| r.tear_length_m);
                 let tether_end = if g(&t, "torn_length_m") < tear_length {
                     format!("not released after {:.0} s", g(&t, "duration_s"))
                 } else {

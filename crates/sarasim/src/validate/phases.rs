@@ -12,12 +12,12 @@ use crate::aero::newtonian::{CpMax, Newtonian, Profile, SphereCone};
 use crate::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
 use crate::atmosphere::{Atmosphere, AtmosphereModel, Exponential};
 use crate::gravity::{EarthShape, G0_M_S2, Gravity};
-use crate::mission::MissionSpec;
+use crate::mission::{self, MissionSpec, PhaseSpec};
 use crate::parachute;
-use crate::phase::entry::{self, DampingMode, EntryParams};
+use crate::phase::PhaseName;
+use crate::phase::entry::{DampingMode, EntryParams};
 use crate::phase::separation::{self, Integrator};
-use crate::phase::stabilization::{self, StabilizationParams};
-use crate::phase::{coast, descent, restrainer};
+use crate::phase::stabilization::StabilizationParams;
 use crate::state::FlightState;
 
 /// Pushes the row, or an error row when the computation failed.
@@ -60,9 +60,10 @@ fn separation_checks(out: &mut Vec<Check>) {
         let mut spec =
             load("fig3", &[("separation.offset_mm", "35".into())]).map_err(|e| e.to_string())?;
         tight(&mut spec);
-        let params = spec.separation.as_ref().ok_or("no [separation]")?;
+        let params = spec.separation().ok_or("no [separation]")?;
         let start = params.initial.ok_or("no [separation.initial]")?;
-        let model = separation::Model::new(&spec, params, &start).map_err(|e| e.to_string())?;
+        let model =
+            separation::Model::new(&spec.context(), params, &start).map_err(|e| e.to_string())?;
         let outcome = separation::simulate(
             &model,
             params,
@@ -116,14 +117,15 @@ fn separation_checks(out: &mut Vec<Check>) {
             )
             .map_err(|e| e.to_string())?;
             tight(&mut spec);
-            let p = spec.separation.as_ref().ok_or("no [separation]")?;
+            let p = spec.separation().ok_or("no [separation]")?;
             let b = spec.booster.as_ref().ok_or("no [booster]")?;
             let n = p.springs.len() as f64;
             let e =
                 n * p.spring_force_n * (p.stroke_m - p.stroke_m.powi(2) / (2.0 * p.compression_m));
             let mu = spec.platform.mass_kg * b.mass_kg / (spec.platform.mass_kg + b.mass_kg);
             let expected = (2.0 * e / mu).sqrt();
-            let r = separation::run(&spec, None).map_err(|e| e.to_string())?;
+            let r = mission::run_phase(&spec, PhaseName::Separation, None)
+                .map_err(|e| e.to_string())?;
             let got = r.summary.get("relative_velocity_m_s").unwrap_or(f64::NAN);
             values.push((got, expected));
         }
@@ -165,10 +167,11 @@ fn restrainer_check(out: &mut Vec<Check>) {
         let spec =
             load("fig4", &[("restrainer.model", "\"paper\"".into())]).map_err(|e| e.to_string())?;
         let b = spec.booster.as_ref().ok_or("no [booster]")?;
-        let p = spec.restrainer.as_ref().ok_or("no [restrainer]")?;
+        let p = spec.restrainer().ok_or("no [restrainer]")?;
         let force = p.force_n;
         let a = force * (1.0 / spec.platform.mass_kg + 1.0 / b.mass_kg);
-        let r = restrainer::run(&spec, None).map_err(|e| e.to_string())?;
+        let r =
+            mission::run_phase(&spec, PhaseName::Restrainer, None).map_err(|e| e.to_string())?;
         // The paper's §4 velocities: v_p = 0.3 m/s forward, v_b = 0.32 m/s aft.
         let v_rel0 = 0.3 + 0.32;
         let expected = v_rel0 * v_rel0 / (2.0 * a);
@@ -212,7 +215,8 @@ fn coast_check(out: &mut Vec<Check>) {
             pitch_rad: PI / 2.0,
             ..FlightState::default()
         };
-        let r = coast::run(&spec, Some(&start)).map_err(|e| e.to_string())?;
+        let r =
+            mission::run_phase(&spec, PhaseName::Coast, Some(&start)).map_err(|e| e.to_string())?;
         let (g0, rg) = match spec.environment.gravity {
             Gravity::InverseSquare { g0_m_s2, radius_m } => (g0_m_s2, radius_m),
             _ => return Err("the preset's gravity is not inverse-square".into()),
@@ -270,8 +274,8 @@ fn ideal_spec(mass_kg: f64, axial: f64, damping: f64) -> Result<MissionSpec, Str
         },
         activation_altitude_m: 300e3,
     });
-    spec.entry = None;
-    spec.stabilization = None;
+    spec.remove_phase(PhaseName::Entry);
+    spec.remove_phase(PhaseName::Stabilization);
     Ok(spec)
 }
 
@@ -293,12 +297,12 @@ fn entry_checks(out: &mut Vec<Check>) {
     let r = (|| -> Result<Check, String> {
         let (m, cd, v1, path) = (215.0, 1.0, 2300.0, -75.0_f64);
         let mut spec = ideal_spec(m, cd, 0.0)?;
-        spec.entry = Some(EntryParams {
+        spec.set_phase(PhaseSpec::Entry(EntryParams {
             initial: Some(state(120e3, v1, path, 0.0)),
             end_altitude_m: 5e3,
             ..EntryParams::default()
-        });
-        let r = entry::run(&spec, None).map_err(|e| e.to_string())?;
+        }));
+        let r = mission::run_phase(&spec, PhaseName::Entry, None).map_err(|e| e.to_string())?;
         let b = m / (cd * spec.platform.reference_area_m2);
         let sin_path = (-path).to_radians().sin();
         let rho1 = density(120e3);
@@ -365,14 +369,14 @@ fn entry_checks(out: &mut Vec<Check>) {
     let r = (|| -> Result<Check, String> {
         let mut spec = ideal_spec(1e9, 1.0, 0.0)?;
         let (h0, v0) = (40e3, 1000.0);
-        spec.entry = Some(EntryParams {
+        spec.set_phase(PhaseSpec::Entry(EntryParams {
             initial: Some(state(h0, v0, 0.0, 0.5)),
             end_altitude_m: 0.0,
             max_duration_s: 60.0,
             damping: DampingMode::Off,
             ..EntryParams::default()
-        });
-        let r = entry::run(&spec, None).map_err(|e| e.to_string())?;
+        }));
+        let r = mission::run_phase(&spec, PhaseName::Entry, None).map_err(|e| e.to_string())?;
         let t = r.history.column("t_s").ok_or("no t_s")?;
         let a = r.history.column("aoa_deg").ok_or("no aoa_deg")?;
         let zeros: Vec<f64> = (1..t.len())
@@ -414,12 +418,13 @@ fn stabilization_check(out: &mut Vec<Check>) {
         let (m, cd, damping) = (215.0, 1.0, -0.1);
         let mut spec = ideal_spec(m, cd, damping)?;
         let (h1, v1, path) = (45e3, 2300.0, -75.0_f64);
-        spec.stabilization = Some(StabilizationParams {
+        spec.set_phase(PhaseSpec::Stabilization(StabilizationParams {
             initial: Some(state(h1, v1, path, 5.0)),
             end_altitude_m: 20e3,
             ..StabilizationParams::default()
-        });
-        let r = stabilization::run(&spec, None).map_err(|e| e.to_string())?;
+        }));
+        let r =
+            mission::run_phase(&spec, PhaseName::Stabilization, None).map_err(|e| e.to_string())?;
         let alt = r.history.column("altitude_m").ok_or("no altitude")?;
         let amp = r
             .history
@@ -518,8 +523,8 @@ fn descent_check(out: &mut Vec<Check>) {
     let reference = "terminal velocity √(2 m g / (ρ Σ C_D S)) at sea level";
     let r = (|| -> Result<Check, String> {
         let spec = load("fig10", &[]).map_err(|e| e.to_string())?;
-        let r = descent::run(&spec, None).map_err(|e| e.to_string())?;
-        let d = spec.descent.as_ref().ok_or("no [descent]")?;
+        let r = mission::run_phase(&spec, PhaseName::Descent, None).map_err(|e| e.to_string())?;
+        let d = spec.descent().ok_or("no [descent]")?;
         let main = d
             .parachutes
             .iter()

@@ -85,10 +85,9 @@ use crate::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
 use crate::atmosphere::Atmosphere;
 use crate::environment::Environment;
 use crate::error::SimError;
-use crate::mission::MissionSpec;
 use crate::ode::{self, Direction, Event, Output, Termination};
 use crate::phase::planar::{self, idx};
-use crate::phase::{PhaseName, PhaseResult, SolverStats};
+use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
 use crate::state::FlightState;
 use std::cell::Cell;
 
@@ -113,37 +112,34 @@ enum Mode {
     QuasiSteady(Shape),
 }
 
-/// Runs the descent phase from `start` (the previous phase's end state), or from the initial
-/// state of its own parameters when `start` is `None`. Ends when the altitude reaches the
-/// ground altitude.
-pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResult, SimError> {
-    let params = spec
-        .descent
-        .as_ref()
-        .ok_or(SimError::NotConfigured { phase: PHASE })?;
-    let start = start
-        .copied()
-        .or(params.initial)
-        .ok_or(SimError::NoStartState { phase: PHASE })?;
+/// Runs the descent phase from `start` (the previous phase's end state, or
+/// `[descent.initial]`). Ends when the altitude reaches the ground altitude.
+pub fn run(
+    phase_ctx: &PhaseContext<'_>,
+    params: &DescentParams,
+    start: &FlightState,
+) -> Result<PhaseResult, SimError> {
+    let start = *start;
     check_start(params, &start)?;
     let mut warnings = Vec::new();
     let no_aero = no_aerodynamics();
-    let aero = platform_aerodynamics(params, spec.aero.as_ref(), &mut warnings);
+    let aero = platform_aerodynamics(params, phase_ctx.aero, &mut warnings);
+    let platform = phase_ctx.platform;
     let model = Model::new(
-        &spec.environment,
-        &spec.platform,
+        phase_ctx.environment,
+        platform,
         aero.unwrap_or(&no_aero),
         aero.is_some(),
         params.ground_altitude_m,
     );
     let ctx = Context {
-        environment: &spec.environment,
+        environment: phase_ctx.environment,
         params,
         model: &model,
-        options: integrator_options(spec.integrator, params),
+        options: integrator_options(*phase_ctx.integrator, params),
         start,
     };
-    let mut flight = Flight::start(&ctx, spec.platform.length_m - spec.platform.cg_from_nose_m);
+    let mut flight = Flight::start(&ctx, platform.length_m - platform.cg_from_nose_m);
     loop {
         let jump = flight.fire_triggers(&ctx);
         let plan = flight.plan_segment(&ctx);
@@ -165,7 +161,7 @@ pub fn run(spec: &MissionSpec, start: Option<&FlightState>) -> Result<PhaseResul
         start: &start,
         t: flight.t,
         y: &flight.y,
-        mass_kg: spec.platform.mass_kg,
+        mass_kg: platform.mass_kg,
         alpha_end_rad: model.air_angles(&flight.y).1,
         settling_aoa_rad: params.settling_aoa_rad,
         settle_entries: &flight.settle_entries,

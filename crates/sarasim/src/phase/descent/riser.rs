@@ -497,10 +497,10 @@ pub(super) fn solve_in_place(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mission::MissionSpec;
     use crate::phase::descent::PlatformAero;
 
-    fn spec(sets: &[&str]) -> MissionSpec {
+    /// sara.toml with `sets` applied (the loaded scenario: its spec and diagnostics).
+    fn sara(sets: &[&str]) -> crate::scenario::Scenario {
         let overrides: Vec<crate::scenario::Override> =
             sets.iter().filter_map(|s| s.parse().ok()).collect();
         assert_eq!(overrides.len(), sets.len(), "{sets:?}");
@@ -509,7 +509,7 @@ mod tests {
             "scenarios/sara.toml",
             &overrides,
         ) {
-            Ok(s) => s.spec,
+            Ok(s) => s,
             Err(e) => panic!("{e}"),
         }
     }
@@ -528,8 +528,8 @@ mod tests {
             &["descent.platform_aero=false"],
         ];
         for sets in cases {
-            let spec = spec(sets);
-            let aero_on = spec.descent.as_ref().map(|d| d.platform_aero) == Some(PlatformAero::On);
+            let spec = sara(sets).spec;
+            let aero_on = spec.descent().map(|d| d.platform_aero) == Some(PlatformAero::On);
             let no_aero = super::super::no_aerodynamics();
             let aero = if aero_on {
                 spec.aero.as_ref().unwrap_or(&no_aero)

@@ -1,0 +1,86 @@
+//! The library's layers (ARCHITECTURE.md, "Library layers") hold in the source: a module names
+//! only the modules below it. A phase gets its context and its parameters, never the mission;
+//! the errors and the phase names sit below the phases; the scenario converts dispersions
+//! without knowing the campaigns that draw them. A `use` or path that breaks one of these
+//! rules fails here, naming the file and the line.
+
+use std::path::{Path, PathBuf};
+
+fn src() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("src")
+}
+
+/// Every `.rs` file under `dir` (or `dir` itself when it is a file).
+fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
+    if dir.is_file() {
+        out.push(dir.to_path_buf());
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            sources(&p, out);
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+/// The `file:line: text` of every line under `under` (relative to `src/`) that names one of
+/// `forbidden` (doc comments included: a phase's docs point at the mission through its
+/// context, not by name).
+fn offences(under: &str, forbidden: &[&str]) -> Vec<String> {
+    let mut files = Vec::new();
+    sources(&src().join(under), &mut files);
+    assert!(!files.is_empty(), "no sources under src/{under}");
+    let mut out = Vec::new();
+    for f in files {
+        let text = std::fs::read_to_string(&f).expect("source readable");
+        for (i, line) in text.lines().enumerate() {
+            if forbidden.iter().any(|w| line.contains(w)) {
+                out.push(format!("{}:{}: {}", f.display(), i + 1, line.trim()));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn phases_never_name_the_mission() {
+    let found = offences("phase", &["crate::mission", "MissionSpec"]);
+    assert!(
+        found.is_empty(),
+        "phase/ names the mission:\n{}",
+        found.join("\n")
+    );
+}
+
+#[test]
+fn errors_and_phase_names_sit_below_the_phases() {
+    for file in ["error.rs", "phase_name.rs", "state.rs", "history.rs"] {
+        let found = offences(
+            file,
+            &["crate::phase::", "crate::mission", "crate::scenario"],
+        );
+        assert!(
+            found.is_empty(),
+            "{file} names a higher layer:\n{}",
+            found.join("\n")
+        );
+    }
+}
+
+#[test]
+fn the_scenario_never_names_the_campaigns() {
+    for under in ["scenario", "dispersion.rs"] {
+        let found = offences(under, &["crate::campaign"]);
+        assert!(
+            found.is_empty(),
+            "{under} names the campaigns:\n{}",
+            found.join("\n")
+        );
+    }
+}
