@@ -184,8 +184,8 @@ impl MonteCarlo {
     }
 
     /// The probability of meeting each [requirements] limit over the ok runs, as in
-    /// stats.json: a list of dicts with name, limit, outputs, successes, trials, probability
-    /// and the 95 % Wilson interval lower_95, upper_95.
+    /// stats.json: a list of dicts with name, limit, sense ("max" or "min"), outputs,
+    /// successes, trials, probability and the 95 % Wilson interval lower_95, upper_95.
     #[getter]
     fn requirements(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         let value = serde_json::to_value(&self.stats.requirements)
@@ -208,7 +208,9 @@ impl MonteCarlo {
         stats_json(&self.stats).map_err(|e| cli_error(py, e))
     }
 
-    /// The statistics table `sarasim montecarlo` prints.
+    /// The summary `sarasim montecarlo` prints (within 100 columns): run counts, each
+    /// requirement's probability, the key figures of the requirements' outputs and the mission
+    /// block.
     fn stats_table(&self) -> String {
         stats_table(&self.stats)
     }

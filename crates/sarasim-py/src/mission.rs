@@ -121,9 +121,10 @@ impl Mission {
         self.block(py, "warnings")
     }
 
-    /// The [requirements] checks (summary["requirements"]): one dict per limit with name,
-    /// limit, value, unit (angles in deg), verdict ("met", "violated", "not evaluated"), phase
-    /// and time_s.
+    /// The [requirements] checks (summary["requirements"]): one dict per requirement with
+    /// name, output (the "phase.key" or "mission.key" it bounds), sense ("max" or "min"),
+    /// limit, value, unit (the four shorthands'; angles in deg), verdict ("met", "violated",
+    /// "not evaluated"), phase and time_s.
     #[getter]
     fn requirements(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         self.block(py, "requirements")

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import sarasim
-from conftest import SARA, needs_pandas, without_pandas
+from conftest import REPO, SARA, needs_pandas, without_pandas
 
 
 @pytest.fixture(scope="module")
@@ -111,3 +111,37 @@ def test_to_pandas_is_the_history_as_a_data_frame(mission):
 def test_to_pandas_without_pandas_says_how_to_install_it(mission):
     with pytest.raises(ImportError, match="pip install pandas"):
         mission.to_pandas("descent")
+
+
+LIMITS = """
+[[requirements.limits]]
+output = "descent.opening_load_main_n"
+max = 50e3
+
+[[requirements.limits]]
+output = "mission.vertical_speed_splashdown_m_s"
+max = 8.0
+name = "vertical_splashdown"
+"""
+
+
+def test_a_limit_on_any_output_is_checked_against_its_value():
+    text = (REPO / SARA).read_text() + LIMITS
+    m = sarasim.load(text).run(phases=["descent"])
+    by_name = {r["name"]: r for r in m.requirements}
+    load = by_name["descent.opening_load_main_n.max"]
+    assert load["output"] == "descent.opening_load_main_n"
+    assert load["sense"] == "max"
+    assert load["value"] == m.summary["descent"]["opening_load_main_n"]
+    assert load["verdict"] == ("met" if load["value"] <= 50e3 else "violated")
+    vertical = by_name["vertical_splashdown"]
+    assert vertical["value"] == m.summary["mission"]["vertical_speed_splashdown_m_s"]
+    assert vertical["verdict"] == "violated"  # SARA splashes down at about 10 m/s
+
+
+def test_a_limit_on_a_key_the_phase_does_not_report_names_the_keys_it_has():
+    text = (REPO / SARA).read_text() + LIMITS.replace("opening_load_main_n", "opening_load_mian_n")
+    with pytest.raises(sarasim.ScenarioError) as e:
+        sarasim.load(text).run(phases=["descent"])
+    assert "no summary key `opening_load_mian_n`" in str(e.value)
+    assert "opening_load_main_n" in str(e.value)
