@@ -87,7 +87,14 @@ fn rk4_fixed(c: &mut Criterion) {
     group.throughput(Throughput::Elements(n as u64));
     group.bench_function("100k_steps", |b| {
         b.iter(|| {
-            let sol = rk4::integrate_fixed(oscillator, 0.0, black_box([1.0, 0.0]), T_END, n, &[]);
+            let sol = rk4::integrate_fixed(
+                oscillator,
+                0.0,
+                black_box([1.0, 0.0]),
+                T_END,
+                n,
+                ode::no_events(),
+            );
             black_box(sol.map(|s| s.y[0]).ok())
         })
     });

@@ -61,7 +61,7 @@ fn oscillator_global_error_decreases_with_tolerance() {
             0.0,
             [1.0, 0.0],
             t_end,
-            &[],
+            ode::no_events(),
             &tol(rtol),
             Output::None,
             |_, _| {},
@@ -120,7 +120,7 @@ fn dopri5_order_through_integrate_with_forced_steps() {
                 0.0,
                 [1.0, 0.0],
                 t_end,
-                &[],
+                ode::no_events(),
                 &options,
                 Output::None,
                 |_, _| {},
@@ -141,7 +141,8 @@ fn rk4_convergence_order_is_four() {
     let errs: Vec<f64> = ns
         .iter()
         .map(|&n| {
-            let sol = rk4::integrate_fixed(oscillator, 0.0, [1.0, 0.0], t_end, n, &[]).unwrap();
+            let sol = rk4::integrate_fixed(oscillator, 0.0, [1.0, 0.0], t_end, n, ode::no_events())
+                .unwrap();
             assert_eq!(sol.t.to_bits(), t_end.to_bits());
             oscillator_error(sol.t, &sol.y)
         })
@@ -192,7 +193,7 @@ fn interval_output_matches_exact_solution() {
         0.0,
         [1.0, 0.0],
         t_end,
-        &[],
+        ode::no_events(),
         &tol(1e-6),
         Output::Interval(dt),
         |t, y| {
@@ -207,7 +208,7 @@ fn interval_output_matches_exact_solution() {
         0.0,
         [1.0, 0.0],
         t_end,
-        &[],
+        ode::no_events(),
         &tol(1e-6),
         Output::EveryStep,
         |t, y| worst_step = worst_step.max(oscillator_error(t, y)),
@@ -242,7 +243,7 @@ fn every_step_output_is_monotone_without_duplicates() {
         0.0,
         [1.0, 0.0],
         5.0,
-        &[],
+        ode::no_events(),
         &options,
         Output::EveryStep,
         |t, _| times.push(t),
@@ -542,7 +543,7 @@ fn backward_integration_returns_to_the_start() {
         t0,
         y0,
         -2.0,
-        &[],
+        ode::no_events(),
         &tol(1e-10),
         Output::Interval(0.5),
         |t, _| times.push(t),
@@ -567,7 +568,7 @@ fn backward_integration_returns_to_the_start() {
     )
     .unwrap();
     assert!((sol.t - PI / 2.0).abs() < 1e-8, "{}", sol.t);
-    let rk = rk4::integrate_fixed(oscillator, t0, y0, -2.0, 500, &[]).unwrap();
+    let rk = rk4::integrate_fixed(oscillator, t0, y0, -2.0, 500, ode::no_events()).unwrap();
     assert!(oscillator_error(rk.t, &rk.y) < 1e-7);
 }
 
@@ -579,7 +580,7 @@ fn zero_length_integration_returns_immediately() {
         1.0,
         [1.0, 2.0],
         1.0,
-        &[],
+        ode::no_events(),
         &Options::default(),
         Output::EveryStep,
         |_, _| calls += 1,
@@ -597,7 +598,7 @@ fn span_shorter_than_h_min_is_integrated_not_an_underflow() {
         1.0,
         [1.0, 0.0],
         1.0 + 1e-13,
-        &[],
+        ode::no_events(),
         &Options::default(),
         Output::None,
         |_, _| {},
@@ -615,7 +616,7 @@ fn step_size_underflow_is_reported_with_time_and_state() {
         0.0,
         [1.0],
         2.0,
-        &[],
+        ode::no_events(),
         &Options::default(),
         Output::None,
         |_, _| {},
@@ -642,7 +643,7 @@ fn too_many_steps_is_reported_with_time_and_state() {
         0.0,
         [1.0, 0.0],
         1000.0,
-        &[],
+        ode::no_events(),
         &options,
         Output::None,
         |_, _| {},
@@ -670,7 +671,7 @@ fn non_finite_derivative_is_reported_with_time_and_state() {
         0.0,
         [0.0],
         3.0,
-        &[],
+        ode::no_events(),
         &Options::default(),
         Output::None,
         |_, _| {},
@@ -688,8 +689,17 @@ fn non_finite_derivative_is_reported_with_time_and_state() {
         h_min: 0.0,
         ..Options::default()
     };
-    let err =
-        ode::integrate(rhs, 0.0, [0.0], 3.0, &[], &options, Output::None, |_, _| {}).unwrap_err();
+    let err = ode::integrate(
+        rhs,
+        0.0,
+        [0.0],
+        3.0,
+        ode::no_events(),
+        &options,
+        Output::None,
+        |_, _| {},
+    )
+    .unwrap_err();
     assert!(
         matches!(err, OdeError::NonFiniteDerivative { t, .. } if (t - 1.5).abs() < 1e-9),
         "{err:?}"
@@ -701,7 +711,7 @@ fn non_finite_derivative_is_reported_with_time_and_state() {
         2.0,
         [0.5],
         3.0,
-        &[],
+        ode::no_events(),
         &Options::default(),
         Output::None,
         |_, _| {},
@@ -714,7 +724,7 @@ fn non_finite_derivative_is_reported_with_time_and_state() {
             state: vec![0.5]
         }
     );
-    let err = rk4::integrate_fixed(rhs, 0.0, [0.0], 3.0, 2, &[]).unwrap_err();
+    let err = rk4::integrate_fixed(rhs, 0.0, [0.0], 3.0, 2, ode::no_events()).unwrap_err();
     assert!(
         matches!(err, OdeError::NonFiniteDerivative { .. }),
         "{err:?}"
@@ -745,7 +755,16 @@ fn non_finite_event_function_is_an_error() {
 #[test]
 fn invalid_input_is_rejected_not_panicked() {
     let run = |t0: f64, y0: [f64; 2], t_end: f64, options: Options, output: Output| {
-        ode::integrate(oscillator, t0, y0, t_end, &[], &options, output, |_, _| {})
+        ode::integrate(
+            oscillator,
+            t0,
+            y0,
+            t_end,
+            ode::no_events(),
+            &options,
+            output,
+            |_, _| {},
+        )
     };
     let d = Options::default();
     let cases = [
@@ -801,7 +820,8 @@ fn invalid_input_is_rejected_not_panicked() {
             "case {i}: {c:?}"
         );
     }
-    let err = rk4::integrate_fixed(oscillator, 0.0, [1.0, 0.0], 1.0, 0, &[]).unwrap_err();
+    let err =
+        rk4::integrate_fixed(oscillator, 0.0, [1.0, 0.0], 1.0, 0, ode::no_events()).unwrap_err();
     assert!(matches!(err, OdeError::InvalidInput(_)));
 }
 
@@ -878,7 +898,7 @@ fn retake_step_rebuilds_each_steps_dense_output_bit_for_bit_and_steps_carry_thei
             0.0,
             [1.0, 0.0],
             20.0,
-            &[],
+            ode::no_events(),
             &options,
             Output::None,
             &mut obs,

@@ -57,7 +57,7 @@ use std::cell::{Cell, OnceCell, RefCell};
 
 use super::dopri5::{StageFailure, eval, too_small};
 use super::driver::{Start, check_input, start};
-use super::{Event, OdeError, Options, Output, Solution, Stats, Termination};
+use super::{Event, EventId, OdeError, Options, Output, Solution, Stats, Termination};
 
 // Nodes (c1 = 0, c12 = c13 = 1).
 const C2: f64 = 0.526001519587677318785587544488e-01;
@@ -642,21 +642,21 @@ where
 /// use sarasim::ode::{Options, Output, dop853};
 /// // Harmonic oscillator over one period.
 /// let sol = dop853::integrate(|_t, y: &[f64; 2], dy: &mut [f64; 2]| { dy[0] = y[1]; dy[1] = -y[0]; },
-///     0.0, [1.0, 0.0], 2.0 * std::f64::consts::PI, &[], &Options::default(), Output::None,
+///     0.0, [1.0, 0.0], 2.0 * std::f64::consts::PI, sarasim::ode::no_events(), &Options::default(), Output::None,
 ///     |_, _| {}).unwrap();
 /// assert!((sol.y[0] - 1.0).abs() < 1e-8 && sol.y[1].abs() < 1e-8);
 /// ```
 #[allow(clippy::too_many_arguments)]
-pub fn integrate<const N: usize, F, O>(
+pub fn integrate<const N: usize, F, O, Id: EventId>(
     rhs: F,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
-    events: &[Event<'_, N>],
+    events: &[Event<'_, N, Id>],
     options: &Options,
     output: Output,
     observer: O,
-) -> Result<Solution<N>, OdeError>
+) -> Result<Solution<N, Id>, OdeError>
 where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
     O: FnMut(f64, &[f64; N]),
@@ -675,16 +675,16 @@ where
 
 /// [`integrate`] with any [`Observer`] (see [`super::integrate_observed`]).
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn run<const N: usize, F, O>(
+pub(crate) fn run<const N: usize, F, O, Id: EventId>(
     mut rhs: F,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
-    events: &[Event<'_, N>],
+    events: &[Event<'_, N, Id>],
     options: &Options,
     output: Output,
     observer: O,
-) -> Result<Solution<N>, OdeError>
+) -> Result<Solution<N, Id>, OdeError>
 where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
     O: super::Observer<N>,

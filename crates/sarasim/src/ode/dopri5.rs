@@ -35,7 +35,7 @@
 //! Integration backwards (t_end < t0) is supported: all steps are signed internally.
 
 use super::driver::{Start, check_input, start};
-use super::{Event, OdeError, Options, Output, Solution, Stats, Termination};
+use super::{Event, EventId, OdeError, Options, Output, Solution, Stats, Termination};
 
 // Nodes.
 const C2: f64 = 1.0 / 5.0;
@@ -413,16 +413,16 @@ pub(super) fn check_options(options: &Options) -> Result<(), OdeError> {
 /// assert!((sol.t - (2.0 * 100.0 / g).sqrt()).abs() < 1e-9);
 /// ```
 #[allow(clippy::too_many_arguments)]
-pub fn integrate<const N: usize, F, O>(
+pub fn integrate<const N: usize, F, O, Id: EventId>(
     rhs: F,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
-    events: &[Event<'_, N>],
+    events: &[Event<'_, N, Id>],
     options: &Options,
     output: Output,
     observer: O,
-) -> Result<Solution<N>, OdeError>
+) -> Result<Solution<N, Id>, OdeError>
 where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
     O: FnMut(f64, &[f64; N]),
@@ -441,16 +441,16 @@ where
 
 /// [`integrate`] with any [`Observer`] (see [`super::integrate_observed`]).
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn run<const N: usize, F, O>(
+pub(crate) fn run<const N: usize, F, O, Id: EventId>(
     mut rhs: F,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
-    events: &[Event<'_, N>],
+    events: &[Event<'_, N, Id>],
     options: &Options,
     output: Output,
     observer: O,
-) -> Result<Solution<N>, OdeError>
+) -> Result<Solution<N, Id>, OdeError>
 where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
     O: super::Observer<N>,

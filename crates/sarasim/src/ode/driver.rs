@@ -26,8 +26,8 @@
 //! the start.
 
 use super::{
-    Direction, Event, EventAction, EventHit, Observer, OdeError, Output, Solution, Stats, Step,
-    Termination,
+    Direction, Event, EventAction, EventHit, EventId, Observer, OdeError, Output, Solution, Stats,
+    Step, Termination,
 };
 
 /// Events whose state fits on the stack without any allocation.
@@ -86,15 +86,15 @@ pub(crate) fn sign(g: f64) -> i8 {
 }
 
 /// A `Stop` event ended the integration.
-pub(crate) struct Stop<const N: usize> {
+pub(crate) struct Stop<const N: usize, Id> {
     /// Root time, s.
     pub t: f64,
     /// State at the root (from the interpolant).
     pub y: [f64; N],
     /// Index of the event.
     pub index: usize,
-    /// Its name.
-    pub name: &'static str,
+    /// Its identity.
+    pub name: Id,
 }
 
 /// Observer calls, with de-duplication and the interval grid.
@@ -156,22 +156,22 @@ impl<O> Emitter<O> {
 }
 
 /// Event and output bookkeeping for one integration.
-pub(crate) struct Tracker<'e, 'a, const N: usize, O> {
-    events: &'e [Event<'a, N>],
+pub(crate) struct Tracker<'e, 'a, const N: usize, O, Id: EventId> {
+    events: &'e [Event<'a, N, Id>],
     store: Store,
     emitter: Emitter<O>,
     tol: f64,
     dir: f64,
-    hits: Vec<EventHit<N>>,
+    hits: Vec<EventHit<N, Id>>,
 }
 
-impl<'e, 'a, const N: usize, O> Tracker<'e, 'a, N, O>
+impl<'e, 'a, const N: usize, O, Id: EventId> Tracker<'e, 'a, N, O, Id>
 where
     O: Observer<N>,
 {
     /// Evaluates every event function at t0 and calls the observer at t0.
     pub(crate) fn new(
-        events: &'e [Event<'a, N>],
+        events: &'e [Event<'a, N, Id>],
         t0: f64,
         y0: &[f64; N],
         t_end: f64,
@@ -184,7 +184,7 @@ where
             let g = (ev.function)(t0, y0);
             if !g.is_finite() {
                 return Err(OdeError::NonFiniteEvent {
-                    name: ev.name,
+                    name: ev.name.name(),
                     t: t0,
                     state: y0.to_vec(),
                 });
@@ -225,7 +225,7 @@ where
         y_new: &[f64; N],
         f_new: Option<&[f64; N]>,
         interp: impl Fn(f64) -> [f64; N],
-    ) -> Result<Option<Stop<N>>, OdeError> {
+    ) -> Result<Option<Stop<N, Id>>, OdeError> {
         let at = |t: f64| {
             if t.to_bits() == t_new.to_bits() {
                 *y_new
@@ -240,7 +240,7 @@ where
             let g_new = (ev.function)(t_new, y_new);
             if !g_new.is_finite() {
                 return Err(OdeError::NonFiniteEvent {
-                    name: ev.name,
+                    name: ev.name.name(),
                     t: t_new,
                     state: y_new.to_vec(),
                 });
@@ -358,14 +358,14 @@ where
 
     /// Calls the observer at the final point (unless it was just called there) and hands back
     /// the recorded events.
-    pub(crate) fn finish(mut self, t: f64, y: &[f64; N]) -> Vec<EventHit<N>> {
+    pub(crate) fn finish(mut self, t: f64, y: &[f64; N]) -> Vec<EventHit<N, Id>> {
         self.emitter.emit(t, y);
         self.hits
     }
 
     /// The solution of an integration that a `Stop` event ended (the last observer call is
     /// at the root).
-    pub(crate) fn stopped(self, stop: Stop<N>, stats: Stats) -> Solution<N> {
+    pub(crate) fn stopped(self, stop: Stop<N, Id>, stats: Stats) -> Solution<N, Id> {
         let events = self.finish(stop.t, &stop.y);
         Solution {
             t: stop.t,
@@ -380,7 +380,7 @@ where
     }
 
     /// The solution of an integration that reached its end time at (t, y).
-    pub(crate) fn ended(self, t: f64, y: [f64; N], stats: Stats) -> Solution<N> {
+    pub(crate) fn ended(self, t: f64, y: [f64; N], stats: Stats) -> Solution<N, Id> {
         let events = self.finish(t, &y);
         Solution {
             t,
@@ -515,13 +515,13 @@ pub(crate) fn brent(
 /// set up the event tracker.
 // Built once per integration and unpacked at once; boxing the large variant would allocate.
 #[allow(clippy::large_enum_variant)]
-pub(crate) enum Start<'e, 'a, const N: usize, O> {
+pub(crate) enum Start<'e, 'a, const N: usize, O, Id: EventId> {
     /// t_end = t0: the solution is the initial state.
-    Done(Solution<N>),
+    Done(Solution<N, Id>),
     /// Go on from here.
     Run {
         /// Event and observer bookkeeping.
-        tracker: Tracker<'e, 'a, N, O>,
+        tracker: Tracker<'e, 'a, N, O, Id>,
         /// f(t0, y0).
         k1: [f64; N],
         /// Counts so far (the one evaluation of k1).
@@ -535,16 +535,16 @@ pub(crate) enum Start<'e, 'a, const N: usize, O> {
 
 /// See [`Start`].
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn start<'e, 'a, const N: usize, F, O>(
+pub(crate) fn start<'e, 'a, const N: usize, F, O, Id: EventId>(
     rhs: &mut F,
     t0: f64,
     y0: &[f64; N],
     t_end: f64,
-    events: &'e [Event<'a, N>],
+    events: &'e [Event<'a, N, Id>],
     options: &super::Options,
     output: Output,
     observer: O,
-) -> Result<Start<'e, 'a, N, O>, OdeError>
+) -> Result<Start<'e, 'a, N, O, Id>, OdeError>
 where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
     O: Observer<N>,

@@ -70,16 +70,16 @@ pub enum Method {
 /// ```
 #[allow(clippy::too_many_arguments)]
 #[inline]
-pub fn integrate<const N: usize, F, O>(
+pub fn integrate<const N: usize, F, O, Id: EventId>(
     rhs: F,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
-    events: &[Event<'_, N>],
+    events: &[Event<'_, N, Id>],
     options: &Options,
     output: Output,
     observer: O,
-) -> Result<Solution<N>, OdeError>
+) -> Result<Solution<N, Id>, OdeError>
 where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
     O: FnMut(f64, &[f64; N]),
@@ -111,21 +111,21 @@ where
 /// let mut max = Max(f64::NEG_INFINITY);
 /// let options = Options { rtol: 1e-10, atol: 1e-10, ..Options::default() };
 /// ode::integrate_observed(|_t, y: &[f64; 2], dy: &mut [f64; 2]| { dy[0] = y[1]; dy[1] = -y[0]; },
-///     0.0, [0.0, 1.0], 5.0, &[], &options, Output::None, &mut max).unwrap();
+///     0.0, [0.0, 1.0], 5.0, ode::no_events(), &options, Output::None, &mut max).unwrap();
 /// assert!((max.0 - 1.0).abs() < 1e-6); // sin t peaks at t = π/2, between step ends
 /// ```
 #[allow(clippy::too_many_arguments)]
 #[inline]
-pub fn integrate_observed<const N: usize, F, O>(
+pub fn integrate_observed<const N: usize, F, O, Id: EventId>(
     rhs: F,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
-    events: &[Event<'_, N>],
+    events: &[Event<'_, N, Id>],
     options: &Options,
     output: Output,
     observer: &mut O,
-) -> Result<Solution<N>, OdeError>
+) -> Result<Solution<N, Id>, OdeError>
 where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
     O: Observer<N>,
@@ -328,10 +328,30 @@ pub enum EventAction {
     Record,
 }
 
-/// An event function g(t, y) with its direction filter and action.
-pub struct Event<'a, const N: usize> {
-    /// Name reported back when the event fires.
-    pub name: &'static str,
+/// What identifies an event: the value a caller matches on when it fires (an enum of the
+/// caller's events, or a plain name), with a name for messages.
+pub trait EventId: Copy + PartialEq + core::fmt::Debug {
+    /// The event's name in messages (snake_case).
+    fn name(self) -> &'static str;
+}
+
+impl EventId for &'static str {
+    fn name(self) -> &'static str {
+        self
+    }
+}
+
+/// No events, for an integration without any (the event id type of the empty slice is a
+/// plain name).
+pub const fn no_events<const N: usize>() -> &'static [Event<'static, N>] {
+    &[]
+}
+
+/// An event function g(t, y) with its direction filter and action; `Id` identifies it when
+/// it fires.
+pub struct Event<'a, const N: usize, Id = &'static str> {
+    /// Identity reported back when the event fires.
+    pub name: Id,
     /// The event function; a root of it is the event.
     pub function: &'a dyn Fn(f64, &[f64; N]) -> f64,
     /// Which crossings count.
@@ -340,10 +360,10 @@ pub struct Event<'a, const N: usize> {
     pub action: EventAction,
 }
 
-impl<'a, const N: usize> Event<'a, N> {
+impl<'a, const N: usize, Id: EventId> Event<'a, N, Id> {
     /// An event that stops the integration at its first root in `direction`.
     pub fn stop(
-        name: &'static str,
+        name: Id,
         function: &'a dyn Fn(f64, &[f64; N]) -> f64,
         direction: Direction,
     ) -> Self {
@@ -357,7 +377,7 @@ impl<'a, const N: usize> Event<'a, N> {
 
     /// An event whose roots in `direction` are recorded while the integration goes on.
     pub fn record(
-        name: &'static str,
+        name: Id,
         function: &'a dyn Fn(f64, &[f64; N]) -> f64,
         direction: Direction,
     ) -> Self {
@@ -383,11 +403,11 @@ pub enum Output {
 
 /// A fired event.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EventHit<const N: usize> {
+pub struct EventHit<const N: usize, Id = &'static str> {
     /// Index of the event in the slice passed to the integrator.
     pub index: usize,
-    /// Its name.
-    pub name: &'static str,
+    /// Its identity.
+    pub name: Id,
     /// Time of the root, s.
     pub t: f64,
     /// State at the root.
@@ -396,15 +416,15 @@ pub struct EventHit<const N: usize> {
 
 /// Why the integration ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Termination {
+pub enum Termination<Id = &'static str> {
     /// The end time was reached exactly.
     EndTime,
     /// A [`EventAction::Stop`] event fired.
     Event {
         /// Index of the event in the slice passed to the integrator.
         index: usize,
-        /// Its name.
-        name: &'static str,
+        /// Its identity.
+        name: Id,
     },
 }
 
@@ -421,15 +441,15 @@ pub struct Stats {
 
 /// The end of an integration.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Solution<const N: usize> {
+pub struct Solution<const N: usize, Id = &'static str> {
     /// Final time, s.
     pub t: f64,
     /// Final state.
     pub y: [f64; N],
     /// Why it ended.
-    pub termination: Termination,
+    pub termination: Termination<Id>,
     /// Every event that fired (recorded ones and the stopping one), in time order.
-    pub events: Vec<EventHit<N>>,
+    pub events: Vec<EventHit<N, Id>>,
     /// Work counters.
     pub stats: Stats,
 }

@@ -15,7 +15,7 @@
 //! solution.
 
 use super::driver::{Tracker, check_input};
-use super::{Event, OdeError, Output, Solution, Stats};
+use super::{Event, EventId, OdeError, Output, Solution, Stats};
 
 /// Default tolerance on event times for [`integrate_fixed`], s.
 pub const EVENT_TOLERANCE_S: f64 = 1e-12;
@@ -23,14 +23,14 @@ pub const EVENT_TOLERANCE_S: f64 = 1e-12;
 /// Integrates dy/dt = f(t, y) from `t0` to `t_end` with `n_steps` equal steps (backwards when
 /// t_end < t0), stopping at the first `Stop` event. Event times are located to
 /// [`EVENT_TOLERANCE_S`]; no observer.
-pub fn integrate_fixed<const N: usize, F>(
+pub fn integrate_fixed<const N: usize, F, Id: EventId>(
     rhs: F,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
     n_steps: usize,
-    events: &[Event<'_, N>],
-) -> Result<Solution<N>, OdeError>
+    events: &[Event<'_, N, Id>],
+) -> Result<Solution<N, Id>, OdeError>
 where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
 {
@@ -50,17 +50,17 @@ where
 /// [`integrate_fixed`] with an event tolerance and an observer called as `output` says (at
 /// t0, every step or on an interval grid from the Hermite interpolant, at events, at the end).
 #[allow(clippy::too_many_arguments)]
-pub fn integrate_fixed_with<const N: usize, F, O>(
+pub fn integrate_fixed_with<const N: usize, F, O, Id: EventId>(
     mut rhs: F,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
     n_steps: usize,
-    events: &[Event<'_, N>],
+    events: &[Event<'_, N, Id>],
     event_tolerance_s: f64,
     output: Output,
     observer: O,
-) -> Result<Solution<N>, OdeError>
+) -> Result<Solution<N, Id>, OdeError>
 where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
     O: FnMut(f64, &[f64; N]),

@@ -24,7 +24,7 @@ pub(super) fn checks(out: &mut Vec<Check>) {
         0.0,
         [1.0, 0.0],
         t_end,
-        &[],
+        ode::no_events(),
         &options,
         Output::None,
         |_, _| {},

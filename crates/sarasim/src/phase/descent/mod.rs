@@ -79,7 +79,7 @@ use quasi_steady::{
 use recorder::Recorder;
 use riser::{At, Model, RhsParts, same_state};
 use settle::{SWING_CENTER_ZERO_RAD, SettleWatch};
-use triggers::{EPS_ALTITUDE_M, EPS_TIME_S, Levels, Now, TriggerFunctions, fire_due};
+use triggers::{DescentEvent, EPS_ALTITUDE_M, EPS_TIME_S, Levels, Now, TriggerFunctions, fire_due};
 
 use crate::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
 use crate::atmosphere::Atmosphere;
@@ -412,10 +412,17 @@ impl Flight {
 
     /// Counts the segment that ended with `termination`; true at the ground. Fails when the
     /// time budget ran out or the configuration changes without end.
-    fn segment_ended(&mut self, ctx: &Context, termination: Termination) -> Result<bool, SimError> {
+    fn segment_ended(
+        &mut self,
+        ctx: &Context,
+        termination: Termination<DescentEvent>,
+    ) -> Result<bool, SimError> {
         self.segments += 1;
         match termination {
-            Termination::Event { name: "ground", .. } => return Ok(true),
+            Termination::Event {
+                name: DescentEvent::Ground,
+                ..
+            } => return Ok(true),
             Termination::Event { .. } => {}
             Termination::EndTime => {
                 let s = planar_end_state(self.t, &self.y, &ctx.start);
@@ -469,7 +476,7 @@ impl Flight {
         ctx: &Context,
         plan: &Plan,
         jump: bool,
-    ) -> Result<Termination, SimError> {
+    ) -> Result<Termination<DescentEvent>, SimError> {
         let (seg_shape, swing_center) = self.settle_reference(ctx, plan);
         let model = ctx.model;
         let seg = &plan.attached.seg;
@@ -516,7 +523,7 @@ impl Flight {
         let events = triggers.events(
             &trigger_fns,
             [(
-                Event::stop("quasi_steady", &quasi_fn, Direction::Falling),
+                Event::stop(DescentEvent::QuasiSteady, &quasi_fn, Direction::Falling),
                 seg_shape.is_some(),
             )],
         );
@@ -575,7 +582,7 @@ impl Flight {
         self.t = sol.t;
         self.y = sol.y;
         if let Termination::Event {
-            name: "quasi_steady",
+            name: DescentEvent::QuasiSteady,
             ..
         } = sol.termination
         {
@@ -599,7 +606,7 @@ impl Flight {
         ctx: &Context,
         plan: &Plan,
         shape: Shape,
-    ) -> Result<Termination, SimError> {
+    ) -> Result<Termination<DescentEvent>, SimError> {
         let model = ctx.model;
         let seg = &plan.attached.seg;
         let ground = ctx.params.ground_altitude_m;
@@ -636,15 +643,23 @@ impl Flight {
             &trigger_fns,
             [
                 (
-                    Event::stop("quasi_steady_invalid", &valid_fn, Direction::Rising),
+                    Event::stop(
+                        DescentEvent::QuasiSteadyInvalid,
+                        &valid_fn,
+                        Direction::Rising,
+                    ),
                     true,
                 ),
                 (
-                    Event::stop("quasi_steady_floor", &floor_fn, Direction::Falling),
+                    Event::stop(
+                        DescentEvent::QuasiSteadyFloor,
+                        &floor_fn,
+                        Direction::Falling,
+                    ),
                     floor.is_finite(),
                 ),
                 (
-                    Event::stop("wind_top", &top_fn, Direction::Falling),
+                    Event::stop(DescentEvent::WindTop, &top_fn, Direction::Falling),
                     wind_top.is_some(),
                 ),
             ],
@@ -691,7 +706,8 @@ impl Flight {
         // validity ends, the ground ends the phase).
         self.mode = match sol.termination {
             Termination::Event {
-                name: "wind_top", ..
+                name: DescentEvent::WindTop,
+                ..
             } => Mode::QuasiSteady(shape),
             _ => Mode::Full,
         };

@@ -6,7 +6,7 @@ use super::STATE_LEN;
 use super::canopy::{ChuteRun, Status};
 use super::params::{AfterEvent, ChuteEvent, ParachuteSpec, Trigger};
 use crate::atmosphere::{Atmosphere, AtmosphereModel};
-use crate::ode::{Direction, Event};
+use crate::ode::{Direction, Event, EventId};
 use crate::phase::planar::idx;
 
 /// Tolerances of the trigger checks at an event: a condition counts as met this close.
@@ -232,14 +232,53 @@ pub(super) struct TriggerFunctions<'a, const N: usize> {
     pub(super) airspeed: &'a dyn Fn(&[f64; N]) -> f64,
 }
 
+/// The descent's integrator events.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum DescentEvent {
+    /// The ground altitude is reached.
+    Ground,
+    /// A trigger's time, or the end of an inflation stage or of the reefing.
+    ScheduledTime,
+    /// The altitude falls to a trigger's.
+    TriggerAltitude,
+    /// The airspeed falls to a trigger's.
+    TriggerSpeed,
+    /// The dynamic pressure falls to a trigger's.
+    TriggerDynamicPressure,
+    /// The full model has settled on the slow manifold.
+    QuasiSteady,
+    /// The slow manifold's expansion parameter reaches its limit.
+    QuasiSteadyInvalid,
+    /// The slow manifold's validity floor above a singular wind layer.
+    QuasiSteadyFloor,
+    /// The wind profile's top.
+    WindTop,
+}
+
+impl EventId for DescentEvent {
+    fn name(self) -> &'static str {
+        match self {
+            Self::Ground => "ground",
+            Self::ScheduledTime => "scheduled_time",
+            Self::TriggerAltitude => "trigger_altitude",
+            Self::TriggerSpeed => "trigger_speed",
+            Self::TriggerDynamicPressure => "trigger_dynamic_pressure",
+            Self::QuasiSteady => "quasi_steady",
+            Self::QuasiSteadyInvalid => "quasi_steady_invalid",
+            Self::QuasiSteadyFloor => "quasi_steady_floor",
+            Self::WindTop => "wind_top",
+        }
+    }
+}
+
 /// The events every segment has, in the order the integrator checks them (simultaneous roots
-/// are taken in this order): name and direction.
-const TRIGGER_EVENTS: [(&str, Direction); 5] = [
-    ("ground", Direction::Falling),
-    ("scheduled_time", Direction::Rising),
-    ("trigger_altitude", Direction::Falling),
-    ("trigger_speed", Direction::Falling),
-    ("trigger_dynamic_pressure", Direction::Falling),
+/// are taken in this order), with their directions.
+const TRIGGER_EVENTS: [(DescentEvent, Direction); 5] = [
+    (DescentEvent::Ground, Direction::Falling),
+    (DescentEvent::ScheduledTime, Direction::Rising),
+    (DescentEvent::TriggerAltitude, Direction::Falling),
+    (DescentEvent::TriggerSpeed, Direction::Falling),
+    (DescentEvent::TriggerDynamicPressure, Direction::Falling),
 ];
 
 impl<const N: usize> TriggerFunctions<'_, N> {
@@ -285,15 +324,15 @@ impl<const N: usize> TriggerFunctions<'_, N> {
     pub(super) fn events<'f, F, const K: usize>(
         &self,
         functions: &'f [F; 5],
-        switches: [(Event<'f, N>, bool); K],
-    ) -> Vec<Event<'f, N>>
+        switches: [(Event<'f, N, DescentEvent>, bool); K],
+    ) -> Vec<Event<'f, N, DescentEvent>>
     where
         F: Fn(f64, &[f64; N]) -> f64,
     {
         let mut events = Vec::with_capacity(5 + K);
         for (k, ((name, direction), f)) in TRIGGER_EVENTS.iter().zip(functions).enumerate() {
             if self.pending(k) {
-                events.push(Event::stop(name, f, *direction));
+                events.push(Event::stop(*name, f, *direction));
             }
         }
         events.extend(
@@ -332,12 +371,26 @@ mod tests {
         let events = triggers.events(
             &fns,
             [
-                (Event::stop("a", &one, Direction::Rising), true),
-                (Event::stop("b", &one, Direction::Rising), false),
+                (
+                    Event::stop(DescentEvent::WindTop, &one, Direction::Rising),
+                    true,
+                ),
+                (
+                    Event::stop(DescentEvent::QuasiSteady, &one, Direction::Rising),
+                    false,
+                ),
             ],
         );
         let names: Vec<_> = events.iter().map(|e| e.name).collect();
-        assert_eq!(names, ["ground", "scheduled_time", "trigger_speed", "a"]);
+        assert_eq!(
+            names,
+            [
+                DescentEvent::Ground,
+                DescentEvent::ScheduledTime,
+                DescentEvent::TriggerSpeed,
+                DescentEvent::WindTop
+            ]
+        );
         // each function's root is its level
         let z = [1000.0, 60.0];
         assert_eq!((events[0].function)(0.0, &z).to_bits(), 990f64.to_bits());
