@@ -14,7 +14,8 @@
 //! 2. [`atmosphere`], [`gravity`], [`wind`], [`environment`], [`aero`]: environment and
 //!    aerodynamic models.
 //! 3. [`vehicle`], [`parachute`]: mass properties, geometry, canopies, plain data;
-//!    [`dispersion`]: what a campaign varies, plain data.
+//!    [`dispersion`]: what a campaign varies, plain data; [`dynamics`]: the equations of
+//!    motion behind the `FlightDynamics` seam (the planar rigid body, the point mass).
 //! 4. [`phase`]: one module per flight phase, `run(context, params, start)`; a phase never
 //!    sees the mission.
 //! 5. [`mission`]: the phases as an ordered list, chained.
@@ -28,6 +29,7 @@ pub mod aero;
 pub mod atmosphere;
 pub mod campaign;
 pub mod dispersion;
+pub mod dynamics;
 pub mod environment;
 pub mod error;
 pub mod gravity;

@@ -36,12 +36,13 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::aero::{Aerodynamics, MachOutOfRange, PitchDamping, StaticModel};
+use crate::dynamics::planar::{N, PlanarModel};
+use crate::dynamics::{FlightDynamics, Loads};
 use crate::error::SimError;
 use crate::gravity::G0_M_S2;
 use crate::history::History;
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::extremum::{Peak, bisect, brent_max, hermite_integral, hermite_partial_integral};
-use crate::phase::planar::{self, AirLoads, Loads, N, PlanarModel, idx};
 use crate::phase::{PhaseContext, PhaseName};
 use crate::state::{FlightState, wrapped_deg};
 
@@ -518,14 +519,14 @@ impl Evaluator<'_> {
         let model = &self.model;
         let p = model.platform;
         let aero = model.aero;
-        let sc = y[idx::THETA].sin_cos();
-        let d = model.diagnostics_sc(y, sc);
         // the state derivative (for α̇, the amplitude and the rates) of full points only
         let mut dy = [0.0; N];
-        if full {
-            model.derivatives_from_loads(y, sc, &AirLoads::from(&d), Loads::default(), &mut dy);
-        }
-        let aero_on = y[idx::H] <= aero.activation_altitude_m;
+        let d = if full {
+            model.air_data_and_derivatives(y, &Loads::default(), &mut dy)
+        } else {
+            model.air_data(y)
+        };
+        let aero_on = d.altitude_m <= aero.activation_altitude_m;
         let q = if aero_on { d.dynamic_pressure_pa } else { 0.0 };
         let s_ref = p.reference_area_m2;
         let l = p.reference_length_m;
@@ -562,7 +563,7 @@ impl Evaluator<'_> {
         };
         let point = Point {
             t,
-            altitude_m: y[idx::H],
+            altitude_m: d.altitude_m,
             alpha: d.alpha_rad,
             alpha_rate,
             amplitude,
@@ -827,8 +828,7 @@ impl Recorder<'_> {
         st.amplitude_end_rad = p1.amplitude;
         st.aoa_end_rad = p1.alpha;
         st.mach_end = p1.mach;
-        st.velocity_end_m_s =
-            (s.y_new[idx::U] * s.y_new[idx::U] + s.y_new[idx::W] * s.y_new[idx::W]).sqrt();
+        st.velocity_end_m_s = self.ev.model.kinematics(s.y_new).speed_m_s;
 
         // the history rows of the grid times in (t0, t1]: the integrals of the step's cubic up
         // to each row, or on a long (Gauss-Legendre) step the trapezoid rule from row to row
@@ -913,20 +913,21 @@ impl Recorder<'_> {
         let envelope = self.envelope(&pt, damping_integral);
         let r = &mut self.row;
         r[0] = t;
-        r[1] = y[idx::H];
-        r[2] = y[idx::X];
-        r[3] = (y[idx::U] * y[idx::U] + y[idx::W] * y[idx::W]).sqrt();
+        let k = self.ev.model.kinematics(y);
+        r[1] = k.altitude_m;
+        r[2] = k.downrange_m;
+        r[3] = k.speed_m_s;
         // the inertial path angle: the air-relative one when there is no wind there
-        let gamma = if self.ev.model.wind_m_s(y[idx::H])[0] == 0.0 {
+        let gamma = if FlightDynamics::wind_m_s(&self.ev.model, y)[0] == 0.0 {
             pt.flight_path
         } else {
-            y[idx::W].atan2(y[idx::U])
+            k.flight_path_rad
         };
         r[4] = wrapped_deg(gamma);
-        r[5] = wrapped_deg(y[idx::THETA]);
+        r[5] = wrapped_deg(k.pitch_rad);
         r[6] = wrapped_deg(pt.alpha);
         r[7] = pt.amplitude.to_degrees();
-        r[8] = y[idx::OMEGA];
+        r[8] = k.pitch_rate_rad_s;
         r[9] = pt.mach;
         r[10] = pt.dynamic_pressure_pa;
         r[11] = pt.axial_g;
@@ -1084,14 +1085,14 @@ pub(crate) fn fly(
     };
 
     let end_altitude = settings.end_altitude_m;
-    let altitude_event = move |_t: f64, y: &[f64; N]| y[idx::H] - end_altitude;
+    let altitude_event = move |_t: f64, y: &[f64; N]| model.altitude_m(y) - end_altitude;
     let events = [Event {
         name: "end_altitude",
         function: &altitude_event,
         direction: Direction::Falling,
         action: EventAction::Stop,
     }];
-    let y0 = planar::to_state(start);
+    let y0 = model.state_of(start);
     let t0 = start.time_s;
     let mut options = *ctx.integrator;
     if let Some(method) = settings.integrator_method {
@@ -1106,7 +1107,7 @@ pub(crate) fn fly(
     // the rates at the start are taken over a millisecond (no step is known yet)
     recorder.begin(t0, &y0, 1e-3);
     let solution = ode::integrate_observed(
-        |_t, y, dy| model.derivatives(y, dy),
+        |_t, y, dy| FlightDynamics::derivatives(&model, y, &Loads::default(), dy),
         t0,
         y0,
         t0 + settings.max_duration_s,
@@ -1120,7 +1121,7 @@ pub(crate) fn fly(
         warnings.push(format!(
             "the {phase} phase stopped after {} s at {:.1} m, above its end altitude {:.1} m",
             settings.max_duration_s,
-            solution.y[idx::H],
+            model.altitude_m(&solution.y),
             end_altitude
         ));
     }
@@ -1129,10 +1130,10 @@ pub(crate) fn fly(
             phase,
             time_s: t,
             message: e.to_string(),
-            state: planar::from_state(t, &y, start).to_string(),
+            state: model.flight_state(t, &y, start).to_string(),
         });
     }
-    let end = planar::from_state(solution.t, &solution.y, start);
+    let end = model.flight_state(solution.t, &solution.y, start);
     let (history, mut stats) = recorder.finish(solution.t, &solution.y);
     stats.rhs_evaluations = solution.stats.rhs_evaluations;
     Ok(Flight {

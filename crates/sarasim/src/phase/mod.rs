@@ -14,7 +14,6 @@ pub mod descent;
 pub mod entry;
 pub(crate) mod extremum;
 pub mod microgravity;
-pub mod planar;
 pub mod restrainer;
 pub mod separation;
 pub mod stabilization;

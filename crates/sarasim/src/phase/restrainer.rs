@@ -32,10 +32,11 @@
 //!
 //! Units: SI, radians.
 
+use crate::dynamics::point_mass::PointMass;
 use crate::error::SimError;
 use crate::history::{History, Summary};
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
-use crate::phase::coast::{self, PointMass};
+use crate::phase::coast;
 use crate::phase::contact::{self, Contact, Outline, PAIRS};
 use crate::phase::microgravity;
 use crate::phase::separation::idx as body;
@@ -515,7 +516,7 @@ pub fn setup<'a>(
         }
         (None, None) => return Err(SimError::NoStartState { phase }),
     }
-    let traj = crate::phase::planar::to_state(&trajectory);
+    let traj = crate::dynamics::planar::to_state(&trajectory);
     y[idx::TX..].copy_from_slice(&traj[..4]);
     let mut model = Model {
         kind: params.model,

@@ -61,7 +61,7 @@
 //! never fire exactly together): before its release its pin is held and it exerts no force.
 //!
 //! # Trajectory
-//! The platform's CG trajectory (state [x, h, u, w] of [`coast::PointMass`]) is integrated
+//! The platform's CG trajectory (state [x, h, u, w] of [`PointMass`]) is integrated
 //! alongside: gravity, drag, and the spring forces on the platform resolved into local
 //! horizontal/vertical components (the x axis is fixed in inertial space and makes the angle
 //! β = β0 − (turn of the horizon) with the local horizontal, β0 = the start state's pitch).
@@ -70,10 +70,11 @@
 //!
 //! Units: SI, radians; config keys in mm and ms are converted by the scenario.
 
+use crate::dynamics::point_mass::PointMass;
 use crate::error::SimError;
 use crate::history::{History, Summary};
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
-use crate::phase::coast::{self, PointMass};
+use crate::phase::coast;
 use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
 use crate::state::{BoosterState, FlightState, wrapped_deg};
 
@@ -970,7 +971,7 @@ pub fn simulate(
     let t0 = start.time_s;
     let t_limit = t0 + params.max_duration_s;
     let mut y = model.initial_bodies();
-    let traj = crate::phase::planar::to_state(start);
+    let traj = crate::dynamics::planar::to_state(start);
     y[idx::TX..].copy_from_slice(&traj[..4]);
     let y0 = y;
     let mut t = t0;

@@ -1,7 +1,7 @@
 //! The descent under drag and main parachutes to splashdown (the paper's TRAJDIN, §8, Fig 10).
 //!
 //! Model. The platform is the planar rigid body of the atmospheric phases
-//! ([`crate::phase::planar`], state `[x, h, u, w, θ, ω]`, the paper's eqs 13-15 and 18 with the
+//! ([`crate::dynamics::planar`], state `[x, h, u, w, θ, ω]`, the paper's eqs 13-15 and 18 with the
 //! typos corrected) with its own aerodynamics (drag included), plus the parachutes, plus a
 //! crossrange point-mass drift `[y, v]` (state components 6 and 7).
 //!
@@ -83,10 +83,10 @@ use triggers::{DescentEvent, EPS_ALTITUDE_M, EPS_TIME_S, Levels, Now, TriggerFun
 
 use crate::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
 use crate::atmosphere::Atmosphere;
+use crate::dynamics::planar::{self, idx};
 use crate::environment::Environment;
 use crate::error::SimError;
 use crate::ode::{self, Direction, Event, Output, Termination};
-use crate::phase::planar::{self, idx};
 use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
 use crate::state::FlightState;
 use std::cell::Cell;

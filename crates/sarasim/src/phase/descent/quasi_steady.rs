@@ -3,7 +3,7 @@
 use super::riser::{Model, Segment};
 use super::{CROSS, CROSS_V, STATE_LEN};
 use crate::atmosphere::Atmosphere;
-use crate::phase::planar::idx;
+use crate::dynamics::planar::idx;
 use crate::state::wrap_angle;
 
 /// Settling tolerance κ for the switch to the quasi-steady model: velocities within κ V of the
@@ -95,7 +95,7 @@ impl Model<'_> {
     ) -> f64 {
         let moment = |a: f64| {
             let e = self.evaluate(t, &self.hanging_state(y, speed, a), seg);
-            e.d.aero_moment_n_m + e.loads.moment_n_m
+            e.d.aero_moment_n_m + e.loads.moment_n_m[1]
         };
         let mut a = alpha0;
         for _ in 0..8 {

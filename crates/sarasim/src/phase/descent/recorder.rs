@@ -3,9 +3,9 @@
 use super::params::{HistoryMode, ParachuteSpec};
 use super::riser::{Eval, Segment};
 use super::{CROSS, CROSS_V, MAX_PARACHUTES, STATE_LEN};
+use crate::dynamics::planar::idx;
 use crate::history::History;
 use crate::phase::extremum::SampledPeak;
-use crate::phase::planar::idx;
 use crate::state::wrapped_deg;
 
 /// History columns before the per-parachute tensions.

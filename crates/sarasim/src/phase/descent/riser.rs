@@ -5,9 +5,9 @@ use super::canopy::Active;
 use super::{CROSS, CROSS_V, MAX_PARACHUTES, STATE_LEN};
 use crate::aero::Aerodynamics;
 use crate::atmosphere::Atmosphere;
+use crate::dynamics::planar::{self, AirLoads, Diagnostics, Loads, PlanarModel, idx};
 use crate::environment::Environment;
 use crate::gravity::{EarthShape, G0_M_S2, Gravity};
-use crate::phase::planar::{self, AirLoads, Diagnostics, Loads, PlanarModel, idx};
 use crate::state::wrap_angle;
 use crate::vehicle::Platform;
 
@@ -193,11 +193,7 @@ impl Model<'_> {
                 fz -= f * vaz;
                 mom -= f * (rx * vaz - rz * vax);
             }
-            e.loads = Loads {
-                force_x_n: fx,
-                force_z_n: fz,
-                moment_n_m: mom,
-            };
+            e.loads = Loads::pitch_plane(fx, fz, mom);
             e.crossrange_accel = self.crossrange_accel(y, air, fxa, fza, wind, drag_sum, 0.0);
             if FULL {
                 self.fill_outputs(&mut e, fxa, fza, fxa + fx, fza + fz, drag_sum, 0.0);
@@ -278,11 +274,7 @@ impl Model<'_> {
             fz -= t_k * ez[k];
             mom -= t_k * cc[k];
         }
-        e.loads = Loads {
-            force_x_n: fx,
-            force_z_n: fz,
-            moment_n_m: mom,
-        };
+        e.loads = Loads::pitch_plane(fx, fz, mom);
         e.crossrange_accel = self.crossrange_accel(y, air, fxa, fza, wind, drag_sum, ma_sum);
         if FULL {
             self.fill_outputs(&mut e, fxa, fza, sfx, sfz, drag_sum, ma_sum);
@@ -331,7 +323,7 @@ impl Model<'_> {
         drag_sum: f64,
         ma_sum: f64,
     ) {
-        let (tx, tz) = (fxa + e.loads.force_x_n, fza + e.loads.force_z_n);
+        let (tx, tz) = (fxa + e.loads.force_n[0], fza + e.loads.force_n[2]);
         e.load_g = (tx * tx + tz * tz).sqrt() / (self.mass_kg * G0_M_S2);
         e.force_x_n = tx;
         e.force_z_n = tz;
@@ -379,8 +371,8 @@ impl Model<'_> {
     ) {
         let env = self.planar.environment;
         let (st, ct) = pitch_sin_cos;
-        let fx = -air.axial_force_n * ct - air.normal_force_n * st + loads.force_x_n;
-        let fz = -air.axial_force_n * st + air.normal_force_n * ct + loads.force_z_n;
+        let fx = -air.axial_force_n * ct - air.normal_force_n * st + loads.force_n[0];
+        let fz = -air.axial_force_n * st + air.normal_force_n * ct + loads.force_n[2];
         let h = y[idx::H];
         let (u, w) = (y[idx::U], y[idx::W]);
         let (x_rate, curv, g) = match env.shape {
@@ -405,7 +397,7 @@ impl Model<'_> {
         dy[idx::U] = fx * self.inv_mass_1_kg - u * w * curv;
         dy[idx::W] = fz * self.inv_mass_1_kg - g + u * u * curv;
         dy[idx::THETA] = y[idx::OMEGA] + u * curv;
-        dy[idx::OMEGA] = (air.moment_n_m + loads.moment_n_m) * self.inv_inertia_1_kg_m2;
+        dy[idx::OMEGA] = (air.moment_n_m + loads.moment_n_m[1]) * self.inv_inertia_1_kg_m2;
     }
 
     /// What [`Recorder::sample`] reads of [`Self::evaluate`] (loads, tensions, load factor,
@@ -596,9 +588,9 @@ mod tests {
                     let (ex, ez) = (vax / va, vaz / va);
                     let tension = 0.5 * rho * va * va * c.area(t).0;
                     drag_sum += tension;
-                    loads.force_x_n -= tension * ex;
-                    loads.force_z_n -= tension * ez;
-                    loads.moment_n_m -= tension * (rx * ez - rz * ex);
+                    loads.force_n[0] -= tension * ex;
+                    loads.force_n[2] -= tension * ez;
+                    loads.moment_n_m[1] -= tension * (rx * ez - rz * ex);
                 }
                 let mut d6 = [0.0; planar::N];
                 model.planar.derivatives_from(&y6, &d, loads, &mut d6);
@@ -610,7 +602,7 @@ mod tests {
                 let reference = [d6[0], d6[1], d6[2], d6[3], d6[4], d6[5], y[CROSS_V], cross];
                 // rates scale: the largest acceleration term, so that a difference of
                 // cancelling terms is judged against their size
-                let scale = 1.0 + loads.force_x_n.abs().max(loads.force_z_n.abs()) / p.mass_kg;
+                let scale = 1.0 + loads.force_n[0].abs().max(loads.force_n[2].abs()) / p.mass_kg;
                 for (j, (a, b)) in dy.iter().zip(&reference).enumerate() {
                     let tol = 1e-12 * (b.abs() + if j >= 2 { scale } else { 0.0 });
                     assert!(

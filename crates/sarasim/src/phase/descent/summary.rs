@@ -5,10 +5,10 @@ use super::canopy::ChuteRun;
 use super::params::ParachuteSpec;
 use super::recorder::Recorder;
 use super::{CROSS, CROSS_V, STATE_LEN};
+use crate::dynamics::planar::idx;
 use crate::gravity::G0_M_S2;
 use crate::history::Summary;
 use crate::parachute::{self, Inflation, PflanzInput};
-use crate::phase::planar::idx;
 use crate::state::FlightState;
 
 /// What the summary is computed from: the run's end and what it recorded on the way.

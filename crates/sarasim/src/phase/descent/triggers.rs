@@ -6,8 +6,8 @@ use super::STATE_LEN;
 use super::canopy::{ChuteRun, Status};
 use super::params::{AfterEvent, ChuteEvent, ParachuteSpec, Trigger};
 use crate::atmosphere::{Atmosphere, AtmosphereModel};
+use crate::dynamics::planar::idx;
 use crate::ode::{Direction, Event, EventId};
-use crate::phase::planar::idx;
 
 /// Tolerances of the trigger checks at an event: a condition counts as met this close.
 pub(super) const EPS_TIME_S: f64 = 1e-9;

@@ -38,6 +38,7 @@
 
 use crate::aero::{AeroCoefficients, Aerodynamics, Linear, PitchDamping, StaticModel};
 use crate::atmosphere::Atmosphere;
+use crate::dynamics::{AirData, FlightDynamics, Kinematics};
 use crate::environment::Environment;
 use crate::gravity::{EarthShape, G0_M_S2};
 use crate::state::{FlightState, wrap_angle};
@@ -62,16 +63,9 @@ pub mod idx {
     pub const OMEGA: usize = 5;
 }
 
-/// Additional force (local-horizontal frame, N) and pitching moment about the CG (N m).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Loads {
-    /// Horizontal (downrange) force, N.
-    pub force_x_n: f64,
-    /// Vertical (up) force, N.
-    pub force_z_n: f64,
-    /// Pitching moment about the CG, positive nose-up, N m.
-    pub moment_n_m: f64,
-}
+/// The loads a phase adds (riser tension): the planar model reads their pitch-plane
+/// components, force x (downrange) and z (up) and the pitching moment (body y).
+pub use crate::dynamics::Loads;
 
 /// Everything derived from a state that outputs need: air data, angles, aero loads.
 ///
@@ -247,8 +241,8 @@ impl<'a> PlanarModel<'a> {
         dy: &mut [f64; N],
     ) {
         let (st, ct) = pitch_sin_cos;
-        let fx = -aero.axial_force_n * ct - aero.normal_force_n * st + loads.force_x_n;
-        let fz = -aero.axial_force_n * st + aero.normal_force_n * ct + loads.force_z_n;
+        let fx = -aero.axial_force_n * ct - aero.normal_force_n * st + loads.force_n[0];
+        let fz = -aero.axial_force_n * st + aero.normal_force_n * ct + loads.force_n[2];
         let m = self.platform.mass_kg;
         let h = y[idx::H];
         let g = self.environment.gravity.accel_m_s2(h);
@@ -265,7 +259,8 @@ impl<'a> PlanarModel<'a> {
         dy[idx::U] = fx / m - u * w * curv;
         dy[idx::W] = fz / m - g + u * u * curv;
         dy[idx::THETA] = y[idx::OMEGA] + u * curv;
-        dy[idx::OMEGA] = (aero.moment_n_m + loads.moment_n_m) / self.platform.pitch_inertia_kg_m2;
+        dy[idx::OMEGA] =
+            (aero.moment_n_m + loads.moment_n_m[1]) / self.platform.pitch_inertia_kg_m2;
     }
 
     /// Air-relative speed, density and aerodynamic loads at state `y`, with
@@ -476,6 +471,57 @@ pub fn from_state(time_s: f64, y: &[f64; N], template: &FlightState) -> FlightSt
         pitch_rad: y[idx::THETA],
         pitch_rate_rad_s: y[idx::OMEGA],
         ..*template
+    }
+}
+
+impl FlightDynamics<N> for PlanarModel<'_> {
+    /// The closed form of [`PlanarModel::derivatives`] with the added loads' pitch-plane
+    /// components (force x and z, moment y).
+    fn derivatives(&self, y: &[f64; N], loads: &Loads, dy: &mut [f64; N]) {
+        let sc = y[idx::THETA].sin_cos();
+        let air = self.air_loads(y, sc);
+        self.derivatives_from_loads(y, sc, &air, *loads, dy);
+    }
+
+    fn air_data(&self, y: &[f64; N]) -> AirData {
+        AirData::from_diagnostics(y[idx::H], &self.diagnostics(y))
+    }
+
+    fn air_data_and_derivatives(&self, y: &[f64; N], loads: &Loads, dy: &mut [f64; N]) -> AirData {
+        let d = self.diagnostics(y);
+        self.derivatives_from(y, &d, *loads, dy);
+        AirData::from_diagnostics(y[idx::H], &d)
+    }
+
+    fn angle_of_attack_rate_rad_s(&self, y: &[f64; N], dy: &[f64; N]) -> f64 {
+        PlanarModel::angle_of_attack_rate_rad_s(self, y, dy)
+    }
+
+    fn altitude_m(&self, y: &[f64; N]) -> f64 {
+        y[idx::H]
+    }
+
+    fn kinematics(&self, y: &[f64; N]) -> Kinematics {
+        Kinematics {
+            altitude_m: y[idx::H],
+            downrange_m: y[idx::X],
+            speed_m_s: (y[idx::U] * y[idx::U] + y[idx::W] * y[idx::W]).sqrt(),
+            flight_path_rad: y[idx::W].atan2(y[idx::U]),
+            pitch_rad: y[idx::THETA],
+            pitch_rate_rad_s: y[idx::OMEGA],
+        }
+    }
+
+    fn wind_m_s(&self, y: &[f64; N]) -> [f64; 2] {
+        PlanarModel::wind_m_s(self, y[idx::H])
+    }
+
+    fn state_of(&self, s: &FlightState) -> [f64; N] {
+        to_state(s)
+    }
+
+    fn flight_state(&self, time_s: f64, y: &[f64; N], template: &FlightState) -> FlightState {
+        from_state(time_s, y, template)
     }
 }
 
@@ -703,15 +749,35 @@ mod tests {
         let a_dot = model.angle_of_attack_rate_rad_s(&y, &dy);
         assert!((a_dot - (dy[idx::THETA] - gamma_dot)).abs() < 1e-15);
         // derivatives from precomputed diagnostics are the same, extra loads included
-        let loads = Loads {
-            force_x_n: 10.0,
-            force_z_n: -20.0,
-            moment_n_m: 3.0,
-        };
+        let loads = Loads::pitch_plane(10.0, -20.0, 3.0);
         let (mut a, mut b) = ([0.0; N], [0.0; N]);
         model.derivatives_with(&y, loads, &mut a);
         model.derivatives_from(&y, &model.diagnostics(&y), loads, &mut b);
         assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits));
+        // the dynamics seam gives the same numbers: air data and rates from one evaluation
+        // bit for bit, the closed-form rates with the loads to rounding, the conversions
+        let mut c = [0.0; N];
+        let air = FlightDynamics::air_data_and_derivatives(&model, &y, &loads, &mut c);
+        assert_eq!(a.map(f64::to_bits), c.map(f64::to_bits));
+        let d = model.diagnostics(&y);
+        assert_eq!(air, AirData::from_diagnostics(y[idx::H], &d));
+        assert_eq!(FlightDynamics::air_data(&model, &y), air);
+        assert_eq!(air.beta_rad.to_bits(), 0.0f64.to_bits());
+        FlightDynamics::derivatives(&model, &y, &loads, &mut c);
+        for (x, z) in a.iter().zip(&c) {
+            assert!((x - z).abs() <= 1e-12 * x.abs().max(1.0), "{x} vs {z}");
+        }
+        let k = FlightDynamics::kinematics(&model, &y);
+        assert_eq!(
+            k.altitude_m.to_bits(),
+            FlightDynamics::altitude_m(&model, &y).to_bits()
+        );
+        let s = FlightDynamics::flight_state(&model, 3.0, &y, &FlightState::default());
+        assert!((s.velocity_m_s - k.speed_m_s).abs() < 1e-12 * k.speed_m_s);
+        let back = FlightDynamics::state_of(&model, &s);
+        for (x, z) in y.iter().zip(&back) {
+            assert!((x - z).abs() <= 1e-12 * x.abs().max(1.0), "{x} vs {z}");
+        }
     }
 
     #[test]

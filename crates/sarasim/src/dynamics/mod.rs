@@ -1,0 +1,138 @@
+//! Flight dynamics: the equations of motion the phases integrate, behind one seam.
+//!
+//! A phase's driver (its events, recorder and summary) reads a state only through its model:
+//! the altitude for the end events, the air data (airspeed, α, β, q̄, Mach, load factors) for
+//! the outputs, and the conversions to and from the hand-over [`FlightState`]. The planar rigid
+//! body ([`planar::PlanarModel`], the paper's pitch-plane equations) is the first
+//! implementation of [`FlightDynamics`]; a rigid body in three dimensions (a quaternion
+//! attitude) implements the same trait with a longer state. As in nyx's `Dynamics` /
+//! `ForceModel` split, what a phase adds to a model (riser tension, a cord) comes in as
+//! [`Loads`] and the model keeps its own forces (gravity, aerodynamics).
+//!
+//! - [`planar`]: the planar rigid body over the configured Earth (entry, stabilisation,
+//!   descent).
+//! - [`point_mass`]: the platform's point-mass trajectory (coast, and the trajectory carried
+//!   by the separation and the restrainer).
+
+pub mod planar;
+pub mod point_mass;
+
+use crate::state::FlightState;
+
+/// Forces and moments a phase adds to a model's own (gravity and aerodynamics): riser
+/// tension, a cord.
+///
+/// The force is in the local-horizontal frame (x downrange, y crossrange, z up), N; the moment
+/// about the CG in body axes (x roll, y pitch, positive nose-up; z yaw), N m. A planar model
+/// reads the pitch-plane components: force x and z, moment y.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Loads {
+    /// Force, N (x downrange, y crossrange, z up).
+    pub force_n: [f64; 3],
+    /// Moment about the CG, N m (body axes: roll, pitch, yaw).
+    pub moment_n_m: [f64; 3],
+}
+
+impl AirData {
+    /// The air data of the planar model's [`planar::Diagnostics`] at altitude `altitude_m`.
+    pub fn from_diagnostics(altitude_m: f64, d: &planar::Diagnostics) -> Self {
+        Self {
+            altitude_m,
+            airspeed_m_s: d.airspeed_m_s,
+            flight_path_rad: d.flight_path_rad,
+            alpha_rad: d.alpha_rad,
+            beta_rad: 0.0,
+            mach: d.mach,
+            density_kg_m3: d.density_kg_m3,
+            dynamic_pressure_pa: d.dynamic_pressure_pa,
+            axial_load_g: d.axial_load_g,
+            lateral_load_g: d.lateral_load_g,
+        }
+    }
+}
+
+impl Loads {
+    /// A pitch-plane load: force (x, z) and the pitching moment.
+    pub fn pitch_plane(force_x_n: f64, force_z_n: f64, moment_n_m: f64) -> Self {
+        Self {
+            force_n: [force_x_n, 0.0, force_z_n],
+            moment_n_m: [0.0, moment_n_m, 0.0],
+        }
+    }
+}
+
+/// Air data and aerodynamic load factors at a state: what drivers, triggers, recorders and
+/// summaries read. Air data is filled at every altitude; the load factors are zero above the
+/// aerodynamic activation altitude.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AirData {
+    /// Altitude above the surface, m.
+    pub altitude_m: f64,
+    /// Air-relative speed, m/s.
+    pub airspeed_m_s: f64,
+    /// Air-relative flight-path angle above the horizontal, rad.
+    pub flight_path_rad: f64,
+    /// Angle of attack, rad, in (−π, π].
+    pub alpha_rad: f64,
+    /// Sideslip angle, rad (0 in the pitch plane).
+    pub beta_rad: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Density, kg/m³.
+    pub density_kg_m3: f64,
+    /// Dynamic pressure q̄ = ½ ρ V², Pa.
+    pub dynamic_pressure_pa: f64,
+    /// Axial load factor C_A q̄ S / (m g0), positive decelerating.
+    pub axial_load_g: f64,
+    /// Lateral load factor G_l = C_N q̄ S / (m g0) (eq 21).
+    pub lateral_load_g: f64,
+}
+
+/// Where the body is and how it moves at a state: the kinematic columns of every history.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Kinematics {
+    /// Altitude above the surface, m.
+    pub altitude_m: f64,
+    /// Downrange distance along the surface, m.
+    pub downrange_m: f64,
+    /// Inertial speed, m/s.
+    pub speed_m_s: f64,
+    /// Inertial flight-path angle above the horizontal, rad.
+    pub flight_path_rad: f64,
+    /// Pitch attitude above the local horizontal, rad.
+    pub pitch_rad: f64,
+    /// Pitch rate, rad/s.
+    pub pitch_rate_rad_s: f64,
+}
+
+/// A model of the flight that a phase's driver integrates: `N` state components.
+pub trait FlightDynamics<const N: usize> {
+    /// dy/dt at `y` with the model's own forces and the added `loads`.
+    fn derivatives(&self, y: &[f64; N], loads: &Loads, dy: &mut [f64; N]);
+
+    /// Air data and load factors at `y`.
+    fn air_data(&self, y: &[f64; N]) -> AirData;
+
+    /// The air data at `y` and dy/dt with the added `loads`, both from one evaluation of the
+    /// atmosphere and the aerodynamics (a recorder that needs the rates at a point).
+    fn air_data_and_derivatives(&self, y: &[f64; N], loads: &Loads, dy: &mut [f64; N]) -> AirData;
+
+    /// Rate of change of the angle of attack at `y` with derivatives `dy`, rad/s.
+    fn angle_of_attack_rate_rad_s(&self, y: &[f64; N], dy: &[f64; N]) -> f64;
+
+    /// Altitude above the surface at `y`, m (the phases' end events).
+    fn altitude_m(&self, y: &[f64; N]) -> f64;
+
+    /// Position, velocity and attitude at `y`.
+    fn kinematics(&self, y: &[f64; N]) -> Kinematics;
+
+    /// Wind velocity at `y` (downrange, crossrange), m/s.
+    fn wind_m_s(&self, y: &[f64; N]) -> [f64; 2];
+
+    /// The state of a hand-over [`FlightState`].
+    fn state_of(&self, s: &FlightState) -> [f64; N];
+
+    /// The hand-over state at mission time `time_s`; the fields the model does not carry
+    /// (crossrange, the booster) come from `template`.
+    fn flight_state(&self, time_s: f64, y: &[f64; N], template: &FlightState) -> FlightState;
+}
