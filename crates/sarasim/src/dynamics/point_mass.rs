@@ -8,7 +8,7 @@ use crate::gravity::EarthShape;
 use crate::vehicle::Platform;
 
 /// Point-mass translational dynamics over the configured Earth, state `[x, h, u, w]` (the first
-/// four components of [`super::planar`]'s state).
+/// four components of [`crate::dynamics::planar`]'s state).
 #[derive(Clone, Copy, Debug)]
 pub struct PointMass<'a> {
     /// Atmosphere, gravity, Earth shape.

@@ -1,5 +1,5 @@
 //! The integration driver shared by the entry (ENTRY) and stabilisation (STAB) phases: both
-//! integrate the same planar rigid-body equations ([`super::planar`], the paper's eqs 13-15
+//! integrate the same planar rigid-body equations ([`crate::dynamics::planar`], the paper's eqs 13-15
 //! and 18 corrected) between two altitudes and differ only in settings (pitch damping on or
 //! off, the analytic envelope, the end altitude).
 //!

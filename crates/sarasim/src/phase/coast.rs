@@ -19,7 +19,7 @@
 //! 1e-4 g and 1e-5 g of [`microgravity`] (recorded, so the windows are exact), and the entry
 //! interface (h = `entry_altitude_m` descending, stops).
 //!
-//! [`PointMass`](crate::dynamics::point_mass::PointMass) holds the translational part; separation and restrainer integrate it
+//! [`PointMass`] holds the translational part; separation and restrainer integrate it
 //! alongside their rigid-body dynamics so that their end state sits on the trajectory.
 
 use crate::atmosphere::Atmosphere;

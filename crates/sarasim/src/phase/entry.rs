@@ -6,7 +6,7 @@
 //! attack of 60°, 120° and 180°. As the dynamic pressure builds up, the slow rotation turns
 //! into a pitch oscillation about α = 0 whose amplitude depends on the attitude at entry.
 //!
-//! Equations: the planar rigid-body model of [`super::planar`] (the paper's eqs 13-15 with
+//! Equations: the planar rigid-body model of [`crate::dynamics::planar`] (the paper's eqs 13-15 with
 //! its typos corrected, eq 14 second order, plus lift and a spherical Earth unless the
 //! environment says flat), integrated by the shared driver of [`super::atmospheric`], which
 //! also records the energy-based amplitude, the loads and the Sutton-Graves heat flux.
