@@ -40,7 +40,39 @@ pub struct Booster {
     pub cg_from_front_m: f64,
 }
 
+impl Platform {
+    /// The SARA platform of the paper's section 3 (m_p = 215 kg, J_p = 225 kg m², R = 0.5 m,
+    /// 1.75 m long with the CG half-way, nose radius 0.25 m, the experiment l_m = 0.4 m from
+    /// the CG): the reference vehicle of the tests and of `scenarios/sara.toml`.
+    pub fn sara() -> Self {
+        Self {
+            mass_kg: 215.0,
+            pitch_inertia_kg_m2: 225.0,
+            radius_m: 0.5,
+            length_m: 1.75,
+            reference_length_m: 1.75,
+            reference_area_m2: std::f64::consts::PI * 0.25,
+            cg_from_nose_m: 0.875,
+            nose_radius_m: 0.25,
+            experiment_distance_m: 0.4,
+        }
+    }
+}
+
 impl Booster {
+    /// The SARA booster's last stage of the paper's section 3 (m_b = 178.5 kg, J_b = 51.75
+    /// kg m², joint radius 0.5 m), 1.65 m long (the uniform solid cylinder of that mass and
+    /// inertia) with the CG half-way.
+    pub fn sara() -> Self {
+        Self {
+            mass_kg: 178.5,
+            pitch_inertia_kg_m2: 51.75,
+            radius_m: 0.5,
+            length_m: 1.65,
+            cg_from_front_m: 0.825,
+        }
+    }
+
     /// Length of a uniform solid cylinder of radius `radius_m`, mass `mass_kg` with pitch
     /// inertia `pitch_inertia_kg_m2` about its centre, J = m (R²/4 + L²/12), m; `None` when
     /// J/m ≤ R²/4 (no such cylinder).

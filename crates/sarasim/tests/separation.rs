@@ -20,24 +20,8 @@ fn spec(params: SeparationParams) -> MissionSpec {
             atmosphere: AtmosphereModel::Vacuum,
             ..Environment::default()
         },
-        platform: Platform {
-            mass_kg: 215.0,
-            pitch_inertia_kg_m2: 225.0,
-            radius_m: 0.5,
-            length_m: 1.75,
-            reference_length_m: 1.75,
-            reference_area_m2: std::f64::consts::PI * 0.25,
-            cg_from_nose_m: 0.875,
-            nose_radius_m: 0.25,
-            experiment_distance_m: 0.4,
-        },
-        booster: Some(Booster {
-            mass_kg: 178.5,
-            pitch_inertia_kg_m2: 51.75,
-            radius_m: 0.5,
-            length_m: 1.65,
-            cg_from_front_m: 0.825,
-        }),
+        platform: Platform::sara(),
+        booster: Some(Booster::sara()),
         integrator: ode::Options {
             rtol: 1e-12,
             atol: 1e-14,
