@@ -73,7 +73,7 @@
 use crate::dynamics::point_mass::PointMass;
 use crate::error::SimError;
 use crate::history::{History, Summary};
-use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
+use crate::ode::{self, Direction, Event, EventAction, EventId, Output, Termination};
 use crate::phase::coast;
 use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
 use crate::state::{BoosterState, FlightState, wrapped_deg};
@@ -400,6 +400,36 @@ pub const HISTORY_COLUMNS: [&str; 18] = [
 
 /// A boxed event function of the separation state.
 type EventFn<'a> = Box<dyn Fn(f64, &[f64; N]) -> f64 + 'a>;
+
+/// The separation's integrator events.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum SeparationEvent {
+    /// A spring in contact reaches its free length (pin-stop model).
+    Stop,
+    /// A pad beyond the booster face's rim comes back over it.
+    Leave,
+    /// A released spring touches the booster.
+    Touch,
+    /// A spring's release delay has passed.
+    Release,
+    /// The joint has opened by x_m (paper model, eq 7).
+    RelativeDisplacement,
+    /// The booster is out of the platform's reach.
+    OutOfReach,
+}
+
+impl EventId for SeparationEvent {
+    fn name(self) -> &'static str {
+        match self {
+            Self::Stop => "stop",
+            Self::Leave => "leave",
+            Self::Touch => "touch",
+            Self::Release => "release",
+            Self::RelativeDisplacement => "relative_displacement_x_m",
+            Self::OutOfReach => "out_of_reach",
+        }
+    }
+}
 
 /// Rotates body coordinates (a along the axis, b across) by α in the frame's sense.
 #[inline]
@@ -935,10 +965,10 @@ fn segment<F, O>(
     t0: f64,
     y0: [f64; N],
     t_end: f64,
-    events: &[Event<'_, N>],
+    events: &[Event<'_, N, SeparationEvent>],
     output: Output,
     observer: O,
-) -> Result<ode::Solution<N>, ode::OdeError>
+) -> Result<ode::Solution<N, SeparationEvent>, ode::OdeError>
 where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
     O: FnMut(f64, &[f64; N]),
@@ -1024,7 +1054,7 @@ pub fn simulate(
     let mut last_free: Option<(f64, [f64; N], usize)> = None;
     let mut segments = 0;
     let mut rhs_evaluations = 0;
-    let mut events: Vec<Event<'_, N>> = Vec::with_capacity(2 * n + 2);
+    let mut events: Vec<Event<'_, N, SeparationEvent>> = Vec::with_capacity(2 * n + 2);
 
     loop {
         segments += 1;
@@ -1041,11 +1071,11 @@ pub fn simulate(
         for j in 0..n {
             if pin_stop && released[j] {
                 let (name, direction) = if active[j] {
-                    ("stop", Direction::Rising)
+                    (SeparationEvent::Stop, Direction::Rising)
                 } else if outside[j] {
-                    ("leave", Direction::Rising)
+                    (SeparationEvent::Leave, Direction::Rising)
                 } else {
-                    ("touch", Direction::Falling)
+                    (SeparationEvent::Touch, Direction::Falling)
                 };
                 events.push(Event {
                     name,
@@ -1056,7 +1086,7 @@ pub fn simulate(
             }
             if !released[j] {
                 events.push(Event {
-                    name: "release",
+                    name: SeparationEvent::Release,
                     function: &*release_fns[j],
                     direction: Direction::Rising,
                     action: EventAction::Stop,
@@ -1070,7 +1100,7 @@ pub fn simulate(
                 break;
             }
             events.push(Event {
-                name: "relative_displacement_x_m",
+                name: SeparationEvent::RelativeDisplacement,
                 function: &paper_end,
                 direction: Direction::Rising,
                 action: EventAction::Stop,
@@ -1082,7 +1112,7 @@ pub fn simulate(
                 break;
             }
             events.push(Event {
-                name: "out_of_reach",
+                name: SeparationEvent::OutOfReach,
                 function: &clearance,
                 direction: Direction::Rising,
                 action: EventAction::Stop,
@@ -1119,7 +1149,11 @@ pub fn simulate(
         .map_err(|source| SimError::Integration { phase, source })?;
         rhs_evaluations += sol.stats.rhs_evaluations;
         if record && all_free {
-            if let Termination::Event { name: "touch", .. } = sol.termination {
+            if let Termination::Event {
+                name: SeparationEvent::Touch,
+                ..
+            } = sol.termination
+            {
                 sol = segment(
                     integrator.after(rhs_evaluations),
                     rhs,
@@ -1150,7 +1184,7 @@ pub fn simulate(
             }
             Termination::Event { name, .. } => name,
         };
-        if name == "relative_displacement_x_m" {
+        if name == SeparationEvent::RelativeDisplacement {
             for j in 0..n {
                 if active[j] {
                     let g = model.gap(j, &y);
@@ -1167,7 +1201,7 @@ pub fn simulate(
             last_free = Some((t, y, history.len()));
             break;
         }
-        if name == "out_of_reach" {
+        if name == SeparationEvent::OutOfReach {
             break;
         }
         // Update the release and contact sets at (t, y).
