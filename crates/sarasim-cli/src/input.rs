@@ -1,8 +1,10 @@
 //! Reading a scenario file: the bytes are read once, hashed (SHA-256, for provenance) and
 //! handed to the library's loader with the `--set` overrides.
 
+use std::collections::BTreeMap;
 use std::io::Read;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 
 use sarasim::scenario::load::load_str_with;
 use sarasim::scenario::{Override, Scenario, ScenarioError};
@@ -86,6 +88,9 @@ pub struct ScenarioSource {
     pub text: String,
     /// SHA-256 of the bytes, lower-case hex.
     pub sha256: String,
+    /// The files the loads so far read (the scenarios it extends, aerodynamic tables): name
+    /// relative to the scenario's directory → SHA-256 of the text (empty when unreadable).
+    files_read: Arc<Mutex<BTreeMap<String, String>>>,
 }
 
 impl ScenarioSource {
@@ -100,7 +105,29 @@ impl ScenarioSource {
             path: path.to_owned(),
             text,
             sha256,
+            files_read: Arc::default(),
         })
+    }
+
+    /// A scenario given as text; `path` names it, and files it names are read relative to
+    /// the directory of `path`.
+    pub fn from_text(path: PathBuf, text: String) -> Self {
+        Self {
+            path,
+            sha256: sha256_hex(text.as_bytes()),
+            text,
+            files_read: Arc::default(),
+        }
+    }
+
+    /// The files the scenario's loads have read (the scenarios it extends, the aerodynamic
+    /// tables it names), by name relative to its directory, with the SHA-256 of each text
+    /// (empty for a file that could not be read).
+    pub fn files_read(&self) -> Vec<(String, String)> {
+        self.files_read
+            .lock()
+            .map(|m| m.iter().map(|(k, v)| (k.clone(), v.clone())).collect())
+            .unwrap_or_default()
     }
 
     /// The path as it appears in messages and provenance.
@@ -116,8 +143,14 @@ impl ScenarioSource {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_default();
-        let read =
-            |name: &str| -> Result<String, String> { read_text_bounded(&dir.join(name), "file") };
+        let read = |name: &str| -> Result<String, String> {
+            let text = read_text_bounded(&dir.join(name), "file");
+            if let Ok(mut m) = self.files_read.lock() {
+                let hash = text.as_ref().map(|t| sha256_hex(t.as_bytes()));
+                m.insert(name.to_owned(), hash.unwrap_or_default());
+            }
+            text
+        };
         load_str_with(&self.text, &self.name(), overrides, &read)
     }
 

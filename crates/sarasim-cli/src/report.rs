@@ -30,6 +30,9 @@ pub struct Provenance {
     pub scenario_sha256: String,
     /// The `--set` overrides, as given, in order.
     pub overrides: Vec<String>,
+    /// The files the scenario read (the scenarios it extends, its aerodynamic tables): name
+    /// relative to the scenario's directory and SHA-256 of the text.
+    pub scenario_files: Vec<(String, String)>,
 }
 
 impl Provenance {
@@ -40,6 +43,7 @@ impl Provenance {
             scenario_path: source.name(),
             scenario_sha256: source.sha256.clone(),
             overrides: overrides.iter().map(|o| o.raw.clone()).collect(),
+            scenario_files: source.files_read(),
         }
     }
 
@@ -49,6 +53,11 @@ impl Provenance {
             "sarasim_version": self.version,
             "scenario": self.scenario_path,
             "scenario_sha256": self.scenario_sha256,
+            "scenario_files": self
+                .scenario_files
+                .iter()
+                .map(|(name, sha256)| json!({ "name": name, "sha256": sha256 }))
+                .collect::<Vec<_>>(),
             "overrides": self.overrides,
         })
     }
@@ -321,8 +330,10 @@ mod tests {
             scenario_path: "s.toml".into(),
             scenario_sha256: "ab".into(),
             overrides: vec!["a=1".into()],
+            scenario_files: vec![("base.toml".into(), "cd".into())],
         };
         let v = summary_json(&result(), &p);
+        assert_eq!(v["provenance"]["scenario_files"][0]["name"], "base.toml");
         assert_eq!(v["coast"]["apogee_m"].as_f64(), Some(2.5e5));
         assert!(v["coast"]["time_missing_s"].is_null());
         assert_eq!(v["warnings"][0], "coast: booster near");

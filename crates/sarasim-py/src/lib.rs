@@ -19,7 +19,7 @@ use pyo3::types::{PyDict, PyString};
 use sarasim::phase::PhaseName;
 use sarasim::scenario::Override;
 use sarasim_cli::commands::{phase_starts, select_phases};
-use sarasim_cli::input::{ScenarioSource, sha256_hex};
+use sarasim_cli::input::ScenarioSource;
 
 use crate::convert::{json_to_py, value_text};
 use crate::errors::{cli_error, input_error, scenario_error, simulation_error};
@@ -204,11 +204,7 @@ fn load(
         .transpose()?
         .filter(|s| s.contains('\n'));
     let source = match text_given {
-        Some(text) => ScenarioSource {
-            path: PathBuf::from(TEXT_ORIGIN),
-            sha256: sha256_hex(text.as_bytes()),
-            text,
-        },
+        Some(text) => ScenarioSource::from_text(PathBuf::from(TEXT_ORIGIN), text),
         None => {
             let path: PathBuf = py
                 .import("os")?

@@ -12,11 +12,18 @@ use std::hint::black_box;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use sarasim::campaign::runner::Files;
 use sarasim::campaign::{Campaign, CampaignSpec};
 use sarasim::phase::PhaseName;
-use sarasim::scenario::load_str;
+use sarasim::scenario::load_str_with;
 
 const SARA_MC: &str = include_str!("../../../scenarios/sara-mc.toml");
+const SARA: &str = include_str!("../../../scenarios/sara.toml");
+
+/// scenarios/ as sara-mc.toml sees it (it extends sara.toml).
+fn files() -> Files {
+    Files::from_texts(&[("sara.toml", SARA)])
+}
 
 fn campaign(phases: &[PhaseName]) -> Campaign {
     Campaign::new(CampaignSpec {
@@ -26,7 +33,7 @@ fn campaign(phases: &[PhaseName]) -> Campaign {
         phases: phases.to_vec(),
         seed: 1,
         runs: u64::MAX,
-        ..Default::default()
+        files: files(),
     })
     .expect("sara-mc.toml loads")
 }
@@ -74,8 +81,10 @@ fn runs(c: &mut Criterion) {
             black_box(camp.run_setup(i).expect("loads"))
         })
     });
+    let files = files();
+    let read = |name: &str| files.read(name);
     g.bench_function("load_str", |b| {
-        b.iter(|| black_box(load_str(SARA_MC, "sara-mc.toml", &[]).expect("loads")))
+        b.iter(|| black_box(load_str_with(SARA_MC, "sara-mc.toml", &[], &read).expect("loads")))
     });
     g.finish();
 }

@@ -3,6 +3,7 @@
 //! stats consistent with its table. Short campaigns of the separation phase keep the debug
 //! build quick.
 
+use sarasim::campaign::runner::Files;
 use sarasim::campaign::stats::describe;
 use sarasim::campaign::{
     Campaign, CampaignInfo, CampaignSpec, Hooks, ResultTable, RunStatus, campaign_stats,
@@ -12,6 +13,11 @@ use sarasim::phase::PhaseName;
 const SARA_MC: &str = include_str!("../../../scenarios/sara-mc.toml");
 const SARA: &str = include_str!("../../../scenarios/sara.toml");
 
+/// scenarios/ as the campaigns see it (sara-mc.toml extends sara.toml).
+fn files() -> Files {
+    Files::from_texts(&[("sara.toml", SARA)])
+}
+
 fn campaign(text: &str, runs: u64, overrides: &[&str]) -> Campaign {
     Campaign::new(CampaignSpec {
         text: text.to_owned(),
@@ -20,7 +26,7 @@ fn campaign(text: &str, runs: u64, overrides: &[&str]) -> Campaign {
         phases: vec![PhaseName::Separation],
         seed: 2026,
         runs,
-        ..Default::default()
+        files: files(),
     })
     .unwrap()
 }
@@ -239,7 +245,7 @@ fn campaign_level_mistakes_are_errors_not_rows() {
         phases: vec![],
         seed: 0,
         runs: 1,
-        ..Default::default()
+        files: files(),
     })
     .unwrap_err();
     assert!(e.to_string().contains("platform.not_a_key"), "{e}");
@@ -253,7 +259,7 @@ fn campaign_level_mistakes_are_errors_not_rows() {
         phases: vec![],
         seed: 0,
         runs: 1,
-        ..Default::default()
+        files: files(),
     })
     .unwrap_err();
     assert!(e.to_string().contains("not an array"), "{e}");
@@ -267,6 +273,7 @@ fn requirement_verdicts_follow_the_mission_values_and_feed_the_stats() {
         origin: "sara-mc.toml".to_owned(),
         seed: 3,
         runs: 6,
+        files: files(),
         ..Default::default()
     })
     .unwrap();
@@ -321,6 +328,7 @@ fn a_campaign_row_is_the_full_run_of_its_draw() {
         origin: "sara-mc.toml".to_owned(),
         seed: 11,
         runs: 2,
+        files: files(),
         ..Default::default()
     })
     .unwrap();

@@ -1084,7 +1084,12 @@ fn quasi_steady_splashdown_of_campaign_run_4847_matches_the_full_model() {
             .collect();
         o.push(sarasim::scenario::Override::new("descent.settled_model", model).unwrap());
         o.push(sarasim::scenario::Override::new("descent.history", "\"none\"").unwrap());
-        let sc = sarasim::scenario::load_str(SARA_MC, "scenarios/sara-mc.toml", &o).unwrap();
+        let sara = |name: &str| match name {
+            "sara.toml" => Ok(include_str!("../../../scenarios/sara.toml").to_owned()),
+            _ => Err(format!("{name}: not in this test")),
+        };
+        let sc =
+            sarasim::scenario::load_str_with(SARA_MC, "scenarios/sara-mc.toml", &o, &sara).unwrap();
         sarasim::mission::run_phase(&sc.spec, sarasim::phase::PhaseName::Descent, Some(&start))
             .expect("descent runs")
             .summary

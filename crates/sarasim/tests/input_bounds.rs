@@ -355,7 +355,13 @@ fn bundled_scenarios_load_without_warnings() {
             include_str!("../../../scenarios/paper/fig10.toml"),
         ),
     ] {
-        let s = load_str(text, name, &[]).unwrap_or_else(|e| panic!("{name}: {e}"));
+        // sara-mc.toml extends sara.toml
+        let read = |file: &str| match file {
+            "sara.toml" => Ok(SARA.to_owned()),
+            _ => Err(format!("{file}: not in this test")),
+        };
+        let s = sarasim::scenario::load_str_with(text, name, &[], &read)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(s.warnings.is_empty(), "{name}: {:?}", s.warnings);
     }
 }

@@ -353,34 +353,3 @@ fn model_specific_keys_are_checked_against_the_model() {
     let e = load_err(SARA, &["environment.atmosphere={ scale_height_km = 7 }"]);
     assert_eq!(single(&e).1, "environment.atmosphere.scale_height_km");
 }
-
-#[test]
-fn sara_mc_is_sara_plus_its_campaign_tables_and_a_wind() {
-    // scenarios/sara-mc.toml is kept in step with sara.toml by hand: every table but its name,
-    // description, wind, [requirements] and [[dispersions]] must equal sara.toml's.
-    const SARA_MC: &str = include_str!("../../../scenarios/sara-mc.toml");
-    let parse = |text: &str| -> toml::Table { text.parse().expect("a TOML document") };
-    let (mut nominal, mut campaign) = (parse(SARA), parse(SARA_MC));
-    for key in ["name", "description", "requirements", "dispersions"] {
-        nominal.remove(key);
-        campaign.remove(key);
-    }
-    for doc in [&mut nominal, &mut campaign] {
-        if let Some(toml::Value::Table(env)) = doc.get_mut("environment") {
-            env.remove("wind");
-        }
-    }
-    for (key, value) in &nominal {
-        assert_eq!(
-            campaign.get(key),
-            Some(value),
-            "[{key}] differs between sara.toml and sara-mc.toml"
-        );
-    }
-    for key in campaign.keys() {
-        assert!(
-            nominal.contains_key(key),
-            "sara-mc.toml has [{key}], sara.toml not"
-        );
-    }
-}

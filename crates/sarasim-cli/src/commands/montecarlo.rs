@@ -467,6 +467,13 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
     if let Some(index) = args.replay {
         return replay(args, &campaign, index);
     }
+    if campaign.dispersions().is_empty() {
+        eprintln!(
+            "warning: `{}` has no [[dispersions]]: every run of the campaign flies the same \
+             nominal scenario (docs/scenario.md, \"Dispersions\")",
+            source.name()
+        );
+    }
     let info = campaign_info(&source, &campaign, shard);
     let range = campaign.shard_range(shard);
     let note = |text: &str| {
@@ -693,6 +700,10 @@ mod tests {
         let campaign = Campaign::new(CampaignSpec {
             text: include_str!("../../../../scenarios/sara-mc.toml").to_owned(),
             origin: "sara-mc.toml".to_owned(),
+            files: scenario_files(Path::new(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../scenarios/sara-mc.toml"
+            ))),
             overrides: vec![],
             phases: vec![PhaseName::Separation],
             seed: 3,
@@ -736,6 +747,10 @@ mod tests {
         let campaign = Campaign::new(CampaignSpec {
             text: include_str!("../../../../scenarios/sara-mc.toml").to_owned(),
             origin: "sara-mc.toml".to_owned(),
+            files: scenario_files(Path::new(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../scenarios/sara-mc.toml"
+            ))),
             overrides: vec![],
             phases: vec![PhaseName::Separation],
             seed: 3,

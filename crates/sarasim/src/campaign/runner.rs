@@ -79,6 +79,21 @@ impl Files {
         }
     }
 
+    /// Files held in memory: `texts` maps each name a scenario may ask for (its `extends`, an
+    /// aerodynamic table) to its text; any other name is an error.
+    pub fn from_texts(texts: &[(&str, &str)]) -> Self {
+        let texts: BTreeMap<String, String> = texts
+            .iter()
+            .map(|(n, t)| ((*n).to_owned(), (*t).to_owned()))
+            .collect();
+        Self::new(move |name: &str| {
+            texts
+                .get(name)
+                .cloned()
+                .ok_or_else(|| format!("cannot read '{name}': not among the files given"))
+        })
+    }
+
     /// The text of `name`, read at the first request.
     pub fn read(&self, name: &str) -> Result<String, String> {
         let Some(reader) = &self.reader else {
@@ -177,7 +192,7 @@ impl Campaign {
     pub fn new(spec: CampaignSpec) -> Result<Self, CampaignError> {
         let read = |name: &str| spec.files.read(name);
         let base: Scenario = load_str_with(&spec.text, &spec.origin, &spec.overrides, &read)?;
-        let document = Document::parse(&spec.text, &spec.origin, &spec.overrides)?;
+        let document = Document::parse_with(&spec.text, &spec.origin, &spec.overrides, &read)?;
         let phases = select_phases(&base, &spec.phases)?;
         let dispersions = base.dispersions.clone();
         let inputs = expand_keys(&dispersions, &document)?;
@@ -639,6 +654,7 @@ mod tests {
     use crate::campaign::results::ResultTable;
 
     const SARA_MC: &str = include_str!("../../../../scenarios/sara-mc.toml");
+    const SARA: &str = include_str!("../../../../scenarios/sara.toml");
 
     fn csv(c: &Campaign, runs: u64) -> String {
         let rows = c.run_indices(&(0..runs).collect::<Vec<_>>(), Hooks::default());
@@ -660,7 +676,7 @@ mod tests {
             phases: vec![PhaseName::Separation],
             seed: 5,
             runs: 30,
-            ..Default::default()
+            files: Files::from_texts(&[("sara.toml", SARA)]),
         })
         .unwrap();
         assert!(c.uses_fast_load());

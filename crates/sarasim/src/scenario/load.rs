@@ -3,7 +3,10 @@
 //!
 //! Pipeline:
 //! 1. Parse the text into toml's span-preserving tree ([`toml::de::DeTable`]). Syntax errors,
-//!    duplicate keys included, come with a byte span.
+//!    duplicate keys included, come with a byte span. When the file starts with `extends =
+//!    "base.toml"`, the chain of bases is read through the caller's `read_file` hook, each
+//!    parsed into its own range of the virtual source (below), and the files are merged, the
+//!    extending file's keys over its base's ([`super::extends`]).
 //! 2. Apply the overrides to that tree, in order (a key given twice is refused: which value
 //!    was meant would be a guess): each VALUE is parsed as a TOML value (a bare
 //!    word falls back to a string), its spans are moved into the argument's own range of a
@@ -53,6 +56,9 @@ pub struct Scenario {
     /// range, a key the chosen model ignores (docs/scenario.md, "Ranges"). The caller reports
     /// them; they do not stop the run.
     pub warnings: Vec<Diagnostic>,
+    /// The files the scenario extends (`extends = "..."`), nearest first, by the name the
+    /// `read_file` hook got them by; empty for a scenario that extends none.
+    pub extends: Vec<String>,
 }
 
 /// Loads a scenario from TOML `text`. `origin` names the text in error messages (usually the
@@ -79,8 +85,13 @@ pub fn load_str_with(
     overrides: &[Override],
     read_file: &dyn Fn(&str) -> Result<String, String>,
 ) -> Result<Scenario, ScenarioError> {
-    let map = SourceMap::new(origin, text, overrides);
-    let tree = parse_tree(text, overrides, &map)?;
+    let files = super::extends::resolve(text, origin, read_file)?;
+    let named: Vec<(&str, &str)> = files
+        .iter()
+        .map(|f| (f.label.as_str(), f.text.as_ref()))
+        .collect();
+    let map = SourceMap::with_files(&named, overrides);
+    let tree = parse_tree(&files, overrides, &map)?;
     let file = deserialize(tree.clone(), &map)?;
     let mut checks = Checks::new();
     let spec = file.to_spec_with(&mut checks, read_file);
@@ -121,6 +132,7 @@ pub fn load_str_with(
         mission,
         dispersions,
         warnings,
+        extends: files.iter().skip(1).map(|f| f.read_name.clone()).collect(),
     })
 }
 
@@ -133,9 +145,26 @@ pub struct Document {
 
 impl Document {
     /// Parses `text` and applies `overrides`; syntax and override errors as in [`load_str`].
+    /// A scenario that extends another does not parse this way: use [`Document::parse_with`].
     pub fn parse(text: &str, origin: &str, overrides: &[Override]) -> Result<Self, ScenarioError> {
-        let map = SourceMap::new(origin, text, overrides);
-        let tree = parse_tree(text, overrides, &map)?;
+        Self::parse_with(text, origin, overrides, &super::aero::no_file_access)
+    }
+
+    /// [`Document::parse`], reading the files the scenario extends through `read_file` (as
+    /// [`load_str_with`] does): the document is the merged chain.
+    pub fn parse_with(
+        text: &str,
+        origin: &str,
+        overrides: &[Override],
+        read_file: &dyn Fn(&str) -> Result<String, String>,
+    ) -> Result<Self, ScenarioError> {
+        let files = super::extends::resolve(text, origin, read_file)?;
+        let named: Vec<(&str, &str)> = files
+            .iter()
+            .map(|f| (f.label.as_str(), f.text.as_ref()))
+            .collect();
+        let map = SourceMap::with_files(&named, overrides);
+        let tree = parse_tree(&files, overrides, &map)?;
         let table = serde::Deserialize::deserialize(toml::de::Deserializer::from(tree)).map_err(
             |e: toml::de::Error| {
                 ScenarioError::Syntax(Box::new(Diagnostic {
@@ -197,13 +226,52 @@ impl crate::dispersion::NominalSource for Document {
     }
 }
 
-/// Parses `text` and applies `overrides` to the span-preserving tree.
+/// Parses `files` (the scenario file, then the files it extends), merges them and applies
+/// `overrides` to the span-preserving tree.
 fn parse_tree<'i>(
-    text: &'i str,
+    files: &'i [super::extends::SourceFile<'_>],
     overrides: &'i [Override],
     map: &SourceMap<'_>,
 ) -> Result<Spanned<DeTable<'i>>, ScenarioError> {
-    let mut tree = DeTable::parse(text).map_err(|e| {
+    let mut merged: Option<Spanned<DeTable<'i>>> = None;
+    for (k, file) in files.iter().enumerate().rev() {
+        let base = map.file_base(k);
+        let tree = parse_file(&file.text, base, map)?;
+        let moved = shifted(
+            Spanned::new(tree.span(), DeValue::Table(tree.into_inner())),
+            base,
+        );
+        let span = moved.span();
+        let mut table = match moved.into_inner() {
+            DeValue::Table(t) => t,
+            _ => DeTable::new(),
+        };
+        if k > 0 {
+            super::extends::prepare_base(&mut table, &file.read_name);
+        } else {
+            table.remove(super::extends::EXTENDS_KEY);
+        }
+        merged = Some(match merged {
+            None => Spanned::new(span, table),
+            Some(mut below) => {
+                super::extends::overlay(below.get_mut(), table);
+                Spanned::new(span, below.into_inner())
+            }
+        });
+    }
+    let mut tree = merged.unwrap_or_else(|| Spanned::new(0..0, DeTable::new()));
+    apply_overrides(&mut tree, overrides, map)?;
+    Ok(tree)
+}
+
+/// Parses one file of the chain; `base` is its offset in the virtual source (for locating a
+/// syntax error).
+fn parse_file<'i>(
+    text: &'i str,
+    base: usize,
+    map: &SourceMap<'_>,
+) -> Result<Spanned<DeTable<'i>>, ScenarioError> {
+    DeTable::parse(text).map_err(|e| {
         let mut message = e.message().trim().to_owned();
         // toml says only "duplicate key"; name it.
         if let Some(key) = e
@@ -216,10 +284,20 @@ fn parse_tree<'i>(
         ScenarioError::Syntax(Box::new(Diagnostic {
             key_path: None,
             message,
-            location: e.span().and_then(|s| map.locate(s)),
+            location: e
+                .span()
+                .and_then(|s| map.locate(s.start + base..s.end + base)),
             note: None,
         }))
-    })?;
+    })
+}
+
+/// Applies `overrides`, in order, to `tree`.
+fn apply_overrides<'i>(
+    tree: &mut Spanned<DeTable<'i>>,
+    overrides: &'i [Override],
+    map: &SourceMap<'_>,
+) -> Result<(), ScenarioError> {
     for (i, o) in overrides.iter().enumerate() {
         let base = map.override_base(i);
         let value_base = base + o.value_offset;
@@ -258,7 +336,7 @@ fn parse_tree<'i>(
             }))
         })?;
     }
-    Ok(tree)
+    Ok(())
 }
 
 /// A `--set` VALUE as a TOML value; a bare word (`vacuum`, `power_law`, `my-run`) that is not
@@ -538,7 +616,12 @@ mod tests {
                 .into_boxed_slice(),
         );
         let map = SourceMap::new("t.toml", text, overrides);
-        match parse_tree(text, overrides, &map) {
+        let files = [super::super::extends::SourceFile {
+            label: "t.toml".into(),
+            read_name: "t.toml".into(),
+            text: Cow::Borrowed(text),
+        }];
+        match parse_tree(&files, overrides, &map) {
             Ok(tree) => serde::Deserialize::deserialize(toml::de::Deserializer::from(tree))
                 .map_err(|e: toml::de::Error| e.to_string()),
             Err(e) => Err(e.to_string()),

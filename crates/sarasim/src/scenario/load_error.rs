@@ -162,22 +162,33 @@ impl ScenarioError {
     }
 }
 
-/// Maps byte spans of the "virtual source" (the file text, then every `--set` argument) back to
-/// file lines or arguments. Spans at or past the file's end belong to the overrides, each of
-/// which starts at its own base offset.
+/// Maps byte spans of the "virtual source" (the scenario file's text, the texts of the files it
+/// extends, then every `--set` argument) back to file lines or arguments. Each file and each
+/// argument starts at its own base offset; the scenario file itself at 0.
 #[derive(Clone, Debug)]
 pub(crate) struct SourceMap<'a> {
-    name: &'a str,
-    text: &'a str,
+    /// Base offset, name and text of each file, the scenario file first.
+    files: Vec<(usize, &'a str, &'a str)>,
     /// Base offset, text and label (`--set argument 2`) of each override.
     overrides: Vec<(usize, &'a str, String)>,
 }
 
 impl<'a> SourceMap<'a> {
     pub(crate) fn new(name: &'a str, text: &'a str, overrides: &'a [Override]) -> Self {
-        // One byte of gap after the file and after each argument, so that an end-of-file span
-        // (start == text.len()) is never mistaken for the first byte of an argument.
-        let mut base = text.len() + 1;
+        Self::with_files(&[(name, text)], overrides)
+    }
+
+    /// The map of several files (`(name, text)`, the scenario file first, then the files it
+    /// extends) and the overrides.
+    pub(crate) fn with_files(files: &[(&'a str, &'a str)], overrides: &'a [Override]) -> Self {
+        // One byte of gap after each file and each argument, so that an end-of-file span
+        // (start == text.len()) is never mistaken for the first byte of what follows.
+        let mut base = 0;
+        let mut file_list = Vec::with_capacity(files.len());
+        for (name, text) in files {
+            file_list.push((base, *name, *text));
+            base += text.len() + 1;
+        }
         let mut list = Vec::with_capacity(overrides.len());
         for (i, o) in overrides.iter().enumerate() {
             // Numbered among the arguments of the same flag, as the user typed them.
@@ -186,10 +197,14 @@ impl<'a> SourceMap<'a> {
             base += o.raw.len() + 1;
         }
         Self {
-            name,
-            text,
+            files: file_list,
             overrides: list,
         }
+    }
+
+    /// Base offset of file `k` (0: the scenario file) in the virtual source.
+    pub(crate) fn file_base(&self, k: usize) -> usize {
+        self.files.get(k).map_or(usize::MAX / 2, |f| f.0)
     }
 
     /// Base offset of override `i` in the virtual source.
@@ -198,12 +213,17 @@ impl<'a> SourceMap<'a> {
     }
 
     pub(crate) fn locate(&self, span: Range<usize>) -> Option<Location> {
-        if span.start <= self.text.len() {
+        if let Some((base, name, text)) = self
+            .files
+            .iter()
+            .find(|(base, _, text)| span.start >= *base && span.start <= base + text.len())
+        {
+            let local = span.start - base..span.end.saturating_sub(*base);
             return Some(locate_in(
-                self.text,
-                span,
-                Origin::File(self.name.to_owned()),
-                self.name.to_owned(),
+                text,
+                local,
+                Origin::File((*name).to_owned()),
+                (*name).to_owned(),
                 true,
             ));
         }

@@ -20,6 +20,7 @@ pub mod coast;
 pub mod descent;
 pub mod dispersions;
 pub mod entry;
+pub mod extends;
 pub mod load;
 pub mod load_error;
 pub mod load_path;
