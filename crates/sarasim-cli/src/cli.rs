@@ -8,6 +8,8 @@ use clap::{Args, Parser, Subcommand};
 use sarasim::phase::PhaseName;
 use sarasim::scenario::Override;
 
+use crate::commands::check::{CHECK_LONG_ABOUT, CheckArgs};
+use crate::commands::init::{INIT_LONG_ABOUT, InitArgs};
 use crate::commands::merge::{MERGE_LONG_ABOUT, MergeArgs};
 use crate::commands::montecarlo::{MONTECARLO_LONG_ABOUT, MontecarloArgs};
 use crate::commands::sweep::Vary;
@@ -30,6 +32,8 @@ Examples:
   sarasim validate
   sarasim sweep scenarios/sara.toml --vary separation.offset_mm=0:60:5 --phase separation --out sweep
   sarasim montecarlo scenarios/sara-mc.toml --runs 10000 --out mc
+  sarasim check scenarios/sara.toml
+  sarasim init my-capsule
 
 Exit codes: 0 success, 2 usage or input error (bad arguments, unreadable or invalid scenario), \
 1 simulation failure (the message names the phase, time and state) or output failure.";
@@ -64,6 +68,12 @@ pub enum Command {
     /// Run every validation check live and print the report.
     #[command(long_about = VALIDATE_LONG_ABOUT)]
     Validate(ValidateArgs),
+    /// Check a scenario's vehicle: warnings about what it would fly, exit 2 on errors.
+    #[command(long_about = CHECK_LONG_ABOUT)]
+    Check(CheckArgs),
+    /// Write a commented scenario to start a new capsule from.
+    #[command(long_about = INIT_LONG_ABOUT)]
+    Init(InitArgs),
 }
 
 const FIGURES_LONG_ABOUT: &str = "\

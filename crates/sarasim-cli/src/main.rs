@@ -17,6 +17,8 @@ fn main() -> ExitCode {
         Command::Merge(args) => commands::merge::merge(&args),
         Command::Figures(args) => commands::figures::figures(&args),
         Command::Validate(args) => commands::validate::validate(&args),
+        Command::Check(args) => commands::check::check(&args),
+        Command::Init(args) => commands::init::init(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -340,7 +340,7 @@ fn help_examples(help: &str) -> Vec<String> {
 #[test]
 fn help_examples_run() {
     let bin = env!("CARGO_BIN_EXE_sarasim");
-    let pages: [&[&str]; 7] = [
+    let pages: [&[&str]; 9] = [
         &[],
         &["run"],
         &["sweep"],
@@ -348,6 +348,8 @@ fn help_examples_run() {
         &["merge"],
         &["figures"],
         &["validate"],
+        &["check"],
+        &["init"],
     ];
     let mut total = 0;
     for page in pages {

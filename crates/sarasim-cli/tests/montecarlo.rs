@@ -115,7 +115,7 @@ fn library_rows(indices: &[u64]) -> Vec<String> {
         phases: vec![PhaseName::Separation],
         seed: 11,
         runs: RUNS.parse().unwrap(),
-        ..Default::default()
+        files: sarasim_cli::commands::montecarlo::scenario_files(Path::new(SARA_MC)),
     })
     .unwrap();
     c.run_indices(indices, Default::default())
@@ -269,6 +269,9 @@ fn aero_table_files_are_read_and_recorded_in_the_campaign() {
     let dir = scratch("mc-aero-table");
     let scenario = dir.join("sara-mc.toml");
     std::fs::write(&scenario, read(Path::new(SARA_MC))).unwrap();
+    // sara-mc.toml extends sara.toml
+    let sara = Path::new(SARA_MC).with_file_name("sara.toml");
+    std::fs::write(dir.join("sara.toml"), read(&sara)).unwrap();
     let mut csv = String::from("alpha_deg,mach,c_a,c_n,c_m\n");
     for mach in [0.0, 40.0] {
         for deg in (0..=180).step_by(5) {
@@ -303,7 +306,8 @@ fn aero_table_files_are_read_and_recorded_in_the_campaign() {
     let stats: serde_json::Value =
         serde_json::from_str(&read(&dir.join("out/stats.json"))).unwrap();
     let files = &stats["campaign"]["scenario_files"];
-    assert_eq!(files[0]["name"], "table.csv", "{files}");
+    assert_eq!(files[0]["name"], "sara.toml", "{files}");
+    assert_eq!(files[1]["name"], "table.csv", "{files}");
     assert_eq!(
         files[0]["sha256"].as_str().map(str::len),
         Some(64),

@@ -91,3 +91,157 @@ fn an_error_in_a_base_is_located_in_the_base() {
         "{stderr}"
     );
 }
+
+#[test]
+fn check_passes_sara_and_exits_2_on_an_invalid_scenario() {
+    let o = sarasim(&["check", SARA]);
+    ok(&o);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("no warnings (6 phases flown)"), "{stdout}");
+    assert!(
+        o.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let o = sarasim(&["check", SARA, "--set", "platform.mass_kg=-1"]);
+    assert_eq!(o.status.code(), Some(2));
+    // the default CG behind the Newtonian body's centre of pressure: unstable nose first
+    let o = sarasim(&["check", SARA, "--set", "aero.model=newtonian"]);
+    ok(&o);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("warning: `aero`: statically unstable nose first at the start of entry"),
+        "{stderr}"
+    );
+    // ... and with the CG where the scenario's comment puts it, none
+    let o = sarasim(&[
+        "check",
+        SARA,
+        "--set",
+        "aero.model=newtonian",
+        "--set",
+        "platform.cg_from_nose_m=0.2",
+    ]);
+    ok(&o);
+    assert!(
+        o.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
+fn the_capsule_whose_newtonian_body_is_only_its_forebody_warns() {
+    // The issue's audit: a 1.2 m capsule whose Newtonian body was its 0.2 m forebody flew
+    // without one warning.
+    let dir = scratch("bad-newtonian");
+    let cap = dir.join("cap.toml");
+    ok(&sarasim(&["init", cap.to_str().unwrap()]));
+    let set = [
+        "--set",
+        "aero.model=newtonian",
+        "--set",
+        "aero.newtonian={ nose_radius_m = 1.0, cone_half_angle_deg = 20, base_radius_m = 0.6, \
+         length_m = 0.2 }",
+    ];
+    for command in ["check", "run"] {
+        let mut args = vec![command, cap.to_str().unwrap()];
+        args.extend(set);
+        let o = sarasim(&args);
+        ok(&o);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            stderr.contains(
+                "warning: `aero.newtonian`: the Newtonian body is 0.200 m long, the platform 1.2 m"
+            ),
+            "{command}: {stderr}"
+        );
+        assert!(
+            stderr.contains(
+                "warning: `platform.cg_from_nose_m`: the CG is 0.45 m from the nose, outside \
+                 the Newtonian body"
+            ),
+            "{command}: {stderr}"
+        );
+    }
+}
+
+#[test]
+fn a_parachute_deployed_above_its_rating_warns() {
+    let dir = scratch("rated-q");
+    let cap = dir.join("cap.toml");
+    ok(&sarasim(&["init", cap.to_str().unwrap()]));
+    let o = sarasim(&[
+        "check",
+        cap.to_str().unwrap(),
+        "--set",
+        "descent.parachutes[0].max_deploy_mach=0.3",
+        "--set",
+        "descent.parachutes[1].max_deploy_q_pa=1000",
+    ]);
+    ok(&o);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        // 126.4 m/s at 6 km, where the US 1976 speed of sound is 316.5 m/s: Mach 0.40
+        stderr.contains("`descent.parachutes[0].max_deploy_mach`: `drogue` deploys at Mach 0.40 ("),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("`descent.parachutes[1].max_deploy_q_pa`: `main` deploys at q = "),
+        "{stderr}"
+    );
+    assert!(stderr.contains("above its rated 1000 Pa"), "{stderr}");
+}
+
+#[test]
+fn init_writes_a_capsule_that_runs_clean_and_never_overwrites() {
+    let dir = scratch("init");
+    let path = dir.join("new-capsule.toml");
+    let name = dir.join("new-capsule");
+    let o = sarasim(&["init", name.to_str().unwrap()]);
+    ok(&o);
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("name = \"new-capsule\""), "{text}");
+    let o = sarasim(&["check", path.to_str().unwrap()]);
+    ok(&o);
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("no warnings (3 phases flown)"),
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        o.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let out = dir.join("run");
+    ok(&sarasim(&[
+        "run",
+        path.to_str().unwrap(),
+        "--plots",
+        "none",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let v = json(&out.join("summary.json"));
+    let splash = v["descent"]["velocity_splashdown_m_s"].as_f64().unwrap();
+    assert!(splash > 0.0 && splash < 15.0, "{splash}");
+    // an existing file is refused, and left as it was
+    std::fs::write(&path, "mine").unwrap();
+    let o = sarasim(&["init", name.to_str().unwrap(), "--from", "sara"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("never overwrites"));
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), "mine");
+    // the SARA template flies every phase
+    let sara = dir.join("s.toml");
+    ok(&sarasim(&[
+        "init",
+        sara.to_str().unwrap(),
+        "--from",
+        "sara",
+    ]));
+    let o = sarasim(&["check", sara.to_str().unwrap()]);
+    ok(&o);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("no warnings (6 phases flown)"));
+}

@@ -28,6 +28,7 @@
 pub mod aero;
 pub mod atmosphere;
 pub mod campaign;
+pub mod check;
 pub mod dispersion;
 pub mod dynamics;
 pub mod environment;

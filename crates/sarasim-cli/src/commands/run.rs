@@ -18,6 +18,9 @@ use sarasim::phase::PhaseName;
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let source = ScenarioSource::read(&args.scenario)?;
     let scenario = source.load_and_warn(&args.set)?;
+    for w in sarasim::check::before_flight(&scenario) {
+        eprintln!("warning: {w}");
+    }
     let phases = select_phases(&scenario.spec, &args.phases)?;
     let starts = phase_starts(&scenario.spec, &phases)?;
     // The input is valid: this run takes the directory, and what an earlier run wrote there
@@ -33,6 +36,10 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let (result, failure) =
         sarasim::mission::run_partial(&scenario.spec, &phases, &scenario.mission);
     let provenance = Provenance::new(&source, &args.set);
+    // the vehicle's warnings that need the flight (`sarasim check` prints the same)
+    for w in sarasim::check::after_flight(&scenario, &result) {
+        eprintln!("warning: {w}");
+    }
     if let Some(error) = failure {
         return Err(failed(
             out.as_ref(),

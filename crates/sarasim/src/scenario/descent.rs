@@ -287,6 +287,13 @@ pub struct ParachuteConfig {
     /// Deploy at this time after the phase start, s.
     #[serde(default)]
     pub deploy_time_s: Option<f64>,
+    /// Rated (largest allowed) dynamic pressure at deployment, Pa; `sarasim check` warns when
+    /// the nominal flight deploys above it. Not used by the flight.
+    #[serde(default)]
+    pub max_deploy_q_pa: Option<f64>,
+    /// Rated (largest allowed) Mach number at deployment; `sarasim check` warns above it.
+    #[serde(default)]
+    pub max_deploy_mach: Option<f64>,
     /// Deploy after an event of the parachute of this name.
     #[serde(default)]
     pub deploy_after: Option<String>,
@@ -726,6 +733,14 @@ impl ParachuteConfig {
             checks.finite(&k("attachment_behind_cg_m"), d);
         }
         checks.finite(&k("attachment_lateral_m"), self.attachment_lateral_m);
+        for (key, rated) in [
+            ("max_deploy_q_pa", self.max_deploy_q_pa),
+            ("max_deploy_mach", self.max_deploy_mach),
+        ] {
+            if let Some(v) = rated {
+                checks.positive(&k(key), v);
+            }
+        }
 
         let deploy = trigger(
             TriggerKeys {
