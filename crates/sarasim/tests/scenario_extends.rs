@@ -114,15 +114,15 @@ fn the_extending_file_overrides_keys_and_merges_tables_at_every_depth() {
     assert_eq!(s.spec.platform.mass_kg.to_bits(), 300f64.to_bits());
     // the rest of [platform] and [environment] is sara.toml's
     assert_eq!(
-        s.file.platform.pitch_inertia_kg_m2,
-        sara.file.platform.pitch_inertia_kg_m2
+        s.file.platform.pitch_inertia_kg_m2.to_bits(),
+        sara.file.platform.pitch_inertia_kg_m2.to_bits()
     );
     assert_eq!(
         s.file.environment.atmosphere,
         sara.file.environment.atmosphere
     );
     assert_ne!(s.file.environment.wind, sara.file.environment.wind);
-    assert_eq!(s.spec.separation, sara.spec.separation);
+    assert_eq!(s.spec.separation(), sara.spec.separation());
     assert_eq!(s.file.description, sara.file.description);
     // --set goes on top of the merged chain
     let (s, _) = load_in(

@@ -708,7 +708,6 @@ mod tests {
             phases: vec![PhaseName::Separation],
             seed: 3,
             runs: 4000,
-            ..Default::default()
         })
         .unwrap();
         let todo: Vec<u64> = (0..4000).collect();
@@ -755,7 +754,6 @@ mod tests {
             phases: vec![PhaseName::Separation],
             seed: 3,
             runs: 30,
-            ..Default::default()
         })
         .unwrap();
         let todo: Vec<u64> = (0..30).collect();

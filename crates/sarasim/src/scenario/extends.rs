@@ -62,10 +62,7 @@ pub(crate) fn resolve<'a>(
         read_name: top_name,
         text: Cow::Borrowed(text),
     }];
-    loop {
-        let Some(last) = files.last() else {
-            break;
-        };
+    while let Some(last) = files.last() {
         let Ok(tree) = DeTable::parse(&last.text) else {
             break;
         };
