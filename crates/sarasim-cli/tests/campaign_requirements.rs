@@ -13,10 +13,12 @@ fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
-/// sara-mc.toml with `tail` appended, written into `dir`.
+/// sara-mc.toml with `tail` appended, written into `dir` with the sara.toml it extends.
 fn scenario(dir: &Path, tail: &str) -> PathBuf {
     let path = dir.join("mc.toml");
     std::fs::write(&path, format!("{}\n{tail}\n", read(Path::new(SARA_MC)))).unwrap();
+    let sara = Path::new(SARA_MC).with_file_name("sara.toml");
+    std::fs::write(dir.join("sara.toml"), read(&sara)).unwrap();
     path
 }
 
