@@ -30,8 +30,6 @@ pub mod atmosphere;
 pub mod campaign;
 pub mod check;
 pub mod dispersion;
-pub mod check;
-pub mod dispersion;
 pub mod dynamics;
 pub mod environment;
 pub mod error;
