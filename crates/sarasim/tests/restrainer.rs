@@ -92,7 +92,7 @@ fn paper_model_matches_constant_force_closed_form_and_pendulum_energy() {
     let y = &out.y_end;
     let a = 10.0 * (1.0 / 215.0 + 1.0 / 178.5);
     let v0 = 0.62;
-    assert_eq!(out.end_reason, "stall");
+    assert_eq!(out.end_reason, restrainer::EndReason::Stall);
     assert!(((out.t_end - out.t0) - v0 / a).abs() < 1e-9);
     assert!((y[idx::TORN] - v0 * v0 / (2.0 * a)).abs() < 1e-9);
     let energy = |y: &[f64; restrainer::N]| {
@@ -136,7 +136,7 @@ fn tether_conserves_momentum_and_closes_the_energy_budget() {
         out.tear_work_j
     );
     // 18.8 J of opening energy cannot tear 10 m at 10 N (100 J): not released.
-    assert_eq!(out.end_reason, "max_duration");
+    assert_eq!(out.end_reason, restrainer::EndReason::MaxDuration);
     assert!(y[idx::TORN] < 10.0);
 }
 

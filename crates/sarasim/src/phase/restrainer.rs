@@ -422,6 +422,17 @@ impl<'a> Model<'a> {
     }
 }
 
+/// Why the restrainer phase ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EndReason {
+    /// The cord was torn through (and, for the tether, the bodies were out of reach).
+    Release,
+    /// The cord stopped tearing with the bodies no longer opening (the paper's model).
+    Stall,
+    /// `max_duration_s` passed first.
+    MaxDuration,
+}
+
 /// What a restrainer run produced, beyond the phase result.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outcome {
@@ -433,8 +444,8 @@ pub struct Outcome {
     pub t_end: f64,
     /// End state.
     pub y_end: [f64; N],
-    /// Why it ended: `"release"`, `"stall"` (paper model) or `"max_duration"`.
-    pub end_reason: &'static str,
+    /// Why it ended.
+    pub end_reason: EndReason,
     /// Smallest |ω_p| met (samples and events), rad/s.
     pub omega_p_min_rad_s: f64,
     /// Work done by the cord tearing, ∫ F_R dl_t, J.
@@ -598,19 +609,19 @@ pub fn run(
         ));
     }
     match outcome.end_reason {
-        "stall" => warnings.push(format!(
+        EndReason::Stall => warnings.push(format!(
             "the cord stopped tearing after {:.3} m of {} m: the relative motion was absorbed \
              before release, and the platform and booster now drift together",
             y[idx::TORN],
             model.tear_length_m
         )),
-        "max_duration" if outcome.release_time_s.is_some() => warnings.push(format!(
+        EndReason::MaxDuration if outcome.release_time_s.is_some() => warnings.push(format!(
             "the cord was torn through, but the booster was still within reach of the platform \
              (CG distance below the sum of the bodies' bounding radii, or closing) at the end \
              of restrainer.max_duration_s = {} s; the coast does not model it",
             params.max_duration_s
         )),
-        "max_duration" => warnings.push(format!(
+        EndReason::MaxDuration => warnings.push(format!(
             "the cord was not released within restrainer.max_duration_s = {} s (torn {:.3} m \
              of {} m): the platform stays tethered to the booster",
             params.max_duration_s,
@@ -806,7 +817,7 @@ pub fn simulate(
     let closest = |_t: f64, y: &[f64; N]| Contact::distance_rate(y);
 
     if model.kind == RestrainerModel::Paper && regime != Regime::Tearing {
-        end_reason = "stall";
+        end_reason = EndReason::Stall;
         omega_min = y[body::WP].abs();
     } else {
         loop {
@@ -1025,7 +1036,7 @@ pub fn simulate(
             }
             let (name, index) = match sol.termination {
                 Termination::EndTime => {
-                    end_reason = "max_duration";
+                    end_reason = EndReason::MaxDuration;
                     break;
                 }
                 Termination::Event { name, index } => (name, index),
@@ -1169,7 +1180,7 @@ pub fn simulate(
             }
             if name == "clear" || name == "closest" {
                 if c.out_of_reach(&y) {
-                    end_reason = "release";
+                    end_reason = EndReason::Release;
                     break;
                 }
                 continue;
@@ -1178,13 +1189,13 @@ pub fn simulate(
                 "release" => {
                     release_time_s = Some(t);
                     if !tether || c.out_of_reach(&y) {
-                        end_reason = "release";
+                        end_reason = EndReason::Release;
                         break;
                     }
                     Regime::Released
                 }
                 "stall" => {
-                    end_reason = "stall";
+                    end_reason = EndReason::Stall;
                     break;
                 }
                 "taut" | "unload" => Regime::Elastic,
