@@ -1,8 +1,10 @@
 //! Flight dynamics: the equations of motion the phases integrate, behind one seam.
 //!
-//! A phase's driver (its events, recorder and summary) reads a state only through its model:
-//! the altitude for the end events, the air data (airspeed, α, β, q̄, Mach, load factors) for
-//! the outputs, and the conversions to and from the hand-over [`FlightState`]. The planar rigid
+//! A phase's driver (its events, recorder and summary) is to read a state only through its
+//! model: the altitude for the end events, the air data (airspeed, α, β, q̄, Mach, load
+//! factors) for the outputs, and the conversions to and from the hand-over [`FlightState`].
+//! The entry/stabilisation driver does; the descent and the coast still index the planar
+//! state themselves (their move onto the seam is the next step). The planar rigid
 //! body ([`planar::PlanarModel`], the paper's pitch-plane equations) is the first
 //! implementation of [`FlightDynamics`]; a rigid body in three dimensions (a quaternion
 //! attitude) implements the same trait with a longer state. As in nyx's `Dynamics` /
