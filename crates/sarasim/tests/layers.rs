@@ -84,3 +84,65 @@ fn the_scenario_never_names_the_campaigns() {
         );
     }
 }
+
+/// The files under `phase/` that define a model's state layout or compute a model's loads from
+/// it: the descent's model (the planar body with the crossrange drift appended) and its slow
+/// manifold; the separation's and restrainer's two-body systems and the platform-booster
+/// contact.
+const PHASE_MODEL_FILES: [&str; 5] = [
+    "descent/riser.rs",
+    "descent/quasi_steady.rs",
+    "separation.rs",
+    "restrainer.rs",
+    "contact.rs",
+];
+
+#[test]
+fn phase_drivers_read_the_state_only_through_their_model() {
+    // A driver, trigger, recorder or summary reads altitude, air data and kinematics from its
+    // model (`FlightDynamics`, or the descent model's `motion`), never a component of the
+    // state by its index: the layout of a model stays in the files that define it.
+    let layout = [
+        "idx::",
+        "CROSS",
+        "..planar::N",
+        "planar::to_state",
+        "planar::from_state",
+    ];
+    let mut files = Vec::new();
+    sources(&src().join("phase"), &mut files);
+    let phase = src().join("phase");
+    let mut found = Vec::new();
+    let mut checked = 0;
+    for f in files {
+        let rel = f.strip_prefix(&phase).expect("under phase/");
+        let rel = rel.to_string_lossy().replace('\\', "/");
+        if PHASE_MODEL_FILES.contains(&rel.as_str()) || rel == "descent/mod.rs" {
+            continue;
+        }
+        checked += 1;
+        let text = std::fs::read_to_string(&f).expect("source readable");
+        for (i, line) in text.lines().enumerate() {
+            if layout.iter().any(|w| line.contains(w)) {
+                found.push(format!("{}:{}: {}", f.display(), i + 1, line.trim()));
+            }
+        }
+    }
+    // descent/mod.rs (the descent's driver) re-exports the layout's public constants and
+    // otherwise must not name them
+    let driver = std::fs::read_to_string(phase.join("descent/mod.rs")).expect("readable");
+    for (i, line) in driver.lines().enumerate() {
+        if line.starts_with("pub use riser::") {
+            continue;
+        }
+        if layout.iter().any(|w| line.contains(w)) {
+            found.push(format!("descent/mod.rs:{}: {}", i + 1, line.trim()));
+        }
+    }
+    assert!(checked >= 12, "only {checked} driver files checked");
+    assert!(
+        found.is_empty(),
+        "a phase driver indexes a model's state:\n{}",
+        found.join("\n")
+    );
+}

@@ -125,6 +125,13 @@ pub trait FlightDynamics<const N: usize> {
     /// Altitude above the surface at `y`, m (the phases' end events).
     fn altitude_m(&self, y: &[f64; N]) -> f64;
 
+    /// Rate of climb dh/dt at `y`, m/s (the apogee event). The default forms it from the
+    /// [`Self::kinematics`]; a model whose state carries it returns it as is.
+    fn climb_rate_m_s(&self, y: &[f64; N]) -> f64 {
+        let k = self.kinematics(y);
+        k.speed_m_s * k.flight_path_rad.sin()
+    }
+
     /// Position, velocity and attitude at `y`.
     fn kinematics(&self, y: &[f64; N]) -> Kinematics;
 

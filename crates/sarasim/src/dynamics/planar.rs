@@ -501,6 +501,10 @@ impl FlightDynamics<N> for PlanarModel<'_> {
         y[idx::H]
     }
 
+    fn climb_rate_m_s(&self, y: &[f64; N]) -> f64 {
+        y[idx::W]
+    }
+
     fn kinematics(&self, y: &[f64; N]) -> Kinematics {
         Kinematics {
             altitude_m: y[idx::H],

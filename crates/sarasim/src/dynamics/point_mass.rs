@@ -1,10 +1,14 @@
 //! The platform's point-mass trajectory over the configured Earth: the coast's equations of
 //! translation, and the trajectory the separation and the restrainer carry along with their
-//! two-body motion.
+//! two-body motion; and [`Ballistic`], that trajectory with a torque-free pitch attitude (the
+//! coast's model, behind the [`FlightDynamics`] seam).
 
 use crate::atmosphere::Atmosphere;
+use crate::dynamics::planar::{self, idx};
+use crate::dynamics::{AirData, FlightDynamics, Kinematics, Loads};
 use crate::environment::Environment;
-use crate::gravity::EarthShape;
+use crate::gravity::{EarthShape, G0_M_S2};
+use crate::state::{FlightState, wrap_angle};
 use crate::vehicle::Platform;
 
 /// Point-mass translational dynamics over the configured Earth, state `[x, h, u, w]` (the first
@@ -81,5 +85,135 @@ impl<'a> PointMass<'a> {
         dy[1] = w;
         dy[2] = du_d + extra.0 - u * w * curv;
         dy[3] = dw_d + extra.1 - g + u * u * curv;
+    }
+}
+
+/// The platform in flight above the atmosphere's forces (the coast): the [`PointMass`]
+/// trajectory with drag, and a pitch attitude under no torque, state `[x, h, u, w, θ, ω]` (the
+/// layout of [`planar::idx`]):
+/// - d[x, h, u, w]/dt of [`PointMass::derivatives`], with the added loads' force per unit mass,
+/// - dθ/dt = ω − u / r (0 on a flat Earth), dω/dt = M_y / J_p (0 without added loads: the
+///   inertial pitch rate is constant).
+///
+/// The air data is that of the inertial velocity (no wind above the atmosphere); speeds are
+/// formed with `hypot`.
+#[derive(Clone, Copy, Debug)]
+pub struct Ballistic<'a> {
+    /// The translational point mass (atmosphere, gravity, Earth shape, C_D S / m).
+    pub trajectory: PointMass<'a>,
+    /// Mass, kg (for added loads).
+    pub mass_kg: f64,
+    /// Pitch moment of inertia, kg m² (for added loads).
+    pub pitch_inertia_kg_m2: f64,
+}
+
+impl<'a> Ballistic<'a> {
+    /// The platform's ballistic flight: C_D S / m from the platform and `drag_coefficient`.
+    pub fn platform(
+        environment: &'a Environment,
+        platform: &Platform,
+        drag_coefficient: f64,
+    ) -> Self {
+        Self {
+            trajectory: PointMass::platform(environment, platform, drag_coefficient),
+            mass_kg: platform.mass_kg,
+            pitch_inertia_kg_m2: platform.pitch_inertia_kg_m2,
+        }
+    }
+
+    /// Drag deceleration at `y`, m/s².
+    pub fn drag_m_s2(&self, y: &[f64; planar::N]) -> f64 {
+        self.trajectory
+            .drag_m_s2(y[idx::H], y[idx::U].hypot(y[idx::W]))
+    }
+}
+
+impl FlightDynamics<{ planar::N }> for Ballistic<'_> {
+    fn derivatives(&self, y: &[f64; planar::N], loads: &Loads, dy: &mut [f64; planar::N]) {
+        let extra = (
+            loads.force_n[0] / self.mass_kg,
+            loads.force_n[2] / self.mass_kg,
+        );
+        self.trajectory.derivatives(&y[..4], extra, &mut dy[..4]);
+        dy[idx::THETA] = y[idx::OMEGA] - y[idx::U] * self.trajectory.curvature_1_m(y[idx::H]);
+        dy[idx::OMEGA] = loads.moment_n_m[1] / self.pitch_inertia_kg_m2;
+    }
+
+    fn air_data(&self, y: &[f64; planar::N]) -> AirData {
+        let h = y[idx::H];
+        let atmosphere = &self.trajectory.environment.atmosphere;
+        let v = y[idx::U].hypot(y[idx::W]);
+        let gamma = y[idx::W].atan2(y[idx::U]);
+        let density = atmosphere.density_kg_m3(h);
+        let (_, a) = atmosphere.density_and_sound_speed(h);
+        AirData {
+            altitude_m: h,
+            airspeed_m_s: v,
+            flight_path_rad: gamma,
+            alpha_rad: wrap_angle(y[idx::THETA] - gamma),
+            beta_rad: 0.0,
+            mach: if a > 0.0 && a.is_finite() { v / a } else { 0.0 },
+            density_kg_m3: density,
+            dynamic_pressure_pa: 0.5 * density * v * v,
+            axial_load_g: self.trajectory.drag_m_s2(h, v) / G0_M_S2,
+            lateral_load_g: 0.0,
+        }
+    }
+
+    fn air_data_and_derivatives(
+        &self,
+        y: &[f64; planar::N],
+        loads: &Loads,
+        dy: &mut [f64; planar::N],
+    ) -> AirData {
+        FlightDynamics::derivatives(self, y, loads, dy);
+        self.air_data(y)
+    }
+
+    fn angle_of_attack_rate_rad_s(&self, y: &[f64; planar::N], dy: &[f64; planar::N]) -> f64 {
+        let (u, w) = (y[idx::U], y[idx::W]);
+        let v2 = u * u + w * w;
+        let gamma_rate = if v2 > 0.0 {
+            (u * dy[idx::W] - w * dy[idx::U]) / v2
+        } else {
+            0.0
+        };
+        dy[idx::THETA] - gamma_rate
+    }
+
+    fn altitude_m(&self, y: &[f64; planar::N]) -> f64 {
+        y[idx::H]
+    }
+
+    fn climb_rate_m_s(&self, y: &[f64; planar::N]) -> f64 {
+        y[idx::W]
+    }
+
+    fn kinematics(&self, y: &[f64; planar::N]) -> Kinematics {
+        Kinematics {
+            altitude_m: y[idx::H],
+            downrange_m: y[idx::X],
+            speed_m_s: y[idx::U].hypot(y[idx::W]),
+            flight_path_rad: y[idx::W].atan2(y[idx::U]),
+            pitch_rad: y[idx::THETA],
+            pitch_rate_rad_s: y[idx::OMEGA],
+        }
+    }
+
+    fn wind_m_s(&self, _y: &[f64; planar::N]) -> [f64; 2] {
+        [0.0, 0.0]
+    }
+
+    fn state_of(&self, s: &FlightState) -> [f64; planar::N] {
+        planar::to_state(s)
+    }
+
+    fn flight_state(
+        &self,
+        time_s: f64,
+        y: &[f64; planar::N],
+        template: &FlightState,
+    ) -> FlightState {
+        planar::from_state(time_s, y, template)
     }
 }

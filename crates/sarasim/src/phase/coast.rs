@@ -19,12 +19,13 @@
 //! 1e-4 g and 1e-5 g of [`microgravity`] (recorded, so the windows are exact), and the entry
 //! interface (h = `entry_altitude_m` descending, stops).
 //!
-//! [`PointMass`] holds the translational part; separation and restrainer integrate it
-//! alongside their rigid-body dynamics so that their end state sits on the trajectory.
+//! The model is [`Ballistic`], read through the [`FlightDynamics`] seam; its translational
+//! part, [`PointMass`](crate::dynamics::point_mass::PointMass), is what separation and
+//! restrainer integrate alongside their rigid-body dynamics so that their end state sits on
+//! the trajectory.
 
-use crate::atmosphere::Atmosphere;
-use crate::dynamics::planar::{self, idx};
-use crate::dynamics::point_mass::PointMass;
+use crate::dynamics::point_mass::Ballistic;
+use crate::dynamics::{FlightDynamics, Loads, planar};
 use crate::error::SimError;
 use crate::history::{History, Summary};
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
@@ -96,26 +97,23 @@ pub fn run(
 ) -> Result<PhaseResult, SimError> {
     let phase = PhaseName::Coast;
     let start = *start;
-    let model = PointMass::platform(ctx.environment, ctx.platform, params.drag_coefficient);
+    let model = Ballistic::platform(ctx.environment, ctx.platform, params.drag_coefficient);
     let l_m = ctx.platform.experiment_distance_m;
     let omega = start.pitch_rate_rad_s;
     let g_rotation = microgravity::g_m(l_m, omega);
     let residual = |y: &[f64; planar::N]| -> (f64, f64, f64) {
-        let v = y[idx::U].hypot(y[idx::W]);
-        let drag = model.drag_m_s2(y[idx::H], v);
+        let drag = model.drag_m_s2(y);
         // Free rotation: dω/dt = 0, so the tangential term vanishes.
-        let r = microgravity::residual(l_m, y[idx::OMEGA], 0.0, drag);
+        let r = microgravity::residual(l_m, model.kinematics(y).pitch_rate_rad_s, 0.0, drag);
         (r.drag_g, r.centripetal_g, r.total_g)
     };
     let rhs = |_t: f64, y: &[f64; planar::N], dy: &mut [f64; planar::N]| {
-        model.derivatives(&y[..4], (0.0, 0.0), &mut dy[..4]);
-        dy[idx::THETA] = y[idx::OMEGA] - y[idx::U] * model.curvature_1_m(y[idx::H]);
-        dy[idx::OMEGA] = 0.0;
+        model.derivatives(y, &Loads::default(), dy);
     };
     let h_entry = params.entry_altitude_m;
-    let apogee = |_t: f64, y: &[f64; planar::N]| y[idx::W];
-    let entry = |_t: f64, y: &[f64; planar::N]| y[idx::H] - h_entry;
-    let karman = |_t: f64, y: &[f64; planar::N]| y[idx::H] - KARMAN_ALTITUDE_M;
+    let apogee = |_t: f64, y: &[f64; planar::N]| model.climb_rate_m_s(y);
+    let entry = |_t: f64, y: &[f64; planar::N]| model.altitude_m(y) - h_entry;
+    let karman = |_t: f64, y: &[f64; planar::N]| model.altitude_m(y) - KARMAN_ALTITUDE_M;
     let mg4 = |_t: f64, y: &[f64; planar::N]| residual(y).2 - MICROGRAVITY_THRESHOLDS_G[0];
     let mg5 = |_t: f64, y: &[f64; planar::N]| residual(y).2 - MICROGRAVITY_THRESHOLDS_G[1];
     let events = [
@@ -151,28 +149,29 @@ pub fn run(
         },
     ];
     let mut warnings = Vec::new();
-    let y0 = planar::to_state(&start);
+    let y0 = model.state_of(&start);
     let t0 = start.time_s;
     let rows = (params.max_duration_s.min(2000.0) / params.output_interval_s) as usize;
     let mut history = History::with_capacity(&HISTORY_COLUMNS, rows);
     let observer = |t: f64, y: &[f64; planar::N]| {
         let (drag_g, g_m, total) = residual(y);
+        let k = model.kinematics(y);
         history.push(&[
             t,
-            y[idx::H],
-            y[idx::X],
-            y[idx::U].hypot(y[idx::W]),
-            wrapped_deg(y[idx::W].atan2(y[idx::U])),
-            wrapped_deg(y[idx::THETA]),
-            wrapped_deg(y[idx::THETA] - y[idx::W].atan2(y[idx::U])),
-            y[idx::OMEGA],
-            ctx.environment.atmosphere.density_kg_m3(y[idx::H]),
+            k.altitude_m,
+            k.downrange_m,
+            k.speed_m_s,
+            wrapped_deg(k.flight_path_rad),
+            wrapped_deg(k.pitch_rad),
+            wrapped_deg(k.pitch_rad - k.flight_path_rad),
+            k.pitch_rate_rad_s,
+            model.air_data(y).density_kg_m3,
             drag_g,
             g_m,
             total,
         ]);
     };
-    let sol = if y0[idx::H] <= h_entry && y0[idx::W] <= 0.0 {
+    let sol = if model.altitude_m(&y0) <= h_entry && model.climb_rate_m_s(&y0) <= 0.0 {
         warnings.push(format!(
             "the coast starts at or below the entry interface ({:.1} km) while descending: \
              nothing to integrate",
@@ -211,13 +210,13 @@ pub fn run(
                 h_entry / 1e3,
                 params.max_duration_s
             ),
-            state: planar::from_state(sol.t, &sol.y, &start).to_string(),
+            state: model.flight_state(sol.t, &sol.y, &start).to_string(),
         });
     }
-    let end = planar::from_state(sol.t, &sol.y, &start);
+    let end = model.flight_state(sol.t, &sol.y, &start);
     let apogee_hit = sol.events.iter().find(|e| e.name == "apogee");
     let (apogee_m, time_to_apogee_s) = match apogee_hit {
-        Some(e) => (e.y[idx::H], e.t - t0),
+        Some(e) => (model.altitude_m(&e.y), e.t - t0),
         None => {
             warnings.push(
                 "no apogee during the coast (it started descending): apogee figures are NaN"

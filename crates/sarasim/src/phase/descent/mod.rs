@@ -78,12 +78,12 @@ use quasi_steady::{
 };
 use recorder::Recorder;
 use riser::{At, Model, RhsParts, same_state};
+pub use riser::{CROSS, CROSS_V, STATE_LEN};
 use settle::{SWING_CENTER_ZERO_RAD, SettleWatch};
 use triggers::{DescentEvent, EPS_ALTITUDE_M, EPS_TIME_S, Levels, Now, TriggerFunctions, fire_due};
 
 use crate::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
 use crate::atmosphere::Atmosphere;
-use crate::dynamics::planar::{self, idx};
 use crate::environment::Environment;
 use crate::error::SimError;
 use crate::ode::{self, Direction, Event, Output, Termination};
@@ -94,14 +94,6 @@ use std::cell::Cell;
 /// Most parachutes a descent can carry (fixed-size arrays keep the right-hand side free of
 /// heap allocation).
 pub const MAX_PARACHUTES: usize = 8;
-
-/// Length of the descent state: the planar six plus crossrange position and velocity.
-pub const STATE_LEN: usize = planar::N + 2;
-
-/// Index of the crossrange position, m.
-pub const CROSS: usize = planar::N;
-/// Index of the crossrange velocity, m/s.
-pub const CROSS_V: usize = planar::N + 1;
 
 const PHASE: PhaseName = PhaseName::Descent;
 
@@ -153,14 +145,14 @@ pub fn run(
     }
     // The last segment's samples: its last local maximum is refined only now.
     flight.rec.break_windows();
-    let end = planar_end_state(flight.t, &flight.y, &start);
+    let end = model.flight_state(flight.t, &flight.y, &start);
     let summary = summary::summary(&summary::Outcome {
         chutes: &params.parachutes,
         runs: &flight.runs,
         rec: &flight.rec,
         start: &start,
         t: flight.t,
-        y: &flight.y,
+        end: model.motion(&flight.y),
         mass_kg: platform.mass_kg,
         alpha_end_rad: model.air_angles(&flight.y).1,
         settling_aoa_rad: params.settling_aoa_rad,
@@ -318,19 +310,9 @@ impl Flight {
     fn start(ctx: &Context, base_behind_cg_m: f64) -> Self {
         let (params, start) = (ctx.params, &ctx.start);
         let base_behind = base_behind_cg_m.max(0.0);
-        let (s, c) = start.flight_path_angle_rad.sin_cos();
         Self {
             t: start.time_s,
-            y: [
-                start.downrange_m,
-                start.altitude_m,
-                start.velocity_m_s * c,
-                start.velocity_m_s * s,
-                start.pitch_rad,
-                start.pitch_rate_rad_s,
-                start.crossrange_m,
-                0.0,
-            ],
+            y: ctx.model.state_of(start),
             runs: params
                 .parachutes
                 .iter()
@@ -356,9 +338,10 @@ impl Flight {
     /// or the loads jumped).
     fn fire_triggers(&mut self, ctx: &Context) -> bool {
         let (airspeed, _) = ctx.model.air_angles(&self.y);
-        let rho = ctx.environment.atmosphere.density_kg_m3(self.y[idx::H]);
-        let now = Now::new(self.t, ctx.start.time_s, self.y[idx::H], airspeed, rho);
-        let fired = fire_due(&ctx.params.parachutes, &mut self.runs, &now, &self.y);
+        let motion = ctx.model.motion(&self.y);
+        let rho = ctx.environment.atmosphere.density_kg_m3(motion.altitude_m);
+        let now = Now::new(self.t, ctx.start.time_s, motion.altitude_m, airspeed, rho);
+        let fired = fire_due(&ctx.params.parachutes, &mut self.runs, &now, &motion);
         if fired.changed {
             self.mode = Mode::Full;
         }
@@ -425,7 +408,7 @@ impl Flight {
             } => return Ok(true),
             Termination::Event { .. } => {}
             Termination::EndTime => {
-                let s = planar_end_state(self.t, &self.y, &ctx.start);
+                let s = ctx.model.flight_state(self.t, &self.y, &ctx.start);
                 return Err(model_error(
                     self.t,
                     format!(
@@ -437,7 +420,7 @@ impl Flight {
             }
         }
         if self.segments > 64 + 8 * ctx.params.parachutes.len() {
-            let s = planar_end_state(self.t, &self.y, &ctx.start);
+            let s = ctx.model.flight_state(self.t, &self.y, &ctx.start);
             return Err(model_error(
                 self.t,
                 "too many configuration changes (trigger loop?)".into(),
@@ -506,7 +489,7 @@ impl Flight {
                 value
             })
         };
-        let altitude = |y: &[f64; STATE_LEN]| y[idx::H];
+        let altitude = |y: &[f64; STATE_LEN]| model.altitude_m(y);
         let airspeed = |y: &[f64; STATE_LEN]| air_angles(y).0;
         let triggers = TriggerFunctions {
             levels: plan.levels,
@@ -546,7 +529,7 @@ impl Flight {
                 }
                 None => model.evaluate(ts, ys, seg),
             };
-            rec.sample(ts, ys, &e, seg, false, fill);
+            rec.sample(ts, &model.motion(ys), &e, seg, false, fill);
         };
         let fill_rows = record && matches!(output, Output::EveryStep);
         let alpha_of = |y: &[f64; STATE_LEN]| air_angles(y).1;
@@ -591,7 +574,7 @@ impl Flight {
             // The shape learnt here is the settle check's to O(κ): take over only if its
             // manifold is valid too (else the full model goes on; its settle event cannot
             // fire again before the state has left the manifold).
-            if model.slow(self.y[idx::H], &shape).metric < QUASI_STEADY_LIMIT {
+            if model.slow(model.altitude_m(&self.y), &shape).metric < QUASI_STEADY_LIMIT {
                 self.mode = Mode::QuasiSteady(shape);
             }
         }
@@ -610,10 +593,10 @@ impl Flight {
         let model = ctx.model;
         let seg = &plan.attached.seg;
         let ground = ctx.params.ground_altitude_m;
-        let h_now = self.y[idx::H];
-        let z0 = [self.y[idx::X], h_now, self.y[CROSS]];
+        let h_now = model.altitude_m(&self.y);
+        let z0 = model.slow_state(&self.y);
         let full = |z: &[f64; 3]| model.reconstruct(z, &shape);
-        let altitude = |z: &[f64; 3]| z[1];
+        let altitude = |z: &[f64; 3]| model.slow_altitude_m(z);
         let airspeed = |z: &[f64; 3]| model.air_angles(&full(z)).0;
         let triggers = TriggerFunctions {
             levels: plan.levels,
@@ -625,8 +608,9 @@ impl Flight {
         let trigger_fns = triggers.functions();
         // Capped at 1 (every metric above it is as invalid): the metric is infinite where the
         // manifold does not exist and an event function must stay finite.
-        let valid_fn =
-            |_t: f64, z: &[f64; 3]| model.slow(z[1], &shape).metric.min(1.0) - QUASI_STEADY_LIMIT;
+        let valid_fn = |_t: f64, z: &[f64; 3]| {
+            model.slow(altitude(z), &shape).metric.min(1.0) - QUASI_STEADY_LIMIT
+        };
         // The manifold's validity floor, and the wind profile's top (a kink of the wind,
         // where the shear lag jumps) between it and here: no step crosses either (the model
         // stops at the floor, and goes on from the top).
@@ -637,8 +621,8 @@ impl Flight {
             .top_height_m()
             .map(|z_top| ground + z_top)
             .filter(|&h| h < h_now - EPS_ALTITUDE_M && h > floor);
-        let floor_fn = |_t: f64, z: &[f64; 3]| z[1] - floor;
-        let top_fn = |_t: f64, z: &[f64; 3]| wind_top.map_or(1.0, |h| z[1] - h);
+        let floor_fn = |_t: f64, z: &[f64; 3]| altitude(z) - floor;
+        let top_fn = |_t: f64, z: &[f64; 3]| wind_top.map_or(1.0, |h| altitude(z) - h);
         let events = triggers.events(
             &trigger_fns,
             [
@@ -675,7 +659,7 @@ impl Flight {
             }
             let ys = full(zs);
             let e = model.evaluate(ts, &ys, seg);
-            rec.sample(ts, &ys, &e, seg, true, false);
+            rec.sample(ts, &model.motion(&ys), &e, seg, true, false);
         };
         let t_start = self.t;
         // The slow manifold's steps are tens of seconds long: a recorded history gets a row
@@ -726,14 +710,4 @@ fn add_stats(total: &mut ode::Stats, s: &ode::Stats) {
     total.rhs_evaluations += s.rhs_evaluations;
     total.accepted_steps += s.accepted_steps;
     total.rejected_steps += s.rejected_steps;
-}
-
-fn planar_end_state(t: f64, y: &[f64; STATE_LEN], start: &FlightState) -> FlightState {
-    let mut y6 = [0.0; planar::N];
-    y6.copy_from_slice(&y[..planar::N]);
-    FlightState {
-        crossrange_m: y[CROSS],
-        booster: None,
-        ..planar::from_state(t, &y6, start)
-    }
 }

@@ -1,7 +1,6 @@
 //! The quasi-steady model: the first-order slow manifold of the settled system.
 
-use super::riser::{Model, Segment};
-use super::{CROSS, CROSS_V, STATE_LEN};
+use super::riser::{CROSS, CROSS_V, Model, STATE_LEN, Segment};
 use crate::atmosphere::Atmosphere;
 use crate::dynamics::planar::idx;
 use crate::state::wrap_angle;
@@ -211,8 +210,21 @@ impl Model<'_> {
 
     /// The full state on the slow manifold at z = [x, h, y].
     pub(super) fn reconstruct(&self, z: &[f64; 3], shape: &Shape) -> [f64; STATE_LEN] {
+        // z = [x, h, y]: downrange, altitude, crossrange
         let s = self.slow(z[1], shape);
         [z[0], z[1], s.u, s.w, s.theta, 0.0, z[2], s.v]
+    }
+
+    /// The slow model's state z = [x, h, y] (downrange, altitude, crossrange) at the full
+    /// state `y`.
+    pub(super) fn slow_state(&self, y: &[f64; STATE_LEN]) -> [f64; 3] {
+        [y[idx::X], y[idx::H], y[CROSS]]
+    }
+
+    /// Altitude of the slow model's state `z`, m.
+    #[inline]
+    pub(super) fn slow_altitude_m(&self, z: &[f64; 3]) -> f64 {
+        z[1]
     }
 
     /// How far the full state is from settled on the slow manifold of `shape`, in units of

@@ -1,9 +1,8 @@
 //! The descent's history rows and the running maxima of its loads.
 
+use super::MAX_PARACHUTES;
 use super::params::{HistoryMode, ParachuteSpec};
-use super::riser::{Eval, Segment};
-use super::{CROSS, CROSS_V, MAX_PARACHUTES, STATE_LEN};
-use crate::dynamics::planar::idx;
+use super::riser::{Eval, Motion, Segment};
 use crate::history::History;
 use crate::phase::extremum::SampledPeak;
 use crate::state::wrapped_deg;
@@ -94,7 +93,7 @@ impl Recorder {
     pub(super) fn sample(
         &mut self,
         ts: f64,
-        ys: &[f64; STATE_LEN],
+        m: &Motion,
         e: &Eval,
         seg: &Segment,
         quasi: bool,
@@ -110,22 +109,21 @@ impl Recorder {
             return;
         }
         let mut row = [0.0; BASE_COLUMNS.len() + MAX_PARACHUTES];
-        let (u, w, v) = (ys[idx::U], ys[idx::W], ys[CROSS_V]);
-        let dx = ys[idx::X] - self.x0;
-        let dyc = ys[CROSS] - self.y0;
+        let dx = m.downrange_m - self.x0;
+        let dyc = m.crossrange_m - self.y0;
         let va = e.d.airspeed_m_s;
         row[0] = ts;
         row[1] = ts - self.t0;
-        row[2] = ys[idx::H];
-        row[3] = ys[idx::X];
-        row[4] = ys[CROSS];
-        row[5] = (u * u + w * w + v * v).sqrt();
-        row[6] = w;
+        row[2] = m.altitude_m;
+        row[3] = m.downrange_m;
+        row[4] = m.crossrange_m;
+        row[5] = m.speed_m_s();
+        row[6] = m.vertical_velocity_m_s();
         row[7] = va;
-        row[8] = wrapped_deg(w.atan2(u));
+        row[8] = wrapped_deg(m.flight_path_rad());
         row[9] = wrapped_deg(e.d.alpha_rad);
-        row[10] = wrapped_deg(ys[idx::THETA]);
-        row[11] = ys[idx::OMEGA];
+        row[10] = wrapped_deg(m.pitch_rad);
+        row[11] = m.pitch_rate_rad_s;
         row[12] = 0.5 * e.density * va * va;
         row[13] = e.load_g;
         row[14] = e.drag_area_m2;

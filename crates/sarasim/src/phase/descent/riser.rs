@@ -1,15 +1,82 @@
-//! The descent's right-hand side: the planar platform plus the risers' loads, with the
-//! canopies' added mass (the module docs of [`super`] give the equations).
+//! The descent's model: its state (the planar platform's, with the crossrange drift
+//! appended), and its right-hand side: the planar platform plus the risers' loads, with the
+//! canopies' added mass (the module docs of [`super`] give the equations). The drivers,
+//! triggers, recorder and summary read the state only through [`Model::motion`],
+//! [`Model::altitude_m`] and the conversions here: the layout is this file's (and the slow
+//! manifold's, `quasi_steady`) alone.
 
+use super::MAX_PARACHUTES;
 use super::canopy::Active;
-use super::{CROSS, CROSS_V, MAX_PARACHUTES, STATE_LEN};
 use crate::aero::Aerodynamics;
 use crate::atmosphere::Atmosphere;
 use crate::dynamics::planar::{self, AirLoads, Diagnostics, Loads, PlanarModel, idx};
 use crate::environment::Environment;
 use crate::gravity::{EarthShape, G0_M_S2, Gravity};
-use crate::state::wrap_angle;
+use crate::state::{FlightState, wrap_angle};
 use crate::vehicle::Platform;
+
+/// Length of the descent state: the planar body's [`planar::N`] components
+/// `[x, h, u, w, θ, ω]`, then the crossrange position and velocity.
+pub const STATE_LEN: usize = planar::N + 2;
+
+/// Index of the crossrange position, m.
+pub const CROSS: usize = planar::N;
+/// Index of the crossrange velocity, m/s.
+pub const CROSS_V: usize = planar::N + 1;
+
+/// Where the descending platform is and how it moves at a state: what the descent's history,
+/// triggers and summary read of it (the planar body's kinematics with the crossrange drift
+/// the descent appends).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct Motion {
+    /// Altitude above the surface, m.
+    pub(super) altitude_m: f64,
+    /// Downrange distance along the surface, m.
+    pub(super) downrange_m: f64,
+    /// Crossrange distance, m.
+    pub(super) crossrange_m: f64,
+    /// Inertial velocity: downrange, crossrange, up, m/s.
+    pub(super) velocity_m_s: [f64; 3],
+    /// Pitch attitude above the local horizontal, rad.
+    pub(super) pitch_rad: f64,
+    /// Pitch rate, rad/s.
+    pub(super) pitch_rate_rad_s: f64,
+}
+
+impl Motion {
+    /// Inertial speed (all three components), m/s.
+    #[inline]
+    pub(super) fn speed_m_s(&self) -> f64 {
+        let [u, v, w] = self.velocity_m_s;
+        (u * u + w * w + v * v).sqrt()
+    }
+
+    /// Horizontal speed (downrange and crossrange), m/s.
+    #[inline]
+    pub(super) fn horizontal_speed_m_s(&self) -> f64 {
+        self.velocity_m_s[0].hypot(self.velocity_m_s[1])
+    }
+
+    /// Vertical velocity, positive up, m/s.
+    #[inline]
+    pub(super) fn vertical_velocity_m_s(&self) -> f64 {
+        self.velocity_m_s[2]
+    }
+
+    /// Inertial flight-path angle in the pitch plane above the horizontal, rad.
+    #[inline]
+    pub(super) fn flight_path_rad(&self) -> f64 {
+        self.velocity_m_s[2].atan2(self.velocity_m_s[0])
+    }
+}
+
+/// The planar body's part of a descent state.
+#[inline]
+fn body(y: &[f64; STATE_LEN]) -> [f64; planar::N] {
+    let mut y6 = [0.0; planar::N];
+    y6.copy_from_slice(&y[..planar::N]);
+    y6
+}
 
 /// The attached parachutes during one integration segment (fixed size, copied into the RHS).
 #[derive(Clone, Copy, Debug, Default)]
@@ -118,11 +185,54 @@ impl<'a> Model<'a> {
 }
 
 impl Model<'_> {
+    /// The descent state of a hand-over [`FlightState`]: the planar body's
+    /// ([`planar::to_state`]) with the start's crossrange and no crossrange velocity.
+    pub(super) fn state_of(&self, s: &FlightState) -> [f64; STATE_LEN] {
+        let mut y = [0.0; STATE_LEN];
+        y[..planar::N].copy_from_slice(&planar::to_state(s));
+        y[CROSS] = s.crossrange_m;
+        y[CROSS_V] = 0.0;
+        y
+    }
+
+    /// The hand-over state at mission time `time_s` (the crossrange kept, no booster); the
+    /// fields the model does not carry come from `template`.
+    pub(super) fn flight_state(
+        &self,
+        time_s: f64,
+        y: &[f64; STATE_LEN],
+        template: &FlightState,
+    ) -> FlightState {
+        FlightState {
+            crossrange_m: y[CROSS],
+            booster: None,
+            ..planar::from_state(time_s, &body(y), template)
+        }
+    }
+
+    /// Altitude above the surface at `y`, m.
+    #[inline]
+    pub(super) fn altitude_m(&self, y: &[f64; STATE_LEN]) -> f64 {
+        y[idx::H]
+    }
+
+    /// Position, velocity and attitude at `y`.
+    #[inline]
+    pub(super) fn motion(&self, y: &[f64; STATE_LEN]) -> Motion {
+        Motion {
+            altitude_m: y[idx::H],
+            downrange_m: y[idx::X],
+            crossrange_m: y[CROSS],
+            velocity_m_s: [y[idx::U], y[CROSS_V], y[idx::W]],
+            pitch_rad: y[idx::THETA],
+            pitch_rate_rad_s: y[idx::OMEGA],
+        }
+    }
+
     /// Loads, air data and the platform's full diagnostics (angles included) at one state:
     /// for outputs and summaries.
     pub(super) fn evaluate(&self, t: f64, y: &[f64; STATE_LEN], seg: &Segment) -> Eval {
-        let mut y6 = [0.0; planar::N];
-        y6.copy_from_slice(&y[..planar::N]);
+        let y6 = body(y);
         let sc = y[idx::THETA].sin_cos();
         let d = self.planar.diagnostics_sc(&y6, sc);
         let wind = self.planar.wind_m_s(y[idx::H]);
@@ -341,8 +451,7 @@ impl Model<'_> {
         seg: &Segment,
         dy: &mut [f64; STATE_LEN],
     ) -> RhsParts {
-        let mut y6 = [0.0; planar::N];
-        y6.copy_from_slice(&y[..planar::N]);
+        let y6 = body(y);
         let sc = y[idx::THETA].sin_cos();
         let wind = self.planar.wind_m_s(y[idx::H]);
         let air = self.planar.air_loads_in(&y6, sc, wind);

@@ -4,8 +4,7 @@
 use super::canopy::ChuteRun;
 use super::params::ParachuteSpec;
 use super::recorder::Recorder;
-use super::{CROSS, CROSS_V, STATE_LEN};
-use crate::dynamics::planar::idx;
+use super::riser::Motion;
 use crate::gravity::G0_M_S2;
 use crate::history::Summary;
 use crate::parachute::{self, Inflation, PflanzInput};
@@ -16,10 +15,10 @@ pub(super) struct Outcome<'a> {
     pub(super) chutes: &'a [ParachuteSpec],
     pub(super) runs: &'a [ChuteRun],
     pub(super) rec: &'a Recorder,
-    /// The phase's start state and its end time and state.
+    /// The phase's start state and its end time and motion.
     pub(super) start: &'a FlightState,
     pub(super) t: f64,
-    pub(super) y: &'a [f64; STATE_LEN],
+    pub(super) end: Motion,
     pub(super) mass_kg: f64,
     /// Angle of attack at the end, and the settling angle, rad.
     pub(super) alpha_end_rad: f64,
@@ -31,16 +30,13 @@ pub(super) struct Outcome<'a> {
 
 /// The descent's summary keys (docs/outputs.md lists them).
 pub(super) fn summary(o: &Outcome) -> Summary {
-    let (chutes, runs, rec, y, t) = (o.chutes, o.runs, o.rec, o.y, o.t);
+    let (chutes, runs, rec, end, t) = (o.chutes, o.runs, o.rec, &o.end, o.t);
     let t0 = o.start.time_s;
     let main = chutes
         .iter()
         .position(|c| c.name == "main")
         .or(chutes.len().checked_sub(1));
     let mut summary = Summary::new();
-    let speed = |y: &[f64; STATE_LEN]| {
-        (y[idx::U] * y[idx::U] + y[idx::W] * y[idx::W] + y[CROSS_V] * y[CROSS_V]).sqrt()
-    };
     let main_run = main.map(|m| &runs[m]);
     let main_deploy_t = main_run
         .filter(|r| r.deployed())
@@ -56,12 +52,18 @@ pub(super) fn summary(o: &Outcome) -> Summary {
         "altitude_main_open_m",
         main_run.map_or(f64::NAN, |r| r.deploy_altitude_m),
     );
-    summary.set("velocity_splashdown_m_s", speed(y));
-    summary.set("vertical_velocity_splashdown_m_s", y[idx::W]);
-    summary.set("vertical_speed_splashdown_m_s", y[idx::W].abs());
+    summary.set("velocity_splashdown_m_s", end.speed_m_s());
+    summary.set(
+        "vertical_velocity_splashdown_m_s",
+        end.vertical_velocity_m_s(),
+    );
+    summary.set(
+        "vertical_speed_splashdown_m_s",
+        end.vertical_velocity_m_s().abs(),
+    );
     summary.set(
         "horizontal_speed_splashdown_m_s",
-        y[idx::U].hypot(y[CROSS_V]),
+        end.horizontal_speed_m_s(),
     );
     summary.set("time_splashdown_s", t - t0);
     let max_load = &rec.max_load.peak;
@@ -135,8 +137,8 @@ pub(super) fn summary(o: &Outcome) -> Summary {
         f64::NAN
     };
     summary.set("aoa_settling_time_from_start_s", settled_from_start);
-    let dx = y[idx::X] - o.start.downrange_m;
-    let dyc = y[CROSS] - o.start.crossrange_m;
+    let dx = end.downrange_m - o.start.downrange_m;
+    let dyc = end.crossrange_m - o.start.crossrange_m;
     summary.set("drift_m", dx.hypot(dyc));
     summary.set("drift_downrange_m", dx);
     summary.set("drift_crossrange_m", dyc);

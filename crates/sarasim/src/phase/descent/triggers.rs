@@ -2,11 +2,10 @@
 //! in cascades, the levels a segment waits for, and the one list of events both models
 //! integrate with.
 
-use super::STATE_LEN;
 use super::canopy::{ChuteRun, Status};
 use super::params::{AfterEvent, ChuteEvent, ParachuteSpec, Trigger};
+use super::riser::Motion;
 use crate::atmosphere::{Atmosphere, AtmosphereModel};
-use crate::dynamics::planar::idx;
 use crate::ode::{Direction, Event, EventId};
 
 /// Tolerances of the trigger checks at an event: a condition counts as met this close.
@@ -66,13 +65,13 @@ pub(super) struct Fired {
     pub(super) changed: bool,
 }
 
-/// Fires every trigger that holds `now` (at the state `y`), in cascades: a deploy may release
+/// Fires every trigger that holds `now` (the platform moving as `motion`), in cascades: a deploy may release
 /// another chute. An "after" condition starts counting its delay when its event fires.
 pub(super) fn fire_due(
     chutes: &[ParachuteSpec],
     runs: &mut [ChuteRun],
     now: &Now,
-    y: &[f64; STATE_LEN],
+    motion: &Motion,
 ) -> Fired {
     let t = now.t;
     let (airspeed, rho_now) = (now.airspeed_m_s, now.density_kg_m3);
@@ -100,9 +99,8 @@ pub(super) fn fire_due(
                     r.active.t_cut = c
                         .reefing
                         .map_or(f64::INFINITY, |rf| t + rf.cutter_time_s.max(fill1));
-                    r.deploy_speed_m_s =
-                        (y[idx::U].powi(2) + y[idx::W].powi(2) + y[super::CROSS_V].powi(2)).sqrt();
-                    r.deploy_altitude_m = y[idx::H];
+                    r.deploy_speed_m_s = motion.speed_m_s();
+                    r.deploy_altitude_m = motion.altitude_m;
                     r.deploy_density_kg_m3 = rho_now;
                     r.deploy_dynamic_pressure_pa = now.dynamic_pressure_pa;
                     if c.reefing.is_none() {
