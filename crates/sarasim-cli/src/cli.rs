@@ -12,8 +12,8 @@ use crate::commands::check::{CHECK_LONG_ABOUT, CheckArgs};
 use crate::commands::init::{INIT_LONG_ABOUT, InitArgs};
 use crate::commands::merge::{MERGE_LONG_ABOUT, MergeArgs};
 use crate::commands::montecarlo::{MONTECARLO_LONG_ABOUT, MontecarloArgs};
-use crate::commands::sweep::Vary;
 use crate::plots::PlotFormats;
+use sarasim::campaign::sweep::Vary;
 
 const ABOUT: &str = "Flight dynamics of recoverable sub-orbital capsules (the SARA platform)";
 

@@ -6,6 +6,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
+use sarasim::campaign::runner::Files;
 use sarasim::scenario::load::load_str_with;
 use sarasim::scenario::{Override, Scenario, ScenarioError};
 use sha2::{Digest, Sha256};
@@ -152,6 +153,26 @@ impl ScenarioSource {
             text
         };
         load_str_with(&self.text, &self.name(), overrides, &read)
+    }
+
+    /// Access to the files the scenario names, relative to its directory, for the library's
+    /// sweeps and campaigns; each file read is recorded in [`ScenarioSource::files_read`] as
+    /// [`ScenarioSource::load`] records it.
+    pub fn files(&self) -> Files {
+        let dir = self
+            .path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
+        let record = Arc::clone(&self.files_read);
+        Files::new(move |name: &str| {
+            let text = read_text_bounded(&dir.join(name), "file");
+            if let Ok(mut m) = record.lock() {
+                let hash = text.as_ref().map(|t| sha256_hex(t.as_bytes()));
+                m.insert(name.to_owned(), hash.unwrap_or_default());
+            }
+            text
+        })
     }
 
     /// [`ScenarioSource::load`], printing the scenario's warnings (values outside their

@@ -211,15 +211,7 @@ pub fn write_mission_csv<W: Write>(result: &MissionResult, w: W) -> io::Result<(
     out.flush()
 }
 
-/// One point of a sweep: the values of the varied keys (as given to the loader) and what the
-/// run produced, or why it failed.
-#[derive(Clone, Debug)]
-pub struct SweepRow {
-    /// One value text per varied key.
-    pub values: Vec<String>,
-    /// The results, or the error message.
-    pub outcome: Result<MissionResult, String>,
-}
+pub use sarasim::campaign::sweep::SweepRow;
 
 /// The `phase.key` columns of every summary scalar over the successful rows, in the order
 /// they first appear, then the integrator's work as `solver.phase.key`.

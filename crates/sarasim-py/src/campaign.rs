@@ -14,9 +14,10 @@ use sarasim::campaign::{
 };
 use sarasim_cli::commands::campaign_output::{stats_json, stats_table, write_campaign};
 use sarasim_cli::commands::montecarlo::{MAX_RUNS, campaign_info, scenario_files};
-use sarasim_cli::commands::sweep::{SweepPlan, Vary};
+use sarasim::campaign::sweep::{SweepRow, Vary};
+use sarasim_cli::commands::sweep::plan as sweep_plan;
 use sarasim_cli::outdir::OutDir;
-use sarasim_cli::report::{SweepRow, write_sweep_csv};
+use sarasim_cli::report::write_sweep_csv;
 
 use crate::convert::{Column, columns_to_dict, csv_columns, data_frame, json_to_py, value_text};
 use crate::errors::{cli_error, input_error, scenario_error};
@@ -461,7 +462,7 @@ pub fn sweep(
     let set = scenario.overrides_with(py, set)?;
     let phases = phase_names(py, phases)?;
     let plan = py
-        .detach(|| SweepPlan::new(&scenario.source, &set, &vary, &phases))
+        .detach(|| sweep_plan(&scenario.source, &set, &vary, &phases))
         .map_err(|e| cli_error(py, e))?;
     let rows = run_parallel(py, plan.len() as u64, threads, progress, |counter, _| {
         let tick = || {

@@ -10,6 +10,7 @@
 //!   partial-file lines of an interrupted campaign.
 //! - [`requirements`]: requirement verdicts from the summary scalars.
 //! - [`report`]: the campaign's identity and its `stats.json` document.
+//! - [`sweep`]: a grid of runs over varied keys (`sarasim sweep`, `sarasim.sweep`).
 
 pub use crate::dispersion;
 pub mod report;
@@ -19,6 +20,7 @@ pub mod rng;
 pub mod runner;
 pub mod shard;
 pub mod stats;
+pub mod sweep;
 
 #[cfg(test)]
 mod dispersion_tests;
