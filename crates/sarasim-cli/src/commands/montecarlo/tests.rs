@@ -88,8 +88,7 @@ fn without_a_partial_file_every_run_is_computed() {
     .unwrap();
     let todo: Vec<u64> = (0..30).collect();
     let stop = AtomicBool::new(false);
-    let ran =
-        run_with_partial::<std::io::Sink>(&campaign, &todo, None, &|_, _| {}, false, &stop);
+    let ran = run_with_partial::<std::io::Sink>(&campaign, &todo, None, &|_, _| {}, false, &stop);
     assert!(ran.write_error.is_none() && ran.requirement_error.is_none());
     assert_eq!(ran.rows.len(), 30);
 }

@@ -185,8 +185,7 @@ fn programmatic_grid_must_be_monotonic() {
     .unwrap_err();
     assert_eq!(e.column.as_deref(), Some("alpha_deg"));
     assert!(e.message.contains("strictly increasing"));
-    let e =
-        Table::new(vec![0.0, 180.0], vec![2.0, 1.0], &[z; 4], MachPolicy::Clamp).unwrap_err();
+    let e = Table::new(vec![0.0, 180.0], vec![2.0, 1.0], &[z; 4], MachPolicy::Clamp).unwrap_err();
     assert_eq!(e.column.as_deref(), Some("mach"));
     let e = Table::new(vec![0.0, 180.0], vec![1.0], &[z; 3], MachPolicy::Clamp).unwrap_err();
     assert!(e.message.contains("expected 2"));
