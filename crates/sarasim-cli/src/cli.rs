@@ -8,6 +8,7 @@ use clap::{Args, Parser, Subcommand};
 use sarasim::phase::PhaseName;
 use sarasim::scenario::Override;
 
+use crate::commands::aero::{AERO_LONG_ABOUT, AeroArgs};
 use crate::commands::check::{CHECK_LONG_ABOUT, CheckArgs};
 use crate::commands::init::{INIT_LONG_ABOUT, InitArgs};
 use crate::commands::merge::{MERGE_LONG_ABOUT, MergeArgs};
@@ -74,6 +75,9 @@ pub enum Command {
     /// Write a commented scenario to start a new capsule from.
     #[command(long_about = INIT_LONG_ABOUT)]
     Init(InitArgs),
+    /// See a scenario's aerodynamics: coefficients against α and Mach, trims, static margin.
+    #[command(long_about = AERO_LONG_ABOUT)]
+    Aero(AeroArgs),
 }
 
 const FIGURES_LONG_ABOUT: &str = "\

@@ -19,6 +19,7 @@ fn main() -> ExitCode {
         Command::Validate(args) => commands::validate::validate(&args),
         Command::Check(args) => commands::check::check(&args),
         Command::Init(args) => commands::init::init(&args),
+        Command::Aero(args) => commands::aero::aero(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

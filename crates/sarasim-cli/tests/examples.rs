@@ -340,7 +340,7 @@ fn help_examples(help: &str) -> Vec<String> {
 #[test]
 fn help_examples_run() {
     let bin = env!("CARGO_BIN_EXE_sarasim");
-    let pages: [&[&str]; 9] = [
+    let pages: [&[&str]; 10] = [
         &[],
         &["run"],
         &["sweep"],
@@ -350,7 +350,26 @@ fn help_examples_run() {
         &["validate"],
         &["check"],
         &["init"],
+        &["aero"],
     ];
+    // Every subcommand `sarasim --help` lists has its page here.
+    let top = Command::new(bin).arg("--help").output().unwrap();
+    let top = String::from_utf8_lossy(&top.stdout).into_owned();
+    let listed: Vec<&str> = top
+        .lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|name| *name != "help")
+        .collect();
+    assert!(listed.len() >= 9, "{top}");
+    for name in &listed {
+        assert!(
+            pages.iter().any(|p| p.first() == Some(name)),
+            "`sarasim {name} --help` examples are not run"
+        );
+    }
     let mut total = 0;
     for page in pages {
         let o = Command::new(bin).args(page).arg("--help").output().unwrap();

@@ -21,6 +21,7 @@ macro_rules! parquet_help {
     };
 }
 
+pub mod aero;
 pub mod campaign_output;
 #[cfg(feature = "parquet")]
 pub mod campaign_parquet;

@@ -23,6 +23,7 @@
 
 pub mod linear;
 pub mod newtonian;
+pub mod survey;
 pub mod table;
 
 pub use linear::Linear;
