@@ -9,7 +9,12 @@ const SARA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/sara.to
 fn csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<String>>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
-    let header = lines.next().unwrap().split(',').map(str::to_owned).collect();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
     let rows = lines
         .map(|l| l.split(',').map(str::to_owned).collect())
         .collect();
@@ -34,7 +39,16 @@ fn aero_writes_every_table_and_plot_of_the_survey() {
     let (h, rows) = csv(&out.join("coefficients_vs_alpha.csv"));
     assert_eq!(
         h,
-        ["mach", "alpha_deg", "c_a", "c_n", "c_m", "c_d", "c_l", "c_mq_plus_c_madot"]
+        [
+            "mach",
+            "alpha_deg",
+            "c_a",
+            "c_n",
+            "c_m",
+            "c_d",
+            "c_l",
+            "c_mq_plus_c_madot"
+        ]
     );
     // every degree in (−180°, 180°] at each Mach
     assert_eq!(rows.len(), 2 * 360);
@@ -69,7 +83,10 @@ fn aero_writes_every_table_and_plot_of_the_survey() {
     assert_eq!(t, [("0.0", "1"), ("180.0", "0")]);
     for stem in ["axial", "normal", "moment", "damping"] {
         for x in ["alpha", "mach"] {
-            assert!(out.join(format!("plots/{stem}_vs_{x}.svg")).is_file(), "{stem} {x}");
+            assert!(
+                out.join(format!("plots/{stem}_vs_{x}.svg")).is_file(),
+                "{stem} {x}"
+            );
         }
     }
     assert!(out.join("plots/trims.svg").is_file());
