@@ -61,8 +61,9 @@ impl Default for Gravity {
     }
 }
 
-/// Shape of the Earth for the trajectory kinematics.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// Shape of the Earth for the trajectory kinematics (`environment.earth_shape`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum EarthShape {
     /// Spherical, non-rotating.
     #[default]

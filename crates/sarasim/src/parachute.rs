@@ -35,7 +35,8 @@ use std::str::FromStr;
 pub const SEA_LEVEL_DENSITY_KG_M3: f64 = 1.225;
 
 /// Parachute canopy types with tabulated constants (`docs/references.md` §5 table).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum CanopyType {
     /// Flat circular (solid cloth).
     FlatCircular,

@@ -62,7 +62,8 @@ pub trait AeroModel {
 }
 
 /// The convention a pitch-damping value was given in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum RateConvention {
     /// Ω = ω l / V (the paper's eq 19, Yaroshevsky). Stored as is.
     #[default]

@@ -45,7 +45,8 @@ use std::io::{self, Read, Write};
 use super::{AeroCoefficients, AeroModel};
 
 /// What a lookup does with a Mach number outside the table's grid.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum MachPolicy {
     /// Use the value at the nearest Mach edge (constant extrapolation).
     #[default]

@@ -307,7 +307,7 @@ impl Campaign {
         let options = file
             .mission
             .as_ref()
-            .map(|m| m.to_params("mission", &mut checks))
+            .map(|m| crate::scenario::mission::to_params(m, "mission", &mut checks))
             .unwrap_or_default();
         if let Some(d) = file.dispersions.as_deref() {
             crate::scenario::dispersions::to_params(d, "dispersions", &mut checks);

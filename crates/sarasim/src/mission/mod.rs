@@ -392,8 +392,10 @@ impl MissionResult {
     }
 }
 
-/// Mission-level options (the scenario's `[mission]` table).
-#[derive(Clone, Debug, PartialEq)]
+/// Mission-level options (the scenario's `[mission]` table, read as written: every key is
+/// optional, in SI).
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct MissionOptions {
     /// Warn when the booster comes back within this distance of the platform, m.
     pub booster_warning_distance_m: f64,

@@ -57,7 +57,8 @@ const POTENTIAL_STEP_RAD: f64 = PI / 360.0;
 const SLOPE_DELTA_RAD: f64 = 1e-3;
 
 /// Whether the pitch-damping moment acts in a phase.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum DampingMode {
     /// The aerodynamic model's C_mq + C_mα̇ (the `[aero]` section).
     #[default]
@@ -68,7 +69,8 @@ pub enum DampingMode {
 }
 
 /// Which analytic amplitude envelope the stabilisation phase writes next to the numerical one.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum EnvelopeForm {
     /// No envelope column.
     None,

@@ -83,7 +83,8 @@ const MAX_SEGMENTS: usize = 100_000;
 const PEAK_RATE_FLOOR_M_S: f64 = 1e-9;
 
 /// Which restrainer model runs.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum RestrainerModel {
     /// Eqs 10-11 as the paper writes them.
     Paper,

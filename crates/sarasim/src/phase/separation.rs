@@ -213,7 +213,8 @@ pub const CONTACT_TOLERANCE_M: f64 = 1e-9;
 const MAX_SEGMENTS: usize = 10_000;
 
 /// Which separation model runs.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum SeparationModel {
     /// The physical model: exact gap geometry, pins that stop at the stroke, one-sided contact,
     /// re-contact, planar rigid bodies.

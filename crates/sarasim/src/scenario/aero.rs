@@ -33,7 +33,7 @@
 
 use serde::Deserialize;
 
-use super::Checks;
+use super::{At, Checks};
 use crate::aero::newtonian::{
     CpMax, Newtonian, NewtonianTable, Profile, SphereCone, uniform_alpha_deg,
 };
@@ -56,46 +56,6 @@ pub enum AeroModelName {
     Newtonian,
 }
 
-/// Out-of-range policy in Mach, as written in the file.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum MachPolicyName {
-    /// Clamp to the nearest edge of the table.
-    #[default]
-    Clamp,
-    /// Stop the phase with an error.
-    Error,
-}
-
-impl From<MachPolicyName> for MachPolicy {
-    fn from(p: MachPolicyName) -> Self {
-        match p {
-            MachPolicyName::Clamp => MachPolicy::Clamp,
-            MachPolicyName::Error => MachPolicy::Error,
-        }
-    }
-}
-
-/// Rate convention of a pitch-damping value, as written in the file.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum ConventionName {
-    /// Ω = ω l / V (the paper's eq 19).
-    #[default]
-    Paper,
-    /// q̂ = ω l / (2V) (NASA databases); halved on input.
-    Nasa,
-}
-
-impl From<ConventionName> for RateConvention {
-    fn from(c: ConventionName) -> Self {
-        match c {
-            ConventionName::Paper => RateConvention::Paper,
-            ConventionName::Nasa => RateConvention::Nasa,
-        }
-    }
-}
-
 /// Stagnation pressure coefficient of the Newtonian model, as written in the file.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "lowercase")]
@@ -112,15 +72,6 @@ pub const MAX_PANELS: usize = 4096;
 /// Largest number of Mach numbers accepted for a Newtonian tabulation.
 pub const MAX_MACH_POINTS: usize = 1000;
 
-fn default_activation_altitude_km() -> f64 {
-    100.0
-}
-fn default_normal_slope() -> f64 {
-    1.25
-}
-fn default_cp_behind_cg() -> f64 {
-    0.363
-}
 /// Default C_A0(M): the values of `scenarios/sara.toml` (see its comments and docs/models.md).
 fn default_axial_vs_mach() -> Vec<[f64; 2]> {
     vec![
@@ -133,45 +84,25 @@ fn default_axial_vs_mach() -> Vec<[f64; 2]> {
         [10.0, 0.6],
     ]
 }
-fn default_gamma() -> f64 {
-    1.4
-}
-fn default_nose_panels() -> usize {
-    32
-}
-fn default_meridian_panels() -> usize {
-    36
-}
-fn default_alpha_step_deg() -> f64 {
-    5.0
-}
-fn default_newtonian_mach() -> Vec<f64> {
-    vec![
-        0.5, 0.8, 1.2, 1.5, 2.0, 3.0, 4.0, 5.0, 7.0, 10.0, 15.0, 25.0,
-    ]
-}
 
-/// `[aero.linear]`: the paper's eq 17.
+/// `[aero.linear]`: the paper's eq 17. Every key is optional.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct LinearConfig {
     /// C_Nα = dC_y/dα, 1/rad (default 1.25, the paper's).
-    #[serde(default = "default_normal_slope")]
     pub normal_slope_per_rad: f64,
     /// x_cp − x_cg, m (default 0.363, the paper's; positive = statically stable).
-    #[serde(default = "default_cp_behind_cg")]
     pub cp_behind_cg_m: f64,
     /// C_A0 versus Mach as `[[mach, c_a0], ...]`, Mach strictly increasing; linear
     /// interpolation, clamped at the ends.
-    #[serde(default = "default_axial_vs_mach")]
     pub axial_vs_mach: Vec<[f64; 2]>,
 }
 
 impl Default for LinearConfig {
     fn default() -> Self {
         Self {
-            normal_slope_per_rad: default_normal_slope(),
-            cp_behind_cg_m: default_cp_behind_cg(),
+            normal_slope_per_rad: 1.25,
+            cp_behind_cg_m: 0.363,
             axial_vs_mach: default_axial_vs_mach(),
         }
     }
@@ -185,95 +116,95 @@ pub struct TableConfig {
     pub file: String,
     /// What a Mach number outside the table does (default `"clamp"`).
     #[serde(default)]
-    pub mach_policy: MachPolicyName,
+    pub mach_policy: MachPolicy,
 }
 
-/// `[aero.newtonian]`: modified Newtonian flow over an axisymmetric profile.
+/// `[aero.newtonian]`: modified Newtonian flow over an axisymmetric profile. Every key is
+/// optional (the geometry is checked after reading).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct NewtonianConfig {
     /// Profile points `[[x_m, r_m], ...]` from the nose (x along the axis towards the base,
     /// r the radius); closed by flat disks at the ends that are off the axis. Exclusive with
     /// the sphere-cone keys.
-    #[serde(default)]
     pub profile_m: Option<Vec<[f64; 2]>>,
     /// Sphere-cone: nose radius, m.
-    #[serde(default)]
     pub nose_radius_m: Option<f64>,
     /// Sphere-cone: cone half-angle, deg (unused when the nose sphere already reaches the base
     /// radius: then the forebody is a spherical cap).
-    #[serde(default)]
     pub cone_half_angle_deg: Option<f64>,
     /// Sphere-cone: base (maximum) radius, m.
-    #[serde(default)]
     pub base_radius_m: Option<f64>,
     /// Sphere-cone: overall length from the nose to the flat base, m; a cylinder of the base
     /// radius fills the length beyond the forebody. Default: the forebody's own length.
-    #[serde(default)]
     pub length_m: Option<f64>,
     /// `"modified"` (Cp_max from the Rayleigh pitot formula) or `"classical"` (Cp_max = 2).
-    #[serde(default)]
     pub cp_max: CpMaxName,
     /// Ratio of specific heats for Cp_max(M) (default 1.4).
-    #[serde(default = "default_gamma")]
     pub gamma: f64,
     /// Panels along the spherical nose arc (default 32).
-    #[serde(default = "default_nose_panels")]
     pub nose_panels: usize,
     /// Panels in the meridian angle over half the body (default 36, i.e. 5°).
-    #[serde(default = "default_meridian_panels")]
     pub meridian_panels: usize,
     /// Step of the tabulated α grid from 0 to 180°, deg (default 5; must divide 180).
-    #[serde(default = "default_alpha_step_deg")]
     pub alpha_step_deg: f64,
     /// Mach numbers of the tabulation, strictly increasing (default 12 values, 0.5 to 25).
-    #[serde(default = "default_newtonian_mach")]
     pub mach: Vec<f64>,
     /// What a Mach number outside the tabulated range does (default `"clamp"`).
-    #[serde(default)]
-    pub mach_policy: MachPolicyName,
+    pub mach_policy: MachPolicy,
+}
+
+impl Default for NewtonianConfig {
+    fn default() -> Self {
+        Self {
+            profile_m: None,
+            nose_radius_m: None,
+            cone_half_angle_deg: None,
+            base_radius_m: None,
+            length_m: None,
+            cp_max: CpMaxName::default(),
+            gamma: 1.4,
+            nose_panels: 32,
+            meridian_panels: 36,
+            alpha_step_deg: 5.0,
+            mach: vec![
+                0.5, 0.8, 1.2, 1.5, 2.0, 3.0, 4.0, 5.0, 7.0, 10.0, 15.0, 25.0,
+            ],
+            mach_policy: MachPolicy::default(),
+        }
+    }
 }
 
 /// `[aero.damping]`: C_mq + C_mα̇, a constant or a CSV table.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, Deserialize, PartialEq, Default)]
+#[serde(default, deny_unknown_fields)]
 pub struct DampingConfig {
     /// Constant C_mq + C_mα̇ (negative = damped). Exclusive with `table`.
-    #[serde(default)]
     pub value: Option<f64>,
     /// CSV file (`alpha_deg,mach,c_mq`), relative to the scenario file. Exclusive with `value`.
-    #[serde(default)]
     pub table: Option<String>,
     /// Rate convention of the value(s): `"paper"` (Ω = ω l/V, default) or `"nasa"`
     /// (ω l/(2V), halved on input).
-    #[serde(default)]
-    pub convention: ConventionName,
+    pub convention: RateConvention,
     /// Mach policy of a damping table (default `"clamp"`).
-    #[serde(default)]
-    pub mach_policy: MachPolicyName,
+    pub mach_policy: MachPolicy,
 }
 
-/// The `[aero]` table, in config units.
+/// The `[aero]` table, in config units. Every key is optional.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct AeroConfig {
     /// The static model (default `"linear"`).
-    #[serde(default)]
     pub model: AeroModelName,
     /// Aerodynamics acts below this altitude, km (default 100).
-    #[serde(default = "default_activation_altitude_km")]
     pub activation_altitude_km: f64,
     /// Parameters of the linear model (defaults: the paper's values).
-    #[serde(default)]
     pub linear: Option<LinearConfig>,
     /// Parameters of the table model.
-    #[serde(default)]
     pub table: Option<TableConfig>,
     /// Parameters of the Newtonian model.
-    #[serde(default)]
     pub newtonian: Option<NewtonianConfig>,
     /// Pitch damping (default none).
-    #[serde(default)]
     pub damping: Option<DampingConfig>,
 }
 
@@ -281,7 +212,7 @@ impl Default for AeroConfig {
     fn default() -> Self {
         Self {
             model: AeroModelName::default(),
-            activation_altitude_km: default_activation_altitude_km(),
+            activation_altitude_km: 100.0,
             linear: None,
             table: None,
             newtonian: None,
@@ -330,6 +261,10 @@ pub fn no_file_access(path: &str) -> Result<String, String> {
     ))
 }
 
+/// The loader's file hook: `read_file(name)` is the text of the file the scenario names, or
+/// why it cannot be read.
+type ReadFile<'a> = &'a dyn Fn(&str) -> Result<String, String>;
+
 impl AeroConfig {
     /// Checks and converts with the paper's reference geometry ([`AeroContext::paper`]) and no
     /// file access: enough for the linear model. Scenario loaders call
@@ -350,13 +285,11 @@ impl AeroConfig {
         path: &str,
         checks: &mut Checks,
         ctx: &AeroContext,
-        read_file: &dyn Fn(&str) -> Result<String, String>,
+        read_file: ReadFile<'_>,
     ) -> Aerodynamics {
+        let mut c = checks.at(path);
         let mut out = Aerodynamics::default();
-        if checks.non_negative(
-            &format!("{path}.activation_altitude_km"),
-            self.activation_altitude_km,
-        ) {
+        if c.non_negative("activation_altitude_km", self.activation_altitude_km) {
             out.activation_altitude_m = self.activation_altitude_km * 1e3;
         }
         // Bad reference geometry is reported by `[platform]`; do not report it twice.
@@ -364,48 +297,40 @@ impl AeroConfig {
         if !(usable(ctx.reference_area_m2) && usable(ctx.reference_length_m)) {
             return out;
         }
-        match self.model {
-            AeroModelName::Linear => {
+        match (self.model, &self.table, &self.newtonian) {
+            (AeroModelName::Linear, ..) => {
                 let cfg = self.linear.clone().unwrap_or_default();
-                if let Some(m) = linear_params(&cfg, &format!("{path}.linear"), checks, ctx) {
+                if let Some(m) = linear_params(&cfg, &mut c.at("linear"), ctx) {
                     out.model = StaticModel::Linear(m);
                 }
             }
-            AeroModelName::Table => match &self.table {
-                None => checks.push(
-                    format!("{path}.table"),
-                    "missing: model = \"table\" needs an [aero.table] section with `file`",
-                ),
-                Some(cfg) => {
-                    let p = format!("{path}.table.file");
-                    if let Some(text) = read(&p, &cfg.file, checks, read_file) {
-                        match Table::from_csv_str(&text) {
-                            Ok(t) => {
-                                check_axial_force(&t, &p, &cfg.file, checks);
-                                out.model =
-                                    StaticModel::Table(t.with_mach_policy(cfg.mach_policy.into()))
-                            }
-                            Err(e) => checks.push(p, format!("{}: {e}", cfg.file)),
+            (AeroModelName::Table, None, _) => c.push(
+                "table",
+                "missing: model = \"table\" needs an [aero.table] section with `file`",
+            ),
+            (AeroModelName::Table, Some(cfg), _) => {
+                if let Some(text) = read(&mut c, "table.file", &cfg.file, read_file) {
+                    match Table::from_csv_str(&text) {
+                        Ok(t) => {
+                            check_axial_force(&t, &mut c, "table.file", &cfg.file);
+                            out.model = StaticModel::Table(t.with_mach_policy(cfg.mach_policy))
                         }
+                        Err(e) => c.push("table.file", format!("{}: {e}", cfg.file)),
                     }
                 }
-            },
-            AeroModelName::Newtonian => match &self.newtonian {
-                None => checks.push(
-                    format!("{path}.newtonian"),
-                    "missing: model = \"newtonian\" needs an [aero.newtonian] section",
-                ),
-                Some(cfg) => {
-                    if let Some(n) =
-                        newtonian_params(cfg, &format!("{path}.newtonian"), checks, ctx)
-                    {
-                        out.model = StaticModel::Newtonian(n);
-                    }
+            }
+            (AeroModelName::Newtonian, _, None) => c.push(
+                "newtonian",
+                "missing: model = \"newtonian\" needs an [aero.newtonian] section",
+            ),
+            (AeroModelName::Newtonian, _, Some(cfg)) => {
+                if let Some(n) = newtonian_params(cfg, &mut c.at("newtonian"), ctx) {
+                    out.model = StaticModel::Newtonian(n);
                 }
-            },
+            }
         }
         if let Some(d) = &self.damping {
-            out.damping = damping_params(d, &format!("{path}.damping"), checks, read_file);
+            out.damping = damping_params(d, &mut c.at("damping"), read_file);
         }
         out
     }
@@ -414,7 +339,7 @@ impl AeroConfig {
 /// A table's C_A where the flow meets the front of the capsule: at α = 0 the axial force of a
 /// passive body is a drag (C_A < 0 there is an error); below 90° a negative C_A is a warning.
 /// Beyond 90° the flow meets the base and a negative C_A (towards the nose) is expected.
-fn check_axial_force(t: &Table, key: &str, file: &str, checks: &mut Checks) {
+fn check_axial_force(t: &Table, c: &mut At<'_>, key: &str, file: &str) {
     let alpha = t.grid().alpha_deg();
     for (j, mach) in t.grid().mach().iter().enumerate() {
         for (i, a) in alpha.iter().enumerate() {
@@ -424,7 +349,7 @@ fn check_axial_force(t: &Table, key: &str, file: &str, checks: &mut Checks) {
             }
             let at = format!("{file}: c_a = {c_a} at alpha_deg = {a}, mach = {mach}");
             if a.abs() < 1e-9 {
-                checks.push(
+                c.push(
                     key,
                     format!(
                         "{at} cannot be a passive capsule's: at zero incidence the axial force \
@@ -432,7 +357,7 @@ fn check_axial_force(t: &Table, key: &str, file: &str, checks: &mut Checks) {
                     ),
                 );
             } else {
-                checks.warn(
+                c.warn(
                     key,
                     format!(
                         "{at} is unusual: with the flow on the front of the capsule its axial \
@@ -444,61 +369,42 @@ fn check_axial_force(t: &Table, key: &str, file: &str, checks: &mut Checks) {
     }
 }
 
-fn read(
-    key: &str,
-    file: &str,
-    checks: &mut Checks,
-    read_file: &dyn Fn(&str) -> Result<String, String>,
-) -> Option<String> {
-    match read_file(file) {
-        Ok(t) => Some(t),
-        Err(e) => {
-            checks.push(key, e);
-            None
-        }
-    }
+/// The text of `file` through the loader's hook, or an issue at `key`.
+fn read(c: &mut At<'_>, key: &str, file: &str, read_file: ReadFile<'_>) -> Option<String> {
+    read_file(file).map_err(|e| c.push(key, e)).ok()
 }
 
-fn linear_params(
-    cfg: &LinearConfig,
-    path: &str,
-    checks: &mut Checks,
-    ctx: &AeroContext,
-) -> Option<Linear> {
-    let mut ok = checks.finite(
-        &format!("{path}.normal_slope_per_rad"),
-        cfg.normal_slope_per_rad,
-    );
-    ok &= checks.finite(&format!("{path}.cp_behind_cg_m"), cfg.cp_behind_cg_m);
-    if cfg.axial_vs_mach.is_empty() {
-        checks.push(
-            format!("{path}.axial_vs_mach"),
-            "needs at least one [mach, c_a0] pair",
-        );
+fn linear_params(cfg: &LinearConfig, c: &mut At<'_>, ctx: &AeroContext) -> Option<Linear> {
+    let mut ok = c.finite("normal_slope_per_rad", cfg.normal_slope_per_rad);
+    ok &= c.finite("cp_behind_cg_m", cfg.cp_behind_cg_m);
+    let table = &cfg.axial_vs_mach;
+    if table.is_empty() {
+        c.push("axial_vs_mach", "needs at least one [mach, c_a0] pair");
         ok = false;
     }
-    for (i, [m, c]) in cfg.axial_vs_mach.iter().enumerate() {
-        let p = format!("{path}.axial_vs_mach[{i}]");
-        ok &= checks.non_negative(&format!("{p}[0]"), *m);
-        if checks.finite(&format!("{p}[1]"), *c) && *c < 0.0 {
-            checks.push(
-                format!("{p}[1]"),
+    for (i, [m, c_a0]) in table.iter().enumerate() {
+        let (mach_key, c_a0_key) = (
+            format!("axial_vs_mach[{i}][0]"),
+            format!("axial_vs_mach[{i}][1]"),
+        );
+        ok &= c.non_negative(&mach_key, *m);
+        if c.finite(&c_a0_key, *c_a0) && *c_a0 < 0.0 {
+            c.push(
+                &c_a0_key,
                 format!(
-                    "C_A0 = {c} cannot be a passive capsule's: at zero incidence the axial force \
+                    "C_A0 = {c_a0} cannot be a passive capsule's: at zero incidence the axial force \
                      is a drag, C_A0 > 0"
                 ),
             );
             ok = false;
         }
-        ok &= c.is_finite();
-        if i > 0 && *m <= cfg.axial_vs_mach[i - 1][0] {
-            checks.push(
-                format!("{p}[0]"),
-                format!(
-                    "Mach must increase strictly (got {m} after {})",
-                    cfg.axial_vs_mach[i - 1][0]
-                ),
+        ok &= c_a0.is_finite();
+        if i > 0 && *m <= table[i - 1][0] {
+            let msg = format!(
+                "Mach must increase strictly (got {m} after {})",
+                table[i - 1][0]
             );
+            c.push(&mach_key, msg);
             ok = false;
         }
     }
@@ -506,35 +412,31 @@ fn linear_params(
         normal_slope_per_rad: cfg.normal_slope_per_rad,
         cp_behind_cg_m: cfg.cp_behind_cg_m,
         reference_length_m: ctx.reference_length_m,
-        axial_vs_mach: cfg.axial_vs_mach.iter().map(|[m, c]| (*m, *c)).collect(),
+        axial_vs_mach: table.iter().map(|[m, c]| (*m, *c)).collect(),
     })
 }
 
-fn newtonian_params(
-    cfg: &NewtonianConfig,
-    path: &str,
-    checks: &mut Checks,
-    ctx: &AeroContext,
-) -> Option<NewtonianTable> {
-    let mut ok = true;
+/// The Newtonian model's body profile: the given points, or the sphere-cone of the geometry
+/// keys (exactly one of the two).
+fn newtonian_profile(cfg: &NewtonianConfig, c: &mut At<'_>) -> Option<Profile> {
     let sphere_cone_keys = [
-        cfg.nose_radius_m.is_some(),
-        cfg.cone_half_angle_deg.is_some(),
-        cfg.base_radius_m.is_some(),
-        cfg.length_m.is_some(),
+        cfg.nose_radius_m,
+        cfg.cone_half_angle_deg,
+        cfg.base_radius_m,
+        cfg.length_m,
     ];
-    let profile = match (&cfg.profile_m, sphere_cone_keys.iter().any(|k| *k)) {
+    match (&cfg.profile_m, sphere_cone_keys.iter().any(Option::is_some)) {
         (Some(_), true) => {
-            checks.push(
-                format!("{path}.profile_m"),
+            c.push(
+                "profile_m",
                 "give either profile_m or the sphere-cone keys (nose_radius_m, \
                  cone_half_angle_deg, base_radius_m, length_m), not both",
             );
             None
         }
         (None, false) => {
-            checks.push(
-                path,
+            c.push(
+                "",
                 "needs a geometry: profile_m = [[x_m, r_m], ...] or nose_radius_m, \
                  cone_half_angle_deg, base_radius_m (and optionally length_m)",
             );
@@ -542,69 +444,54 @@ fn newtonian_params(
         }
         (Some(points), false) => {
             let pts: Vec<(f64, f64)> = points.iter().map(|[x, r]| (*x, *r)).collect();
-            match Profile::from_points(&pts) {
-                Ok(p) => Some(p),
-                Err(e) => {
-                    checks.push(format!("{path}.profile_m"), e);
-                    None
-                }
-            }
+            Profile::from_points(&pts)
+                .map_err(|e| c.push("profile_m", e))
+                .ok()
         }
         (None, true) => {
-            let mut get = |key: &str, v: Option<f64>| -> Option<f64> {
-                match v {
-                    None => {
-                        checks.push(format!("{path}.{key}"), "missing (sphere-cone geometry)");
-                        None
-                    }
-                    Some(v) => checks.positive(&format!("{path}.{key}"), v).then_some(v),
+            let given = |c: &mut At<'_>, key: &str, v: Option<f64>| {
+                if v.is_none() {
+                    c.push(key, "missing (sphere-cone geometry)");
                 }
+                v
             };
-            let rn = get("nose_radius_m", cfg.nose_radius_m);
-            let rb = get("base_radius_m", cfg.base_radius_m);
-            let delta = match cfg.cone_half_angle_deg {
-                None => {
-                    checks.push(
-                        format!("{path}.cone_half_angle_deg"),
-                        "missing (sphere-cone geometry)",
-                    );
-                    None
-                }
-                Some(d) => checks
-                    .in_range(&format!("{path}.cone_half_angle_deg"), d, 0.0, 90.0)
-                    .then_some(d),
+            let rn = given(c, "nose_radius_m", cfg.nose_radius_m)
+                .filter(|v| c.positive("nose_radius_m", *v));
+            let rb = given(c, "base_radius_m", cfg.base_radius_m)
+                .filter(|v| c.positive("base_radius_m", *v));
+            let delta = given(c, "cone_half_angle_deg", cfg.cone_half_angle_deg)
+                .filter(|d| c.in_range("cone_half_angle_deg", *d, 0.0, 90.0));
+            let length_ok = c.positive("length_m", cfg.length_m);
+            let (Some(rn), Some(rb), Some(d), true) = (rn, rb, delta, length_ok) else {
+                return None;
             };
-            let length_ok = cfg
-                .length_m
-                .is_none_or(|l| checks.positive(&format!("{path}.length_m"), l));
-            match (rn, rb, delta, length_ok) {
-                (Some(rn), Some(rb), Some(d), true) => {
-                    if !(1..=MAX_PANELS).contains(&cfg.nose_panels) {
-                        None // reported below
-                    } else {
-                        let g = SphereCone {
-                            nose_radius_m: rn,
-                            cone_half_angle_rad: d.to_radians(),
-                            base_radius_m: rb,
-                            length_m: cfg.length_m,
-                        };
-                        match Profile::sphere_cone(&g, cfg.nose_panels) {
-                            Ok(p) => Some(p),
-                            Err(e) => {
-                                checks.push(path, e);
-                                None
-                            }
-                        }
-                    }
-                }
-                _ => None,
+            if !(1..=MAX_PANELS).contains(&cfg.nose_panels) {
+                return None; // reported by newtonian_params
             }
+            let g = SphereCone {
+                nose_radius_m: rn,
+                cone_half_angle_rad: d.to_radians(),
+                base_radius_m: rb,
+                length_m: cfg.length_m,
+            };
+            Profile::sphere_cone(&g, cfg.nose_panels)
+                .map_err(|e| c.push("", e))
+                .ok()
         }
-    };
+    }
+}
+
+fn newtonian_params(
+    cfg: &NewtonianConfig,
+    c: &mut At<'_>,
+    ctx: &AeroContext,
+) -> Option<NewtonianTable> {
+    let mut ok = true;
+    let profile = newtonian_profile(cfg, c);
     let cp_max = match cfg.cp_max {
         CpMaxName::Classical => CpMax::Classical,
         CpMaxName::Modified => {
-            ok &= checks.in_range(&format!("{path}.gamma"), cfg.gamma, 1.0 + 1e-6, 5.0 / 3.0);
+            ok &= c.in_range("gamma", cfg.gamma, 1.0 + 1e-6, 5.0 / 3.0);
             CpMax::Modified { gamma: cfg.gamma }
         }
     };
@@ -614,49 +501,39 @@ fn newtonian_params(
         ("meridian_panels", cfg.meridian_panels),
     ] {
         if !(1..=MAX_PANELS).contains(&n) {
-            checks.push(
-                format!("{path}.{key}"),
-                format!("must be in [1, {MAX_PANELS}] (got {n})"),
-            );
+            c.push(key, format!("must be in [1, {MAX_PANELS}] (got {n})"));
             ok = false;
         }
     }
     let step = cfg.alpha_step_deg;
-    let alpha = if checks.in_range(&format!("{path}.alpha_step_deg"), step, 0.1, 180.0) {
+    let alpha = if c.in_range("alpha_step_deg", step, 0.1, 180.0) {
         let a = uniform_alpha_deg(step);
         if a.is_none() {
-            checks.push(
-                format!("{path}.alpha_step_deg"),
-                format!("must divide 180 (got {step})"),
-            );
-            ok = false;
+            c.push("alpha_step_deg", format!("must divide 180 (got {step})"));
         }
         a
     } else {
-        ok = false;
         None
     };
-    if cfg.mach.len() > MAX_MACH_POINTS {
-        checks.push(
-            format!("{path}.mach"),
-            format!(
-                "at most {MAX_MACH_POINTS} Mach numbers (got {})",
-                cfg.mach.len()
-            ),
+    ok &= alpha.is_some();
+    let mach = &cfg.mach;
+    if mach.len() > MAX_MACH_POINTS {
+        let msg = format!(
+            "at most {MAX_MACH_POINTS} Mach numbers (got {})",
+            mach.len()
         );
+        c.push("mach", msg);
         ok = false;
     }
-    if cfg.mach.is_empty() {
-        checks.push(format!("{path}.mach"), "needs at least one Mach number");
+    if mach.is_empty() {
+        c.push("mach", "needs at least one Mach number");
         ok = false;
     }
-    for (i, m) in cfg.mach.iter().enumerate() {
-        ok &= checks.non_negative(&format!("{path}.mach[{i}]"), *m);
-        if i > 0 && *m <= cfg.mach[i - 1] {
-            checks.push(
-                format!("{path}.mach[{i}]"),
-                format!("must increase strictly (got {m} after {})", cfg.mach[i - 1]),
-            );
+    for (i, m) in mach.iter().enumerate() {
+        ok &= c.non_negative(&format!("mach[{i}]"), *m);
+        if i > 0 && *m <= mach[i - 1] {
+            let msg = format!("must increase strictly (got {m} after {})", mach[i - 1]);
+            c.push(&format!("mach[{i}]"), msg);
             ok = false;
         }
     }
@@ -667,8 +544,8 @@ fn newtonian_params(
             cg
         }
         None => {
-            checks.push(
-                path,
+            c.push(
+                "",
                 "needs the platform's CG (cg_from_nose_m): the loader must call \
                  AeroConfig::to_params_with with the platform's AeroContext",
             );
@@ -689,51 +566,33 @@ fn newtonian_params(
         meridian_panels: cfg.meridian_panels,
     };
     let alpha = alpha?;
-    match NewtonianTable::new(model, &alpha, &cfg.mach, cfg.mach_policy.into()) {
-        Ok(t) => Some(t),
-        Err(e) => {
-            checks.push(path, format!("tabulation failed: {e}"));
-            None
-        }
-    }
+    NewtonianTable::new(model, &alpha, mach, cfg.mach_policy)
+        .map_err(|e| c.push("", format!("tabulation failed: {e}")))
+        .ok()
 }
 
-fn damping_params(
-    d: &DampingConfig,
-    path: &str,
-    checks: &mut Checks,
-    read_file: &dyn Fn(&str) -> Result<String, String>,
-) -> PitchDamping {
-    let conv: RateConvention = d.convention.into();
+fn damping_params(d: &DampingConfig, c: &mut At<'_>, read_file: ReadFile<'_>) -> PitchDamping {
     match (d.value, &d.table) {
         (Some(_), Some(_)) => {
-            checks.push(path, "give either `value` or `table`, not both");
+            c.push("", "give either `value` or `table`, not both");
             PitchDamping::None
         }
         (None, None) => {
-            checks.push(path, "needs `value` (a constant) or `table` (a CSV file)");
+            c.push("", "needs `value` (a constant) or `table` (a CSV file)");
             PitchDamping::None
         }
-        (Some(v), None) => {
-            if checks.finite(&format!("{path}.value"), v) {
-                PitchDamping::constant(v, conv)
-            } else {
-                PitchDamping::None
-            }
-        }
-        (None, Some(file)) => {
-            let p = format!("{path}.table");
-            match read(&p, file, checks, read_file) {
-                None => PitchDamping::None,
-                Some(text) => match DampingTable::from_csv_str(&text, conv) {
-                    Ok(t) => PitchDamping::Table(t.with_mach_policy(d.mach_policy.into())),
-                    Err(e) => {
-                        checks.push(p, format!("{file}: {e}"));
-                        PitchDamping::None
-                    }
-                },
-            }
-        }
+        (Some(v), None) if c.finite("value", v) => PitchDamping::constant(v, d.convention),
+        (Some(_), None) => PitchDamping::None,
+        (None, Some(file)) => match read(c, "table", file, read_file) {
+            None => PitchDamping::None,
+            Some(text) => match DampingTable::from_csv_str(&text, d.convention) {
+                Ok(t) => PitchDamping::Table(t.with_mach_policy(d.mach_policy)),
+                Err(e) => {
+                    c.push("table", format!("{file}: {e}"));
+                    PitchDamping::None
+                }
+            },
+        },
     }
 }
 

@@ -13,6 +13,7 @@
 //! The work of a phase is bounded at run time by `integrator.max_rhs_evaluations`.
 
 use super::Checks;
+use super::check::{Magnitude, mag};
 use crate::mission::{MissionSpec, PhaseSpec};
 use crate::phase::PhaseName;
 use crate::phase::descent::HistoryMode;
@@ -50,105 +51,22 @@ pub const MAX_ALTITUDE_KM: f64 = 1000.0;
 /// Highest plausible altitude, km (above a sub-orbital apogee; higher is a warning).
 pub const PLAUSIBLE_ALTITUDE_KM: f64 = 500.0;
 
-/// A magnitude bound on an already finite value: an error when |value| > `max` (it cannot be
-/// `what`), a warning when |value| > `plausible`. Returns whether it is accepted.
-pub fn magnitude(
-    checks: &mut Checks,
-    path: &str,
-    value: f64,
-    max: f64,
-    plausible: f64,
-    what: &str,
-) -> bool {
-    if !value.is_finite() {
-        return false;
-    }
-    if value.abs() > max {
-        checks.push(
-            path,
-            format!("{value:e} cannot be {what}: its magnitude must be at most {max:e}"),
-        );
-        return false;
-    }
-    if value.abs() > plausible {
-        checks.warn(
-            path,
-            format!(
-                "{value} is unusual for {what} (plausible magnitude up to {plausible}); check the value and its unit"
-            ),
-        );
-    }
-    true
-}
+/// A sub-orbital capsule's speed, m/s ([`MAX_SPEED_M_S`], [`PLAUSIBLE_SPEED_M_S`]).
+pub const SPEED: Magnitude = mag(
+    MAX_SPEED_M_S,
+    PLAUSIBLE_SPEED_M_S,
+    "a sub-orbital capsule's speed in m/s",
+);
 
-/// After the positivity checks of a phase `path` (`duration_ok`, `interval_ok`): its
-/// `max_duration_s` against [`MAX_PHASE_DURATION_S`] and, when `interval_used`, its history's
-/// row count against [`MAX_ROWS_PER_PHASE`].
-pub fn check_grid(
-    checks: &mut Checks,
-    path: &str,
-    (duration_ok, duration_s): (bool, f64),
-    (interval_ok, interval_s): (bool, f64),
-    interval_used: bool,
-) {
-    let duration_key = format!("{path}.max_duration_s");
-    if duration_ok
-        && check_duration(checks, &duration_key, duration_s)
-        && interval_ok
-        && interval_used
-    {
-        check_rows(
-            checks,
-            &format!("{path}.output_interval_s"),
-            interval_s,
-            "max_duration_s",
-            duration_s,
-        );
-    }
-}
+/// A capsule's pitch rate, rad/s ([`MAX_RATE_RAD_S`], [`PLAUSIBLE_RATE_RAD_S`]).
+pub const PITCH_RATE: Magnitude = mag(
+    MAX_RATE_RAD_S,
+    PLAUSIBLE_RATE_RAD_S,
+    "a capsule's pitch rate in rad/s",
+);
 
-/// Checks a phase's `max_duration_s` against [`MAX_PHASE_DURATION_S`] (`path` is the key of
-/// the duration, its value already checked to be positive).
-pub fn check_duration(checks: &mut Checks, path: &str, duration_s: f64) -> bool {
-    if duration_s.is_finite() && duration_s > MAX_PHASE_DURATION_S {
-        checks.push(
-            path,
-            format!(
-                "{duration_s:e} s is longer than any phase of a capsule's flight (limit \
-                 {MAX_PHASE_DURATION_S:e} s)"
-            ),
-        );
-        return false;
-    }
-    true
-}
-
-/// Checks the row count `duration_s / interval_s` of a phase's history against
-/// [`MAX_ROWS_PER_PHASE`]; `path` is the interval's key. Both values must already be positive.
-pub fn check_rows(
-    checks: &mut Checks,
-    path: &str,
-    interval_s: f64,
-    duration_key: &str,
-    duration_s: f64,
-) -> bool {
-    if !(interval_s > 0.0 && duration_s > 0.0) {
-        return false;
-    }
-    let rows = duration_s / interval_s;
-    if rows > MAX_ROWS_PER_PHASE || rows.is_nan() {
-        checks.push(
-            path,
-            format!(
-                "{interval_s:e} s gives {rows:.3e} history rows over {duration_key} = \
-                 {duration_s} s (limit {MAX_ROWS_PER_PHASE:e} rows per phase): sample less \
-                 often or shorten the phase"
-            ),
-        );
-        return false;
-    }
-    true
-}
+/// An angle written in degrees (two turns at most; more than one is a warning).
+pub const ANGLE_DEG: Magnitude = mag(720.0, 360.0, "an angle in deg");
 
 /// The unit in the last place of `x` (> 0, finite), s.
 fn ulp(x: f64) -> f64 {
@@ -238,30 +156,5 @@ mod tests {
     fn ulp_of_one_is_machine_epsilon() {
         assert_eq!(ulp(1.0).to_bits(), f64::EPSILON.to_bits());
         assert_eq!(ulp(1024.0).to_bits(), (1024.0 * f64::EPSILON).to_bits());
-    }
-
-    #[test]
-    fn rows_bound_names_the_interval_and_counts_the_rows() {
-        let mut c = Checks::new();
-        assert!(check_rows(
-            &mut c,
-            "coast.output_interval_s",
-            1.0,
-            "max_duration_s",
-            7200.0
-        ));
-        assert!(!check_rows(
-            &mut c,
-            "coast.output_interval_s",
-            1e-6,
-            "max_duration_s",
-            7200.0
-        ));
-        assert_eq!(c.issues()[0].path, "coast.output_interval_s");
-        assert!(
-            c.issues()[0].message.contains("7.200e9 history rows"),
-            "{:?}",
-            c.issues()
-        );
     }
 }

@@ -4,51 +4,33 @@
 use serde::Deserialize;
 
 use super::state::InitialStateConfig;
-use super::{Checks, bounds};
+use super::{Checks, mag};
 use crate::phase::coast::{
     CoastParams, DEFAULT_DRAG_COEFFICIENT, DEFAULT_ENTRY_ALTITUDE_M, DEFAULT_MAX_DURATION_S,
     DEFAULT_OUTPUT_INTERVAL_S,
 };
 
-/// The `[coast]` table, in config units.
+/// The `[coast]` table, in config units. Every key is optional.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct CoastConfig {
     /// Drag coefficient on the platform's reference area (free-molecular blunt body ≈ 2).
-    #[serde(default = "default_cd")]
     pub drag_coefficient: f64,
     /// Entry-interface altitude where the coast ends, km.
-    #[serde(default = "default_entry_km")]
     pub entry_altitude_km: f64,
     /// Longest coast before the phase fails, s.
-    #[serde(default = "default_max_duration")]
     pub max_duration_s: f64,
     /// History sampling interval, s.
-    #[serde(default = "default_output_interval")]
     pub output_interval_s: f64,
     /// The start state when the coast runs first.
-    #[serde(default)]
     pub initial: Option<InitialStateConfig>,
-}
-
-fn default_cd() -> f64 {
-    DEFAULT_DRAG_COEFFICIENT
-}
-fn default_entry_km() -> f64 {
-    DEFAULT_ENTRY_ALTITUDE_M / 1e3
-}
-fn default_max_duration() -> f64 {
-    DEFAULT_MAX_DURATION_S
-}
-fn default_output_interval() -> f64 {
-    DEFAULT_OUTPUT_INTERVAL_S
 }
 
 impl Default for CoastConfig {
     fn default() -> Self {
         Self {
             drag_coefficient: DEFAULT_DRAG_COEFFICIENT,
-            entry_altitude_km: default_entry_km(),
+            entry_altitude_km: DEFAULT_ENTRY_ALTITUDE_M / 1e3,
             max_duration_s: DEFAULT_MAX_DURATION_S,
             output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
             initial: None,
@@ -59,28 +41,12 @@ impl Default for CoastConfig {
 impl CoastConfig {
     /// Checks the table and converts it to SI parameters; `path` is its key path (`coast`).
     pub fn to_params(&self, path: &str, checks: &mut Checks) -> CoastParams {
-        let p = |k: &str| format!("{path}.{k}");
-        if checks.non_negative(&p("drag_coefficient"), self.drag_coefficient) {
-            // free-molecular flow on a blunt body gives 2-2.7; 10 is no body's
-            bounds::magnitude(
-                checks,
-                &p("drag_coefficient"),
-                self.drag_coefficient,
-                10.0,
-                4.0,
-                "a drag coefficient",
-            );
-        }
-        checks.in_range(&p("entry_altitude_km"), self.entry_altitude_km, 0.0, 1000.0);
-        let duration_ok = checks.positive(&p("max_duration_s"), self.max_duration_s);
-        let interval_ok = checks.positive(&p("output_interval_s"), self.output_interval_s);
-        bounds::check_grid(
-            checks,
-            path,
-            (duration_ok, self.max_duration_s),
-            (interval_ok, self.output_interval_s),
-            true,
-        );
+        let mut c = checks.at(path);
+        // free-molecular flow on a blunt body gives 2-2.7; 10 is no body's
+        let cd = mag(10.0, 4.0, "a drag coefficient");
+        c.non_negative_within("drag_coefficient", self.drag_coefficient, cd);
+        c.in_range("entry_altitude_km", self.entry_altitude_km, 0.0, 1000.0);
+        c.phase_grid(self.max_duration_s, self.output_interval_s);
         CoastParams {
             drag_coefficient: self.drag_coefficient,
             entry_altitude_m: self.entry_altitude_km * 1e3,
@@ -89,7 +55,7 @@ impl CoastConfig {
             initial: self
                 .initial
                 .as_ref()
-                .map(|i| i.to_state(&p("initial"), checks)),
+                .map(|i| i.to_state(&c.key("initial"), c.checks())),
         }
     }
 }

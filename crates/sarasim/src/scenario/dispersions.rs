@@ -17,8 +17,8 @@
 
 use serde::Deserialize;
 
-use super::Checks;
 use super::load_path::KeyPath;
+use super::{At, Checks};
 use crate::dispersion::{Dispersion, Distribution};
 
 /// The kind of distribution.
@@ -44,31 +44,22 @@ pub struct DispersionConfig {
     /// The distribution.
     pub distribution: DistributionKind,
     /// Standard deviation (normal, truncated_normal).
-    #[serde(default)]
     pub sigma: Option<f64>,
     /// Shift of the mean from the nominal value (normal, truncated_normal). Default 0.
-    #[serde(default)]
     pub mean_offset: Option<f64>,
     /// Lower bound, absolute (truncated_normal, uniform).
-    #[serde(default)]
     pub min: Option<f64>,
     /// Upper bound, absolute (truncated_normal, uniform).
-    #[serde(default)]
     pub max: Option<f64>,
     /// Half width about the nominal value (uniform, instead of min/max).
-    #[serde(default)]
     pub half_width: Option<f64>,
     /// The values (choice).
-    #[serde(default)]
     pub values: Option<Vec<f64>>,
     /// Nominal value, when the scenario file does not give the key (its default is used).
-    #[serde(default)]
     pub nominal: Option<f64>,
     /// Key of an earlier scalar normal or truncated-normal dispersion this one correlates with.
-    #[serde(default)]
     pub correlated_with: Option<String>,
     /// Correlation coefficient with `correlated_with`, in [−1, 1].
-    #[serde(default)]
     pub correlation: Option<f64>,
 }
 
@@ -76,77 +67,66 @@ pub struct DispersionConfig {
 pub fn to_params(list: &[DispersionConfig], path: &str, checks: &mut Checks) -> Vec<Dispersion> {
     let mut out: Vec<Dispersion> = Vec::with_capacity(list.len());
     for (i, d) in list.iter().enumerate() {
-        let p = |k: &str| format!("{path}[{i}].{k}");
-        let stars = d.key.matches("[*]").count();
+        let mut c = checks.at(format!("{path}[{i}]"));
+        let key = &d.key;
+        let stars = key.matches("[*]").count();
         if stars > 1 {
-            checks.push(p("key"), "at most one `[*]` per key");
+            c.push("key", "at most one `[*]` per key");
         }
-        if d.key.replace("[*]", "[0]").parse::<KeyPath>().is_err() {
-            checks.push(
-                p("key"),
+        if key.replace("[*]", "[0]").parse::<KeyPath>().is_err() {
+            let msg = format!("`{key}` is not a dotted key path such as `separation.offset_mm`");
+            c.push("key", msg);
+        }
+        if let Some(j) = list[..i].iter().position(|e| e.key.trim() == key.trim()) {
+            c.push(
+                "key",
                 format!(
-                    "`{}` is not a dotted key path such as `separation.offset_mm`",
-                    d.key
+                    "`{key}` is dispersed twice (also by {path}[{j}]); one key, one distribution"
                 ),
             );
         }
-        if let Some(j) = list[..i].iter().position(|e| e.key.trim() == d.key.trim()) {
-            checks.push(
-                p("key"),
-                format!(
-                    "`{}` is dispersed twice (also by {path}[{j}]); one key, one distribution",
-                    d.key
-                ),
-            );
-        }
-        if let Some(n) = d.nominal {
-            checks.finite(&p("nominal"), n);
-        }
-        let need = |checks: &mut Checks, k: &str, v: Option<f64>| -> f64 {
+        c.finite("nominal", d.nominal);
+        let need = |c: &mut At<'_>, k: &str, v: Option<f64>| -> f64 {
             match v {
                 Some(x) => {
-                    checks.finite(&p(k), x);
+                    c.finite(k, x);
                     x
                 }
                 None => {
-                    checks.push(
-                        p(k),
-                        format!("required for distribution {:?}", d.distribution),
-                    );
+                    c.push(k, format!("required for distribution {:?}", d.distribution));
                     f64::NAN
                 }
             }
         };
+        let normal_kind = matches!(
+            d.distribution,
+            DistributionKind::Normal | DistributionKind::TruncatedNormal
+        );
         if let Some(m) = d.mean_offset {
-            checks.finite(&p("mean_offset"), m);
-            if !matches!(
-                d.distribution,
-                DistributionKind::Normal | DistributionKind::TruncatedNormal
-            ) {
-                checks.ignored(
-                    &p("mean_offset"),
+            c.finite("mean_offset", m);
+            if !normal_kind {
+                c.ignored(
+                    "mean_offset",
                     "unless distribution is normal or truncated_normal",
                 );
             }
         }
+        let mean_offset = d.mean_offset.unwrap_or(0.0);
         let distribution = match d.distribution {
             DistributionKind::Normal => {
-                let sigma = need(checks, "sigma", d.sigma);
-                checks.non_negative(&p("sigma"), sigma);
-                Distribution::Normal {
-                    mean_offset: d.mean_offset.unwrap_or(0.0),
-                    sigma,
-                }
+                let sigma = need(&mut c, "sigma", d.sigma);
+                c.non_negative("sigma", sigma);
+                Distribution::Normal { mean_offset, sigma }
             }
             DistributionKind::TruncatedNormal => {
-                let sigma = need(checks, "sigma", d.sigma);
-                checks.positive(&p("sigma"), sigma);
-                let (min, max) = (need(checks, "min", d.min), need(checks, "max", d.max));
+                let sigma = need(&mut c, "sigma", d.sigma);
+                c.positive("sigma", sigma);
+                let (min, max) = (need(&mut c, "min", d.min), need(&mut c, "max", d.max));
                 if min >= max {
-                    checks.push(p("max"), format!("must be > min ({min}) (got {max})"));
+                    c.push("max", format!("must be > min ({min}) (got {max})"));
                 }
                 Distribution::TruncatedNormal {
-                    mean_offset: d.mean_offset.unwrap_or(0.0),
+                    mean_offset,
                     sigma,
                     min,
                     max,
@@ -154,60 +134,57 @@ pub fn to_params(list: &[DispersionConfig], path: &str, checks: &mut Checks) -> 
             }
             DistributionKind::Uniform => match (d.half_width, d.min, d.max) {
                 (Some(h), None, None) => {
-                    checks.positive(&p("half_width"), h);
+                    c.positive("half_width", h);
                     Distribution::UniformAround { half_width: h }
                 }
                 (None, Some(min), Some(max)) => {
-                    checks.finite(&p("min"), min);
-                    checks.finite(&p("max"), max);
+                    c.finite("min", min);
+                    c.finite("max", max);
                     if min >= max {
-                        checks.push(p("max"), format!("must be > min ({min}) (got {max})"));
+                        c.push("max", format!("must be > min ({min}) (got {max})"));
                     }
                     Distribution::Uniform { min, max }
                 }
                 _ => {
-                    checks.push(
-                        p("distribution"),
-                        "uniform needs either half_width, or both min and max",
-                    );
+                    let msg = "uniform needs either half_width, or both min and max";
+                    c.push("distribution", msg);
                     Distribution::UniformAround { half_width: 0.0 }
                 }
             },
             DistributionKind::Choice => {
                 let values = d.values.clone().unwrap_or_default();
                 if values.is_empty() {
-                    checks.push(p("values"), "choice needs a non-empty list of values");
+                    c.push("values", "choice needs a non-empty list of values");
                 }
                 for (j, v) in values.iter().enumerate() {
-                    checks.finite(&format!("{path}[{i}].values[{j}]"), *v);
+                    c.finite(&format!("values[{j}]"), *v);
                 }
                 Distribution::Choice { values }
             }
         };
+        let normal_family = |x: &Distribution| {
+            matches!(
+                x,
+                Distribution::Normal { .. } | Distribution::TruncatedNormal { .. }
+            )
+        };
         let correlated_with = match (&d.correlated_with, d.correlation) {
             (None, None) => None,
             (Some(other), Some(rho)) => {
-                checks.in_range(&p("correlation"), rho, -1.0, 1.0);
-                let normal_family = |x: &Distribution| {
-                    matches!(
-                        x,
-                        Distribution::Normal { .. } | Distribution::TruncatedNormal { .. }
-                    )
-                };
-                let partner = out.iter().position(|e| &e.key == other);
-                match partner {
+                c.in_range("correlation", rho, -1.0, 1.0);
+                match out.iter().position(|e| &e.key == other) {
                     Some(j) if normal_family(&out[j].distribution) && !other.contains("[*]") => {
                         if !normal_family(&distribution) || stars > 0 {
-                            checks.push(
-                                p("correlated_with"),
+                            c.push(
+                                "correlated_with",
                                 "only a scalar normal or truncated_normal dispersion can be correlated",
                             );
                         }
                         Some((j, rho))
                     }
                     _ => {
-                        checks.push(
-                            p("correlated_with"),
+                        c.push(
+                            "correlated_with",
                             format!(
                                 "`{other}` must be the key of an earlier scalar normal or truncated_normal dispersion"
                             ),
@@ -217,15 +194,12 @@ pub fn to_params(list: &[DispersionConfig], path: &str, checks: &mut Checks) -> 
                 }
             }
             _ => {
-                checks.push(
-                    p("correlation"),
-                    "correlated_with and correlation go together",
-                );
+                c.push("correlation", "correlated_with and correlation go together");
                 None
             }
         };
         out.push(Dispersion {
-            key: d.key.clone(),
+            key: key.clone(),
             distribution,
             nominal: d.nominal,
             correlated_with,

@@ -4,91 +4,47 @@
 
 use serde::Deserialize;
 
+use super::bounds::PITCH_RATE;
 use super::state::InitialStateConfig;
-use super::{Checks, bounds};
+use super::{At, Checks, mag};
 use crate::phase::atmospheric::SUTTON_GRAVES_EARTH;
 use crate::phase::entry::{DampingMode, EntryParams};
 
-/// Whether the pitch-damping moment acts in a phase, as written in a scenario.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum PitchDampingConfig {
-    /// The `[aero]` section's damping.
-    #[default]
-    Aero,
-    /// No damping moment (the paper's ENTRY assumption).
-    Off,
-}
+/// Default `output_interval_s` of the entry and stabilisation phases, s.
+pub(crate) const DEFAULT_OUTPUT_INTERVAL_S: f64 = 0.02;
+/// Default `max_duration_s` of the entry and stabilisation phases, s.
+pub(crate) const DEFAULT_MAX_DURATION_S: f64 = 3600.0;
 
-impl From<PitchDampingConfig> for DampingMode {
-    fn from(c: PitchDampingConfig) -> Self {
-        match c {
-            PitchDampingConfig::Aero => DampingMode::Aero,
-            PitchDampingConfig::Off => DampingMode::Off,
-        }
+/// Checks a Sutton-Graves constant at `key`: positive, at most 0.01 kg^0.5/m (an error
+/// above), a warning outside 1e-4 to 1e-3 (Earth 1.74e-4, Mars 1.9e-4).
+pub(crate) fn sutton_graves(c: &mut At<'_>, key: &str, k: f64) {
+    let what = "a Sutton-Graves constant in kg^0.5/m";
+    if c.positive(key, k) {
+        c.magnitude(key, k, mag(1e-2, 1e-2, what));
+        c.plausible(key, k, 1e-4, 1e-3, what);
     }
 }
 
-/// Checks a Sutton-Graves constant: positive, at most 0.01 kg^0.5/m (an error above), a
-/// warning outside 1e-4 to 1e-3 (Earth 1.74e-4, Mars 1.9e-4).
-pub(crate) fn sutton_graves(checks: &mut Checks, path: &str, k: f64) {
-    if checks.positive(path, k) {
-        bounds::magnitude(
-            checks,
-            path,
-            k,
-            1e-2,
-            1e-2,
-            "a Sutton-Graves constant in kg^0.5/m",
-        );
-        checks.plausible(path, k, 1e-4, 1e-3, "a Sutton-Graves constant in kg^0.5/m");
-    }
-}
-
-pub(crate) fn default_output_interval_s() -> f64 {
-    0.02
-}
-
-pub(crate) fn default_max_duration_s() -> f64 {
-    3600.0
-}
-
-pub(crate) fn default_sutton_graves_k() -> f64 {
-    SUTTON_GRAVES_EARTH
-}
-
-fn default_end_altitude_km() -> f64 {
-    50.0
-}
-
-/// The `[entry]` table, in config units.
+/// The `[entry]` table, in config units. Every key is optional.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct EntryConfig {
     /// Start state when entry runs first (`[entry.initial]`).
-    #[serde(default)]
     pub initial: Option<InitialStateConfig>,
     /// Angle of attack at the start, deg; overrides the incoming state's (the paper runs 60,
     /// 120 and 180).
-    #[serde(default)]
     pub initial_aoa_deg: Option<f64>,
     /// Pitch rate at the start, rad/s; overrides the incoming state's.
-    #[serde(default)]
     pub initial_pitch_rate_rad_s: Option<f64>,
     /// End altitude, km (default 50).
-    #[serde(default = "default_end_altitude_km")]
     pub end_altitude_km: f64,
     /// `"aero"` (default) or `"off"` (the paper's ENTRY assumption).
-    #[serde(default)]
-    pub pitch_damping: PitchDampingConfig,
+    pub pitch_damping: DampingMode,
     /// History sampling interval, s (default 0.02).
-    #[serde(default = "default_output_interval_s")]
     pub output_interval_s: f64,
     /// Longest phase duration, s (default 3600).
-    #[serde(default = "default_max_duration_s")]
     pub max_duration_s: f64,
     /// Sutton-Graves constant, kg^0.5/m (default 1.7415e-4, Earth).
-    #[serde(default = "default_sutton_graves_k")]
     pub sutton_graves_k: f64,
 }
 
@@ -98,11 +54,11 @@ impl Default for EntryConfig {
             initial: None,
             initial_aoa_deg: None,
             initial_pitch_rate_rad_s: None,
-            end_altitude_km: default_end_altitude_km(),
-            pitch_damping: PitchDampingConfig::default(),
-            output_interval_s: default_output_interval_s(),
-            max_duration_s: default_max_duration_s(),
-            sutton_graves_k: default_sutton_graves_k(),
+            end_altitude_km: 50.0,
+            pitch_damping: DampingMode::default(),
+            output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
+            max_duration_s: DEFAULT_MAX_DURATION_S,
+            sutton_graves_k: SUTTON_GRAVES_EARTH,
         }
     }
 }
@@ -110,53 +66,32 @@ impl Default for EntryConfig {
 impl EntryConfig {
     /// Checks the table and converts it to SI parameters; `path` is its key path (`entry`).
     pub fn to_params(&self, path: &str, checks: &mut Checks) -> EntryParams {
+        let mut c = checks.at(path);
         let initial = self
             .initial
             .as_ref()
-            .map(|s| s.to_state(&format!("{path}.initial"), checks));
-        if let Some(a) = self.initial_aoa_deg {
-            checks.in_range(&format!("{path}.initial_aoa_deg"), a, -360.0, 360.0);
-        }
-        if let Some(w) = self.initial_pitch_rate_rad_s {
-            let key = format!("{path}.initial_pitch_rate_rad_s");
-            if checks.finite(&key, w) {
-                bounds::magnitude(
-                    checks,
-                    &key,
-                    w,
-                    bounds::MAX_RATE_RAD_S,
-                    bounds::PLAUSIBLE_RATE_RAD_S,
-                    "a capsule's pitch rate in rad/s",
-                );
-            }
-        }
-        checks.in_range(
-            &format!("{path}.end_altitude_km"),
-            self.end_altitude_km,
-            0.0,
-            1000.0,
+            .map(|s| s.to_state(&c.key("initial"), c.checks()));
+        c.in_range("initial_aoa_deg", self.initial_aoa_deg, -360.0, 360.0);
+        c.finite_within(
+            "initial_pitch_rate_rad_s",
+            self.initial_pitch_rate_rad_s,
+            PITCH_RATE,
         );
-        let interval_ok =
-            checks.positive(&format!("{path}.output_interval_s"), self.output_interval_s);
-        let duration_ok = checks.positive(&format!("{path}.max_duration_s"), self.max_duration_s);
-        bounds::check_grid(
-            checks,
-            path,
+        c.in_range("end_altitude_km", self.end_altitude_km, 0.0, 1000.0);
+        let interval_ok = c.positive("output_interval_s", self.output_interval_s);
+        let duration_ok = c.positive("max_duration_s", self.max_duration_s);
+        c.grid(
             (duration_ok, self.max_duration_s),
             (interval_ok, self.output_interval_s),
             true,
         );
-        sutton_graves(
-            checks,
-            &format!("{path}.sutton_graves_k"),
-            self.sutton_graves_k,
-        );
+        sutton_graves(&mut c, "sutton_graves_k", self.sutton_graves_k);
         EntryParams {
             initial,
             initial_aoa_rad: self.initial_aoa_deg.map(f64::to_radians),
             initial_pitch_rate_rad_s: self.initial_pitch_rate_rad_s,
             end_altitude_m: self.end_altitude_km * 1e3,
-            damping: self.pitch_damping.into(),
+            damping: self.pitch_damping,
             output_interval_s: self.output_interval_s,
             history: true,
             max_duration_s: self.max_duration_s,

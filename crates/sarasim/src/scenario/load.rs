@@ -103,7 +103,7 @@ pub fn load_str_with(
     let mission = file
         .mission
         .as_ref()
-        .map(|m| m.to_params("mission", &mut checks))
+        .map(|m| super::mission::to_params(m, "mission", &mut checks))
         .unwrap_or_default();
     let dispersions = file
         .dispersions

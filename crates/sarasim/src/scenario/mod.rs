@@ -7,7 +7,14 @@
 //!
 //! Each section's serde type lives in its own module and converts itself with
 //! `to_params(&self, path, &mut Checks)`, recording every rejected value as an [`Issue`] that
-//! names the key path.
+//! names the key path (through an [`At`], the collector positioned at the section).
+//!
+//! Schema conventions: every table is `deny_unknown_fields`; a table whose keys are all
+//! optional is `#[serde(default)]` as a whole, its defaults in one `Default` impl; an
+//! `Option` key may be absent (serde's rule, no attribute); a key named after a domain enum
+//! (`model = "paper"`, `mach_policy`, `type`) deserializes into that enum directly. A new
+//! section is a module here, a field of [`ScenarioFile`] and a line of
+//! [`ScenarioFile::to_spec_with`].
 //!
 //! Entry point: [`load_str`] (text + `--set` [`Override`]s → [`Scenario`], or a
 //! [`ScenarioError`] whose [`Diagnostic`]s name the file, line, column and key path). The
@@ -20,7 +27,9 @@ pub mod coast;
 pub mod descent;
 pub mod dispersions;
 pub mod entry;
+pub mod environment;
 pub mod extends;
+pub mod integrator;
 pub mod load;
 pub mod load_error;
 pub mod load_path;
@@ -32,7 +41,7 @@ pub mod separation;
 pub mod stabilization;
 pub mod state;
 
-pub use check::{Checks, Issue};
+pub use check::{At, Checks, Issue, Magnitude, mag};
 pub use load::{Document, Scenario, load_str, load_str_with};
 pub use load_error::{Diagnostic, Location, Origin, ScenarioError};
 pub use load_path::{KeyPath, KeyPathError, Override, OverrideError, Segment};
@@ -47,51 +56,38 @@ use crate::mission::{MissionSpec, PhaseSpec};
 #[serde(deny_unknown_fields)]
 pub struct ScenarioFile {
     /// Short name of the scenario.
-    #[serde(default)]
     pub name: Option<String>,
     /// What the scenario is for, and its sources.
-    #[serde(default)]
     pub description: Option<String>,
     /// The platform's mass properties and geometry.
     pub platform: platform::PlatformConfig,
     /// The booster (separation and restrainer need it).
-    #[serde(default)]
     pub booster: Option<platform::BoosterConfig>,
     /// Atmosphere, gravity, Earth shape, wind.
     #[serde(default)]
-    pub environment: platform::EnvironmentConfig,
+    pub environment: environment::EnvironmentConfig,
     /// Integrator tolerances.
     #[serde(default)]
-    pub integrator: platform::IntegratorConfig,
+    pub integrator: integrator::IntegratorConfig,
     /// The platform's aerodynamics (entry, stabilisation, descent).
-    #[serde(default)]
     pub aero: Option<aero::AeroConfig>,
     /// Separation (SEPAR).
-    #[serde(default)]
     pub separation: Option<separation::SeparationConfig>,
     /// Restrainer (RESTR).
-    #[serde(default)]
     pub restrainer: Option<restrainer::RestrainerConfig>,
     /// Coast to the entry interface.
-    #[serde(default)]
     pub coast: Option<coast::CoastConfig>,
     /// Entry (ENTRY).
-    #[serde(default)]
     pub entry: Option<entry::EntryConfig>,
     /// Stabilisation (STAB).
-    #[serde(default)]
     pub stabilization: Option<stabilization::StabilizationConfig>,
     /// Descent under parachutes (TRAJDIN).
-    #[serde(default)]
     pub descent: Option<descent::DescentConfig>,
     /// Options of the mission as a whole (booster-proximity warning).
-    #[serde(default)]
-    pub mission: Option<mission::MissionConfig>,
+    pub mission: Option<crate::mission::MissionOptions>,
     /// Limits the mission is checked against.
-    #[serde(default)]
     pub requirements: Option<requirements::RequirementsConfig>,
     /// What a Monte Carlo campaign varies.
-    #[serde(default)]
     pub dispersions: Option<Vec<dispersions::DispersionConfig>>,
 }
 

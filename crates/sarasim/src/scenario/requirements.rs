@@ -13,7 +13,7 @@
 
 use serde::Deserialize;
 
-use super::Checks;
+use super::{At, Checks};
 use crate::mission::requirements::mission_keys;
 use crate::mission::{OutputLimit, Requirements, Sense};
 use crate::phase::PhaseName;
@@ -23,16 +23,12 @@ use crate::phase::PhaseName;
 #[serde(deny_unknown_fields)]
 pub struct RequirementsConfig {
     /// Largest rotational microgravity level G_m (eq 12) during the coast, dimensionless.
-    #[serde(default)]
     pub max_g_m: Option<f64>,
     /// Largest lateral load factor (eq 21), g.
-    #[serde(default)]
     pub max_lateral_g: Option<f64>,
     /// Largest angle of attack at drag-chute deployment, deg.
-    #[serde(default)]
     pub max_aoa_at_deployment_deg: Option<f64>,
     /// Largest splashdown speed, m/s.
-    #[serde(default)]
     pub max_splashdown_speed_m_s: Option<f64>,
     /// Bounds on any output (`[[requirements.limits]]`).
     #[serde(default)]
@@ -46,13 +42,10 @@ pub struct LimitConfig {
     /// The output: `<phase>.<summary key>` or `mission.<key>` (docs/outputs.md).
     pub output: String,
     /// Upper bound, in the unit the output's key names.
-    #[serde(default)]
     pub max: Option<f64>,
     /// Lower bound, in the unit the output's key names.
-    #[serde(default)]
     pub min: Option<f64>,
     /// The requirement's name (default `<output>.max` or `<output>.min`).
-    #[serde(default)]
     pub name: Option<String>,
 }
 
@@ -66,38 +59,30 @@ impl RequirementsConfig {
         checks: &mut Checks,
         configured: &[PhaseName],
     ) -> Requirements {
-        let mut positive = |key: &str, v: Option<f64>| {
-            if let Some(v) = v {
-                checks.positive(&format!("{path}.{key}"), v);
-            }
-            v
-        };
+        let mut c = checks.at(path);
+        c.positive("max_g_m", self.max_g_m);
+        c.positive("max_lateral_g", self.max_lateral_g);
+        c.positive("max_aoa_at_deployment_deg", self.max_aoa_at_deployment_deg);
+        c.positive("max_splashdown_speed_m_s", self.max_splashdown_speed_m_s);
         let mut r = Requirements {
-            max_g_m: positive("max_g_m", self.max_g_m),
-            max_lateral_g: positive("max_lateral_g", self.max_lateral_g),
-            max_aoa_at_deployment_rad: positive(
-                "max_aoa_at_deployment_deg",
-                self.max_aoa_at_deployment_deg,
-            )
-            .map(f64::to_radians),
-            max_splashdown_speed_m_s: positive(
-                "max_splashdown_speed_m_s",
-                self.max_splashdown_speed_m_s,
-            ),
+            max_g_m: self.max_g_m,
+            max_lateral_g: self.max_lateral_g,
+            max_aoa_at_deployment_rad: self.max_aoa_at_deployment_deg.map(f64::to_radians),
+            max_splashdown_speed_m_s: self.max_splashdown_speed_m_s,
             limits: Vec::new(),
         };
         let mut names: Vec<String> = r.outputs().into_iter().map(|(n, ..)| n).collect();
         let mission = mission_keys();
         for (i, l) in self.limits.iter().enumerate() {
-            let at = format!("{path}.limits[{i}]");
-            if let Some(limit) = l.to_params(&at, checks, configured, &mission) {
+            let mut c = c.at(&format!("limits[{i}]"));
+            if let Some(limit) = l.to_params(&mut c, configured, &mission) {
                 if names.contains(&limit.name) {
-                    checks.push(
-                        format!("{at}.name"),
+                    let name = &limit.name;
+                    c.push(
+                        "name",
                         format!(
-                            "a requirement named `{}` is already set; give this one another \
-                             `name`",
-                            limit.name
+                            "a requirement named `{name}` is already set; give this one another \
+                             `name`"
                         ),
                     );
                 }
@@ -112,45 +97,38 @@ impl RequirementsConfig {
 impl LimitConfig {
     fn to_params(
         &self,
-        at: &str,
-        checks: &mut Checks,
+        c: &mut At<'_>,
         configured: &[PhaseName],
         mission: &[String],
     ) -> Option<OutputLimit> {
-        let ok_output = check_output(
-            &format!("{at}.output"),
-            &self.output,
-            checks,
-            configured,
-            mission,
-        );
+        let output_key = c.key("output");
+        let ok_output = check_output(&output_key, &self.output, c.checks(), configured, mission);
         let (sense, bound) = match (self.max, self.min) {
             (Some(b), None) => (Sense::Max, b),
             (None, Some(b)) => (Sense::Min, b),
             (Some(_), Some(_)) => {
-                checks.push(
-                    format!("{at}.min"),
+                c.push(
+                    "min",
                     "set `max` or `min`, not both (two limits on one output are two entries)",
                 );
                 return None;
             }
             (None, None) => {
-                checks.push(
-                    at,
+                c.push(
+                    "",
                     "needs a bound: `max = ...` (an upper limit) or `min = ...` (a lower limit)",
                 );
                 return None;
             }
         };
-        let key = if sense == Sense::Max { "max" } else { "min" };
-        let ok_bound = checks.finite(&format!("{at}.{key}"), bound);
+        let ok_bound = c.finite(sense.as_str(), bound);
         let name = self
             .name
             .clone()
             .unwrap_or_else(|| format!("{}.{}", self.output, sense.as_str()));
         if name.is_empty() || name.contains([',', '"', '\n', '\r']) || name.trim() != name {
-            checks.push(
-                format!("{at}.name"),
+            c.push(
+                "name",
                 format!("`{name}` cannot name a requirement (its column is req.<name>): use letters, digits, `_` and `.`"),
             );
             return None;

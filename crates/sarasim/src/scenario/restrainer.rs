@@ -2,23 +2,14 @@
 
 use serde::Deserialize;
 
+use super::bounds::{MAX_RATE_RAD_S, PLAUSIBLE_RATE_RAD_S};
 use super::state::InitialStateConfig;
-use super::{Checks, bounds};
+use super::{Checks, mag};
+use crate::phase::contact::DEFAULT_RESTITUTION;
 use crate::phase::restrainer::{
     DEFAULT_FORCE_N, DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, DEFAULT_STIFFNESS_N_M,
     DEFAULT_TEAR_LENGTH_M, RelativeInitial, RestrainerInitial, RestrainerModel, RestrainerParams,
 };
-
-/// `restrainer.model`.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum RestrainerModelKind {
-    /// Eqs 10-11 as written.
-    Paper,
-    /// The physical cord.
-    #[default]
-    Tether,
-}
 
 /// `[restrainer.initial]`: the platform's trajectory state (the keys of every
 /// `[<phase>.initial]` table) plus the relative state of platform and booster in the
@@ -40,7 +31,6 @@ pub struct RestrainerInitialConfig {
     pub flight_path_deg: f64,
     /// Pitch of the platform's nose axis above the local horizontal, deg (default:
     /// flight path + `aoa_deg`).
-    #[serde(default)]
     pub pitch_deg: Option<f64>,
     /// Angle of attack, deg, used when `pitch_deg` is absent.
     #[serde(default)]
@@ -72,80 +62,49 @@ pub struct RestrainerInitialConfig {
     #[serde(default)]
     pub x_b_mm: f64,
     /// Axial CG distance when mated, m (default: such that the cord's ends A and B coincide).
-    #[serde(default)]
     pub mated_cg_distance_m: Option<f64>,
 }
 
-/// The `[restrainer]` table, in config units.
+/// The `[restrainer]` table, in config units. Every key is optional.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RestrainerConfig {
     /// `"tether"` (default) or `"paper"`.
-    #[serde(default)]
-    pub model: RestrainerModelKind,
+    pub model: RestrainerModel,
     /// Tearing force F_R, N.
-    #[serde(default = "default_force")]
     pub force_n: f64,
     /// Tear length l_R, m.
-    #[serde(default = "default_tear_length")]
     pub tear_length_m: f64,
     /// Tether: elastic stiffness, N/m.
-    #[serde(default = "default_stiffness")]
     pub stiffness_n_m: f64,
     /// Tether: free length before tearing, m (default: |AB| at the start).
-    #[serde(default)]
     pub free_length_m: Option<f64>,
     /// Tether: A on the platform, [along the axis, across] from its CG, m (default: base centre).
-    #[serde(default)]
     pub platform_attachment_m: Option<[f64; 2]>,
     /// Tether: B on the booster, [along the axis, across] from its CG, m (default: front-face
     /// centre).
-    #[serde(default)]
     pub booster_attachment_m: Option<[f64; 2]>,
     /// Tether: coefficient of restitution of a platform-booster impact, in [0, 1].
-    #[serde(default = "default_restitution")]
     pub restitution: f64,
     /// Longest phase, s.
-    #[serde(default = "default_max_duration")]
     pub max_duration_s: f64,
     /// History sampling interval, s.
-    #[serde(default = "default_output_interval")]
     pub output_interval_s: f64,
     /// The start state when the restrainer runs first.
-    #[serde(default)]
     pub initial: Option<RestrainerInitialConfig>,
-}
-
-fn default_force() -> f64 {
-    DEFAULT_FORCE_N
-}
-fn default_tear_length() -> f64 {
-    DEFAULT_TEAR_LENGTH_M
-}
-fn default_stiffness() -> f64 {
-    DEFAULT_STIFFNESS_N_M
-}
-fn default_restitution() -> f64 {
-    crate::phase::contact::DEFAULT_RESTITUTION
-}
-fn default_max_duration() -> f64 {
-    DEFAULT_MAX_DURATION_S
-}
-fn default_output_interval() -> f64 {
-    DEFAULT_OUTPUT_INTERVAL_S
 }
 
 impl Default for RestrainerConfig {
     fn default() -> Self {
         Self {
-            model: RestrainerModelKind::default(),
+            model: RestrainerModel::default(),
             force_n: DEFAULT_FORCE_N,
             tear_length_m: DEFAULT_TEAR_LENGTH_M,
             stiffness_n_m: DEFAULT_STIFFNESS_N_M,
             free_length_m: None,
             platform_attachment_m: None,
             booster_attachment_m: None,
-            restitution: default_restitution(),
+            restitution: DEFAULT_RESTITUTION,
             max_duration_s: DEFAULT_MAX_DURATION_S,
             output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
             initial: None,
@@ -167,36 +126,24 @@ impl RestrainerInitialConfig {
             pitch_rate_rad_s: self.omega_p_rad_s,
         }
         .to_state(path, checks);
-        let p = |k: &str| format!("{path}.{k}");
-        // (limit, plausible, what): the relative motion after separation is slow (the paper:
-        // 0.3 m/s, 0.48 rad/s, 12 mm)
-        let rate = (
-            bounds::MAX_RATE_RAD_S,
-            bounds::PLAUSIBLE_RATE_RAD_S,
+        let mut c = checks.at(path);
+        // the relative motion after separation is slow (the paper: 0.3 m/s, 0.48 rad/s, 12 mm)
+        let rate = mag(
+            MAX_RATE_RAD_S,
+            PLAUSIBLE_RATE_RAD_S,
             "a pitch rate in rad/s",
         );
-        let speed = (1e3, 10.0, "a relative speed of platform and booster in m/s");
-        let offset = (1e5, 1e4, "a displacement since mating in mm");
-        for (k, v, (max, plausible, what)) in [
-            ("omega_b_rad_s", self.omega_b_rad_s, rate),
-            ("v_p_m_s", self.v_p_m_s, speed),
-            ("v_b_m_s", self.v_b_m_s, speed),
-            ("x_p_mm", self.x_p_mm, offset),
-            ("x_b_mm", self.x_b_mm, offset),
-        ] {
-            if checks.finite(&p(k), v) {
-                bounds::magnitude(checks, &p(k), v, max, plausible, what);
-            }
-        }
-        for (k, v) in [
-            ("alpha_p_rad", self.alpha_p_rad),
-            ("alpha_b_rad", self.alpha_b_rad),
-        ] {
-            checks.in_range(&p(k), v, -std::f64::consts::PI, std::f64::consts::PI);
-        }
-        if let Some(d) = self.mated_cg_distance_m {
-            checks.finite(&p("mated_cg_distance_m"), d);
-        }
+        let speed = mag(1e3, 10.0, "a relative speed of platform and booster in m/s");
+        let offset = mag(1e5, 1e4, "a displacement since mating in mm");
+        c.finite_within("omega_b_rad_s", self.omega_b_rad_s, rate);
+        c.finite_within("v_p_m_s", self.v_p_m_s, speed);
+        c.finite_within("v_b_m_s", self.v_b_m_s, speed);
+        c.finite_within("x_p_mm", self.x_p_mm, offset);
+        c.finite_within("x_b_mm", self.x_b_mm, offset);
+        let pi = std::f64::consts::PI;
+        c.in_range("alpha_p_rad", self.alpha_p_rad, -pi, pi);
+        c.in_range("alpha_b_rad", self.alpha_b_rad, -pi, pi);
+        c.finite("mated_cg_distance_m", self.mated_cg_distance_m);
         RestrainerInitial {
             trajectory,
             relative: RelativeInitial {
@@ -217,64 +164,27 @@ impl RestrainerInitialConfig {
 impl RestrainerConfig {
     /// Checks the table and converts it to SI parameters; `path` is its key path (`restrainer`).
     pub fn to_params(&self, path: &str, checks: &mut Checks) -> RestrainerParams {
-        let p = |k: &str| format!("{path}.{k}");
-        if checks.positive(&p("force_n"), self.force_n) {
-            bounds::magnitude(
-                checks,
-                &p("force_n"),
-                self.force_n,
-                1e6,
-                1e4,
-                "a restrainer cord's tearing force in N",
-            );
-        }
-        if checks.positive(&p("tear_length_m"), self.tear_length_m) {
-            bounds::magnitude(
-                checks,
-                &p("tear_length_m"),
-                self.tear_length_m,
-                1e4,
-                100.0,
-                "a restrainer cord's tear length in m",
-            );
-        }
-        if checks.positive(&p("stiffness_n_m"), self.stiffness_n_m) {
-            bounds::magnitude(
-                checks,
-                &p("stiffness_n_m"),
-                self.stiffness_n_m,
-                1e10,
-                1e8,
-                "a cord's stiffness in N/m",
-            );
-        }
-        if let Some(l) = self.free_length_m {
-            checks.non_negative(&p("free_length_m"), l);
-        }
+        let mut c = checks.at(path);
+        let force = mag(1e6, 1e4, "a restrainer cord's tearing force in N");
+        c.positive_within("force_n", self.force_n, force);
+        let tear = mag(1e4, 100.0, "a restrainer cord's tear length in m");
+        c.positive_within("tear_length_m", self.tear_length_m, tear);
+        let stiffness = mag(1e10, 1e8, "a cord's stiffness in N/m");
+        c.positive_within("stiffness_n_m", self.stiffness_n_m, stiffness);
+        c.non_negative("free_length_m", self.free_length_m);
         for (k, a) in [
             ("platform_attachment_m", self.platform_attachment_m),
             ("booster_attachment_m", self.booster_attachment_m),
         ] {
             if let Some([x, y]) = a {
-                checks.finite(&format!("{}[0]", p(k)), x);
-                checks.finite(&format!("{}[1]", p(k)), y);
+                c.finite(&format!("{k}[0]"), x);
+                c.finite(&format!("{k}[1]"), y);
             }
         }
-        checks.in_range(&p("restitution"), self.restitution, 0.0, 1.0);
-        let duration_ok = checks.positive(&p("max_duration_s"), self.max_duration_s);
-        let interval_ok = checks.positive(&p("output_interval_s"), self.output_interval_s);
-        bounds::check_grid(
-            checks,
-            path,
-            (duration_ok, self.max_duration_s),
-            (interval_ok, self.output_interval_s),
-            true,
-        );
+        c.in_range("restitution", self.restitution, 0.0, 1.0);
+        c.phase_grid(self.max_duration_s, self.output_interval_s);
         RestrainerParams {
-            model: match self.model {
-                RestrainerModelKind::Paper => RestrainerModel::Paper,
-                RestrainerModelKind::Tether => RestrainerModel::Tether,
-            },
+            model: self.model,
             force_n: self.force_n,
             tear_length_m: self.tear_length_m,
             stiffness_n_m: self.stiffness_n_m,
@@ -287,7 +197,7 @@ impl RestrainerConfig {
             initial: self
                 .initial
                 .as_ref()
-                .map(|i| i.to_initial(&p("initial"), checks)),
+                .map(|i| i.to_initial(&c.key("initial"), c.checks())),
             // resolved from the other sections by MissionSpec::resolve_shared_inputs
             ..RestrainerParams::default()
         }

@@ -4,110 +4,64 @@
 
 use serde::Deserialize;
 
-use super::entry::{
-    PitchDampingConfig, default_max_duration_s, default_output_interval_s, default_sutton_graves_k,
-};
+use super::bounds::{MAX_SPEED_M_S, PITCH_RATE, PLAUSIBLE_SPEED_M_S};
+use super::entry::{DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, sutton_graves};
+use super::integrator::{OverrideLimits, Overrides};
 use super::state::InitialStateConfig;
-use super::{Checks, bounds};
+use super::{Checks, mag};
+use crate::phase::atmospheric::SUTTON_GRAVES_EARTH;
+use crate::phase::entry::DampingMode;
 use crate::phase::stabilization::{EnvelopeForm, EnvelopeSettings, StabilizationParams};
 
-fn default_end_altitude_km() -> f64 {
-    6.0
-}
-
-fn default_settling_threshold_deg() -> f64 {
-    10.0
-}
-
-/// Which analytic envelope, as written in a scenario.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum EnvelopeFormConfig {
-    /// No envelope column.
-    None,
-    /// Tobak-Allen, anchored at the amplitude at the phase start (default).
-    #[default]
-    TobakAllen,
-    /// Allen's capture solution from the entry rate (corrected eq 20).
-    Allen,
-    /// The paper's eq 20 as printed.
-    Paper,
-}
-
-impl From<EnvelopeFormConfig> for EnvelopeForm {
-    fn from(c: EnvelopeFormConfig) -> Self {
-        match c {
-            EnvelopeFormConfig::None => EnvelopeForm::None,
-            EnvelopeFormConfig::TobakAllen => EnvelopeForm::TobakAllen,
-            EnvelopeFormConfig::Allen => EnvelopeForm::Allen,
-            EnvelopeFormConfig::Paper => EnvelopeForm::Paper,
-        }
-    }
-}
-
-fn envelope_form_name(f: EnvelopeFormConfig) -> &'static str {
+/// The name of an envelope form in a scenario.
+fn envelope_form_name(f: EnvelopeForm) -> &'static str {
     match f {
-        EnvelopeFormConfig::None => "none",
-        EnvelopeFormConfig::TobakAllen => "tobak_allen",
-        EnvelopeFormConfig::Allen => "allen",
-        EnvelopeFormConfig::Paper => "paper",
+        EnvelopeForm::None => "none",
+        EnvelopeForm::TobakAllen => "tobak_allen",
+        EnvelopeForm::Allen => "allen",
+        EnvelopeForm::Paper => "paper",
     }
 }
 
-/// The `[stabilization.envelope]` table.
+/// The `[stabilization.envelope]` table. Every key is optional.
 #[derive(Clone, Debug, Deserialize, PartialEq, Default)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct EnvelopeConfig {
     /// `"tobak_allen"` (default), `"allen"`, `"paper"` or `"none"`.
-    #[serde(default)]
-    pub form: EnvelopeFormConfig,
+    pub form: EnvelopeForm,
     /// Scale height 1/β of the atmosphere the formula assumes, km (allen, paper).
-    #[serde(default)]
     pub scale_height_km: Option<f64>,
     /// Entry-interface pitch rate (the paper's ω_p), rad/s (allen, paper).
-    #[serde(default)]
     pub entry_rate_rad_s: Option<f64>,
     /// Entry-interface speed, m/s (allen).
-    #[serde(default)]
     pub entry_velocity_m_s: Option<f64>,
     /// Entry-interface flight-path angle above the horizontal, deg, negative (allen).
-    #[serde(default)]
     pub entry_flight_path_deg: Option<f64>,
 }
 
-/// The `[stabilization]` table, in config units.
+/// The `[stabilization]` table, in config units. Every key is optional.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct StabilizationConfig {
     /// Start state when stabilisation runs first (`[stabilization.initial]`).
-    #[serde(default)]
     pub initial: Option<InitialStateConfig>,
     /// End (parachute deployment) altitude, km (default 6).
-    #[serde(default = "default_end_altitude_km")]
     pub end_altitude_km: f64,
     /// `"aero"` (default) or `"off"`.
-    #[serde(default)]
-    pub pitch_damping: PitchDampingConfig,
+    pub pitch_damping: DampingMode,
     /// Amplitude below which the oscillation counts as settled, deg (default 10).
-    #[serde(default = "default_settling_threshold_deg")]
     pub settling_threshold_deg: f64,
     /// The analytic envelope.
-    #[serde(default)]
     pub envelope: EnvelopeConfig,
     /// History sampling interval, s (default 0.02).
-    #[serde(default = "default_output_interval_s")]
     pub output_interval_s: f64,
     /// Longest phase duration, s (default 3600).
-    #[serde(default = "default_max_duration_s")]
     pub max_duration_s: f64,
     /// Sutton-Graves constant, kg^0.5/m (default 1.7415e-4, Earth).
-    #[serde(default = "default_sutton_graves_k")]
     pub sutton_graves_k: f64,
     /// Relative tolerance for this phase (default: `[integrator]`'s).
-    #[serde(default)]
     pub rtol: Option<f64>,
     /// Absolute tolerance for this phase (default: `[integrator]`'s).
-    #[serde(default)]
     pub atol: Option<f64>,
 }
 
@@ -115,13 +69,13 @@ impl Default for StabilizationConfig {
     fn default() -> Self {
         Self {
             initial: None,
-            end_altitude_km: default_end_altitude_km(),
-            pitch_damping: PitchDampingConfig::default(),
-            settling_threshold_deg: default_settling_threshold_deg(),
+            end_altitude_km: 6.0,
+            pitch_damping: DampingMode::default(),
+            settling_threshold_deg: 10.0,
             envelope: EnvelopeConfig::default(),
-            output_interval_s: default_output_interval_s(),
-            max_duration_s: default_max_duration_s(),
-            sutton_graves_k: default_sutton_graves_k(),
+            output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
+            max_duration_s: DEFAULT_MAX_DURATION_S,
+            sutton_graves_k: SUTTON_GRAVES_EARTH,
             rtol: None,
             atol: None,
         }
@@ -131,90 +85,53 @@ impl Default for StabilizationConfig {
 impl StabilizationConfig {
     /// Checks the table and converts it to SI parameters; `path` is its key path (`stabilization`).
     pub fn to_params(&self, path: &str, checks: &mut Checks) -> StabilizationParams {
+        let mut c = checks.at(path);
         let initial = self
             .initial
             .as_ref()
-            .map(|s| s.to_state(&format!("{path}.initial"), checks));
-        checks.in_range(
-            &format!("{path}.end_altitude_km"),
-            self.end_altitude_km,
-            0.0,
-            1000.0,
-        );
-        if checks.positive(
-            &format!("{path}.settling_threshold_deg"),
-            self.settling_threshold_deg,
-        ) && self.settling_threshold_deg > 180.0
-        {
-            checks.push(
-                format!("{path}.settling_threshold_deg"),
-                format!("must be <= 180 (got {})", self.settling_threshold_deg),
+            .map(|s| s.to_state(&c.key("initial"), c.checks()));
+        c.in_range("end_altitude_km", self.end_altitude_km, 0.0, 1000.0);
+        let threshold = self.settling_threshold_deg;
+        if c.positive("settling_threshold_deg", threshold) && threshold > 180.0 {
+            c.push(
+                "settling_threshold_deg",
+                format!("must be <= 180 (got {threshold})"),
             );
         }
-        let interval_ok =
-            checks.positive(&format!("{path}.output_interval_s"), self.output_interval_s);
-        let duration_ok = checks.positive(&format!("{path}.max_duration_s"), self.max_duration_s);
-        bounds::check_grid(
-            checks,
-            path,
+        let interval_ok = c.positive("output_interval_s", self.output_interval_s);
+        let duration_ok = c.positive("max_duration_s", self.max_duration_s);
+        c.grid(
             (duration_ok, self.max_duration_s),
             (interval_ok, self.output_interval_s),
             true,
         );
-        super::entry::sutton_graves(
-            checks,
-            &format!("{path}.sutton_graves_k"),
-            self.sutton_graves_k,
-        );
-        if let Some(r) = self.rtol {
-            checks.in_range(&format!("{path}.rtol"), r, 1e-14, 0.1);
-        }
-        if let Some(a) = self.atol {
-            checks.positive_at_most(&format!("{path}.atol"), a, 1.0);
-        }
+        sutton_graves(&mut c, "sutton_graves_k", self.sutton_graves_k);
+        let overrides = Overrides {
+            rtol: self.rtol,
+            atol: self.atol,
+            max_step_s: None,
+        };
+        let limits = OverrideLimits {
+            rtol_max: 0.1,
+            atol_min: None,
+        };
+        overrides.check(&mut c, limits);
         let e = &self.envelope;
-        let ep = format!("{path}.envelope");
-        if let Some(h) = e.scale_height_km {
-            if checks.positive(&format!("{ep}.scale_height_km"), h) {
-                bounds::magnitude(
-                    checks,
-                    &format!("{ep}.scale_height_km"),
-                    h,
-                    1000.0,
-                    20.0,
-                    "an atmosphere's scale height in km",
-                );
-            }
-        }
-        if let Some(w) = e.entry_rate_rad_s {
-            if checks.finite(&format!("{ep}.entry_rate_rad_s"), w) {
-                bounds::magnitude(
-                    checks,
-                    &format!("{ep}.entry_rate_rad_s"),
-                    w,
-                    bounds::MAX_RATE_RAD_S,
-                    bounds::PLAUSIBLE_RATE_RAD_S,
-                    "a capsule's pitch rate in rad/s",
-                );
-            }
-        }
-        if let Some(v) = e.entry_velocity_m_s {
-            if checks.positive(&format!("{ep}.entry_velocity_m_s"), v) {
-                bounds::magnitude(
-                    checks,
-                    &format!("{ep}.entry_velocity_m_s"),
-                    v,
-                    bounds::MAX_SPEED_M_S,
-                    bounds::PLAUSIBLE_SPEED_M_S,
-                    "a capsule's speed in m/s",
-                );
-            }
-        }
+        let mut c = c.at("envelope");
+        let scale_height = mag(1000.0, 20.0, "an atmosphere's scale height in km");
+        c.positive_within("scale_height_km", e.scale_height_km, scale_height);
+        c.finite_within("entry_rate_rad_s", e.entry_rate_rad_s, PITCH_RATE);
+        let speed = mag(
+            MAX_SPEED_M_S,
+            PLAUSIBLE_SPEED_M_S,
+            "a capsule's speed in m/s",
+        );
+        c.positive_within("entry_velocity_m_s", e.entry_velocity_m_s, speed);
         // the envelope's inputs that the chosen form does not read
         let uses = |key: &str| match e.form {
-            EnvelopeFormConfig::None | EnvelopeFormConfig::TobakAllen => false,
-            EnvelopeFormConfig::Paper => matches!(key, "scale_height_km" | "entry_rate_rad_s"),
-            EnvelopeFormConfig::Allen => true,
+            EnvelopeForm::None | EnvelopeForm::TobakAllen => false,
+            EnvelopeForm::Paper => matches!(key, "scale_height_km" | "entry_rate_rad_s"),
+            EnvelopeForm::Allen => true,
         };
         for (key, given) in [
             ("scale_height_km", e.scale_height_km.is_some()),
@@ -223,26 +140,21 @@ impl StabilizationConfig {
             ("entry_flight_path_deg", e.entry_flight_path_deg.is_some()),
         ] {
             if given && !uses(key) {
-                checks.ignored(
-                    &format!("{ep}.{key}"),
-                    &format!("with form = \"{}\"", envelope_form_name(e.form)),
-                );
+                let why = format!("with form = \"{}\"", envelope_form_name(e.form));
+                c.ignored(key, &why);
             }
         }
         if let Some(g) = e.entry_flight_path_deg {
-            if checks.in_range(&format!("{ep}.entry_flight_path_deg"), g, -90.0, 0.0) && g >= 0.0 {
-                checks.push(
-                    format!("{ep}.entry_flight_path_deg"),
-                    "must be < 0 (descending)",
-                );
+            if c.in_range("entry_flight_path_deg", g, -90.0, 0.0) && g >= 0.0 {
+                c.push("entry_flight_path_deg", "must be < 0 (descending)");
             }
         }
         StabilizationParams {
             initial,
             end_altitude_m: self.end_altitude_km * 1e3,
-            damping: self.pitch_damping.into(),
+            damping: self.pitch_damping,
             envelope: EnvelopeSettings {
-                form: e.form.into(),
+                form: e.form,
                 scale_height_m: e.scale_height_km.map(|h| h * 1e3),
                 entry_rate_rad_s: e.entry_rate_rad_s,
                 entry_velocity_m_s: e.entry_velocity_m_s,

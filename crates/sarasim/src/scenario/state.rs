@@ -2,11 +2,10 @@
 
 use serde::Deserialize;
 
-use super::Checks;
 use super::bounds::{
-    MAX_ALTITUDE_KM, MAX_RATE_RAD_S, MAX_SPEED_M_S, MAX_START_TIME_S, PLAUSIBLE_ALTITUDE_KM,
-    PLAUSIBLE_RATE_RAD_S, PLAUSIBLE_SPEED_M_S, magnitude,
+    ANGLE_DEG, MAX_ALTITUDE_KM, MAX_START_TIME_S, PITCH_RATE, PLAUSIBLE_ALTITUDE_KM, SPEED,
 };
+use super::{Checks, mag};
 use crate::state::FlightState;
 
 /// A flight state in config units. Angles in degrees, positions in km.
@@ -27,7 +26,6 @@ pub struct InitialStateConfig {
     pub flight_path_deg: f64,
     /// Pitch attitude of the nose axis above the local horizontal, deg. Defaults to the
     /// flight-path angle plus `aoa_deg`.
-    #[serde(default)]
     pub pitch_deg: Option<f64>,
     /// Angle of attack, deg, used when `pitch_deg` is not given.
     #[serde(default)]
@@ -40,87 +38,42 @@ pub struct InitialStateConfig {
 impl InitialStateConfig {
     /// Checks and converts to SI. `path` is the key path of this table (`entry.initial`).
     pub fn to_state(&self, path: &str, checks: &mut Checks) -> FlightState {
-        let k = |key: &str| format!("{path}.{key}");
-        if checks.non_negative(&k("time_s"), self.time_s) && self.time_s > MAX_START_TIME_S {
-            checks.push(
-                k("time_s"),
+        let mut c = checks.at(path);
+        let (t, h_km) = (self.time_s, self.altitude_km);
+        if c.non_negative("time_s", t) && t > MAX_START_TIME_S {
+            c.push(
+                "time_s",
                 format!(
-                    "{:e} s is too late a mission time to start at (limit {MAX_START_TIME_S:e} s)",
-                    self.time_s
+                    "{t:e} s is too late a mission time to start at (limit {MAX_START_TIME_S:e} s)"
                 ),
             );
         }
-        if checks.in_range(&k("altitude_km"), self.altitude_km, -1.0, 1e5) {
-            if self.altitude_km > MAX_ALTITUDE_KM {
-                checks.push(
-                    k("altitude_km"),
+        if c.in_range("altitude_km", h_km, -1.0, 1e5) {
+            if h_km > MAX_ALTITUDE_KM {
+                c.push(
+                    "altitude_km",
                     format!(
-                        "{} km is above the top of the atmosphere model ({MAX_ALTITUDE_KM} km): \
-                         metres typed as km?",
-                        self.altitude_km
+                        "{h_km} km is above the top of the atmosphere model ({MAX_ALTITUDE_KM} km): \
+                         metres typed as km?"
                     ),
                 );
             } else {
-                checks.plausible(
-                    &k("altitude_km"),
-                    self.altitude_km,
-                    -1.0,
-                    PLAUSIBLE_ALTITUDE_KM,
-                    "a sub-orbital capsule's altitude in km",
-                );
+                let what = "a sub-orbital capsule's altitude in km";
+                c.plausible("altitude_km", h_km, -1.0, PLAUSIBLE_ALTITUDE_KM, what);
             }
         }
-        if checks.finite(&k("downrange_km"), self.downrange_km) {
-            // half of Earth's circumference
-            magnitude(
-                checks,
-                &k("downrange_km"),
-                self.downrange_km,
-                20_040.0,
-                5_000.0,
-                "a downrange distance in km",
-            );
-        }
-        if checks.non_negative(&k("velocity_m_s"), self.velocity_m_s) {
-            magnitude(
-                checks,
-                &k("velocity_m_s"),
-                self.velocity_m_s,
-                MAX_SPEED_M_S,
-                PLAUSIBLE_SPEED_M_S,
-                "a sub-orbital capsule's speed in m/s",
-            );
-        }
-        checks.in_range(&k("flight_path_deg"), self.flight_path_deg, -90.0, 90.0);
-        if let Some(p) = self.pitch_deg {
-            if checks.finite(&k("pitch_deg"), p) {
-                magnitude(checks, &k("pitch_deg"), p, 720.0, 360.0, "an angle in deg");
-            }
-        }
-        if checks.finite(&k("aoa_deg"), self.aoa_deg) {
-            magnitude(
-                checks,
-                &k("aoa_deg"),
-                self.aoa_deg,
-                720.0,
-                360.0,
-                "an angle in deg",
-            );
-        }
-        if checks.finite(&k("pitch_rate_rad_s"), self.pitch_rate_rad_s) {
-            magnitude(
-                checks,
-                &k("pitch_rate_rad_s"),
-                self.pitch_rate_rad_s,
-                MAX_RATE_RAD_S,
-                PLAUSIBLE_RATE_RAD_S,
-                "a capsule's pitch rate in rad/s",
-            );
-        }
+        // half of Earth's circumference
+        let downrange = mag(20_040.0, 5_000.0, "a downrange distance in km");
+        c.finite_within("downrange_km", self.downrange_km, downrange);
+        c.non_negative_within("velocity_m_s", self.velocity_m_s, SPEED);
+        c.in_range("flight_path_deg", self.flight_path_deg, -90.0, 90.0);
+        c.finite_within("pitch_deg", self.pitch_deg, ANGLE_DEG);
+        c.finite_within("aoa_deg", self.aoa_deg, ANGLE_DEG);
+        c.finite_within("pitch_rate_rad_s", self.pitch_rate_rad_s, PITCH_RATE);
         let gamma = self.flight_path_deg.to_radians();
         FlightState {
-            time_s: self.time_s,
-            altitude_m: self.altitude_km * 1e3,
+            time_s: t,
+            altitude_m: h_km * 1e3,
             downrange_m: self.downrange_km * 1e3,
             crossrange_m: 0.0,
             velocity_m_s: self.velocity_m_s,

@@ -15,7 +15,8 @@ pub enum PlatformAero {
 }
 
 /// How the descent is integrated once the system has settled under fully open canopies.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum SettledModel {
     /// The first-order slow manifold (quasi-steady terminal descent with the wind-shear lag)
     /// while its expansion parameters stay below 1e-2; the full model otherwise. Same physics
@@ -40,11 +41,13 @@ pub enum HistoryMode {
 }
 
 /// Events of a parachute another trigger can follow.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum ChuteEvent {
     /// Deployment (line stretch, start of inflation).
     Deploy,
-    /// End of inflation.
+    /// End of inflation (`open` in a scenario).
+    #[serde(rename = "open")]
     FullOpen,
     /// Release.
     Release,
@@ -155,7 +158,7 @@ pub struct DescentParams {
     pub settled_model: SettledModel,
     /// Integration method instead of the mission's shared one, except while a canopy inflates
     /// (steps capped at t_f/20: DOPRI5 there). `[integrator] method = "auto"` gives DOP853
-    /// ([`crate::scenario::platform::IntegratorConfig::descent_method`]); `None` uses the
+    /// ([`crate::scenario::integrator::IntegratorConfig::descent_method`]); `None` uses the
     /// shared method throughout.
     pub integrator_method: Option<ode::Method>,
 }
