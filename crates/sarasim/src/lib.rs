@@ -15,7 +15,8 @@
 //!    aerodynamic models.
 //! 3. [`vehicle`], [`parachute`]: mass properties, geometry, canopies, plain data;
 //!    [`dispersion`]: what a campaign varies, plain data; [`dynamics`]: the equations of
-//!    motion behind the `FlightDynamics` seam (the planar rigid body, the point mass).
+//!    motion behind the `FlightDynamics` seam (the planar rigid body, the point mass and the
+//!    coast's ballistic body, the separation's and restrainer's two bodies).
 //! 4. [`phase`]: one module per flight phase, `run(context, params, start)`; a phase never
 //!    sees the mission.
 //! 5. [`mission`]: the phases as an ordered list, chained.

@@ -3,6 +3,7 @@
 //! passes one body through the other.
 
 use sarasim::atmosphere::AtmosphereModel;
+use sarasim::dynamics::two_body::{TwoBodies, idx as body};
 use sarasim::environment::Environment;
 use sarasim::mission::{MissionSpec, PhaseSpec};
 use sarasim::ode;
@@ -10,7 +11,6 @@ use sarasim::phase::contact::{CORNER_INSET_M, Contact, Outline};
 use sarasim::phase::restrainer::{
     self, RelativeInitial, RestrainerInitial, RestrainerModel, RestrainerParams,
 };
-use sarasim::phase::separation::{TwoBodies, idx as body};
 use sarasim::state::FlightState;
 use sarasim::vehicle::{Booster, Platform};
 

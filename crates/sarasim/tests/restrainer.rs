@@ -2,13 +2,14 @@
 //! momentum and energy bookkeeping, release at l_R, and the hand-over from separation.
 
 use sarasim::atmosphere::AtmosphereModel;
+use sarasim::dynamics::two_body::idx as body;
 use sarasim::environment::Environment;
 use sarasim::mission::{MissionSpec, PhaseSpec};
 use sarasim::ode;
 use sarasim::phase::restrainer::{
     self, RelativeInitial, RestrainerInitial, RestrainerModel, RestrainerParams, idx,
 };
-use sarasim::phase::separation::{SeparationParams, idx as body};
+use sarasim::phase::separation::SeparationParams;
 use sarasim::state::FlightState;
 use sarasim::vehicle::{Booster, Platform};
 

@@ -3,8 +3,10 @@
 //! A phase's driver (its events, recorder and summary) is to read a state only through its
 //! model: the altitude for the end events, the air data (airspeed, α, β, q̄, Mach, load
 //! factors) for the outputs, and the conversions to and from the hand-over [`FlightState`].
-//! The entry/stabilisation driver does; the descent and the coast still index the planar
-//! state themselves (their move onto the seam is the next step). The planar rigid
+//! The entry/stabilisation driver and the coast's read it through [`FlightDynamics`]; the
+//! descent's model appends the crossrange drift to the planar body's state and gives its
+//! driver that state's motion itself (`phase::descent`'s `riser`); `tests/layers.rs` checks
+//! that no driver, trigger, recorder or summary under `phase/` indexes a state. The planar rigid
 //! body ([`planar::PlanarModel`], the paper's pitch-plane equations) is the first
 //! implementation of [`FlightDynamics`]; a rigid body in three dimensions (a quaternion
 //! attitude) implements the same trait with a longer state. As in nyx's `Dynamics` /
@@ -13,11 +15,15 @@
 //!
 //! - [`planar`]: the planar rigid body over the configured Earth (entry, stabilisation,
 //!   descent).
-//! - [`point_mass`]: the platform's point-mass trajectory (coast, and the trajectory carried
-//!   by the separation and the restrainer).
+//! - [`point_mass`]: the platform's point-mass trajectory (the trajectory carried by the
+//!   separation and the restrainer), and [`point_mass::Ballistic`], that trajectory with a
+//!   torque-free attitude (the coast).
+//! - [`two_body`]: the platform and the booster as two rigid bodies in the pitch plane
+//!   (separation, restrainer); the springs, the cord and the contact are the phases' loads.
 
 pub mod planar;
 pub mod point_mass;
+pub mod two_body;
 
 use crate::state::FlightState;
 

@@ -38,9 +38,9 @@
 //! [`RESTING_DEPTH_M`] further before the next impact, and after [`MAX_RESTING_IMPACTS`] such
 //! impacts the phase fails, naming the state.
 //!
-//! Units: SI, radians. The state layout is [`separation::idx`](crate::phase::separation::idx).
+//! Units: SI, radians. The state layout is [`two_body::idx`](crate::dynamics::two_body::idx).
 
-use crate::phase::separation::{TwoBodies, idx};
+use crate::dynamics::two_body::{TwoBodies, idx, rotate};
 
 /// Default coefficient of restitution of a platform-booster impact (an assumption: no value is
 /// published for SARA; low-speed impacts of metal structures through their joints and
@@ -123,14 +123,7 @@ pub struct Contact {
     pub restitution: f64,
 }
 
-/// Rotates body coordinates by α (the frame's sense; see [`separation`](crate::phase::separation)).
-#[inline]
-fn rot(a: f64, b: f64, alpha: f64) -> (f64, f64) {
-    let (s, c) = alpha.sin_cos();
-    (a * c + b * s, -a * s + b * c)
-}
-
-/// The inverse of [`rot`].
+/// The inverse of [`rotate`].
 #[inline]
 fn unrot(x: f64, y: f64, alpha: f64) -> (f64, f64) {
     let (s, c) = alpha.sin_cos();
@@ -176,7 +169,7 @@ impl Pose {
 fn sides(q: (f64, f64), outline: &Outline, pose: &Pose) -> [(f64, (f64, f64)); 4] {
     let (a, b) = unrot(q.0 - pose.c.0, q.1 - pose.c.1, pose.alpha);
     let (s, c) = pose.alpha.sin_cos();
-    // rot(α) of the body axes: a → (cos α, −sin α), b → (sin α, cos α)
+    // rotate(·, ·, α) of the body axes: a → (cos α, −sin α), b → (sin α, cos α)
     let ea = (c, -s);
     let eb = (s, c);
     [
@@ -225,7 +218,7 @@ impl Contact {
             (&self.booster, &b, &self.platform, &p)
         };
         let (ca, cb) = own.corners()[k % 4];
-        let r = rot(ca, cb, own_pose.alpha);
+        let r = rotate(ca, cb, own_pose.alpha);
         let point = (own_pose.c.0 + r.0, own_pose.c.1 + r.1);
         let (depth, normal) = penetration(point, other, other_pose);
         PairState {

@@ -33,19 +33,19 @@
 //! Units: SI, radians.
 
 use crate::dynamics::point_mass::PointMass;
+use crate::dynamics::two_body::{self, TwoBodies, idx as body, rotate, torque};
 use crate::error::SimError;
 use crate::history::{History, Summary};
 use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
 use crate::phase::coast;
 use crate::phase::contact::{self, Contact, Outline, PAIRS};
 use crate::phase::microgravity;
-use crate::phase::separation::idx as body;
 use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
 use crate::state::{BoosterState, FlightState, wrapped_deg};
 
-/// Number of state components: 12 rigid-body ([`separation::idx`](crate::phase::separation::idx)
-/// layout), the torn length, 4 for the platform's trajectory.
-pub const N: usize = 17;
+/// Number of state components: the two bodies' [`two_body::N`] ([`two_body::idx`] layout),
+/// the torn length, 4 for the platform's trajectory.
+pub const N: usize = two_body::N + 5;
 
 /// Index of the state components beyond the rigid-body ones.
 pub mod idx {
@@ -227,17 +227,6 @@ pub const HISTORY_COLUMNS: [&str; 17] = [
     "g_residual",
 ];
 
-#[inline]
-fn rot(a: f64, b: f64, alpha: f64) -> (f64, f64) {
-    let (s, c) = alpha.sin_cos();
-    (a * c + b * s, -a * s + b * c)
-}
-
-#[inline]
-fn torque(f: (f64, f64), r: (f64, f64)) -> f64 {
-    f.0 * r.1 - f.1 * r.0
-}
-
 /// The restrainer dynamics with its parameters resolved.
 #[derive(Clone, Copy, Debug)]
 pub struct Model<'a> {
@@ -292,8 +281,8 @@ impl<'a> Model<'a> {
     /// Points A, B (inertial), their offsets from the CGs, |AB| and the unit vector A → B.
     #[allow(clippy::type_complexity)]
     fn cord(&self, y: &[f64; N]) -> ((f64, f64), (f64, f64), f64, (f64, f64)) {
-        let ra = rot(self.attach_p.0, self.attach_p.1, y[body::AP]);
-        let rb = rot(self.attach_b.0, self.attach_b.1, y[body::AB]);
+        let ra = rotate(self.attach_p.0, self.attach_p.1, y[body::AP]);
+        let rb = rotate(self.attach_b.0, self.attach_b.1, y[body::AB]);
         let d = (
             y[body::XB] + rb.0 - y[body::XP] - ra.0,
             y[body::YB] + rb.1 - y[body::YP] - ra.1,
@@ -413,8 +402,8 @@ impl<'a> Model<'a> {
     }
 
     /// The two bodies' masses and inertias (the bookkeeping is the separation's: same layout).
-    fn bodies(&self) -> crate::phase::separation::TwoBodies {
-        crate::phase::separation::TwoBodies {
+    fn bodies(&self) -> TwoBodies {
+        TwoBodies {
             m_p: self.m_p,
             m_b: self.m_b,
             j_p: self.j_p,
@@ -550,7 +539,7 @@ pub fn setup<'a>(
         beta0: trajectory.pitch_rad - alpha_p,
         x0_downrange_m: trajectory.downrange_m,
         contact: Contact {
-            bodies: crate::phase::separation::TwoBodies {
+            bodies: TwoBodies {
                 m_p: p.mass_kg,
                 m_b: booster.mass_kg,
                 j_p: p.pitch_inertia_kg_m2,

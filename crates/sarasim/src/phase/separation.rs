@@ -71,6 +71,7 @@
 //! Units: SI, radians; config keys in mm and ms are converted by the scenario.
 
 use crate::dynamics::point_mass::PointMass;
+use crate::dynamics::two_body::{self, TwoBodies, rotate, torque};
 use crate::error::SimError;
 use crate::history::{History, Summary};
 use crate::ode::{self, Direction, Event, EventAction, EventId, Output, Termination};
@@ -78,35 +79,14 @@ use crate::phase::coast;
 use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
 use crate::state::{BoosterState, FlightState, wrapped_deg};
 
-/// Number of state components: 6 per body and 4 for the platform's trajectory.
-pub const N: usize = 16;
+/// Number of state components: the two bodies' [`two_body::N`] and 4 for the platform's
+/// trajectory.
+pub const N: usize = two_body::N + 4;
 
-/// Index of each state component.
+/// Index of each state component: the two bodies' ([`two_body::idx`]), then the platform's
+/// trajectory.
 pub mod idx {
-    /// Platform CG, x (along the separation axis), m.
-    pub const XP: usize = 0;
-    /// Platform CG, y (across, pitch plane), m.
-    pub const YP: usize = 1;
-    /// Platform CG velocity, x, m/s.
-    pub const VXP: usize = 2;
-    /// Platform CG velocity, y, m/s.
-    pub const VYP: usize = 3;
-    /// Platform attitude α_p from the x axis, positive nose-up, rad.
-    pub const AP: usize = 4;
-    /// Platform pitch rate ω_p, rad/s.
-    pub const WP: usize = 5;
-    /// Booster CG, x, m.
-    pub const XB: usize = 6;
-    /// Booster CG, y, m.
-    pub const YB: usize = 7;
-    /// Booster CG velocity, x, m/s.
-    pub const VXB: usize = 8;
-    /// Booster CG velocity, y, m/s.
-    pub const VYB: usize = 9;
-    /// Booster attitude α_b, rad.
-    pub const AB: usize = 10;
-    /// Booster pitch rate ω_b, rad/s.
-    pub const WB: usize = 11;
+    pub use crate::dynamics::two_body::idx::*;
     /// Platform trajectory: downrange, m.
     pub const TX: usize = 12;
     /// Platform trajectory: altitude, m.
@@ -115,82 +95,6 @@ pub mod idx {
     pub const TU: usize = 14;
     /// Platform trajectory: vertical velocity (up), m/s.
     pub const TW: usize = 15;
-}
-
-/// Masses and pitch inertias of the platform and the booster, for the bookkeeping of any state
-/// laid out as [`idx`] (the separation's, and the restrainer's first components).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TwoBodies {
-    /// Platform mass, kg.
-    pub m_p: f64,
-    /// Booster mass, kg.
-    pub m_b: f64,
-    /// Platform pitch inertia, kg m².
-    pub j_p: f64,
-    /// Booster pitch inertia, kg m².
-    pub j_b: f64,
-}
-
-impl TwoBodies {
-    /// Rigid-body rates of the [`idx`] components (eqs 1-4 in the plane): the platform is pushed
-    /// by `force_p` (x, y in the frame, N) and the booster by its reaction, with pitch torques
-    /// `torque_p`, `torque_b` (N m). Only `dy[..12]` is written.
-    pub fn rigid_derivatives(
-        &self,
-        y: &[f64],
-        force_p: (f64, f64),
-        torque_p: f64,
-        torque_b: f64,
-        dy: &mut [f64],
-    ) {
-        dy[idx::XP] = y[idx::VXP];
-        dy[idx::YP] = y[idx::VYP];
-        dy[idx::VXP] = force_p.0 / self.m_p;
-        dy[idx::VYP] = force_p.1 / self.m_p;
-        dy[idx::AP] = y[idx::WP];
-        dy[idx::WP] = torque_p / self.j_p;
-        dy[idx::XB] = y[idx::VXB];
-        dy[idx::YB] = y[idx::VYB];
-        dy[idx::VXB] = -force_p.0 / self.m_b;
-        dy[idx::VYB] = -force_p.1 / self.m_b;
-        dy[idx::AB] = y[idx::WB];
-        dy[idx::WB] = torque_b / self.j_b;
-    }
-
-    /// The platform's acceleration from `force_p` in local horizontal/up components, for the
-    /// trajectory it rides on, with the separation axis at `axis_angle_rad` above the horizontal:
-    /// e_x = (cos β, sin β), e_y = (sin β, −cos β) (the lower side).
-    pub fn platform_accel_local(&self, force_p: (f64, f64), axis_angle_rad: f64) -> (f64, f64) {
-        let (sb, cb) = axis_angle_rad.sin_cos();
-        (
-            (force_p.0 * cb + force_p.1 * sb) / self.m_p,
-            (force_p.0 * sb - force_p.1 * cb) / self.m_p,
-        )
-    }
-
-    /// Kinetic energy in the free-falling frame, J: ½ m v² + ½ J ω² summed over both bodies.
-    pub fn kinetic_energy(&self, y: &[f64]) -> f64 {
-        0.5 * self.m_p * (y[idx::VXP].powi(2) + y[idx::VYP].powi(2))
-            + 0.5 * self.m_b * (y[idx::VXB].powi(2) + y[idx::VYB].powi(2))
-            + 0.5 * self.j_p * y[idx::WP].powi(2)
-            + 0.5 * self.j_b * y[idx::WB].powi(2)
-    }
-
-    /// Linear momentum (x, y), kg m/s.
-    pub fn momentum(&self, y: &[f64]) -> (f64, f64) {
-        (
-            self.m_p * y[idx::VXP] + self.m_b * y[idx::VXB],
-            self.m_p * y[idx::VYP] + self.m_b * y[idx::VYB],
-        )
-    }
-
-    /// Angular momentum about the frame origin, positive nose-up, kg m²/s.
-    pub fn angular_momentum(&self, y: &[f64]) -> f64 {
-        self.j_p * y[idx::WP]
-            + self.j_b * y[idx::WB]
-            + self.m_p * (y[idx::VXP] * y[idx::YP] - y[idx::VYP] * y[idx::XP])
-            + self.m_b * (y[idx::VXB] * y[idx::YB] - y[idx::VYB] * y[idx::XB])
-    }
 }
 
 /// Default number of springs N (the paper: 12).
@@ -432,20 +336,6 @@ impl EventId for SeparationEvent {
     }
 }
 
-/// Rotates body coordinates (a along the axis, b across) by α in the frame's sense.
-#[inline]
-fn rot(a: f64, b: f64, alpha: f64) -> (f64, f64) {
-    let (s, c) = alpha.sin_cos();
-    (a * c + b * s, -a * s + b * c)
-}
-
-/// Torque (positive nose-up) of force `f` applied at offset `r` from the CG: for a
-/// displacement δα a body point moves by δα (r_y, −r_x), so τ = f_x r_y − f_y r_x.
-#[inline]
-fn torque(f: (f64, f64), r: (f64, f64)) -> f64 {
-    f.0 * r.1 - f.1 * r.0
-}
-
 /// The separation dynamics with its parameters resolved to numbers.
 #[derive(Clone, Debug)]
 pub struct Model<'a> {
@@ -596,7 +486,7 @@ impl<'a> Model<'a> {
         match self.kind {
             SeparationModel::PinStop => {
                 // Hinge: the platform's pad 1 (body (−d_p, −R)) at the frame point (0, −R).
-                let (hx, hy) = rot(-self.d_p, -self.radius_m, self.alpha0);
+                let (hx, hy) = rotate(-self.d_p, -self.radius_m, self.alpha0);
                 y[idx::XP] = -hx;
                 y[idx::YP] = -self.radius_m - hy;
                 y[idx::XB] = -self.d_b;
@@ -612,7 +502,7 @@ impl<'a> Model<'a> {
     /// Pad point P_j and its offset from the platform CG.
     #[inline]
     fn pad(&self, j: usize, y: &[f64; N]) -> ((f64, f64), (f64, f64)) {
-        let r = rot(-self.d_p, self.y[j], y[idx::AP]);
+        let r = rotate(-self.d_p, self.y[j], y[idx::AP]);
         ((y[idx::XP] + r.0, y[idx::YP] + r.1), r)
     }
 
@@ -765,14 +655,14 @@ impl<'a> Model<'a> {
 
     /// Distance of the platform's base centre ahead of the booster face, along its normal, m.
     pub fn joint_opening(&self, y: &[f64; N]) -> f64 {
-        let (r0x, r0y) = rot(-self.d_p, 0.0, y[idx::AP]);
+        let (r0x, r0y) = rotate(-self.d_p, 0.0, y[idx::AP]);
         let (f, a) = self.face(y);
         (y[idx::XP] + r0x - f.0) * a.0 + (y[idx::YP] + r0y - f.1) * a.1
     }
 
     /// Rate of [`Model::joint_opening`], m/s.
     fn joint_opening_rate(&self, y: &[f64; N]) -> f64 {
-        let r0 = rot(-self.d_p, 0.0, y[idx::AP]);
+        let r0 = rotate(-self.d_p, 0.0, y[idx::AP]);
         let p = (y[idx::XP] + r0.0, y[idx::YP] + r0.1);
         let vp = (
             y[idx::VXP] + y[idx::WP] * r0.1,
