@@ -1,0 +1,261 @@
+//! The restrainer: a tear cord between platform and booster that de-spins the platform after
+//! separation (the paper's RESTR, section 4, eqs 10-11).
+//!
+//! Frame, signs and the platform's trajectory are those of [`separation`](crate::phase::separation): a free-falling
+//! frame with x along the separation axis, attitudes positive nose-up from x, the platform's
+//! CG trajectory integrated alongside with the cord force on it.
+//!
+//! # Models
+//! - [`RestrainerModel::Paper`]: eq 10 with the equal and opposite force on the booster,
+//!   m_p ẍ_p = −F_R, m_b ẍ_b = +F_R, and eq 11 as a restoring torque,
+//!   J_p ω̇_p = −F_R l_R sin α_p (the paper writes +F_R l_R sin α_p; with α_p and ω_p of the same
+//!   sign in its own numbers, the torque that "reduces the platform rotation" must oppose α_p).
+//!   The booster's rotation is not in the paper's equations: ω_b stays constant. The cord acts
+//!   while it tears: while the relative separation increases and the torn length
+//!   (relative displacement since the start) is below l_R. The phase ends when the torn length
+//!   reaches l_R (release) or the relative velocity reaches zero (the cord has absorbed the
+//!   opening motion before being used up: warning).
+//! - [`RestrainerModel::Tether`]: the physical cord, attached at A on the platform and B on the
+//!   booster (body-fixed points), of free length L_f = L_0 + l_t (l_t the torn length, a state).
+//!   With L = |B − A| and extension e = L − L_f, the tension is elastic-perfectly-plastic:
+//!   0 when slack (e ≤ 0), k e while elastic (0 < k e < F_R), F_R while tearing (then
+//!   dl_t/dt = dL/dt, so e stays at F_R/k); tearing stops (elastic unloading) when dL/dt falls
+//!   to zero, and the cord is released when l_t reaches l_R (the phase ends there). The tension
+//!   acts along AB on both rigid bodies (planar, 3 degrees of freedom each) at A and B, with
+//!   their torques about each CG. Regime changes are integrator events that stop and restart
+//!   the integration, so no step crosses a kink. The phase also ends (with a warning) after
+//!   `max_duration_s` without release.
+//!
+//! The torque of the tether comes from the lever of A about the platform's CG (d_A sin of the
+//! angle between the platform axis and the cord) — not from the cord length l_R as in eq 11;
+//! `docs/models.md` discusses the difference.
+//!
+//! Units: SI, radians.
+//!
+//! Layout: `params` (the public parameters), `model` (the cord's loads on the two bodies, the
+//! set-up of the initial state), `simulate` (the event loop over the cord's regimes and the
+//! contacts); [`run`] (the summary and the end state) here.
+
+mod model;
+mod params;
+mod simulate;
+
+pub use model::{Loads, Model, Regime, setup};
+pub use params::{
+    DEFAULT_FORCE_N, DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, DEFAULT_STIFFNESS_N_M,
+    DEFAULT_TEAR_LENGTH_M, RelativeInitial, RestrainerInitial, RestrainerModel, RestrainerParams,
+};
+pub use simulate::simulate;
+
+use crate::dynamics::two_body::{self, idx as body};
+use crate::error::SimError;
+use crate::history::{History, Summary};
+use crate::phase::contact::{self};
+use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
+use crate::state::{BoosterState, FlightState};
+
+/// Number of state components: the two bodies' [`two_body::N`] ([`two_body::idx`] layout),
+/// the torn length, 4 for the platform's trajectory.
+pub const N: usize = two_body::N + 5;
+
+/// Index of the state components beyond the rigid-body ones.
+pub mod idx {
+    /// Torn length l_t, m.
+    pub const TORN: usize = 12;
+    /// Platform trajectory: downrange, m.
+    pub const TX: usize = 13;
+    /// Platform trajectory: altitude, m.
+    pub const TH: usize = 14;
+    /// Platform trajectory: horizontal velocity, m/s.
+    pub const TU: usize = 15;
+    /// Platform trajectory: vertical velocity, m/s.
+    pub const TW: usize = 16;
+}
+
+/// Column names of the restrainer history.
+///
+/// The first eight are the platform's trajectory and attitude under the names every phase uses
+/// (angles wrapped to (−180°, 180°]); `platform_tilt_deg` and `booster_tilt_deg` are the
+/// bodies' angles α_p, α_b from the stack's axis before separation (eqs 10-11).
+pub const HISTORY_COLUMNS: [&str; 17] = [
+    "t_s",
+    "altitude_m",
+    "downrange_m",
+    "velocity_m_s",
+    "flight_path_deg",
+    "pitch_deg",
+    "aoa_deg",
+    "pitch_rate_rad_s",
+    "platform_tilt_deg",
+    "booster_tilt_deg",
+    "booster_pitch_rate_rad_s",
+    "distance_m",
+    "relative_velocity_m_s",
+    "tension_n",
+    "torn_length_m",
+    "g_m",
+    "g_residual",
+];
+
+/// Why the restrainer phase ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EndReason {
+    /// The cord was torn through (and, for the tether, the bodies were out of reach).
+    Release,
+    /// The cord stopped tearing with the bodies no longer opening (the paper's model).
+    Stall,
+    /// `max_duration_s` passed first.
+    MaxDuration,
+}
+
+/// What a restrainer run produced, beyond the phase result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// Start time, s.
+    pub t0: f64,
+    /// Start state.
+    pub y0: [f64; N],
+    /// End time, s.
+    pub t_end: f64,
+    /// End state.
+    pub y_end: [f64; N],
+    /// Why it ended.
+    pub end_reason: EndReason,
+    /// Smallest |ω_p| met (samples and events), rad/s.
+    pub omega_p_min_rad_s: f64,
+    /// Work done by the cord tearing, ∫ F_R dl_t, J.
+    pub tear_work_j: f64,
+    /// Right-hand-side evaluations over all segments.
+    pub rhs_evaluations: usize,
+    /// Mated CG distance used for `separation_distance_m`, m.
+    pub mated_cg_distance_m: f64,
+    /// When the cord was torn through (mission time), s.
+    pub release_time_s: Option<f64>,
+    /// The impacts between the bodies, in time order.
+    pub impacts: Vec<contact::Impact>,
+    /// The smallest penetration of a corner into the other body met at the samples and
+    /// events, m (negative: the outlines overlapped by that much).
+    pub min_depth_m: f64,
+    /// History.
+    pub history: History,
+}
+
+/// Runs the restrainer phase from `start` (the separation's end state), or from
+/// `[restrainer.initial]` when `start` is `None`.
+pub fn run(
+    ctx: &PhaseContext<'_>,
+    params: &RestrainerParams,
+    start: Option<&FlightState>,
+) -> Result<PhaseResult, SimError> {
+    let phase = PhaseName::Restrainer;
+    let (model, y0, trajectory, mated) = setup(ctx, params, start)?;
+    let l_m = ctx.platform.experiment_distance_m;
+    let outcome = simulate(
+        &model,
+        params,
+        ctx.integrator,
+        y0,
+        trajectory.time_s,
+        mated,
+        l_m,
+    )?;
+    let y = &outcome.y_end;
+    let mut warnings = Vec::new();
+    let overlap = if model.kind == RestrainerModel::Tether {
+        (-model.contact.min_depth(&outcome.y0)).max(0.0)
+    } else {
+        0.0
+    };
+    if overlap > contact::CONTACT_TOLERANCE_M {
+        warnings.push(format!(
+            "the platform and the booster overlap by {:.3} mm at the start of the restrainer \
+             (the start state does not fit the bodies' outlines): the contact lets that overlap \
+             open but not deepen",
+            overlap * 1e3
+        ));
+    }
+    match outcome.end_reason {
+        EndReason::Stall => warnings.push(format!(
+            "the cord stopped tearing after {:.3} m of {} m: the relative motion was absorbed \
+             before release, and the platform and booster now drift together",
+            y[idx::TORN],
+            model.tear_length_m
+        )),
+        EndReason::MaxDuration if outcome.release_time_s.is_some() => warnings.push(format!(
+            "the cord was torn through, but the booster was still within reach of the platform \
+             (CG distance below the sum of the bodies' bounding radii, or closing) at the end \
+             of restrainer.max_duration_s = {} s; the coast does not model it",
+            params.max_duration_s
+        )),
+        EndReason::MaxDuration => warnings.push(format!(
+            "the cord was not released within restrainer.max_duration_s = {} s (torn {:.3} m \
+             of {} m): the platform stays tethered to the booster",
+            params.max_duration_s,
+            y[idx::TORN],
+            model.tear_length_m
+        )),
+        _ => {}
+    }
+    if outcome.min_depth_m < -1e-6 - overlap {
+        warnings.push(format!(
+            "a corner of one body went {:.3} mm into the other (the contact tolerance is \
+             1e-6 m)",
+            -outcome.min_depth_m * 1e3
+        ));
+    }
+    let mut summary = Summary::new();
+    summary.set("pitch_rate_end_rad_s", y[body::WP]);
+    summary.set("min_abs_pitch_rate_rad_s", outcome.omega_p_min_rad_s);
+    summary.set("torn_length_m", y[idx::TORN]);
+    summary.set("duration_s", outcome.t_end - outcome.t0);
+    summary.set("altitude_end_m", y[idx::TH]);
+    summary.set(
+        "release_time_s",
+        outcome.release_time_s.map_or(f64::NAN, |t| t - outcome.t0),
+    );
+    summary.set("impacts", outcome.impacts.len() as f64);
+    summary.set(
+        "max_impact_speed_m_s",
+        outcome
+            .impacts
+            .iter()
+            .map(|i| i.speed_m_s)
+            .fold(0.0, f64::max),
+    );
+    summary.set(
+        "impact_energy_loss_j",
+        outcome.impacts.iter().map(|i| i.energy_loss_j).sum::<f64>(),
+    );
+    let (u, w) = (y[idx::TU], y[idx::TW]);
+    let end = FlightState {
+        time_s: outcome.t_end,
+        altitude_m: y[idx::TH],
+        downrange_m: y[idx::TX],
+        crossrange_m: trajectory.crossrange_m,
+        velocity_m_s: u.hypot(w),
+        flight_path_angle_rad: w.atan2(u),
+        pitch_rad: model.axis_angle(y) + y[body::AP],
+        pitch_rate_rad_s: y[body::WP],
+        booster: Some(BoosterState {
+            separation_distance_m: y[body::XP] - y[body::XB] - outcome.mated_cg_distance_m,
+            separation_rate_m_s: Model::relative_velocity(y),
+            pitch_rad: y[body::AB],
+            pitch_rate_rad_s: y[body::WB],
+            platform_pitch_rad: y[body::AP],
+            cg_offset_axial_m: y[body::XP] - y[body::XB],
+            cg_offset_lateral_m: y[body::YP] - y[body::YB],
+            cg_rate_axial_m_s: y[body::VXP] - y[body::VXB],
+            cg_rate_lateral_m_s: y[body::VYP] - y[body::VYB],
+        }),
+    };
+    Ok(PhaseResult {
+        phase,
+        history: outcome.history,
+        summary,
+        end,
+        warnings,
+        solver: SolverStats {
+            rhs_evaluations: outcome.rhs_evaluations,
+        },
+    })
+}

@@ -1,0 +1,452 @@
+//! The separation's event loop: the contact set kept across integrator events, segment by
+//! segment, and what it produced ([`Outcome`]).
+
+use super::recorder::Sampler;
+use super::{HISTORY_COLUMNS, Integrator, Model, N, SeparationModel, SeparationParams, idx};
+use crate::error::SimError;
+use crate::history::History;
+use crate::ode::{self, Direction, Event, EventAction, EventId, Output, Termination};
+use crate::phase::PhaseName;
+use crate::state::FlightState;
+
+/// Gap tolerance when the contact set is updated at an event, m: a spring within this of its
+/// stop is classified by the sign of its gap rate (the event's root is located to
+/// `event_tolerance_s`, i.e. to ~1e-10 m at the speeds here).
+pub const CONTACT_TOLERANCE_M: f64 = 1e-9;
+/// Most integration segments (contact changes) before the phase fails.
+const MAX_SEGMENTS: usize = 10_000;
+
+/// One contact interval of one spring.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactInterval {
+    /// Spring index, 0-based (spring j = index + 1).
+    pub spring: usize,
+    /// Start of the contact (mission time), s.
+    pub start_s: f64,
+    /// End of the contact, s.
+    pub end_s: f64,
+    /// Gap at the start, m.
+    pub gap_start_m: f64,
+    /// Gap at the end, m.
+    pub gap_end_m: f64,
+}
+
+/// Everything a separation produced, beyond the [`PhaseResult`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// Start time (mission), s.
+    pub t0: f64,
+    /// State at the start.
+    pub y0: [f64; N],
+    /// End time: the last loss of contact (pin-stop) or relative displacement x_m (paper), s.
+    pub t_end: f64,
+    /// State at the end.
+    pub y_end: [f64; N],
+    /// Work done by the springs on the bodies (spring energy released), J.
+    pub spring_energy_j: f64,
+    /// Springs in contact (pushing) at the start.
+    pub springs_in_contact_start: usize,
+    /// Springs that were in contact (pushed) at any time of the phase.
+    pub springs_touched: usize,
+    /// Contact intervals (pin-stop; the paper model's springs act over the whole phase and give
+    /// one interval each from their release).
+    pub contacts: Vec<ContactInterval>,
+    /// Smallest gap of a released spring whose pad faces the booster face (within its rim),
+    /// met at the history samples and events, m (negative: the pad went through the booster
+    /// face, i.e. the structures touched, which is not modelled).
+    pub min_gap_m: f64,
+    /// Times a pad came within x_m of the booster face's plane outside its rim (no contact
+    /// there; a pass near the rim edge would be an edge collision, which is not modelled).
+    pub rim_passes: usize,
+    /// Integration segments (contact changes + 1).
+    pub segments: usize,
+    /// Right-hand-side evaluations over all segments (a recorded re-run included).
+    pub rhs_evaluations: usize,
+    /// History (empty when not recorded).
+    pub history: History,
+}
+
+/// A boxed event function of the separation state.
+type EventFn<'a> = Box<dyn Fn(f64, &[f64; N]) -> f64 + 'a>;
+
+/// The separation's integrator events.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum SeparationEvent {
+    /// A spring in contact reaches its free length (pin-stop model).
+    Stop,
+    /// A pad beyond the booster face's rim comes back over it.
+    Leave,
+    /// A released spring touches the booster.
+    Touch,
+    /// A spring's release delay has passed.
+    Release,
+    /// The joint has opened by x_m (paper model, eq 7).
+    RelativeDisplacement,
+    /// The booster is out of the platform's reach.
+    OutOfReach,
+}
+
+impl EventId for SeparationEvent {
+    fn name(self) -> &'static str {
+        match self {
+            Self::Stop => "stop",
+            Self::Leave => "leave",
+            Self::Touch => "touch",
+            Self::Release => "release",
+            Self::RelativeDisplacement => "relative_displacement_x_m",
+            Self::OutOfReach => "out_of_reach",
+        }
+    }
+}
+
+/// Integrates one segment with `integrator`.
+#[allow(clippy::too_many_arguments)]
+fn segment<F, O>(
+    integrator: Integrator,
+    rhs: F,
+    t0: f64,
+    y0: [f64; N],
+    t_end: f64,
+    events: &[Event<'_, N, SeparationEvent>],
+    output: Output,
+    observer: O,
+) -> Result<ode::Solution<N, SeparationEvent>, ode::OdeError>
+where
+    F: FnMut(f64, &[f64; N], &mut [f64; N]),
+    O: FnMut(f64, &[f64; N]),
+{
+    match integrator {
+        Integrator::Adaptive(options) => {
+            ode::integrate(rhs, t0, y0, t_end, events, &options, output, observer)
+        }
+        Integrator::Rk4 { step_s } => {
+            // a step no longer than asked; the count saturates (and the RK4 driver's own
+            // bound applies) for a step that is not a sane fraction of the span
+            let n = ((t_end - t0) / step_s).ceil().clamp(1.0, 1e9) as usize;
+            ode::rk4::integrate_fixed(rhs, t0, y0, t_end, n, events)
+        }
+    }
+}
+
+/// Runs the separation dynamics of `model` from the stack state `start`: the event loop that
+/// keeps the contact set and restarts the integration at every change. `record`: keep the
+/// history (sampled every `params.output_interval_s`, plus every event).
+pub fn simulate(
+    model: &Model<'_>,
+    params: &SeparationParams,
+    start: &FlightState,
+    integrator: Integrator,
+    record: bool,
+) -> Result<Outcome, SimError> {
+    let phase = PhaseName::Separation;
+    let n = model.spring_count();
+    let t0 = start.time_s;
+    let t_limit = t0 + params.max_duration_s;
+    let mut y = model.initial_bodies();
+    let traj = crate::dynamics::planar::to_state(start);
+    y[idx::TX..].copy_from_slice(&traj[..4]);
+    let y0 = y;
+    let mut t = t0;
+
+    let mut released: Vec<bool> = model.delay.iter().map(|d| *d <= 0.0).collect();
+    let mut active = vec![false; n];
+    // Free springs whose pad went within x_m of the face plane beyond the face's rim: they
+    // watch for the gap rising back above x_m before a touch is possible again.
+    let mut outside = vec![false; n];
+    let mut rim_passes = 0;
+    let mut on_gap = vec![0.0; n];
+    let mut on_time = vec![t0; n];
+    let mut contacts = Vec::new();
+    let mut work = 0.0;
+    let pin_stop = model.kind == SeparationModel::PinStop;
+    for j in 0..n {
+        if released[j] {
+            let g = model.gap(j, &y);
+            active[j] = !pin_stop || g < model.x_m;
+            if active[j] {
+                on_gap[j] = g;
+            }
+        }
+    }
+    let springs_in_contact_start = active.iter().filter(|a| **a).count();
+
+    // Event functions that do not depend on the contact set.
+    let x_m = model.x_m;
+    let gap_fns: Vec<EventFn<'_>> = (0..n)
+        .map(|j| Box::new(move |_t: f64, y: &[f64; N]| model.gap(j, y) - x_m) as Box<_>)
+        .collect();
+    let release_fns: Vec<EventFn<'_>> = (0..n)
+        .map(|j| {
+            let t_rel = t0 + model.delay[j];
+            Box::new(move |t: f64, _y: &[f64; N]| t - t_rel) as Box<_>
+        })
+        .collect();
+    // Paper model: x_p + x_b of eq 7 (x_p(0) = R sin α0, x_b(0) = 0) is X_p − X_b here.
+    let paper_end = move |_t: f64, y: &[f64; N]| y[idx::XP] - y[idx::XB] - x_m;
+    let clearance = |_t: f64, y: &[f64; N]| model.clearance(y);
+
+    let rows = if record {
+        ((params.max_duration_s.min(5.0)) / params.output_interval_s) as usize
+    } else {
+        0
+    };
+    let mut history = History::with_capacity(&HISTORY_COLUMNS, rows);
+    let mut min_gap = f64::INFINITY;
+    // Last loss of contact (pin-stop): time, state, history length.
+    let mut last_free: Option<(f64, [f64; N], usize)> = None;
+    let mut segments = 0;
+    let mut rhs_evaluations = 0;
+    let mut events: Vec<Event<'_, N, SeparationEvent>> = Vec::with_capacity(2 * n + 2);
+
+    loop {
+        segments += 1;
+        if segments > MAX_SEGMENTS {
+            return Err(SimError::Model {
+                phase,
+                time_s: t,
+                message: format!("more than {MAX_SEGMENTS} contact changes"),
+                state: format!("{y:?}"),
+            });
+        }
+        let all_free = pin_stop && released.iter().all(|r| *r) && !active.iter().any(|a| *a);
+        events.clear();
+        for j in 0..n {
+            if pin_stop && released[j] {
+                let (name, direction) = if active[j] {
+                    (SeparationEvent::Stop, Direction::Rising)
+                } else if outside[j] {
+                    (SeparationEvent::Leave, Direction::Rising)
+                } else {
+                    (SeparationEvent::Touch, Direction::Falling)
+                };
+                events.push(Event {
+                    name,
+                    function: &*gap_fns[j],
+                    direction,
+                    action: EventAction::Stop,
+                });
+            }
+            if !released[j] {
+                events.push(Event {
+                    name: SeparationEvent::Release,
+                    function: &*release_fns[j],
+                    direction: Direction::Rising,
+                    action: EventAction::Stop,
+                });
+            }
+        }
+        if !pin_stop {
+            if paper_end(t, &y) >= 0.0 {
+                // x0 ≥ 2 x_m: the skew alone already opens the joint by x_m.
+                last_free = Some((t, y, history.len()));
+                break;
+            }
+            events.push(Event {
+                name: SeparationEvent::RelativeDisplacement,
+                function: &paper_end,
+                direction: Direction::Rising,
+                action: EventAction::Stop,
+            });
+        }
+        if all_free {
+            if model.clearance(&y) > 0.0 {
+                // Already out of reach (can only happen when nothing ever pushed).
+                break;
+            }
+            events.push(Event {
+                name: SeparationEvent::OutOfReach,
+                function: &clearance,
+                direction: Direction::Rising,
+                action: EventAction::Stop,
+            });
+        }
+        let active_now = &active;
+        let rhs = |_t: f64, y: &[f64; N], dy: &mut [f64; N]| model.derivatives(active_now, y, dy);
+        let mut sampler = Sampler {
+            model,
+            released: &released,
+            active: active_now,
+            x0: (y0[idx::XP], y0[idx::XB]),
+            history: &mut history,
+            min_gap: &mut min_gap,
+        };
+        // The free-flight look-ahead is not recorded (it is discarded unless a spring touches
+        // again, and then it is integrated once more, recorded, to that touch).
+        let recorded = record && !all_free;
+        let output = if recorded {
+            Output::Interval(params.output_interval_s)
+        } else {
+            Output::None
+        };
+        let mut sol = segment(
+            integrator.after(rhs_evaluations),
+            rhs,
+            t,
+            y,
+            t_limit,
+            &events,
+            output,
+            |t, y: &[f64; N]| sampler.sample(t, y),
+        )
+        .map_err(|source| SimError::Integration { phase, source })?;
+        rhs_evaluations += sol.stats.rhs_evaluations;
+        if record && all_free {
+            if let Termination::Event {
+                name: SeparationEvent::Touch,
+                ..
+            } = sol.termination
+            {
+                sol = segment(
+                    integrator.after(rhs_evaluations),
+                    rhs,
+                    t,
+                    y,
+                    t_limit,
+                    &events,
+                    Output::Interval(params.output_interval_s),
+                    |t, y: &[f64; N]| sampler.sample(t, y),
+                )
+                .map_err(|source| SimError::Integration { phase, source })?;
+                rhs_evaluations += sol.stats.rhs_evaluations;
+            }
+        }
+        t = sol.t;
+        y = sol.y;
+        let name = match sol.termination {
+            Termination::EndTime => {
+                return Err(SimError::Model {
+                    phase,
+                    time_s: t,
+                    message: format!(
+                        "the separation did not end within separation.max_duration_s = {} s",
+                        params.max_duration_s
+                    ),
+                    state: format!("{y:?}"),
+                });
+            }
+            Termination::Event { name, .. } => name,
+        };
+        if name == SeparationEvent::RelativeDisplacement {
+            for j in 0..n {
+                if active[j] {
+                    let g = model.gap(j, &y);
+                    work += model.spring_potential(j, on_gap[j]) - model.spring_potential(j, g);
+                    contacts.push(ContactInterval {
+                        spring: j,
+                        start_s: on_time[j],
+                        end_s: t,
+                        gap_start_m: on_gap[j],
+                        gap_end_m: g,
+                    });
+                }
+            }
+            last_free = Some((t, y, history.len()));
+            break;
+        }
+        if name == SeparationEvent::OutOfReach {
+            break;
+        }
+        // Update the release and contact sets at (t, y).
+        let (mut went_on, mut went_off) = (false, false);
+        for j in 0..n {
+            if !released[j] && t >= t0 + model.delay[j] - 1e-12 {
+                released[j] = true;
+                if !pin_stop {
+                    active[j] = true;
+                    on_gap[j] = model.gap(j, &y);
+                    on_time[j] = t;
+                }
+            }
+            if !pin_stop || !released[j] {
+                continue;
+            }
+            let g = model.gap(j, &y);
+            let want = if g < x_m - CONTACT_TOLERANCE_M {
+                true
+            } else if g > x_m + CONTACT_TOLERANCE_M {
+                false
+            } else {
+                let rate = model.gap_rate(j, &y);
+                if rate < 0.0 {
+                    true
+                } else if rate > 0.0 {
+                    false
+                } else {
+                    active[j]
+                }
+            };
+            if outside[j] {
+                // Beyond the rim: free until the gap is back above x_m.
+                if g > x_m - CONTACT_TOLERANCE_M && model.gap_rate(j, &y) >= 0.0 {
+                    outside[j] = false;
+                }
+                continue;
+            }
+            // A pad beyond the rim of the booster face cannot touch it.
+            let want = if want
+                && !active[j]
+                && model.pad_lateral_on_face(j, &y).abs() > model.booster_radius_m
+            {
+                outside[j] = true;
+                rim_passes += 1;
+                false
+            } else {
+                want
+            };
+            if want != active[j] {
+                if want {
+                    went_on = true;
+                    on_gap[j] = g;
+                    on_time[j] = t;
+                } else {
+                    went_off = true;
+                    work += model.spring_potential(j, on_gap[j]) - model.spring_potential(j, g);
+                    contacts.push(ContactInterval {
+                        spring: j,
+                        start_s: on_time[j],
+                        end_s: t,
+                        gap_start_m: on_gap[j],
+                        gap_end_m: g,
+                    });
+                }
+                active[j] = want;
+            }
+        }
+        if went_on {
+            last_free = None;
+        } else if went_off && !active.iter().any(|a| *a) {
+            // Free: remember this instant; the look-ahead decides whether it is the end.
+            last_free = Some((t, y, history.len()));
+        }
+    }
+    let (t_end, y_end, len) = last_free.unwrap_or((t, y, history.len()));
+    if record && len < history.len() {
+        // Drop the look-ahead samples: the phase ends at the last loss of contact.
+        let mut trimmed = History::with_capacity(&HISTORY_COLUMNS, len);
+        for row in history.rows().take(len) {
+            trimmed.push(row);
+        }
+        history = trimmed;
+    }
+    Ok(Outcome {
+        t0,
+        y0,
+        t_end,
+        y_end,
+        spring_energy_j: work,
+        springs_in_contact_start,
+        springs_touched: {
+            let mut touched = vec![false; n];
+            for c in &contacts {
+                touched[c.spring] = true;
+            }
+            touched.iter().filter(|t| **t).count()
+        },
+        contacts,
+        min_gap_m: min_gap,
+        rim_passes,
+        segments,
+        rhs_evaluations,
+        history,
+    })
+}
