@@ -35,7 +35,7 @@
 //!
 //! Layout: `amplitude` (the energy-based amplitude and the aerodynamic slopes), `recorder`
 //! (the observer of the steps: statistics and history rows); the settings, the history's
-//! columns and [`fly`] here.
+//! columns and `fly` here.
 
 mod amplitude;
 mod recorder;

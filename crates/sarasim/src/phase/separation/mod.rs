@@ -38,7 +38,8 @@
 //!   rotate. The forces derive from the potential Σ U_j(x_j), U_j = s_j F_max (x_max − x_j)²/(2
 //!   x_max), and x_j is invariant under rigid motions of the pair, so linear momentum, angular
 //!   momentum and energy (kinetic = spring energy released) are conserved exactly.
-//!   Contact changes are integrator events ([`ode::EventAction::Stop`]): the contact set is
+//!   Contact changes are integrator events
+//!   ([`ode::EventAction::Stop`](crate::ode::EventAction::Stop)): the contact set is
 //!   updated and the integration restarts, so no step crosses a force discontinuity.
 //!   The phase ends at the last loss of contact after which no spring can touch any more: once
 //!   every spring is released and free, the free flight is integrated ahead (re-contact events
@@ -61,7 +62,8 @@
 //! never fire exactly together): before its release its pin is held and it exerts no force.
 //!
 //! # Trajectory
-//! The platform's CG trajectory (state [x, h, u, w] of [`PointMass`]) is integrated
+//! The platform's CG trajectory (state [x, h, u, w] of
+//! [`PointMass`](crate::dynamics::point_mass::PointMass)) is integrated
 //! alongside: gravity, drag, and the spring forces on the platform resolved into local
 //! horizontal/vertical components (the x axis is fixed in inertial space and makes the angle
 //! β = β0 − (turn of the horizon) with the local horizontal, β0 = the start state's pitch).

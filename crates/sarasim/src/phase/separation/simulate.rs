@@ -31,7 +31,7 @@ pub struct ContactInterval {
     pub gap_end_m: f64,
 }
 
-/// Everything a separation produced, beyond the [`PhaseResult`].
+/// Everything a separation produced, beyond the [`PhaseResult`](crate::phase::PhaseResult).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outcome {
     /// Start time (mission), s.
