@@ -9,11 +9,17 @@
 //!   `aoa_amplitude_deg` (±, dashed) and the analytic envelope `envelope_aoa_deg` (±, dotted);
 //! - `pitch_rate`: `pitch_rate_rad_s` of every phase;
 //! - `loads`: `axial_g` and `lateral_g` (eq 21) of the atmospheric phases and the descent's
-//!   parachute load `load_g`;
+//!   parachute load `load_g`, from the entry to [`OPENING_MARGIN_S`] after the last parachute
+//!   deployment (at least [`DESCENT_WINDOW_S`] into the descent);
 //! - `residual_acceleration`: `g_residual` and the rotational part `g_m` (eq 12) of the
 //!   restrainer and the coast on a log axis, with the 1e-4 g and 1e-5 g lines;
 //! - `descent_speed`: the descent's speed and sink rate against time since the descent began,
 //!   with the parachute deployments (`time_deploy_<name>_s`) marked;
+//! - `riser_tension`: each parachute's `tension_<name>_n` (kN) against time since the descent
+//!   began, its opening peak (`opening_load_<name>_n`) marked and labelled;
+//! - `descent_altitude`: the descent's speed and sink rate against altitude, the deployment
+//!   altitudes marked;
+//! - `trajectory`: altitude against downrange through every phase;
 //! - `overview`: a 2 × 3 figure of altitude, speed, angle of attack, loads, residual
 //!   acceleration and descent speed.
 //!
@@ -277,8 +283,9 @@ pub fn speed(result: &MissionResult) -> Chart {
 pub const DESCENT_WINDOW_S: f64 = 60.0;
 
 /// The atmospheric flight window: from the start of the entry (else the first atmospheric
-/// phase) to [`DESCENT_WINDOW_S`] into the descent. `None` when the descent did not run or
-/// the window would show everything anyway.
+/// phase) to [`OPENING_MARGIN_S`] after the last parachute deployment, at least
+/// [`DESCENT_WINDOW_S`] into the descent (so every opening is inside it). `None` when the
+/// descent did not run or the window would show everything anyway.
 fn atmospheric_window(result: &MissionResult) -> Option<(f64, f64)> {
     let start = |p: PhaseName| {
         result
@@ -290,8 +297,29 @@ fn atmospheric_window(result: &MissionResult) -> Option<(f64, f64)> {
         .or_else(|| start(PhaseName::Stabilization))
         .unwrap_or(descent);
     let end = result.phases.last().map_or(f64::NAN, |p| p.end.time_s);
-    let to = descent + DESCENT_WINDOW_S;
+    // every opening inside the window: the last deployment plus its own margin
+    let last_deploy = result.phase(PhaseName::Descent).map_or(0.0, |d| {
+        deployments(d).iter().map(|(_, t)| *t).fold(0.0, f64::max)
+    });
+    let to = descent + DESCENT_WINDOW_S.max(last_deploy + OPENING_MARGIN_S);
     (to < end && to > from).then_some((from, to))
+}
+
+/// Time kept after the last parachute deployment in the loads window, s.
+pub const OPENING_MARGIN_S: f64 = 30.0;
+
+/// The parachutes' deployment times since the descent began (`time_deploy_<name>_s`), by
+/// name, in the summary's order.
+fn deployments(descent: &PhaseResult) -> Vec<(String, f64)> {
+    descent
+        .summary
+        .entries()
+        .iter()
+        .filter_map(|e| {
+            let name = e.key.strip_prefix("time_deploy_")?.strip_suffix("_s")?;
+            e.value.is_finite().then(|| (name.to_owned(), e.value))
+        })
+        .collect()
 }
 
 /// Angle of attack with its amplitude envelope (and the analytic one where computed).
@@ -421,22 +449,108 @@ pub fn descent_speed(result: &MissionResult) -> Chart {
             Series::styled("sink rate", sink, SeriesStyle::Dashed).with_colour(Colour::Blue),
         );
     }
-    for e in d.summary.entries() {
-        if let Some(name) = e
-            .key
-            .strip_prefix("time_deploy_")
-            .and_then(|k| k.strip_suffix("_s"))
-            && e.value.is_finite()
-        {
-            c = c.vline(e.value, format!("{name} deploys"));
+    for (name, t) in deployments(d) {
+        c = c.vline(t, format!("{name} deploys"));
+    }
+    c
+}
+
+/// Each parachute's riser tension (kN) against time since the descent began, with its
+/// opening peak marked and labelled.
+pub fn riser_tension(result: &MissionResult) -> Chart {
+    let mut c = Chart::new(
+        "Riser tension per parachute",
+        "time since descent start (s)",
+        "riser tension (kN)",
+    );
+    let Some(d) = result.phase(PhaseName::Descent) else {
+        return c;
+    };
+    let h = &d.history;
+    let t0 = points(h, "t_s", 1.0).first().map_or(0.0, |p| p.0);
+    let mut k = 0;
+    for (name, _) in deployments(d) {
+        let pts: Vec<(f64, f64)> = points(h, &format!("tension_{name}_n"), 1e-3)
+            .into_iter()
+            .map(|(t, v)| (t - t0, v))
+            .collect();
+        let Some(&peak) = pts
+            .iter()
+            .filter(|p| p.1.is_finite())
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+        else {
+            continue;
+        };
+        let colour = Colour::nth(k);
+        k += 1;
+        // the summary's peak is located between the samples; the marker sits at it
+        let opening_kn = d
+            .summary
+            .get(&format!("opening_load_{name}_n"))
+            .map_or(peak.1, |v| v * 1e-3);
+        c = c
+            .series(Series::line(name.clone(), pts).with_colour(colour))
+            .series(
+                Series::styled(
+                    format!("{name} opening peak {opening_kn:.1} kN at {:.1} s", peak.0),
+                    vec![(peak.0, opening_kn)],
+                    SeriesStyle::Markers,
+                )
+                .with_colour(colour),
+            );
+    }
+    c
+}
+
+/// The descent's speed and sink rate against altitude (km, upwards), with the deployment
+/// altitudes marked.
+pub fn descent_altitude(result: &MissionResult) -> Chart {
+    let mut c = Chart::new("Descent against altitude", "speed (m/s)", "altitude (km)");
+    let Some(d) = result.phase(PhaseName::Descent) else {
+        return c;
+    };
+    let h = &d.history;
+    let against_altitude = |column: &str, scale: f64| -> Vec<(f64, f64)> {
+        let (Some(a), Some(j)) = (h.column_index("altitude_m"), h.column_index(column)) else {
+            return Vec::new();
+        };
+        h.rows().map(|r| (scale * r[j], r[a] / 1000.0)).collect()
+    };
+    c = c.series(
+        Series::line("speed", against_altitude("velocity_m_s", 1.0)).with_colour(Colour::Green),
+    );
+    let sink = against_altitude("vertical_velocity_m_s", -1.0);
+    if !sink.is_empty() {
+        c = c.series(
+            Series::styled("sink rate", sink, SeriesStyle::Dashed).with_colour(Colour::Blue),
+        );
+    }
+    for (name, _) in deployments(d) {
+        if let Some(a) = d.summary.get(&format!("altitude_deploy_{name}_m")) {
+            c = c.hline(a / 1000.0, format!("{name} deploys"));
         }
+    }
+    c
+}
+
+/// Altitude against downrange (km) through every phase, coloured by phase.
+pub fn trajectory(result: &MissionResult) -> Chart {
+    let mut c = Chart::new("Trajectory", "downrange (km)", "altitude (km)");
+    for p in &result.phases {
+        let h = &p.history;
+        let (Some(x), Some(a)) = (h.column_index("downrange_m"), h.column_index("altitude_m"))
+        else {
+            continue;
+        };
+        let pts: Vec<(f64, f64)> = h.rows().map(|r| (r[x] / 1000.0, r[a] / 1000.0)).collect();
+        c = c.series(Series::line(p.phase.as_str(), pts).with_colour(phase_colour(p.phase)));
     }
     c
 }
 
 /// Every mission plot that has data, with its file stem.
 pub fn mission_plots(result: &MissionResult) -> Vec<NamedPlot> {
-    let charts: [(&'static str, Chart); 7] = [
+    let charts: [(&'static str, Chart); 10] = [
         ("altitude", altitude(result)),
         ("speed", speed(result)),
         ("aoa", angle_of_attack(result)),
@@ -444,6 +558,9 @@ pub fn mission_plots(result: &MissionResult) -> Vec<NamedPlot> {
         ("loads", loads(result)),
         ("residual_acceleration", residual_acceleration(result)),
         ("descent_speed", descent_speed(result)),
+        ("riser_tension", riser_tension(result)),
+        ("descent_altitude", descent_altitude(result)),
+        ("trajectory", trajectory(result)),
     ];
     let has_data = |c: &Chart| c.series.iter().any(|s| !s.points.is_empty());
     let mut overview = Figure::new("Mission overview", 2);
@@ -591,5 +708,91 @@ mod tests {
             Rendered::default()
         );
         assert!(mission_plots(&MissionResult::default()).is_empty());
+    }
+
+    #[test]
+    fn the_loads_window_reaches_past_a_late_main_opening() {
+        let mut m = mission();
+        m.phases[2].end.time_s = 900.0;
+        // main at 27 s: the 60 s window (500 → 560 s) holds it
+        assert_eq!(loads(&m).x_range, Some((400.0, 560.0)));
+        // a main that opens 300 s into the descent is inside too, with its margin
+        m.phases[2].summary.set("time_deploy_main_s", 300.0);
+        assert_eq!(
+            loads(&m).x_range,
+            Some((400.0, 500.0 + 300.0 + OPENING_MARGIN_S))
+        );
+        // past the end of the flight: the whole flight is shown
+        m.phases[2].summary.set("time_deploy_main_s", 390.0);
+        assert_eq!(loads(&m).x_range, None);
+    }
+
+    #[test]
+    fn riser_tension_has_a_line_and_a_labelled_opening_peak_per_parachute() {
+        let mut m = mission();
+        let mut d = phase(
+            PhaseName::Descent,
+            &["altitude_m", "tension_drogue_n", "tension_main_n"],
+            &[500.0, 510.0, 520.0],
+        );
+        d.summary.set("time_deploy_drogue_s", 0.0);
+        d.summary.set("time_deploy_main_s", 15.0);
+        d.summary.set("opening_load_main_n", 25_000.0);
+        m.phases[2] = d;
+        let c = riser_tension(&m);
+        let names: Vec<&str> = c.series.iter().map(|s| s.name.as_str()).collect();
+        assert_eq!(names.len(), 4, "{names:?}");
+        assert_eq!(names[0], "drogue");
+        assert_eq!(names[2], "main");
+        // kN against time since the descent began; the main's marker at the summary's peak,
+        // at the time of the largest sample (the rows are 1 + t: the last one)
+        assert_eq!(c.series[2].points[1], (10.0, 0.511));
+        assert_eq!(c.series[3].points, [(20.0, 25.0)]);
+        assert!(names[3].contains("25.0 kN at 20.0 s"), "{}", names[3]);
+        // without the summary's value the marker sits on the largest sample
+        assert_eq!(c.series[1].points, [(20.0, 0.521)]);
+    }
+
+    #[test]
+    fn descent_altitude_puts_altitude_up_and_marks_the_deployment_altitudes() {
+        let mut m = mission();
+        m.phases[2].summary.set("altitude_deploy_main_m", 4500.0);
+        let c = descent_altitude(&m);
+        // (speed, altitude km): both columns are 1 + t in the test history
+        assert_eq!(c.series[0].points[0], (501.0, 0.501));
+        assert_eq!(
+            c.series[1].points[0],
+            (-501.0, 0.501),
+            "sink rate = −vertical velocity"
+        );
+        let marks: Vec<(f64, &str)> = c
+            .hlines
+            .iter()
+            .map(|h| (h.value, h.label.as_str()))
+            .collect();
+        assert_eq!(marks, [(4.5, "main deploys")]);
+    }
+
+    #[test]
+    fn the_trajectory_has_one_series_per_phase_with_a_downrange() {
+        let m = MissionResult {
+            phases: vec![
+                phase(
+                    PhaseName::Coast,
+                    &["altitude_m", "downrange_m"],
+                    &[0.0, 10.0],
+                ),
+                phase(PhaseName::Entry, &["altitude_m"], &[10.0, 20.0]),
+                phase(
+                    PhaseName::Descent,
+                    &["altitude_m", "downrange_m"],
+                    &[20.0, 30.0],
+                ),
+            ],
+        };
+        let c = trajectory(&m);
+        let names: Vec<&str> = c.series.iter().map(|s| s.name.as_str()).collect();
+        assert_eq!(names, ["coast", "descent"]);
+        assert_eq!(c.series[1].points[1], (0.031, 0.031));
     }
 }

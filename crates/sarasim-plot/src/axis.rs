@@ -125,10 +125,23 @@ impl Axis {
                     .filter(|v| !major.iter().any(|m| (m - v).abs() < step * 1e-6))
                     .collect();
                 let largest = lo.abs().max(hi.abs());
-                let exponent = if !(1e-3..1e5).contains(&largest) {
-                    Some(largest.log10().floor() as i32)
-                } else {
+                // Plain labels while they stay short: large values with a fine step (a 3.5 m
+                // spread at 250 km, in m) read as 250135.5, not as a seven-digit mantissa.
+                let plain_chars = {
+                    let digits = decimals(step);
+                    let integer = if largest >= 1.0 {
+                        largest.log10().floor() as usize + 1
+                    } else {
+                        1
+                    };
+                    integer + digits + usize::from(digits > 0)
+                };
+                let plain = (1e-3..1e5).contains(&largest)
+                    || (largest >= 1e5 && plain_chars <= MAX_PLAIN_LABEL_CHARS);
+                let exponent = if plain {
                     None
+                } else {
+                    Some(largest.log10().floor() as i32)
                 };
                 Axis {
                     scale,
@@ -216,6 +229,10 @@ impl Axis {
         }
     }
 }
+
+/// Longest plain (not ×10ⁿ) tick label of a linear axis over values ≥ 1e5, characters
+/// without the sign.
+pub const MAX_PLAIN_LABEL_CHARS: usize = 9;
 
 /// Range in axis space fitted to data.
 fn fit_range(scale: Scale, data: Extent, pad: bool) -> (f64, f64) {
@@ -435,5 +452,23 @@ mod tests {
         assert_eq!(to_axis(Scale::Log10, -1.0), None);
         assert_eq!(to_axis(Scale::Linear, f64::INFINITY), None);
         assert_eq!(to_axis(Scale::Log10, 100.0), Some(2.0));
+    }
+
+    #[test]
+    fn a_fine_step_on_large_values_keeps_plain_labels() {
+        // a 3.5 m spread of landing downranges near 250 km, in metres
+        let axis = Axis::with_limits(Scale::Linear, 250_134.0, 250_137.5, 6);
+        assert_eq!(axis.multiplier(), None);
+        let labels: Vec<_> = axis.major.iter().map(|&v| axis.label(v)).collect();
+        assert_eq!(labels, ["250134", "250135", "250136", "250137"]);
+        let axis = Axis::with_limits(Scale::Linear, 250_135.0, 250_135.4, 4);
+        assert_eq!(axis.multiplier(), None);
+        assert_eq!(axis.label(axis.major[1]), "250135.1");
+        // values too long for plain labels keep the common power of ten
+        let axis = Axis::with_limits(Scale::Linear, 1.0e9, 1.0e9 + 5.0, 5);
+        assert_eq!(axis.multiplier().as_deref(), Some("×10⁹"));
+        let axis = Axis::with_limits(Scale::Linear, 0.0, 4e5, 4);
+        assert_eq!(axis.multiplier(), None);
+        assert_eq!(axis.label(4e5), "400000");
     }
 }

@@ -6,14 +6,20 @@
 //! when its columns are in the table:
 //! - `hist_<column>`: histograms of the main outputs (pitch rate after separation, G_m,
 //!   apogee, lateral and axial loads, angle of attack at deployment, splashdown speed and
-//!   downrange);
+//!   downrange) and of every other output a requirement bounds, each with its 1st and 99th
+//!   percentiles and every requirement on it (the limit, and the probability of meeting it
+//!   with its 95 % Wilson interval) marked; none for a constant column;
 //! - `landing`: the splashdown points (downrange, crossrange from the start, km)
-//!   with their 95 % dispersion ellipse from the sample covariance (k = √χ²₂(0.95) = 2.4477);
+//!   with their 95 % dispersion ellipse from the sample covariance (k = √χ²₂(0.95) = 2.4477),
+//!   its centre, semi-axes and orientation written in the legend;
 //! - `g_m_vs_offset`: G_m of the coast against the drawn separation offset.
 
 use std::path::PathBuf;
 
+use sarasim::campaign::report::RequirementStats;
+use sarasim::campaign::stats::percentile_sorted;
 use sarasim::campaign::{CampaignStats, ResultTable};
+use sarasim::mission::requirements::Sense;
 use sarasim_plot::{Bins, Chart, Ellipse, Series, SeriesStyle, histogram, scatter_with_ellipse};
 
 pub use super::campaign_summary::stats_table;
@@ -54,7 +60,7 @@ pub fn write_campaign(
         })?;
         written.push(out.write(RUNS_PARQUET, |w| w.write_all(&bytes))?);
     }
-    written.extend(write_plots(out, table, formats)?);
+    written.extend(write_plots(out, table, stats, formats)?);
     Ok(written)
 }
 
@@ -118,8 +124,60 @@ fn covariance(points: &[(f64, f64)]) -> Option<MeanCovariance> {
     Some(((mx, my), [[xx / d, xy / d], [xy / d, yy / d]]))
 }
 
+/// A histogram of one output with what a reader checks it against: the 1st and 99th
+/// percentiles, and each requirement on the column with its limit and the probability of
+/// meeting it (with the 95 % Wilson interval). `None` for a column without two distinct
+/// finite values (a constant has no spread to draw; the statistics table shows it).
+fn output_histogram(
+    name: &str,
+    label: &str,
+    values: &[f64],
+    requirements: &[RequirementStats],
+) -> Option<Chart> {
+    let mut finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    finite.sort_by(f64::total_cmp);
+    let (first, last) = (*finite.first()?, *finite.last()?);
+    if first == last {
+        return None;
+    }
+    let mut chart = histogram(name, label, &finite, Bins::Auto).ok()?;
+    let (p1, p99) = (
+        percentile_sorted(&finite, 1.0),
+        percentile_sorted(&finite, 99.0),
+    );
+    chart = chart
+        .vline(p1, format!("p1 {}", short(p1)))
+        .vline(p99, format!("p99 {}", short(p99)));
+    // the probabilities in the title (horizontal, readable), the limits as short marks
+    let mut verdicts = Vec::new();
+    for r in requirements
+        .iter()
+        .filter(|r| r.outputs.iter().any(|o| o == name))
+    {
+        let p = r.probability.map_or("no trials".to_owned(), |p| {
+            format!("P = {p:.3} [{:.3}, {:.3}]", r.lower_95, r.upper_95)
+        });
+        let bound = if r.sense == Sense::Max { "≤" } else { "≥" };
+        verdicts.push(format!("{} {bound} {}: {p}", r.name, short(r.limit)));
+        chart = chart.vline(r.limit, format!("{} {}", r.name, short(r.limit)));
+    }
+    if !verdicts.is_empty() {
+        chart.title = format!("{name}: {}", verdicts.join("; "));
+    }
+    Some(chart)
+}
+
+/// A number for a plot label: four significant digits.
+fn short(v: f64) -> String {
+    if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-3) {
+        format!("{v:.3e}")
+    } else {
+        format!("{}", (v * 1e4).round() / 1e4)
+    }
+}
+
 /// The campaign plots that the table's columns allow.
-pub fn campaign_plots(table: &ResultTable) -> Vec<NamedPlot> {
+pub fn campaign_plots(table: &ResultTable, stats: &CampaignStats) -> Vec<NamedPlot> {
     let mut out = Vec::new();
     let mut add = |name: String, chart: Chart| {
         out.push(NamedPlot {
@@ -128,12 +186,22 @@ pub fn campaign_plots(table: &ResultTable) -> Vec<NamedPlot> {
         });
     };
     let col = |name: &str| table.ok_column(name);
-    let has_data = |v: &[f64]| v.iter().any(|x| x.is_finite());
-    for (name, label) in HISTOGRAMS {
-        let Some(values) = col(name).filter(|v| has_data(v)) else {
-            continue;
-        };
-        let Ok(chart) = histogram(name, label, &values, Bins::Auto) else {
+    // the main outputs, then every other output a requirement bounds
+    let mut columns: Vec<(String, String)> = HISTOGRAMS
+        .iter()
+        .map(|(n, l)| ((*n).to_owned(), (*l).to_owned()))
+        .collect();
+    for r in &stats.requirements {
+        for o in &r.outputs {
+            if !columns.iter().any(|(n, _)| n == o) {
+                columns.push((o.clone(), o.clone()));
+            }
+        }
+    }
+    for (name, label) in &columns {
+        let Some(chart) = col(name)
+            .and_then(|values| output_histogram(name, label, &values, &stats.requirements))
+        else {
             continue;
         };
         add(format!("hist_{}", name.replace('.', "_")), chart);
@@ -149,6 +217,15 @@ pub fn campaign_plots(table: &ResultTable) -> Vec<NamedPlot> {
         if let Some(e) =
             covariance(&km).and_then(|(m, c)| Ellipse::from_covariance(m, c, K_95_2D).ok())
         {
+            // the ellipse's numbers in its legend entry: what a recovery team radios
+            let name = format!(
+                "95 % ellipse: centre ({}, {}) km, semi-axes {} × {} km, axis at {:.1}° from downrange",
+                short(e.centre.0),
+                short(e.centre.1),
+                short(e.semi_axis_a),
+                short(e.semi_axis_b),
+                sarasim::state::wrapped_deg(e.orientation_rad)
+            );
             let chart = scatter_with_ellipse(
                 "Landing points",
                 "downrange (km)",
@@ -156,7 +233,7 @@ pub fn campaign_plots(table: &ResultTable) -> Vec<NamedPlot> {
                 "runs",
                 km,
                 &e,
-                "95 % ellipse",
+                name,
             );
             add("landing".to_owned(), chart);
         }
@@ -181,9 +258,10 @@ pub fn campaign_plots(table: &ResultTable) -> Vec<NamedPlot> {
 pub fn write_plots(
     out: &OutDir,
     table: &ResultTable,
+    stats: &CampaignStats,
     formats: PlotFormats,
 ) -> Result<Vec<PathBuf>, CliError> {
-    plots::write_all(out, "plots", &campaign_plots(table), formats)
+    plots::write_all(out, "plots", &campaign_plots(table, stats), formats)
 }
 
 #[cfg(test)]
@@ -205,5 +283,49 @@ mod tests {
     fn k_95_is_the_chi2_quantile() {
         // P(χ²₂ ≤ k²) = 1 − exp(−k²/2) = 0.95
         assert!((1.0 - (-K_95_2D * K_95_2D / 2.0).exp() - 0.95).abs() < 1e-12);
+    }
+
+    fn requirement(name: &str, output: &str, limit: f64) -> RequirementStats {
+        RequirementStats {
+            name: name.to_owned(),
+            limit,
+            sense: Sense::Max,
+            outputs: vec![output.to_owned()],
+            successes: 9,
+            trials: 10,
+            probability: Some(0.9),
+            lower_95: 0.596,
+            upper_95: 0.982,
+        }
+    }
+
+    #[test]
+    fn a_histogram_marks_p1_p99_and_each_requirement_with_its_probability() {
+        let values: Vec<f64> = (0..=100).map(f64::from).collect();
+        let reqs = [
+            requirement("max_load", "mission.max_axial_g", 90.0),
+            requirement("other", "mission.max_lateral_g", 1.0),
+        ];
+        let c = output_histogram("mission.max_axial_g", "axial (g)", &values, &reqs).unwrap();
+        let marks: Vec<(f64, &str)> = c
+            .vlines
+            .iter()
+            .map(|v| (v.value, v.label.as_str()))
+            .collect();
+        assert_eq!(
+            marks,
+            [(1.0, "p1 1"), (99.0, "p99 99"), (90.0, "max_load 90")]
+        );
+        assert_eq!(
+            c.title,
+            "mission.max_axial_g: max_load ≤ 90: P = 0.900 [0.596, 0.982]"
+        );
+    }
+
+    #[test]
+    fn a_constant_or_empty_column_gets_no_histogram() {
+        assert!(output_histogram("x", "x", &[3.0, 3.0, f64::NAN], &[]).is_none());
+        assert!(output_histogram("x", "x", &[f64::NAN], &[]).is_none());
+        assert!(output_histogram("x", "x", &[], &[]).is_none());
     }
 }
