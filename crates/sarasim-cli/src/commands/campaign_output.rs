@@ -137,7 +137,7 @@ fn output_histogram(
     let mut finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
     finite.sort_by(f64::total_cmp);
     let (first, last) = (*finite.first()?, *finite.last()?);
-    if first == last {
+    if last <= first {
         return None;
     }
     let mut chart = histogram(name, label, &finite, Bins::Auto).ok()?;
