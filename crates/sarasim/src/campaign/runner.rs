@@ -284,8 +284,8 @@ impl Campaign {
         Ok(overrides)
     }
 
-    /// The spec of the document with `draws` set, converted as [`load_str_with`] converts; `None`
-    /// when anything is rejected.
+    /// The spec of the document with `draws` set, converted by [`ScenarioFile::convert`] as
+    /// [`load_str_with`] converts; `None` when anything is rejected.
     fn fast_spec(&self, draws: &[(String, f64)]) -> Option<RunSetup> {
         let mut table = self.document.table().clone();
         for (j, (key, value)) in draws.iter().enumerate() {
@@ -300,18 +300,8 @@ impl Campaign {
         let file: ScenarioFile = toml::Value::Table(table).try_into().ok()?;
         let mut checks = Checks::new();
         let read = |name: &str| self.spec.files.read(name);
-        let spec = file.to_spec_with(&mut checks, &read);
-        if let Some(r) = &file.requirements {
-            r.to_params("requirements", &mut checks, &spec.configured_phases());
-        }
-        let options = file
-            .mission
-            .as_ref()
-            .map(|m| crate::scenario::mission::to_params(m, "mission", &mut checks))
-            .unwrap_or_default();
-        if let Some(d) = file.dispersions.as_deref() {
-            crate::scenario::dispersions::to_params(d, "dispersions", &mut checks);
-        }
+        let converted = file.convert(&mut checks, &read);
+        let (spec, options) = (converted.spec, converted.mission);
         checks.finish(RunSetup { spec, options }).ok()
     }
 

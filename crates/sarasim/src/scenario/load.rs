@@ -94,22 +94,12 @@ pub fn load_str_with(
     let tree = parse_tree(&files, overrides, &map)?;
     let file = deserialize(tree.clone(), &map)?;
     let mut checks = Checks::new();
-    let spec = file.to_spec_with(&mut checks, read_file);
-    let requirements = file
-        .requirements
-        .as_ref()
-        .map(|r| r.to_params("requirements", &mut checks, &spec.configured_phases()))
-        .unwrap_or_default();
-    let mission = file
-        .mission
-        .as_ref()
-        .map(|m| super::mission::to_params(m, "mission", &mut checks))
-        .unwrap_or_default();
-    let dispersions = file
-        .dispersions
-        .as_deref()
-        .map(|d| super::dispersions::to_params(d, "dispersions", &mut checks))
-        .unwrap_or_default();
+    let super::Converted {
+        spec,
+        requirements,
+        mission,
+        dispersions,
+    } = file.convert(&mut checks, read_file);
     let warnings: Vec<Diagnostic> = checks
         .take_warnings()
         .iter()

@@ -91,7 +91,52 @@ pub struct ScenarioFile {
     pub dispersions: Option<Vec<dispersions::DispersionConfig>>,
 }
 
+/// A whole scenario in SI: the mission and the tables beside it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Converted {
+    /// The phases and what they share.
+    pub spec: MissionSpec,
+    /// The `[requirements]` limits (empty when the scenario sets none).
+    pub requirements: crate::mission::Requirements,
+    /// The `[mission]` options (defaults when the scenario has no such table).
+    pub mission: crate::mission::MissionOptions,
+    /// The `[[dispersions]]` of a Monte Carlo campaign (empty when none).
+    pub dispersions: Vec<crate::dispersion::Dispersion>,
+}
+
 impl ScenarioFile {
+    /// Checks and converts every table, the mission's sections first, then `[requirements]`,
+    /// `[mission]` and `[[dispersions]]` (the order of the diagnostics): what the loader and a
+    /// campaign's runs both do with a file.
+    pub fn convert(
+        &self,
+        checks: &mut Checks,
+        read_file: &dyn Fn(&str) -> Result<String, String>,
+    ) -> Converted {
+        let spec = self.to_spec_with(checks, read_file);
+        let requirements = self
+            .requirements
+            .as_ref()
+            .map(|r| r.to_params("requirements", checks, &spec.configured_phases()))
+            .unwrap_or_default();
+        let mission = self
+            .mission
+            .as_ref()
+            .map(|m| mission::to_params(m, "mission", checks))
+            .unwrap_or_default();
+        let dispersions = self
+            .dispersions
+            .as_deref()
+            .map(|d| dispersions::to_params(d, "dispersions", checks))
+            .unwrap_or_default();
+        Converted {
+            spec,
+            requirements,
+            mission,
+            dispersions,
+        }
+    }
+
     /// Checks every section and converts the scenario to SI, recording every rejected value in
     /// `checks` (the spec returned alongside is then not meant to be run).
     pub fn to_spec(&self, checks: &mut Checks) -> MissionSpec {
