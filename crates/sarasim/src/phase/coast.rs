@@ -28,7 +28,7 @@ use crate::dynamics::point_mass::Ballistic;
 use crate::dynamics::{FlightDynamics, Loads, planar};
 use crate::error::SimError;
 use crate::history::{History, Summary};
-use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
+use crate::ode::{self, Direction, Event, EventAction, EventId, Output, Termination};
 use crate::phase::microgravity;
 use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
 use crate::state::{FlightState, wrapped_deg};
@@ -89,6 +89,33 @@ pub const HISTORY_COLUMNS: [&str; 12] = [
     "g_residual",
 ];
 
+/// The coast's integrator events.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum CoastEvent {
+    /// The vertical velocity falls through zero (recorded).
+    Apogee,
+    /// The altitude falls to the entry interface (stops).
+    EntryInterface,
+    /// The altitude crosses [`KARMAN_ALTITUDE_M`] (recorded).
+    Altitude100Km,
+    /// The residual acceleration crosses the first of [`MICROGRAVITY_THRESHOLDS_G`] (recorded).
+    Residual1e4G,
+    /// The residual acceleration crosses the second of [`MICROGRAVITY_THRESHOLDS_G`] (recorded).
+    Residual1e5G,
+}
+
+impl EventId for CoastEvent {
+    fn name(self) -> &'static str {
+        match self {
+            Self::Apogee => "apogee",
+            Self::EntryInterface => "entry_interface",
+            Self::Altitude100Km => "altitude_100km",
+            Self::Residual1e4G => "residual_1e-4_g",
+            Self::Residual1e5G => "residual_1e-5_g",
+        }
+    }
+}
+
 /// Runs the coast phase from `start` (the previous phase's end state, or `[coast.initial]`).
 pub fn run(
     ctx: &PhaseContext<'_>,
@@ -118,31 +145,31 @@ pub fn run(
     let mg5 = |_t: f64, y: &[f64; planar::N]| residual(y).2 - MICROGRAVITY_THRESHOLDS_G[1];
     let events = [
         Event {
-            name: "apogee",
+            name: CoastEvent::Apogee,
             function: &apogee,
             direction: Direction::Falling,
             action: EventAction::Record,
         },
         Event {
-            name: "entry_interface",
+            name: CoastEvent::EntryInterface,
             function: &entry,
             direction: Direction::Falling,
             action: EventAction::Stop,
         },
         Event {
-            name: "altitude_100km",
+            name: CoastEvent::Altitude100Km,
             function: &karman,
             direction: Direction::Both,
             action: EventAction::Record,
         },
         Event {
-            name: "residual_1e-4_g",
+            name: CoastEvent::Residual1e4G,
             function: &mg4,
             direction: Direction::Both,
             action: EventAction::Record,
         },
         Event {
-            name: "residual_1e-5_g",
+            name: CoastEvent::Residual1e5G,
             function: &mg5,
             direction: Direction::Both,
             action: EventAction::Record,
@@ -214,7 +241,7 @@ pub fn run(
         });
     }
     let end = model.flight_state(sol.t, &sol.y, &start);
-    let apogee_hit = sol.events.iter().find(|e| e.name == "apogee");
+    let apogee_hit = sol.events.iter().find(|e| e.name == CoastEvent::Apogee);
     let (apogee_m, time_to_apogee_s) = match apogee_hit {
         Some(e) => (model.altitude_m(&e.y), e.t - t0),
         None => {

@@ -49,7 +49,7 @@ use crate::dynamics::planar::{N, PlanarModel};
 use crate::dynamics::{FlightDynamics, Loads};
 use crate::error::SimError;
 use crate::history::History;
-use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
+use crate::ode::{self, Direction, Event, EventAction, EventId, Output, Termination};
 use crate::phase::{PhaseContext, PhaseName};
 use crate::state::FlightState;
 
@@ -218,6 +218,21 @@ pub fn sutton_graves_heat_flux_w_m2(
     k * (density_kg_m3 / nose_radius_m).sqrt() * speed_m_s.powi(3)
 }
 
+/// The entry/stabilisation driver's integrator event.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum AtmosphericEvent {
+    /// The altitude falls through the phase's end altitude (stops).
+    EndAltitude,
+}
+
+impl EventId for AtmosphericEvent {
+    fn name(self) -> &'static str {
+        match self {
+            Self::EndAltitude => "end_altitude",
+        }
+    }
+}
+
 /// Integrates the planar equations from `start` until the altitude falls through
 /// `settings.end_altitude_m` (or `max_duration_s` passes), recording the history.
 pub(crate) fn fly(
@@ -289,7 +304,7 @@ pub(crate) fn fly(
     let end_altitude = settings.end_altitude_m;
     let altitude_event = move |_t: f64, y: &[f64; N]| model.altitude_m(y) - end_altitude;
     let events = [Event {
-        name: "end_altitude",
+        name: AtmosphericEvent::EndAltitude,
         function: &altitude_event,
         direction: Direction::Falling,
         action: EventAction::Stop,
