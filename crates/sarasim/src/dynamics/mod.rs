@@ -23,6 +23,7 @@
 
 pub mod planar;
 pub mod point_mass;
+pub mod rigid_body;
 pub mod two_body;
 
 use crate::state::FlightState;

@@ -1,0 +1,572 @@
+//! The platform as a rigid body in three dimensions: position, velocity, attitude quaternion
+//! and body rates ([`N`] = 13 state components), over the configured Earth.
+//!
+//! # Frames
+//!
+//! - **Inertial frame I** (over the spherical Earth): origin at the Earth's centre, not
+//!   rotating. Its X axis points up through the mission's start point (downrange 0,
+//!   crossrange 0), Y downrange there, Z = X × Y along the crossrange direction, so the planar
+//!   model's trajectory plane is the X-Y plane. Over the flat Earth (the paper's eqs 13-15)
+//!   I has its origin on the surface below the start point, x downrange, y crossrange, z up.
+//! - **Local-horizontal frame** at a position: û up (r/|r|), d̂ downrange (the horizontal
+//!   direction of increasing downrange angle λ = atan2(Y, X), (−sin λ, cos λ, 0)), ĉ = û × d̂
+//!   crossrange; (d̂, ĉ, û) is right-handed. Downrange is R_E λ, crossrange R_E φ with
+//!   φ = atan2(Z, √(X² + Y²)), the altitude |r| − R_E. [`Loads`] forces are in this frame.
+//! - **Body frame B**: origin at the CG, x along the symmetry axis towards the nose, y and z
+//!   completing a right-handed set such that a positive rotation about y raises the nose:
+//!   in the planar attitude (the nose in the d̂-û plane at pitch θ) y_B = −ĉ and
+//!   z_B = sin θ d̂ − cos θ û (z points "down" in level flight, as in aircraft axes).
+//!
+//! The attitude is the unit quaternion q (Hamilton, scalar first, [`Quaternion`]) of the
+//! rotation from body to inertial axes: v_I = R(q) v_B. The body rate ω_B = (p, q, r) is the
+//! angular velocity of B relative to I in body components (p the roll rate about the axis).
+//!
+//! The state is inertial so that the rotating oblate Earth is a change of frame, not a
+//! rewrite: with an Earth-fixed frame E turning at ω_E about Z (I and E coincide at the
+//! mission's start), the equations below stay as they are; the air-relative velocity becomes
+//! v_I − Ω × r − wind, gravity is evaluated at the Earth-fixed position R_z(−ω_E t) r (J2 is
+//! axisymmetric about Z, so its components are the same in I), and the geodetic position is
+//! read from that rotated vector. Nothing in the state or in Euler's equations changes.
+//!
+//! # Equations
+//!
+//! State `[r (3), v (3), q (4), ω_B (3)]`, see [`idx`]:
+//! - dr/dt = v
+//! - dv/dt = (R(q) F_B + F_loads)/m − g(h) û          (g from [`crate::gravity::Gravity`])
+//! - dq/dt = ½ q ⊗ (0, ω_B)
+//! - I dω_B/dt = M_B − ω_B × (I ω_B)                  (Euler's equations, full tensor)
+//!
+//! Aerodynamics, axisymmetric in the total angle of attack α_t and the aerodynamic roll angle
+//! φ_a: from the air-relative velocity in body axes (u, v, w) = R(q)ᵀ (v − wind), of speed V,
+//! α_t = atan2(√(v² + w²), u) ∈ [0, π] and (sin φ_a, cos φ_a) = (v, w)/√(v² + w²). The
+//! planar coefficients C_A, C_N, C_m (odd models in α read at α = α_t ≥ 0) give, with
+//! q̄ = ½ ρ V², reference area S and length l,
+//! - F_B = q̄ S (−C_A, −C_N sin φ_a, −C_N cos φ_a)   (the normal force in the plane of α_t)
+//! - M_B = q̄ S l (0, C_m cos φ_a, −C_m sin φ_a) + q̄ S l (C_mq + C_mα̇) (l/V) (0, q, r)
+//!
+//! the damping acting on both transverse rates with the one coefficient of an axisymmetric
+//! body, in the paper's rate convention (eq 19). No roll moment is modelled. In the planar
+//! attitude (v = 0, p = r = 0) these are the planar model's force and moment exactly
+//! (α = atan2(w, u); for α < 0, φ_a = π and the odd C_N, C_m change sign), which the tests pin.
+//! Aerodynamic forces act below [`Aerodynamics::activation_altitude_m`], as in the planar
+//! model.
+//!
+//! # The quaternion's norm
+//!
+//! The exact flow of dq/dt = ½ q ⊗ (0, ω) keeps |q| (the equation is linear in q), so the
+//! norm drifts only by the integrator's error; and every reading of the attitude (the
+//! rotation matrix, the outputs) uses q/|q|, so that drift never enters the physics: scaling
+//! q scales dq/dt and changes nothing else ([`RigidBodyModel::derivatives_with`]). The
+//! drift is measured in `tests/rigid_body.rs`: below rtol × ∫|ω| dt (7.5e-7 after 2000 rad
+//! of tumbling at the phases' default rtol of 1e-9); [`normalize_attitude`] renormalises a
+//! state where a phase hands it over.
+//!
+//! Nothing here allocates.
+
+pub mod math;
+
+pub use math::{InertiaError, InertiaTensor, Mat3, Quaternion, Vec3};
+
+use crate::aero::Aerodynamics;
+use crate::atmosphere::Atmosphere;
+use crate::dynamics::{AirData, FlightDynamics, Kinematics, Loads};
+use crate::environment::Environment;
+use crate::gravity::{EarthShape, G0_M_S2};
+use crate::state::FlightState;
+use crate::vehicle::Platform;
+use math::{add, cross, dot, mat_t_vec, mat_vec, norm, scale, sub};
+
+/// Number of state components.
+pub const N: usize = 13;
+
+/// Index of each state component.
+pub mod idx {
+    /// Position, m (3 components, inertial axes).
+    pub const POSITION: usize = 0;
+    /// Velocity, m/s (3 components, inertial axes).
+    pub const VELOCITY: usize = 3;
+    /// Attitude quaternion body → inertial, scalar first (4 components).
+    pub const QUATERNION: usize = 6;
+    /// Body rate ω_B = (p, q, r), rad/s (3 components, body axes).
+    pub const RATE: usize = 10;
+}
+
+/// The position, velocity, attitude and body rate of a state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigidState {
+    /// Position, m, inertial axes.
+    pub position_m: Vec3,
+    /// Velocity, m/s, inertial axes.
+    pub velocity_m_s: Vec3,
+    /// Attitude body → inertial (as stored: not renormalised).
+    pub attitude: Quaternion,
+    /// Body rate, rad/s, body axes.
+    pub rate_rad_s: Vec3,
+}
+
+impl RigidState {
+    /// The parts of the state vector `y`.
+    #[inline]
+    pub fn of(y: &[f64; N]) -> Self {
+        Self {
+            position_m: [y[0], y[1], y[2]],
+            velocity_m_s: [y[3], y[4], y[5]],
+            attitude: Quaternion::from_array([y[6], y[7], y[8], y[9]]),
+            rate_rad_s: [y[10], y[11], y[12]],
+        }
+    }
+
+    /// The state vector.
+    pub fn to_array(&self) -> [f64; N] {
+        let ([r0, r1, r2], [v0, v1, v2]) = (self.position_m, self.velocity_m_s);
+        let [q0, q1, q2, q3] = self.attitude.to_array();
+        let [w0, w1, w2] = self.rate_rad_s;
+        [r0, r1, r2, v0, v1, v2, q0, q1, q2, q3, w0, w1, w2]
+    }
+}
+
+/// `y` with its quaternion divided by its norm.
+pub fn normalize_attitude(y: &mut [f64; N]) {
+    let q = Quaternion::from_array([y[6], y[7], y[8], y[9]]).normalized();
+    y[6..10].copy_from_slice(&q.to_array());
+}
+
+/// The local-horizontal frame at a position (see the module doc).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LocalFrame {
+    /// Up, unit vector in inertial axes.
+    pub up: Vec3,
+    /// Downrange, unit vector in inertial axes.
+    pub downrange: Vec3,
+    /// Crossrange, unit vector in inertial axes.
+    pub crossrange: Vec3,
+    /// Altitude above the surface, m.
+    pub altitude_m: f64,
+}
+
+/// The aerodynamic state of the body: air data, angles, forces and moment.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AeroState {
+    /// Air-relative velocity in body axes (u, v, w), m/s.
+    pub air_velocity_body_m_s: Vec3,
+    /// Airspeed V, m/s.
+    pub airspeed_m_s: f64,
+    /// Density, kg/m³.
+    pub density_kg_m3: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Dynamic pressure q̄ = ½ ρ V², Pa.
+    pub dynamic_pressure_pa: f64,
+    /// Total angle of attack α_t = atan2(√(v² + w²), u), rad in [0, π].
+    pub total_alpha_rad: f64,
+    /// Aerodynamic roll angle φ_a = atan2(v, w), rad in (−π, π] (0 with no crossflow).
+    pub aero_roll_rad: f64,
+    /// Axial force coefficient C_A(α_t, M).
+    pub axial_coefficient: f64,
+    /// Normal force coefficient C_N(α_t, M), in the plane of α_t.
+    pub normal_coefficient: f64,
+    /// Aerodynamic force in body axes, N (zero above the activation altitude).
+    pub force_body_n: Vec3,
+    /// Aerodynamic moment about the CG in body axes, N m (static + damping).
+    pub moment_body_n_m: Vec3,
+}
+
+/// The rigid-body model of the platform: mass and reference geometry from the platform, the
+/// full inertia tensor, aerodynamics and the environment.
+#[derive(Clone, Copy, Debug)]
+pub struct RigidBodyModel<'a> {
+    /// Atmosphere, gravity, shape, wind.
+    pub environment: &'a Environment,
+    /// Mass and reference geometry (its pitch inertia is not read: the tensor is).
+    pub platform: &'a Platform,
+    /// Aerodynamics.
+    pub aero: &'a Aerodynamics,
+    /// Inertia tensor about the CG in body axes.
+    pub inertia: InertiaTensor,
+    /// Ground altitude (for the wind profile height), m.
+    pub ground_altitude_m: f64,
+}
+
+impl<'a> RigidBodyModel<'a> {
+    /// The local-horizontal frame and altitude at the inertial position `r`.
+    #[inline]
+    pub fn local_frame(&self, r: Vec3) -> LocalFrame {
+        match self.environment.shape {
+            EarthShape::Flat => LocalFrame {
+                up: [0.0, 0.0, 1.0],
+                downrange: [1.0, 0.0, 0.0],
+                crossrange: [0.0, 1.0, 0.0],
+                altitude_m: r[2],
+            },
+            EarthShape::Spherical => {
+                let radius = norm(r);
+                let up = scale(r, 1.0 / radius);
+                let rho = r[0].hypot(r[1]);
+                let downrange = if rho > 0.0 {
+                    [-r[1] / rho, r[0] / rho, 0.0]
+                } else {
+                    [0.0, 1.0, 0.0]
+                };
+                LocalFrame {
+                    up,
+                    downrange,
+                    crossrange: cross(up, downrange),
+                    altitude_m: radius - self.environment.earth_radius_m,
+                }
+            }
+        }
+    }
+
+    /// Downrange and crossrange distances along the surface at the inertial position `r`, m.
+    pub fn surface_position_m(&self, r: Vec3) -> (f64, f64) {
+        match self.environment.shape {
+            EarthShape::Flat => (r[0], r[1]),
+            EarthShape::Spherical => {
+                let re = self.environment.earth_radius_m;
+                (re * r[1].atan2(r[0]), re * r[2].atan2(r[0].hypot(r[1])))
+            }
+        }
+    }
+
+    /// The wind at the local frame `frame`, inertial axes, m/s.
+    #[inline]
+    fn wind_inertial(&self, frame: &LocalFrame) -> Vec3 {
+        let [wd, wc] = self.wind_at(frame.altitude_m);
+        if wd == 0.0 && wc == 0.0 {
+            return [0.0; 3];
+        }
+        add(scale(frame.downrange, wd), scale(frame.crossrange, wc))
+    }
+
+    /// Wind (downrange, crossrange) at altitude `altitude_m`, m/s.
+    #[inline]
+    fn wind_at(&self, altitude_m: f64) -> [f64; 2] {
+        self.environment
+            .wind
+            .velocity_m_s(altitude_m - self.ground_altitude_m)
+    }
+
+    /// Air data, angles and the aerodynamic force and moment at `y` whose rotation matrix is
+    /// `r` (from the normalised quaternion) and local frame `frame`.
+    pub fn aero_state(&self, y: &[f64; N], r: &Mat3, frame: &LocalFrame) -> AeroState {
+        let s = RigidState::of(y);
+        let v_air = sub(s.velocity_m_s, self.wind_inertial(frame));
+        let vb = mat_t_vec(r, v_air);
+        let v = norm(vb);
+        let h = frame.altitude_m;
+        let (rho, a) = self.environment.atmosphere.density_and_sound_speed(h);
+        let mach = if a > 0.0 && a.is_finite() { v / a } else { 0.0 };
+        let q = 0.5 * rho * v * v;
+        let cross_flow = vb[1].hypot(vb[2]);
+        let mut out = AeroState {
+            air_velocity_body_m_s: vb,
+            airspeed_m_s: v,
+            density_kg_m3: rho,
+            mach,
+            dynamic_pressure_pa: q,
+            total_alpha_rad: cross_flow.atan2(vb[0]),
+            aero_roll_rad: vb[1].atan2(vb[2]),
+            ..AeroState::default()
+        };
+        if h > self.aero.activation_altitude_m || v <= 0.0 {
+            return out;
+        }
+        let c = self.aero.coefficients(out.total_alpha_rad, mach);
+        let (sin_roll, cos_roll) = if cross_flow > 0.0 {
+            (vb[1] / cross_flow, vb[2] / cross_flow)
+        } else {
+            (0.0, 1.0)
+        };
+        let area = self.platform.reference_area_m2;
+        let l = self.platform.reference_length_m;
+        let damping = self.aero.damping.value(out.total_alpha_rad, mach) * l / v;
+        let qs = q * area;
+        out.axial_coefficient = c.axial;
+        out.normal_coefficient = c.normal;
+        out.force_body_n = [
+            -qs * c.axial,
+            -qs * c.normal * sin_roll,
+            -qs * c.normal * cos_roll,
+        ];
+        let qsl = qs * l;
+        out.moment_body_n_m = [
+            0.0,
+            qsl * (c.moment * cos_roll + damping * s.rate_rad_s[1]),
+            qsl * (-c.moment * sin_roll + damping * s.rate_rad_s[2]),
+        ];
+        out
+    }
+
+    /// The aerodynamic state at `y`.
+    pub fn aero_state_at(&self, y: &[f64; N]) -> AeroState {
+        let s = RigidState::of(y);
+        let rotation = s.attitude.normalized().rotation_matrix();
+        self.aero_state(y, &rotation, &self.local_frame(s.position_m))
+    }
+
+    /// dy/dt at `y` with the added `loads`, and the aerodynamic state it used.
+    ///
+    /// The attitude is read from q/|q|; dq/dt = ½ q ⊗ (0, ω) uses q as stored (so that the
+    /// exact flow keeps its norm).
+    pub fn derivatives_with(&self, y: &[f64; N], loads: &Loads, dy: &mut [f64; N]) -> AeroState {
+        self.evaluate(y, loads, dy).aero
+    }
+
+    /// [`Self::derivatives_with`], also returning the rotation matrix and the local frame.
+    #[inline]
+    fn evaluate(&self, y: &[f64; N], loads: &Loads, dy: &mut [f64; N]) -> Evaluation {
+        let s = RigidState::of(y);
+        let rotation = s.attitude.normalized().rotation_matrix();
+        let frame = self.local_frame(s.position_m);
+        let aero = self.aero_state(y, &rotation, &frame);
+        let m = self.platform.mass_kg;
+        let [fd, fc, fu] = loads.force_n;
+        let f_loads = add(
+            add(scale(frame.downrange, fd), scale(frame.crossrange, fc)),
+            scale(frame.up, fu),
+        );
+        let f = add(mat_vec(&rotation, aero.force_body_n), f_loads);
+        let g = self.environment.gravity.accel_m_s2(frame.altitude_m);
+        let a = sub(scale(f, 1.0 / m), scale(frame.up, g));
+        let q_dot = s.attitude.derivative(s.rate_rad_s).to_array();
+        let moment = add(aero.moment_body_n_m, loads.moment_n_m);
+        let w_dot = self.inertia.angular_acceleration(s.rate_rad_s, moment);
+        dy[0..3].copy_from_slice(&s.velocity_m_s);
+        dy[3..6].copy_from_slice(&a);
+        dy[6..10].copy_from_slice(&q_dot);
+        dy[10..13].copy_from_slice(&w_dot);
+        Evaluation {
+            aero,
+            rotation,
+            frame,
+        }
+    }
+
+    /// The angular momentum about the CG in inertial axes, H = R(q) I ω_B, kg m²/s.
+    pub fn angular_momentum_inertial(&self, y: &[f64; N]) -> Vec3 {
+        let s = RigidState::of(y);
+        mat_vec(
+            &s.attitude.normalized().rotation_matrix(),
+            self.inertia.apply(s.rate_rad_s),
+        )
+    }
+
+    /// The rotational kinetic energy ½ ω_Bᵀ I ω_B, J.
+    pub fn rotational_energy_j(&self, y: &[f64; N]) -> f64 {
+        let w = RigidState::of(y).rate_rad_s;
+        0.5 * dot(w, self.inertia.apply(w))
+    }
+
+    /// The symmetry (body x) axis in inertial axes.
+    pub fn axis_inertial(&self, y: &[f64; N]) -> Vec3 {
+        let r = RigidState::of(y).attitude.normalized().rotation_matrix();
+        [r[0][0], r[1][0], r[2][0]]
+    }
+
+    /// The state of the planar model's configuration: the body at `altitude_m`, `downrange_m`
+    /// and `crossrange_m`, moving at `speed_m_s` along the flight-path angle `flight_path_rad`
+    /// in the vertical downrange plane, its nose at pitch `pitch_rad` above the horizontal in
+    /// that plane and pitching at `pitch_rate_rad_s` (y_B = −ĉ: no roll, no yaw).
+    pub fn planar_state(
+        &self,
+        altitude_m: f64,
+        downrange_m: f64,
+        crossrange_m: f64,
+        speed_m_s: f64,
+        flight_path_rad: f64,
+        pitch_rad: f64,
+        pitch_rate_rad_s: f64,
+    ) -> [f64; N] {
+        let position = match self.environment.shape {
+            EarthShape::Flat => [downrange_m, crossrange_m, altitude_m],
+            EarthShape::Spherical => {
+                let re = self.environment.earth_radius_m;
+                let (lambda, phi) = (downrange_m / re, crossrange_m / re);
+                let r = re + altitude_m;
+                let (sl, cl) = lambda.sin_cos();
+                let (sp, cp) = phi.sin_cos();
+                [r * cp * cl, r * cp * sl, r * sp]
+            }
+        };
+        let f = self.local_frame(position);
+        let (sg, cg) = flight_path_rad.sin_cos();
+        let velocity = add(
+            scale(f.downrange, speed_m_s * cg),
+            scale(f.up, speed_m_s * sg),
+        );
+        let (st, ct) = pitch_rad.sin_cos();
+        let x_b = add(scale(f.downrange, ct), scale(f.up, st));
+        let y_b = scale(f.crossrange, -1.0);
+        let z_b = sub(scale(f.downrange, st), scale(f.up, ct));
+        let m = [
+            [x_b[0], y_b[0], z_b[0]],
+            [x_b[1], y_b[1], z_b[1]],
+            [x_b[2], y_b[2], z_b[2]],
+        ];
+        RigidState {
+            position_m: position,
+            velocity_m_s: velocity,
+            attitude: Quaternion::from_rotation_matrix(&m),
+            rate_rad_s: [0.0, pitch_rate_rad_s, 0.0],
+        }
+        .to_array()
+    }
+
+    /// Pitch of the nose above the local horizontal, measured in the vertical downrange plane
+    /// (atan2 of its up and downrange components), rad in (−π, π]: the planar model's pitch
+    /// (wrapped) in the planar attitude.
+    fn pitch_in_plane_rad(x_b: Vec3, frame: &LocalFrame) -> f64 {
+        dot(x_b, frame.up).atan2(dot(x_b, frame.downrange))
+    }
+
+    fn air_data_of(&self, frame: &LocalFrame, a: &AeroState) -> AirData {
+        let vb = a.air_velocity_body_m_s;
+        let v = a.airspeed_m_s;
+        let weight = self.platform.mass_kg * G0_M_S2;
+        let qs = a.dynamic_pressure_pa * self.platform.reference_area_m2;
+        let on = a.force_body_n != [0.0; 3];
+        AirData {
+            altitude_m: frame.altitude_m,
+            airspeed_m_s: v,
+            flight_path_rad: 0.0,
+            alpha_rad: vb[2].atan2(vb[0]),
+            beta_rad: if v > 0.0 { (vb[1] / v).asin() } else { 0.0 },
+            mach: a.mach,
+            density_kg_m3: a.density_kg_m3,
+            dynamic_pressure_pa: a.dynamic_pressure_pa,
+            axial_load_g: if on {
+                a.axial_coefficient * qs / weight
+            } else {
+                0.0
+            },
+            lateral_load_g: if on {
+                a.normal_coefficient * qs / weight
+            } else {
+                0.0
+            },
+        }
+    }
+
+    /// Air data with the air-relative flight-path angle (atan2 of the up component over the
+    /// horizontal speed, rad in [−π/2, π/2]).
+    fn air_data_full(&self, e: &Evaluation) -> AirData {
+        let mut d = self.air_data_of(&e.frame, &e.aero);
+        let v_air = mat_vec(&e.rotation, e.aero.air_velocity_body_m_s);
+        d.flight_path_rad = flight_path(v_air, &e.frame);
+        d
+    }
+}
+
+/// What one evaluation of the right-hand side computed besides dy/dt.
+struct Evaluation {
+    aero: AeroState,
+    rotation: Mat3,
+    frame: LocalFrame,
+}
+
+/// The angle of `v` above the local horizontal of `frame`, rad in [−π/2, π/2].
+fn flight_path(v: Vec3, frame: &LocalFrame) -> f64 {
+    let up = dot(v, frame.up);
+    let horizontal = dot(v, frame.downrange).hypot(dot(v, frame.crossrange));
+    up.atan2(horizontal)
+}
+
+impl FlightDynamics<N> for RigidBodyModel<'_> {
+    /// [`RigidBodyModel::derivatives_with`]: the loads' force in the local-horizontal frame,
+    /// their moment in body axes.
+    fn derivatives(&self, y: &[f64; N], loads: &Loads, dy: &mut [f64; N]) {
+        self.derivatives_with(y, loads, dy);
+    }
+
+    /// α = atan2(w, u) and β = asin(v/V) of the air-relative velocity in body axes; the
+    /// lateral load factor is the total one, C_N(α_t) q̄ S/(m g0), in the plane of α_t.
+    fn air_data(&self, y: &[f64; N]) -> AirData {
+        let s = RigidState::of(y);
+        let rotation = s.attitude.normalized().rotation_matrix();
+        let frame = self.local_frame(s.position_m);
+        let aero = self.aero_state(y, &rotation, &frame);
+        self.air_data_full(&Evaluation {
+            aero,
+            rotation,
+            frame,
+        })
+    }
+
+    fn air_data_and_derivatives(&self, y: &[f64; N], loads: &Loads, dy: &mut [f64; N]) -> AirData {
+        let e = self.evaluate(y, loads, dy);
+        self.air_data_full(&e)
+    }
+
+    /// dα/dt for α = atan2(w, u): (u ẇ − w u̇)/(u² + w²) with the body-axis air velocity's
+    /// rate R(q)ᵀ dv/dt − ω × v_B (the wind's gradient neglected, as in the planar model).
+    fn angle_of_attack_rate_rad_s(&self, y: &[f64; N], dy: &[f64; N]) -> f64 {
+        let s = RigidState::of(y);
+        let r = s.attitude.normalized().rotation_matrix();
+        let frame = self.local_frame(s.position_m);
+        let vb = mat_t_vec(&r, sub(s.velocity_m_s, self.wind_inertial(&frame)));
+        let a = [dy[3], dy[4], dy[5]];
+        let vb_dot = sub(mat_t_vec(&r, a), cross(s.rate_rad_s, vb));
+        let den = vb[0] * vb[0] + vb[2] * vb[2];
+        if den > 0.0 {
+            (vb[0] * vb_dot[2] - vb[2] * vb_dot[0]) / den
+        } else {
+            0.0
+        }
+    }
+
+    fn altitude_m(&self, y: &[f64; N]) -> f64 {
+        self.local_frame([y[0], y[1], y[2]]).altitude_m
+    }
+
+    /// Pitch is the nose's elevation in the vertical downrange plane
+    /// ([`RigidBodyModel::planar_state`]'s θ), the pitch rate the body rate q; speed and
+    /// flight path are inertial (the path angle above the horizontal, in [−π/2, π/2]).
+    fn kinematics(&self, y: &[f64; N]) -> Kinematics {
+        let s = RigidState::of(y);
+        let frame = self.local_frame(s.position_m);
+        let r = s.attitude.normalized().rotation_matrix();
+        let x_b = [r[0][0], r[1][0], r[2][0]];
+        Kinematics {
+            altitude_m: frame.altitude_m,
+            downrange_m: self.surface_position_m(s.position_m).0,
+            speed_m_s: norm(s.velocity_m_s),
+            flight_path_rad: flight_path(s.velocity_m_s, &frame),
+            pitch_rad: Self::pitch_in_plane_rad(x_b, &frame),
+            pitch_rate_rad_s: s.rate_rad_s[1],
+        }
+    }
+
+    fn wind_m_s(&self, y: &[f64; N]) -> [f64; 2] {
+        self.wind_at(FlightDynamics::altitude_m(self, y))
+    }
+
+    /// The planar configuration of [`RigidBodyModel::planar_state`] with the hand-over
+    /// state's position, speed, path angle, pitch and pitch rate.
+    fn state_of(&self, s: &FlightState) -> [f64; N] {
+        self.planar_state(
+            s.altitude_m,
+            s.downrange_m,
+            s.crossrange_m,
+            s.velocity_m_s,
+            s.flight_path_angle_rad,
+            s.pitch_rad,
+            s.pitch_rate_rad_s,
+        )
+    }
+
+    fn flight_state(&self, time_s: f64, y: &[f64; N], template: &FlightState) -> FlightState {
+        let k = FlightDynamics::kinematics(self, y);
+        let (_, crossrange_m) = self.surface_position_m([y[0], y[1], y[2]]);
+        FlightState {
+            time_s,
+            altitude_m: k.altitude_m,
+            downrange_m: k.downrange_m,
+            crossrange_m,
+            velocity_m_s: k.speed_m_s,
+            flight_path_angle_rad: k.flight_path_rad,
+            pitch_rad: k.pitch_rad,
+            pitch_rate_rad_s: k.pitch_rate_rad_s,
+            ..*template
+        }
+    }
+}
