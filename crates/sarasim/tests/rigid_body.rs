@@ -16,10 +16,13 @@ use sarasim::dynamics::{FlightDynamics, Loads};
 use sarasim::environment::Environment;
 use sarasim::gravity::{EarthShape, Gravity};
 use sarasim::ode::{self, Direction, Event, EventAction, Method, Options, Output};
+use sarasim::scenario::{Override, load_str};
 use sarasim::state::FlightState;
 use sarasim::vehicle::Platform;
 use sarasim::wind::Wind;
 use std::f64::consts::PI;
+
+const SARA: &str = include_str!("../../../scenarios/sara.toml");
 
 #[path = "common/counting_alloc.rs"]
 mod counting_alloc;
@@ -473,9 +476,20 @@ fn in_the_pitch_plane_the_rigid_body_has_the_planar_models_derivatives_for_every
         model: StaticModel::Table(table),
         ..linear.clone()
     };
+    // the bundled scenario's modified Newtonian switch (with its forward CG)
+    let overrides: Vec<Override> = ["aero.model=newtonian", "platform.cg_from_nose_m=0.2"]
+        .iter()
+        .map(|s| s.parse().unwrap())
+        .collect();
+    let newtonian = load_str(SARA, "sara.toml", &overrides)
+        .unwrap()
+        .spec
+        .aero
+        .unwrap();
+    assert!(matches!(newtonian.model, StaticModel::Newtonian(_)));
     for shape in [EarthShape::Spherical, EarthShape::Flat] {
         let env = environment(AtmosphereModel::Us1976(Us1976), Gravity::default(), shape);
-        for aero in [&linear, &tabulated] {
+        for aero in [&linear, &tabulated, &newtonian] {
             let planar = PlanarModel {
                 environment: &env,
                 platform: &p,
