@@ -104,6 +104,28 @@ fn state(attitude: Quaternion, rate_rad_s: Vec3) -> [f64; N] {
     .to_array()
 }
 
+/// The planar-configuration state at `altitude_m`, moving at `speed_m_s` along the path
+/// angle `flight_path_rad`, pitched at `pitch_rad`, pitching at `pitch_rate_rad_s`.
+fn planar_start(
+    model: &RigidBodyModel<'_>,
+    altitude_m: f64,
+    downrange_m: f64,
+    speed_m_s: f64,
+    flight_path_rad: f64,
+    pitch_rad: f64,
+    pitch_rate_rad_s: f64,
+) -> [f64; N] {
+    model.state_of(&FlightState {
+        altitude_m,
+        downrange_m,
+        velocity_m_s: speed_m_s,
+        flight_path_angle_rad: flight_path_rad,
+        pitch_rad,
+        pitch_rate_rad_s,
+        ..FlightState::default()
+    })
+}
+
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
@@ -311,21 +333,21 @@ fn intermediate_axis_flips_with_the_elliptic_half_period_and_the_other_axes_are_
 struct C(f64, f64);
 
 impl C {
-    fn add(self, o: C) -> C {
+    fn plus(self, o: C) -> C {
         C(self.0 + o.0, self.1 + o.1)
     }
-    fn sub(self, o: C) -> C {
+    fn minus(self, o: C) -> C {
         C(self.0 - o.0, self.1 - o.1)
     }
-    fn mul(self, o: C) -> C {
+    fn times(self, o: C) -> C {
         C(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
     }
     fn conj(self) -> C {
         C(self.0, -self.1)
     }
-    fn div(self, o: C) -> C {
+    fn over(self, o: C) -> C {
         let d = o.0 * o.0 + o.1 * o.1;
-        self.mul(o.conj()).scale(1.0 / d)
+        self.times(o.conj()).scale(1.0 / d)
     }
     fn scale(self, s: f64) -> C {
         C(self.0 * s, self.1 * s)
@@ -353,20 +375,20 @@ fn two_modes(xi: &[C], dt: f64) -> [C; 2] {
     );
     for k in 0..xi.len() - 2 {
         let (x1, x0, x2) = (xi[k + 1], xi[k], xi[k + 2]);
-        a11 = a11.add(x1.conj().mul(x1));
-        a12 = a12.add(x1.conj().mul(x0));
-        a22 = a22.add(x0.conj().mul(x0));
-        b1 = b1.add(x1.conj().mul(x2));
-        b2 = b2.add(x0.conj().mul(x2));
+        a11 = a11.plus(x1.conj().times(x1));
+        a12 = a12.plus(x1.conj().times(x0));
+        a22 = a22.plus(x0.conj().times(x0));
+        b1 = b1.plus(x1.conj().times(x2));
+        b2 = b2.plus(x0.conj().times(x2));
     }
     let a21 = a12.conj();
-    let det = a11.mul(a22).sub(a12.mul(a21));
-    let c1 = b1.mul(a22).sub(a12.mul(b2)).div(det);
-    let c0 = a11.mul(b2).sub(a21.mul(b1)).div(det);
+    let det = a11.times(a22).minus(a12.times(a21));
+    let c1 = b1.times(a22).minus(a12.times(b2)).over(det);
+    let c0 = a11.times(b2).minus(a21.times(b1)).over(det);
     // z² − c1 z − c0 = 0
-    let disc = c1.mul(c1).add(c0.scale(4.0)).sqrt();
-    let z1 = c1.add(disc).scale(0.5);
-    let z2 = c1.sub(disc).scale(0.5);
+    let disc = c1.times(c1).plus(c0.scale(4.0)).sqrt();
+    let z1 = c1.plus(disc).scale(0.5);
+    let z2 = c1.minus(disc).scale(0.5);
     [z1.ln().scale(1.0 / dt), z2.ln().scale(1.0 / dt)]
 }
 
@@ -411,7 +433,7 @@ fn spinning_body_at_frozen_dynamic_pressure_has_the_epicyclic_frequencies_and_da
             ground_altitude_m: 0.0,
         };
         let alpha0 = 0.2f64.to_radians();
-        let mut y0 = model.planar_state(0.0, 0.0, 0.0, v, 0.0, alpha0, 0.0);
+        let mut y0 = planar_start(&model, 0.0, 0.0, v, 0.0, alpha0, 0.0);
         y0[rigid_body::idx::RATE] = spin;
         let dt = 0.01;
         let mut xi = Vec::new();
@@ -419,7 +441,7 @@ fn spinning_body_at_frozen_dynamic_pressure_has_the_epicyclic_frequencies_and_da
             let a = model.aero_state_at(y);
             let [_, bv, bw] = a.air_velocity_body_m_s;
             let (sp, cp) = (spin * t).sin_cos();
-            let z = C(bv / a.airspeed_m_s, bw / a.airspeed_m_s).mul(C(cp, sp));
+            let z = C(bv / a.airspeed_m_s, bw / a.airspeed_m_s).times(C(cp, sp));
             xi.push(z);
         });
         let q = 0.5 * rho * v * v;
@@ -698,11 +720,11 @@ fn rolling_an_axisymmetric_body_about_its_axis_leaves_the_inertial_loads_unchang
         inertia: InertiaTensor::axisymmetric(60.0, 225.0).unwrap(),
         ground_altitude_m: 0.0,
     };
-    let mut y = model.planar_state(30e3, 1e4, 0.0, 900.0, -1.0, -0.6, 0.3);
+    let mut y = planar_start(&model, 30e3, 1e4, 900.0, -1.0, -0.6, 0.3);
     // a sideslip and a yaw rate: tilt the attitude about the local up axis, add r
     let s = RigidState::of(&y);
     let frame = model.local_frame(s.position_m);
-    let tilted = Quaternion::from_axis_angle(frame.up, 0.4).mul(s.attitude);
+    let tilted = Quaternion::from_axis_angle(frame.up, 0.4) * s.attitude;
     y[6..10].copy_from_slice(&tilted.to_array());
     y[12] = -0.2;
     let loads_inertial = |y: &[f64; N]| {
@@ -719,9 +741,7 @@ fn rolling_an_axisymmetric_body_about_its_axis_leaves_the_inertial_loads_unchang
     let plane_normal = cross(model.axis_inertial(&y), s.velocity_m_s);
     assert!(dot(f0, plane_normal).abs() < 1e-9 * norm(f0) * norm(plane_normal));
     for roll in [0.3, 1.7, -2.9, PI] {
-        let q = s
-            .attitude
-            .mul(Quaternion::from_axis_angle([1.0, 0.0, 0.0], roll));
+        let q = s.attitude * Quaternion::from_axis_angle([1.0, 0.0, 0.0], roll);
         let mut yr = y;
         yr[6..10].copy_from_slice(&q.to_array());
         // the same inertial rate in the rolled axes: ω' = R_xᵀ ω
@@ -851,7 +871,7 @@ fn quaternion_norm_drifts_less_than_the_tolerance_times_the_angle_turned_and_nev
         inertia: InertiaTensor::new([60.0, 225.0, 230.0], [1.0, -2.0, 0.5]).unwrap(),
         ground_altitude_m: 0.0,
     };
-    let y = model.planar_state(30e3, 0.0, 0.0, 900.0, -1.0, -0.6, 0.3);
+    let y = planar_start(&model, 30e3, 0.0, 900.0, -1.0, -0.6, 0.3);
     let mut scaled = y;
     for c in &mut scaled[6..10] {
         *c *= 1.001;
@@ -883,7 +903,7 @@ fn derivative_evaluations_allocate_nothing() {
         inertia: InertiaTensor::axisymmetric(60.0, 225.0).unwrap(),
         ground_altitude_m: 0.0,
     };
-    let y = model.planar_state(30e3, 0.0, 0.0, 900.0, -1.0, -0.6, 0.3);
+    let y = planar_start(&model, 30e3, 0.0, 900.0, -1.0, -0.6, 0.3);
     let mut dy = [0.0; N];
     let mut sink = 0.0;
     model.derivatives(&y, &Loads::default(), &mut dy);

@@ -8,8 +8,9 @@
 //! driver that state's motion itself (`phase::descent`'s `riser`); `tests/layers.rs` checks
 //! that no driver, trigger, recorder or summary under `phase/` indexes a state. The planar rigid
 //! body ([`planar::PlanarModel`], the paper's pitch-plane equations) is the first
-//! implementation of [`FlightDynamics`]; a rigid body in three dimensions (a quaternion
-//! attitude) implements the same trait with a longer state. As in nyx's `Dynamics` /
+//! implementation of [`FlightDynamics`]; the rigid body in three dimensions
+//! ([`rigid_body::RigidBodyModel`], a quaternion attitude) implements the same trait with a
+//! longer state. As in nyx's `Dynamics` /
 //! `ForceModel` split, what a phase adds to a model (riser tension, a cord) comes in as
 //! [`Loads`] and the model keeps its own forces (gravity, aerodynamics).
 //!
@@ -18,6 +19,9 @@
 //! - [`point_mass`]: the platform's point-mass trajectory (the trajectory carried by the
 //!   separation and the restrainer), and [`point_mass::Ballistic`], that trajectory with a
 //!   torque-free attitude (the coast).
+//! - [`rigid_body`]: the rigid body in three dimensions (inertial position and velocity,
+//!   attitude quaternion, body rates, full inertia tensor), another implementation of
+//!   [`FlightDynamics`]; no phase flies it yet.
 //! - [`two_body`]: the platform and the booster as two rigid bodies in the pitch plane
 //!   (separation, restrainer); the springs, the cord and the contact are the phases' loads.
 

@@ -116,17 +116,6 @@ impl Quaternion {
         }
     }
 
-    /// The Hamilton product self ⊗ o.
-    #[inline]
-    pub fn mul(self, o: Self) -> Self {
-        Self {
-            w: self.w * o.w - self.x * o.x - self.y * o.y - self.z * o.z,
-            x: self.w * o.x + self.x * o.w + self.y * o.z - self.z * o.y,
-            y: self.w * o.y - self.x * o.z + self.y * o.w + self.z * o.x,
-            z: self.w * o.z + self.x * o.y - self.y * o.x + self.z * o.w,
-        }
-    }
-
     /// The conjugate (w, −x, −y, −z): the inverse rotation of a unit quaternion.
     pub fn conjugate(self) -> Self {
         Self {
@@ -252,9 +241,24 @@ impl Quaternion {
     /// The angle of the rotation taking `self` to `other`, rad in [0, π]: 2 asin of the vector
     /// part of self* ⊗ other (so q and −q compare equal). Both unit.
     pub fn angle_to(self, other: Self) -> f64 {
-        let d = self.conjugate().mul(other);
+        let d = self.conjugate() * other;
         let v = (d.x * d.x + d.y * d.y + d.z * d.z).sqrt();
         2.0 * v.atan2(d.w.abs())
+    }
+}
+
+impl std::ops::Mul for Quaternion {
+    type Output = Self;
+
+    /// The Hamilton product self ⊗ o.
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        Self {
+            w: self.w * o.w - self.x * o.x - self.y * o.y - self.z * o.z,
+            x: self.w * o.x + self.x * o.w + self.y * o.z - self.z * o.y,
+            y: self.w * o.y - self.x * o.z + self.y * o.w + self.z * o.x,
+            z: self.w * o.z + self.x * o.y - self.y * o.x + self.z * o.w,
+        }
     }
 }
 
@@ -389,7 +393,7 @@ mod tests {
         let r = q.rotation_matrix();
         let v = [0.4, -1.3, 2.2];
         let p = Quaternion::from_array([0.0, v[0], v[1], v[2]]);
-        let s = q.mul(p).mul(q.conjugate());
+        let s = q * p * q.conjugate();
         let rv = mat_vec(&r, v);
         for (a, b) in rv.iter().zip([s.x, s.y, s.z]) {
             assert!((a - b).abs() < 1e-14);
@@ -422,7 +426,7 @@ mod tests {
         let omega = [0.3, -0.2, 0.5];
         let w = norm(omega);
         let axis = scale(omega, 1.0 / w);
-        let at = |t: f64| q0.mul(Quaternion::from_axis_angle(axis, w * t));
+        let at = |t: f64| q0 * Quaternion::from_axis_angle(axis, w * t);
         let h = 1e-5;
         let (a, b) = (at(-h).to_array(), at(h).to_array());
         let d = q0.derivative(omega).to_array();

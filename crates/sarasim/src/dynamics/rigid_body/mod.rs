@@ -161,6 +161,8 @@ pub struct AeroState {
     pub total_alpha_rad: f64,
     /// Aerodynamic roll angle φ_a = atan2(v, w), rad in (−π, π] (0 with no crossflow).
     pub aero_roll_rad: f64,
+    /// Whether aerodynamic forces act (below the activation altitude, V > 0).
+    pub aero_active: bool,
     /// Axial force coefficient C_A(α_t, M).
     pub axial_coefficient: f64,
     /// Normal force coefficient C_N(α_t, M), in the plane of α_t.
@@ -281,6 +283,7 @@ impl<'a> RigidBodyModel<'a> {
         let l = self.platform.reference_length_m;
         let damping = self.aero.damping.value(out.total_alpha_rad, mach) * l / v;
         let qs = q * area;
+        out.aero_active = true;
         out.axial_coefficient = c.axial;
         out.normal_coefficient = c.normal;
         out.force_body_n = [
@@ -363,55 +366,6 @@ impl<'a> RigidBodyModel<'a> {
         [r[0][0], r[1][0], r[2][0]]
     }
 
-    /// The state of the planar model's configuration: the body at `altitude_m`, `downrange_m`
-    /// and `crossrange_m`, moving at `speed_m_s` along the flight-path angle `flight_path_rad`
-    /// in the vertical downrange plane, its nose at pitch `pitch_rad` above the horizontal in
-    /// that plane and pitching at `pitch_rate_rad_s` (y_B = −ĉ: no roll, no yaw).
-    pub fn planar_state(
-        &self,
-        altitude_m: f64,
-        downrange_m: f64,
-        crossrange_m: f64,
-        speed_m_s: f64,
-        flight_path_rad: f64,
-        pitch_rad: f64,
-        pitch_rate_rad_s: f64,
-    ) -> [f64; N] {
-        let position = match self.environment.shape {
-            EarthShape::Flat => [downrange_m, crossrange_m, altitude_m],
-            EarthShape::Spherical => {
-                let re = self.environment.earth_radius_m;
-                let (lambda, phi) = (downrange_m / re, crossrange_m / re);
-                let r = re + altitude_m;
-                let (sl, cl) = lambda.sin_cos();
-                let (sp, cp) = phi.sin_cos();
-                [r * cp * cl, r * cp * sl, r * sp]
-            }
-        };
-        let f = self.local_frame(position);
-        let (sg, cg) = flight_path_rad.sin_cos();
-        let velocity = add(
-            scale(f.downrange, speed_m_s * cg),
-            scale(f.up, speed_m_s * sg),
-        );
-        let (st, ct) = pitch_rad.sin_cos();
-        let x_b = add(scale(f.downrange, ct), scale(f.up, st));
-        let y_b = scale(f.crossrange, -1.0);
-        let z_b = sub(scale(f.downrange, st), scale(f.up, ct));
-        let m = [
-            [x_b[0], y_b[0], z_b[0]],
-            [x_b[1], y_b[1], z_b[1]],
-            [x_b[2], y_b[2], z_b[2]],
-        ];
-        RigidState {
-            position_m: position,
-            velocity_m_s: velocity,
-            attitude: Quaternion::from_rotation_matrix(&m),
-            rate_rad_s: [0.0, pitch_rate_rad_s, 0.0],
-        }
-        .to_array()
-    }
-
     /// Pitch of the nose above the local horizontal, measured in the vertical downrange plane
     /// (atan2 of its up and downrange components), rad in (−π, π]: the planar model's pitch
     /// (wrapped) in the planar attitude.
@@ -424,7 +378,7 @@ impl<'a> RigidBodyModel<'a> {
         let v = a.airspeed_m_s;
         let weight = self.platform.mass_kg * G0_M_S2;
         let qs = a.dynamic_pressure_pa * self.platform.reference_area_m2;
-        let on = a.force_body_n != [0.0; 3];
+        let on = a.aero_active;
         AirData {
             altitude_m: frame.altitude_m,
             airspeed_m_s: v,
@@ -519,7 +473,7 @@ impl FlightDynamics<N> for RigidBodyModel<'_> {
     }
 
     /// Pitch is the nose's elevation in the vertical downrange plane
-    /// ([`RigidBodyModel::planar_state`]'s θ), the pitch rate the body rate q; speed and
+    /// (the pitch of [`FlightDynamics::state_of`]), the pitch rate the body rate q; speed and
     /// flight path are inertial (the path angle above the horizontal, in [−π/2, π/2]).
     fn kinematics(&self, y: &[f64; N]) -> Kinematics {
         let s = RigidState::of(y);
@@ -540,18 +494,42 @@ impl FlightDynamics<N> for RigidBodyModel<'_> {
         self.wind_at(FlightDynamics::altitude_m(self, y))
     }
 
-    /// The planar configuration of [`RigidBodyModel::planar_state`] with the hand-over
-    /// state's position, speed, path angle, pitch and pitch rate.
+    /// The planar configuration: the body at the hand-over state's altitude, downrange and
+    /// crossrange, moving at its speed along its flight-path angle in the vertical downrange
+    /// plane, the nose at its pitch above the horizontal in that plane, pitching at its pitch
+    /// rate, y_B = −ĉ (no roll, no yaw, no sideslip).
     fn state_of(&self, s: &FlightState) -> [f64; N] {
-        self.planar_state(
-            s.altitude_m,
-            s.downrange_m,
-            s.crossrange_m,
-            s.velocity_m_s,
-            s.flight_path_angle_rad,
-            s.pitch_rad,
-            s.pitch_rate_rad_s,
-        )
+        let position = match self.environment.shape {
+            EarthShape::Flat => [s.downrange_m, s.crossrange_m, s.altitude_m],
+            EarthShape::Spherical => {
+                let re = self.environment.earth_radius_m;
+                let (lambda, phi) = (s.downrange_m / re, s.crossrange_m / re);
+                let r = re + s.altitude_m;
+                let (sl, cl) = lambda.sin_cos();
+                let (sp, cp) = phi.sin_cos();
+                [r * cp * cl, r * cp * sl, r * sp]
+            }
+        };
+        let f = self.local_frame(position);
+        let (sg, cg) = s.flight_path_angle_rad.sin_cos();
+        let v = s.velocity_m_s;
+        let velocity = add(scale(f.downrange, v * cg), scale(f.up, v * sg));
+        let (st, ct) = s.pitch_rad.sin_cos();
+        let x_b = add(scale(f.downrange, ct), scale(f.up, st));
+        let y_b = scale(f.crossrange, -1.0);
+        let z_b = sub(scale(f.downrange, st), scale(f.up, ct));
+        let m = [
+            [x_b[0], y_b[0], z_b[0]],
+            [x_b[1], y_b[1], z_b[1]],
+            [x_b[2], y_b[2], z_b[2]],
+        ];
+        RigidState {
+            position_m: position,
+            velocity_m_s: velocity,
+            attitude: Quaternion::from_rotation_matrix(&m),
+            rate_rad_s: [0.0, s.pitch_rate_rad_s, 0.0],
+        }
+        .to_array()
     }
 
     fn flight_state(&self, time_s: f64, y: &[f64; N], template: &FlightState) -> FlightState {
