@@ -26,6 +26,7 @@ mod engine;
 pub mod figures;
 mod paper;
 mod phases;
+mod rigid_body;
 
 use std::fmt;
 
@@ -162,6 +163,7 @@ pub fn run() -> Report {
     engine::checks(&mut checks);
     atmosphere::checks(&mut checks);
     phases::checks(&mut checks);
+    rigid_body::checks(&mut checks);
     paper::checks(&mut checks);
     Report { checks }
 }

@@ -472,6 +472,12 @@ impl FlightDynamics<N> for RigidBodyModel<'_> {
         self.local_frame([y[0], y[1], y[2]]).altitude_m
     }
 
+    /// The velocity's component along the local up, v · û.
+    fn climb_rate_m_s(&self, y: &[f64; N]) -> f64 {
+        let frame = self.local_frame([y[0], y[1], y[2]]);
+        dot([y[3], y[4], y[5]], frame.up)
+    }
+
     /// Pitch is the nose's elevation in the vertical downrange plane
     /// (the pitch of [`FlightDynamics::state_of`]), the pitch rate the body rate q; speed and
     /// flight path are inertial (the path angle above the horizontal, in [−π/2, π/2]).
