@@ -26,7 +26,7 @@ mod engine;
 pub mod figures;
 mod paper;
 mod phases;
-mod rigid_body;
+pub mod rigid_body;
 
 use std::fmt;
 

@@ -18,6 +18,7 @@ use sarasim::gravity::{EarthShape, Gravity};
 use sarasim::ode::{self, Direction, Event, EventAction, Method, Options, Output};
 use sarasim::scenario::{Override, load_str};
 use sarasim::state::FlightState;
+use sarasim::validate::rigid_body::{Complex, jacobi, two_modes};
 use sarasim::vehicle::Platform;
 use sarasim::wind::Wind;
 use std::f64::consts::PI;
@@ -200,40 +201,6 @@ fn torque_free_symmetric_top_cones_at_the_body_and_space_cone_rates_conserving_h
     assert!((lambda + 2.0 / 3.0).abs() < 1e-15 && (omega_p - 1.424_001).abs() < 1e-6);
 }
 
-/// The complete elliptic integral of the first kind K(m), parameter m = k², by the
-/// arithmetic-geometric mean: K = π / (2 AGM(1, √(1 − m))) (Abramowitz & Stegun 17.6).
-fn elliptic_k(m: f64) -> f64 {
-    let (mut a, mut b) = (1.0, (1.0 - m).sqrt());
-    // quadratic convergence: 30 steps are far more than the 6 or so double precision needs
-    for _ in 0..30 {
-        (a, b) = (0.5 * (a + b), (a * b).sqrt());
-    }
-    PI / (2.0 * a)
-}
-
-/// Jacobi's solution of the torque-free asymmetric top I1 < I2 < I3 (Landau & Lifshitz §37):
-/// the period of ω and the amplitudes of its three components from the energy and the
-/// angular momentum of `w0`.
-fn jacobi(i: [f64; 3], w0: [f64; 3]) -> (f64, [f64; 3]) {
-    let e = 0.5 * (0..3).map(|k| i[k] * w0[k] * w0[k]).sum::<f64>();
-    let m2 = (0..3).map(|k| (i[k] * w0[k]).powi(2)).sum::<f64>();
-    // near axis 3 (M² > 2 E I2) as written by L&L; near axis 1 the indices 1 and 3 swap
-    let (a, b, c) = if m2 > 2.0 * e * i[1] {
-        (0, 1, 2)
-    } else {
-        (2, 1, 0)
-    };
-    let (i1, i2, i3) = (i[a], i[b], i[c]);
-    let rate = ((i3 - i2) * (m2 - 2.0 * e * i1) / (i1 * i2 * i3)).sqrt();
-    let k2 = (i2 - i1) * (2.0 * e * i3 - m2) / ((i3 - i2) * (m2 - 2.0 * e * i1));
-    let period = 4.0 * elliptic_k(k2) / rate;
-    let mut amp = [0.0; 3];
-    amp[a] = ((2.0 * e * i3 - m2) / (i1 * (i3 - i1))).sqrt();
-    amp[b] = ((2.0 * e * i3 - m2) / (i2 * (i3 - i2))).sqrt();
-    amp[c] = ((m2 - 2.0 * e * i1) / (i3 * (i3 - i1))).sqrt();
-    (period, amp)
-}
-
 /// Times where body rate component `k` crosses zero, and the largest |ω_j| reached.
 fn crossings(i: [f64; 3], w0: [f64; 3], k: usize, t_end: f64) -> (Vec<f64>, [f64; 3]) {
     let env = free_space();
@@ -328,70 +295,6 @@ fn intermediate_axis_flips_with_the_elliptic_half_period_and_the_other_axes_are_
     }
 }
 
-/// Minimal complex arithmetic for the modal fit.
-#[derive(Clone, Copy, Debug)]
-struct C(f64, f64);
-
-impl C {
-    fn plus(self, o: C) -> C {
-        C(self.0 + o.0, self.1 + o.1)
-    }
-    fn minus(self, o: C) -> C {
-        C(self.0 - o.0, self.1 - o.1)
-    }
-    fn times(self, o: C) -> C {
-        C(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
-    }
-    fn conj(self) -> C {
-        C(self.0, -self.1)
-    }
-    fn over(self, o: C) -> C {
-        let d = o.0 * o.0 + o.1 * o.1;
-        self.times(o.conj()).scale(1.0 / d)
-    }
-    fn scale(self, s: f64) -> C {
-        C(self.0 * s, self.1 * s)
-    }
-    fn sqrt(self) -> C {
-        let r = self.0.hypot(self.1).sqrt();
-        let a = 0.5 * self.1.atan2(self.0);
-        C(r * a.cos(), r * a.sin())
-    }
-    fn ln(self) -> C {
-        C(self.0.hypot(self.1).ln(), self.1.atan2(self.0))
-    }
-}
-
-/// Prony's method for two modes: the complex exponents s of ξ_k ≈ K_F e^{s_F t} + K_S e^{s_S t}
-/// sampled every `dt`, from the least-squares recurrence ξ_{k+2} = c1 ξ_{k+1} + c0 ξ_k.
-fn two_modes(xi: &[C], dt: f64) -> [C; 2] {
-    // normal equations of min Σ |ξ_{k+2} − c1 ξ_{k+1} − c0 ξ_k|²
-    let (mut a11, mut a12, mut a22, mut b1, mut b2) = (
-        C(0.0, 0.0),
-        C(0.0, 0.0),
-        C(0.0, 0.0),
-        C(0.0, 0.0),
-        C(0.0, 0.0),
-    );
-    for k in 0..xi.len() - 2 {
-        let (x1, x0, x2) = (xi[k + 1], xi[k], xi[k + 2]);
-        a11 = a11.plus(x1.conj().times(x1));
-        a12 = a12.plus(x1.conj().times(x0));
-        a22 = a22.plus(x0.conj().times(x0));
-        b1 = b1.plus(x1.conj().times(x2));
-        b2 = b2.plus(x0.conj().times(x2));
-    }
-    let a21 = a12.conj();
-    let det = a11.times(a22).minus(a12.times(a21));
-    let c1 = b1.times(a22).minus(a12.times(b2)).over(det);
-    let c0 = a11.times(b2).minus(a21.times(b1)).over(det);
-    // z² − c1 z − c0 = 0
-    let disc = c1.times(c1).plus(c0.scale(4.0)).sqrt();
-    let z1 = c1.plus(disc).scale(0.5);
-    let z2 = c1.minus(disc).scale(0.5);
-    [z1.ln().scale(1.0 / dt), z2.ln().scale(1.0 / dt)]
-}
-
 #[test]
 fn spinning_body_at_frozen_dynamic_pressure_has_the_epicyclic_frequencies_and_damping() {
     // Linear theory (McCoy, Modern Exterior Ballistics, ch. 9; Murphy, BRL 1216): the complex
@@ -441,7 +344,7 @@ fn spinning_body_at_frozen_dynamic_pressure_has_the_epicyclic_frequencies_and_da
             let a = model.aero_state_at(y);
             let [_, bv, bw] = a.air_velocity_body_m_s;
             let (sp, cp) = (spin * t).sin_cos();
-            let z = C(bv / a.airspeed_m_s, bw / a.airspeed_m_s).times(C(cp, sp));
+            let z = Complex(bv / a.airspeed_m_s, bw / a.airspeed_m_s).times(Complex(cp, sp));
             xi.push(z);
         });
         let q = 0.5 * rho * v * v;

@@ -237,7 +237,7 @@ fn symmetric_top() -> Result<Measured, String> {
 
 /// The complete elliptic integral of the first kind K(m), m = k², by the arithmetic-geometric
 /// mean: K = π / (2 AGM(1, √(1 − m))) (Abramowitz & Stegun 17.6).
-fn elliptic_k(m: f64) -> f64 {
+pub fn elliptic_k(m: f64) -> f64 {
     let (mut a, mut b) = (1.0, (1.0 - m).sqrt());
     // quadratic convergence: 30 steps are far more than double precision needs
     for _ in 0..30 {
@@ -249,7 +249,7 @@ fn elliptic_k(m: f64) -> f64 {
 /// The period of ω and the amplitudes of its components in Jacobi's solution of the free
 /// asymmetric top I1 < I2 < I3 from the start `w0` (Landau & Lifshitz §37; indices 1 and 3
 /// swapped for M² < 2 E I2).
-fn jacobi(i: [f64; 3], w0: [f64; 3]) -> (f64, [f64; 3]) {
+pub fn jacobi(i: [f64; 3], w0: [f64; 3]) -> (f64, [f64; 3]) {
     let e = 0.5 * (0..3).map(|k| i[k] * w0[k] * w0[k]).sum::<f64>();
     let m2 = (0..3).map(|k| (i[k] * w0[k]).powi(2)).sum::<f64>();
     let (a, b, c) = if m2 > 2.0 * e * i[1] {
@@ -358,40 +358,47 @@ fn stable_axes() -> Result<Measured, String> {
     ))
 }
 
-/// Minimal complex arithmetic for the modal fit.
+/// Minimal complex arithmetic for the modal fit: (real, imaginary).
 #[derive(Clone, Copy, Debug)]
-struct Complex(f64, f64);
+pub struct Complex(pub f64, pub f64);
 
 impl Complex {
-    fn plus(self, o: Self) -> Self {
+    /// a + b.
+    pub fn plus(self, o: Self) -> Self {
         Self(self.0 + o.0, self.1 + o.1)
     }
-    fn minus(self, o: Self) -> Self {
+    /// a − b.
+    pub fn minus(self, o: Self) -> Self {
         Self(self.0 - o.0, self.1 - o.1)
     }
-    fn times(self, o: Self) -> Self {
+    /// a · b.
+    pub fn times(self, o: Self) -> Self {
         Self(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
     }
-    fn conj(self) -> Self {
+    /// The conjugate.
+    pub fn conj(self) -> Self {
         Self(self.0, -self.1)
     }
-    fn over(self, o: Self) -> Self {
+    /// a / b.
+    pub fn over(self, o: Self) -> Self {
         let d = o.0 * o.0 + o.1 * o.1;
         let n = self.times(o.conj());
         Self(n.0 / d, n.1 / d)
     }
-    fn sqrt(self) -> Self {
+    /// The principal square root.
+    pub fn sqrt(self) -> Self {
         let (r, a) = (self.0.hypot(self.1).sqrt(), 0.5 * self.1.atan2(self.0));
         Self(r * a.cos(), r * a.sin())
     }
-    fn ln(self) -> Self {
+    /// The principal logarithm.
+    pub fn ln(self) -> Self {
         Self(self.0.hypot(self.1).ln(), self.1.atan2(self.0))
     }
 }
 
 /// Prony's method for two modes: the exponents s of ξ_k ≈ K_F e^{s_F t_k} + K_S e^{s_S t_k}
 /// sampled every `dt`, from the least-squares recurrence ξ_{k+2} = c1 ξ_{k+1} + c0 ξ_k.
-fn two_modes(xi: &[Complex], dt: f64) -> [Complex; 2] {
+pub fn two_modes(xi: &[Complex], dt: f64) -> [Complex; 2] {
     let zero = Complex(0.0, 0.0);
     let (mut a11, mut a12, mut a22, mut b1, mut b2) = (zero, zero, zero, zero, zero);
     for w in xi.windows(3) {
