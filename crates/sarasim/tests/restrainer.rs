@@ -238,10 +238,11 @@ fn restrainer_starts_from_the_separation_end_state() {
     let v_rel = y0[body::VXP] - y0[body::VXB];
     assert!((v_rel - sep.summary.get("relative_velocity_m_s").unwrap()).abs() < 1e-12);
     assert!((y0[idx::TH] - sep.end.altitude_m).abs() < 1e-9);
-    // The axis direction is recovered: 80° less the turn of the local horizontal.
+    // The axis direction is recovered: fixed in inertial space, it stands 80° plus the turn
+    // of the local horizontal (nose-down by Δx / R_E) above the horizon.
     let turn = sep.end.downrange_m / s.environment.earth_radius_m;
     assert!(turn > 1e-7);
-    assert!((model.beta0 - (80f64.to_radians() - turn)).abs() < 1e-12);
+    assert!((model.beta0 - (80f64.to_radians() + turn)).abs() < 1e-12);
     // Default free length: taut at the start.
     assert!(model.extension(&y0).abs() < 1e-15);
     let r = sarasim::mission::run_phase(&s, sarasim::phase::PhaseName::Restrainer, Some(&sep.end))
@@ -313,4 +314,26 @@ fn default_cord_ends_are_on_the_facing_faces_and_torque_both_bodies() {
     // The paper's state starts a rim corner 1.8 mm inside; the overlap never deepens.
     let start = model.contact.min_depth(&out.y0);
     assert!(start > -2e-3 && out.min_depth_m > start - 1e-6);
+}
+
+/// The restrainer's axis is fixed in inertial space like the separation's: over a sphere the
+/// platform's end pitch above the turning horizon is the flat-Earth one plus Δx / R_E.
+#[test]
+fn restrainer_axis_stays_inertial_as_the_horizon_turns() {
+    let end = |shape: sarasim::gravity::EarthShape| {
+        let mut s = spec(params(RestrainerModel::Tether));
+        s.environment.shape = shape;
+        sarasim::mission::run_phase(&s, sarasim::phase::PhaseName::Restrainer, None)
+            .unwrap()
+            .end
+    };
+    let sphere = end(sarasim::gravity::EarthShape::Spherical);
+    let flat = end(sarasim::gravity::EarthShape::Flat);
+    let turn = sphere.downrange_m / sarasim::gravity::EARTH_RADIUS_M;
+    assert!(turn > 1e-5, "the horizon turns {turn} rad");
+    let difference = sphere.pitch_rad - flat.pitch_rad;
+    assert!(
+        (difference - turn).abs() < 1e-3 * turn,
+        "pitch over the sphere minus over the flat Earth {difference} vs Δx/R_E {turn}"
+    );
 }

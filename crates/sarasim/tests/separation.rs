@@ -394,3 +394,26 @@ fn springs_touched_counts_delayed_springs_that_never_pushed_at_the_start() {
     assert_eq!(summary.get("springs_touched"), Some(12.0));
     assert_eq!(summary.get("springs_in_contact"), None);
 }
+
+/// The separation axis stays fixed in inertial space while the platform flies downrange, and
+/// the local horizontal under it turns nose-down by Δx / R_E: over a sphere the end pitch above
+/// the horizon is the flat-Earth one plus Δx / R_E (the two-body motion about the axis is the
+/// same over either Earth; only the trajectory sees the curvature).
+#[test]
+fn separation_axis_stays_inertial_as_the_horizon_turns() {
+    let end = |shape: EarthShape| {
+        let mut s = spec(params(SeparationModel::PinStop, 35.0));
+        s.environment.shape = shape;
+        sarasim::mission::run_phase(&s, sarasim::phase::PhaseName::Separation, Some(&stack()))
+            .unwrap()
+            .end
+    };
+    let (sphere, flat) = (end(EarthShape::Spherical), end(EarthShape::Flat));
+    let turn = sphere.downrange_m / sarasim::gravity::EARTH_RADIUS_M;
+    assert!(turn > 1e-6, "the horizon turns {turn} rad");
+    let difference = sphere.pitch_rad - flat.pitch_rad;
+    assert!(
+        (difference - turn).abs() < 1e-3 * turn,
+        "pitch over the sphere minus over the flat Earth {difference} vs Δx/R_E {turn}"
+    );
+}

@@ -56,7 +56,8 @@ impl<'a> PointMass<'a> {
 
     /// Angle the local horizontal has turned (nose-down sense) at downrange `x_m`, rad:
     /// x / R_E on a sphere, 0 when flat. A direction fixed in inertial space that makes the
-    /// angle β0 above the horizontal at x0 makes β0 − (turn(x) − turn(x0)) at x.
+    /// angle β0 above the horizontal at x0 makes β0 + (turn(x) − turn(x0)) at x: the horizon
+    /// tips down under it as the body flies on.
     pub fn horizon_turn_rad(&self, x_m: f64) -> f64 {
         match self.environment.shape {
             EarthShape::Spherical => x_m / self.environment.earth_radius_m,
@@ -135,7 +136,7 @@ impl FlightDynamics<{ planar::N }> for Ballistic<'_> {
             loads.force_n[2] / self.mass_kg,
         );
         self.trajectory.derivatives(&y[..4], extra, &mut dy[..4]);
-        dy[idx::THETA] = y[idx::OMEGA] - y[idx::U] * self.trajectory.curvature_1_m(y[idx::H]);
+        dy[idx::THETA] = y[idx::OMEGA] + y[idx::U] * self.trajectory.curvature_1_m(y[idx::H]);
         dy[idx::OMEGA] = loads.moment_n_m[1] / self.pitch_inertia_kg_m2;
     }
 

@@ -403,6 +403,27 @@ mod tests {
         assert!(r.summary.get("time_below_1e-4_g_s").unwrap() > 0.0);
     }
 
+    /// Free rotation keeps the attitude fixed in inertial space, while the local horizontal
+    /// under the platform turns nose-down by the downrange angle Δx / R_E (the geometry of a
+    /// fixed direction seen from a moving point on a circle): the pitch above the horizon
+    /// is θ0 + ω t + Δx / R_E. Over SARA's 80° arc (Δx ≈ 83 km) the horizon turns 0.75°; the
+    /// opposite sign would put the attitude 1.5° off at the entry interface.
+    #[test]
+    fn free_rotation_keeps_the_inertial_attitude_as_the_horizon_turns() {
+        for rate in [0.0, 0.0153] {
+            let start = state(125e3, 1544.5, 80.0, rate);
+            let r = Vacuum::new().run(&start).unwrap();
+            let turn = (r.end.downrange_m - start.downrange_m) / EARTH_RADIUS_M;
+            assert!(turn > 0.01, "the arc turns the horizon by {turn} rad");
+            let expected = start.pitch_rad + rate * (r.end.time_s - start.time_s) + turn;
+            assert!(
+                (r.end.pitch_rad - expected).abs() < 1e-9,
+                "rate {rate}: pitch {} vs {expected}",
+                r.end.pitch_rad
+            );
+        }
+    }
+
     /// With a constant gravity on a flat Earth the coast is the textbook parabola.
     #[test]
     fn flat_earth_constant_gravity_is_a_parabola() {

@@ -286,7 +286,7 @@ impl<'a> Model<'a> {
     /// Angle of the x axis above the local horizontal at the trajectory state in `y`, rad.
     pub fn axis_angle(&self, y: &[f64; N]) -> f64 {
         self.beta0
-            - (self.trajectory.horizon_turn_rad(y[idx::TX])
+            + (self.trajectory.horizon_turn_rad(y[idx::TX])
                 - self.trajectory.horizon_turn_rad(self.x0_downrange_m))
     }
 
