@@ -17,6 +17,7 @@ use sarasim::vehicle::{Booster, Platform};
 
 fn spec(model: SeparationModel, offset_m: f64) -> MissionSpec {
     MissionSpec {
+        dynamics: sarasim::dynamics::DynamicsModel::Planar,
         environment: Environment::default(),
         platform: Platform {
             mass_kg: 215.0,
@@ -28,6 +29,8 @@ fn spec(model: SeparationModel, offset_m: f64) -> MissionSpec {
             cg_from_nose_m: 0.875,
             nose_radius_m: 0.5,
             experiment_distance_m: 0.4,
+            roll_inertia_kg_m2: 26.875,
+            inertia_products_kg_m2: [0.0; 3],
         },
         booster: Some(Booster {
             mass_kg: 178.5,

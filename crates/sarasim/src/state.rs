@@ -10,6 +10,11 @@
 //! - `pitch_rate_rad_s` is the inertial pitch rate of the platform, dθ/dt plus the rotation of
 //!   the local horizontal (the two differ by V cosγ/(R_E + h), negligible for the rates here but
 //!   kept consistent: phases document which they integrate).
+//!
+//! A phase flown in three dimensions (`[dynamics] model = "six_dof"`) also hands over its
+//! [`Motion3d`] (attitude in the local-horizontal frame, body rates, crossrange velocity) in
+//! [`FlightState::motion_3d`]; the planar fields are then its pitch-plane projection, which is
+//! what a planar phase reads (and a planar phase's end has no 3-D part).
 
 use std::fmt;
 
@@ -40,6 +45,24 @@ pub struct BoosterState {
     pub cg_rate_lateral_m_s: f64,
 }
 
+/// The three-dimensional part of a hand-over state: what a phase flown in three dimensions
+/// adds to the planar fields of [`FlightState`].
+///
+/// The attitude is relative to the local-horizontal frame at the state's position (x
+/// downrange, y crossrange, z up), not to an inertial frame: the next phase re-expresses it
+/// in its own frame, so a rotating Earth changes the frame of this hand-over, not its fields.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Motion3d {
+    /// The rotation from body axes (x the symmetry axis to the nose, y and z as in
+    /// `dynamics::rigid_body`) to the local-horizontal axes (downrange, crossrange, up), as a
+    /// unit quaternion, Hamilton convention, scalar first.
+    pub attitude_local: [f64; 4],
+    /// Body rates (p, q, r) about the body axes, rad/s.
+    pub body_rate_rad_s: [f64; 3],
+    /// Velocity component along the crossrange axis, m/s (the planar fields carry the rest).
+    pub crossrange_velocity_m_s: f64,
+}
+
 /// State of the platform at a phase boundary.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FlightState {
@@ -63,6 +86,11 @@ pub struct FlightState {
     pub pitch_rate_rad_s: f64,
     /// The booster, while it is tracked.
     pub booster: Option<BoosterState>,
+    /// The 3-D part, when the phase that ended here flew in three dimensions: then
+    /// `velocity_m_s` and `flight_path_angle_rad` are the velocity's projection on the vertical
+    /// downrange plane, `pitch_rad` the nose's elevation in that plane and `pitch_rate_rad_s`
+    /// the angular velocity about the crossrange axis (nose-up positive).
+    pub motion_3d: Option<Motion3d>,
 }
 
 impl FlightState {

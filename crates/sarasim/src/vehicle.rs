@@ -21,6 +21,13 @@ pub struct Platform {
     pub nose_radius_m: f64,
     /// Largest distance from the CG to the experiment equipment, l_m (eq 12), m.
     pub experiment_distance_m: f64,
+    /// Roll (axial) moment of inertia about the symmetry axis through the CG, I_xx, kg m²
+    /// (the rigid body in three dimensions; the scenario's default is ½ m R², a uniform solid
+    /// cylinder of the base radius).
+    pub roll_inertia_kg_m2: f64,
+    /// Products of inertia (I_xy, I_xz, I_yz) = (∫xy dm, ∫xz dm, ∫yz dm) in body axes, kg m²
+    /// (the rigid body in three dimensions; default zero, an axisymmetric body).
+    pub inertia_products_kg_m2: [f64; 3],
 }
 
 /// The last booster stage, from which the platform separates.
@@ -43,7 +50,8 @@ pub struct Booster {
 impl Platform {
     /// The SARA platform of the paper's section 3 (m_p = 215 kg, J_p = 225 kg m², R = 0.5 m,
     /// 1.75 m long with the CG half-way, nose radius 0.25 m, the experiment l_m = 0.4 m from
-    /// the CG): the reference vehicle of the tests and of `scenarios/sara.toml`.
+    /// the CG, the roll inertia ½ m R² = 26.875 kg m² of a solid cylinder, no products of
+    /// inertia): the reference vehicle of the tests and of `scenarios/sara.toml`.
     pub fn sara() -> Self {
         Self {
             mass_kg: 215.0,
@@ -55,6 +63,8 @@ impl Platform {
             cg_from_nose_m: 0.875,
             nose_radius_m: 0.25,
             experiment_distance_m: 0.4,
+            roll_inertia_kg_m2: 0.5 * 215.0 * 0.25,
+            inertia_products_kg_m2: [0.0; 3],
         }
     }
 }

@@ -15,6 +15,7 @@ use sarasim::vehicle::{Booster, Platform};
 
 fn spec(params: RestrainerParams) -> MissionSpec {
     MissionSpec {
+        dynamics: sarasim::dynamics::DynamicsModel::Planar,
         environment: Environment {
             atmosphere: AtmosphereModel::Vacuum,
             ..Environment::default()

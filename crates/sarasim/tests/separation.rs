@@ -16,6 +16,7 @@ use sarasim::vehicle::{Booster, Platform};
 /// J_b = 51.75 kg m²), vacuum, tight tolerances.
 fn spec(params: SeparationParams) -> MissionSpec {
     MissionSpec {
+        dynamics: sarasim::dynamics::DynamicsModel::Planar,
         environment: Environment {
             atmosphere: AtmosphereModel::Vacuum,
             ..Environment::default()

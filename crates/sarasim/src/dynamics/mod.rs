@@ -21,7 +21,8 @@
 //!   torque-free attitude (the coast).
 //! - [`rigid_body`]: the rigid body in three dimensions (inertial position and velocity,
 //!   attitude quaternion, body rates, full inertia tensor), another implementation of
-//!   [`FlightDynamics`]; no phase flies it yet.
+//!   [`FlightDynamics`]: entry and stabilisation fly it when the scenario's
+//!   `[dynamics] model` is [`DynamicsModel::SixDof`].
 //! - [`two_body`]: the platform and the booster as two rigid bodies in the pitch plane
 //!   (separation, restrainer); the springs, the cord and the contact are the phases' loads.
 
@@ -60,8 +61,50 @@ impl AirData {
             dynamic_pressure_pa: d.dynamic_pressure_pa,
             axial_load_g: d.axial_load_g,
             lateral_load_g: d.lateral_load_g,
+            total_alpha_rad: d.alpha_rad.abs(),
+            total_lateral_load_g: d.lateral_load_g.abs(),
         }
     }
+}
+
+/// Which equations of motion the phases that offer a choice fly (`[dynamics] model`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DynamicsModel {
+    /// The rigid body in the pitch plane ([`planar::PlanarModel`]), the paper's equations.
+    #[default]
+    Planar,
+    /// The rigid body in three dimensions ([`rigid_body::RigidBodyModel`]): entry and
+    /// stabilisation; the other phases fly planar.
+    SixDof,
+}
+
+impl DynamicsModel {
+    /// The scenario's name of the model.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Planar => "planar",
+            Self::SixDof => "six_dof",
+        }
+    }
+}
+
+/// The angles and rates of the oscillation about the air-relative velocity at a state: what
+/// the energy amplitude and the 3-D outputs read ([`FlightDynamics::oscillation`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Oscillation {
+    /// The angle the amplitude is measured in: α (signed) in the pitch plane, the total angle
+    /// of attack α_t ∈ [0, π] in three dimensions, rad.
+    pub angle_rad: f64,
+    /// Its rate: dα/dt in the pitch plane; in three dimensions the magnitude of the body's
+    /// transverse angular velocity relative to the air-velocity direction, √(q_r² + r_r²) with
+    /// ω_r = ω_B − v̂ × dv̂/dt, rad/s.
+    pub rate_rad_s: f64,
+    /// Coning (precession) rate: the rate at which the nose turns about the air-velocity
+    /// direction, v̂ · (ω_r − x̂ (x̂ · ω_r)) / sin²α_t, rad/s (0 in the pitch plane, and where
+    /// sin α_t < 1e-3, α_t < 0.057°, where the azimuth of the nose about the velocity is
+    /// undefined and the quotient only rounding).
+    pub coning_rate_rad_s: f64,
 }
 
 impl Loads {
@@ -97,8 +140,14 @@ pub struct AirData {
     pub dynamic_pressure_pa: f64,
     /// Axial load factor C_A q̄ S / (m g0), positive decelerating.
     pub axial_load_g: f64,
-    /// Lateral load factor G_l = C_N q̄ S / (m g0) (eq 21).
+    /// Lateral load factor G_l = C_N q̄ S / (m g0) (eq 21); in three dimensions its component
+    /// in the body's x-z plane, C_N(α_t) cos φ_a q̄ S / (m g0) (the pitch-plane value in the
+    /// planar attitude).
     pub lateral_load_g: f64,
+    /// Total angle of attack α_t ∈ [0, π], rad (|α| in the pitch plane).
+    pub total_alpha_rad: f64,
+    /// Total lateral load factor |C_N(α_t)| q̄ S / (m g0) (|G_l| in the pitch plane).
+    pub total_lateral_load_g: f64,
 }
 
 /// Where the body is and how it moves at a state: the kinematic columns of every history.
@@ -114,12 +163,22 @@ pub struct Kinematics {
     pub flight_path_rad: f64,
     /// Pitch attitude above the local horizontal, rad.
     pub pitch_rad: f64,
-    /// Pitch rate, rad/s.
+    /// Pitch rate, rad/s (the body rate q in three dimensions).
     pub pitch_rate_rad_s: f64,
+    /// Crossrange distance along the surface, m (0 in the pitch plane).
+    pub crossrange_m: f64,
+    /// Roll rate p about the symmetry axis, rad/s (0 in the pitch plane).
+    pub roll_rate_rad_s: f64,
+    /// Yaw rate r, rad/s (0 in the pitch plane).
+    pub yaw_rate_rad_s: f64,
 }
 
 /// A model of the flight that a phase's driver integrates: `N` state components.
 pub trait FlightDynamics<const N: usize> {
+    /// Whether the model moves out of the pitch plane: the drivers then write the 3-D
+    /// columns (β, α_t, the roll, yaw and coning rates, the total lateral load, crossrange).
+    const SPATIAL: bool = false;
+
     /// dy/dt at `y` with the model's own forces and the added `loads`.
     fn derivatives(&self, y: &[f64; N], loads: &Loads, dy: &mut [f64; N]);
 
@@ -132,6 +191,24 @@ pub trait FlightDynamics<const N: usize> {
 
     /// Rate of change of the angle of attack at `y` with derivatives `dy`, rad/s.
     fn angle_of_attack_rate_rad_s(&self, y: &[f64; N], dy: &[f64; N]) -> f64;
+
+    /// The oscillation about the air velocity at `y` with derivatives `dy`, air data `air`
+    /// and `alpha_rate_rad_s` = [`Self::angle_of_attack_rate_rad_s`]. The default is the
+    /// pitch plane's: (α, α̇), no coning.
+    fn oscillation(
+        &self,
+        y: &[f64; N],
+        dy: &[f64; N],
+        air: &AirData,
+        alpha_rate_rad_s: f64,
+    ) -> Oscillation {
+        let _ = (y, dy);
+        Oscillation {
+            angle_rad: air.alpha_rad,
+            rate_rad_s: alpha_rate_rad_s,
+            coning_rate_rad_s: 0.0,
+        }
+    }
 
     /// Altitude above the surface at `y`, m (the phases' end events).
     fn altitude_m(&self, y: &[f64; N]) -> f64;

@@ -158,6 +158,8 @@ impl FlightDynamics<{ planar::N }> for Ballistic<'_> {
             dynamic_pressure_pa: 0.5 * density * v * v,
             axial_load_g: self.trajectory.drag_m_s2(h, v) / G0_M_S2,
             lateral_load_g: 0.0,
+            total_alpha_rad: wrap_angle(y[idx::THETA] - gamma).abs(),
+            total_lateral_load_g: 0.0,
         }
     }
 
@@ -198,6 +200,7 @@ impl FlightDynamics<{ planar::N }> for Ballistic<'_> {
             flight_path_rad: y[idx::W].atan2(y[idx::U]),
             pitch_rad: y[idx::THETA],
             pitch_rate_rad_s: y[idx::OMEGA],
+            ..Kinematics::default()
         }
     }
 

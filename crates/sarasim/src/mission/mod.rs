@@ -126,6 +126,8 @@ impl PhaseSpec {
 pub struct MissionSpec {
     /// Atmosphere, gravity, Earth shape, wind.
     pub environment: Environment,
+    /// The equations of motion of the phases that offer a choice (`[dynamics] model`).
+    pub dynamics: crate::dynamics::DynamicsModel,
     /// The platform.
     pub platform: Platform,
     /// The booster (needed by separation and restrainer).
@@ -167,6 +169,7 @@ impl MissionSpec {
     pub fn context(&self) -> PhaseContext<'_> {
         PhaseContext {
             environment: &self.environment,
+            dynamics: self.dynamics,
             platform: &self.platform,
             booster: self.booster.as_ref(),
             aero: self.aero.as_ref(),

@@ -335,6 +335,7 @@ mod tests {
 
         fn run(&self, start: &FlightState) -> Result<PhaseResult, SimError> {
             let ctx = PhaseContext {
+                dynamics: crate::dynamics::DynamicsModel::Planar,
                 environment: &self.environment,
                 platform: &self.platform,
                 booster: None,

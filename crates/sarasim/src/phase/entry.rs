@@ -19,6 +19,11 @@
 //! End: the altitude falls through [`EntryParams::end_altitude_m`] (event located to
 //! the integrator's event tolerance).
 //!
+//! With `[dynamics] model = "six_dof"` the same driver flies the rigid body in three
+//! dimensions ([`crate::dynamics::rigid_body`]) from the incoming state's 3-D part, or from
+//! its planar configuration when it has none (the planar coast's end), and hands its 3-D
+//! part on; an angle-of-attack or pitch-rate override starts from the planar configuration.
+//!
 //! Units: SI, radians; the summary keys name theirs.
 
 use crate::error::SimError;
@@ -81,6 +86,10 @@ impl EntryParams {
         }
         if let Some(w) = self.initial_pitch_rate_rad_s {
             s.pitch_rate_rad_s = w;
+        }
+        if self.initial_aoa_rad.is_some() || self.initial_pitch_rate_rad_s.is_some() {
+            // an override sets a planar attitude: the incoming 3-D part no longer describes it
+            s.motion_3d = None;
         }
         s
     }

@@ -19,6 +19,7 @@ pub mod separation;
 pub mod stabilization;
 
 use crate::aero::Aerodynamics;
+use crate::dynamics::DynamicsModel;
 use crate::environment::Environment;
 use crate::history::{History, Summary};
 use crate::ode;
@@ -32,6 +33,9 @@ use crate::vehicle::{Booster, Platform};
 pub struct PhaseContext<'a> {
     /// Atmosphere, gravity, Earth shape, wind.
     pub environment: &'a Environment,
+    /// The equations of motion of the phases that offer a choice (entry, stabilisation);
+    /// the others fly planar.
+    pub dynamics: DynamicsModel,
     /// The platform.
     pub platform: &'a Platform,
     /// The booster (separation and restrainer need it).

@@ -17,6 +17,9 @@
 //! the paper's "G_l > 5 g" (the instantaneous G_l at that instant depends on the phase of the
 //! oscillation).
 //!
+//! With `[dynamics] model = "six_dof"` the driver flies the rigid body in three dimensions
+//! (as the entry does), the summary's `max_lateral_g` being the total lateral load's maximum.
+//!
 //! Units: SI, radians; the summary keys name theirs.
 
 use crate::atmosphere::AtmosphereModel;

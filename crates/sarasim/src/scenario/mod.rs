@@ -26,6 +26,7 @@ pub mod check;
 pub mod coast;
 pub mod descent;
 pub mod dispersions;
+pub mod dynamics;
 pub mod entry;
 pub mod environment;
 pub mod extends;
@@ -66,6 +67,9 @@ pub struct ScenarioFile {
     /// Atmosphere, gravity, Earth shape, wind.
     #[serde(default)]
     pub environment: environment::EnvironmentConfig,
+    /// The equations of motion (`model = "planar" | "six_dof"`).
+    #[serde(default)]
+    pub dynamics: dynamics::DynamicsConfig,
     /// Integrator tolerances.
     #[serde(default)]
     pub integrator: integrator::IntegratorConfig,
@@ -181,6 +185,18 @@ impl ScenarioFile {
         }
         // in this order, so that the diagnostics come in the order of the sections
         let environment = self.environment.to_params("environment", checks);
+        let planar_phases: Vec<&str> = [
+            ("separation", self.separation.is_some()),
+            ("restrainer", self.restrainer.is_some()),
+            ("coast", self.coast.is_some()),
+            ("descent", self.descent.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(name, present)| present.then_some(name))
+        .collect();
+        let dynamics = self
+            .dynamics
+            .to_params("dynamics", &platform, &planar_phases, checks);
         let integrator = self.integrator.to_params("integrator", checks);
         let aero = self.aero.as_ref().map(|c| {
             let ctx = aero::AeroContext::from_platform(&platform);
@@ -233,6 +249,7 @@ impl ScenarioFile {
         });
         let mut spec = MissionSpec {
             environment,
+            dynamics,
             integrator,
             aero,
             phases: [separation, restrainer, coast, entry, stabilization, descent]

@@ -40,6 +40,12 @@ pub struct PlatformConfig {
     /// Largest distance from the CG to the experiment equipment, l_m (eq 12), m
     /// (default: `radius_m`).
     pub experiment_distance_m: Option<f64>,
+    /// Roll moment of inertia about the symmetry axis, I_xx, kg m² (the six_dof model;
+    /// default ½ m R², a uniform solid cylinder of the base radius).
+    pub roll_inertia_kg_m2: Option<f64>,
+    /// Products of inertia [I_xy, I_xz, I_yz] = [∫xy dm, ∫xz dm, ∫yz dm] in body axes, kg m²
+    /// (the six_dof model; default [0, 0, 0]).
+    pub inertia_products_kg_m2: Option<[f64; 3]>,
 }
 
 impl PlatformConfig {
@@ -53,6 +59,18 @@ impl PlatformConfig {
             self.pitch_inertia_kg_m2,
             MAX_INERTIA_KG_M2,
         );
+        c.positive_at_most(
+            "roll_inertia_kg_m2",
+            self.roll_inertia_kg_m2,
+            MAX_INERTIA_KG_M2,
+        );
+        if let Some(products) = self.inertia_products_kg_m2 {
+            for v in products {
+                if !c.finite("inertia_products_kg_m2", v) {
+                    break;
+                }
+            }
+        }
         c.positive_at_most("radius_m", self.radius_m, MAX_VEHICLE_LENGTH_M);
         c.positive_at_most("length_m", length, MAX_VEHICLE_LENGTH_M);
         c.positive_at_most(
@@ -102,6 +120,10 @@ impl PlatformConfig {
             cg_from_nose_m: self.cg_from_nose_m.unwrap_or(0.5 * length),
             nose_radius_m: self.nose_radius_m.unwrap_or(self.radius_m),
             experiment_distance_m: self.experiment_distance_m.unwrap_or(self.radius_m),
+            roll_inertia_kg_m2: self
+                .roll_inertia_kg_m2
+                .unwrap_or(0.5 * self.mass_kg * self.radius_m * self.radius_m),
+            inertia_products_kg_m2: self.inertia_products_kg_m2.unwrap_or([0.0; 3]),
         }
     }
 }
@@ -189,6 +211,8 @@ mod tests {
             cg_from_nose_m: None,
             nose_radius_m: None,
             experiment_distance_m: None,
+            roll_inertia_kg_m2: None,
+            inertia_products_kg_m2: None,
         }
     }
 

@@ -84,6 +84,7 @@ impl InitialStateConfig {
                 .unwrap_or(gamma + self.aoa_deg.to_radians()),
             pitch_rate_rad_s: self.pitch_rate_rad_s,
             booster: None,
+            motion_3d: None,
         }
     }
 }

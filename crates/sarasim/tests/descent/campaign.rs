@@ -78,6 +78,7 @@ fn quasi_steady_splashdown_of_campaign_run_4847_matches_the_full_model() {
         pitch_rad: (-89.55084065644459f64).to_radians(),
         pitch_rate_rad_s: -0.0277718816945725,
         booster: None,
+        motion_3d: None,
     };
     let splashdown = |model: &str| {
         let mut o: Vec<_> = draws

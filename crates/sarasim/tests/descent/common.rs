@@ -33,6 +33,8 @@ pub fn platform() -> Platform {
         cg_from_nose_m: 0.75,
         nose_radius_m: 0.25,
         experiment_distance_m: 0.4,
+        roll_inertia_kg_m2: 26.875,
+        inertia_products_kg_m2: [0.0; 3],
     }
 }
 
@@ -61,6 +63,7 @@ pub fn spec(
     wind: Wind,
 ) -> MissionSpec {
     MissionSpec {
+        dynamics: sarasim::dynamics::DynamicsModel::Planar,
         environment: Environment {
             atmosphere,
             gravity,

@@ -45,6 +45,8 @@ pub fn platform(mass_kg: f64) -> Platform {
         cg_from_nose_m: 0.9,
         nose_radius_m: 0.25,
         experiment_distance_m: 0.4,
+        roll_inertia_kg_m2: 26.875,
+        inertia_products_kg_m2: [0.0; 3],
     }
 }
 
@@ -70,6 +72,7 @@ pub fn aero(axial: f64, damping: f64) -> Aerodynamics {
 /// Tobak-Allen.
 pub fn spec(mass_kg: f64, axial: f64, damping: f64) -> MissionSpec {
     MissionSpec {
+        dynamics: sarasim::dynamics::DynamicsModel::Planar,
         environment: Environment {
             atmosphere: exponential_atmosphere(),
             gravity: Gravity::Constant { g_m_s2: 0.0 },

@@ -469,6 +469,8 @@ pub fn from_state(time_s: f64, y: &[f64; N], template: &FlightState) -> FlightSt
         flight_path_angle_rad: y[idx::W].atan2(y[idx::U]),
         pitch_rad: y[idx::THETA],
         pitch_rate_rad_s: y[idx::OMEGA],
+        // a planar phase's end has no 3-D part (it read the pitch-plane projection)
+        motion_3d: None,
         ..*template
     }
 }
@@ -512,6 +514,7 @@ impl FlightDynamics<N> for PlanarModel<'_> {
             flight_path_rad: y[idx::W].atan2(y[idx::U]),
             pitch_rad: y[idx::THETA],
             pitch_rate_rad_s: y[idx::OMEGA],
+            ..Kinematics::default()
         }
     }
 

@@ -35,6 +35,8 @@ fn platform() -> Platform {
         cg_from_nose_m: 0.9,
         nose_radius_m: 0.25,
         experiment_distance_m: 0.4,
+        roll_inertia_kg_m2: 26.875,
+        inertia_products_kg_m2: [0.0; 3],
     }
 }
 

@@ -69,10 +69,10 @@ pub use math::{InertiaError, InertiaTensor, Mat3, Quaternion, Vec3};
 
 use crate::aero::Aerodynamics;
 use crate::atmosphere::Atmosphere;
-use crate::dynamics::{AirData, FlightDynamics, Kinematics, Loads};
+use crate::dynamics::{AirData, FlightDynamics, Kinematics, Loads, Oscillation};
 use crate::environment::Environment;
 use crate::gravity::{EarthShape, G0_M_S2};
-use crate::state::FlightState;
+use crate::state::{FlightState, Motion3d};
 use crate::vehicle::Platform;
 use math::{add, cross, dot, mat_t_vec, mat_vec, norm, scale, sub};
 
@@ -123,6 +123,19 @@ impl RigidState {
         let [w0, w1, w2] = self.rate_rad_s;
         [r0, r1, r2, v0, v1, v2, q0, q1, q2, q3, w0, w1, w2]
     }
+}
+
+/// The platform's inertia tensor about the CG: moments (I_xx, I_yy, I_zz) = (roll, pitch,
+/// pitch) (an axisymmetric body's transverse moments are equal) and its products of inertia.
+pub fn platform_inertia(platform: &Platform) -> Result<InertiaTensor, InertiaError> {
+    let (roll, pitch) = (platform.roll_inertia_kg_m2, platform.pitch_inertia_kg_m2);
+    InertiaTensor::new([roll, pitch, pitch], platform.inertia_products_kg_m2)
+}
+
+/// The rotation local-horizontal → inertial at `frame`: its columns are d̂, ĉ, û.
+fn local_to_inertial(frame: &LocalFrame) -> Quaternion {
+    let (d, c, u) = (frame.downrange, frame.crossrange, frame.up);
+    Quaternion::from_rotation_matrix(&[[d[0], c[0], u[0]], [d[1], c[1], u[1]], [d[2], c[2], u[2]]])
 }
 
 /// `y` with its quaternion divided by its norm.
@@ -379,6 +392,17 @@ impl<'a> RigidBodyModel<'a> {
         let weight = self.platform.mass_kg * G0_M_S2;
         let qs = a.dynamic_pressure_pa * self.platform.reference_area_m2;
         let on = a.aero_active;
+        let cross_flow = vb[1].hypot(vb[2]);
+        let cos_roll = if cross_flow > 0.0 {
+            vb[2] / cross_flow
+        } else {
+            1.0
+        };
+        let normal_g = if on {
+            a.normal_coefficient * qs / weight
+        } else {
+            0.0
+        };
         AirData {
             altitude_m: frame.altitude_m,
             airspeed_m_s: v,
@@ -393,11 +417,9 @@ impl<'a> RigidBodyModel<'a> {
             } else {
                 0.0
             },
-            lateral_load_g: if on {
-                a.normal_coefficient * qs / weight
-            } else {
-                0.0
-            },
+            lateral_load_g: normal_g * cos_roll,
+            total_alpha_rad: a.total_alpha_rad,
+            total_lateral_load_g: normal_g.abs(),
         }
     }
 
@@ -426,6 +448,8 @@ fn flight_path(v: Vec3, frame: &LocalFrame) -> f64 {
 }
 
 impl FlightDynamics<N> for RigidBodyModel<'_> {
+    const SPATIAL: bool = true;
+
     /// [`RigidBodyModel::derivatives_with`]: the loads' force in the local-horizontal frame,
     /// their moment in body axes.
     fn derivatives(&self, y: &[f64; N], loads: &Loads, dy: &mut [f64; N]) {
@@ -433,7 +457,9 @@ impl FlightDynamics<N> for RigidBodyModel<'_> {
     }
 
     /// α = atan2(w, u) and β = asin(v/V) of the air-relative velocity in body axes; the
-    /// lateral load factor is the total one, C_N(α_t) q̄ S/(m g0), in the plane of α_t.
+    /// lateral load factor is the body x-z plane's component C_N(α_t) cos φ_a q̄ S/(m g0)
+    /// (the planar model's signed G_l in the planar attitude), the total one
+    /// |C_N(α_t)| q̄ S/(m g0) beside it.
     fn air_data(&self, y: &[f64; N]) -> AirData {
         let s = RigidState::of(y);
         let rotation = s.attitude.normalized().rotation_matrix();
@@ -468,6 +494,46 @@ impl FlightDynamics<N> for RigidBodyModel<'_> {
         }
     }
 
+    /// α_t, the transverse rate relative to the air velocity's direction and the coning rate
+    /// (see [`Oscillation`]); the air velocity's rate is the inertial acceleration (the wind's
+    /// gradient neglected, as in [`FlightDynamics::angle_of_attack_rate_rad_s`]).
+    fn oscillation(
+        &self,
+        y: &[f64; N],
+        dy: &[f64; N],
+        air: &AirData,
+        _alpha_rate_rad_s: f64,
+    ) -> Oscillation {
+        let s = RigidState::of(y);
+        let r = s.attitude.normalized().rotation_matrix();
+        let frame = self.local_frame(s.position_m);
+        let vb = mat_t_vec(&r, sub(s.velocity_m_s, self.wind_inertial(&frame)));
+        let v2 = dot(vb, vb);
+        let w = s.rate_rad_s;
+        if v2.is_nan() || v2 <= 0.0 {
+            return Oscillation {
+                angle_rad: air.total_alpha_rad,
+                rate_rad_s: w[1].hypot(w[2]),
+                coning_rate_rad_s: 0.0,
+            };
+        }
+        // the turn rate of the velocity's direction, v̂ × dv̂/dt = v × a / V², body axes
+        let a_b = mat_t_vec(&r, [dy[3], dy[4], dy[5]]);
+        let w_rel = sub(w, scale(cross(vb, a_b), 1.0 / v2));
+        let v_hat = scale(vb, 1.0 / v2.sqrt());
+        let sin2 = (vb[1] * vb[1] + vb[2] * vb[2]) / v2;
+        let coning_rate_rad_s = if sin2 > 1e-6 {
+            (dot(v_hat, w_rel) - v_hat[0] * w_rel[0]) / sin2
+        } else {
+            0.0
+        };
+        Oscillation {
+            angle_rad: air.total_alpha_rad,
+            rate_rad_s: w_rel[1].hypot(w_rel[2]),
+            coning_rate_rad_s,
+        }
+    }
+
     fn altitude_m(&self, y: &[f64; N]) -> f64 {
         self.local_frame([y[0], y[1], y[2]]).altitude_m
     }
@@ -486,13 +552,17 @@ impl FlightDynamics<N> for RigidBodyModel<'_> {
         let frame = self.local_frame(s.position_m);
         let r = s.attitude.normalized().rotation_matrix();
         let x_b = [r[0][0], r[1][0], r[2][0]];
+        let (downrange_m, crossrange_m) = self.surface_position_m(s.position_m);
         Kinematics {
             altitude_m: frame.altitude_m,
-            downrange_m: self.surface_position_m(s.position_m).0,
+            downrange_m,
             speed_m_s: norm(s.velocity_m_s),
             flight_path_rad: flight_path(s.velocity_m_s, &frame),
             pitch_rad: Self::pitch_in_plane_rad(x_b, &frame),
             pitch_rate_rad_s: s.rate_rad_s[1],
+            crossrange_m,
+            roll_rate_rad_s: s.rate_rad_s[0],
+            yaw_rate_rad_s: s.rate_rad_s[2],
         }
     }
 
@@ -500,10 +570,13 @@ impl FlightDynamics<N> for RigidBodyModel<'_> {
         self.wind_at(FlightDynamics::altitude_m(self, y))
     }
 
-    /// The planar configuration: the body at the hand-over state's altitude, downrange and
-    /// crossrange, moving at its speed along its flight-path angle in the vertical downrange
-    /// plane, the nose at its pitch above the horizontal in that plane, pitching at its pitch
-    /// rate, y_B = −ĉ (no roll, no yaw, no sideslip).
+    /// The hand-over state's [`Motion3d`] when it has one (its attitude and crossrange
+    /// velocity re-expressed from the local-horizontal frame at its position, its body rates;
+    /// the planar fields give the rest of the velocity). Otherwise the planar configuration:
+    /// the body at the hand-over state's altitude, downrange and crossrange, moving at its
+    /// speed along its flight-path angle in the vertical downrange plane, the nose at its
+    /// pitch above the horizontal in that plane, pitching at its pitch rate, y_B = −ĉ (no
+    /// roll, no yaw, no sideslip).
     fn state_of(&self, s: &FlightState) -> [f64; N] {
         let position = match self.environment.shape {
             EarthShape::Flat => [s.downrange_m, s.crossrange_m, s.altitude_m],
@@ -520,6 +593,16 @@ impl FlightDynamics<N> for RigidBodyModel<'_> {
         let (sg, cg) = s.flight_path_angle_rad.sin_cos();
         let v = s.velocity_m_s;
         let velocity = add(scale(f.downrange, v * cg), scale(f.up, v * sg));
+        if let Some(m) = &s.motion_3d {
+            let attitude = local_to_inertial(&f) * Quaternion::from_array(m.attitude_local);
+            return RigidState {
+                position_m: position,
+                velocity_m_s: add(velocity, scale(f.crossrange, m.crossrange_velocity_m_s)),
+                attitude: attitude.normalized(),
+                rate_rad_s: m.body_rate_rad_s,
+            }
+            .to_array();
+        }
         let (st, ct) = s.pitch_rad.sin_cos();
         let x_b = add(scale(f.downrange, ct), scale(f.up, st));
         let y_b = scale(f.crossrange, -1.0);
@@ -538,18 +621,39 @@ impl FlightDynamics<N> for RigidBodyModel<'_> {
         .to_array()
     }
 
+    /// The pitch-plane projection (the velocity's components downrange and up, the nose's
+    /// elevation in the vertical downrange plane, the angular velocity about −ĉ) and the
+    /// [`Motion3d`]: the attitude relative to the local-horizontal frame, the body rates, the
+    /// crossrange velocity.
     fn flight_state(&self, time_s: f64, y: &[f64; N], template: &FlightState) -> FlightState {
-        let k = FlightDynamics::kinematics(self, y);
-        let (_, crossrange_m) = self.surface_position_m([y[0], y[1], y[2]]);
+        let s = RigidState::of(y);
+        let frame = self.local_frame(s.position_m);
+        let (downrange_m, crossrange_m) = self.surface_position_m(s.position_m);
+        let attitude = s.attitude.normalized();
+        let rotation = attitude.rotation_matrix();
+        let x_b = [rotation[0][0], rotation[1][0], rotation[2][0]];
+        let v = s.velocity_m_s;
+        let (v_d, v_c, v_u) = (
+            dot(v, frame.downrange),
+            dot(v, frame.crossrange),
+            dot(v, frame.up),
+        );
+        let omega_inertial = mat_vec(&rotation, s.rate_rad_s);
+        let local = (local_to_inertial(&frame).conjugate() * attitude).normalized();
         FlightState {
             time_s,
-            altitude_m: k.altitude_m,
-            downrange_m: k.downrange_m,
+            altitude_m: frame.altitude_m,
+            downrange_m,
             crossrange_m,
-            velocity_m_s: k.speed_m_s,
-            flight_path_angle_rad: k.flight_path_rad,
-            pitch_rad: k.pitch_rad,
-            pitch_rate_rad_s: k.pitch_rate_rad_s,
+            velocity_m_s: v_d.hypot(v_u),
+            flight_path_angle_rad: v_u.atan2(v_d),
+            pitch_rad: Self::pitch_in_plane_rad(x_b, &frame),
+            pitch_rate_rad_s: -dot(omega_inertial, frame.crossrange),
+            motion_3d: Some(Motion3d {
+                attitude_local: local.to_array(),
+                body_rate_rad_s: s.rate_rad_s,
+                crossrange_velocity_m_s: v_c,
+            }),
             ..*template
         }
     }

@@ -1,7 +1,10 @@
 //! The integration driver shared by the entry (ENTRY) and stabilisation (STAB) phases: both
-//! integrate the same planar rigid-body equations ([`crate::dynamics::planar`], the paper's eqs 13-15
-//! and 18 corrected) between two altitudes and differ only in settings (pitch damping on or
-//! off, the analytic envelope, the end altitude).
+//! integrate the same rigid-body equations between two altitudes and differ only in settings
+//! (pitch damping on or off, the analytic envelope, the end altitude). The equations are the
+//! scenario's choice ([`PhaseContext::dynamics`]): the planar rigid body
+//! ([`crate::dynamics::planar`], the paper's eqs 13-15 and 18 corrected) or the rigid body in
+//! three dimensions ([`crate::dynamics::rigid_body`]); the driver, its recorder and its events
+//! are generic over the model ([`FlightDynamics`]) and read the state only through it.
 //!
 //! Along the trajectory the recorder ([`ode::Observer`]) follows every accepted step: the
 //! summary's maxima, crossing times and integrals are located inside the steps on the dense
@@ -26,6 +29,11 @@
 //!   kg^½/m for Earth air, r_n the nose radius; the heat load ∫ q̇ dt by the corrected
 //!   trapezoid rule over the steps (Gauss-Legendre panels of the dense output on long steps).
 //! - **Load factors**: axial C_A q S / (m g0) and lateral G_l = C_N q S / (m g0) (eq 21).
+//! - In three dimensions ([`SPATIAL_COLUMNS`]): the energy amplitude is measured in the total
+//!   angle of attack α_t with the body's transverse rate relative to the air velocity
+//!   ([`crate::dynamics::Oscillation`]; the planar amplitude in the planar limit, otherwise an
+//!   upper bound of α_t: the spherical pendulum's energy without its angular momentum about
+//!   the velocity); the summary's `max_lateral_g` is the total lateral load's maximum.
 //! - Optionally the **analytic amplitude envelope** ([`EnvelopeForm`], `docs/references.md` §4).
 //!
 //! Aerodynamic tables with the `error` Mach policy are checked at every step end; the first
@@ -45,8 +53,9 @@ mod tests;
 use recorder::Recorder;
 
 use crate::aero::{Aerodynamics, PitchDamping};
-use crate::dynamics::planar::{N, PlanarModel};
-use crate::dynamics::{FlightDynamics, Loads};
+use crate::dynamics::planar::PlanarModel;
+use crate::dynamics::rigid_body::{RigidBodyModel, platform_inertia};
+use crate::dynamics::{DynamicsModel, FlightDynamics, Loads};
 use crate::error::SimError;
 use crate::history::History;
 use crate::ode::{self, Direction, Event, EventAction, EventId, Output, Termination};
@@ -205,6 +214,20 @@ pub(crate) const COLUMNS: [&str; 16] = [
     "density_kg_m3",
 ];
 
+/// The columns a flight in three dimensions adds (after the envelope column, if any): the
+/// crossrange, the sideslip β = asin(v/V), the total angle of attack α_t, the roll and yaw
+/// body rates, the coning rate ([`crate::dynamics::Oscillation`]) and the total lateral load
+/// |C_N(α_t)| q S/(m g0).
+pub(crate) const SPATIAL_COLUMNS: [&str; 7] = [
+    "crossrange_m",
+    "beta_deg",
+    "total_aoa_deg",
+    "roll_rate_rad_s",
+    "yaw_rate_rad_s",
+    "coning_rate_rad_s",
+    "total_lateral_g",
+];
+
 /// Name of the envelope column.
 pub(crate) const ENVELOPE_COLUMN: &str = "envelope_aoa_deg";
 
@@ -233,8 +256,9 @@ impl EventId for AtmosphericEvent {
     }
 }
 
-/// Integrates the planar equations from `start` until the altitude falls through
-/// `settings.end_altitude_m` (or `max_duration_s` passes), recording the history.
+/// Integrates the scenario's equations of motion ([`PhaseContext::dynamics`]) from `start`
+/// until the altitude falls through `settings.end_altitude_m` (or `max_duration_s` passes),
+/// recording the history.
 pub(crate) fn fly(
     ctx: &PhaseContext<'_>,
     settings: &FlightSettings,
@@ -258,7 +282,6 @@ pub(crate) fn fly(
             start.altitude_m, settings.end_altitude_m
         )));
     }
-    let mut warnings = Vec::new();
     // one clone per run, so that the damping can be switched off without touching the spec
     let aero_used = match settings.damping {
         DampingMode::Aero => aero.clone(),
@@ -267,12 +290,41 @@ pub(crate) fn fly(
             ..aero.clone()
         },
     };
-    let model = PlanarModel {
-        environment: ctx.environment,
-        platform: ctx.platform,
-        aero: &aero_used,
-        ground_altitude_m: 0.0,
-    };
+    match ctx.dynamics {
+        DynamicsModel::Planar => {
+            let model = PlanarModel {
+                environment: ctx.environment,
+                platform: ctx.platform,
+                aero: &aero_used,
+                ground_altitude_m: 0.0,
+            };
+            fly_model(ctx, settings, start, model, &aero_used)
+        }
+        DynamicsModel::SixDof => {
+            let inertia = platform_inertia(ctx.platform)
+                .map_err(|e| model_error(format!("the platform's inertia tensor: {e}")))?;
+            let model = RigidBodyModel {
+                environment: ctx.environment,
+                platform: ctx.platform,
+                aero: &aero_used,
+                inertia,
+                ground_altitude_m: 0.0,
+            };
+            fly_model(ctx, settings, start, model, &aero_used)
+        }
+    }
+}
+
+/// [`fly`] with the model `model` (of the platform with aerodynamics `aero`).
+fn fly_model<M: FlightDynamics<N> + Copy, const N: usize>(
+    ctx: &PhaseContext<'_>,
+    settings: &FlightSettings,
+    start: &FlightState,
+    model: M,
+    aero: &Aerodynamics,
+) -> Result<Flight, SimError> {
+    let phase = settings.phase;
+    let mut warnings = Vec::new();
     let nose_radius_m = ctx.platform.nose_radius_m;
     if nose_radius_m.is_nan() || nose_radius_m <= 0.0 {
         warnings.push(format!(
@@ -284,6 +336,9 @@ pub(crate) fn fly(
     if with_envelope {
         columns.push(ENVELOPE_COLUMN);
     }
+    if M::SPATIAL {
+        columns.extend(SPATIAL_COLUMNS);
+    }
     // capacity: twice the time to fall at the start's sink rate, plus two minutes of slow
     // subsonic fall, bounded by the maximum duration
     let sink = (-start.velocity_m_s * start.flight_path_angle_rad.sin()).max(100.0);
@@ -294,6 +349,8 @@ pub(crate) fn fly(
         .map_or(0, |dt| ((expected_s / dt) as usize).saturating_add(16));
     let mut recorder = Recorder::new(
         model,
+        ctx.platform,
+        aero,
         settings,
         nose_radius_m,
         with_envelope,

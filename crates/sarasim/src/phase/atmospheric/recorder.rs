@@ -5,15 +5,21 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::amplitude::{energy_amplitude_rad, slopes};
-use super::{COLUMNS, EnvelopeForm, FlightSettings, FlightStats, sutton_graves_heat_flux_w_m2};
-use crate::aero::MachOutOfRange;
-use crate::dynamics::planar::{N, PlanarModel};
+use super::{
+    COLUMNS, EnvelopeForm, FlightSettings, FlightStats, SPATIAL_COLUMNS,
+    sutton_graves_heat_flux_w_m2,
+};
+use crate::aero::{Aerodynamics, MachOutOfRange};
 use crate::dynamics::{FlightDynamics, Loads};
 use crate::gravity::G0_M_S2;
 use crate::history::History;
 use crate::ode::{self};
 use crate::phase::extremum::{Peak, bisect, brent_max, hermite_integral, hermite_partial_integral};
 use crate::state::wrapped_deg;
+use crate::vehicle::Platform;
+
+/// Length of a history row: the planar columns, the envelope, the 3-D columns.
+const ROW_LEN: usize = COLUMNS.len() + 1 + SPATIAL_COLUMNS.len();
 
 /// Everything the statistics and the history need at one instant.
 #[derive(Clone, Copy, Debug, Default)]
@@ -29,7 +35,17 @@ struct Point {
     q: f64,
     dynamic_pressure_pa: f64,
     axial_g: f64,
+    /// The lateral load whose maximum the summary reports: G_l in the pitch plane, the total
+    /// lateral load in three dimensions.
     lateral_g: f64,
+    /// The lateral load of the `lateral_g` column (G_l; its body x-z component in 3-D).
+    lateral_plane_g: f64,
+    /// Sideslip β, total angle of attack α_t, rad; the total lateral load.
+    beta: f64,
+    total_alpha: f64,
+    total_lateral_g: f64,
+    /// Coning rate, rad/s (NaN when not evaluated, as the amplitude).
+    coning_rate: f64,
     heat_flux: f64,
     /// Tobak-Allen damping rate c (0 unless that envelope is on), 1/s.
     c: f64,
@@ -131,11 +147,11 @@ const SEARCH_TOLERANCE_FRACTION: f64 = 1e-4;
 /// Accumulates the statistics step by step ([`ode::Observer::step`]: extrema, crossings and
 /// integrals located inside the steps, independent of the output interval) and records one
 /// history row per output instant ([`ode::Observer::sample`]) when a history is wanted.
-pub(super) struct Recorder<'a> {
-    ev: Evaluator<'a>,
+pub(super) struct Recorder<'a, M, const N: usize> {
+    ev: Evaluator<'a, M, N>,
     t0: f64,
     history: History,
-    row: [f64; COLUMNS.len() + 1],
+    row: [f64; ROW_LEN],
     stats: FlightStats,
     /// The last step end (the start point before the first step).
     last: Node,
@@ -172,23 +188,25 @@ enum Level {
     Search,
 }
 
-/// Evaluates [`Point`]s and [`Node`]s of the flight.
-struct Evaluator<'a> {
-    model: PlanarModel<'a>,
+/// Evaluates [`Point`]s and [`Node`]s of the flight of a model of `N` state components.
+struct Evaluator<'a, M, const N: usize> {
+    model: M,
+    platform: &'a Platform,
+    aero: &'a Aerodynamics,
     settings: &'a FlightSettings,
     nose_radius_m: f64,
     with_envelope: bool,
 }
 
-impl Evaluator<'_> {
+impl<M: FlightDynamics<N>, const N: usize> Evaluator<'_, M, N> {
     /// The point at (t, y) and the state derivative there, to `level`: the amplitude, α̇ and
     /// the derivative (zeros otherwise) only at [`Level::Full`], the Tobak-Allen c not at
     /// [`Level::Search`].
     fn point(&self, t: f64, y: &[f64; N], level: Level) -> (Point, [f64; N]) {
         let full = level == Level::Full;
         let model = &self.model;
-        let p = model.platform;
-        let aero = model.aero;
+        let p = self.platform;
+        let aero = self.aero;
         // the state derivative (for α̇, the amplitude and the rates) of full points only
         let mut dy = [0.0; N];
         let d = if full {
@@ -201,12 +219,13 @@ impl Evaluator<'_> {
         let s_ref = p.reference_area_m2;
         let l = p.reference_length_m;
         let j = p.pitch_inertia_kg_m2;
-        let (alpha_rate, amplitude) = if full {
+        let (alpha_rate, amplitude, coning_rate) = if full {
             let alpha_rate = model.angle_of_attack_rate_rad_s(y, &dy);
-            let a = energy_amplitude_rad(aero, d.alpha_rad, alpha_rate, q * s_ref * l, d.mach, j);
-            (alpha_rate, a)
+            let o = model.oscillation(y, &dy, &d, alpha_rate);
+            let a = energy_amplitude_rad(aero, o.angle_rad, o.rate_rad_s, q * s_ref * l, d.mach, j);
+            (alpha_rate, a, o.coning_rate_rad_s)
         } else {
-            (f64::NAN, f64::NAN)
+            (f64::NAN, f64::NAN, f64::NAN)
         };
         let v = d.airspeed_m_s;
         let heat_flux = if self.nose_radius_m > 0.0 {
@@ -240,7 +259,16 @@ impl Evaluator<'_> {
             q,
             dynamic_pressure_pa: d.dynamic_pressure_pa,
             axial_g: d.axial_load_g,
-            lateral_g: d.lateral_load_g,
+            lateral_g: if M::SPATIAL {
+                d.total_lateral_load_g
+            } else {
+                d.lateral_load_g
+            },
+            lateral_plane_g: d.lateral_load_g,
+            beta: d.beta_rad,
+            total_alpha: d.total_alpha_rad,
+            total_lateral_g: d.total_lateral_load_g,
+            coning_rate,
             heat_flux,
             c,
             mach: d.mach,
@@ -280,12 +308,15 @@ impl Evaluator<'_> {
     }
 }
 
-impl<'a> Recorder<'a> {
-    /// A recorder of `model`'s flight with `settings` from time `t0` into `history` (its
-    /// columns and capacity set), the heat flux at the nose radius `nose_radius_m`, the
-    /// envelope column when `with_envelope`.
+impl<'a, M: FlightDynamics<N>, const N: usize> Recorder<'a, M, N> {
+    /// A recorder of `model`'s flight (the platform `platform` with aerodynamics `aero`)
+    /// with `settings` from time `t0` into `history` (its columns and capacity set), the heat
+    /// flux at the nose radius `nose_radius_m`, the envelope column when `with_envelope`.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn new(
-        model: PlanarModel<'a>,
+        model: M,
+        platform: &'a Platform,
+        aero: &'a Aerodynamics,
         settings: &'a FlightSettings,
         nose_radius_m: f64,
         with_envelope: bool,
@@ -295,13 +326,15 @@ impl<'a> Recorder<'a> {
         Self {
             ev: Evaluator {
                 model,
+                platform,
+                aero,
                 settings,
                 nose_radius_m,
                 with_envelope,
             },
             t0,
             history,
-            row: [0.0; COLUMNS.len() + 1],
+            row: [0.0; ROW_LEN],
             stats: FlightStats::default(),
             last: Node::default(),
             next_k: 1,
@@ -319,14 +352,14 @@ impl<'a> Recorder<'a> {
     }
 }
 
-impl Recorder<'_> {
+impl<M: FlightDynamics<N>, const N: usize> Recorder<'_, M, N> {
     /// The analytic envelope at a point, with ∫ c dt up to it.
     fn envelope(&mut self, pt: &Point, damping_integral: f64) -> f64 {
         if !self.ev.with_envelope || !pt.aero_on || pt.airspeed <= 0.0 {
             return f64::NAN;
         }
-        let p = self.ev.model.platform;
-        let aero = self.ev.model.aero;
+        let p = self.ev.platform;
+        let aero = self.ev.aero;
         let s_ref = p.reference_area_m2;
         let l = p.reference_length_m;
         let j = p.pitch_inertia_kg_m2;
@@ -387,7 +420,7 @@ impl Recorder<'_> {
 
     fn check_mach(&mut self, p: &Point, y: &[f64; N]) {
         if p.aero_on && self.mach_error.is_none() {
-            if let Err(e) = self.ev.model.aero.check_mach(p.mach) {
+            if let Err(e) = self.ev.aero.check_mach(p.mach) {
                 self.mach_error = Some((p.t, e, *y));
             }
         }
@@ -455,10 +488,9 @@ impl Recorder<'_> {
             st.altitude_max_dynamic_pressure_m = pq.altitude_m;
             st.amplitude_at_max_q_rad = pq.amplitude;
             let side = if pq.alpha < 0.0 { -1.0 } else { 1.0 };
-            let p = self.ev.model.platform;
+            let p = self.ev.platform;
             let c_n = self
                 .ev
-                .model
                 .aero
                 .coefficients(side * pq.amplitude, pq.mach)
                 .normal;
@@ -640,16 +672,30 @@ impl Recorder<'_> {
         r[9] = pt.mach;
         r[10] = pt.dynamic_pressure_pa;
         r[11] = pt.axial_g;
-        r[12] = pt.lateral_g;
+        r[12] = pt.lateral_plane_g;
         r[13] = pt.heat_flux;
         r[14] = heat_load;
         r[15] = pt.density;
         r[16] = envelope.to_degrees();
-        let n = if self.ev.with_envelope {
+        let mut n = if self.ev.with_envelope {
             COLUMNS.len() + 1
         } else {
             COLUMNS.len()
         };
+        if M::SPATIAL {
+            // the 3-D columns, in the order of SPATIAL_COLUMNS
+            let spatial = [
+                k.crossrange_m,
+                wrapped_deg(pt.beta),
+                pt.total_alpha.to_degrees(),
+                k.roll_rate_rad_s,
+                k.yaw_rate_rad_s,
+                pt.coning_rate,
+                pt.total_lateral_g,
+            ];
+            r[n..n + SPATIAL_COLUMNS.len()].copy_from_slice(&spatial);
+            n += SPATIAL_COLUMNS.len();
+        }
         self.history.push(&r[..n]);
     }
 
@@ -698,7 +744,7 @@ impl Recorder<'_> {
     }
 }
 
-impl ode::Observer<N> for Recorder<'_> {
+impl<M: FlightDynamics<N>, const N: usize> ode::Observer<N> for Recorder<'_, M, N> {
     const STEPS: bool = true;
 
     /// Not called: the recorder samples its history grid itself, inside the steps.

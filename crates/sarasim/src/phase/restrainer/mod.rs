@@ -247,6 +247,7 @@ pub fn run(
             cg_rate_axial_m_s: y[body::VXP] - y[body::VXB],
             cg_rate_lateral_m_s: y[body::VYP] - y[body::VYB],
         }),
+        motion_3d: None,
     };
     Ok(PhaseResult {
         phase,

@@ -187,6 +187,7 @@ pub fn result(model: &Model<'_>, start: &FlightState, outcome: Outcome) -> Phase
             cg_rate_axial_m_s: y[idx::VXP] - y[idx::VXB],
             cg_rate_lateral_m_s: y[idx::VYP] - y[idx::VYB],
         }),
+        motion_3d: None,
     };
     PhaseResult {
         phase: PhaseName::Separation,

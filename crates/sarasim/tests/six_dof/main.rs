@@ -1,0 +1,16 @@
+//! Entry and stabilisation flown as the rigid body in three dimensions
+//! (`[dynamics] model = "six_dof"`), against the planar flight and the analytic results of
+//! torque-free rotation (issue #17 item 3, for these phases).
+//!
+//! - [`planar_limit`]: in the pitch plane the six_dof flight is the planar one;
+//! - [`out_of_plane`]: a rolled start (β ≠ 0, the same physical motion), a tumble above the
+//!   atmosphere (|H| and the body-cone rate), coning below it; no allocation per step;
+//! - [`scenario`]: the `[dynamics]` key and the platform's inertia through the loader.
+
+#[path = "../common/counting_alloc.rs"]
+mod counting_alloc;
+
+mod common;
+mod out_of_plane;
+mod planar_limit;
+mod scenario;

@@ -1,0 +1,129 @@
+//! The `[dynamics]` key and the platform's inertia through the loader.
+
+use crate::common::*;
+
+fn load(sets: &[&str]) -> Result<Scenario, sarasim::scenario::ScenarioError> {
+    let text = include_str!("../../../../scenarios/sara.toml");
+    let overrides: Vec<Override> = sets
+        .iter()
+        .map(|s| s.parse().unwrap_or_else(|e| panic!("{s}: {e}")))
+        .collect();
+    sarasim::scenario::load_str(text, "scenarios/sara.toml", &overrides)
+}
+
+#[test]
+fn the_dynamics_model_defaults_to_planar_and_six_dof_warns_of_the_planar_phases() {
+    let planar = sara(&[]);
+    assert_eq!(planar.spec.dynamics, DynamicsModel::Planar);
+    assert!(
+        !planar
+            .warnings
+            .iter()
+            .any(|w| w.key_path.as_deref() == Some("dynamics.model"))
+    );
+    let six = sara(&["dynamics.model=six_dof"]);
+    assert_eq!(six.spec.dynamics, DynamicsModel::SixDof);
+    let w = six
+        .warnings
+        .iter()
+        .find(|w| w.key_path.as_deref() == Some("dynamics.model"))
+        .unwrap_or_else(|| panic!("a warning at dynamics.model: {:?}", six.warnings));
+    for phase in ["separation", "restrainer", "coast", "descent"] {
+        assert!(w.message.contains(phase), "{phase} in {}", w.message);
+    }
+    // the roll inertia's default: ½ m R² (215 kg, R = 0.5 m)
+    assert!((six.spec.platform.roll_inertia_kg_m2 - 26.875).abs() < 1e-12);
+    assert!(
+        six.spec
+            .platform
+            .inertia_products_kg_m2
+            .iter()
+            .all(|v| v.abs() < 1e-300)
+    );
+}
+
+#[test]
+fn a_bad_model_and_an_impossible_inertia_are_located_errors() {
+    let e = load(&["dynamics.model=sixdof"])
+        .err()
+        .unwrap_or_else(|| panic!("an unknown model is an error"));
+    let text = e.to_string();
+    assert!(
+        text.contains("six_dof") && text.contains("planar"),
+        "{text}"
+    );
+    assert!(
+        e.diagnostics()
+            .iter()
+            .any(|d| d.key_path.as_deref() == Some("dynamics.model")),
+        "{e:?}"
+    );
+    // I_xx > I_yy + I_zz is no mass distribution's: an error under six_dof only
+    let impossible = ["platform.roll_inertia_kg_m2=500", "dynamics.model=six_dof"];
+    let e = load(&impossible)
+        .err()
+        .unwrap_or_else(|| panic!("an impossible tensor is an error under six_dof"));
+    assert!(
+        e.diagnostics()
+            .iter()
+            .any(|d| d.key_path.as_deref() == Some("platform.roll_inertia_kg_m2")),
+        "{e:?}"
+    );
+    assert!(
+        load(&impossible[..1]).is_ok(),
+        "planar does not read the roll inertia"
+    );
+    let e = load(&["platform.roll_inertia_kg_m2=-1"])
+        .err()
+        .unwrap_or_else(|| panic!("a negative inertia is an error"));
+    assert!(e.to_string().contains("roll_inertia_kg_m2"), "{e}");
+}
+
+#[test]
+fn the_sara_scenario_flies_entry_and_stabilization_in_six_dof_into_a_planar_descent() {
+    // six_dof entry and stabilisation hand their 3-D part on; the descent (planar) starts from
+    // the pitch-plane projection and its end has no 3-D part
+    let scenario = sara(&["dynamics.model=six_dof"]);
+    let phases = [
+        PhaseName::Entry,
+        PhaseName::Stabilization,
+        PhaseName::Descent,
+    ];
+    let r = mission::run(&scenario.spec, &phases).unwrap_or_else(|e| panic!("{e}"));
+    let entry = r
+        .phase(PhaseName::Entry)
+        .unwrap_or_else(|| panic!("entry ran"));
+    let stab = r
+        .phase(PhaseName::Stabilization)
+        .unwrap_or_else(|| panic!("stab ran"));
+    let descent = r
+        .phase(PhaseName::Descent)
+        .unwrap_or_else(|| panic!("descent ran"));
+    assert!(entry.end.motion_3d.is_some() && stab.end.motion_3d.is_some());
+    assert!(descent.end.motion_3d.is_none());
+    assert!(entry.history.column_index("beta_deg").is_some());
+    assert!(descent.end.altitude_m.abs() < 1.0);
+    // the boundary: the stabilisation starts where the entry ended
+    let last = entry
+        .history
+        .last()
+        .map(<[f64]>::to_vec)
+        .unwrap_or_default();
+    let first = stab.history.row(0).map(<[f64]>::to_vec).unwrap_or_default();
+    for col in [
+        "t_s",
+        "altitude_m",
+        "total_aoa_deg",
+        "beta_deg",
+        "yaw_rate_rad_s",
+    ] {
+        let i = entry.history.column_index(col).unwrap_or(usize::MAX);
+        let j = stab.history.column_index(col).unwrap_or(usize::MAX);
+        assert!(
+            (last[i] - first[j]).abs() < 1e-9,
+            "{col} jumps: {} vs {}",
+            last[i],
+            first[j]
+        );
+    }
+}
