@@ -127,3 +127,25 @@ fn the_sara_scenario_flies_entry_and_stabilization_in_six_dof_into_a_planar_desc
         );
     }
 }
+
+#[test]
+fn an_entry_attitude_override_starts_from_the_planar_configuration() {
+    // initial_aoa_deg / initial_pitch_rate_rad_s set a planar attitude: the incoming 3-D part
+    // no longer describes the start and is dropped; without an override it is kept
+    let spec = sara(&["dynamics.model=six_dof"]).spec;
+    let stab = mission::run(&spec, &[PhaseName::Entry]).unwrap_or_else(|e| panic!("{e}"));
+    let end = stab.phases[0].end;
+    assert!(end.motion_3d.is_some());
+    let mut params = spec
+        .entry()
+        .cloned()
+        .unwrap_or_else(|| panic!("sara has [entry]"));
+    assert_eq!(params.apply_overrides(&end).motion_3d, end.motion_3d);
+    params.initial_aoa_rad = Some(0.1);
+    let s = params.apply_overrides(&end);
+    assert!(s.motion_3d.is_none());
+    assert!((s.angle_of_attack_rad() - 0.1).abs() < 1e-12);
+    params.initial_aoa_rad = None;
+    params.initial_pitch_rate_rad_s = Some(0.2);
+    assert!(params.apply_overrides(&end).motion_3d.is_none());
+}
