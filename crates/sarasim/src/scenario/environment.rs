@@ -15,7 +15,8 @@ use super::Checks;
 use crate::atmosphere::{AtmosphereModel, Exponential, Us1976};
 use crate::environment::Environment;
 use crate::gravity::{EARTH_RADIUS_M, EarthShape, G0_M_S2, Gravity};
-use crate::wind::Wind;
+use crate::wind::{Wind, WindProfile, profile};
+use std::sync::Arc;
 
 /// The `[environment]` table: atmosphere, gravity, Earth shape, wind. Every key is optional.
 #[derive(Clone, Debug, Deserialize, PartialEq, Default)]
@@ -111,6 +112,19 @@ pub enum WindKind {
     Constant,
     /// u(z) = u_ref (z / z_ref)^α.
     PowerLaw,
+    /// A profile from a file, linearly interpolated.
+    Profile,
+}
+
+/// `environment.wind.format`: how a profile file is written.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum WindFileFormat {
+    /// A CSV table: `height_m` and `speed_m_s`, `direction_deg` or `east_m_s`, `north_m_s`.
+    #[default]
+    Csv,
+    /// A University of Wyoming sounding listing (`TEXT:LIST`).
+    Wyoming,
 }
 
 impl WindKind {
@@ -120,6 +134,7 @@ impl WindKind {
             WindKind::None => "none",
             WindKind::Constant => "constant",
             WindKind::PowerLaw => "power_law",
+            WindKind::Profile => "profile",
         }
     }
 }
@@ -144,6 +159,18 @@ pub struct WindTable {
     /// Direction the wind blows towards, from the downrange axis towards crossrange, deg
     /// (default 0: a tail wind along the trajectory).
     pub direction_deg: Option<f64>,
+    /// Profile: the file (relative to the scenario file).
+    pub file: Option<String>,
+    /// Profile: the file's format (default `csv`).
+    pub format: Option<WindFileFormat>,
+    /// Profile: azimuth of the downrange direction, clockwise from north, deg (default 0:
+    /// the trajectory heads north). The file's winds are resolved against it.
+    pub downrange_azimuth_deg: Option<f64>,
+    /// Profile: factor on every speed (default 1; a campaign disperses it).
+    pub scale: Option<f64>,
+    /// Profile: turn of every direction, clockwise seen from above, deg (default 0; a
+    /// campaign disperses it).
+    pub rotation_deg: Option<f64>,
 }
 
 /// `environment.wind` as written: `"none"` or `{ model = "constant", speed_m_s = 5 }`.
@@ -198,7 +225,13 @@ where
 impl EnvironmentConfig {
     /// Checks the table and converts it to an [`Environment`]; `path` is its key path
     /// (`environment`).
-    pub fn to_params(&self, path: &str, checks: &mut Checks) -> Environment {
+    /// A wind profile's `file` is read through `read_file` (the loader's hook).
+    pub fn to_params(
+        &self,
+        path: &str,
+        checks: &mut Checks,
+        read_file: &dyn Fn(&str) -> Result<String, String>,
+    ) -> Environment {
         let mut c = checks.at(path);
         let g0 = self.g0_m_s2.unwrap_or(G0_M_S2);
         // Zero gravity is a legitimate check case (a force-free flight); 1000 m/s² is not a
@@ -227,7 +260,7 @@ impl EnvironmentConfig {
             gravity,
             shape: self.earth_shape,
             earth_radius_m,
-            wind: self.wind.0.to_params(&c.key("wind"), c.checks()),
+            wind: self.wind.0.to_params(&c.key("wind"), c.checks(), read_file),
         }
     }
 }
@@ -281,9 +314,35 @@ impl AtmosphereTable {
 }
 
 impl WindTable {
-    /// Checks and converts to a [`Wind`]; `path` is `environment.wind`.
-    pub fn to_params(&self, path: &str, checks: &mut Checks) -> Wind {
+    /// Checks and converts to a [`Wind`]; `path` is `environment.wind`; a profile's file is
+    /// read through `read_file`.
+    pub fn to_params(
+        &self,
+        path: &str,
+        checks: &mut Checks,
+        read_file: &dyn Fn(&str) -> Result<String, String>,
+    ) -> Wind {
         let mut c = checks.at(path);
+        let profile_keys = [
+            ("file", self.file.is_some()),
+            ("format", self.format.is_some()),
+            (
+                "downrange_azimuth_deg",
+                self.downrange_azimuth_deg.is_some(),
+            ),
+            ("scale", self.scale.is_some()),
+            ("rotation_deg", self.rotation_deg.is_some()),
+        ];
+        if self.model != WindKind::Profile {
+            for (key, present) in profile_keys {
+                if present {
+                    c.push(
+                        key,
+                        "is a parameter of model = \"profile\" only; remove it or set the model",
+                    );
+                }
+            }
+        }
         let keys = [
             ("speed_m_s", self.speed_m_s, WindKind::Constant),
             (
@@ -320,6 +379,13 @@ impl WindTable {
         const MAX_WIND_M_S: f64 = 150.0;
         let direction_deg = self.direction_deg.unwrap_or(0.0);
         c.in_range("direction_deg", self.direction_deg, -360.0, 360.0);
+        if self.model == WindKind::Profile && self.direction_deg.is_some() {
+            c.push(
+                "direction_deg",
+                "is not a parameter of model = \"profile\" (the file gives the directions; \
+                 rotation_deg turns them)",
+            );
+        }
         match self.model {
             WindKind::None => {
                 if self.direction_deg.is_some() {
@@ -366,6 +432,46 @@ impl WindTable {
                 }
                 let direction_rad = direction_deg.to_radians();
                 Wind::power_law(speed, height, exponent, direction_rad, top_height_m)
+            }
+            WindKind::Profile => {
+                let azimuth = self.downrange_azimuth_deg.unwrap_or(0.0);
+                c.in_range(
+                    "downrange_azimuth_deg",
+                    self.downrange_azimuth_deg,
+                    -360.0,
+                    360.0,
+                );
+                let scale = self.scale.unwrap_or(1.0);
+                c.in_range("scale", self.scale, 0.0, 10.0);
+                let rotation = self.rotation_deg.unwrap_or(0.0);
+                c.in_range("rotation_deg", self.rotation_deg, -360.0, 360.0);
+                let Some(file) = &self.file else {
+                    c.push("file", "is required by model = \"profile\"");
+                    return Wind::None;
+                };
+                let text = match read_file(file) {
+                    Ok(t) => t,
+                    Err(e) => {
+                        c.push("file", e);
+                        return Wind::None;
+                    }
+                };
+                let parsed = match self.format.unwrap_or_default() {
+                    WindFileFormat::Csv => profile::parse_csv(&text),
+                    WindFileFormat::Wyoming => profile::parse_wyoming(&text),
+                };
+                match parsed {
+                    Ok(levels) => Wind::Profile(Arc::new(WindProfile::new(
+                        &levels,
+                        azimuth.to_radians(),
+                        scale,
+                        rotation.to_radians(),
+                    ))),
+                    Err(e) => {
+                        c.push("file", format!("{file}: {e}"));
+                        Wind::None
+                    }
+                }
             }
         }
     }
@@ -418,7 +524,11 @@ mod tests {
             exponent: Some(0.2),
             ..WindTable::default()
         };
-        t.to_params("environment.wind", &mut c);
+        t.to_params(
+            "environment.wind",
+            &mut c,
+            &super::super::aero::no_file_access,
+        );
         let paths: Vec<_> = c.issues().iter().map(|i| i.path.as_str()).collect();
         assert_eq!(
             paths,
@@ -436,7 +546,11 @@ mod tests {
             direction_deg: Some(90.0),
             ..WindTable::default()
         };
-        let w = t.to_params("environment.wind", &mut c);
+        let w = t.to_params(
+            "environment.wind",
+            &mut c,
+            &super::super::aero::no_file_access,
+        );
         assert!(c.is_ok());
         let v = w.velocity_m_s(10.0);
         assert!(v[0].abs() < 1e-12 && (v[1] - 5.0).abs() < 1e-12);

@@ -184,7 +184,7 @@ impl ScenarioFile {
             }
         }
         // in this order, so that the diagnostics come in the order of the sections
-        let environment = self.environment.to_params("environment", checks);
+        let environment = self.environment.to_params("environment", checks, read_file);
         let planar_phases: Vec<&str> = [
             ("separation", self.separation.is_some()),
             ("restrainer", self.restrainer.is_some()),

@@ -611,14 +611,14 @@ impl Flight {
         let valid_fn = |_t: f64, z: &[f64; 3]| {
             model.slow(altitude(z), &shape).metric.min(1.0) - QUASI_STEADY_LIMIT
         };
-        // The manifold's validity floor, and the wind profile's top (a kink of the wind,
-        // where the shear lag jumps) between it and here: no step crosses either (the model
-        // stops at the floor, and goes on from the top).
+        // The manifold's validity floor, and the wind's next kink below (a power law's top, a
+        // data profile's level: the shear lag jumps there) between it and here: no step crosses
+        // either (the model stops at the floor, and goes on from the kink).
         let floor = model.validity_floor(&shape, h_now);
         let wind_top = ctx
             .environment
             .wind
-            .top_height_m()
+            .next_kink_below_m(h_now - EPS_ALTITUDE_M - ground)
             .map(|z_top| ground + z_top)
             .filter(|&h| h < h_now - EPS_ALTITUDE_M && h > floor);
         let floor_fn = |_t: f64, z: &[f64; 3]| altitude(z) - floor;

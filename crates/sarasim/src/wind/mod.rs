@@ -7,9 +7,18 @@
 //! glibc; it is called at every right-hand-side evaluation of a descent in wind). The two
 //! forms agree to a few ulps: the relative difference is below ε (4 + 2α(|ln z| + |ln z_ref|)),
 //! 3e-15 up to 500 km (tested).
+//!
+//! A profile from data ([`profile`]: a CSV table or a University of Wyoming sounding) is
+//! interpolated linearly between its levels.
+
+pub mod profile;
+
+use std::sync::Arc;
+
+pub use profile::WindProfile;
 
 /// Horizontal wind.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[derive(Clone, Debug, PartialEq, Default)]
 pub enum Wind {
     /// Still air.
     #[default]
@@ -41,6 +50,9 @@ pub enum Wind {
         /// Unit vector of the direction the wind blows towards (see `Constant`).
         towards: [f64; 2],
     },
+    /// A profile from data, linearly interpolated between its levels (shared, so that copies
+    /// of an environment do not copy the data).
+    Profile(Arc<WindProfile>),
 }
 
 /// The unit vector (cos ψ, sin ψ) of a direction ψ (rad) measured from downrange towards
@@ -80,6 +92,7 @@ impl Wind {
     pub fn velocity_m_s(&self, height_m: f64) -> [f64; 2] {
         let (speed, dir) = match *self {
             Wind::None => return [0.0, 0.0],
+            Wind::Profile(ref p) => return p.velocity_m_s(height_m),
             Wind::Constant { speed_m_s, towards } => (speed_m_s, towards),
             Wind::PowerLaw {
                 reference_speed_m_s,
@@ -104,11 +117,16 @@ impl Wind {
         [speed * dir[0], speed * dir[1]]
     }
 
-    /// The height above the ground above which the profile is held constant (a kink of the
-    /// profile), if it has one.
-    pub fn top_height_m(&self) -> Option<f64> {
+    /// The highest height above the ground strictly below `height_m` where the profile has a
+    /// kink (its shear jumps): a power law's top height, a data profile's levels.
+    pub fn next_kink_below_m(&self, height_m: f64) -> Option<f64> {
         match *self {
-            Wind::PowerLaw { top_height_m, .. } if top_height_m.is_finite() => Some(top_height_m),
+            Wind::PowerLaw { top_height_m, .. }
+                if top_height_m.is_finite() && top_height_m < height_m =>
+            {
+                Some(top_height_m)
+            }
+            Wind::Profile(ref p) => p.next_kink_below_m(height_m),
             _ => None,
         }
     }
@@ -125,6 +143,7 @@ impl Wind {
     pub fn shear(&self, height_m: f64) -> Option<([f64; 2], [f64; 2])> {
         let (first, second, dir) = match *self {
             Wind::None | Wind::Constant { .. } => return Some(([0.0; 2], [0.0; 2])),
+            Wind::Profile(ref p) => return Some((p.shear(height_m), [0.0; 2])),
             Wind::PowerLaw {
                 reference_speed_m_s,
                 exponent,
