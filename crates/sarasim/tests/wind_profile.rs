@@ -29,7 +29,10 @@ fn wyoming_sounding_gives_every_level_with_a_wind_in_si_components() {
     assert!(close(first.east_m_s, 0.0, 1e-12));
     assert!(close(first.north_m_s, 7.0 * KNOT_M_S, 1e-12));
     // 720 m, from 200° at 33 kt
-    let l = levels.iter().find(|l| l.height_m == 720.0).unwrap();
+    let l = levels
+        .iter()
+        .find(|l| close(l.height_m, 720.0, 0.0))
+        .unwrap();
     let (s, c) = 200f64.to_radians().sin_cos();
     assert!(close(l.east_m_s, -33.0 * KNOT_M_S * s, 1e-12));
     assert!(close(l.north_m_s, -33.0 * KNOT_M_S * c, 1e-12));
@@ -157,8 +160,12 @@ fn profile_interpolates_linearly_and_holds_beyond_its_ends() {
     // the shear is the segment's slope (the one above at a level), none where the wind is held
     assert!(close(p.shear(600.0)[0], 0.01, 1e-15));
     assert!(close(p.shear(1100.0)[0], -0.01, 1e-15));
-    assert_eq!(p.shear(50.0), [0.0; 2]);
-    assert_eq!(p.shear(2100.0), [0.0; 2]);
+    assert!(
+        p.shear(50.0)
+            .iter()
+            .chain(&p.shear(2100.0))
+            .all(|s| s.abs() < 1e-300)
+    );
     assert_eq!(p.next_kink_below_m(1100.0), Some(100.0));
     assert_eq!(p.next_kink_below_m(1100.5), Some(1100.0));
     assert_eq!(p.next_kink_below_m(100.0), None);

@@ -180,7 +180,7 @@ fn quasi_steady_descent_matches_the_full_model() {
                 AtmosphereModel::Us1976(Us1976),
                 Gravity::default(),
                 EarthShape::Spherical,
-                wind,
+                wind.clone(),
             );
             let run_with = |m: SettledModel| {
                 let mut ch = paper_chutes();
