@@ -324,3 +324,71 @@ fn profile_keys_are_checked_where_they_are_written() {
         "{e}"
     );
 }
+
+/// An ensemble of profiles: `files` with the `member` that flies, drawn per run by a `choice`
+/// dispersion from the run's keyed RNG. Each run's landing point is the one its member gives
+/// when flown alone.
+#[test]
+fn a_campaign_draws_one_profile_per_run_from_an_ensemble() {
+    use sarasim::campaign::runner::Files;
+    use sarasim::campaign::{Campaign, CampaignSpec, Hooks, ResultTable};
+    let calm = "height_m,speed_m_s,direction_deg\n0,0,0\n";
+    let east = "height_m,east_m_s,north_m_s\n0,6,0\n10000,12,0\n";
+    let texts = [("calm.csv", calm), ("east.csv", east)];
+    let ensemble = |member: i64| {
+        format!(r#"{{ model = "profile", files = ["calm.csv", "east.csv"], member = {member} }}"#)
+    };
+    let text = FIG10.replace("wind = \"none\"", &format!("wind = {}", ensemble(0)))
+        + "\n[[dispersions]]\nkey = \"environment.wind.member\"\ndistribution = \"choice\"\nvalues = [0, 1]\n";
+    let files = Files::from_texts(&texts);
+    let c = Campaign::new(CampaignSpec {
+        text,
+        origin: "fig10.toml".to_owned(),
+        overrides: vec![],
+        phases: vec![],
+        seed: 7,
+        runs: 12,
+        files,
+    })
+    .unwrap();
+    let rows = c.run_indices(&(0..12).collect::<Vec<_>>(), Hooks::default());
+    let table = ResultTable::from_rows(c.inputs(), rows);
+    assert_eq!(table.inputs, ["environment.wind.member"]);
+    let alone = |member: i64| {
+        descent(&ensemble(member), &texts)
+            .summary
+            .get("drift_crossrange_m")
+            .unwrap()
+    };
+    let expected = [alone(0), alone(1)];
+    assert!(expected[1].abs() > 1000.0, "{expected:?}");
+    let column = table
+        .outputs
+        .iter()
+        .position(|n| n == "descent.drift_crossrange_m")
+        .unwrap();
+    let mut seen = [false; 2];
+    for row in &table.rows {
+        assert!(row.status.is_ok(), "{:?}", row.status);
+        let member = row.inputs[0] as usize;
+        seen[member] = true;
+        let got = row.outputs[column];
+        assert!(
+            (got - expected[member]).abs() <= 1e-9 * expected[member].abs().max(1.0),
+            "run {}: {got} vs {}",
+            row.index,
+            expected[member]
+        );
+    }
+    assert!(seen[0] && seen[1], "12 draws of two members give both");
+    // an index outside the ensemble is a located error
+    let bad = FIG10.replace("wind = \"none\"", &format!("wind = {}", ensemble(2)));
+    let read = |_: &str| Ok(calm.to_owned());
+    let e = load_str_with(&bad, "fig10.toml", &[], &read)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("environment.wind.member") && e.contains("0 to 1"),
+        "{e}"
+    );
+}

@@ -161,6 +161,12 @@ pub struct WindTable {
     pub direction_deg: Option<f64>,
     /// Profile: the file (relative to the scenario file).
     pub file: Option<String>,
+    /// Profile: an ensemble of files (relative to the scenario file), one of which flies,
+    /// chosen by `member`.
+    pub files: Option<Vec<String>>,
+    /// Profile: the index of the ensemble's file that flies (default 0; a campaign draws it
+    /// with a `choice` dispersion).
+    pub member: Option<i64>,
     /// Profile: the file's format (default `csv`).
     pub format: Option<WindFileFormat>,
     /// Profile: azimuth of the downrange direction, clockwise from north, deg (default 0:
@@ -325,6 +331,8 @@ impl WindTable {
         let mut c = checks.at(path);
         let profile_keys = [
             ("file", self.file.is_some()),
+            ("files", self.files.is_some()),
+            ("member", self.member.is_some()),
             ("format", self.format.is_some()),
             (
                 "downrange_azimuth_deg",
@@ -445,14 +453,44 @@ impl WindTable {
                 c.in_range("scale", self.scale, 0.0, 10.0);
                 let rotation = self.rotation_deg.unwrap_or(0.0);
                 c.in_range("rotation_deg", self.rotation_deg, -360.0, 360.0);
-                let Some(file) = &self.file else {
-                    c.push("file", "is required by model = \"profile\"");
-                    return Wind::None;
+                let (key, file) = match (&self.file, &self.files) {
+                    (Some(f), None) => {
+                        if self.member.is_some() {
+                            c.push("member", "chooses one of `files`: give `files`, not `file`");
+                        }
+                        ("file".to_owned(), f)
+                    }
+                    (None, Some(files)) => {
+                        let member = self.member.unwrap_or(0);
+                        let chosen = usize::try_from(member)
+                            .ok()
+                            .and_then(|m| files.get(m).map(|f| (m, f)));
+                        let Some((m, f)) = chosen else {
+                            c.push(
+                                "member",
+                                format!(
+                                    "must be the index of one of the {} files, 0 to {} (got {member})",
+                                    files.len(),
+                                    files.len().saturating_sub(1)
+                                ),
+                            );
+                            return Wind::None;
+                        };
+                        (format!("files[{m}]"), f)
+                    }
+                    (Some(_), Some(_)) => {
+                        c.push("files", "give either `file` or `files`, not both");
+                        return Wind::None;
+                    }
+                    (None, None) => {
+                        c.push("file", "is required by model = \"profile\" (or `files`)");
+                        return Wind::None;
+                    }
                 };
                 let text = match read_file(file) {
                     Ok(t) => t,
                     Err(e) => {
-                        c.push("file", e);
+                        c.push(&key, e);
                         return Wind::None;
                     }
                 };
@@ -468,7 +506,7 @@ impl WindTable {
                         rotation.to_radians(),
                     ))),
                     Err(e) => {
-                        c.push("file", format!("{file}: {e}"));
+                        c.push(&key, format!("{file}: {e}"));
                         Wind::None
                     }
                 }
