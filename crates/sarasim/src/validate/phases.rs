@@ -19,6 +19,8 @@ use crate::phase::entry::{DampingMode, EntryParams};
 use crate::phase::separation::{self, Integrator};
 use crate::phase::stabilization::StabilizationParams;
 use crate::state::FlightState;
+use crate::wind::profile::parse_wyoming;
+use crate::wind::{Wind, WindProfile};
 
 /// Pushes the row, or an error row when the computation failed.
 fn push(
@@ -42,6 +44,7 @@ pub(super) fn checks(out: &mut Vec<Check>) {
     stabilization_check(out);
     aero_check(out);
     descent_check(out);
+    wind_drift_check(out);
 }
 
 const SEPARATION: &str = "Separation (paper §3, Fig 3)";
@@ -559,4 +562,66 @@ fn descent_check(out: &mut Vec<Check>) {
         reference,
         r,
     );
+}
+
+/// The radiosonde sounding of station 72357 (OUN, Norman, Oklahoma), 12 UTC 22 May 2011, in
+/// the University of Wyoming's listing (scenarios/winds/README.md).
+const OUN_SOUNDING: &str = include_str!("../../../../scenarios/winds/oun-2011-05-22-12z.txt");
+
+/// Under the main parachute the capsule drifts with the wind one canopy response time
+/// τ = V/g behind it (a body held up by its drag answers a change of the wind with τ = V/g),
+/// so its ground track is ∫ u(h(t) + V²/g) dt.
+fn wind_drift_check(out: &mut Vec<Check>) {
+    let claim = "descent under the main parachute through a measured sounding (OUN 2011-05-22 12Z, track 45° from north): ground track";
+    let reference = "the wind one response time V/g above: ∫ u(h + V²/g) dt";
+    let r = (|| -> Result<Check, String> {
+        let mut spec = load("fig10", &[]).map_err(|e| e.to_string())?;
+        let levels = parse_wyoming(OUN_SOUNDING).map_err(|e| e.to_string())?;
+        let profile = WindProfile::new(&levels, 45f64.to_radians(), 1.0, 0.0);
+        spec.environment.wind = Wind::Profile(std::sync::Arc::new(profile.clone()));
+        let r = mission::run_phase(&spec, PhaseName::Descent, None).map_err(|e| e.to_string())?;
+        let col = |name: &str| r.history.column(name).ok_or(format!("no column {name}"));
+        let (t, z, vz) = (
+            col("t_s")?,
+            col("altitude_m")?,
+            col("vertical_velocity_m_s")?,
+        );
+        let (x, y, phase_t) = (col("downrange_m")?, col("crossrange_m")?, col("t_phase_s")?);
+        // from 10 s (a few response times) after the main opens to splashdown
+        let main_open = r
+            .summary
+            .get("time_main_open_s")
+            .ok_or("no time_main_open_s")?;
+        let k0 = phase_t
+            .iter()
+            .position(|&s| s >= main_open + 10.0)
+            .ok_or("no history after the main opened")?;
+        let g = spec.environment.gravity.accel_m_s2(0.0);
+        let wind = |k: usize| profile.velocity_m_s(z[k] + vz[k] * vz[k] / g);
+        let mut drift = [0.0; 2];
+        for k in k0 + 1..t.len() {
+            let (a, b) = (wind(k - 1), wind(k));
+            for i in 0..2 {
+                drift[i] += 0.5 * (a[i] + b[i]) * (t[k] - t[k - 1]);
+            }
+        }
+        let n = t.len() - 1;
+        let track = [x[n] - x[k0], y[n] - y[k0]];
+        let length = track[0].hypot(track[1]);
+        let miss = (track[0] - drift[0]).hypot(track[1] - drift[1]);
+        Ok(row::analytic(
+            "descent.wind_drift",
+            DESCENT,
+            claim,
+            format!("{:.1} m downrange, {:.1} m crossrange", drift[0], drift[1]),
+            format!(
+                "{:.1} m, {:.1} m; {miss:.1} m apart over {length:.0} m",
+                track[0], track[1]
+            ),
+            "1e-3 of the track",
+            miss / length,
+            1e-3,
+        ))
+    })();
+    push(out, "descent.wind_drift", DESCENT, claim, reference, r);
 }
