@@ -3,7 +3,11 @@
 //! Every PNG this crate makes is the rasterisation of an SVG document drawn by the same code
 //! as [`crate::render_svg`]: usvg parses the document, resvg (on tiny-skia) fills and strokes it
 //! with anti-aliasing, text included. The two formats therefore show the same picture; there
-//! is no second drawing path that could disagree with the SVG.
+//! is no second drawing path that could disagree with the SVG. The one shortcut: the
+//! document's straight horizontal and vertical strokes and its plain rectangles, which are
+//! most of a chart's pixel rows and which resvg's path scan converter pays for row by row,
+//! are painted here as the rectangles they are, each pixel weighted by its covered area
+//! ([`fill_rect_exact`]); the rest of the document goes to resvg node by node, in order.
 //!
 //! Text is shaped with the bundled DejaVu Sans from an in-memory font database built once
 //! ([`options`]): no system font is looked up, so pixels are the same on every machine. The
