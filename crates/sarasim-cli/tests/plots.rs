@@ -241,6 +241,29 @@ fn plots_flag_chooses_svg_png_both_or_none() {
 }
 
 #[test]
+fn a_run_with_fewer_plot_kinds_leaves_none_of_the_earlier_runs_plots() {
+    // One directory: every plot, then SVG only, then none. Each run removes what the one
+    // before wrote and it does not write again, and its manifest lists only its own files.
+    let dir = scratch("plots-stale");
+    let out = dir.display().to_string();
+    let manifest = || std::fs::read_to_string(dir.join(".sarasim-manifest.json")).unwrap();
+    ok(&sarasim(&["run", SARA, "--out", &out]));
+    let all = plot_files(&dir);
+    assert!(all.contains(&"loads.png".to_owned()) && all.contains(&"loads.svg".to_owned()));
+    assert!(manifest().contains("plots/loads.png"));
+    ok(&sarasim(&["run", SARA, "--out", &out, "--plots", "svg"]));
+    let svg = plot_files(&dir);
+    assert!(svg.iter().all(|f| f.ends_with(".svg")), "{svg:?}");
+    assert_eq!(svg.len() * 2, all.len(), "{svg:?} after {all:?}");
+    assert!(manifest().contains("plots/loads.svg") && !manifest().contains(".png"));
+    ok(&sarasim(&["run", SARA, "--out", &out, "--plots", "none"]));
+    assert_eq!(plot_files(&dir), Vec::<String>::new());
+    assert!(!manifest().contains("plots/"), "{}", manifest());
+    assert!(dir.join("summary.json").is_file() && dir.join("mission.csv").is_file());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn campaigns_write_png_plots_and_merge_honours_plots() {
     let dir = scratch("plots-mc");
     let whole = dir.join("whole");
