@@ -67,9 +67,22 @@ pub fn write_run_outputs(
     write_run_outputs_with(out, result, &report::summary_json(result, provenance))
 }
 
+/// The names [`write_run_outputs_with`] writes, in its order: one `<phase>.csv` per phase,
+/// `mission.csv`, `summary.json`.
+pub fn run_output_names(result: &MissionResult) -> Vec<String> {
+    let mut names: Vec<String> = result
+        .phases
+        .iter()
+        .map(|r| format!("{}.csv", r.phase))
+        .collect();
+    names.extend(["mission.csv".to_owned(), "summary.json".to_owned()]);
+    names
+}
+
 /// Writes `doc` as `DIR/summary.json`, one `DIR/<phase>.csv` per phase and the whole flight's
 /// common columns as `DIR/mission.csv` ([`report::write_mission_csv`]); returns the paths
-/// written. The summary comes last, so that it never describes histories not yet written.
+/// written ([`run_output_names`]). The summary comes last, so that it never describes
+/// histories not yet written.
 pub fn write_run_outputs_with(
     out: &OutDir,
     result: &MissionResult,

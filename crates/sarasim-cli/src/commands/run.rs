@@ -7,7 +7,7 @@ use crate::error::CliError;
 use crate::input::ScenarioSource;
 use crate::mission_report::{extend_summary_json, mission_table, write_plots};
 use crate::outdir::OutDir;
-use crate::output::write_run_outputs_with;
+use crate::output::{run_output_names, write_run_outputs_with};
 use crate::plots::PlotFormats;
 use crate::report::{Provenance, add_scenario_warnings, summary_json};
 use crate::table::summary_table;
@@ -65,8 +65,15 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     );
     if let Some(out) = &out {
         let dir = out.dir();
-        let written = write_run_outputs_with(out, &result, &doc)?;
-        let plots = write_plots(out, &result, args.plots)?;
+        // The histories and the summary are written while the plots are drawn (on rayon's
+        // pool); their names go into the manifest first, so that it lists them before the
+        // plots whichever finishes first.
+        out.record_all(&run_output_names(&result))?;
+        let (written, plots) = rayon::join(
+            || write_run_outputs_with(out, &result, &doc),
+            || write_plots(out, &result, args.plots),
+        );
+        let (written, plots) = (written?, plots?);
         out.finish()?;
         if !args.json {
             eprintln!(
