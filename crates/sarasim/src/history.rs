@@ -8,6 +8,42 @@
 /// the scenario's rows-per-phase limit, `scenario::bounds::MAX_ROWS_PER_PHASE`).
 pub const MAX_PREALLOCATED_ROWS: usize = 1 << 20;
 
+/// Which rows a phase keeps in its history: one choice for every phase (the scenario's
+/// `output_interval_s`, and the descent's `history` key). A phase's summary does not depend on
+/// it unless the phase's docs say so.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum HistoryMode {
+    /// A row at the start, after every accepted step, at every event and at the end.
+    #[default]
+    EveryStep,
+    /// A row every given interval (s) from the phase's (or, in the descent, each segment's)
+    /// start, at every event and at the end.
+    Interval(f64),
+    /// No rows: the summary only (as campaigns run).
+    None,
+}
+
+impl HistoryMode {
+    /// The sampling interval, s, of [`HistoryMode::Interval`].
+    pub fn interval_s(self) -> Option<f64> {
+        match self {
+            Self::Interval(dt) => Some(dt),
+            Self::EveryStep | Self::None => None,
+        }
+    }
+
+    /// Whether any rows are kept.
+    pub fn records(self) -> bool {
+        self != Self::None
+    }
+
+    /// Rows to reserve for a phase expected to last `duration_s`: its grid's rows (0 without
+    /// a grid, when the count is not known in advance).
+    pub fn expected_rows(self, duration_s: f64) -> usize {
+        self.interval_s().map_or(0, |dt| (duration_s / dt) as usize)
+    }
+}
+
 /// A table of time samples. Column names carry their unit (`t_s`, `altitude_m`).
 ///
 /// Stored row-major in one `Vec<f64>` so that pushing a sample does not allocate once the

@@ -86,16 +86,15 @@ fn the_scenario_never_names_the_campaigns() {
 }
 
 /// The files under `phase/` that define a model's state layout or compute a model's loads from
-/// it (an entry ending in `/` is a folder): the descent's model (the planar body with the
-/// crossrange drift appended) and its slow manifold; the separation and the restrainer, whose
-/// drivers still read the two-body state of `dynamics::two_body` by its indices, and the
-/// platform-booster contact.
-const PHASE_MODEL_FILES: [&str; 5] = [
+/// it: the descent's model (the planar body with the crossrange drift appended) and its slow
+/// manifold; the separation's and the restrainer's models, which append the platform's
+/// trajectory (and the cord's torn length) to the two bodies of `dynamics::two_body`, whose
+/// accessors every other file reads the bodies through.
+const PHASE_MODEL_FILES: [&str; 4] = [
     "descent/riser.rs",
     "descent/quasi_steady.rs",
-    "separation/",
-    "restrainer/",
-    "contact.rs",
+    "separation/model.rs",
+    "restrainer/model.rs",
 ];
 
 #[test]
@@ -118,9 +117,7 @@ fn phase_drivers_read_the_state_only_through_their_model() {
     for f in files {
         let rel = f.strip_prefix(&phase).expect("under phase/");
         let rel = rel.to_string_lossy().replace('\\', "/");
-        let model_file = PHASE_MODEL_FILES
-            .iter()
-            .any(|m| rel == *m || (m.ends_with('/') && rel.starts_with(m)));
+        let model_file = PHASE_MODEL_FILES.contains(&rel.as_str());
         if model_file || rel == "descent/mod.rs" {
             continue;
         }

@@ -98,7 +98,7 @@ fn paper_model_matches_constant_force_closed_form_and_pendulum_energy() {
     assert!(((out.t_end - out.t0) - v0 / a).abs() < 1e-9);
     assert!((y[idx::TORN] - v0 * v0 / (2.0 * a)).abs() < 1e-9);
     let energy = |y: &[f64; restrainer::N]| {
-        0.5 * model.j_p * y[body::WP].powi(2) - 10.0 * 10.0 * y[body::AP].cos()
+        0.5 * model.bodies.j_p * y[body::WP].powi(2) - 10.0 * 10.0 * y[body::AP].cos()
     };
     let e0 = energy(&out.y0);
     assert!((energy(y) - e0).abs() / e0.abs() < 1e-10);
@@ -121,7 +121,7 @@ fn tether_conserves_momentum_and_closes_the_energy_budget() {
     let (y0, y) = (&out.y0, &out.y_end);
     let (px0, py0) = model.momentum(y0);
     let (px, py) = model.momentum(y);
-    let p_scale = model.m_p * 0.3;
+    let p_scale = model.bodies.m_p * 0.3;
     assert!((px - px0).abs() / p_scale < 1e-9 && (py - py0).abs() / p_scale < 1e-9);
     let (l0, l) = (model.angular_momentum(y0), model.angular_momentum(y));
     assert!((l - l0).abs() / l0.abs() < 1e-9, "{l0} {l}");

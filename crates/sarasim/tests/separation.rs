@@ -4,6 +4,7 @@
 use sarasim::atmosphere::AtmosphereModel;
 use sarasim::environment::Environment;
 use sarasim::gravity::{EarthShape, Gravity};
+use sarasim::history::HistoryMode;
 use sarasim::mission::{MissionSpec, PhaseSpec};
 use sarasim::ode;
 use sarasim::phase::separation::{
@@ -54,17 +55,19 @@ fn params(model: SeparationModel, offset_mm: f64) -> SeparationParams {
     }
 }
 
+/// The separation's params of `spec`, without history (the summary only).
+fn summary_only(spec: &MissionSpec) -> SeparationParams {
+    SeparationParams {
+        history: HistoryMode::None,
+        ..spec.separation().unwrap().clone()
+    }
+}
+
 fn outcome(spec: &MissionSpec) -> (Model<'_>, separation::Outcome) {
-    let p = spec.separation().unwrap();
+    let p = &summary_only(spec);
     let model = Model::new(&spec.context(), p, &stack()).unwrap();
-    let out = separation::simulate(
-        &model,
-        p,
-        &stack(),
-        Integrator::Adaptive(spec.integrator),
-        false,
-    )
-    .unwrap();
+    let out =
+        separation::simulate(&model, p, &stack(), Integrator::Adaptive(spec.integrator)).unwrap();
     (model, out)
 }
 
@@ -98,11 +101,11 @@ fn pin_stop_conserves_momentum_and_energy() {
         let (model, out) = outcome(&spec);
         let y = &out.y_end;
         let (px, py) = model.momentum(y);
-        let p_scale = model.m_p * y[idx::VXP].abs();
+        let p_scale = model.bodies.m_p * y[idx::VXP].abs();
         assert!(px.abs() / p_scale < 1e-9, "p_x {px} vs {p_scale}");
         assert!(py.abs() / p_scale < 1e-9, "p_y {py}");
         let l = model.angular_momentum(y);
-        let l_scale = model.j_p * y[idx::WP].abs();
+        let l_scale = model.bodies.j_p * y[idx::WP].abs();
         assert!(l.abs() / l_scale < 1e-9, "L {l} vs {l_scale}");
         let ke = model.kinetic_energy(y);
         assert!(
@@ -130,10 +133,10 @@ fn paper_model_conserves_momentum() {
     let (model, out) = outcome(&spec);
     let y = &out.y_end;
     let (px, py) = model.momentum(y);
-    assert!(px.abs() / (model.m_p * y[idx::VXP]) < 1e-9);
+    assert!(px.abs() / (model.bodies.m_p * y[idx::VXP]) < 1e-9);
     assert!(py.abs() < 1e-15);
     let l = model.angular_momentum(y);
-    assert!(l.abs() / (model.j_p * y[idx::WP].abs()) < 1e-9);
+    assert!(l.abs() / (model.bodies.j_p * y[idx::WP].abs()) < 1e-9);
     // It ends when x_p + x_b (eq 7 positions, x_p(0) = R sin α0) reaches x_m = 25 mm.
     let d = y[idx::XP] - y[idx::XB];
     assert!((d - 0.025).abs() < 1e-9, "{d}");
@@ -151,7 +154,7 @@ fn zero_offset_gives_analytic_velocity_time_and_no_rotation() {
         let (model, out) = outcome(&spec);
         let y = &out.y_end;
         let (n, f, xmax, xm) = (12.0, 410.0, 0.027, 0.025);
-        let mu = model.m_p * model.m_b / (model.m_p + model.m_b);
+        let mu = model.bodies.m_p * model.bodies.m_b / (model.bodies.m_p + model.bodies.m_b);
         let e = n * f * (xm - xm * xm / (2.0 * xmax));
         let v_rel = (2.0 * e / mu).sqrt();
         let omega = (n * f / (xmax * mu)).sqrt();
@@ -167,7 +170,7 @@ fn zero_offset_gives_analytic_velocity_time_and_no_rotation() {
         assert!(y[idx::AP].abs() < 1e-12);
         assert!(rel(out.spring_energy_j, e) < 1e-9);
         // Impulse split: v_p = μ v_rel / m_p.
-        assert!(rel(y[idx::VXP], mu * v_rel / model.m_p) < 1e-9);
+        assert!(rel(y[idx::VXP], mu * v_rel / model.bodies.m_p) < 1e-9);
         assert_eq!(out.springs_in_contact_start, 12);
     }
 }
@@ -198,23 +201,16 @@ fn initial_extension_follows_the_skew_geometry() {
 #[test]
 fn adaptive_result_matches_rk4_convergence() {
     let spec = spec(params(SeparationModel::PinStop, 35.0));
-    let p = spec.separation().unwrap();
+    let p = &summary_only(&spec);
     let model = Model::new(&spec.context(), p, &stack()).unwrap();
-    let reference = separation::simulate(
-        &model,
-        p,
-        &stack(),
-        Integrator::Adaptive(spec.integrator),
-        false,
-    )
-    .unwrap();
+    let reference =
+        separation::simulate(&model, p, &stack(), Integrator::Adaptive(spec.integrator)).unwrap();
     let w_ref = reference.y_end[idx::WP];
     let errors: Vec<f64> = [8e-3, 4e-3, 2e-3, 1e-3, 5e-4]
         .iter()
         .map(|h| {
             let out =
-                separation::simulate(&model, p, &stack(), Integrator::Rk4 { step_s: *h }, false)
-                    .unwrap();
+                separation::simulate(&model, p, &stack(), Integrator::Rk4 { step_s: *h }).unwrap();
             (out.y_end[idx::WP] - w_ref).abs()
         })
         .collect();

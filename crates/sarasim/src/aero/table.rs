@@ -43,6 +43,7 @@ use std::fmt;
 use std::io::{self, Read, Write};
 
 use super::{AeroCoefficients, AeroModel};
+use crate::error::ModelFailure;
 
 /// What a lookup does with a Mach number outside the table's grid.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize)]
@@ -68,11 +69,17 @@ pub struct MachOutOfRange {
 
 impl fmt::Display for MachOutOfRange {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "Mach {} is outside the aerodynamic table's range [{}, {}] (mach_policy = \"error\")",
-            self.mach, self.min, self.max
-        )
+        write!(f, "{}", ModelFailure::from(*self))
+    }
+}
+
+impl From<MachOutOfRange> for ModelFailure {
+    fn from(e: MachOutOfRange) -> Self {
+        Self::MachOutOfRange {
+            mach: e.mach,
+            min: e.min,
+            max: e.max,
+        }
     }
 }
 

@@ -14,6 +14,8 @@
 //! its attitude and pitch rate. A phase appends what it carries along (the platform's
 //! trajectory over the Earth, the cord's torn length) after these.
 
+use crate::state::{BoosterState, FlightState};
+
 /// Number of state components of the two bodies.
 pub const N: usize = 12;
 
@@ -60,6 +62,164 @@ pub fn torque(f: (f64, f64), r: (f64, f64)) -> f64 {
     f.0 * r.1 - f.1 * r.0
 }
 
+/// One body's planar motion in the frame: what the phases' loads, contacts, histories and
+/// end states read of a two-body state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Body {
+    /// CG position (x, y), m.
+    pub cg_m: (f64, f64),
+    /// CG velocity (x, y), m/s.
+    pub velocity_m_s: (f64, f64),
+    /// Attitude from the x axis, positive nose-up, rad.
+    pub attitude_rad: f64,
+    /// Pitch rate, rad/s.
+    pub rate_rad_s: f64,
+}
+
+impl Body {
+    /// The frame offset of the body point at body coordinates (a, b) from the CG.
+    #[inline]
+    pub fn offset(&self, a: f64, b: f64) -> (f64, f64) {
+        rotate(a, b, self.attitude_rad)
+    }
+
+    /// Velocity of the material point at frame offset r from the CG: V + ω (r_y, −r_x).
+    #[inline]
+    pub fn point_velocity(&self, r: (f64, f64)) -> (f64, f64) {
+        (
+            self.velocity_m_s.0 + self.rate_rad_s * r.1,
+            self.velocity_m_s.1 - self.rate_rad_s * r.0,
+        )
+    }
+}
+
+/// The platform's motion in a state laid out as [`idx`].
+#[inline]
+pub fn platform(y: &[f64]) -> Body {
+    Body {
+        cg_m: (y[idx::XP], y[idx::YP]),
+        velocity_m_s: (y[idx::VXP], y[idx::VYP]),
+        attitude_rad: y[idx::AP],
+        rate_rad_s: y[idx::WP],
+    }
+}
+
+/// The booster's motion in a state laid out as [`idx`].
+#[inline]
+pub fn booster(y: &[f64]) -> Body {
+    Body {
+        cg_m: (y[idx::XB], y[idx::YB]),
+        velocity_m_s: (y[idx::VXB], y[idx::VYB]),
+        attitude_rad: y[idx::AB],
+        rate_rad_s: y[idx::WB],
+    }
+}
+
+/// Writes both bodies' motion into the [`idx`] components of `y`.
+pub fn set_bodies(y: &mut [f64], platform: &Body, booster: &Body) {
+    y[idx::XP] = platform.cg_m.0;
+    y[idx::YP] = platform.cg_m.1;
+    y[idx::VXP] = platform.velocity_m_s.0;
+    y[idx::VYP] = platform.velocity_m_s.1;
+    y[idx::AP] = platform.attitude_rad;
+    y[idx::WP] = platform.rate_rad_s;
+    y[idx::XB] = booster.cg_m.0;
+    y[idx::YB] = booster.cg_m.1;
+    y[idx::VXB] = booster.velocity_m_s.0;
+    y[idx::VYB] = booster.velocity_m_s.1;
+    y[idx::AB] = booster.attitude_rad;
+    y[idx::WB] = booster.rate_rad_s;
+}
+
+/// The platform's CG relative to the booster's (x, y), m.
+#[inline]
+pub fn cg_offset(y: &[f64]) -> (f64, f64) {
+    (y[idx::XP] - y[idx::XB], y[idx::YP] - y[idx::YB])
+}
+
+/// The platform's CG velocity relative to the booster's (x, y), m/s.
+#[inline]
+pub fn cg_rate(y: &[f64]) -> (f64, f64) {
+    (y[idx::VXP] - y[idx::VXB], y[idx::VYP] - y[idx::VYB])
+}
+
+/// The platform's trajectory over the Earth that a two-body phase carries after the bodies:
+/// the state of [`PointMass`](crate::dynamics::point_mass::PointMass), [x, h, u, w].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Track {
+    /// Downrange, m.
+    pub downrange_m: f64,
+    /// Altitude, m.
+    pub altitude_m: f64,
+    /// Horizontal velocity, m/s.
+    pub horizontal_m_s: f64,
+    /// Vertical velocity (up), m/s.
+    pub vertical_m_s: f64,
+}
+
+impl Track {
+    /// The track of a point-mass state [x, h, u, w] (the slice starts at x).
+    #[inline]
+    pub fn of(y: &[f64]) -> Self {
+        Self {
+            downrange_m: y[0],
+            altitude_m: y[1],
+            horizontal_m_s: y[2],
+            vertical_m_s: y[3],
+        }
+    }
+}
+
+/// What a two-body phase hands over besides the bodies' motion: where the platform flies, and
+/// the phase's own measures of the opening.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HandOver {
+    /// Mission time, s.
+    pub time_s: f64,
+    /// The platform's trajectory.
+    pub track: Track,
+    /// Crossrange (not integrated by the two-body phases), m.
+    pub crossrange_m: f64,
+    /// Angle of the separation axis above the local horizontal, rad.
+    pub axis_angle_rad: f64,
+    /// [`BoosterState::separation_distance_m`], m.
+    pub separation_distance_m: f64,
+    /// [`BoosterState::separation_rate_m_s`], m/s.
+    pub separation_rate_m_s: f64,
+    /// Added to the axial CG offset handed over, m.
+    pub axial_offset_m: f64,
+}
+
+/// The hand-over [`FlightState`] of a two-body phase at `y`: the platform's trajectory and
+/// attitude (the axis angle plus its tilt), and the booster relative to it.
+pub fn flight_state(y: &[f64], h: &HandOver) -> FlightState {
+    let (p, b) = (platform(y), booster(y));
+    let (u, w) = (h.track.horizontal_m_s, h.track.vertical_m_s);
+    let (d, v) = (cg_offset(y), cg_rate(y));
+    FlightState {
+        time_s: h.time_s,
+        altitude_m: h.track.altitude_m,
+        downrange_m: h.track.downrange_m,
+        crossrange_m: h.crossrange_m,
+        velocity_m_s: u.hypot(w),
+        flight_path_angle_rad: w.atan2(u),
+        pitch_rad: h.axis_angle_rad + p.attitude_rad,
+        pitch_rate_rad_s: p.rate_rad_s,
+        booster: Some(BoosterState {
+            separation_distance_m: h.separation_distance_m,
+            separation_rate_m_s: h.separation_rate_m_s,
+            pitch_rad: b.attitude_rad,
+            pitch_rate_rad_s: b.rate_rad_s,
+            platform_pitch_rad: p.attitude_rad,
+            cg_offset_axial_m: d.0 + h.axial_offset_m,
+            cg_offset_lateral_m: d.1,
+            cg_rate_axial_m_s: v.0,
+            cg_rate_lateral_m_s: v.1,
+        }),
+        motion_3d: None,
+    }
+}
+
 /// Masses and pitch inertias of the platform and the booster, for the rates and the
 /// bookkeeping of any state whose first components are laid out as [`idx`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -98,6 +258,18 @@ impl TwoBodies {
         dy[idx::VYB] = -force_p.1 / self.m_b;
         dy[idx::AB] = y[idx::WB];
         dy[idx::WB] = torque_b / self.j_b;
+    }
+
+    /// Applies the impulse `f` (frame components, N s) on the platform at offset `r_p` from
+    /// its CG, and its reaction on the booster at offset `r_b` from the booster's CG, to the
+    /// velocities and rates in `y`.
+    pub fn apply_impulse(&self, y: &mut [f64], f: (f64, f64), r_p: (f64, f64), r_b: (f64, f64)) {
+        y[idx::VXP] += f.0 / self.m_p;
+        y[idx::VYP] += f.1 / self.m_p;
+        y[idx::WP] += (f.0 * r_p.1 - f.1 * r_p.0) / self.j_p;
+        y[idx::VXB] -= f.0 / self.m_b;
+        y[idx::VYB] -= f.1 / self.m_b;
+        y[idx::WB] -= (f.0 * r_b.1 - f.1 * r_b.0) / self.j_b;
     }
 
     /// The platform's acceleration from `force_p` in local horizontal/up components, for the

@@ -14,6 +14,7 @@ pub use summary::MissionSummary;
 
 use crate::environment::Environment;
 use crate::error::SimError;
+use crate::history::HistoryMode;
 use crate::ode;
 use crate::phase::coast::CoastParams;
 use crate::phase::descent::DescentParams;
@@ -246,16 +247,16 @@ impl MissionSpec {
     /// work and memory less.
     pub fn summaries_only(&mut self) {
         if let Some(e) = self.entry_mut() {
-            e.history = false;
+            e.history = HistoryMode::None;
         }
         if let Some(s) = self.stabilization_mut() {
-            s.history = false;
+            s.history = HistoryMode::None;
         }
         // the descent's statistics follow every step with "every_step" rows or none, but
         // its rows with "interval": that mode is left as it is
         if let Some(d) = self.descent_mut() {
-            if d.history == phase::descent::HistoryMode::EveryStep {
-                d.history = phase::descent::HistoryMode::None;
+            if d.history == HistoryMode::EveryStep {
+                d.history = HistoryMode::None;
             }
         }
     }

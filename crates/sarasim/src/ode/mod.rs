@@ -401,6 +401,18 @@ pub enum Output {
     Interval(f64),
 }
 
+impl From<crate::history::HistoryMode> for Output {
+    /// The observer calls that give a history's rows in `mode`.
+    fn from(mode: crate::history::HistoryMode) -> Self {
+        use crate::history::HistoryMode;
+        match mode {
+            HistoryMode::EveryStep => Self::EveryStep,
+            HistoryMode::Interval(dt) => Self::Interval(dt),
+            HistoryMode::None => Self::None,
+        }
+    }
+}
+
 /// A fired event.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EventHit<const N: usize, Id = &'static str> {

@@ -26,7 +26,7 @@
 
 use crate::dynamics::point_mass::Ballistic;
 use crate::dynamics::{FlightDynamics, Loads, planar};
-use crate::error::SimError;
+use crate::error::{FailureState, ModelFailure, SimError};
 use crate::history::{History, Summary};
 use crate::ode::{self, Direction, Event, EventAction, EventId, Output, Termination};
 use crate::phase::microgravity;
@@ -231,13 +231,11 @@ pub fn run(
         return Err(SimError::Model {
             phase,
             time_s: sol.t,
-            message: format!(
-                "the platform did not come back to the entry interface ({:.1} km) within \
-                 coast.max_duration_s = {} s",
-                h_entry / 1e3,
-                params.max_duration_s
-            ),
-            state: model.flight_state(sol.t, &sol.y, &start).to_string(),
+            reason: ModelFailure::NoEntryInterface {
+                entry_altitude_m: h_entry,
+                max_duration_s: params.max_duration_s,
+            },
+            state: FailureState::Flight(model.flight_state(sol.t, &sol.y, &start)),
         });
     }
     let end = model.flight_state(sol.t, &sol.y, &start);

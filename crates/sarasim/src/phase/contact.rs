@@ -38,9 +38,9 @@
 //! [`RESTING_DEPTH_M`] further before the next impact, and after [`MAX_RESTING_IMPACTS`] such
 //! impacts the phase fails, naming the state.
 //!
-//! Units: SI, radians. The state layout is [`two_body::idx`](crate::dynamics::two_body::idx).
+//! Units: SI, radians. The bodies' state is read and changed through [`crate::dynamics::two_body`].
 
-use crate::dynamics::two_body::{TwoBodies, idx, rotate};
+use crate::dynamics::two_body::{self, Body, TwoBodies};
 
 /// Default coefficient of restitution of a platform-booster impact (an assumption: no value is
 /// published for SARA; low-speed impacts of metal structures through their joints and
@@ -123,52 +123,18 @@ pub struct Contact {
     pub restitution: f64,
 }
 
-/// The inverse of [`rotate`].
+/// The inverse of [`two_body::rotate`].
 #[inline]
 fn unrot(x: f64, y: f64, alpha: f64) -> (f64, f64) {
     let (s, c) = alpha.sin_cos();
     (x * c - y * s, x * s + y * c)
 }
 
-/// A body's pose in `y`: CG, velocity, attitude, rate.
-#[derive(Clone, Copy)]
-struct Pose {
-    c: (f64, f64),
-    v: (f64, f64),
-    alpha: f64,
-    omega: f64,
-}
-
-impl Pose {
-    fn platform(y: &[f64]) -> Self {
-        Self {
-            c: (y[idx::XP], y[idx::YP]),
-            v: (y[idx::VXP], y[idx::VYP]),
-            alpha: y[idx::AP],
-            omega: y[idx::WP],
-        }
-    }
-
-    fn booster(y: &[f64]) -> Self {
-        Self {
-            c: (y[idx::XB], y[idx::YB]),
-            v: (y[idx::VXB], y[idx::VYB]),
-            alpha: y[idx::AB],
-            omega: y[idx::WB],
-        }
-    }
-
-    /// Velocity of the material point at frame offset r from the CG: V + ω (r_y, −r_x).
-    fn point_velocity(&self, r: (f64, f64)) -> (f64, f64) {
-        (self.v.0 + self.omega * r.1, self.v.1 - self.omega * r.0)
-    }
-}
-
 /// The signed distances of the frame point q from the four side lines of `outline` at `pose`,
 /// each with the side's outward normal (frame components).
-fn sides(q: (f64, f64), outline: &Outline, pose: &Pose) -> [(f64, (f64, f64)); 4] {
-    let (a, b) = unrot(q.0 - pose.c.0, q.1 - pose.c.1, pose.alpha);
-    let (s, c) = pose.alpha.sin_cos();
+fn sides(q: (f64, f64), outline: &Outline, pose: &Body) -> [(f64, (f64, f64)); 4] {
+    let (a, b) = unrot(q.0 - pose.cg_m.0, q.1 - pose.cg_m.1, pose.attitude_rad);
+    let (s, c) = pose.attitude_rad.sin_cos();
     // rotate(·, ·, α) of the body axes: a → (cos α, −sin α), b → (sin α, cos α)
     let ea = (c, -s);
     let eb = (s, c);
@@ -181,7 +147,7 @@ fn sides(q: (f64, f64), outline: &Outline, pose: &Pose) -> [(f64, (f64, f64)); 4
 }
 
 /// The penetration of q into `outline`: the largest side distance, and that side's normal.
-fn penetration(q: (f64, f64), outline: &Outline, pose: &Pose) -> (f64, (f64, f64)) {
+fn penetration(q: (f64, f64), outline: &Outline, pose: &Body) -> (f64, (f64, f64)) {
     let all = sides(q, outline, pose);
     let mut best = all[0];
     for s in &all[1..] {
@@ -210,7 +176,7 @@ struct PairState {
 
 impl Contact {
     fn pair(&self, k: usize, y: &[f64]) -> PairState {
-        let (p, b) = (Pose::platform(y), Pose::booster(y));
+        let (p, b) = (two_body::platform(y), two_body::booster(y));
         let platform_touches = k < 4;
         let (own, own_pose, other, other_pose) = if platform_touches {
             (&self.platform, &p, &self.booster, &b)
@@ -218,8 +184,8 @@ impl Contact {
             (&self.booster, &b, &self.platform, &p)
         };
         let (ca, cb) = own.corners()[k % 4];
-        let r = rotate(ca, cb, own_pose.alpha);
-        let point = (own_pose.c.0 + r.0, own_pose.c.1 + r.1);
+        let r = own_pose.offset(ca, cb);
+        let point = (own_pose.cg_m.0 + r.0, own_pose.cg_m.1 + r.1);
         let (depth, normal) = penetration(point, other, other_pose);
         PairState {
             depth,
@@ -266,9 +232,9 @@ impl Contact {
     }
 
     fn normal_velocity_along(&self, s: &PairState, normal: (f64, f64), y: &[f64]) -> (f64, f64) {
-        let (p, b) = (Pose::platform(y), Pose::booster(y));
-        let rp = (s.point.0 - p.c.0, s.point.1 - p.c.1);
-        let rb = (s.point.0 - b.c.0, s.point.1 - b.c.1);
+        let (p, b) = (two_body::platform(y), two_body::booster(y));
+        let rp = (s.point.0 - p.cg_m.0, s.point.1 - p.cg_m.1);
+        let rb = (s.point.0 - b.cg_m.0, s.point.1 - b.cg_m.1);
         let (vp, vb) = (p.point_velocity(rp), b.point_velocity(rb));
         let rel = (vp.0 - vb.0, vp.1 - vb.1);
         let sign = if s.platform_touches { 1.0 } else { -1.0 };
@@ -295,15 +261,10 @@ impl Contact {
         // The impulse on the platform: along n when the platform touches, against it otherwise.
         let sign = if s.platform_touches { 1.0 } else { -1.0 };
         let f = (sign * impulse * normal.0, sign * impulse * normal.1);
-        let rp = (s.point.0 - y[idx::XP], s.point.1 - y[idx::YP]);
-        let rb = (s.point.0 - y[idx::XB], s.point.1 - y[idx::YB]);
-        let tb = &self.bodies;
-        y[idx::VXP] += f.0 / tb.m_p;
-        y[idx::VYP] += f.1 / tb.m_p;
-        y[idx::WP] += (f.0 * rp.1 - f.1 * rp.0) / tb.j_p;
-        y[idx::VXB] -= f.0 / tb.m_b;
-        y[idx::VYB] -= f.1 / tb.m_b;
-        y[idx::WB] -= (f.0 * rb.1 - f.1 * rb.0) / tb.j_b;
+        let (cp, cb) = (two_body::platform(y).cg_m, two_body::booster(y).cg_m);
+        let rp = (s.point.0 - cp.0, s.point.1 - cp.1);
+        let rb = (s.point.0 - cb.0, s.point.1 - cb.1);
+        self.bodies.apply_impulse(y, f, rp, rb);
         Some(Impact {
             pair: k,
             speed_m_s: -vn,
@@ -337,15 +298,14 @@ impl Contact {
     /// Distance of the CGs less the bodies' bounding radii: beyond zero no corner can reach the
     /// other body, m.
     pub fn clearance(&self, y: &[f64]) -> f64 {
-        (y[idx::XP] - y[idx::XB]).hypot(y[idx::YP] - y[idx::YB])
-            - self.platform.bounding_radius_m()
-            - self.booster.bounding_radius_m()
+        let d = two_body::cg_offset(y);
+        d.0.hypot(d.1) - self.platform.bounding_radius_m() - self.booster.bounding_radius_m()
     }
 
     /// Rate of the CG distance, m/s.
     pub fn distance_rate(y: &[f64]) -> f64 {
-        let d = (y[idx::XP] - y[idx::XB], y[idx::YP] - y[idx::YB]);
-        let v = (y[idx::VXP] - y[idx::VXB], y[idx::VYP] - y[idx::VYB]);
+        let d = two_body::cg_offset(y);
+        let v = two_body::cg_rate(y);
         let l = d.0.hypot(d.1);
         if l > 0.0 {
             (d.0 * v.0 + d.1 * v.1) / l

@@ -27,7 +27,7 @@
 //! Units: SI, radians; the summary keys name theirs.
 
 use crate::error::SimError;
-use crate::history::Summary;
+use crate::history::{HistoryMode, Summary};
 use crate::phase::atmospheric::{
     self, EnvelopeForm, EnvelopeParams, FlightSettings, SUTTON_GRAVES_EARTH,
 };
@@ -49,12 +49,10 @@ pub struct EntryParams {
     pub end_altitude_m: f64,
     /// Pitch damping on (the `[aero]` model's) or off (the paper's ENTRY assumption).
     pub damping: DampingMode,
-    /// History sampling interval, s (default 0.02 s, about 40 samples per oscillation period
-    /// at the maximum dynamic pressure of the SARA entry).
-    pub output_interval_s: f64,
-    /// Record the history (`false`: the summary only, as in campaigns; the summary does not
-    /// depend on it).
-    pub history: bool,
+    /// History rows (default every 0.02 s, about 40 samples per oscillation period at the
+    /// maximum dynamic pressure of the SARA entry; [`HistoryMode::None`]: the summary only, as
+    /// in campaigns; the summary does not depend on it).
+    pub history: HistoryMode,
     /// Longest phase duration before it stops with a warning, s (default 3600 s).
     pub max_duration_s: f64,
     /// Sutton-Graves constant k, kg^½/m (default 1.7415e-4, Earth).
@@ -69,8 +67,7 @@ impl Default for EntryParams {
             initial_pitch_rate_rad_s: None,
             end_altitude_m: 50e3,
             damping: DampingMode::Aero,
-            output_interval_s: 0.02,
-            history: true,
+            history: HistoryMode::Interval(0.02),
             max_duration_s: 3600.0,
             sutton_graves_k: SUTTON_GRAVES_EARTH,
         }
@@ -113,7 +110,7 @@ pub fn run(
         phase,
         end_altitude_m: params.end_altitude_m,
         damping: params.damping,
-        output_interval_s: params.history.then_some(params.output_interval_s),
+        history: params.history,
         max_duration_s: params.max_duration_s,
         sutton_graves_k: params.sutton_graves_k,
         envelope: EnvelopeParams {

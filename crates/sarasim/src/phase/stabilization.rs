@@ -23,8 +23,8 @@
 //! Units: SI, radians; the summary keys name theirs.
 
 use crate::atmosphere::AtmosphereModel;
-use crate::error::SimError;
-use crate::history::Summary;
+use crate::error::{FailureState, ModelFailure, SimError};
+use crate::history::{HistoryMode, Summary};
 use crate::ode;
 use crate::phase::atmospheric::{self, EnvelopeParams, FlightSettings, SUTTON_GRAVES_EARTH};
 use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
@@ -71,11 +71,9 @@ pub struct StabilizationParams {
     pub envelope: EnvelopeSettings,
     /// Amplitude the oscillation must stay below to count as settled, rad (default 10°).
     pub settling_threshold_rad: f64,
-    /// History sampling interval, s (default 0.02 s).
-    pub output_interval_s: f64,
-    /// Record the history (`false`: the summary only, as in campaigns; the summary does not
-    /// depend on it).
-    pub history: bool,
+    /// History rows (default every 0.02 s; [`HistoryMode::None`]: the summary only, as in
+    /// campaigns; the summary does not depend on it).
+    pub history: HistoryMode,
     /// Longest phase duration before it stops with a warning, s (default 3600 s).
     pub max_duration_s: f64,
     /// Sutton-Graves constant k, kg^½/m (default 1.7415e-4, Earth).
@@ -101,8 +99,7 @@ impl Default for StabilizationParams {
             damping: DampingMode::Aero,
             envelope: EnvelopeSettings::default(),
             settling_threshold_rad: 10f64.to_radians(),
-            output_interval_s: 0.02,
-            history: true,
+            history: HistoryMode::Interval(0.02),
             max_duration_s: 3600.0,
             sutton_graves_k: SUTTON_GRAVES_EARTH,
             integrator_method: None,
@@ -118,7 +115,7 @@ impl Default for StabilizationParams {
 fn resolve_envelope(
     ctx: &PhaseContext<'_>,
     params: &StabilizationParams,
-) -> Result<EnvelopeParams, String> {
+) -> Result<EnvelopeParams, ModelFailure> {
     let settings = &params.envelope;
     let mut p = EnvelopeParams {
         form: settings.form,
@@ -133,12 +130,11 @@ fn resolve_envelope(
         (None, _) => 1.0 / DEFAULT_SCALE_HEIGHT_M,
     };
     let interface = params.entry_interface;
-    let missing = |key: &str| {
-        format!(
-            "the {:?} envelope needs stabilization.envelope.{key} (or an [entry.initial] state)",
-            settings.form
-        )
+    let form = match settings.form {
+        EnvelopeForm::Allen => "Allen",
+        _ => "Paper",
     };
+    let missing = |key| ModelFailure::EnvelopeInputMissing { form, key };
     p.entry_rate_rad_s = settings
         .entry_rate_rad_s
         .or(interface.map(|s| s.pitch_rate_rad_s))
@@ -166,17 +162,17 @@ pub fn run(
 ) -> Result<PhaseResult, SimError> {
     let phase = PhaseName::Stabilization;
     let start_state = *start;
-    let envelope = resolve_envelope(ctx, params).map_err(|message| SimError::Model {
+    let envelope = resolve_envelope(ctx, params).map_err(|reason| SimError::Model {
         phase,
         time_s: start_state.time_s,
-        message,
-        state: start_state.to_string(),
+        reason,
+        state: FailureState::Flight(start_state),
     })?;
     let settings = FlightSettings {
         phase,
         end_altitude_m: params.end_altitude_m,
         damping: params.damping,
-        output_interval_s: params.history.then_some(params.output_interval_s),
+        history: params.history,
         max_duration_s: params.max_duration_s,
         sutton_graves_k: params.sutton_graves_k,
         envelope,

@@ -16,7 +16,6 @@ use super::Checks;
 use super::check::{Magnitude, mag};
 use crate::mission::{MissionSpec, PhaseSpec};
 use crate::phase::PhaseName;
-use crate::phase::descent::HistoryMode;
 
 /// Most rows of one phase's sampled history (`max_duration_s / output_interval_s`).
 pub const MAX_ROWS_PER_PHASE: f64 = 1e7;
@@ -85,7 +84,7 @@ pub fn check_time_grids(spec: &MissionSpec, checks: &mut Checks) {
             PhaseSpec::Separation(p) => (
                 p.initial.map_or(0.0, |s| s.time_s),
                 p.max_duration_s,
-                Some(p.output_interval_s),
+                p.history.interval_s(),
             ),
             PhaseSpec::Restrainer(p) => (
                 p.initial.as_ref().map_or(0.0, |s| s.trajectory.time_s),
@@ -100,20 +99,17 @@ pub fn check_time_grids(spec: &MissionSpec, checks: &mut Checks) {
             PhaseSpec::Entry(p) => (
                 p.initial.map_or(0.0, |s| s.time_s),
                 p.max_duration_s,
-                Some(p.output_interval_s),
+                p.history.interval_s(),
             ),
             PhaseSpec::Stabilization(p) => (
                 p.initial.map_or(0.0, |s| s.time_s),
                 p.max_duration_s,
-                Some(p.output_interval_s),
+                p.history.interval_s(),
             ),
             PhaseSpec::Descent(p) => (
                 p.initial.map_or(0.0, |s| s.time_s),
                 p.max_duration_s,
-                match p.history {
-                    HistoryMode::Interval(dt) => Some(dt),
-                    _ => None,
-                },
+                p.history.interval_s(),
             ),
         };
         latest_start = latest_start.max(start_s);

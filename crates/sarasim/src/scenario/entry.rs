@@ -7,6 +7,7 @@ use serde::Deserialize;
 use super::bounds::PITCH_RATE;
 use super::state::InitialStateConfig;
 use super::{At, Checks, mag};
+use crate::history::HistoryMode;
 use crate::phase::atmospheric::SUTTON_GRAVES_EARTH;
 use crate::phase::entry::{DampingMode, EntryParams};
 
@@ -92,8 +93,7 @@ impl EntryConfig {
             initial_pitch_rate_rad_s: self.initial_pitch_rate_rad_s,
             end_altitude_m: self.end_altitude_km * 1e3,
             damping: self.pitch_damping,
-            output_interval_s: self.output_interval_s,
-            history: true,
+            history: HistoryMode::Interval(self.output_interval_s),
             max_duration_s: self.max_duration_s,
             sutton_graves_k: self.sutton_graves_k,
         }

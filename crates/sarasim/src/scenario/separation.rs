@@ -8,6 +8,7 @@ use serde::Deserialize;
 use super::platform::MAX_VEHICLE_LENGTH_M;
 use super::state::InitialStateConfig;
 use super::{At, Checks, mag};
+use crate::history::HistoryMode;
 use crate::phase::separation::{
     DEFAULT_COMPRESSION_M, DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, DEFAULT_SPRING_COUNT,
     DEFAULT_SPRING_FORCE_N, DEFAULT_STROKE_M, SeparationModel, SeparationParams, SpringParams,
@@ -172,7 +173,7 @@ impl SeparationConfig {
             platform_cg_to_joint_m: self.platform_cg_to_joint_m,
             booster_cg_to_joint_m: self.booster_cg_to_joint_m,
             max_duration_s: self.max_duration_s,
-            output_interval_s: self.output_interval_s,
+            history: HistoryMode::Interval(self.output_interval_s),
             initial: self
                 .initial
                 .as_ref()

@@ -9,6 +9,7 @@ use super::entry::{DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, sutton_gra
 use super::integrator::{OverrideLimits, Overrides};
 use super::state::InitialStateConfig;
 use super::{Checks, mag};
+use crate::history::HistoryMode;
 use crate::phase::atmospheric::SUTTON_GRAVES_EARTH;
 use crate::phase::entry::DampingMode;
 use crate::phase::stabilization::{EnvelopeForm, EnvelopeSettings, StabilizationParams};
@@ -161,8 +162,7 @@ impl StabilizationConfig {
                 entry_flight_path_rad: e.entry_flight_path_deg.map(f64::to_radians),
             },
             settling_threshold_rad: self.settling_threshold_deg.to_radians(),
-            output_interval_s: self.output_interval_s,
-            history: true,
+            history: HistoryMode::Interval(self.output_interval_s),
             max_duration_s: self.max_duration_s,
             sutton_graves_k: self.sutton_graves_k,
             // set from `[integrator] method` by the scenario (it owns that table)

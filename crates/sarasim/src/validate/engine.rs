@@ -2,9 +2,24 @@
 //! location against the exact crossing time (docs/validation.md, "Integrator").
 
 use super::{Check, Kind, row};
-use crate::ode::{self, Direction, Event, EventAction, Output};
+use crate::ode::{self, Direction, Event, EventAction, EventId, Output};
 
 const SECTION: &str = "Integrator";
+
+/// The event-location check's one event.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum EngineEvent {
+    /// x falls through zero.
+    XZero,
+}
+
+impl EventId for EngineEvent {
+    fn name(self) -> &'static str {
+        match self {
+            Self::XZero => "x_zero",
+        }
+    }
+}
 
 /// x'' = −x from (1, 0): x = cos t, v = −sin t.
 pub(super) fn checks(out: &mut Vec<Check>) {
@@ -55,7 +70,7 @@ pub(super) fn checks(out: &mut Vec<Check>) {
     }
     let x = |_t: f64, y: &[f64; 2]| y[0];
     let events = [Event {
-        name: "x = 0",
+        name: EngineEvent::XZero,
         function: &x,
         direction: Direction::Falling,
         action: EventAction::Stop,

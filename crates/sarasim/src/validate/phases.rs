@@ -12,11 +12,12 @@ use crate::aero::newtonian::{CpMax, Newtonian, Profile, SphereCone};
 use crate::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
 use crate::atmosphere::{Atmosphere, AtmosphereModel, Exponential};
 use crate::gravity::{EarthShape, G0_M_S2, Gravity};
+use crate::history::HistoryMode;
 use crate::mission::{self, MissionSpec, PhaseSpec};
 use crate::parachute;
 use crate::phase::PhaseName;
 use crate::phase::entry::{DampingMode, EntryParams};
-use crate::phase::separation::{self, Integrator};
+use crate::phase::separation::{self, Integrator, SeparationParams};
 use crate::phase::stabilization::StabilizationParams;
 use crate::state::FlightState;
 use crate::wind::profile::parse_wyoming;
@@ -67,12 +68,15 @@ fn separation_checks(out: &mut Vec<Check>) {
         let start = params.initial.ok_or("no [separation.initial]")?;
         let model =
             separation::Model::new(&spec.context(), params, &start).map_err(|e| e.to_string())?;
+        let summary_only = SeparationParams {
+            history: HistoryMode::None,
+            ..params.clone()
+        };
         let outcome = separation::simulate(
             &model,
-            params,
+            &summary_only,
             &start,
             Integrator::Adaptive(spec.integrator),
-            false,
         )
         .map_err(|e| e.to_string())?;
         let y = &outcome.y_end;
@@ -81,8 +85,8 @@ fn separation_checks(out: &mut Vec<Check>) {
         let ke = model.kinetic_energy(y);
         let work = outcome.spring_energy_j;
         // Scales: the platform's momentum and J_p ω_p of the result.
-        let p_scale = (2.0 * model.m_p * ke).sqrt();
-        let l_scale = (2.0 * model.j_p * ke).sqrt();
+        let p_scale = (2.0 * model.bodies.m_p * ke).sqrt();
+        let l_scale = (2.0 * model.bodies.j_p * ke).sqrt();
         let err = (px.hypot(py) / p_scale)
             .max(l.abs() / l_scale)
             .max((ke / work - 1.0).abs());

@@ -8,13 +8,14 @@ pub use sarasim::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
 pub use sarasim::atmosphere::{Atmosphere, AtmosphereModel, Exponential, Us1976};
 pub use sarasim::environment::Environment;
 pub use sarasim::gravity::{EarthShape, Gravity};
+pub use sarasim::history::HistoryMode;
 pub use sarasim::mission::{MissionSpec, PhaseSpec};
 pub use sarasim::ode;
 pub use sarasim::parachute::{self, AddedMass, FillingLaw, Inflation, PflanzInput};
 pub use sarasim::phase::PhaseResult;
 pub use sarasim::phase::descent::{
-    AfterEvent, Attachment, ChuteEvent, DescentParams, HistoryMode, ParachuteSpec, PlatformAero,
-    SettledModel, Trigger,
+    AfterEvent, Attachment, ChuteEvent, DescentParams, ParachuteSpec, PlatformAero, SettledModel,
+    Trigger,
 };
 pub use sarasim::state::FlightState;
 pub use sarasim::vehicle::Platform;

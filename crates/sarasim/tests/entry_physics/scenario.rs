@@ -65,8 +65,11 @@ fn leaving_an_error_policy_mach_table_ends_the_phase_with_an_error() {
         ..EntryParams::default()
     }));
     match sarasim::mission::run_phase(&spec, sarasim::phase::PhaseName::Entry, None) {
-        Err(sarasim::SimError::Model { message, .. }) => {
-            assert!(message.contains("Mach"), "{message}");
+        Err(sarasim::SimError::Model {
+            reason: sarasim::error::ModelFailure::MachOutOfRange { mach, min, max },
+            ..
+        }) => {
+            assert!(!(min..=max).contains(&mach), "{mach} in [{min}, {max}]");
         }
         other => panic!("expected a Mach range error, got {other:?}"),
     }

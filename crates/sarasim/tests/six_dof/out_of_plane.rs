@@ -233,7 +233,7 @@ fn the_six_dof_entry_allocates_nothing_per_step() {
     let mut spec = sara(&[]).spec;
     spec.dynamics = DynamicsModel::SixDof;
     if let Some(e) = spec.entry_mut() {
-        e.history = false;
+        e.history = sarasim::history::HistoryMode::None;
     }
     let start = entry_start(&spec);
     let mut counts = Vec::new();

@@ -274,9 +274,10 @@ pub enum InertiaError {
     TriangleInequality,
 }
 
-impl std::fmt::Display for InertiaError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
+impl InertiaError {
+    /// What is wrong, as a sentence.
+    pub fn message(self) -> &'static str {
+        match self {
             InertiaError::NotFinite => "the moments and products of inertia must be finite",
             InertiaError::NotPositiveDefinite => {
                 "the inertia tensor must be positive definite (positive moments, products \
@@ -286,7 +287,13 @@ impl std::fmt::Display for InertiaError {
                 "no mass distribution has these moments of inertia: each principal moment \
                  must be at most the sum of the other two"
             }
-        })
+        }
+    }
+}
+
+impl std::fmt::Display for InertiaError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.message())
     }
 }
 

@@ -56,8 +56,8 @@ use crate::aero::{Aerodynamics, PitchDamping};
 use crate::dynamics::planar::PlanarModel;
 use crate::dynamics::rigid_body::{RigidBodyModel, platform_inertia};
 use crate::dynamics::{DynamicsModel, FlightDynamics, Loads};
-use crate::error::SimError;
-use crate::history::History;
+use crate::error::{FailureState, ModelFailure, SimError};
+use crate::history::{History, HistoryMode};
 use crate::ode::{self, Direction, Event, EventAction, EventId, Output, Termination};
 use crate::phase::{PhaseContext, PhaseName};
 use crate::state::FlightState;
@@ -128,8 +128,8 @@ pub(crate) struct FlightSettings {
     pub end_altitude_m: f64,
     /// Pitch damping on or off.
     pub damping: DampingMode,
-    /// History sampling interval, s; `None`: no history (the statistics do not depend on it).
-    pub output_interval_s: Option<f64>,
+    /// History rows (the statistics do not depend on them).
+    pub history: HistoryMode,
     /// The phase stops (with a warning) after this long, s.
     pub max_duration_s: f64,
     /// Sutton-Graves constant, kg^½/m.
@@ -265,22 +265,20 @@ pub(crate) fn fly(
     start: &FlightState,
 ) -> Result<Flight, SimError> {
     let phase = settings.phase;
-    let model_error = |message: String| SimError::Model {
+    let model_error = |reason| SimError::Model {
         phase,
         time_s: start.time_s,
-        message,
-        state: start.to_string(),
+        reason,
+        state: FailureState::Flight(*start),
     };
     let Some(aero) = ctx.aero else {
-        return Err(model_error(format!(
-            "the {phase} phase needs the platform's aerodynamics: add an [aero] section"
-        )));
+        return Err(model_error(ModelFailure::NoAerodynamics));
     };
     if start.altitude_m <= settings.end_altitude_m {
-        return Err(model_error(format!(
-            "the start altitude {:.1} m is not above the end altitude {:.1} m",
-            start.altitude_m, settings.end_altitude_m
-        )));
+        return Err(model_error(ModelFailure::StartBelowEnd {
+            start_altitude_m: start.altitude_m,
+            end_altitude_m: settings.end_altitude_m,
+        }));
     }
     // one clone per run, so that the damping can be switched off without touching the spec
     let aero_used = match settings.damping {
@@ -302,7 +300,7 @@ pub(crate) fn fly(
         }
         DynamicsModel::SixDof => {
             let inertia = platform_inertia(ctx.platform)
-                .map_err(|e| model_error(format!("the platform's inertia tensor: {e}")))?;
+                .map_err(|e| model_error(ModelFailure::InvalidInertia { why: e.message() }))?;
             let model = RigidBodyModel {
                 environment: ctx.environment,
                 platform: ctx.platform,
@@ -345,7 +343,8 @@ fn fly_model<M: FlightDynamics<N> + Copy, const N: usize>(
     let expected_s = (2.0 * (start.altitude_m - settings.end_altitude_m) / sink + 120.0)
         .min(settings.max_duration_s);
     let rows = settings
-        .output_interval_s
+        .history
+        .interval_s()
         .map_or(0, |dt| ((expected_s / dt) as usize).saturating_add(16));
     let mut recorder = Recorder::new(
         model,
@@ -403,8 +402,8 @@ fn fly_model<M: FlightDynamics<N> + Copy, const N: usize>(
         return Err(SimError::Model {
             phase,
             time_s: t,
-            message: e.to_string(),
-            state: model.flight_state(t, &y, start).to_string(),
+            reason: e.into(),
+            state: FailureState::Flight(model.flight_state(t, &y, start)),
         });
     }
     let end = model.flight_state(solution.t, &solution.y, start);

@@ -12,7 +12,7 @@ use super::{
 use crate::aero::{Aerodynamics, MachOutOfRange};
 use crate::dynamics::{FlightDynamics, Loads};
 use crate::gravity::G0_M_S2;
-use crate::history::History;
+use crate::history::{History, HistoryMode};
 use crate::ode::{self};
 use crate::phase::extremum::{Peak, bisect, brent_max, hermite_integral, hermite_partial_integral};
 use crate::state::wrapped_deg;
@@ -413,7 +413,7 @@ impl<M: FlightDynamics<N>, const N: usize> Recorder<'_, M, N> {
         // fixes the Tobak-Allen anchor at the start
         let _ = self.envelope(&n.p, 0.0);
         self.last = n;
-        if self.ev.settings.output_interval_s.is_some() {
+        if self.ev.settings.history.records() {
             self.row(t, y, &n.p, 0.0, 0.0);
         }
     }
@@ -574,7 +574,11 @@ impl<M: FlightDynamics<N>, const N: usize> Recorder<'_, M, N> {
         // the history rows of the grid times in (t0, t1]: the integrals of the step's cubic up
         // to each row, or on a long (Gauss-Legendre) step the trapezoid rule from row to row
         // (error (Δt/τ)²/12 for rows Δt apart and a time scale τ), anchored at the step start
-        if let Some(dt) = self.ev.settings.output_interval_s {
+        if self.ev.settings.history == HistoryMode::EveryStep {
+            let (heat, damping) = (self.heat_load, self.damping_integral);
+            self.row(t1, s.y_new, &p1, heat, damping);
+        }
+        if let Some(dt) = self.ev.settings.history.interval_s() {
             let mut chain = (t0, p0.heat_flux, p0.c, heat_before, damping_before);
             loop {
                 let tk = self.t0 + self.next_k as f64 * dt;
@@ -710,7 +714,7 @@ impl<M: FlightDynamics<N>, const N: usize> Recorder<'_, M, N> {
             .and_then(|i| self.history.row(i))
             .zip(t_col)
             .map(|(r, j)| r[j]);
-        if self.ev.settings.output_interval_s.is_some() && last_t != Some(end.t) {
+        if self.ev.settings.history.records() && last_t != Some(end.t) {
             let (heat, damping) = (self.heat_load, self.damping_integral);
             self.row(end.t, y_end, &end, heat, damping);
         }

@@ -67,8 +67,8 @@ mod summary;
 mod triggers;
 
 pub use params::{
-    AfterEvent, Attachment, ChuteEvent, DescentParams, HistoryMode, ParachuteSpec, PlatformAero,
-    SettledModel, Trigger,
+    AfterEvent, Attachment, ChuteEvent, DescentParams, ParachuteSpec, PlatformAero, SettledModel,
+    Trigger,
 };
 
 use canopy::{Attached, ChuteRun};
@@ -85,7 +85,8 @@ use triggers::{DescentEvent, EPS_ALTITUDE_M, EPS_TIME_S, Levels, Now, TriggerFun
 use crate::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
 use crate::atmosphere::Atmosphere;
 use crate::environment::Environment;
-use crate::error::SimError;
+use crate::error::{FailureState, ModelFailure, SimError};
+use crate::history::HistoryMode;
 use crate::ode::{self, Direction, Event, Output, Termination};
 use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
 use crate::state::FlightState;
@@ -172,12 +173,12 @@ pub fn run(
 }
 
 /// A failure of the model at `time_s` in the state `state`.
-fn model_error(time_s: f64, message: String, state: &FlightState) -> SimError {
+fn model_error(time_s: f64, reason: ModelFailure, state: &FlightState) -> SimError {
     SimError::Model {
         phase: PHASE,
         time_s,
-        message,
-        state: state.to_string(),
+        reason,
+        state: FailureState::Flight(*state),
     }
 }
 
@@ -186,17 +187,19 @@ fn check_start(params: &DescentParams, start: &FlightState) -> Result<(), SimErr
     if params.parachutes.len() > MAX_PARACHUTES {
         return Err(model_error(
             start.time_s,
-            format!("at most {MAX_PARACHUTES} parachutes"),
+            ModelFailure::TooManyParachutes {
+                max: MAX_PARACHUTES,
+            },
             start,
         ));
     }
     if start.altitude_m <= params.ground_altitude_m {
         return Err(model_error(
             start.time_s,
-            format!(
-                "start altitude {} m is not above the ground altitude {} m",
-                start.altitude_m, params.ground_altitude_m
-            ),
+            ModelFailure::StartBelowGround {
+                start_altitude_m: start.altitude_m,
+                ground_altitude_m: params.ground_altitude_m,
+            },
             start,
         ));
     }
@@ -278,7 +281,7 @@ impl Context<'_> {
     }
 
     fn record(&self) -> bool {
-        self.params.history != HistoryMode::None
+        self.params.history.records()
     }
 }
 
@@ -411,21 +414,16 @@ impl Flight {
                 let s = ctx.model.flight_state(self.t, &self.y, &ctx.start);
                 return Err(model_error(
                     self.t,
-                    format!(
-                        "no splashdown within max_duration_s = {} s",
-                        ctx.params.max_duration_s
-                    ),
+                    ModelFailure::NoSplashdown {
+                        max_duration_s: ctx.params.max_duration_s,
+                    },
                     &s,
                 ));
             }
         }
         if self.segments > 64 + 8 * ctx.params.parachutes.len() {
             let s = ctx.model.flight_state(self.t, &self.y, &ctx.start);
-            return Err(model_error(
-                self.t,
-                "too many configuration changes (trigger loop?)".into(),
-                &s,
-            ));
+            return Err(model_error(self.t, ModelFailure::TriggerLoop, &s));
         }
         Ok(false)
     }

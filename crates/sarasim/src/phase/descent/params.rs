@@ -1,5 +1,6 @@
 //! The descent's parameters: parachutes, triggers, attachments and model options (SI).
 
+use crate::history::HistoryMode;
 use crate::ode;
 use crate::parachute::{AddedMass, Inflation, Reefing};
 use crate::state::FlightState;
@@ -26,18 +27,6 @@ pub enum SettledModel {
     QuasiSteady,
     /// The rigid-body model all the way down.
     Full,
-}
-
-/// History sampling.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub enum HistoryMode {
-    /// A row after every accepted step and at every event.
-    #[default]
-    EveryStep,
-    /// A row every given interval (s) from each segment start, and at every event.
-    Interval(f64),
-    /// No history, summary only.
-    None,
 }
 
 /// Events of a parachute another trigger can follow.

@@ -1,9 +1,10 @@
 //! The descent's history rows and the running maxima of its loads.
 
 use super::MAX_PARACHUTES;
-use super::params::{HistoryMode, ParachuteSpec};
+use super::params::ParachuteSpec;
 use super::riser::{Eval, Motion, Segment};
 use crate::history::History;
+use crate::history::HistoryMode;
 use crate::phase::extremum::SampledPeak;
 use crate::state::wrapped_deg;
 

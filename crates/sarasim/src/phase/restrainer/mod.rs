@@ -40,37 +40,19 @@ mod model;
 mod params;
 mod simulate;
 
-pub use model::{Loads, Model, Regime, setup};
+pub use model::{Loads, Model, N, Regime, idx, setup};
 pub use params::{
     DEFAULT_FORCE_N, DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, DEFAULT_STIFFNESS_N_M,
     DEFAULT_TEAR_LENGTH_M, RelativeInitial, RestrainerInitial, RestrainerModel, RestrainerParams,
 };
 pub use simulate::simulate;
 
-use crate::dynamics::two_body::{self, idx as body};
+use crate::dynamics::two_body;
 use crate::error::SimError;
 use crate::history::{History, Summary};
 use crate::phase::contact::{self};
 use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
-use crate::state::{BoosterState, FlightState};
-
-/// Number of state components: the two bodies' [`two_body::N`] ([`two_body::idx`] layout),
-/// the torn length, 4 for the platform's trajectory.
-pub const N: usize = two_body::N + 5;
-
-/// Index of the state components beyond the rigid-body ones.
-pub mod idx {
-    /// Torn length l_t, m.
-    pub const TORN: usize = 12;
-    /// Platform trajectory: downrange, m.
-    pub const TX: usize = 13;
-    /// Platform trajectory: altitude, m.
-    pub const TH: usize = 14;
-    /// Platform trajectory: horizontal velocity, m/s.
-    pub const TU: usize = 15;
-    /// Platform trajectory: vertical velocity, m/s.
-    pub const TW: usize = 16;
-}
+use crate::state::FlightState;
 
 /// Column names of the restrainer history.
 ///
@@ -178,7 +160,7 @@ pub fn run(
         EndReason::Stall => warnings.push(format!(
             "the cord stopped tearing after {:.3} m of {} m: the relative motion was absorbed \
              before release, and the platform and booster now drift together",
-            y[idx::TORN],
+            model.torn_length_m(y),
             model.tear_length_m
         )),
         EndReason::MaxDuration if outcome.release_time_s.is_some() => warnings.push(format!(
@@ -191,7 +173,7 @@ pub fn run(
             "the cord was not released within restrainer.max_duration_s = {} s (torn {:.3} m \
              of {} m): the platform stays tethered to the booster",
             params.max_duration_s,
-            y[idx::TORN],
+            model.torn_length_m(y),
             model.tear_length_m
         )),
         _ => {}
@@ -204,11 +186,11 @@ pub fn run(
         ));
     }
     let mut summary = Summary::new();
-    summary.set("pitch_rate_end_rad_s", y[body::WP]);
+    summary.set("pitch_rate_end_rad_s", two_body::platform(y).rate_rad_s);
     summary.set("min_abs_pitch_rate_rad_s", outcome.omega_p_min_rad_s);
-    summary.set("torn_length_m", y[idx::TORN]);
+    summary.set("torn_length_m", model.torn_length_m(y));
     summary.set("duration_s", outcome.t_end - outcome.t0);
-    summary.set("altitude_end_m", y[idx::TH]);
+    summary.set("altitude_end_m", model.track(y).altitude_m);
     summary.set(
         "release_time_s",
         outcome.release_time_s.map_or(f64::NAN, |t| t - outcome.t0),
@@ -226,29 +208,12 @@ pub fn run(
         "impact_energy_loss_j",
         outcome.impacts.iter().map(|i| i.energy_loss_j).sum::<f64>(),
     );
-    let (u, w) = (y[idx::TU], y[idx::TW]);
-    let end = FlightState {
-        time_s: outcome.t_end,
-        altitude_m: y[idx::TH],
-        downrange_m: y[idx::TX],
-        crossrange_m: trajectory.crossrange_m,
-        velocity_m_s: u.hypot(w),
-        flight_path_angle_rad: w.atan2(u),
-        pitch_rad: model.axis_angle(y) + y[body::AP],
-        pitch_rate_rad_s: y[body::WP],
-        booster: Some(BoosterState {
-            separation_distance_m: y[body::XP] - y[body::XB] - outcome.mated_cg_distance_m,
-            separation_rate_m_s: Model::relative_velocity(y),
-            pitch_rad: y[body::AB],
-            pitch_rate_rad_s: y[body::WB],
-            platform_pitch_rad: y[body::AP],
-            cg_offset_axial_m: y[body::XP] - y[body::XB],
-            cg_offset_lateral_m: y[body::YP] - y[body::YB],
-            cg_rate_axial_m_s: y[body::VXP] - y[body::VXB],
-            cg_rate_lateral_m_s: y[body::VYP] - y[body::VYB],
-        }),
-        motion_3d: None,
-    };
+    let end = model.flight_state(
+        outcome.t_end,
+        y,
+        trajectory.crossrange_m,
+        outcome.mated_cg_distance_m,
+    );
     Ok(PhaseResult {
         phase,
         history: outcome.history,

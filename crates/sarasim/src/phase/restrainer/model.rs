@@ -1,13 +1,31 @@
 //! The restrainer dynamics with its parameters resolved: the cord's geometry, regimes and
 //! loads on the two bodies of [`crate::dynamics::two_body`], and the set-up of the initial state.
 
-use super::{N, RestrainerModel, RestrainerParams, idx};
+use super::{RestrainerModel, RestrainerParams};
 use crate::dynamics::point_mass::PointMass;
-use crate::dynamics::two_body::{TwoBodies, idx as body, rotate, torque};
-use crate::error::SimError;
+use crate::dynamics::two_body::{self, Body, HandOver, Track, TwoBodies, torque};
+use crate::error::{FailureState, ModelFailure, SimError};
 use crate::phase::contact::{Contact, Outline};
 use crate::phase::{PhaseContext, PhaseName};
 use crate::state::FlightState;
+
+/// Number of state components: the two bodies' [`two_body::N`](crate::dynamics::two_body::N) ([`two_body::idx`](crate::dynamics::two_body::idx) layout),
+/// the torn length, 4 for the platform's trajectory.
+pub const N: usize = two_body::N + 5;
+
+/// Index of the state components beyond the rigid-body ones.
+pub mod idx {
+    /// Torn length l_t, m.
+    pub const TORN: usize = 12;
+    /// Platform trajectory: downrange, m.
+    pub const TX: usize = 13;
+    /// Platform trajectory: altitude, m.
+    pub const TH: usize = 14;
+    /// Platform trajectory: horizontal velocity, m/s.
+    pub const TU: usize = 15;
+    /// Platform trajectory: vertical velocity, m/s.
+    pub const TW: usize = 16;
+}
 
 /// State of the cord.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -27,14 +45,8 @@ pub enum Regime {
 pub struct Model<'a> {
     /// Which model.
     pub kind: RestrainerModel,
-    /// Platform mass, kg.
-    pub m_p: f64,
-    /// Platform pitch inertia, kg m².
-    pub j_p: f64,
-    /// Booster mass, kg.
-    pub m_b: f64,
-    /// Booster pitch inertia, kg m².
-    pub j_b: f64,
+    /// The two bodies' masses and pitch inertias.
+    pub bodies: TwoBodies,
     /// F_R, N.
     pub force_n: f64,
     /// l_R, m.
@@ -76,11 +88,12 @@ impl<'a> Model<'a> {
     /// Points A, B (inertial), their offsets from the CGs, |AB| and the unit vector A → B.
     #[allow(clippy::type_complexity)]
     fn cord(&self, y: &[f64; N]) -> ((f64, f64), (f64, f64), f64, (f64, f64)) {
-        let ra = rotate(self.attach_p.0, self.attach_p.1, y[body::AP]);
-        let rb = rotate(self.attach_b.0, self.attach_b.1, y[body::AB]);
+        let (p, b) = (two_body::platform(y), two_body::booster(y));
+        let ra = p.offset(self.attach_p.0, self.attach_p.1);
+        let rb = b.offset(self.attach_b.0, self.attach_b.1);
         let d = (
-            y[body::XB] + rb.0 - y[body::XP] - ra.0,
-            y[body::YB] + rb.1 - y[body::YP] - ra.1,
+            b.cg_m.0 + rb.0 - p.cg_m.0 - ra.0,
+            b.cg_m.1 + rb.1 - p.cg_m.1 - ra.1,
         );
         // a plain root: cord lengths are far from overflow, and hypot costs several times more
         let l = (d.0 * d.0 + d.1 * d.1).sqrt();
@@ -100,14 +113,8 @@ impl<'a> Model<'a> {
     /// d|AB|/dt, m/s.
     pub fn cord_rate(&self, y: &[f64; N]) -> f64 {
         let (ra, rb, _, n) = self.cord(y);
-        let va = (
-            y[body::VXP] + y[body::WP] * ra.1,
-            y[body::VYP] - y[body::WP] * ra.0,
-        );
-        let vb = (
-            y[body::VXB] + y[body::WB] * rb.1,
-            y[body::VYB] - y[body::WB] * rb.0,
-        );
+        let va = two_body::platform(y).point_velocity(ra);
+        let vb = two_body::booster(y).point_velocity(rb);
         (vb.0 - va.0) * n.0 + (vb.1 - va.1) * n.1
     }
 
@@ -118,7 +125,46 @@ impl<'a> Model<'a> {
 
     /// Relative velocity along x (platform minus booster), m/s.
     pub fn relative_velocity(y: &[f64; N]) -> f64 {
-        y[body::VXP] - y[body::VXB]
+        two_body::cg_rate(y).0
+    }
+
+    /// Torn length l_t, m.
+    pub fn torn_length_m(&self, y: &[f64; N]) -> f64 {
+        y[idx::TORN]
+    }
+
+    /// The platform's trajectory in `y`.
+    pub fn track(&self, y: &[f64; N]) -> Track {
+        Track::of(&y[idx::TX..])
+    }
+
+    /// Distance of the bodies' CGs, m.
+    pub fn cg_distance(&self, y: &[f64; N]) -> f64 {
+        let d = two_body::cg_offset(y);
+        (d.0.powi(2) + d.1.powi(2)).sqrt()
+    }
+
+    /// The hand-over state at (t, y): `mated_cg_distance_m` is the CG distance at which the
+    /// separation distance is zero.
+    pub fn flight_state(
+        &self,
+        t: f64,
+        y: &[f64; N],
+        crossrange_m: f64,
+        mated_cg_distance_m: f64,
+    ) -> FlightState {
+        two_body::flight_state(
+            y,
+            &HandOver {
+                time_s: t,
+                track: self.track(y),
+                crossrange_m,
+                axis_angle_rad: self.axis_angle(y),
+                separation_distance_m: two_body::cg_offset(y).0 - mated_cg_distance_m,
+                separation_rate_m_s: Self::relative_velocity(y),
+                axial_offset_m: 0.0,
+            },
+        )
     }
 
     /// The cord's loads in `regime` (paper model: `Tearing` means the cord acts).
@@ -130,7 +176,9 @@ impl<'a> Model<'a> {
                 }
                 Loads {
                     force_p: (-self.force_n, 0.0),
-                    torque_p: -self.force_n * self.tear_length_m * y[body::AP].sin(),
+                    torque_p: -self.force_n
+                        * self.tear_length_m
+                        * two_body::platform(y).attitude_rad.sin(),
                     torque_b: 0.0,
                     tension_n: self.force_n,
                     torn_rate_m_s: Self::relative_velocity(y),
@@ -173,37 +221,29 @@ impl<'a> Model<'a> {
     /// dy/dt in `regime`.
     pub fn derivatives(&self, regime: Regime, y: &[f64; N], dy: &mut [f64; N]) {
         let l = self.loads(regime, y);
-        let bodies = self.bodies();
-        bodies.rigid_derivatives(y, l.force_p, l.torque_p, l.torque_b, dy);
+        self.bodies
+            .rigid_derivatives(y, l.force_p, l.torque_p, l.torque_b, dy);
         dy[idx::TORN] = l.torn_rate_m_s;
-        let extra = bodies.platform_accel_local(l.force_p, self.axis_angle(y));
+        let extra = self
+            .bodies
+            .platform_accel_local(l.force_p, self.axis_angle(y));
         self.trajectory
             .derivatives(&y[idx::TX..], extra, &mut dy[idx::TX..]);
     }
 
     /// Kinetic energy of the bodies in the frame, J.
     pub fn kinetic_energy(&self, y: &[f64; N]) -> f64 {
-        self.bodies().kinetic_energy(y)
+        self.bodies.kinetic_energy(y)
     }
 
     /// Linear momentum (x, y), kg m/s.
     pub fn momentum(&self, y: &[f64; N]) -> (f64, f64) {
-        self.bodies().momentum(y)
+        self.bodies.momentum(y)
     }
 
     /// Angular momentum about the frame origin, positive nose-up, kg m²/s.
     pub fn angular_momentum(&self, y: &[f64; N]) -> f64 {
-        self.bodies().angular_momentum(y)
-    }
-
-    /// The two bodies' masses and inertias (the bookkeeping is the separation's: same layout).
-    fn bodies(&self) -> TwoBodies {
-        TwoBodies {
-            m_p: self.m_p,
-            m_b: self.m_b,
-            j_p: self.j_p,
-            j_b: self.j_b,
-        }
+        self.bodies.angular_momentum(y)
     }
 }
 
@@ -217,8 +257,8 @@ pub fn setup<'a>(
     let booster = ctx.booster.ok_or(SimError::Model {
         phase,
         time_s: start.map_or(0.0, |s| s.time_s),
-        message: "the restrainer needs the booster's mass properties ([booster])".to_owned(),
-        state: String::new(),
+        reason: ModelFailure::NoBooster,
+        state: FailureState::None,
     })?;
     let p = ctx.platform;
     let d_p = params
@@ -236,19 +276,23 @@ pub fn setup<'a>(
             let b = s.booster.ok_or(SimError::Model {
                 phase,
                 time_s: s.time_s,
-                message: "the start state carries no booster: run the separation first, or \
-                          give [restrainer.initial]"
-                    .to_owned(),
-                state: s.to_string(),
+                reason: ModelFailure::NoBoosterInStart,
+                state: FailureState::Flight(*s),
             })?;
-            y[body::XP] = b.cg_offset_axial_m;
-            y[body::YP] = b.cg_offset_lateral_m;
-            y[body::VXB] = -b.cg_rate_axial_m_s;
-            y[body::VYB] = -b.cg_rate_lateral_m_s;
-            y[body::AP] = b.platform_pitch_rad;
-            y[body::WP] = s.pitch_rate_rad_s;
-            y[body::AB] = b.pitch_rad;
-            y[body::WB] = b.pitch_rate_rad_s;
+            // the frame moves with the platform: its CG at the offset, at rest
+            let platform = Body {
+                cg_m: (b.cg_offset_axial_m, b.cg_offset_lateral_m),
+                velocity_m_s: (0.0, 0.0),
+                attitude_rad: b.platform_pitch_rad,
+                rate_rad_s: s.pitch_rate_rad_s,
+            };
+            let booster = Body {
+                cg_m: (0.0, 0.0),
+                velocity_m_s: (-b.cg_rate_axial_m_s, -b.cg_rate_lateral_m_s),
+                attitude_rad: b.pitch_rad,
+                rate_rad_s: b.pitch_rate_rad_s,
+            };
+            two_body::set_bodies(&mut y, &platform, &booster);
             trajectory = *s;
             alpha_p = b.platform_pitch_rad;
             mated = b.cg_offset_axial_m - b.separation_distance_m;
@@ -256,14 +300,19 @@ pub fn setup<'a>(
         (None, Some(init)) => {
             let r = init.relative;
             mated = r.mated_cg_distance_m.unwrap_or(d_p + d_b);
-            y[body::XP] = mated + r.x_p_m;
-            y[body::XB] = r.x_b_m;
-            y[body::VXP] = r.v_p_m_s;
-            y[body::VXB] = r.v_b_m_s;
-            y[body::AP] = r.alpha_p_rad;
-            y[body::WP] = r.omega_p_rad_s;
-            y[body::AB] = r.alpha_b_rad;
-            y[body::WB] = r.omega_b_rad_s;
+            let platform = Body {
+                cg_m: (mated + r.x_p_m, 0.0),
+                velocity_m_s: (r.v_p_m_s, 0.0),
+                attitude_rad: r.alpha_p_rad,
+                rate_rad_s: r.omega_p_rad_s,
+            };
+            let booster = Body {
+                cg_m: (r.x_b_m, 0.0),
+                velocity_m_s: (r.v_b_m_s, 0.0),
+                attitude_rad: r.alpha_b_rad,
+                rate_rad_s: r.omega_b_rad_s,
+            };
+            two_body::set_bodies(&mut y, &platform, &booster);
             trajectory = init.trajectory;
             alpha_p = r.alpha_p_rad;
         }
@@ -271,12 +320,15 @@ pub fn setup<'a>(
     }
     let traj = crate::dynamics::planar::to_state(&trajectory);
     y[idx::TX..].copy_from_slice(&traj[..4]);
+    let bodies = TwoBodies {
+        m_p: p.mass_kg,
+        m_b: booster.mass_kg,
+        j_p: p.pitch_inertia_kg_m2,
+        j_b: booster.pitch_inertia_kg_m2,
+    };
     let mut model = Model {
         kind: params.model,
-        m_p: p.mass_kg,
-        j_p: p.pitch_inertia_kg_m2,
-        m_b: booster.mass_kg,
-        j_b: booster.pitch_inertia_kg_m2,
+        bodies,
         force_n: params.force_n,
         tear_length_m: params.tear_length_m,
         stiffness_n_m: params.stiffness_n_m,
@@ -291,12 +343,7 @@ pub fn setup<'a>(
         beta0: trajectory.pitch_rad - alpha_p,
         x0_downrange_m: trajectory.downrange_m,
         contact: Contact {
-            bodies: TwoBodies {
-                m_p: p.mass_kg,
-                m_b: booster.mass_kg,
-                j_p: p.pitch_inertia_kg_m2,
-                j_b: booster.pitch_inertia_kg_m2,
-            },
+            bodies,
             platform: Outline {
                 fore_m: p.cg_from_nose_m,
                 aft_m: d_p,

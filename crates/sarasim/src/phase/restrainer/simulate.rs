@@ -2,12 +2,12 @@
 //! release, stall or the time budget.
 
 use super::{
-    EndReason, HISTORY_COLUMNS, Model, N, Outcome, Regime, RestrainerModel, RestrainerParams, idx,
+    EndReason, HISTORY_COLUMNS, Model, N, Outcome, Regime, RestrainerModel, RestrainerParams,
 };
-use crate::dynamics::two_body::idx as body;
-use crate::error::SimError;
+use crate::dynamics::two_body;
+use crate::error::{FailureState, ModelFailure, SimError};
 use crate::history::History;
-use crate::ode::{self, Direction, Event, EventAction, Output, Termination};
+use crate::ode::{self, Direction, Event, EventAction, EventId, Output, Termination};
 use crate::phase::PhaseName;
 use crate::phase::contact::{self, Contact, PAIRS};
 use crate::phase::microgravity;
@@ -26,23 +26,85 @@ const PEAK_RATE_FLOOR_M_S: f64 = 1e-9;
 /// A boxed event function of the restrainer state.
 type EventFn<'a> = Box<dyn Fn(f64, &[f64; N]) -> f64 + 'a>;
 
+/// The restrainer's integrator events.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum RestrainerEvent {
+    /// The torn length reaches l_R: the cord is torn through.
+    Release,
+    /// The relative velocity falls to zero while the cord tears (paper model).
+    Stall,
+    /// The slack cord's extension rises through zero.
+    Taut,
+    /// A maximum of the extension (its rate falling through zero) in slack or elastic flight.
+    ExtensionPeak,
+    /// The elastic cord's extension falls through zero.
+    Slack,
+    /// The elastic tension reaches F_R: the cord starts tearing.
+    Tear,
+    /// The tearing cord's rate falls through zero: elastic unloading.
+    Unload,
+    /// After release: the bodies' clearance rises through zero.
+    Clear,
+    /// After release: the CG distance's rate rises through zero (closest approach).
+    Closest,
+    /// A corner's penetration falls below its floor.
+    Contact,
+    /// A pair's closest approach (its normal rate rising through zero).
+    ClosestCorner,
+    /// The bodies move out of each other's reach.
+    OutOfReach,
+    /// The bodies come within each other's reach.
+    Reach,
+    /// A corner let below the surface is out again.
+    CornerOut,
+    /// The platform's pitch rate ω_p passes through zero (recorded).
+    PitchRateZero,
+    /// The platform's pitch rate has an extremum, ω̇_p = 0 (recorded).
+    PitchRateExtremum,
+}
+
+impl EventId for RestrainerEvent {
+    fn name(self) -> &'static str {
+        match self {
+            Self::Release => "release",
+            Self::Stall => "stall",
+            Self::Taut => "taut",
+            Self::ExtensionPeak => "extension_peak",
+            Self::Slack => "slack",
+            Self::Tear => "tear",
+            Self::Unload => "unload",
+            Self::Clear => "clear",
+            Self::Closest => "closest",
+            Self::Contact => "contact",
+            Self::ClosestCorner => "closest_corner",
+            Self::OutOfReach => "out_of_reach",
+            Self::Reach => "reach",
+            Self::CornerOut => "corner_out",
+            Self::PitchRateZero => "omega_p_zero",
+            Self::PitchRateExtremum => "omega_p_extremum",
+        }
+    }
+}
+
 /// The error of a contact the event loop could not resolve: pair `k` found `depth` inside.
 fn unresolved_contact(t: f64, y: &[f64; N], k: usize, depth: f64) -> SimError {
-    let (who, other) = if k < 4 {
-        ("platform", "booster")
-    } else {
-        ("booster", "platform")
-    };
+    model_error(
+        t,
+        y,
+        ModelFailure::UnresolvedContact {
+            platform_corner: k < 4,
+            depth_m: -depth,
+        },
+    )
+}
+
+/// The restrainer's model failure `reason` at (t, y).
+fn model_error(t: f64, y: &[f64; N], reason: ModelFailure) -> SimError {
     SimError::Model {
         phase: PhaseName::Restrainer,
         time_s: t,
-        message: format!(
-            "a corner of the {who} went {:.3} mm into the {other}: a contact between the \
-             bodies that the restrainer could not resolve (the phase stops rather than fly one \
-             body through the other)",
-            -depth * 1e3
-        ),
-        state: format!("{y:?}"),
+        reason,
+        state: FailureState::Vector(y.to_vec()),
     }
 }
 
@@ -51,7 +113,7 @@ fn unresolved_contact(t: f64, y: &[f64; N], k: usize, depth: f64) -> SimError {
 fn classify(model: &Model<'_>, y: &[f64; N]) -> Regime {
     match model.kind {
         RestrainerModel::Paper => {
-            if Model::relative_velocity(y) > 0.0 && y[idx::TORN] < model.tear_length_m {
+            if Model::relative_velocity(y) > 0.0 && model.torn_length_m(y) < model.tear_length_m {
                 Regime::Tearing
             } else {
                 Regime::Slack
@@ -100,9 +162,9 @@ pub fn simulate(
     let tear = move |_t: f64, y: &[f64; N]| k * model.extension(y) - f_r;
     let unload = |_t: f64, y: &[f64; N]| model.cord_rate(y);
     let l_r = model.tear_length_m;
-    let release = move |_t: f64, y: &[f64; N]| y[idx::TORN] - l_r;
+    let release = move |_t: f64, y: &[f64; N]| model.torn_length_m(y) - l_r;
     let stall = |_t: f64, y: &[f64; N]| Model::relative_velocity(y);
-    let omega = |_t: f64, y: &[f64; N]| y[body::WP];
+    let omega = |_t: f64, y: &[f64; N]| two_body::platform(y).rate_rad_s;
     // In slack and elastic flight: the extension's local maxima (its rate falling through
     // zero). A brief re-tautening (or a brief excursion past the tearing load) can put both
     // sign changes of "taut" (or "tear") inside one step, where they cancel; the maximum
@@ -133,7 +195,7 @@ pub fn simulate(
     // moves on, so that the jump is not found again at once.
     let mut skip_approach = [false; PAIRS];
     let mut skip_time = f64::NAN;
-    let mut last_event = "none";
+    let mut last_event: Option<RestrainerEvent> = None;
     let mut resting_impacts = 0;
     let mut impacts = Vec::new();
     let mut min_depth = if tether {
@@ -147,24 +209,23 @@ pub fn simulate(
 
     if model.kind == RestrainerModel::Paper && regime != Regime::Tearing {
         end_reason = EndReason::Stall;
-        omega_min = y[body::WP].abs();
+        omega_min = two_body::platform(&y).rate_rad_s.abs();
     } else {
         loop {
             segments += 1;
             if segments > MAX_SEGMENTS {
-                return Err(SimError::Model {
-                    phase,
-                    time_s: t,
-                    message: format!(
-                        "more than {MAX_SEGMENTS} cord regime changes or contact events (the \
-                         last: {last_event})"
-                    ),
-                    state: format!("{y:?}"),
-                });
+                return Err(model_error(
+                    t,
+                    &y,
+                    ModelFailure::TooManyRegimeChanges {
+                        limit: MAX_SEGMENTS,
+                        last_event: last_event.map_or("none", EventId::name),
+                    },
+                ));
             }
             let reg = regime;
             let omega_dot = move |_t: f64, y: &[f64; N]| model.loads(reg, y).torque_p;
-            let mut events: Vec<Event<'_, N>> = Vec::with_capacity(6 + PAIRS);
+            let mut events: Vec<Event<'_, N, RestrainerEvent>> = Vec::with_capacity(6 + PAIRS);
             let stop = |name, function, direction| Event {
                 name,
                 function,
@@ -173,39 +234,47 @@ pub fn simulate(
             };
             match (model.kind, regime) {
                 (RestrainerModel::Paper, _) => {
-                    events.push(stop("release", &release, Direction::Rising));
-                    events.push(stop("stall", &stall, Direction::Falling));
+                    events.push(stop(RestrainerEvent::Release, &release, Direction::Rising));
+                    events.push(stop(RestrainerEvent::Stall, &stall, Direction::Falling));
                 }
                 (RestrainerModel::Tether, Regime::Slack) => {
-                    events.push(stop("taut", &extension, Direction::Rising));
+                    events.push(stop(RestrainerEvent::Taut, &extension, Direction::Rising));
                     // a segment that starts at a maximum (after "unload" or a peak) would
                     // find it again at once: no guard there
                     if model.cord_rate(&y).abs() > PEAK_RATE_FLOOR_M_S {
-                        events.push(stop("extension_peak", &peak, Direction::Falling));
+                        events.push(stop(
+                            RestrainerEvent::ExtensionPeak,
+                            &peak,
+                            Direction::Falling,
+                        ));
                     }
                     if segment_start.is_none() {
                         segment_start = Some((t, y, history.len(), omega_min, min_depth));
                     }
                 }
                 (RestrainerModel::Tether, Regime::Elastic) => {
-                    events.push(stop("slack", &extension, Direction::Falling));
-                    events.push(stop("tear", &tear, Direction::Rising));
+                    events.push(stop(RestrainerEvent::Slack, &extension, Direction::Falling));
+                    events.push(stop(RestrainerEvent::Tear, &tear, Direction::Rising));
                     // a segment that starts at a maximum (after "unload" or a peak) would
                     // find it again at once: no guard there
                     if model.cord_rate(&y).abs() > PEAK_RATE_FLOOR_M_S {
-                        events.push(stop("extension_peak", &peak, Direction::Falling));
+                        events.push(stop(
+                            RestrainerEvent::ExtensionPeak,
+                            &peak,
+                            Direction::Falling,
+                        ));
                     }
                     if segment_start.is_none() {
                         segment_start = Some((t, y, history.len(), omega_min, min_depth));
                     }
                 }
                 (RestrainerModel::Tether, Regime::Tearing) => {
-                    events.push(stop("unload", &unload, Direction::Falling));
-                    events.push(stop("release", &release, Direction::Rising));
+                    events.push(stop(RestrainerEvent::Unload, &unload, Direction::Falling));
+                    events.push(stop(RestrainerEvent::Release, &release, Direction::Rising));
                 }
                 (RestrainerModel::Tether, Regime::Released) => {
-                    events.push(stop("clear", &clear, Direction::Rising));
-                    events.push(stop("closest", &closest, Direction::Rising));
+                    events.push(stop(RestrainerEvent::Clear, &clear, Direction::Rising));
+                    events.push(stop(RestrainerEvent::Closest, &closest, Direction::Rising));
                 }
             }
             let contact_fns: Vec<EventFn<'_>> = if tether {
@@ -219,7 +288,7 @@ pub fn simulate(
                 Vec::new()
             };
             for f in &contact_fns {
-                events.push(stop("contact", &**f, Direction::Falling));
+                events.push(stop(RestrainerEvent::Contact, &**f, Direction::Falling));
             }
             // Each pair's closest approach (its normal rate rising through zero): a corner that
             // went in and out between two steps shows there as a depth below its floor.
@@ -229,8 +298,8 @@ pub fn simulate(
             // (hysteresis: right after crossing the reach, on the side it crossed to)
             let near = tether
                 && match last_event {
-                    "out_of_reach" => false,
-                    "reach" => true,
+                    Some(RestrainerEvent::OutOfReach) => false,
+                    Some(RestrainerEvent::Reach) => true,
                     _ => c.clearance(&y) < 0.0,
                 };
             if skip_time.to_bits() != t.to_bits() {
@@ -250,13 +319,17 @@ pub fn simulate(
                 })
                 .collect();
             for f in &approach_fns {
-                events.push(stop("closest_corner", &**f, Direction::Rising));
+                events.push(stop(
+                    RestrainerEvent::ClosestCorner,
+                    &**f,
+                    Direction::Rising,
+                ));
             }
             if tether && regime != Regime::Released {
                 if near {
-                    events.push(stop("out_of_reach", &clear, Direction::Rising));
+                    events.push(stop(RestrainerEvent::OutOfReach, &clear, Direction::Rising));
                 } else {
-                    events.push(stop("reach", &clear, Direction::Falling));
+                    events.push(stop(RestrainerEvent::Reach, &clear, Direction::Falling));
                 }
             }
             // Corners let below the surface (resting, or overlapping at the start): their floor
@@ -270,16 +343,16 @@ pub fn simulate(
                 })
                 .collect();
             for f in &out_fns {
-                events.push(stop("corner_out", &**f, Direction::Rising));
+                events.push(stop(RestrainerEvent::CornerOut, &**f, Direction::Rising));
             }
             events.push(Event {
-                name: "omega_p_zero",
+                name: RestrainerEvent::PitchRateZero,
                 function: &omega,
                 direction: Direction::Both,
                 action: EventAction::Record,
             });
             events.push(Event {
-                name: "omega_p_extremum",
+                name: RestrainerEvent::PitchRateExtremum,
                 function: &omega_dot,
                 direction: Direction::Both,
                 action: EventAction::Record,
@@ -296,7 +369,8 @@ pub fn simulate(
             let call_start = (t, y, history.len(), omega_min, min_depth);
             let rhs = |_t: f64, y: &[f64; N], dy: &mut [f64; N]| model.derivatives(reg, y, dy);
             let observer = |t: f64, y: &[f64; N]| {
-                omega_min = omega_min.min(y[body::WP].abs());
+                let (p, b) = (two_body::platform(y), two_body::booster(y));
+                omega_min = omega_min.min(p.rate_rad_s.abs());
                 if tether {
                     min_depth = min_depth.min(c.min_depth(y));
                 }
@@ -304,38 +378,39 @@ pub fn simulate(
                     return;
                 }
                 let l = model.loads(reg, y);
-                let v = (y[idx::TU] * y[idx::TU] + y[idx::TW] * y[idx::TW]).sqrt();
-                let drag = model.trajectory.drag_m_s2(y[idx::TH], v);
+                let track = model.track(y);
+                let (u, w) = (track.horizontal_m_s, track.vertical_m_s);
+                let v = (u * u + w * w).sqrt();
+                let drag = model.trajectory.drag_m_s2(track.altitude_m, v);
                 let res = microgravity::residual(
                     experiment_distance_m,
-                    y[body::WP],
-                    l.torque_p / model.j_p,
+                    p.rate_rad_s,
+                    l.torque_p / model.bodies.j_p,
                     drag,
                 );
-                let gamma = y[idx::TW].atan2(y[idx::TU]);
-                let pitch = model.axis_angle(y) + y[body::AP];
+                let gamma = w.atan2(u);
+                let pitch = model.axis_angle(y) + p.attitude_rad;
                 history.push(&[
                     t,
-                    y[idx::TH],
-                    y[idx::TX],
+                    track.altitude_m,
+                    track.downrange_m,
                     v,
                     wrapped_deg(gamma),
                     wrapped_deg(pitch),
                     wrapped_deg(pitch - gamma),
-                    y[body::WP],
-                    wrapped_deg(y[body::AP]),
-                    wrapped_deg(y[body::AB]),
-                    y[body::WB],
-                    ((y[body::XP] - y[body::XB]).powi(2) + (y[body::YP] - y[body::YB]).powi(2))
-                        .sqrt(),
+                    p.rate_rad_s,
+                    wrapped_deg(p.attitude_rad),
+                    wrapped_deg(b.attitude_rad),
+                    b.rate_rad_s,
+                    model.cg_distance(y),
                     Model::relative_velocity(y),
                     l.tension_n,
-                    y[idx::TORN],
+                    model.torn_length_m(y),
                     res.centripetal_g,
                     res.total_g,
                 ]);
             };
-            let torn_before = y[idx::TORN];
+            let torn_before = model.torn_length_m(&y);
             let mut seg_options = options.with_evaluations_used(rhs_evaluations);
             if let Some(h) = h_cap {
                 seg_options.h_max = seg_options.h_max.min(h);
@@ -361,7 +436,7 @@ pub fn simulate(
             t = sol.t;
             y = sol.y;
             if regime == Regime::Tearing {
-                tear_work += model.force_n * (y[idx::TORN] - torn_before);
+                tear_work += model.force_n * (model.torn_length_m(&y) - torn_before);
             }
             let (name, index) = match sol.termination {
                 Termination::EndTime => {
@@ -370,8 +445,8 @@ pub fn simulate(
                 }
                 Termination::Event { name, index } => (name, index),
             };
-            last_event = name;
-            if name == "closest_corner" {
+            last_event = Some(name);
+            if name == RestrainerEvent::ClosestCorner {
                 if let Some(&k) = index
                     .checked_sub(approach_start)
                     .and_then(|i| approach_pairs.get(i))
@@ -397,17 +472,10 @@ pub fn simulate(
                     let (t_s, y_s, rows, om, md) = call_start;
                     let cap = contact_cap.map_or((t - t_s) / 16.0, |h| h / 16.0);
                     if cap.is_nan() || cap <= options.h_min {
-                        return Err(SimError::Model {
-                            phase,
-                            time_s: t,
-                            message: "a contact between the bodies cannot be resolved (step cap \
-                                      below h_min)"
-                                .to_owned(),
-                            state: format!("{y:?}"),
-                        });
+                        return Err(model_error(t, &y, ModelFailure::ContactStepBelowMinimum));
                     }
                     if regime == Regime::Tearing {
-                        tear_work -= model.force_n * (y[idx::TORN] - torn_before);
+                        tear_work -= model.force_n * (model.torn_length_m(&y) - torn_before);
                     }
                     (t, y) = (t_s, y_s);
                     history.truncate(rows);
@@ -420,10 +488,10 @@ pub fn simulate(
                 continue;
             }
             contact_cap = None;
-            if name == "reach" || name == "out_of_reach" {
+            if name == RestrainerEvent::Reach || name == RestrainerEvent::OutOfReach {
                 continue;
             }
-            if name == "corner_out" {
+            if name == RestrainerEvent::CornerOut {
                 for (k, f) in floor.iter_mut().enumerate() {
                     if c.depth(k, &y) > 0.0 {
                         *f = 0.0;
@@ -431,7 +499,7 @@ pub fn simulate(
                 }
                 continue;
             }
-            if name == "extension_peak" {
+            if name == RestrainerEvent::ExtensionPeak {
                 let (t_s, y_s, rows, om, md) =
                     segment_start.unwrap_or((t, y, history.len(), omega_min, min_depth));
                 // past the threshold by more than round-off, and not the segment's start (a
@@ -445,14 +513,7 @@ pub fn simulate(
                     // "taut" or "tear" was stepped over: fly the segment again, shorter steps
                     let cap = h_cap.map_or((t - t_s) / 16.0, |h| h / 16.0);
                     if cap.is_nan() || cap <= options.h_min {
-                        return Err(SimError::Model {
-                            phase,
-                            time_s: t,
-                            message:
-                                "the cord's re-tautening cannot be resolved (step cap below h_min)"
-                                    .to_owned(),
-                            state: format!("{y:?}"),
-                        });
+                        return Err(model_error(t, &y, ModelFailure::RetautStepBelowMinimum));
                     }
                     (t, y) = (t_s, y_s);
                     history.truncate(rows);
@@ -476,7 +537,7 @@ pub fn simulate(
                     }
                 }
             }
-            if name == "contact" {
+            if name == RestrainerEvent::Contact {
                 let new = c.resolve(&mut y);
                 let mut resting = false;
                 for i in &new {
@@ -487,18 +548,14 @@ pub fn simulate(
                 }
                 resting_impacts = if resting { resting_impacts + 1 } else { 0 };
                 if resting_impacts > contact::MAX_RESTING_IMPACTS {
-                    return Err(SimError::Model {
-                        phase,
-                        time_s: t,
-                        message: format!(
-                            "the platform and the booster came to rest against each other \
-                             ({} impacts slower than {} m/s in a row): resting contact is not \
-                             modelled",
-                            resting_impacts,
-                            contact::RESTING_SPEED_M_S
-                        ),
-                        state: format!("{y:?}"),
-                    });
+                    return Err(model_error(
+                        t,
+                        &y,
+                        ModelFailure::RestingContact {
+                            impacts: resting_impacts,
+                            speed_m_s: contact::RESTING_SPEED_M_S,
+                        },
+                    ));
                 }
                 impacts.extend(new);
                 if regime == Regime::Tearing && model.cord_rate(&y) < 0.0 {
@@ -507,7 +564,7 @@ pub fn simulate(
                 }
                 continue;
             }
-            if name == "clear" || name == "closest" {
+            if name == RestrainerEvent::Clear || name == RestrainerEvent::Closest {
                 if c.out_of_reach(&y) {
                     end_reason = EndReason::Release;
                     break;
@@ -515,7 +572,7 @@ pub fn simulate(
                 continue;
             }
             regime = match name {
-                "release" => {
+                RestrainerEvent::Release => {
                     release_time_s = Some(t);
                     if !tether || c.out_of_reach(&y) {
                         end_reason = EndReason::Release;
@@ -523,13 +580,13 @@ pub fn simulate(
                     }
                     Regime::Released
                 }
-                "stall" => {
+                RestrainerEvent::Stall => {
                     end_reason = EndReason::Stall;
                     break;
                 }
-                "taut" | "unload" => Regime::Elastic,
-                "slack" => Regime::Slack,
-                "tear" => Regime::Tearing,
+                RestrainerEvent::Taut | RestrainerEvent::Unload => Regime::Elastic,
+                RestrainerEvent::Slack => Regime::Slack,
+                RestrainerEvent::Tear => Regime::Tearing,
                 _ => classify(model, &y),
             };
         }

@@ -82,7 +82,7 @@ mod recorder;
 mod simulate;
 mod summary;
 
-pub use model::Model;
+pub use model::{Model, N, idx};
 pub use params::{
     DEFAULT_COMPRESSION_M, DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, DEFAULT_SPRING_COUNT,
     DEFAULT_SPRING_FORCE_N, DEFAULT_STROKE_M, Integrator, SeparationModel, SeparationParams,
@@ -92,28 +92,9 @@ pub use recorder::HISTORY_COLUMNS;
 pub use simulate::{CONTACT_TOLERANCE_M, ContactInterval, Outcome, simulate};
 pub use summary::summary;
 
-use crate::dynamics::two_body::{self};
 use crate::error::SimError;
 use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
-use crate::state::{BoosterState, FlightState};
-
-/// Number of state components: the two bodies' [`two_body::N`] and 4 for the platform's
-/// trajectory.
-pub const N: usize = two_body::N + 4;
-
-/// Index of each state component: the two bodies' ([`two_body::idx`]), then the platform's
-/// trajectory.
-pub mod idx {
-    pub use crate::dynamics::two_body::idx::*;
-    /// Platform trajectory: downrange, m.
-    pub const TX: usize = 12;
-    /// Platform trajectory: altitude, m.
-    pub const TH: usize = 13;
-    /// Platform trajectory: horizontal velocity, m/s.
-    pub const TU: usize = 14;
-    /// Platform trajectory: vertical velocity (up), m/s.
-    pub const TW: usize = 15;
-}
+use crate::state::FlightState;
 
 /// Runs the separation phase from `start` (the stack's state, or `[separation.initial]`).
 pub fn run(
@@ -128,7 +109,6 @@ pub fn run(
         params,
         &start,
         Integrator::Adaptive(*ctx.integrator),
-        true,
     )?;
     Ok(result(&model, &start, outcome))
 }
@@ -153,7 +133,7 @@ pub fn result(model: &Model<'_>, start: &FlightState, outcome: Outcome) -> Phase
             outcome.rim_passes
         ));
     }
-    let v_rel = y[idx::VXP] - y[idx::VXB];
+    let v_rel = model.relative_velocity(y);
     if model.kind == SeparationModel::Paper && outcome.t_end <= outcome.t0 {
         warnings.push(format!(
             "paper model: the initial skew alone opens x_p + x_b = R sin α0 = {:.1} mm to the \
@@ -166,29 +146,7 @@ pub fn result(model: &Model<'_>, start: &FlightState, outcome: Outcome) -> Phase
             "the bodies are not opening at the end (relative velocity {v_rel:.3} m/s)"
         ));
     }
-    let (u, w) = (y[idx::TU], y[idx::TW]);
-    let end = FlightState {
-        time_s: outcome.t_end,
-        altitude_m: y[idx::TH],
-        downrange_m: y[idx::TX],
-        crossrange_m: start.crossrange_m,
-        velocity_m_s: u.hypot(w),
-        flight_path_angle_rad: w.atan2(u),
-        pitch_rad: model.axis_angle(y) + y[idx::AP],
-        pitch_rate_rad_s: y[idx::WP],
-        booster: Some(BoosterState {
-            separation_distance_m: model.joint_opening(y),
-            separation_rate_m_s: model.joint_opening_rate(y),
-            pitch_rad: y[idx::AB],
-            pitch_rate_rad_s: y[idx::WB],
-            platform_pitch_rad: y[idx::AP],
-            cg_offset_axial_m: y[idx::XP] - y[idx::XB] + model.handover_offset_m,
-            cg_offset_lateral_m: y[idx::YP] - y[idx::YB],
-            cg_rate_axial_m_s: y[idx::VXP] - y[idx::VXB],
-            cg_rate_lateral_m_s: y[idx::VYP] - y[idx::VYB],
-        }),
-        motion_3d: None,
-    };
+    let end = model.flight_state(outcome.t_end, y, start);
     PhaseResult {
         phase: PhaseName::Separation,
         history: outcome.history,

@@ -1,26 +1,38 @@
 //! The separation dynamics with its parameters resolved: the springs' geometry and forces
 //! (the loads on the two bodies of [`crate::dynamics::two_body`]), the joint opening.
 
-use super::{N, SeparationModel, SeparationParams, idx};
+use super::{SeparationModel, SeparationParams};
 use crate::dynamics::point_mass::PointMass;
-use crate::dynamics::two_body::{TwoBodies, rotate, torque};
-use crate::error::SimError;
+use crate::dynamics::two_body::{self, HandOver, Track, TwoBodies, rotate, torque};
+use crate::error::{FailureState, ModelFailure, SimError};
 use crate::phase::{PhaseContext, PhaseName};
 use crate::state::FlightState;
+
+/// Number of state components: the two bodies' [`two_body::N`](crate::dynamics::two_body::N) and 4 for the platform's
+/// trajectory.
+pub const N: usize = two_body::N + 4;
+
+/// Index of each state component: the two bodies' ([`two_body::idx`](crate::dynamics::two_body::idx)), then the platform's
+/// trajectory.
+pub mod idx {
+    pub use crate::dynamics::two_body::idx::*;
+    /// Platform trajectory: downrange, m.
+    pub const TX: usize = 12;
+    /// Platform trajectory: altitude, m.
+    pub const TH: usize = 13;
+    /// Platform trajectory: horizontal velocity, m/s.
+    pub const TU: usize = 14;
+    /// Platform trajectory: vertical velocity (up), m/s.
+    pub const TW: usize = 15;
+}
 
 /// The separation dynamics with its parameters resolved to numbers.
 #[derive(Clone, Debug)]
 pub struct Model<'a> {
     /// Which model.
     pub kind: SeparationModel,
-    /// Platform mass, kg.
-    pub m_p: f64,
-    /// Platform pitch inertia, kg m².
-    pub j_p: f64,
-    /// Booster mass, kg.
-    pub m_b: f64,
-    /// Booster pitch inertia, kg m².
-    pub j_b: f64,
+    /// The two bodies' masses and pitch inertias.
+    pub bodies: TwoBodies,
     /// Joint radius R, m.
     pub radius_m: f64,
     /// Booster face radius (a pad beyond it cannot touch), m.
@@ -66,30 +78,24 @@ impl<'a> Model<'a> {
         start: &FlightState,
     ) -> Result<Self, SimError> {
         let phase = PhaseName::Separation;
-        let booster = ctx.booster.ok_or_else(|| SimError::Model {
+        let bad = |reason| SimError::Model {
             phase,
             time_s: start.time_s,
-            message: "separation needs the booster's mass properties ([booster])".to_owned(),
-            state: start.to_string(),
-        })?;
+            reason,
+            state: FailureState::Flight(*start),
+        };
+        let booster = ctx.booster.ok_or_else(|| bad(ModelFailure::NoBooster))?;
         let p = ctx.platform;
         let r = params.joint_radius_m.unwrap_or(p.radius_m);
         let n = params.springs.len();
-        let bad = |message: String| SimError::Model {
-            phase,
-            time_s: start.time_s,
-            message,
-            state: start.to_string(),
-        };
         if n == 0 {
-            return Err(bad("separation needs at least one spring".to_owned()));
+            return Err(bad(ModelFailure::NoSprings));
         }
         if !(params.offset_m >= 0.0 && params.offset_m <= 2.0 * r) {
-            return Err(bad(format!(
-                "offset x0 = {} m must be in [0, 2R = {} m]",
-                params.offset_m,
-                2.0 * r
-            )));
+            return Err(bad(ModelFailure::OffsetOutOfRange {
+                offset_m: params.offset_m,
+                max_m: 2.0 * r,
+            }));
         }
         let alpha0 = (params.offset_m / (2.0 * r)).asin();
         let y = (0..n)
@@ -109,10 +115,12 @@ impl<'a> Model<'a> {
         };
         Ok(Self {
             kind: params.model,
-            m_p: p.mass_kg,
-            j_p: p.pitch_inertia_kg_m2,
-            m_b: booster.mass_kg,
-            j_b: booster.pitch_inertia_kg_m2,
+            bodies: TwoBodies {
+                m_p: p.mass_kg,
+                m_b: booster.mass_kg,
+                j_p: p.pitch_inertia_kg_m2,
+                j_b: booster.pitch_inertia_kg_m2,
+            },
             radius_m: r,
             booster_radius_m: booster.radius_m.max(r),
             d_p,
@@ -293,36 +301,66 @@ impl<'a> Model<'a> {
     /// dy/dt with the springs flagged in `active` pushing.
     pub fn derivatives(&self, active: &[bool], y: &[f64; N], dy: &mut [f64; N]) {
         let (f, tau_p, tau_b) = self.loads(active, y);
-        let bodies = self.bodies();
-        bodies.rigid_derivatives(y, f, tau_p, tau_b, dy);
-        let extra = bodies.platform_accel_local(f, self.axis_angle(y));
+        self.bodies.rigid_derivatives(y, f, tau_p, tau_b, dy);
+        let extra = self.bodies.platform_accel_local(f, self.axis_angle(y));
         self.trajectory
             .derivatives(&y[idx::TX..], extra, &mut dy[idx::TX..]);
     }
 
     /// Kinetic energy of the two bodies in the free-falling frame, J.
     pub fn kinetic_energy(&self, y: &[f64; N]) -> f64 {
-        self.bodies().kinetic_energy(y)
+        self.bodies.kinetic_energy(y)
     }
 
     /// Linear momentum of the two bodies (x, y), kg m/s.
     pub fn momentum(&self, y: &[f64; N]) -> (f64, f64) {
-        self.bodies().momentum(y)
+        self.bodies.momentum(y)
     }
 
     /// Angular momentum about the frame origin, positive nose-up, kg m²/s.
     pub fn angular_momentum(&self, y: &[f64; N]) -> f64 {
-        self.bodies().angular_momentum(y)
+        self.bodies.angular_momentum(y)
     }
 
-    /// The two bodies' masses and inertias.
-    fn bodies(&self) -> TwoBodies {
-        TwoBodies {
-            m_p: self.m_p,
-            m_b: self.m_b,
-            j_p: self.j_p,
-            j_b: self.j_b,
-        }
+    /// The initial state: the bodies of [`Model::initial_bodies`] and the platform's
+    /// trajectory from the stack state `start`.
+    pub fn initial_state(&self, start: &FlightState) -> [f64; N] {
+        let mut y = self.initial_bodies();
+        let traj = crate::dynamics::planar::to_state(start);
+        y[idx::TX..].copy_from_slice(&traj[..4]);
+        y
+    }
+
+    /// The platform's trajectory in `y`.
+    pub fn track(&self, y: &[f64; N]) -> Track {
+        Track::of(&y[idx::TX..])
+    }
+
+    /// Relative velocity along x (platform minus booster), m/s.
+    pub fn relative_velocity(&self, y: &[f64; N]) -> f64 {
+        two_body::cg_rate(y).0
+    }
+
+    /// The platform's CG ahead of the booster's along x, m (the paper model's x_p + x_b of
+    /// eq 7, counting the initial R sin α0).
+    pub fn relative_displacement(&self, y: &[f64; N]) -> f64 {
+        two_body::cg_offset(y).0
+    }
+
+    /// The hand-over state at (t, y) of a separation from the stack state `start`.
+    pub fn flight_state(&self, t: f64, y: &[f64; N], start: &FlightState) -> FlightState {
+        two_body::flight_state(
+            y,
+            &HandOver {
+                time_s: t,
+                track: self.track(y),
+                crossrange_m: start.crossrange_m,
+                axis_angle_rad: self.axis_angle(y),
+                separation_distance_m: self.joint_opening(y),
+                separation_rate_m_s: self.joint_opening_rate(y),
+                axial_offset_m: self.handover_offset_m,
+            },
+        )
     }
 
     /// Distance of the platform's base centre ahead of the booster face, along its normal, m.

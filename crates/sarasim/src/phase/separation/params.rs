@@ -1,5 +1,6 @@
 //! The separation's parameters (springs, model, durations) and the integrator it runs with.
 
+use crate::history::HistoryMode;
 use crate::ode;
 use crate::phase::coast;
 use crate::state::FlightState;
@@ -74,8 +75,8 @@ pub struct SeparationParams {
     pub booster_cg_to_joint_m: Option<f64>,
     /// Longest separation before the phase fails, s.
     pub max_duration_s: f64,
-    /// History sampling interval, s.
-    pub output_interval_s: f64,
+    /// History rows (the scenario's `output_interval_s`: a row every that many seconds).
+    pub history: HistoryMode,
     /// The stack's trajectory state at the start when separation runs first
     /// (`[separation.initial]`).
     pub initial: Option<FlightState>,
@@ -98,7 +99,7 @@ impl Default for SeparationParams {
             platform_cg_to_joint_m: None,
             booster_cg_to_joint_m: None,
             max_duration_s: DEFAULT_MAX_DURATION_S,
-            output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
+            history: HistoryMode::Interval(DEFAULT_OUTPUT_INTERVAL_S),
             initial: None,
             trajectory_drag_coefficient: coast::DEFAULT_DRAG_COEFFICIENT,
         }

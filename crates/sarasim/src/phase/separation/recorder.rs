@@ -1,6 +1,7 @@
 //! The separation's history: its columns and the observer of a segment.
 
-use super::{Model, N, idx};
+use super::{Model, N};
+use crate::dynamics::two_body;
 use crate::history::History;
 use crate::state::wrapped_deg;
 
@@ -60,25 +61,27 @@ impl Sampler<'_, '_> {
         }
         *self.min_gap = self.min_gap.min(g_min);
         if self.history.last().is_none_or(|r| r[0] < t) {
-            let (u, w) = (y[idx::TU], y[idx::TW]);
+            let track = self.model.track(y);
+            let (p, b) = (two_body::platform(y), two_body::booster(y));
+            let (u, w) = (track.horizontal_m_s, track.vertical_m_s);
             let gamma = w.atan2(u);
-            let pitch = self.model.axis_angle(y) + y[idx::AP];
+            let pitch = self.model.axis_angle(y) + p.attitude_rad;
             self.history.push(&[
                 t,
-                y[idx::TH],
-                y[idx::TX],
+                track.altitude_m,
+                track.downrange_m,
                 u.hypot(w),
                 wrapped_deg(gamma),
                 wrapped_deg(pitch),
                 wrapped_deg(pitch - gamma),
-                y[idx::WP],
-                y[idx::XP] - self.x0.0,
-                y[idx::XB] - self.x0.1,
-                y[idx::VXP],
-                y[idx::VXB],
-                wrapped_deg(y[idx::AP]),
-                wrapped_deg(y[idx::AB]),
-                y[idx::WB],
+                p.rate_rad_s,
+                p.cg_m.0 - self.x0.0,
+                b.cg_m.0 - self.x0.1,
+                p.velocity_m_s.0,
+                b.velocity_m_s.0,
+                wrapped_deg(p.attitude_rad),
+                wrapped_deg(b.attitude_rad),
+                b.rate_rad_s,
                 g_min,
                 count,
                 force,

@@ -2,8 +2,9 @@
 //! segment, and what it produced ([`Outcome`]).
 
 use super::recorder::Sampler;
-use super::{HISTORY_COLUMNS, Integrator, Model, N, SeparationModel, SeparationParams, idx};
-use crate::error::SimError;
+use super::{HISTORY_COLUMNS, Integrator, Model, N, SeparationModel, SeparationParams};
+use crate::dynamics::two_body;
+use crate::error::{FailureState, ModelFailure, SimError};
 use crate::history::History;
 use crate::ode::{self, Direction, Event, EventAction, EventId, Output, Termination};
 use crate::phase::PhaseName;
@@ -129,22 +130,20 @@ where
 }
 
 /// Runs the separation dynamics of `model` from the stack state `start`: the event loop that
-/// keeps the contact set and restarts the integration at every change. `record`: keep the
-/// history (sampled every `params.output_interval_s`, plus every event).
+/// keeps the contact set and restarts the integration at every change, keeping the history
+/// rows of `params.history` (plus a row at every event).
 pub fn simulate(
     model: &Model<'_>,
     params: &SeparationParams,
     start: &FlightState,
     integrator: Integrator,
-    record: bool,
 ) -> Result<Outcome, SimError> {
     let phase = PhaseName::Separation;
+    let record = params.history.records();
     let n = model.spring_count();
     let t0 = start.time_s;
     let t_limit = t0 + params.max_duration_s;
-    let mut y = model.initial_bodies();
-    let traj = crate::dynamics::planar::to_state(start);
-    y[idx::TX..].copy_from_slice(&traj[..4]);
+    let mut y = model.initial_state(start);
     let y0 = y;
     let mut t = t0;
 
@@ -182,14 +181,10 @@ pub fn simulate(
         })
         .collect();
     // Paper model: x_p + x_b of eq 7 (x_p(0) = R sin α0, x_b(0) = 0) is X_p − X_b here.
-    let paper_end = move |_t: f64, y: &[f64; N]| y[idx::XP] - y[idx::XB] - x_m;
+    let paper_end = move |_t: f64, y: &[f64; N]| model.relative_displacement(y) - x_m;
     let clearance = |_t: f64, y: &[f64; N]| model.clearance(y);
 
-    let rows = if record {
-        ((params.max_duration_s.min(5.0)) / params.output_interval_s) as usize
-    } else {
-        0
-    };
+    let rows = params.history.expected_rows(params.max_duration_s.min(5.0));
     let mut history = History::with_capacity(&HISTORY_COLUMNS, rows);
     let mut min_gap = f64::INFINITY;
     // Last loss of contact (pin-stop): time, state, history length.
@@ -204,8 +199,10 @@ pub fn simulate(
             return Err(SimError::Model {
                 phase,
                 time_s: t,
-                message: format!("more than {MAX_SEGMENTS} contact changes"),
-                state: format!("{y:?}"),
+                reason: ModelFailure::TooManyContactChanges {
+                    limit: MAX_SEGMENTS,
+                },
+                state: FailureState::Vector(y.to_vec()),
             });
         }
         let all_free = pin_stop && released.iter().all(|r| *r) && !active.iter().any(|a| *a);
@@ -266,7 +263,10 @@ pub fn simulate(
             model,
             released: &released,
             active: active_now,
-            x0: (y0[idx::XP], y0[idx::XB]),
+            x0: (
+                two_body::platform(&y0).cg_m.0,
+                two_body::booster(&y0).cg_m.0,
+            ),
             history: &mut history,
             min_gap: &mut min_gap,
         };
@@ -274,7 +274,7 @@ pub fn simulate(
         // again, and then it is integrated once more, recorded, to that touch).
         let recorded = record && !all_free;
         let output = if recorded {
-            Output::Interval(params.output_interval_s)
+            Output::from(params.history)
         } else {
             Output::None
         };
@@ -303,7 +303,7 @@ pub fn simulate(
                     y,
                     t_limit,
                     &events,
-                    Output::Interval(params.output_interval_s),
+                    Output::from(params.history),
                     |t, y: &[f64; N]| sampler.sample(t, y),
                 )
                 .map_err(|source| SimError::Integration { phase, source })?;
@@ -317,11 +317,10 @@ pub fn simulate(
                 return Err(SimError::Model {
                     phase,
                     time_s: t,
-                    message: format!(
-                        "the separation did not end within separation.max_duration_s = {} s",
-                        params.max_duration_s
-                    ),
-                    state: format!("{y:?}"),
+                    reason: ModelFailure::SeparationUnfinished {
+                        max_duration_s: params.max_duration_s,
+                    },
+                    state: FailureState::Vector(y.to_vec()),
                 });
             }
             Termination::Event { name, .. } => name,

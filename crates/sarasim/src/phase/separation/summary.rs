@@ -1,6 +1,7 @@
 //! The separation's summary.
 
-use super::{Model, Outcome, idx};
+use super::{Model, Outcome};
+use crate::dynamics::two_body;
 use crate::history::Summary;
 use crate::state::wrapped_deg;
 
@@ -8,14 +9,15 @@ use crate::state::wrapped_deg;
 /// platform's ω_p of Fig 3), the energies and the springs (`springs_touched`: how many ever pushed).
 pub fn summary(model: &Model<'_>, outcome: &Outcome) -> Summary {
     let y = &outcome.y_end;
+    let (p, b) = (two_body::platform(y), two_body::booster(y));
     let mut s = Summary::new();
-    s.set("pitch_rate_end_rad_s", y[idx::WP]);
-    s.set("booster_pitch_rate_end_rad_s", y[idx::WB]);
-    s.set("v_p_m_s", y[idx::VXP]);
-    s.set("v_b_m_s", y[idx::VXB]);
-    s.set("relative_velocity_m_s", y[idx::VXP] - y[idx::VXB]);
-    s.set("platform_tilt_end_deg", wrapped_deg(y[idx::AP]));
-    s.set("booster_tilt_end_deg", wrapped_deg(y[idx::AB]));
+    s.set("pitch_rate_end_rad_s", p.rate_rad_s);
+    s.set("booster_pitch_rate_end_rad_s", b.rate_rad_s);
+    s.set("v_p_m_s", p.velocity_m_s.0);
+    s.set("v_b_m_s", b.velocity_m_s.0);
+    s.set("relative_velocity_m_s", model.relative_velocity(y));
+    s.set("platform_tilt_end_deg", wrapped_deg(p.attitude_rad));
+    s.set("booster_tilt_end_deg", wrapped_deg(b.attitude_rad));
     s.set("duration_s", outcome.t_end - outcome.t0);
     s.set("spring_energy_j", outcome.spring_energy_j);
     s.set("kinetic_energy_j", model.kinetic_energy(y));

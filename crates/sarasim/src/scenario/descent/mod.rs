@@ -31,9 +31,8 @@ use serde::Deserialize;
 use super::Checks;
 use super::integrator::{OverrideLimits, Overrides};
 use super::state::InitialStateConfig;
-use crate::phase::descent::{
-    DescentParams, HistoryMode, MAX_PARACHUTES, PlatformAero, SettledModel,
-};
+use crate::history::HistoryMode;
+use crate::phase::descent::{DescentParams, MAX_PARACHUTES, PlatformAero, SettledModel};
 
 mod parachute;
 
