@@ -1,6 +1,6 @@
 //! A key given twice is refused (exit 2, naming the key and pointing at the second one):
 //! two `--vary` of one key in a sweep, two `--set` of one key, two `[[dispersions]]` of one
-//! key. Each used to run and label rows or columns with values that were not flown.
+//! key. Run, each would label rows or columns with values that were not flown.
 
 mod common;
 use common::{SARA_MC, sarasim, scratch};

@@ -185,7 +185,7 @@ fn an_interrupted_campaign_resumes_without_rerunning_written_rows() {
 
 #[test]
 fn a_changed_digit_in_the_partial_file_is_detected_and_that_run_flown_again() {
-    // The reproducer: a doctored value in a partial row used to be taken as computed.
+    // A doctored value in a partial row is not taken as computed.
     let dir = scratch("mc-doctored");
     let whole = dir.join("whole");
     ok(&mc(&whole, &[]));

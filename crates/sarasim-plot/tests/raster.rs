@@ -1,4 +1,4 @@
-//! The PNG against the SVG it is rasterised from, on data that broke the old bitmap path: a
+//! The PNG against the SVG it is rasterised from, on data that can break a bitmap path: a
 //! one-sample spike, a series that leaves the axis range, a series entirely outside it. The
 //! SVG's own geometry (its polylines and the plot frame, parsed from the document) is the
 //! reference: every pixel of a series' colour must lie on that series' SVG path, the spike

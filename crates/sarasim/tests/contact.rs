@@ -276,18 +276,21 @@ fn colliding_bodies_never_interpenetrate_and_keep_the_conservation_laws() {
                     assert!(!out.impacts.is_empty(), "{case}: no impact");
                     collided += 1;
                     assert!(model.contact.out_of_reach(&out.y_end), "{case}");
-                    let (b0, b1) = (model.momentum(&out.y0), model.momentum(&out.y_end));
+                    let (b0, b1) = (
+                        model.bodies.momentum(&out.y0),
+                        model.bodies.momentum(&out.y_end),
+                    );
                     let scale = M_P * v;
                     assert!((b0.0 - b1.0).abs() < 1e-9 * scale, "{case}");
                     assert!((b0.1 - b1.1).abs() < 1e-9 * scale, "{case}");
                     let (l0, l1) = (
-                        model.angular_momentum(&out.y0),
-                        model.angular_momentum(&out.y_end),
+                        model.bodies.angular_momentum(&out.y0),
+                        model.bodies.angular_momentum(&out.y_end),
                     );
                     assert!((l0 - l1).abs() < 1e-9 * (scale * 2.0 + l0.abs()), "{case}");
                     let (k0, k1) = (
-                        model.kinetic_energy(&out.y0),
-                        model.kinetic_energy(&out.y_end),
+                        model.bodies.kinetic_energy(&out.y0),
+                        model.bodies.kinetic_energy(&out.y_end),
                     );
                     let lost: f64 = out.impacts.iter().map(|i| i.energy_loss_j).sum();
                     assert!(

@@ -146,7 +146,7 @@ fn every_angle_of_every_phase_is_wrapped_to_the_half_open_interval() {
     let d = m.phase(sarasim::phase::PhaseName::Descent).unwrap();
     let pitch = d.history.column("pitch_deg").unwrap();
     // nose down at the drogue's deployment (α ≈ 0.5° on a path ≈ 89.5° below the horizon),
-    // one turn's worth of 360° multiples away from the -450 it used to print
+    // wrapped to (−180°, 180°], not a multiple of 360° away (e.g. −450)
     let stab = m.phase(sarasim::phase::PhaseName::Stabilization).unwrap();
     let stab_pitch = stab.history.column("pitch_deg").unwrap();
     assert_eq!(pitch[0].to_bits(), stab_pitch.last().unwrap().to_bits());
@@ -204,8 +204,8 @@ fn one_quantity_has_one_name_and_joins_up_across_phase_boundaries() {
 /// `sarasim run scenarios/sara.toml` is a physically valid flight: the restrainer's cord is torn
 /// through (its booster end on the booster's front face, so the tension turns the booster
 /// too), the bodies never touch, the coast's G_m from the pitch rate stays below the paper's
-/// 1e-5 for a useful window, and no phase warns (the old nominal cord was never released, the
-/// booster overlapped the platform by 0.45 m and G_m stayed above 1e-5 for the whole coast).
+/// 1e-5 for a useful window, and no phase warns (neither a cord that is never released, nor
+/// the booster overlapping the platform, nor G_m above 1e-5 for the whole coast).
 #[test]
 fn nominal_sara_mission_is_a_valid_flight_without_warnings() {
     use sarasim::mission;

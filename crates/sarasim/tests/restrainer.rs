@@ -68,7 +68,7 @@ fn params(model: RestrainerModel) -> RestrainerParams {
     }
 }
 
-fn simulate(spec: &MissionSpec) -> (restrainer::Model<'_>, restrainer::Outcome) {
+fn simulate(spec: &MissionSpec) -> (restrainer::RestrainerDynamics<'_>, restrainer::Outcome) {
     let p = spec.restrainer().unwrap();
     let (model, y0, traj, mated) = restrainer::setup(&spec.context(), p, None).unwrap();
     let out = restrainer::simulate(
@@ -119,11 +119,14 @@ fn tether_conserves_momentum_and_closes_the_energy_budget() {
     });
     let (model, out) = simulate(&s);
     let (y0, y) = (&out.y0, &out.y_end);
-    let (px0, py0) = model.momentum(y0);
-    let (px, py) = model.momentum(y);
+    let (px0, py0) = model.bodies.momentum(y0);
+    let (px, py) = model.bodies.momentum(y);
     let p_scale = model.bodies.m_p * 0.3;
     assert!((px - px0).abs() / p_scale < 1e-9 && (py - py0).abs() / p_scale < 1e-9);
-    let (l0, l) = (model.angular_momentum(y0), model.angular_momentum(y));
+    let (l0, l) = (
+        model.bodies.angular_momentum(y0),
+        model.bodies.angular_momentum(y),
+    );
     assert!((l - l0).abs() / l0.abs() < 1e-9, "{l0} {l}");
     let e = model.extension(y);
     let elastic = if e > 0.0 {
@@ -131,7 +134,7 @@ fn tether_conserves_momentum_and_closes_the_energy_budget() {
     } else {
         0.0
     };
-    let lost = model.kinetic_energy(y0) - model.kinetic_energy(y);
+    let lost = model.bodies.kinetic_energy(y0) - model.bodies.kinetic_energy(y);
     assert!(
         (lost - out.tear_work_j - elastic).abs() / lost < 1e-9,
         "lost {lost}, tear {} + elastic {elastic}",

@@ -8,7 +8,7 @@ use sarasim::history::HistoryMode;
 use sarasim::mission::{MissionSpec, PhaseSpec};
 use sarasim::ode;
 use sarasim::phase::separation::{
-    self, Integrator, Model, SeparationModel, SeparationParams, SpringParams, idx,
+    self, Integrator, SeparationDynamics, SeparationModel, SeparationParams, SpringParams, idx,
 };
 use sarasim::state::FlightState;
 use sarasim::vehicle::{Booster, Platform};
@@ -63,9 +63,9 @@ fn summary_only(spec: &MissionSpec) -> SeparationParams {
     }
 }
 
-fn outcome(spec: &MissionSpec) -> (Model<'_>, separation::Outcome) {
+fn outcome(spec: &MissionSpec) -> (SeparationDynamics<'_>, separation::Outcome) {
     let p = &summary_only(spec);
-    let model = Model::new(&spec.context(), p, &stack()).unwrap();
+    let model = SeparationDynamics::new(&spec.context(), p, &stack()).unwrap();
     let out =
         separation::simulate(&model, p, &stack(), Integrator::Adaptive(spec.integrator)).unwrap();
     (model, out)
@@ -100,14 +100,14 @@ fn pin_stop_conserves_momentum_and_energy() {
         spec.booster.as_mut().unwrap().pitch_inertia_kg_m2 = booster_inertia;
         let (model, out) = outcome(&spec);
         let y = &out.y_end;
-        let (px, py) = model.momentum(y);
+        let (px, py) = model.bodies.momentum(y);
         let p_scale = model.bodies.m_p * y[idx::VXP].abs();
         assert!(px.abs() / p_scale < 1e-9, "p_x {px} vs {p_scale}");
         assert!(py.abs() / p_scale < 1e-9, "p_y {py}");
-        let l = model.angular_momentum(y);
+        let l = model.bodies.angular_momentum(y);
         let l_scale = model.bodies.j_p * y[idx::WP].abs();
         assert!(l.abs() / l_scale < 1e-9, "L {l} vs {l_scale}");
-        let ke = model.kinetic_energy(y);
+        let ke = model.bodies.kinetic_energy(y);
         assert!(
             rel(ke, out.spring_energy_j) < 1e-9,
             "KE {ke} vs spring energy {}",
@@ -132,10 +132,10 @@ fn paper_model_conserves_momentum() {
     let spec = spec(params(SeparationModel::Paper, 35.0));
     let (model, out) = outcome(&spec);
     let y = &out.y_end;
-    let (px, py) = model.momentum(y);
+    let (px, py) = model.bodies.momentum(y);
     assert!(px.abs() / (model.bodies.m_p * y[idx::VXP]) < 1e-9);
     assert!(py.abs() < 1e-15);
-    let l = model.angular_momentum(y);
+    let l = model.bodies.angular_momentum(y);
     assert!(l.abs() / (model.bodies.j_p * y[idx::WP].abs()) < 1e-9);
     // It ends when x_p + x_b (eq 7 positions, x_p(0) = R sin α0) reaches x_m = 25 mm.
     let d = y[idx::XP] - y[idx::XB];
@@ -182,7 +182,7 @@ fn initial_extension_follows_the_skew_geometry() {
     for model_kind in [SeparationModel::PinStop, SeparationModel::Paper] {
         let spec = spec(params(model_kind, 40.0));
         let p = spec.separation().unwrap();
-        let model = Model::new(&spec.context(), p, &stack()).unwrap();
+        let model = SeparationDynamics::new(&spec.context(), p, &stack()).unwrap();
         let y0 = model.initial_bodies();
         let a0 = (0.04f64 / 1.0).asin();
         for j in 0..12 {
@@ -202,7 +202,7 @@ fn initial_extension_follows_the_skew_geometry() {
 fn adaptive_result_matches_rk4_convergence() {
     let spec = spec(params(SeparationModel::PinStop, 35.0));
     let p = &summary_only(&spec);
-    let model = Model::new(&spec.context(), p, &stack()).unwrap();
+    let model = SeparationDynamics::new(&spec.context(), p, &stack()).unwrap();
     let reference =
         separation::simulate(&model, p, &stack(), Integrator::Adaptive(spec.integrator)).unwrap();
     let w_ref = reference.y_end[idx::WP];
@@ -248,7 +248,9 @@ fn end_state_adds_the_separation_velocity_to_the_trajectory() {
     assert!((b.pitch_rate_rad_s - y[idx::WB]).abs() < 1e-15);
     assert!((b.platform_pitch_rad - y[idx::AP]).abs() < 1e-15);
     assert!(b.separation_rate_m_s > 0.0);
-    assert!((r.summary.get("kinetic_energy_j").unwrap() - model.kinetic_energy(y)).abs() < 1e-9);
+    assert!(
+        (r.summary.get("kinetic_energy_j").unwrap() - model.bodies.kinetic_energy(y)).abs() < 1e-9
+    );
     let keys = [
         "pitch_rate_end_rad_s",
         "booster_pitch_rate_end_rad_s",
@@ -284,7 +286,7 @@ fn release_delays_make_torque_and_keep_the_bookkeeping() {
     assert_eq!(out.springs_in_contact_start, 7);
     // Springs 1-4 and 10-12 (y_j < 0 mostly) push first: negative torque.
     assert!(y[idx::WP] < -1e-3, "{}", y[idx::WP]);
-    assert!(rel(model.kinetic_energy(y), out.spring_energy_j) < 1e-9);
+    assert!(rel(model.bodies.kinetic_energy(y), out.spring_energy_j) < 1e-9);
 }
 
 /// The bundled `scenarios/sara.toml` runs separation → restrainer → coast, each phase starting
@@ -377,7 +379,7 @@ fn paper_model_with_skew_beyond_twice_the_stroke_ends_at_once() {
 fn springs_touched_counts_delayed_springs_that_never_pushed_at_the_start() {
     // Every spring released 3 ms after the start (a campaign's delays): none pushes at the
     // start, all twelve push later (zero offset: they are all compressed alike). The summary
-    // reports the twelve, not the zero at the start that every campaign run used to show.
+    // reports the twelve, not the count in contact at the start (zero).
     let mut p = params(SeparationModel::PinStop, 0.0);
     assert_eq!(p.springs.len(), 12);
     for spring in p.springs.iter_mut() {

@@ -268,6 +268,12 @@ pub(crate) fn bisect(mut inside: impl FnMut(f64) -> bool, a: f64, b: f64, tol: f
     0.5 * (lo + hi)
 }
 
+/// Fraction of a step by which the rates of located quantities are taken as forward
+/// differences along the state derivative: v̇ ≈ [v(y + ε ẏ) − v(y)] / ε, ε = this × h.
+/// Truncation ε v̈/2 and rounding 1e-16 v/ε both stay near 1e-8 of v̇ for a step of a tenth of
+/// an oscillation period.
+pub(crate) const RATE_STEP_FRACTION: f64 = 1e-6;
+
 /// A running maximum of a quantity located inside the steps (see the module docs).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Peak {

@@ -66,8 +66,8 @@ fn separation_checks(out: &mut Vec<Check>) {
         tight(&mut spec);
         let params = spec.separation().ok_or("no [separation]")?;
         let start = params.initial.ok_or("no [separation.initial]")?;
-        let model =
-            separation::Model::new(&spec.context(), params, &start).map_err(|e| e.to_string())?;
+        let model = separation::SeparationDynamics::new(&spec.context(), params, &start)
+            .map_err(|e| e.to_string())?;
         let summary_only = SeparationParams {
             history: HistoryMode::None,
             ..params.clone()
@@ -80,9 +80,9 @@ fn separation_checks(out: &mut Vec<Check>) {
         )
         .map_err(|e| e.to_string())?;
         let y = &outcome.y_end;
-        let (px, py) = model.momentum(y);
-        let l = model.angular_momentum(y);
-        let ke = model.kinetic_energy(y);
+        let (px, py) = model.bodies.momentum(y);
+        let l = model.bodies.angular_momentum(y);
+        let ke = model.bodies.kinetic_energy(y);
         let work = outcome.spring_energy_j;
         // Scales: the platform's momentum and J_p ω_p of the result.
         let p_scale = (2.0 * model.bodies.m_p * ke).sqrt();

@@ -214,11 +214,16 @@ fn mach_free_axial_zero_alpha(linear: &Linear, v: f64, a2: f64) -> Option<f64> {
 }
 
 impl<'a> PlanarModel<'a> {
-    /// dy/dt at y with the extra `loads`, from diagnostics `d` the caller already computed at
-    /// the same y with [`Self::diagnostics`]: the same result as [`Self::derivatives_with`]
-    /// without evaluating the atmosphere and the aerodynamics a second time (the descent needs
-    /// the diagnostics for its parachute forces).
-    pub fn derivatives_from(&self, y: &[f64; N], d: &Diagnostics, loads: Loads, dy: &mut [f64; N]) {
+    /// dy/dt at y with the extra `loads`, from the diagnostics `d` at the same y
+    /// ([`Self::diagnostics`]): the atmosphere and the aerodynamics are not evaluated again
+    /// (the descent needs the diagnostics for its parachute forces).
+    pub fn rates_from_diagnostics(
+        &self,
+        y: &[f64; N],
+        d: &Diagnostics,
+        loads: Loads,
+        dy: &mut [f64; N],
+    ) {
         let (st, ct) = y[idx::THETA].sin_cos();
         let aero = AeroLoads {
             axial_force_n: d.axial_force_n,
@@ -262,6 +267,14 @@ impl<'a> PlanarModel<'a> {
             (aero.moment_n_m + loads.moment_n_m[1]) / self.platform.pitch_inertia_kg_m2;
     }
 
+    /// Wind velocity (downrange, crossrange) at altitude `altitude_m`, m/s.
+    #[inline]
+    pub fn wind_m_s(&self, altitude_m: f64) -> [f64; 2] {
+        self.environment
+            .wind
+            .velocity_m_s(altitude_m - self.ground_altitude_m)
+    }
+
     /// Air-relative speed, density and aerodynamic loads at state `y`, with
     /// (sin θ, cos θ) = `pitch_sin_cos`: what the right-hand side needs, without the angles.
     ///
@@ -272,28 +285,9 @@ impl<'a> PlanarModel<'a> {
     /// need is computed: no Mach number (square root and division) either while the speed
     /// stays on a flat first segment of the C_A0(M) table. Any other model goes through
     /// [`Self::diagnostics`]. Both give the loads of [`Self::diagnostics`] bit for bit.
+    /// `wind` is the wind at the state's altitude ([`Self::wind_m_s`]).
     #[inline]
-    pub fn air_loads(&self, y: &[f64; N], pitch_sin_cos: (f64, f64)) -> AirLoads {
-        self.air_loads_in(y, pitch_sin_cos, self.wind_m_s(y[idx::H]))
-    }
-
-    /// Wind velocity (downrange, crossrange) at altitude `altitude_m`, m/s.
-    #[inline]
-    pub fn wind_m_s(&self, altitude_m: f64) -> [f64; 2] {
-        self.environment
-            .wind
-            .velocity_m_s(altitude_m - self.ground_altitude_m)
-    }
-
-    /// [`Self::air_loads`] with the wind at the state's altitude given (`wind_m_s`, from
-    /// [`Self::wind_m_s`]), for callers that need it too.
-    #[inline]
-    pub fn air_loads_in(
-        &self,
-        y: &[f64; N],
-        pitch_sin_cos: (f64, f64),
-        wind: [f64; 2],
-    ) -> AirLoads {
+    pub fn air_loads(&self, y: &[f64; N], pitch_sin_cos: (f64, f64), wind: [f64; 2]) -> AirLoads {
         let linear = match &self.aero.model {
             StaticModel::Linear(linear) if !matches!(self.aero.damping, PitchDamping::Table(_)) => {
                 linear
@@ -338,10 +332,10 @@ impl<'a> PlanarModel<'a> {
         out
     }
 
-    /// dy/dt from precomputed air loads (see [`Self::air_loads`]) plus the extra `loads`, with
+    /// dy/dt from the air loads `air` at y ([`Self::air_loads`]) plus the extra `loads`, with
     /// (sin θ, cos θ) = `pitch_sin_cos`.
     #[inline]
-    pub fn derivatives_from_loads(
+    pub fn rates_from_air_loads(
         &self,
         y: &[f64; N],
         pitch_sin_cos: (f64, f64),
@@ -359,13 +353,13 @@ impl<'a> PlanarModel<'a> {
 
     /// Air data, angles and aerodynamic loads at state `y`.
     pub fn diagnostics(&self, y: &[f64; N]) -> Diagnostics {
-        self.diagnostics_sc(y, y[idx::THETA].sin_cos())
+        self.diagnostics_given_pitch(y, y[idx::THETA].sin_cos())
     }
 
     /// [`Self::diagnostics`] with (sin θ, cos θ) = `pitch_sin_cos` given: for the linear law
     /// sin α and cos α then come from them and the air-relative velocity direction (as in
     /// [`Self::air_loads`]) instead of a second sin_cos. Equal to rounding.
-    pub fn diagnostics_sc(&self, y: &[f64; N], pitch_sin_cos: (f64, f64)) -> Diagnostics {
+    pub fn diagnostics_given_pitch(&self, y: &[f64; N], pitch_sin_cos: (f64, f64)) -> Diagnostics {
         let h = y[idx::H];
         let wind = self
             .environment
@@ -409,23 +403,8 @@ impl<'a> PlanarModel<'a> {
         d
     }
 
-    /// dy/dt at (t, y) with the extra `loads` added.
-    pub fn derivatives_with(&self, y: &[f64; N], loads: Loads, dy: &mut [f64; N]) {
-        let d = self.diagnostics(y);
-        self.derivatives_from(y, &d, loads, dy);
-    }
-
-    /// dy/dt at (t, y), aerodynamics and gravity only: the equations of
-    /// [`Self::derivatives_with`], through the cheaper closed form of the linear law when it
-    /// applies (equal to rounding, not bit for bit).
-    pub fn derivatives(&self, y: &[f64; N], dy: &mut [f64; N]) {
-        let sc = y[idx::THETA].sin_cos();
-        let air = self.air_loads(y, sc);
-        self.derivatives_from_loads(y, sc, &air, Loads::default(), dy);
-    }
-
     /// Rate of change of the angle of attack, dα/dt = dθ/dt − dγ_a/dt, rad/s, at state `y`
-    /// with derivatives `dy` (from [`Self::derivatives_with`]). The wind gradient's part of
+    /// with derivatives `dy`. The wind gradient's part of
     /// dγ_a/dt is neglected (entry and stabilisation fly in still air).
     pub fn angle_of_attack_rate_rad_s(&self, y: &[f64; N], dy: &[f64; N]) -> f64 {
         let wind = self
@@ -476,12 +455,14 @@ pub fn from_state(time_s: f64, y: &[f64; N], template: &FlightState) -> FlightSt
 }
 
 impl FlightDynamics<N> for PlanarModel<'_> {
-    /// The closed form of [`PlanarModel::derivatives`] with the added loads' pitch-plane
-    /// components (force x and z, moment y).
+    /// The aerodynamics, gravity and the added loads' pitch-plane components (force x and z,
+    /// moment y), through the cheaper closed form of the linear law when it applies
+    /// ([`PlanarModel::air_loads`]: equal to [`PlanarModel::rates_from_diagnostics`] to
+    /// rounding, not bit for bit).
     fn derivatives(&self, y: &[f64; N], loads: &Loads, dy: &mut [f64; N]) {
         let sc = y[idx::THETA].sin_cos();
-        let air = self.air_loads(y, sc);
-        self.derivatives_from_loads(y, sc, &air, *loads, dy);
+        let air = self.air_loads(y, sc, self.wind_m_s(y[idx::H]));
+        self.rates_from_air_loads(y, sc, &air, *loads, dy);
     }
 
     fn air_data(&self, y: &[f64; N]) -> AirData {
@@ -490,7 +471,7 @@ impl FlightDynamics<N> for PlanarModel<'_> {
 
     fn air_data_and_derivatives(&self, y: &[f64; N], loads: &Loads, dy: &mut [f64; N]) -> AirData {
         let d = self.diagnostics(y);
-        self.derivatives_from(y, &d, *loads, dy);
+        self.rates_from_diagnostics(y, &d, *loads, dy);
         AirData::from_diagnostics(y[idx::H], &d)
     }
 

@@ -58,7 +58,7 @@ fn linear_aero(axial: f64, damping: f64) -> Aerodynamics {
 fn rk4(model: &PlanarModel<'_>, mut y: [f64; N], dt: f64, steps: usize) -> [f64; N] {
     let f = |y: &[f64; N]| {
         let mut d = [0.0; N];
-        model.derivatives(y, &mut d);
+        FlightDynamics::derivatives(model, y, &Loads::default(), &mut d);
         d
     };
     let add = |y: &[f64; N], k: &[f64; N], s: f64| {
@@ -170,7 +170,7 @@ fn without_lift_and_curvature_the_model_is_the_papers_eqs_13_15_18_corrected() {
             omega,
         ];
         let mut dy = [0.0; N];
-        model.derivatives(&y, &mut dy);
+        FlightDynamics::derivatives(&model, &y, &Loads::default(), &mut dy);
         let (u, w) = (y[idx::U], y[idx::W]);
         let v_dot = (u * dy[idx::U] + w * dy[idx::W]) / v;
         let gamma_dot = (u * dy[idx::W] - w * dy[idx::U]) / (v * v);
@@ -211,7 +211,7 @@ fn lift_turns_the_path_by_cl_q_s_over_m_v() {
     let (h, v, gamma, alpha) = (35e3, 1800.0, -1.2_f64, 0.4_f64);
     let y = [0.0, h, v * gamma.cos(), v * gamma.sin(), gamma + alpha, 0.0];
     let mut dy = [0.0; N];
-    model.derivatives(&y, &mut dy);
+    FlightDynamics::derivatives(&model, &y, &Loads::default(), &mut dy);
     let gamma_dot = (y[idx::U] * dy[idx::W] - y[idx::W] * dy[idx::U]) / (v * v);
     let q = 0.5 * env.atmosphere.density_kg_m3(h) * v * v;
     let c = aero.coefficients(alpha, 0.0);
@@ -224,12 +224,10 @@ fn lift_turns_the_path_by_cl_q_s_over_m_v() {
     // the α̇ helper agrees with θ̇ − γ̇
     let a_dot = model.angle_of_attack_rate_rad_s(&y, &dy);
     assert!((a_dot - (dy[idx::THETA] - gamma_dot)).abs() < 1e-15);
-    // derivatives from precomputed diagnostics are the same, extra loads included
+    // the rates from the diagnostics, extra loads included
     let loads = Loads::pitch_plane(10.0, -20.0, 3.0);
-    let (mut a, mut b) = ([0.0; N], [0.0; N]);
-    model.derivatives_with(&y, loads, &mut a);
-    model.derivatives_from(&y, &model.diagnostics(&y), loads, &mut b);
-    assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits));
+    let mut a = [0.0; N];
+    model.rates_from_diagnostics(&y, &model.diagnostics(&y), loads, &mut a);
     // the dynamics seam gives the same numbers: air data and rates from one evaluation
     // bit for bit, the closed-form rates with the loads to rounding, the conversions
     let mut c = [0.0; N];
@@ -346,10 +344,10 @@ fn linear_fast_path_equals_the_general_equations() {
                 (0.29 * f).cos(),
             ];
             let mut fast = [0.0; N];
-            model.derivatives(&y, &mut fast);
+            FlightDynamics::derivatives(&model, &y, &Loads::default(), &mut fast);
             let d = model.diagnostics(&y);
             let mut general = [0.0; N];
-            model.derivatives_from(&y, &d, Loads::default(), &mut general);
+            model.rates_from_diagnostics(&y, &d, Loads::default(), &mut general);
             for i in 0..N {
                 assert!(
                     (fast[i] - general[i]).abs() < 1e-12 * (general[i].abs() + 1.0),

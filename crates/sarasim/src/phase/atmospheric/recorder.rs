@@ -14,7 +14,9 @@ use crate::dynamics::{FlightDynamics, Loads};
 use crate::gravity::G0_M_S2;
 use crate::history::{History, HistoryMode};
 use crate::ode::{self};
-use crate::phase::extremum::{Peak, bisect, brent_max, hermite_integral, hermite_partial_integral};
+use crate::phase::extremum::{
+    Peak, RATE_STEP_FRACTION, bisect, brent_max, hermite_integral, hermite_partial_integral,
+};
 use crate::state::wrapped_deg;
 use crate::vehicle::Platform;
 
@@ -91,11 +93,6 @@ const TRACKED: [Tracked; 6] = [
 const Q_PEAK: usize = 4;
 /// Index of the heat flux in [`TRACKED`].
 const HEAT_PEAK: usize = 5;
-
-/// Fraction of a step by which the rates are taken as forward differences along the state
-/// derivative: v̇ ≈ [v(y + ε ẏ) − v(y)] / ε, ε = this × h. Truncation ε v̈/2 and rounding
-/// 1e-16 v/ε both stay near 1e-8 of v̇ for a step of a tenth of an oscillation period.
-const RATE_STEP_FRACTION: f64 = 1e-6;
 
 /// Relative size of the corrected trapezoid's correction h (v̇₀ − v̇₁)/12 / v̄ above which a
 /// step's integrals are taken by Gauss-Legendre on its dense output instead of the Hermite

@@ -76,8 +76,8 @@ use quasi_steady::{
     QUASI_HISTORY_SPACING_S, QUASI_MAX_STEP_S, QUASI_STEADY_LIMIT, SETTLE_TOLERANCE_MAX,
     SETTLE_TOLERANCE_MIN, Shape,
 };
-use recorder::Recorder;
-use riser::{At, Model, RhsParts, same_state};
+use recorder::DescentRecorder;
+use riser::{At, DescentDynamics, RhsParts, same_state};
 pub use riser::{CROSS, CROSS_V, STATE_LEN};
 use settle::{SWING_CENTER_ZERO_RAD, SettleWatch};
 use triggers::{DescentEvent, EPS_ALTITUDE_M, EPS_TIME_S, Levels, Now, TriggerFunctions, fire_due};
@@ -118,7 +118,7 @@ pub fn run(
     let no_aero = no_aerodynamics();
     let aero = platform_aerodynamics(params, phase_ctx.aero, &mut warnings);
     let platform = phase_ctx.platform;
-    let model = Model::new(
+    let model = DescentDynamics::new(
         phase_ctx.environment,
         platform,
         aero.unwrap_or(&no_aero),
@@ -256,7 +256,7 @@ fn integrator_options(mut options: ode::Options, params: &DescentParams) -> ode:
 struct Context<'a> {
     environment: &'a Environment,
     params: &'a DescentParams,
-    model: &'a Model<'a>,
+    model: &'a DescentDynamics<'a>,
     options: ode::Options,
     start: FlightState,
 }
@@ -298,7 +298,7 @@ struct Flight {
     t: f64,
     y: [f64; STATE_LEN],
     runs: Vec<ChuteRun>,
-    rec: Recorder,
+    rec: DescentRecorder,
     stats: ode::Stats,
     /// The last entry of α into the settled band in each full-model segment, s.
     settle_entries: Vec<f64>,
@@ -321,7 +321,7 @@ impl Flight {
                 .iter()
                 .map(|c| ChuteRun::stowed(c, base_behind))
                 .collect(),
-            rec: Recorder::new(
+            rec: DescentRecorder::new(
                 &params.parachutes,
                 params.history,
                 params.max_duration_s,

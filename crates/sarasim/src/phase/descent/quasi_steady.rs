@@ -1,6 +1,6 @@
 //! The quasi-steady model: the first-order slow manifold of the settled system.
 
-use super::riser::{CROSS, CROSS_V, Model, STATE_LEN, Segment};
+use super::riser::{CROSS, CROSS_V, DescentDynamics, STATE_LEN, Segment};
 use crate::atmosphere::Atmosphere;
 use crate::dynamics::planar::idx;
 use crate::state::wrap_angle;
@@ -55,7 +55,7 @@ pub(super) struct Slow {
     pub(super) metric: f64,
 }
 
-impl Model<'_> {
+impl DescentDynamics<'_> {
     /// The state with the air-relative velocity straight down at `speed`, attitude α and no
     /// rotation, at the position of `y`.
     pub(super) fn hanging_state(

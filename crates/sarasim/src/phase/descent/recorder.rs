@@ -30,7 +30,7 @@ const BASE_COLUMNS: [&str; 17] = [
 ];
 
 /// History rows and running maxima.
-pub(super) struct Recorder {
+pub(super) struct DescentRecorder {
     pub(super) record: bool,
     pub(super) history: History,
     pub(super) ncols: usize,
@@ -41,7 +41,7 @@ pub(super) struct Recorder {
     pub(super) y0: f64,
 }
 
-impl Recorder {
+impl DescentRecorder {
     /// A recorder for the parachutes `chutes` with the sampling `mode` (room for the rows of
     /// up to `max_duration_s`, at most 2000 s, at an interval), from the start state's time
     /// `t0` and position (`x0`, `y0`) (downrange, crossrange).

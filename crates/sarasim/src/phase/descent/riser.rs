@@ -1,8 +1,8 @@
 //! The descent's model: its state (the planar platform's, with the crossrange drift
 //! appended), and its right-hand side: the planar platform plus the risers' loads, with the
 //! canopies' added mass (the module docs of [`super`] give the equations). The drivers,
-//! triggers, recorder and summary read the state only through [`Model::motion`],
-//! [`Model::altitude_m`] and the conversions here: the layout is this file's (and the slow
+//! triggers, recorder and summary read the state only through [`DescentDynamics::motion`],
+//! [`DescentDynamics::altitude_m`] and the conversions here: the layout is this file's (and the slow
 //! manifold's, `quasi_steady`) alone.
 
 use super::MAX_PARACHUTES;
@@ -147,7 +147,7 @@ pub(super) struct Eval {
 }
 
 /// The descent model: the planar platform plus the parachutes of a segment.
-pub(super) struct Model<'a> {
+pub(super) struct DescentDynamics<'a> {
     pub(super) planar: PlanarModel<'a>,
     pub(super) aero_on: bool,
     pub(super) mass_kg: f64,
@@ -157,7 +157,7 @@ pub(super) struct Model<'a> {
     pub(super) inv_inertia_1_kg_m2: f64,
 }
 
-impl<'a> Model<'a> {
+impl<'a> DescentDynamics<'a> {
     /// The descent model of `platform` in `environment` with the aerodynamics `aero` (none
     /// when `aero_on` is false: then `aero` is a model with no force), ending at
     /// `ground_altitude_m`.
@@ -184,7 +184,7 @@ impl<'a> Model<'a> {
     }
 }
 
-impl Model<'_> {
+impl DescentDynamics<'_> {
     /// The descent state of a hand-over [`FlightState`]: the planar body's
     /// ([`planar::to_state`]) with the start's crossrange and no crossrange velocity.
     pub(super) fn state_of(&self, s: &FlightState) -> [f64; STATE_LEN] {
@@ -234,7 +234,7 @@ impl Model<'_> {
     pub(super) fn evaluate(&self, t: f64, y: &[f64; STATE_LEN], seg: &Segment) -> Eval {
         let y6 = body(y);
         let sc = y[idx::THETA].sin_cos();
-        let d = self.planar.diagnostics_sc(&y6, sc);
+        let d = self.planar.diagnostics_given_pitch(&y6, sc);
         let wind = self.planar.wind_m_s(y[idx::H]);
         let mut e = self.loads::<true>(t, y, seg, sc, &AirLoads::from(&d), wind);
         e.d = d;
@@ -454,7 +454,7 @@ impl Model<'_> {
         let y6 = body(y);
         let sc = y[idx::THETA].sin_cos();
         let wind = self.planar.wind_m_s(y[idx::H]);
-        let air = self.planar.air_loads_in(&y6, sc, wind);
+        let air = self.planar.air_loads(&y6, sc, wind);
         let e = self.loads::<false>(t, y, seg, sc, &air, wind);
         self.rates(y, sc, &air, e.loads, dy);
         dy[CROSS] = y[CROSS_V];
@@ -466,7 +466,7 @@ impl Model<'_> {
         }
     }
 
-    /// The planar rates of [`PlanarModel::derivatives_from_loads`] (the module's equations)
+    /// The planar rates of [`PlanarModel::rates_from_air_loads`] (the module's equations)
     /// with 1/m, 1/J_p and one 1/r: multiplications instead of its five divisions (equal to
     /// rounding).
     #[inline(always)]
@@ -509,10 +509,10 @@ impl Model<'_> {
         dy[idx::OMEGA] = (air.moment_n_m + loads.moment_n_m[1]) * self.inv_inertia_1_kg_m2;
     }
 
-    /// What [`Recorder::sample`] reads of [`Self::evaluate`] (loads, tensions, load factor,
+    /// What [`DescentRecorder::sample`] reads of [`Self::evaluate`] (loads, tensions, load factor,
     /// drag area, airspeed; the angle of attack from `alpha_rad` when given), from the parts
     /// of a right-hand-side evaluation at the same (t, y): the same numbers bit for bit
-    /// (`air_loads_in` gives the loads of the diagnostics exactly), without the sin_cos, the
+    /// (`air_loads` gives the loads of the diagnostics exactly), without the sin_cos, the
     /// air data, the aerodynamics and the atan2 a second time.
     pub(super) fn sample_eval(
         &self,
@@ -617,7 +617,7 @@ mod tests {
 
     /// The right-hand side's multiplications by 1/m, 1/J, 1/r and its division-free riser
     /// force −½ ρ (C_D S) V_a v_a against the planar model's equations
-    /// ([`PlanarModel::derivatives_from`] with the diagnostics) and riser forces −T ê,
+    /// ([`PlanarModel::rates_from_diagnostics`] with the diagnostics) and riser forces −T ê,
     /// T = ½ ρ V_a² (C_D S), ê = v_a / V_a, at states across the descent envelope.
     #[test]
     fn right_hand_side_matches_the_planar_equations_with_riser_drag_to_rounding() {
@@ -638,7 +638,7 @@ mod tests {
                 &no_aero
             };
             let p = &spec.platform;
-            let model = Model::new(&spec.environment, p, aero, aero_on, 0.0);
+            let model = DescentDynamics::new(&spec.environment, p, aero, aero_on, 0.0);
             let mut seg = Segment {
                 n: 2,
                 ..Segment::default()
@@ -702,7 +702,7 @@ mod tests {
                     loads.moment_n_m[1] -= tension * (rx * ez - rz * ex);
                 }
                 let mut d6 = [0.0; planar::N];
-                model.planar.derivatives_from(&y6, &d, loads, &mut d6);
+                model.planar.rates_from_diagnostics(&y6, &d, loads, &mut d6);
                 let (ct_a, st_a) = (d.alpha_rad.cos(), d.alpha_rad.sin());
                 // platform drag along the relative wind from its axial and normal forces
                 let platform_drag = d.axial_force_n * ct_a + d.normal_force_n * st_a;

@@ -3,7 +3,7 @@
 
 use super::STATE_LEN;
 use crate::ode::{self, sign};
-use crate::phase::extremum;
+use crate::phase::extremum::{self, RATE_STEP_FRACTION};
 
 /// A falling crossing of g = α² − α_s² bracketed inside one accepted step, to be located later.
 #[derive(Clone, Copy, Debug)]
@@ -53,7 +53,7 @@ pub(super) const TRIG_OMEGA_BIAS: f64 = 0.1;
 pub(super) const TRIG_MARGIN: f64 = 0.05;
 
 /// A settled angle of attack below this (rad) is a symmetric system's 0 left by Newton's
-/// iteration ([`Model::equilibrium_alpha`] stops at steps of 1e-12 rad).
+/// iteration ([`DescentDynamics::equilibrium_alpha`] stops at steps of 1e-12 rad).
 pub(super) const SWING_CENTER_ZERO_RAD: f64 = 1e-9;
 
 /// Largest time between history rows in the full model with `history = "every_step"`, s: a
@@ -68,9 +68,6 @@ pub(super) const MAX_FILL_ROWS: f64 = 10_000.0;
 /// Largest phase of the swing between history rows once its ω is measured (π/6: twelve rows
 /// a period).
 pub(super) const FILL_PHASE: f64 = std::f64::consts::PI / 6.0;
-
-/// Forward-difference step for α̇ along the state derivative, as a fraction of the step.
-pub(super) const RATE_STEP_FRACTION: f64 = 1e-6;
 
 /// Margin on the sampling bound that decides which steps are examined at all. Between two
 /// samples of a swing of amplitude A taken ω h apart (ω h ≤ π) the larger |α| is at least

@@ -3,7 +3,7 @@
 
 use super::canopy::ChuteRun;
 use super::params::ParachuteSpec;
-use super::recorder::Recorder;
+use super::recorder::DescentRecorder;
 use super::riser::Motion;
 use crate::gravity::G0_M_S2;
 use crate::history::Summary;
@@ -14,7 +14,7 @@ use crate::state::FlightState;
 pub(super) struct Outcome<'a> {
     pub(super) chutes: &'a [ParachuteSpec],
     pub(super) runs: &'a [ChuteRun],
-    pub(super) rec: &'a Recorder,
+    pub(super) rec: &'a DescentRecorder,
     /// The phase's start state and its end time and motion.
     pub(super) start: &'a FlightState,
     pub(super) t: f64,

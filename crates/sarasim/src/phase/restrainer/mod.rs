@@ -40,7 +40,7 @@ mod model;
 mod params;
 mod simulate;
 
-pub use model::{Loads, Model, N, Regime, idx, setup};
+pub use model::{CordLoads, N, Regime, RestrainerDynamics, idx, setup};
 pub use params::{
     DEFAULT_FORCE_N, DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, DEFAULT_STIFFNESS_N_M,
     DEFAULT_TEAR_LENGTH_M, RelativeInitial, RestrainerInitial, RestrainerModel, RestrainerParams,

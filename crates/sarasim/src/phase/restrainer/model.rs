@@ -42,7 +42,7 @@ pub enum Regime {
 
 /// The restrainer dynamics with its parameters resolved.
 #[derive(Clone, Copy, Debug)]
-pub struct Model<'a> {
+pub struct RestrainerDynamics<'a> {
     /// Which model.
     pub kind: RestrainerModel,
     /// The two bodies' masses and pitch inertias.
@@ -69,9 +69,9 @@ pub struct Model<'a> {
     pub contact: Contact,
 }
 
-/// Loads of the cord on the bodies.
+/// CordLoads of the cord on the bodies.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Loads {
+pub struct CordLoads {
     /// Force on the platform (the booster gets the opposite), frame components, N.
     pub force_p: (f64, f64),
     /// Torque on the platform, N m.
@@ -84,7 +84,7 @@ pub struct Loads {
     pub torn_rate_m_s: f64,
 }
 
-impl<'a> Model<'a> {
+impl<'a> RestrainerDynamics<'a> {
     /// Points A, B (inertial), their offsets from the CGs, |AB| and the unit vector A → B.
     #[allow(clippy::type_complexity)]
     fn cord(&self, y: &[f64; N]) -> ((f64, f64), (f64, f64), f64, (f64, f64)) {
@@ -168,13 +168,13 @@ impl<'a> Model<'a> {
     }
 
     /// The cord's loads in `regime` (paper model: `Tearing` means the cord acts).
-    pub fn loads(&self, regime: Regime, y: &[f64; N]) -> Loads {
+    pub fn loads(&self, regime: Regime, y: &[f64; N]) -> CordLoads {
         match self.kind {
             RestrainerModel::Paper => {
                 if regime != Regime::Tearing {
-                    return Loads::default();
+                    return CordLoads::default();
                 }
-                Loads {
+                CordLoads {
                     force_p: (-self.force_n, 0.0),
                     torque_p: -self.force_n
                         * self.tear_length_m
@@ -186,7 +186,7 @@ impl<'a> Model<'a> {
             }
             // a slack cord pulls on nothing: skip its geometry (the loads are all zero)
             RestrainerModel::Tether if matches!(regime, Regime::Slack | Regime::Released) => {
-                Loads::default()
+                CordLoads::default()
             }
             RestrainerModel::Tether => {
                 let (ra, rb, l, n) = self.cord(y);
@@ -196,7 +196,7 @@ impl<'a> Model<'a> {
                     Regime::Tearing => self.force_n,
                 };
                 let fp = (tension * n.0, tension * n.1);
-                Loads {
+                CordLoads {
                     force_p: fp,
                     torque_p: torque(fp, ra),
                     torque_b: torque((-fp.0, -fp.1), rb),
@@ -230,21 +230,6 @@ impl<'a> Model<'a> {
         self.trajectory
             .derivatives(&y[idx::TX..], extra, &mut dy[idx::TX..]);
     }
-
-    /// Kinetic energy of the bodies in the frame, J.
-    pub fn kinetic_energy(&self, y: &[f64; N]) -> f64 {
-        self.bodies.kinetic_energy(y)
-    }
-
-    /// Linear momentum (x, y), kg m/s.
-    pub fn momentum(&self, y: &[f64; N]) -> (f64, f64) {
-        self.bodies.momentum(y)
-    }
-
-    /// Angular momentum about the frame origin, positive nose-up, kg m²/s.
-    pub fn angular_momentum(&self, y: &[f64; N]) -> f64 {
-        self.bodies.angular_momentum(y)
-    }
 }
 
 /// Sets up the model and the initial state.
@@ -252,7 +237,7 @@ pub fn setup<'a>(
     ctx: &PhaseContext<'a>,
     params: &RestrainerParams,
     start: Option<&FlightState>,
-) -> Result<(Model<'a>, [f64; N], FlightState, f64), SimError> {
+) -> Result<(RestrainerDynamics<'a>, [f64; N], FlightState, f64), SimError> {
     let phase = PhaseName::Restrainer;
     let booster = ctx.booster.ok_or(SimError::Model {
         phase,
@@ -326,7 +311,7 @@ pub fn setup<'a>(
         j_p: p.pitch_inertia_kg_m2,
         j_b: booster.pitch_inertia_kg_m2,
     };
-    let mut model = Model {
+    let mut model = RestrainerDynamics {
         kind: params.model,
         bodies,
         force_n: params.force_n,

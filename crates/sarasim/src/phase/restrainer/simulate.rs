@@ -2,7 +2,8 @@
 //! release, stall or the time budget.
 
 use super::{
-    EndReason, HISTORY_COLUMNS, Model, N, Outcome, Regime, RestrainerModel, RestrainerParams,
+    EndReason, HISTORY_COLUMNS, N, Outcome, Regime, RestrainerDynamics, RestrainerModel,
+    RestrainerParams,
 };
 use crate::dynamics::two_body;
 use crate::error::{FailureState, ModelFailure, SimError};
@@ -110,10 +111,12 @@ fn model_error(t: f64, y: &[f64; N], reason: ModelFailure) -> SimError {
 
 /// The regime the cord is in at `y`, from its extension and rate (tether), or whether it tears
 /// (paper).
-fn classify(model: &Model<'_>, y: &[f64; N]) -> Regime {
+fn classify(model: &RestrainerDynamics<'_>, y: &[f64; N]) -> Regime {
     match model.kind {
         RestrainerModel::Paper => {
-            if Model::relative_velocity(y) > 0.0 && model.torn_length_m(y) < model.tear_length_m {
+            if RestrainerDynamics::relative_velocity(y) > 0.0
+                && model.torn_length_m(y) < model.tear_length_m
+            {
                 Regime::Tearing
             } else {
                 Regime::Slack
@@ -135,7 +138,7 @@ fn classify(model: &Model<'_>, y: &[f64; N]) -> Regime {
 /// The event loop: integrates regime by regime from (t0, y0) until release, stall (paper) or
 /// `params.max_duration_s`.
 pub fn simulate(
-    model: &Model<'_>,
+    model: &RestrainerDynamics<'_>,
     params: &RestrainerParams,
     options: &ode::Options,
     y0: [f64; N],
@@ -163,7 +166,7 @@ pub fn simulate(
     let unload = |_t: f64, y: &[f64; N]| model.cord_rate(y);
     let l_r = model.tear_length_m;
     let release = move |_t: f64, y: &[f64; N]| model.torn_length_m(y) - l_r;
-    let stall = |_t: f64, y: &[f64; N]| Model::relative_velocity(y);
+    let stall = |_t: f64, y: &[f64; N]| RestrainerDynamics::relative_velocity(y);
     let omega = |_t: f64, y: &[f64; N]| two_body::platform(y).rate_rad_s;
     // In slack and elastic flight: the extension's local maxima (its rate falling through
     // zero). A brief re-tautening (or a brief excursion past the tearing load) can put both
@@ -403,7 +406,7 @@ pub fn simulate(
                     wrapped_deg(b.attitude_rad),
                     b.rate_rad_s,
                     model.cg_distance(y),
-                    Model::relative_velocity(y),
+                    RestrainerDynamics::relative_velocity(y),
                     l.tension_n,
                     model.torn_length_m(y),
                     res.centripetal_g,

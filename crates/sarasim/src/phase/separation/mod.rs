@@ -82,7 +82,7 @@ mod recorder;
 mod simulate;
 mod summary;
 
-pub use model::{Model, N, idx};
+pub use model::{N, SeparationDynamics, idx};
 pub use params::{
     DEFAULT_COMPRESSION_M, DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, DEFAULT_SPRING_COUNT,
     DEFAULT_SPRING_FORCE_N, DEFAULT_STROKE_M, Integrator, SeparationModel, SeparationParams,
@@ -103,7 +103,7 @@ pub fn run(
     start: &FlightState,
 ) -> Result<PhaseResult, SimError> {
     let start = *start;
-    let model = Model::new(ctx, params, &start)?;
+    let model = SeparationDynamics::new(ctx, params, &start)?;
     let outcome = simulate(
         &model,
         params,
@@ -114,7 +114,11 @@ pub fn run(
 }
 
 /// Builds the phase result (summary, end state, warnings) from an outcome.
-pub fn result(model: &Model<'_>, start: &FlightState, outcome: Outcome) -> PhaseResult {
+pub fn result(
+    model: &SeparationDynamics<'_>,
+    start: &FlightState,
+    outcome: Outcome,
+) -> PhaseResult {
     let y = &outcome.y_end;
     let summary = summary(model, &outcome);
     let mut warnings = Vec::new();

@@ -28,7 +28,7 @@ pub mod idx {
 
 /// The separation dynamics with its parameters resolved to numbers.
 #[derive(Clone, Debug)]
-pub struct Model<'a> {
+pub struct SeparationDynamics<'a> {
     /// Which model.
     pub kind: SeparationModel,
     /// The two bodies' masses and pitch inertias.
@@ -70,7 +70,7 @@ pub struct Model<'a> {
     pub x0_downrange_m: f64,
 }
 
-impl<'a> Model<'a> {
+impl<'a> SeparationDynamics<'a> {
     /// Resolves the parameters against the platform and booster of `ctx`.
     pub fn new(
         ctx: &PhaseContext<'a>,
@@ -307,22 +307,7 @@ impl<'a> Model<'a> {
             .derivatives(&y[idx::TX..], extra, &mut dy[idx::TX..]);
     }
 
-    /// Kinetic energy of the two bodies in the free-falling frame, J.
-    pub fn kinetic_energy(&self, y: &[f64; N]) -> f64 {
-        self.bodies.kinetic_energy(y)
-    }
-
-    /// Linear momentum of the two bodies (x, y), kg m/s.
-    pub fn momentum(&self, y: &[f64; N]) -> (f64, f64) {
-        self.bodies.momentum(y)
-    }
-
-    /// Angular momentum about the frame origin, positive nose-up, kg m²/s.
-    pub fn angular_momentum(&self, y: &[f64; N]) -> f64 {
-        self.bodies.angular_momentum(y)
-    }
-
-    /// The initial state: the bodies of [`Model::initial_bodies`] and the platform's
+    /// The initial state: the bodies of [`SeparationDynamics::initial_bodies`] and the platform's
     /// trajectory from the stack state `start`.
     pub fn initial_state(&self, start: &FlightState) -> [f64; N] {
         let mut y = self.initial_bodies();
@@ -370,7 +355,7 @@ impl<'a> Model<'a> {
         (y[idx::XP] + r0x - f.0) * a.0 + (y[idx::YP] + r0y - f.1) * a.1
     }
 
-    /// Rate of [`Model::joint_opening`], m/s.
+    /// Rate of [`SeparationDynamics::joint_opening`], m/s.
     pub(super) fn joint_opening_rate(&self, y: &[f64; N]) -> f64 {
         let r0 = rotate(-self.d_p, 0.0, y[idx::AP]);
         let p = (y[idx::XP] + r0.0, y[idx::YP] + r0.1);

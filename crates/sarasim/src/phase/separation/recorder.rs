@@ -1,6 +1,6 @@
 //! The separation's history: its columns and the observer of a segment.
 
-use super::{Model, N};
+use super::{N, SeparationDynamics};
 use crate::dynamics::two_body;
 use crate::history::History;
 use crate::state::wrapped_deg;
@@ -32,8 +32,8 @@ pub const HISTORY_COLUMNS: [&str; 18] = [
 ];
 
 /// The observer of a segment: history rows and the smallest gap.
-pub(super) struct Sampler<'m, 'a> {
-    pub(super) model: &'m Model<'a>,
+pub(super) struct SegmentRecorder<'m, 'a> {
+    pub(super) model: &'m SeparationDynamics<'a>,
     pub(super) released: &'m [bool],
     pub(super) active: &'m [bool],
     /// Initial x of the platform and booster CGs.
@@ -42,7 +42,7 @@ pub(super) struct Sampler<'m, 'a> {
     pub(super) min_gap: &'m mut f64,
 }
 
-impl Sampler<'_, '_> {
+impl SegmentRecorder<'_, '_> {
     pub(super) fn sample(&mut self, t: f64, y: &[f64; N]) {
         let mut g_min = f64::INFINITY;
         let mut count = 0.0;

@@ -1,8 +1,10 @@
 //! The separation's event loop: the contact set kept across integrator events, segment by
 //! segment, and what it produced ([`Outcome`]).
 
-use super::recorder::Sampler;
-use super::{HISTORY_COLUMNS, Integrator, Model, N, SeparationModel, SeparationParams};
+use super::recorder::SegmentRecorder;
+use super::{
+    HISTORY_COLUMNS, Integrator, N, SeparationDynamics, SeparationModel, SeparationParams,
+};
 use crate::dynamics::two_body;
 use crate::error::{FailureState, ModelFailure, SimError};
 use crate::history::History;
@@ -133,7 +135,7 @@ where
 /// keeps the contact set and restarts the integration at every change, keeping the history
 /// rows of `params.history` (plus a row at every event).
 pub fn simulate(
-    model: &Model<'_>,
+    model: &SeparationDynamics<'_>,
     params: &SeparationParams,
     start: &FlightState,
     integrator: Integrator,
@@ -259,7 +261,7 @@ pub fn simulate(
         }
         let active_now = &active;
         let rhs = |_t: f64, y: &[f64; N], dy: &mut [f64; N]| model.derivatives(active_now, y, dy);
-        let mut sampler = Sampler {
+        let mut sampler = SegmentRecorder {
             model,
             released: &released,
             active: active_now,

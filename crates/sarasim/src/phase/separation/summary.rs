@@ -1,13 +1,13 @@
 //! The separation's summary.
 
-use super::{Model, Outcome};
+use super::{Outcome, SeparationDynamics};
 use crate::dynamics::two_body;
 use crate::history::Summary;
 use crate::state::wrapped_deg;
 
 /// The separation summary: the bodies' state at the end (`pitch_rate_end_rad_s` is the
 /// platform's ω_p of Fig 3), the energies and the springs (`springs_touched`: how many ever pushed).
-pub fn summary(model: &Model<'_>, outcome: &Outcome) -> Summary {
+pub fn summary(model: &SeparationDynamics<'_>, outcome: &Outcome) -> Summary {
     let y = &outcome.y_end;
     let (p, b) = (two_body::platform(y), two_body::booster(y));
     let mut s = Summary::new();
@@ -20,7 +20,7 @@ pub fn summary(model: &Model<'_>, outcome: &Outcome) -> Summary {
     s.set("booster_tilt_end_deg", wrapped_deg(b.attitude_rad));
     s.set("duration_s", outcome.t_end - outcome.t0);
     s.set("spring_energy_j", outcome.spring_energy_j);
-    s.set("kinetic_energy_j", model.kinetic_energy(y));
+    s.set("kinetic_energy_j", model.bodies.kinetic_energy(y));
     // every spring that pushed at some time: with release delays none is in contact at the
     // start, so the count at the start said nothing
     s.set("springs_touched", outcome.springs_touched as f64);

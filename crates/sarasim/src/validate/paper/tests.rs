@@ -72,7 +72,7 @@ fn the_fig7_amplitude_row_needs_both_ends_of_10_to_90_deg() {
         ),
         stabilization: None,
     };
-    // The old test accepted any amplitudes inside 10-90°.
+    // Amplitudes inside 10-90° that do not match the figure's readings do not reproduce it.
     let inside = [case(17.9, 30.5), case(36.1, 59.4), case(63.2, 89.3)];
     let row = fig7_amplitude_row(&inside);
     assert!(matches!(row.status, Status::NotReproducible(_)), "{row}");
