@@ -393,6 +393,32 @@ mod tests {
         };
         assert_eq!(model.time_s(), Some(3.0));
         assert_eq!(model.state().as_deref(), Some("[1.0, 0.5]"));
+        // the message names the phase once, in its own words, with the typed reason's numbers
+        let at = |phase, reason| SimError::Model {
+            phase,
+            time_s: 0.0,
+            reason,
+            state: FailureState::None,
+        };
+        assert_eq!(
+            at(PhaseName::Separation, ModelFailure::NoBooster).to_string(),
+            "separation phase at t = 0 s: separation needs the booster's mass properties \
+             ([booster]) (state: )"
+        );
+        assert_eq!(
+            at(PhaseName::Restrainer, ModelFailure::NoBooster).to_string(),
+            "restrainer phase at t = 0 s: the restrainer needs the booster's mass properties \
+             ([booster]) (state: )"
+        );
+        let deep = ModelFailure::UnresolvedContact {
+            platform_corner: false,
+            depth_m: 2.5e-3,
+        };
+        assert!(
+            at(PhaseName::Restrainer, deep)
+                .to_string()
+                .contains("a corner of the booster went 2.500 mm into the platform"),
+        );
         let none = SimError::NoStartState {
             phase: PhaseName::Entry,
         };

@@ -165,12 +165,25 @@ fn summaries_do_not_depend_on_the_output_interval_or_the_history() {
             .expect("loads")
             .spec
     };
-    spec.summaries_only();
+    use sarasim::history::HistoryMode;
     use sarasim::phase::PhaseName;
+    let mut every_step = reference.clone();
+    let mut spec_steps = spec.clone();
+    spec_steps.entry_mut().expect("entry").history = HistoryMode::EveryStep;
+    spec_steps.stabilization_mut().expect("stab").history = HistoryMode::EveryStep;
+    every_step.phases =
+        sarasim::mission::run(&spec_steps, &[PhaseName::Entry, PhaseName::Stabilization])
+            .expect("runs")
+            .phases;
+    spec.summaries_only();
     without.phases = sarasim::mission::run(&spec, &[PhaseName::Entry, PhaseName::Stabilization])
         .expect("runs")
         .phases;
-    for (label, other) in [("0.7 / 1.3 s rows", &coarse), ("no history", &without)] {
+    for (label, other) in [
+        ("0.7 / 1.3 s rows", &coarse),
+        ("no history", &without),
+        ("a row every step", &every_step),
+    ] {
         for (a, b) in reference.phases.iter().zip(&other.phases) {
             for e in a.summary.entries() {
                 let v = b.summary.get(&e.key).expect("same keys");
@@ -186,6 +199,22 @@ fn summaries_do_not_depend_on_the_output_interval_or_the_history() {
     }
     assert!(without.phases.iter().all(|p| p.history.is_empty()));
     assert!(coarse.phases[1].history.len() < 100);
+    // a row at the start, at every step end (one per accepted step) and none twice
+    for (p, steps) in every_step.phases.iter().zip(&reference.phases) {
+        let t = column(&p.history, "t_s");
+        assert!(
+            t.windows(2).all(|w| w[0] < w[1]),
+            "{}: times not increasing",
+            p.phase
+        );
+        let bits = |x: Option<&f64>| x.map(|v| v.to_bits());
+        assert_eq!(
+            bits(t.first()),
+            bits(steps.history.rows().next().map(|r| &r[0]))
+        );
+        assert_eq!(bits(t.last()), bits(steps.history.last().map(|r| &r[0])));
+        assert!(t.len() > 10, "{}: {} rows", p.phase, t.len());
+    }
 }
 
 /// The load and pressure maxima are the peaks between the step ends: no sample of a 1 ms
