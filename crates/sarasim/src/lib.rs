@@ -8,7 +8,9 @@
 //!
 //! Layers, each knowing only the ones below it (see `ARCHITECTURE.md`; `tests/layers.rs`
 //! checks the rules that have broken before):
-//! 0. [`phase_name`], [`state`], [`history`], [`error`]: names and shared types.
+//! 0. [`phase_name`], [`state`], [`history`], [`error`]: names and shared types (the
+//!    hand-over `FlightState`, `History` and the one `HistoryMode` of every phase, `SimError`
+//!    with its typed `ModelFailure`).
 //! 1. [`ode`]: integrators (Dormand-Prince 5(4) and 8(5,3) with events, fixed-step RK4). No
 //!    physics.
 //! 2. [`atmosphere`], [`gravity`], [`wind`], [`environment`], [`aero`]: environment and
@@ -16,7 +18,9 @@
 //! 3. [`vehicle`], [`parachute`]: mass properties, geometry, canopies, plain data;
 //!    [`dispersion`]: what a campaign varies, plain data; [`dynamics`]: the equations of
 //!    motion behind the `FlightDynamics` seam (the planar rigid body, the point mass and the
-//!    coast's ballistic body, the separation's and restrainer's two bodies).
+//!    coast's ballistic body), and the two-body seam of the separation and the restrainer
+//!    (`dynamics::two_body`: each body's motion, the relative CG motion, impulses, the
+//!    hand-over state); the phases read their states only through these.
 //! 4. [`phase`]: one module per flight phase, `run(context, params, start)`; a phase never
 //!    sees the mission.
 //! 5. [`mission`]: the phases as an ordered list, chained.
