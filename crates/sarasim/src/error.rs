@@ -318,10 +318,17 @@ impl fmt::Display for ModelFailure {
 pub enum FailureState {
     /// None known (the phase could not set its state up).
     None,
-    /// The flight state (the hand-over state of the phases).
-    Flight(FlightState),
+    /// The flight state (the hand-over state of the phases), boxed: it is the largest by far.
+    Flight(Box<FlightState>),
     /// A phase's integration state vector (the two-body phases), in its layout's order.
     Vector(Vec<f64>),
+}
+
+impl FailureState {
+    /// [`FailureState::Flight`] of `s`.
+    pub fn flight(s: FlightState) -> Self {
+        Self::Flight(Box::new(s))
+    }
 }
 
 impl fmt::Display for FailureState {

@@ -235,7 +235,7 @@ pub fn run(
                 entry_altitude_m: h_entry,
                 max_duration_s: params.max_duration_s,
             },
-            state: FailureState::Flight(model.flight_state(sol.t, &sol.y, &start)),
+            state: FailureState::flight(model.flight_state(sol.t, &sol.y, &start)),
         });
     }
     let end = model.flight_state(sol.t, &sol.y, &start);

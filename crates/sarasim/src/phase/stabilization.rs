@@ -166,7 +166,7 @@ pub fn run(
         phase,
         time_s: start_state.time_s,
         reason,
-        state: FailureState::Flight(start_state),
+        state: FailureState::flight(start_state),
     })?;
     let settings = FlightSettings {
         phase,

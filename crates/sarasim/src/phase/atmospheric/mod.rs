@@ -269,7 +269,7 @@ pub(crate) fn fly(
         phase,
         time_s: start.time_s,
         reason,
-        state: FailureState::Flight(*start),
+        state: FailureState::flight(*start),
     };
     let Some(aero) = ctx.aero else {
         return Err(model_error(ModelFailure::NoAerodynamics));
@@ -403,7 +403,7 @@ fn fly_model<M: FlightDynamics<N> + Copy, const N: usize>(
             phase,
             time_s: t,
             reason: e.into(),
-            state: FailureState::Flight(model.flight_state(t, &y, start)),
+            state: FailureState::flight(model.flight_state(t, &y, start)),
         });
     }
     let end = model.flight_state(solution.t, &solution.y, start);

@@ -178,7 +178,7 @@ fn model_error(time_s: f64, reason: ModelFailure, state: &FlightState) -> SimErr
         phase: PHASE,
         time_s,
         reason,
-        state: FailureState::Flight(*state),
+        state: FailureState::flight(*state),
     }
 }
 

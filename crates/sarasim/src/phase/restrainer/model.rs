@@ -262,7 +262,7 @@ pub fn setup<'a>(
                 phase,
                 time_s: s.time_s,
                 reason: ModelFailure::NoBoosterInStart,
-                state: FailureState::Flight(*s),
+                state: FailureState::flight(*s),
             })?;
             // the frame moves with the platform: its CG at the offset, at rest
             let platform = Body {

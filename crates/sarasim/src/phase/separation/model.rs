@@ -82,7 +82,7 @@ impl<'a> SeparationDynamics<'a> {
             phase,
             time_s: start.time_s,
             reason,
-            state: FailureState::Flight(*start),
+            state: FailureState::flight(*start),
         };
         let booster = ctx.booster.ok_or_else(|| bad(ModelFailure::NoBooster))?;
         let p = ctx.platform;
