@@ -102,6 +102,21 @@ impl std::error::Error for ProfileError {}
 /// 150 m/s is beyond any jet stream; a bigger wind is a unit mistake.
 const MAX_SPEED_M_S: f64 = 150.0;
 
+/// Appends `level` (read on `line`) after checking it against the last one and the level
+/// count.
+fn push_level(levels: &mut Vec<Level>, level: Level, line: usize) -> Result<(), ProfileError> {
+    check_level(&level, levels.last().map(|l| l.height_m), line)?;
+    if levels.len() == MAX_LEVELS {
+        return Err(ProfileError::new(
+            Some(line),
+            None,
+            format!("more than {MAX_LEVELS} levels"),
+        ));
+    }
+    levels.push(level);
+    Ok(())
+}
+
 /// Checks a level's values (finite, speeds within reason, height above −1 km and below
 /// 1000 km) and that heights increase; `line` locates it.
 fn check_level(level: &Level, previous: Option<f64>, line: usize) -> Result<(), ProfileError> {
@@ -233,15 +248,7 @@ pub fn parse_csv(text: &str) -> Result<Vec<Level>, ProfileError> {
                 north_m_s: number(n)?,
             },
         };
-        check_level(&level, levels.last().map(|l| l.height_m), line)?;
-        if levels.len() == MAX_LEVELS {
-            return Err(ProfileError::new(
-                Some(line),
-                None,
-                format!("more than {MAX_LEVELS} levels"),
-            ));
-        }
-        levels.push(level);
+        push_level(&mut levels, level, line)?;
     }
     if levels.is_empty() {
         return Err(ProfileError::new(None, None, "no levels after the header"));
@@ -328,15 +335,7 @@ pub fn parse_wyoming(text: &str) -> Result<Vec<Level>, ProfileError> {
             ));
         }
         let level = Level::from_direction(h, s * KNOT_M_S, d);
-        check_level(&level, levels.last().map(|l| l.height_m), line)?;
-        if levels.len() == MAX_LEVELS {
-            return Err(ProfileError::new(
-                Some(line),
-                None,
-                format!("more than {MAX_LEVELS} levels"),
-            ));
-        }
-        levels.push(level);
+        push_level(&mut levels, level, line)?;
     }
     if levels.is_empty() {
         return Err(ProfileError::new(
