@@ -20,6 +20,12 @@
 //! - `descent_altitude`: the descent's speed and sink rate against altitude, the deployment
 //!   altitudes marked;
 //! - `trajectory`: altitude against downrange through every phase;
+//! - `ground_track`: crossrange against downrange through every phase that has both (the
+//!   descent, and the entry and stabilisation under six_dof), the splashdown marked;
+//! - `aoa_beta`, `rosette`, `body_rates` (six_dof runs only, from the entry's and the
+//!   stabilisation's 3-D columns): α and β against time, the coning rosette β against α on
+//!   equal scales with its start and end marked, and the body rates p, q, r
+//!   ([`flight3d`](self::flight3d));
 //! - `overview`: a 2 × 3 figure of altitude, speed, angle of attack, loads, residual
 //!   acceleration and descent speed.
 //!
@@ -35,6 +41,11 @@ use sarasim_plot::{Chart, Colour, Figure, PlotError, Series, SeriesStyle};
 use crate::error::CliError;
 use crate::outdir::OutDir;
 use crate::output::write_atomic;
+
+mod flight3d;
+pub use flight3d::{
+    MIN_CROSSRANGE_SPAN_KM, aoa_beta, body_rates, ground_track, rosette, trajectory,
+};
 
 /// PNG pixels per SVG pixel of a single chart: its 960 × 600 SVG is rasterised at
 /// 1920 × 1200.
@@ -533,24 +544,9 @@ pub fn descent_altitude(result: &MissionResult) -> Chart {
     c
 }
 
-/// Altitude against downrange (km) through every phase, coloured by phase.
-pub fn trajectory(result: &MissionResult) -> Chart {
-    let mut c = Chart::new("Trajectory", "downrange (km)", "altitude (km)");
-    for p in &result.phases {
-        let h = &p.history;
-        let (Some(x), Some(a)) = (h.column_index("downrange_m"), h.column_index("altitude_m"))
-        else {
-            continue;
-        };
-        let pts: Vec<(f64, f64)> = h.rows().map(|r| (r[x] / 1000.0, r[a] / 1000.0)).collect();
-        c = c.series(Series::line(p.phase.as_str(), pts).with_colour(phase_colour(p.phase)));
-    }
-    c
-}
-
 /// Every mission plot that has data, with its file stem.
 pub fn mission_plots(result: &MissionResult) -> Vec<NamedPlot> {
-    let charts: [(&'static str, Chart); 10] = [
+    let charts: [(&'static str, Chart); 14] = [
         ("altitude", altitude(result)),
         ("speed", speed(result)),
         ("aoa", angle_of_attack(result)),
@@ -561,6 +557,10 @@ pub fn mission_plots(result: &MissionResult) -> Vec<NamedPlot> {
         ("riser_tension", riser_tension(result)),
         ("descent_altitude", descent_altitude(result)),
         ("trajectory", trajectory(result)),
+        ("ground_track", ground_track(result)),
+        ("aoa_beta", aoa_beta(result)),
+        ("rosette", rosette(result)),
+        ("body_rates", body_rates(result)),
     ];
     let has_data = |c: &Chart| c.series.iter().any(|s| !s.points.is_empty());
     let mut overview = Figure::new("Mission overview", 2);
@@ -771,28 +771,5 @@ mod tests {
             .map(|h| (h.value, h.label.as_str()))
             .collect();
         assert_eq!(marks, [(4.5, "main deploys")]);
-    }
-
-    #[test]
-    fn the_trajectory_has_one_series_per_phase_with_a_downrange() {
-        let m = MissionResult {
-            phases: vec![
-                phase(
-                    PhaseName::Coast,
-                    &["altitude_m", "downrange_m"],
-                    &[0.0, 10.0],
-                ),
-                phase(PhaseName::Entry, &["altitude_m"], &[10.0, 20.0]),
-                phase(
-                    PhaseName::Descent,
-                    &["altitude_m", "downrange_m"],
-                    &[20.0, 30.0],
-                ),
-            ],
-        };
-        let c = trajectory(&m);
-        let names: Vec<&str> = c.series.iter().map(|s| s.name.as_str()).collect();
-        assert_eq!(names, ["coast", "descent"]);
-        assert_eq!(c.series[1].points[1], (0.031, 0.031));
     }
 }
