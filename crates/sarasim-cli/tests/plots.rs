@@ -1,7 +1,8 @@
 //! The plot files the commands write: the mission's load chart as a PNG shows what its CSV
 //! holds (the reproducer of a descent load spike to −5 g drawn from data whose minimum is
-//! 1 g), no line escapes the plot frame into the title, `--plots` chooses the files, and
-//! campaigns get PNGs too.
+//! 1 g), no line escapes the plot frame into the title, `--plots` chooses the files,
+//! campaigns get PNGs too, and the 3-D plots (α and β, the coning rosette on equal scales, the
+//! body rates) are written for six_dof runs only while every run gets its ground track.
 
 mod common;
 use common::{SARA_MC, ok, sarasim, scratch};
@@ -318,6 +319,114 @@ fn campaigns_write_png_plots_and_merge_honours_plots() {
     assert_eq!(
         std::fs::read(merged.join(format!("plots/{hist}.png"))).unwrap(),
         std::fs::read(whole.join(format!("plots/{hist}.png"))).unwrap()
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The numeric tick labels of an SVG chart: (value, x) of the x axis (centred labels) and
+/// (value, y) of the y axis (right-aligned labels), in SVG units.
+fn ticks(svg: &str) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+    let lines: Vec<&str> = svg.lines().collect();
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for w in lines.windows(2).filter(|w| w[0].starts_with("<text")) {
+        let (Some(value), Some(px), Some(py)) = (
+            number(w[1]),
+            attr(w[0], "x").and_then(number),
+            attr(w[0], "y").and_then(number),
+        ) else {
+            continue;
+        };
+        match attr(w[0], "text-anchor") {
+            Some("middle") => x.push((value, px)),
+            Some("end") => y.push((value, py)),
+            _ => {}
+        }
+    }
+    (x, y)
+}
+
+/// SVG units per axis unit between the first and the last tick.
+fn units_per_value(ticks: &[(f64, f64)]) -> f64 {
+    assert!(ticks.len() >= 3, "ticks: {ticks:?}");
+    let ((v0, p0), (v1, p1)) = (ticks[0], ticks[ticks.len() - 1]);
+    ((p1 - p0) / (v1 - v0)).abs()
+}
+
+const THREE_D_PLOTS: [&str; 3] = ["aoa_beta", "rosette", "body_rates"];
+
+#[test]
+fn six_dof_runs_get_the_3d_plots_and_every_run_a_ground_track() {
+    let dir = scratch("plots-3d");
+    let six = dir.join("six_dof");
+    // products of inertia couple the axes: the entry cones instead of nodding in one plane
+    ok(&sarasim(&[
+        "run",
+        SARA,
+        "--set",
+        "dynamics.model=six_dof",
+        "--set",
+        "platform.inertia_products_kg_m2=[0.5, 1.0, 0.3]",
+        "--out",
+        &six.display().to_string(),
+        "--plots",
+        "svg",
+    ]));
+    let files = plot_files(&six);
+    for name in THREE_D_PLOTS
+        .iter()
+        .chain(&["ground_track", "aoa", "loads"])
+    {
+        assert!(files.contains(&format!("{name}.svg")), "{name}: {files:?}");
+    }
+    let rosette = std::fs::read_to_string(six.join("plots/rosette.svg")).unwrap();
+    // one line per 3-D phase in its colour (plus its legend sample), start and end marked
+    for (phase, colour) in [("entry", "#D55E00"), ("stabilization", "#0072B2")] {
+        assert!(
+            rosette.contains(&format!("\n{phase}\n")),
+            "{phase} in the legend"
+        );
+        let longest = rosette
+            .lines()
+            .filter(|l| l.starts_with("<polyline") && attr(l, "stroke") == Some(colour))
+            .filter_map(|l| attr(l, "points"))
+            .map(|p| p.split_whitespace().count())
+            .max();
+        assert!(longest > Some(100), "{phase}: {longest:?} points");
+    }
+    assert!(rosette.contains("start (t = ") && rosette.contains("end (t = "));
+    // β against α on equal scales: as many SVG units per degree on both axes
+    let (x, y) = ticks(&rosette);
+    let (kx, ky) = (units_per_value(&x), units_per_value(&y));
+    assert!((kx / ky - 1.0).abs() < 2e-3, "{kx} vs {ky} per degree");
+    let track = std::fs::read_to_string(six.join("plots/ground_track.svg")).unwrap();
+    for entry in [
+        "\nentry\n",
+        "\nstabilization\n",
+        "\ndescent\n",
+        "\nsplashdown (",
+    ] {
+        assert!(track.contains(entry), "{entry:?} in the ground track");
+    }
+
+    let planar = dir.join("planar");
+    ok(&sarasim(&[
+        "run",
+        SARA,
+        "--out",
+        &planar.display().to_string(),
+        "--plots",
+        "svg",
+    ]));
+    let files = plot_files(&planar);
+    for name in THREE_D_PLOTS {
+        assert!(!files.contains(&format!("{name}.svg")), "{name}: {files:?}");
+    }
+    let track = std::fs::read_to_string(planar.join("plots/ground_track.svg")).unwrap();
+    // the planar entry and stabilisation have no crossrange: the descent's drift only
+    assert!(track.contains("\ndescent\n") && track.contains("\nsplashdown ("));
+    assert!(
+        !track.contains("\nentry\n"),
+        "planar entry in the ground track"
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

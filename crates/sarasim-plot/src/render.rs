@@ -224,24 +224,36 @@ where
     let right_margin = m.px(24.0);
 
     if chart.equal_aspect && xs == Scale::Linear && ys == Scale::Linear {
-        let plot_w = f64::from(
-            width
-                .saturating_sub(y_area(&y_axis) + margin + right_margin)
-                .max(1),
-        );
-        let plot_h = f64::from(
-            height
-                .saturating_sub(x_area + title_height + 2 * margin)
-                .max(1),
-        );
-        let per_px = (x_axis.span() / plot_w).max(y_axis.span() / plot_h);
-        let widen = |axis: &Axis, pixels: f64, target| {
+        // The plot area plotters lays out: the margins, the caption (its text height and
+        // min(height/2, 5) px of padding above and below it), the label areas; the y one
+        // sized for the widened axis's tick labels, so widen until that width settles.
+        let caption = if chart.title.is_empty() {
+            0
+        } else {
+            let h = area
+                .estimate_text_size(&chart.title, &title_font)
+                .map_or(0, |(_, h)| h);
+            h + 2 * (h / 2).min(5)
+        };
+        let plot_h = f64::from(height.saturating_sub(x_area + caption + 2 * margin).max(1));
+        let widen = |axis: &Axis, per_px: f64, pixels: f64, target| {
             let centre = 0.5 * (axis.lo + axis.hi);
             let half = 0.5 * per_px * pixels;
             Axis::with_limits(axis.scale, centre - half, centre + half, target)
         };
-        x_axis = widen(&x_axis, plot_w, x_target);
-        y_axis = widen(&y_axis, plot_h, y_target);
+        let (x_fit, y_fit) = (x_axis.clone(), y_axis.clone());
+        let mut label_w = y_area(&y_fit);
+        for _ in 0..4 {
+            let plot_w = f64::from(width.saturating_sub(label_w + margin + right_margin).max(1));
+            let per_px = (x_fit.span() / plot_w).max(y_fit.span() / plot_h);
+            x_axis = widen(&x_fit, per_px, plot_w, x_target);
+            y_axis = widen(&y_fit, per_px, plot_h, y_target);
+            let settled = y_area(&y_axis);
+            if settled == label_w {
+                break;
+            }
+            label_w = settled;
+        }
     }
 
     let mut builder = ChartBuilder::on(area);

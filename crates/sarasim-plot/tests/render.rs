@@ -392,3 +392,50 @@ fn landing_scatter_draws_points_ellipse_and_legend() {
     );
     assert!(svg.matches("<circle").count() >= 40);
 }
+
+/// SVG units per data unit along each axis, from the first and last numeric tick labels:
+/// centred labels are the x axis's, right-aligned ones the y axis's.
+fn units_per_value(svg: &str) -> (f64, f64) {
+    let attr = |l: &str, name: &str| -> Option<f64> {
+        let key = format!(" {name}=\"");
+        let rest = &l[l.find(&key)? + key.len()..];
+        rest[..rest.find('"')?].parse().ok()
+    };
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    let lines: Vec<&str> = svg.lines().collect();
+    for w in lines.windows(2).filter(|w| w[0].starts_with("<text")) {
+        let Ok(v) = w[1].trim().replace('\u{2212}', "-").parse::<f64>() else {
+            continue;
+        };
+        if w[0].contains("text-anchor=\"middle\"") {
+            x.extend(attr(w[0], "x").map(|p| (v, p)));
+        } else if w[0].contains("text-anchor=\"end\"") {
+            y.extend(attr(w[0], "y").map(|p| (v, p)));
+        }
+    }
+    let k = |t: &[(f64, f64)]| {
+        assert!(t.len() >= 3, "ticks {t:?}");
+        let ((v0, p0), (v1, p1)) = (t[0], t[t.len() - 1]);
+        ((p1 - p0) / (v1 - v0)).abs()
+    };
+    (k(&x), k(&y))
+}
+
+#[test]
+fn equal_aspect_gives_both_axes_the_same_scale_with_a_title() {
+    // wide and tall data, with and without a title, tick labels of different widths
+    for (title, pts) in [
+        ("Rosette", vec![(-100.0, -20.0), (170.0, 30.0)]),
+        ("Rosette", vec![(-1.0, -80.0), (2.0, 95.0)]),
+        ("", vec![(0.0, -1234.5), (50.0, 10.0)]),
+    ] {
+        let chart = Chart::new(title, "α (deg)", "β (deg)")
+            .line("path", pts.clone())
+            .equal_aspect();
+        let (kx, ky) = units_per_value(&render_svg(&chart).unwrap());
+        assert!(
+            (kx / ky - 1.0).abs() < 2e-3,
+            "{title:?} {pts:?}: {kx} vs {ky} per unit"
+        );
+    }
+}
