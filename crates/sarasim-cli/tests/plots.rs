@@ -323,9 +323,12 @@ fn campaigns_write_png_plots_and_merge_honours_plots() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Tick labels of one axis: (value, position in SVG units).
+type Ticks = Vec<(f64, f64)>;
+
 /// The numeric tick labels of an SVG chart: (value, x) of the x axis (centred labels) and
-/// (value, y) of the y axis (right-aligned labels), in SVG units.
-fn ticks(svg: &str) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+/// (value, y) of the y axis (right-aligned labels).
+fn ticks(svg: &str) -> (Ticks, Ticks) {
     let lines: Vec<&str> = svg.lines().collect();
     let (mut x, mut y) = (Vec::new(), Vec::new());
     for w in lines.windows(2).filter(|w| w[0].starts_with("<text")) {

@@ -215,11 +215,6 @@ where
         } else {
             desc_height + m.px(6.0)
         };
-    let title_height = if chart.title.is_empty() {
-        0
-    } else {
-        m.px(19.0 * 1.2 + 10.0)
-    };
     let margin = m.px(14.0);
     let right_margin = m.px(24.0);
 

@@ -147,10 +147,8 @@ pub fn rosette(result: &MissionResult) -> Chart {
         let ab = pairs(p, "aoa_deg", "beta_deg", 1.0);
         let mut pts: Vec<(f64, f64)> = Vec::with_capacity(ab.len());
         for (&(a, b), &(t, _)) in ab.iter().zip(&t) {
-            if let Some(&(a0, _)) = pts.last() {
-                if (a - a0).abs() > 180.0 {
-                    pts.push((f64::NAN, f64::NAN));
-                }
+            if pts.last().is_some_and(|&(a0, _)| (a - a0).abs() > 180.0) {
+                pts.push((f64::NAN, f64::NAN));
             }
             pts.push((a, b));
             if a.is_finite() && b.is_finite() {
