@@ -25,7 +25,7 @@
 //! - `aoa_beta`, `rosette`, `body_rates` (six_dof runs only, from the entry's and the
 //!   stabilisation's 3-D columns): α and β against time, the coning rosette β against α on
 //!   equal scales with its start and end marked, and the body rates p, q, r
-//!   ([`flight3d`](self::flight3d));
+//!   (the `flight3d` module);
 //! - `overview`: a 2 × 3 figure of altitude, speed, angle of attack, loads, residual
 //!   acceleration and descent speed.
 //!

@@ -29,7 +29,8 @@
 //!   kg^½/m for Earth air, r_n the nose radius; the heat load ∫ q̇ dt by the corrected
 //!   trapezoid rule over the steps (Gauss-Legendre panels of the dense output on long steps).
 //! - **Load factors**: axial C_A q S / (m g0) and lateral G_l = C_N q S / (m g0) (eq 21).
-//! - In three dimensions ([`SPATIAL_COLUMNS`]): the energy amplitude is measured in the total
+//! - In three dimensions (the history columns after the planar ones: crossrange, β, α_t, the roll,
+//!   yaw and coning rates, the total lateral load): the energy amplitude is measured in the total
 //!   angle of attack α_t with the body's transverse rate relative to the air velocity
 //!   ([`crate::dynamics::Oscillation`]; the planar amplitude in the planar limit, otherwise an
 //!   upper bound of α_t: the spherical pendulum's energy without its angular momentum about
