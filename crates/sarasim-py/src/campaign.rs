@@ -9,12 +9,12 @@ use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 use sarasim::campaign::shard::Shard;
+use sarasim::campaign::sweep::{SweepRow, Vary};
 use sarasim::campaign::{
     Campaign, CampaignError, CampaignSpec, CampaignStats, Hooks, ResultTable, campaign_stats,
 };
 use sarasim_cli::commands::campaign_output::{stats_json, stats_table, write_campaign};
 use sarasim_cli::commands::montecarlo::{MAX_RUNS, campaign_info, scenario_files};
-use sarasim::campaign::sweep::{SweepRow, Vary};
 use sarasim_cli::commands::sweep::plan as sweep_plan;
 use sarasim_cli::outdir::OutDir;
 use sarasim_cli::report::write_sweep_csv;

@@ -29,7 +29,9 @@ def test_mission_block_names_the_phases_of_its_extremes(mission):
     m = mission.mission
     assert m == mission.summary["mission"]
     assert m["flight_time_s"] > 800.0
-    assert m["phase_max_axial_g"] == "stabilization"
+    # the main parachute's opening (12.45 g) is above stabilisation's deceleration peak (12.42 g)
+    assert m["phase_max_axial_g"] == "descent"
+    assert m["max_axial_g"] >= mission.summary["stabilization"]["max_axial_g"]
     assert m["velocity_splashdown_m_s"] == mission.summary["descent"]["velocity_splashdown_m_s"]
 
 
