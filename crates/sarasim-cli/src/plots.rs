@@ -12,7 +12,8 @@
 //!   parachute load `load_g`, from the entry to [`OPENING_MARGIN_S`] after the last parachute
 //!   deployment (at least [`DESCENT_WINDOW_S`] into the descent);
 //! - `residual_acceleration`: `g_residual` and the rotational part `g_m` (eq 12) of the
-//!   restrainer and the coast on a log axis, with the 1e-4 g and 1e-5 g lines;
+//!   restrainer and the coast on a log axis, with the 1e-4 g and 1e-5 g lines, the axis
+//!   stopping at [`RESIDUAL_FLOOR_G`] when the data reach below it;
 //! - `descent_speed`: the descent's speed and sink rate against time since the descent began,
 //!   with the parachute deployments (`time_deploy_<name>_s`) marked;
 //! - `riser_tension`: each parachute's `tension_<name>_n` (kN) against time since the descent
@@ -432,7 +433,34 @@ pub fn residual_acceleration(result: &MissionResult) -> Chart {
     )
     .hline(1e-4, "1e-4 g")
     .hline(1e-5, "1e-5 g");
-    mark_phases(c, result)
+    mark_phases(floor_log_axis(c, RESIDUAL_FLOOR_G), result)
+}
+
+/// The lowest residual acceleration the log axis shows, g. The rotational part G_m = ω² l_m
+/// touches zero wherever a rate changes sign (the restrainer's ω_p does, reaching ~1e-36 g);
+/// drawn to there, the 1e-4 g and 1e-5 g levels would share the top few percent of the panel.
+/// Four decades below the finer level keep every window readable; lower values leave the
+/// panel at its bottom edge.
+pub const RESIDUAL_FLOOR_G: f64 = 1e-9;
+
+/// Fixes a log y axis to [`floor`, the data's top decade] when the data reach below `floor`;
+/// otherwise the axis is fitted to the data as usual.
+fn floor_log_axis(chart: Chart, floor: f64) -> Chart {
+    let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
+    let values = chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .chain(chart.hlines.iter().map(|l| l.value));
+    for v in values.filter(|v| v.is_finite() && *v > 0.0) {
+        min = min.min(v);
+        max = max.max(v);
+    }
+    if min >= floor || max <= floor {
+        return chart;
+    }
+    let top = 10f64.powf(max.log10().ceil().max(floor.log10() + 1.0));
+    chart.y_range(floor, top)
 }
 
 /// The descent's speed and sink rate against time since the descent began, with the
@@ -669,9 +697,29 @@ mod tests {
         assert!(aoa.series.iter().any(|s| s.name == "amplitude (energy)"));
         let g = residual_acceleration(&m);
         assert_eq!(g.hlines.len(), 2);
+        assert_eq!(g.y_range, None, "the data stay above the floor: fitted");
         assert!(
             g.vlines.is_empty(),
             "only the coast has residual acceleration"
+        );
+    }
+
+    #[test]
+    fn residual_axis_stops_at_its_floor_when_a_rate_crosses_zero() {
+        let chart = Chart::new("g", "t", "g")
+            .log_y()
+            .series(Series::line(
+                "coast",
+                vec![(0.0, 3e-4), (1.0, 1e-36), (2.0, 2e-6)],
+            ))
+            .hline(1e-5, "1e-5 g");
+        let (lo, hi) = floor_log_axis(chart, RESIDUAL_FLOOR_G)
+            .y_range
+            .expect("fixed at the floor");
+        assert!((lo / RESIDUAL_FLOOR_G - 1.0).abs() < 1e-12);
+        assert!(
+            (hi / 1e-3 - 1.0).abs() < 1e-12,
+            "the top decade of 3e-4: {hi}"
         );
     }
 
