@@ -81,3 +81,45 @@ fn coefficient_and_damping_lookups_allocate_nothing() {
     let v = std::hint::black_box(vec![1u8; 16]);
     assert!(allocations() > before && v.len() == 16);
 }
+
+/// The Newtonian SARA shape (forward CG) flown through the whole mission with `set`.
+fn newtonian_mission(set: &[&str]) -> sarasim::mission::MissionResult {
+    let mut all = vec!["aero.model=newtonian", "platform.cg_from_nose_m=0.2"];
+    all.extend_from_slice(set);
+    let spec = load(&all).unwrap().spec;
+    sarasim::mission::run(&spec, &spec.configured_phases()).expect("flies")
+}
+
+#[test]
+fn a_smooth_table_cuts_the_work_and_the_error_and_a_costly_phase_warns() {
+    use sarasim::phase::PhaseName::Stabilization;
+    let stab = |r: &sarasim::mission::MissionResult| {
+        let p = r.phase(Stabilization).expect("stabilization ran").clone();
+        (
+            p.solver.rhs_evaluations,
+            p.summary.get("max_lateral_g").unwrap(),
+            p.warnings,
+        )
+    };
+    let warn = "integrator.warn_rhs_evaluations=30000";
+    let (n_linear, g_linear, w_linear) = stab(&newtonian_mission(&[
+        "aero.newtonian.interpolation=linear",
+        warn,
+    ]));
+    let (n_spline, g_spline, w_spline) = stab(&newtonian_mission(&[warn]));
+    // the reference: the spline on a 1° grid (converged to ~4e-6 relative in this value)
+    let (_, g_fine, _) = stab(&newtonian_mission(&["aero.newtonian.alpha_step_deg=1"]));
+    // The linear form's slope kinks collapse the steps: 41 328 evaluations against 13 272.
+    assert!(n_linear > 2 * n_spline, "{n_linear} vs {n_spline}");
+    assert!(
+        (g_spline - g_fine).abs() < 0.1 * (g_linear - g_fine).abs(),
+        "max lateral load: spline {g_spline}, linear {g_linear}, 1° grid {g_fine}"
+    );
+    let said = |w: &[String]| w.iter().any(|m| m.contains("right-hand-side evaluations"));
+    assert!(said(&w_linear), "{w_linear:?}");
+    assert!(
+        w_linear.iter().any(|m| m.contains("interpolated linearly")),
+        "{w_linear:?}"
+    );
+    assert!(!said(&w_spline), "{w_spline:?}");
+}

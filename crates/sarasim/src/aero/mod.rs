@@ -28,7 +28,7 @@ pub mod table;
 
 pub use linear::Linear;
 pub use newtonian::{Newtonian, NewtonianTable};
-pub use table::{MachOutOfRange, MachPolicy, Table, TableError};
+pub use table::{Interpolation, MachOutOfRange, MachPolicy, Table, TableError};
 
 use table::{Grid, Parity};
 
@@ -152,6 +152,12 @@ impl DampingTable {
         self
     }
 
+    /// The same table interpolated in α as `interpolation` says ([`table`]'s docs).
+    pub fn with_interpolation(mut self, interpolation: Interpolation) -> Self {
+        self.grid.set_interpolation(interpolation);
+        self
+    }
+
     /// The underlying grid (paper convention).
     pub fn grid(&self) -> &Grid<1> {
         &self.grid
@@ -209,6 +215,21 @@ pub enum StaticModel {
     Table(Table),
     /// Modified Newtonian flow over an axisymmetric profile, tabulated in (α, M).
     Newtonian(NewtonianTable),
+}
+
+impl Aerodynamics {
+    /// True when the static model or the pitch damping is a table interpolated linearly in α
+    /// (slope kinks at its nodes, which make an integrator's steps collapse there).
+    pub fn has_linear_table(&self) -> bool {
+        let linear = Interpolation::Linear;
+        let static_table = match &self.model {
+            StaticModel::Linear(_) => false,
+            StaticModel::Table(t) => t.grid().interpolation() == linear,
+            StaticModel::Newtonian(n) => n.table.grid().interpolation() == linear,
+        };
+        static_table
+            || matches!(&self.damping, PitchDamping::Table(t) if t.grid().interpolation() == linear)
+    }
 }
 
 impl StaticModel {

@@ -9,8 +9,30 @@
 //! always clamps (it cannot fail); [`Table::try_coefficients`] honours the policy and returns
 //! the error as a value, so a phase can stop with a clear message.
 //!
-//! Interpolation is bilinear in (α in degrees, M): within a cell
-//! f = (1−t)(1−u) f₀₀ + t(1−u) f₁₀ + (1−t)u f₀₁ + t u f₁₁, exact on bilinear data.
+//! Interpolation ([`Interpolation`]) is linear in M and, in α (degrees), either linear
+//! (bilinear in the cell: f = (1−t)(1−u) f₀₀ + t(1−u) f₁₀ + (1−t)u f₀₁ + t u f₁₁) or the
+//! monotone piecewise cubic of Fritsch & Carlson (1980), C¹ in α: on the cell [α_i, α_i+1] of
+//! width h, at t = (α − α_i)/h,
+//! f = h₀₀(t) f_i + h₁₀(t) h d_i + h₀₁(t) f_i+1 + h₁₁(t) h d_i+1 (the cubic Hermite basis), with
+//! node slopes from the neighbouring secants δ: d_i = 0 where δ_i−1 and δ_i differ in sign
+//! (or one is 0), else the weighted harmonic mean (w₁ + w₂)/(w₁/δ_i−1 + w₂/δ_i),
+//! w₁ = 2h_i + h_i−1, w₂ = h_i + 2h_i−1 (Fritsch & Butland 1984; SciPy's `PchipInterpolator`).
+//! At 0° and 180° the neighbour beyond the end is the node's mirror image (f(−α) = ±f(α)), so
+//! an even quantity gets d = 0 there and an odd one the slope through the origin: the
+//! interpolant is C¹ across the fold as well. The third form is the cubic spline, C²: the
+//! same Hermite cells with the slopes that make f'' continuous at every node,
+//! h_i d_i−1 + 2(h_i−1 + h_i) d_i + h_i−1 d_i+1 = 3(h_i δ_i−1 + h_i−1 δ_i), closed at the
+//! ends by the symmetry (an even quantity has d = 0 at 0° and 180°; an odd one f'' = 0,
+//! 2d₀ + d₁ = 3δ₀ and d_n−2 + 2d_n−1 = 3δ_n−2), so it is the periodic spline of the mirrored
+//! data over the whole circle, C² across the fold too; solved once per Mach row by the
+//! tridiagonal (Thomas) algorithm. All three are exact on data linear in α (an odd quantity's
+//! through the origin); the monotone cubic adds no overshoot between nodes, the spline may (it
+//! suits smooth data such as a Newtonian tabulation, where its error is O(h⁴) against the
+//! others' O(h²) and O(h³)). The integrator is why the cubics are the scenario's defaults: an
+//! oscillating platform crosses the α nodes twice per cycle, and at each jump of a derivative
+//! of the right-hand side an embedded Runge-Kutta pair's error estimate breaks down and the
+//! step collapses, the lower the derivative the worse (docs/validation.md, Cost, has the
+//! measured work).
 //! Locating a cell is O(1) on a uniform axis and a binary search (O(log n)) otherwise; a lookup
 //! never allocates.
 //!
@@ -54,6 +76,20 @@ pub enum MachPolicy {
     Clamp,
     /// [`Table::try_coefficients`] returns [`MachOutOfRange`].
     Error,
+}
+
+/// How a table interpolates in α between its grid nodes (always linear in Mach: a flight
+/// crosses each Mach node once, but each α node twice per oscillation cycle).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Interpolation {
+    /// Piecewise linear in α: slope kinks at every node.
+    #[default]
+    Linear,
+    /// The monotone piecewise cubic (Fritsch-Carlson), C¹ in α (module docs).
+    MonotoneCubic,
+    /// The cubic spline, C² in α, closed by the body's symmetry at 0° and 180° (module docs).
+    CubicSpline,
 }
 
 /// A Mach number outside the grid of a table whose policy is [`MachPolicy::Error`].
@@ -262,6 +298,32 @@ pub struct Grid<const K: usize> {
     parity: [Parity; K],
     names: [&'static str; K],
     mach_policy: MachPolicy,
+    interpolation: Interpolation,
+    /// dvalue/dα (per degree) at each node, laid out as `values`; empty unless the
+    /// interpolation is [`Interpolation::MonotoneCubic`].
+    slopes: Vec<[f64; K]>,
+}
+
+/// The Fritsch-Butland slope at a node between secants `d0` (over width `h0`, before) and
+/// `d1` (over `h1`, after): 0 unless they have the same sign.
+fn monotone_slope(h0: f64, d0: f64, h1: f64, d1: f64) -> f64 {
+    if d0 * d1 <= 0.0 {
+        return 0.0;
+    }
+    let (w1, w2) = (2.0 * h1 + h0, h1 + 2.0 * h0);
+    (w1 + w2) / (w1 / d0 + w2 / d1)
+}
+
+/// The cubic Hermite interpolant on a cell of width `h` at fraction `t`.
+#[inline]
+fn hermite(f0: f64, d0: f64, f1: f64, d1: f64, h: f64, t: f64) -> f64 {
+    let t2 = t * t;
+    let t3 = t2 * t;
+    let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+    let h10 = t3 - 2.0 * t2 + t;
+    let h01 = 3.0 * t2 - 2.0 * t3;
+    let h11 = t3 - t2;
+    h00 * f0 + h10 * h * d0 + h01 * f1 + h11 * h * d1
 }
 
 impl<const K: usize> Grid<K> {
@@ -350,7 +412,121 @@ impl<const K: usize> Grid<K> {
             parity,
             names,
             mach_policy,
+            interpolation: Interpolation::Linear,
+            slopes: Vec::new(),
         })
+    }
+
+    /// The same grid interpolated in α as `interpolation` says.
+    pub fn with_interpolation(mut self, interpolation: Interpolation) -> Self {
+        self.set_interpolation(interpolation);
+        self
+    }
+
+    /// Sets the interpolation in α (computing the cubic's node slopes once).
+    pub fn set_interpolation(&mut self, interpolation: Interpolation) {
+        self.interpolation = interpolation;
+        self.slopes = match interpolation {
+            Interpolation::Linear => Vec::new(),
+            Interpolation::MonotoneCubic => self.monotone_slopes(),
+            Interpolation::CubicSpline => self.spline_slopes(),
+        };
+    }
+
+    /// The interpolation in α.
+    pub fn interpolation(&self) -> Interpolation {
+        self.interpolation
+    }
+
+    /// The Fritsch-Butland node slopes of every Mach row, the rows mirrored at 0° and 180°
+    /// by the quantities' parities (module docs).
+    fn monotone_slopes(&self) -> Vec<[f64; K]> {
+        let a = self.alpha_deg.points();
+        let na = a.len();
+        let mut out = vec![[0.0; K]; self.values.len()];
+        for j in 0..self.mach.len() {
+            let row = &self.values[j * na..(j + 1) * na];
+            for q in 0..K {
+                let sign = match self.parity[q] {
+                    Parity::Even => 1.0,
+                    Parity::Odd => -1.0,
+                };
+                // the node value at index i, with the mirror images beyond the ends
+                let f = |i: isize| -> f64 {
+                    if i < 0 {
+                        sign * row[(-i) as usize][q]
+                    } else if i as usize >= na {
+                        sign * row[2 * (na - 1) - i as usize][q]
+                    } else {
+                        row[i as usize][q]
+                    }
+                };
+                let x = |i: isize| -> f64 {
+                    if i < 0 {
+                        -a[(-i) as usize]
+                    } else if i as usize >= na {
+                        2.0 * a[na - 1] - a[2 * (na - 1) - i as usize]
+                    } else {
+                        a[i as usize]
+                    }
+                };
+                for i in 0..na as isize {
+                    let (h0, h1) = (x(i) - x(i - 1), x(i + 1) - x(i));
+                    let d0 = (f(i) - f(i - 1)) / h0;
+                    let d1 = (f(i + 1) - f(i)) / h1;
+                    out[j * na + i as usize][q] = monotone_slope(h0, d0, h1, d1);
+                }
+            }
+        }
+        out
+    }
+
+    /// The cubic spline's node slopes of every Mach row (module docs): the tridiagonal system
+    /// of the C² conditions, closed by each quantity's parity, by the Thomas algorithm (the
+    /// system is diagonally dominant, so no pivoting is needed).
+    fn spline_slopes(&self) -> Vec<[f64; K]> {
+        let a = self.alpha_deg.points();
+        let na = a.len();
+        let mut out = vec![[0.0; K]; self.values.len()];
+        // sub-, main and super-diagonal and right-hand side of row i
+        let (mut lo, mut di, mut up, mut rhs) =
+            (vec![0.0; na], vec![0.0; na], vec![0.0; na], vec![0.0; na]);
+        for j in 0..self.mach.len() {
+            let row = &self.values[j * na..(j + 1) * na];
+            for q in 0..K {
+                let secant = |i: usize| (row[i + 1][q] - row[i][q]) / (a[i + 1] - a[i]);
+                for i in 0..na {
+                    (lo[i], di[i], up[i], rhs[i]) = if i == 0 || i == na - 1 {
+                        match self.parity[q] {
+                            Parity::Even => (0.0, 1.0, 0.0, 0.0),
+                            Parity::Odd if i == 0 => (0.0, 2.0, 1.0, 3.0 * secant(0)),
+                            Parity::Odd => (1.0, 2.0, 0.0, 3.0 * secant(na - 2)),
+                        }
+                    } else {
+                        let (h0, h1) = (a[i] - a[i - 1], a[i + 1] - a[i]);
+                        (
+                            h1,
+                            2.0 * (h0 + h1),
+                            h0,
+                            3.0 * (h1 * secant(i - 1) + h0 * secant(i)),
+                        )
+                    };
+                }
+                // forward elimination, back substitution
+                for i in 1..na {
+                    let w = lo[i] / di[i - 1];
+                    di[i] -= w * up[i - 1];
+                    rhs[i] -= w * rhs[i - 1];
+                }
+                let mut next = 0.0;
+                for i in (0..na).rev() {
+                    let d = (rhs[i] - up[i] * next) / di[i];
+                    out[j * na + i][q] = d;
+                    next = d;
+                }
+            }
+        }
+        out
     }
 
     /// Parses CSV text with the columns `alpha_deg`, `mach` and `names` (see the module docs).
@@ -406,7 +582,8 @@ impl<const K: usize> Grid<K> {
         Ok(())
     }
 
-    /// Bilinear interpolation at (α, M), α any real (wrapped and folded), M clamped.
+    /// The interpolated values at (α, M), α any real (wrapped and folded), M clamped:
+    /// linear in M, in α as [`Grid::interpolation`] says.
     #[inline]
     pub fn interpolate(&self, alpha_rad: f64, mach: f64) -> [f64; K] {
         let (a, sign) = fold_alpha(alpha_rad);
@@ -414,7 +591,25 @@ impl<const K: usize> Grid<K> {
         let na = self.alpha_deg.len();
         let (j, u) = self.mach.locate(mach);
         let mut out = [0.0; K];
-        if self.mach.len() == 1 {
+        if self.interpolation != Interpolation::Linear {
+            let pts = self.alpha_deg.points();
+            let h = pts[i + 1] - pts[i];
+            let cubic = |row: usize| -> [f64; K] {
+                let (k0, k1) = (row * na + i, row * na + i + 1);
+                let (v0, v1) = (&self.values[k0], &self.values[k1]);
+                let (d0, d1) = (&self.slopes[k0], &self.slopes[k1]);
+                std::array::from_fn(|q| hermite(v0[q], d0[q], v1[q], d1[q], h, t))
+            };
+            let lo = cubic(j);
+            if self.mach.len() == 1 {
+                out = lo;
+            } else {
+                let hi = cubic(j + 1);
+                for q in 0..K {
+                    out[q] = lo[q] + u * (hi[q] - lo[q]);
+                }
+            }
+        } else if self.mach.len() == 1 {
             let (v0, v1) = (&self.values[i], &self.values[i + 1]);
             for q in 0..K {
                 out[q] = v0[q] + t * (v1[q] - v0[q]);
@@ -714,6 +909,12 @@ impl Table {
     /// The same table with another out-of-range policy.
     pub fn with_mach_policy(mut self, policy: MachPolicy) -> Self {
         self.grid.set_mach_policy(policy);
+        self
+    }
+
+    /// The same table interpolated in α as `interpolation` says (module docs).
+    pub fn with_interpolation(mut self, interpolation: Interpolation) -> Self {
+        self.grid.set_interpolation(interpolation);
         self
     }
 

@@ -336,13 +336,22 @@ pub fn start_sources(
 
 /// Runs one phase. A phase that uses up its work budget
 /// ([`ode::Options::max_rhs_evaluations`]) fails with [`SimError::WorkBudget`], which names
-/// the time reached and the likely cause.
+/// the time reached and the likely cause; one that takes more than
+/// [`ode::Options::warn_rhs_evaluations`] finishes with a warning saying so.
 pub fn run_phase(
     spec: &MissionSpec,
     phase: PhaseName,
     start: Option<&FlightState>,
 ) -> Result<PhaseResult, SimError> {
-    run_phase_unmapped(spec, phase, start).map_err(|e| match e {
+    let result = run_phase_unmapped(spec, phase, start).map(|mut r| {
+        let used = r.solver.rhs_evaluations;
+        let warn = spec.integrator.warn_rhs_evaluations;
+        if used > warn {
+            r.warnings.push(work_warning(phase, used, warn, spec));
+        }
+        r
+    });
+    result.map_err(|e| match e {
         SimError::Integration {
             phase,
             source: ode::OdeError::WorkBudgetExhausted { t, state, .. },
@@ -355,6 +364,30 @@ pub fn run_phase(
         },
         other => other,
     })
+}
+
+/// The warning of a phase that took `used` right-hand-side evaluations, more than `warn`:
+/// the usual causes, with the keys to check.
+fn work_warning(phase: PhaseName, used: usize, warn: usize, spec: &MissionSpec) -> String {
+    let table = spec.aero.as_ref().is_some_and(|a| a.has_linear_table())
+        && matches!(
+            phase,
+            PhaseName::Entry | PhaseName::Stabilization | PhaseName::Descent
+        );
+    let cause = if table {
+        "an aerodynamic table interpolated linearly in angle of attack (a slope kink at every \
+         node, crossed twice per pitch cycle: set aero.table.interpolation, \
+         aero.newtonian.interpolation or aero.damping.interpolation to \"monotone_cubic\" or \
+         \"cubic_spline\"), "
+    } else {
+        ""
+    };
+    format!(
+        "{phase} took {used} right-hand-side evaluations (more than \
+         integrator.warn_rhs_evaluations = {warn}), which every run of a campaign pays; usual \
+         causes: {cause}tolerances tighter than the results need (integrator.rtol, \
+         {phase}.rtol), or a motion much faster than a capsule's"
+    )
 }
 
 /// What most likely made `phase` use up its work budget, naming the keys to check.

@@ -272,6 +272,10 @@ pub struct Options {
     /// piece what its earlier pieces left ([`Options::with_evaluations_used`]), so the bound
     /// holds for the phase as a whole.
     pub max_rhs_evaluations: usize,
+    /// A phase that takes more right-hand-side evaluations than this still finishes, with a
+    /// warning naming its work and the usual causes ([`crate::mission::run_phase`]); the
+    /// integrator itself does not read it.
+    pub warn_rhs_evaluations: usize,
     /// Tolerance on event times, s.
     pub event_tolerance_s: f64,
     /// The Runge-Kutta method used by [`integrate`].
@@ -288,6 +292,7 @@ impl Default for Options {
             h_min: 1e-12,
             max_steps: 1_000_000,
             max_rhs_evaluations: DEFAULT_MAX_RHS_EVALUATIONS,
+            warn_rhs_evaluations: DEFAULT_WARN_RHS_EVALUATIONS,
             event_tolerance_s: 1e-10,
             method: Method::Dopri5,
         }
@@ -298,6 +303,11 @@ impl Default for Options {
 /// about 400 times what the bundled scenarios' busiest phase needs (stabilisation, ≈ 10⁴), a
 /// few seconds of work on one core.
 pub const DEFAULT_MAX_RHS_EVALUATIONS: usize = 5_000_000;
+
+/// Default work above which a phase warns ([`Options::warn_rhs_evaluations`]): five times
+/// the bundled scenarios' busiest phase (stabilisation, ≈ 8 300 evaluations, a few
+/// milliseconds), so a campaign learns early that each of its runs is that much dearer.
+pub const DEFAULT_WARN_RHS_EVALUATIONS: usize = 50_000;
 
 impl Options {
     /// These options with `used` evaluations taken from the work budget (for the next piece

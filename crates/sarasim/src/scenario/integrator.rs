@@ -53,6 +53,8 @@ pub struct IntegratorConfig {
     pub max_steps: Option<u64>,
     /// Work budget of each phase, right-hand-side evaluations (default 5 000 000).
     pub max_rhs_evaluations: Option<u64>,
+    /// Work above which a phase warns, right-hand-side evaluations (default 50 000).
+    pub warn_rhs_evaluations: Option<u64>,
     /// Tolerance on located event times, s.
     pub event_tolerance_s: Option<f64>,
     /// Integration method: `"auto"` (default), `"dopri5"` or `"dop853"`.
@@ -124,6 +126,14 @@ impl IntegratorConfig {
             ),
             _ => {}
         }
+        match self.warn_rhs_evaluations {
+            Some(0) => c.push("warn_rhs_evaluations", "must be >= 1 (got 0)"),
+            Some(n) if n > MAX_RHS_EVALUATIONS => c.push(
+                "warn_rhs_evaluations",
+                format!("{n} is absurd (limit {MAX_RHS_EVALUATIONS} evaluations per phase)"),
+            ),
+            _ => {}
+        }
         c.positive_at_most("event_tolerance_s", self.event_tolerance_s, 1.0);
         let count = |n: u64| usize::try_from(n).unwrap_or(usize::MAX);
         ode::Options {
@@ -136,6 +146,9 @@ impl IntegratorConfig {
             max_rhs_evaluations: self
                 .max_rhs_evaluations
                 .map_or(d.max_rhs_evaluations, count),
+            warn_rhs_evaluations: self
+                .warn_rhs_evaluations
+                .map_or(d.warn_rhs_evaluations, count),
             event_tolerance_s: self.event_tolerance_s.unwrap_or(d.event_tolerance_s),
             method: self.method.map_or(d.method, ode::Method::from),
         }

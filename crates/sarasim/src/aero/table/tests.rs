@@ -209,3 +209,186 @@ fn axis_locates_cells_on_uniform_and_irregular_grids() {
     let p = g.points();
     assert!((p[i] + t * (p[i + 1] - p[i]) - 3.0).abs() < 1e-15);
 }
+
+/// A table of smooth coefficients with the body's symmetry on a uniform α grid of `step_deg`:
+/// C_A = 1 + 0.3 cos α (even), C_N = 0.8 sin 2α (odd), C_m = −0.2 sin α (odd), at two Mach
+/// numbers (the second scaled by 1.5).
+fn smooth_table(step_deg: f64, interpolation: Interpolation) -> Table {
+    let n = (180.0 / step_deg).round() as usize;
+    let alphas: Vec<f64> = (0..=n).map(|k| 180.0 * k as f64 / n as f64).collect();
+    let machs = vec![1.0, 5.0];
+    let mut values = Vec::new();
+    for (j, _) in machs.iter().enumerate() {
+        let k = if j == 0 { 1.0 } else { 1.5 };
+        for a in &alphas {
+            values.push(smooth(a.to_radians(), k));
+        }
+    }
+    Table::new(alphas, machs, &values, MachPolicy::Clamp)
+        .unwrap()
+        .with_interpolation(interpolation)
+}
+
+fn smooth(alpha_rad: f64, k: f64) -> AeroCoefficients {
+    AeroCoefficients {
+        axial: k * (1.0 + 0.3 * alpha_rad.cos()),
+        normal: k * 0.8 * (2.0 * alpha_rad).sin(),
+        moment: -k * 0.2 * alpha_rad.sin(),
+    }
+}
+
+/// Largest error of the table against [`smooth`] over α in (−200°, 200°) at Mach 1.
+fn worst_error(t: &Table) -> f64 {
+    (0..4001)
+        .map(|k| (-200.0 + 400.0 * k as f64 / 4000.0).to_radians())
+        .map(|a| {
+            let (got, want) = (t.coefficients(a, 1.0), smooth(a, 1.0));
+            (got.axial - want.axial)
+                .abs()
+                .max((got.normal - want.normal).abs())
+                .max((got.moment - want.moment).abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_cubics_converge_at_their_orders_and_beat_linear() {
+    // Observed order of the largest error from a 10° to a 5° grid to a 2.5° grid: linear 2,
+    // the spline 4; the monotone cubic, limited to second order at the extrema (its slopes
+    // are set to 0 there), between; each form more accurate than the one before.
+    let order = |i: Interpolation| {
+        let e: Vec<f64> = [10.0, 5.0, 2.5]
+            .iter()
+            .map(|s| worst_error(&smooth_table(*s, i)))
+            .collect();
+        ((e[0] / e[1]).log2(), (e[1] / e[2]).log2(), e[2])
+    };
+    let (l1, l2, linear) = order(Interpolation::Linear);
+    let (m1, m2, monotone) = order(Interpolation::MonotoneCubic);
+    let (s1, s2, spline) = order(Interpolation::CubicSpline);
+    assert!(
+        (l1 - 2.0).abs() < 0.1 && (l2 - 2.0).abs() < 0.1,
+        "{l1} {l2}"
+    );
+    assert!(
+        (s1 - 4.0).abs() < 0.2 && (s2 - 4.0).abs() < 0.2,
+        "{s1} {s2}"
+    );
+    assert!(m1 > 1.9 && m2 > 1.9, "{m1} {m2}");
+    assert!(
+        spline < monotone && monotone < linear,
+        "{spline} {monotone} {linear}"
+    );
+}
+
+/// dC/dα by central differences of half-width `h` (rad) at `alpha_rad`, Mach 1.
+fn slope(t: &Table, alpha_rad: f64, h: f64) -> [f64; 3] {
+    let (p, m) = (
+        t.coefficients(alpha_rad + h, 1.0),
+        t.coefficients(alpha_rad - h, 1.0),
+    );
+    [
+        (p.axial - m.axial) / (2.0 * h),
+        (p.normal - m.normal) / (2.0 * h),
+        (p.moment - m.moment) / (2.0 * h),
+    ]
+}
+
+#[test]
+fn the_cubics_have_continuous_slopes_at_the_nodes_and_across_the_fold() {
+    // One-sided slopes just left and right of each node (and of 0° and ±180°, where the
+    // folded table meets its mirror image): equal for the cubics, a jump for linear.
+    let h = 1e-7;
+    let jump = |t: &Table, node_deg: f64| {
+        let a = node_deg.to_radians();
+        let (l, r) = (slope(t, a - 2.0 * h, h), slope(t, a + 2.0 * h, h));
+        (0..3).map(|q| (l[q] - r[q]).abs()).fold(0.0, f64::max)
+    };
+    let nodes = [-180.0, -20.0, -5.0, 0.0, 5.0, 45.0, 90.0, 175.0, 180.0];
+    for i in [Interpolation::MonotoneCubic, Interpolation::CubicSpline] {
+        let t = smooth_table(5.0, i);
+        for n in nodes {
+            assert!(jump(&t, n) < 1e-5, "{i:?} at {n}°: {}", jump(&t, n));
+        }
+    }
+    let linear = smooth_table(5.0, Interpolation::Linear);
+    assert!(jump(&linear, 45.0) > 1e-2, "{}", jump(&linear, 45.0));
+}
+
+#[test]
+fn the_spline_has_a_continuous_curvature_and_the_monotone_cubic_no_overshoot() {
+    let h = 1e-4;
+    let curvature_jump = |t: &Table, node_deg: f64| {
+        let curvature = |a: f64| {
+            let (p, c, m) = (
+                t.coefficients(a + h, 1.0),
+                t.coefficients(a, 1.0),
+                t.coefficients(a - h, 1.0),
+            );
+            (p.normal - 2.0 * c.normal + m.normal) / (h * h)
+        };
+        let a = node_deg.to_radians();
+        (curvature(a - 2.0 * h) - curvature(a + 2.0 * h)).abs()
+    };
+    // Across a node the smooth curvature changes by |f'''| × 4h ≤ 6.4 × 4e-4 = 2.6e-3.
+    let spline = smooth_table(5.0, Interpolation::CubicSpline);
+    for n in [0.0, 5.0, 45.0, 180.0] {
+        let j = curvature_jump(&spline, n);
+        assert!(j < 3e-3, "at {n}°: {j}");
+    }
+    let monotone = smooth_table(5.0, Interpolation::MonotoneCubic);
+    let j = curvature_jump(&monotone, 20.0);
+    assert!(j > 3e-2, "the C¹ cubic's curvature jumps at its nodes: {j}");
+    // A step in C_N between 40° and 45°: the monotone cubic stays within each cell's end
+    // values; the spline rings, as every C² interpolant of a step must.
+    let alphas: Vec<f64> = (0..=36).map(|k| 5.0 * k as f64).collect();
+    let values: Vec<AeroCoefficients> = alphas
+        .iter()
+        .map(|a| AeroCoefficients {
+            axial: 1.0,
+            normal: if *a >= 45.0 && *a <= 135.0 { 1.0 } else { 0.0 },
+            moment: 0.0,
+        })
+        .collect();
+    let table = |i| {
+        Table::new(alphas.clone(), vec![2.0], &values, MachPolicy::Clamp)
+            .unwrap()
+            .with_interpolation(i)
+    };
+    let range = |t: &Table| {
+        (0..=1800)
+            .map(|k| t.coefficients((0.1 * k as f64).to_radians(), 2.0).normal)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            })
+    };
+    let (lo, hi) = range(&table(Interpolation::MonotoneCubic));
+    assert!(lo >= -1e-15 && hi <= 1.0 + 1e-15, "{lo} {hi}");
+    let (lo, hi) = range(&table(Interpolation::CubicSpline));
+    assert!(lo < -0.01 && hi > 1.01, "{lo} {hi}");
+}
+
+#[test]
+fn the_cubics_reproduce_data_linear_in_alpha_and_the_nodes() {
+    // C_A linear in α: every cubic cell whose neighbours are linear too is exact (the even
+    // symmetry flattens the slope at the two end nodes only).
+    let t = Table::from_csv_str(&csv_text())
+        .unwrap()
+        .with_interpolation(Interpolation::MonotoneCubic);
+    for k in 0..100 {
+        let a = 10.0 + 110.0 * k as f64 / 99.0;
+        let got = t.coefficients(a.to_radians(), 3.0).axial;
+        let want = exact(a, 3.0).axial;
+        assert!((got - want).abs() < 1e-12, "{a}: {got} vs {want}");
+    }
+    for i in [Interpolation::MonotoneCubic, Interpolation::CubicSpline] {
+        let t = Table::from_csv_str(&csv_text())
+            .unwrap()
+            .with_interpolation(i);
+        for a in ALPHAS {
+            for m in MACHS {
+                assert!(close(t.coefficients(a.to_radians(), m), exact(a, m), 1e-12));
+            }
+        }
+    }
+}

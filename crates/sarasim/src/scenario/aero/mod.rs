@@ -13,6 +13,7 @@
 //! [aero.table]
 //! file = "sara_aero.csv"         # alpha_deg,mach,c_a,c_n,c_m; relative to the scenario file
 //! mach_policy = "clamp"          # or "error"
+//! interpolation = "monotone_cubic"  # in α; or "linear"
 //!
 //! [aero.newtonian]               # modified Newtonian over a sphere-cone (or profile_m)
 //! nose_radius_m = 0.25
@@ -35,8 +36,8 @@ use serde::Deserialize;
 
 use super::{At, Checks};
 use crate::aero::{
-    Aerodynamics, DampingTable, Linear, MachPolicy, PitchDamping, RateConvention, StaticModel,
-    Table,
+    Aerodynamics, DampingTable, Interpolation, Linear, MachPolicy, PitchDamping, RateConvention,
+    StaticModel, Table,
 };
 use crate::vehicle::Platform;
 
@@ -103,6 +104,17 @@ pub struct TableConfig {
     /// What a Mach number outside the table does (default `"clamp"`).
     #[serde(default)]
     pub mach_policy: MachPolicy,
+    /// Interpolation in α: `"monotone_cubic"` (default, C¹, no overshoot), `"cubic_spline"`
+    /// (C²) or `"linear"`.
+    #[serde(default = "default_interpolation")]
+    pub interpolation: Interpolation,
+}
+
+/// The scenario's interpolation of CSV tables in α: the monotone cubic, C¹ and free of
+/// overshoot whatever the data, which the integrator's error control needs on an oscillating
+/// flight (`aero::table`'s docs).
+pub fn default_interpolation() -> Interpolation {
+    Interpolation::MonotoneCubic
 }
 
 /// `[aero.damping]`: C_mq + C_mα̇, a constant or a CSV table.
@@ -118,6 +130,10 @@ pub struct DampingConfig {
     pub convention: RateConvention,
     /// Mach policy of a damping table (default `"clamp"`).
     pub mach_policy: MachPolicy,
+    /// Interpolation of a damping table in α: `"monotone_cubic"` (default), `"cubic_spline"`
+    /// or `"linear"`.
+    #[serde(default = "default_interpolation")]
+    pub interpolation: Interpolation,
 }
 
 /// The `[aero]` table, in config units. Every key is optional.
@@ -243,7 +259,10 @@ impl AeroConfig {
                     match Table::from_csv_str(&text) {
                         Ok(t) => {
                             check_axial_force(&t, &mut c, "table.file", &cfg.file);
-                            out.model = StaticModel::Table(t.with_mach_policy(cfg.mach_policy))
+                            out.model = StaticModel::Table(
+                                t.with_mach_policy(cfg.mach_policy)
+                                    .with_interpolation(cfg.interpolation),
+                            )
                         }
                         Err(e) => c.push("table.file", format!("{}: {e}", cfg.file)),
                     }
@@ -361,7 +380,10 @@ fn damping_params(d: &DampingConfig, c: &mut At<'_>, read_file: ReadFile<'_>) ->
         (None, Some(file)) => match read(c, "table", file, read_file) {
             None => PitchDamping::None,
             Some(text) => match DampingTable::from_csv_str(&text, d.convention) {
-                Ok(t) => PitchDamping::Table(t.with_mach_policy(d.mach_policy)),
+                Ok(t) => PitchDamping::Table(
+                    t.with_mach_policy(d.mach_policy)
+                        .with_interpolation(d.interpolation),
+                ),
                 Err(e) => {
                     c.push("table", format!("{file}: {e}"));
                     PitchDamping::None

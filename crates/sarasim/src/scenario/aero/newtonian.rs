@@ -4,10 +4,10 @@
 use serde::Deserialize;
 
 use super::AeroContext;
-use crate::aero::MachPolicy;
 use crate::aero::newtonian::{
     CpMax, Newtonian, NewtonianTable, Profile, SphereCone, uniform_alpha_deg,
 };
+use crate::aero::{Interpolation, MachPolicy};
 use crate::scenario::At;
 
 /// Stagnation pressure coefficient of the Newtonian model, as written in the file.
@@ -59,6 +59,9 @@ pub struct NewtonianConfig {
     pub mach: Vec<f64>,
     /// What a Mach number outside the tabulated range does (default `"clamp"`).
     pub mach_policy: MachPolicy,
+    /// Interpolation of the tabulation in α: `"cubic_spline"` (default: C², and O(h⁴) on the
+    /// smooth Newtonian coefficients), `"monotone_cubic"` (C¹) or `"linear"`.
+    pub interpolation: Interpolation,
 }
 
 impl Default for NewtonianConfig {
@@ -78,6 +81,7 @@ impl Default for NewtonianConfig {
                 0.5, 0.8, 1.2, 1.5, 2.0, 3.0, 4.0, 5.0, 7.0, 10.0, 15.0, 25.0,
             ],
             mach_policy: MachPolicy::default(),
+            interpolation: Interpolation::CubicSpline,
         }
     }
 }
@@ -233,6 +237,10 @@ pub(super) fn newtonian_params(
     };
     let alpha = alpha?;
     NewtonianTable::new(model, &alpha, mach, cfg.mach_policy)
+        .map(|mut n| {
+            n.table = n.table.with_interpolation(cfg.interpolation);
+            n
+        })
         .map_err(|e| c.push("", format!("tabulation failed: {e}")))
         .ok()
 }
