@@ -314,3 +314,34 @@ fn aero_table_files_are_read_and_recorded_in_the_campaign() {
         "{files}"
     );
 }
+
+#[test]
+fn a_campaign_whose_median_run_is_costly_warns_once_per_phase() {
+    // The separation takes ~160 evaluations per run: above a threshold of 100 the campaign
+    // says so once (not once per run); at the default it is quiet.
+    let args = |warn: &'static str| {
+        vec![
+            "montecarlo",
+            SARA_MC,
+            "--runs",
+            "3",
+            "--phase",
+            "separation",
+            "--quiet",
+            "--set",
+            warn,
+        ]
+    };
+    let o = sarasim(&args("integrator.warn_rhs_evaluations=100"));
+    ok(&o);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(
+        err.matches("warning: separation took a median").count(),
+        1,
+        "{err}"
+    );
+    let o = sarasim(&args("integrator.warn_rhs_evaluations=50000"));
+    ok(&o);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("right-hand-side evaluations"), "{err}");
+}

@@ -584,6 +584,9 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
     done.extend(fresh);
     let table = ResultTable::from_rows(campaign.inputs(), done);
     let stats = campaign_stats(&info, &table);
+    for w in campaign.work_warnings(&stats) {
+        eprintln!("warning: {w}");
+    }
     if n_fresh > 0 {
         note(&format!(
             "{n_fresh} runs in {elapsed:.2} s ({:.0} runs/s, {} threads)",

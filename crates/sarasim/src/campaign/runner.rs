@@ -174,6 +174,8 @@ pub struct Campaign {
     requirements: Vec<RequirementCheck>,
     limits: Requirements,
     fast_load: bool,
+    /// The nominal scenario's `integrator.warn_rhs_evaluations`.
+    warn_rhs_evaluations: usize,
 }
 
 /// What one run flies: the mission specification with its draws applied, and the `[mission]`
@@ -215,6 +217,7 @@ impl Campaign {
             inputs,
             integer_inputs,
             fast_load: false,
+            warn_rhs_evaluations: base.spec.integrator.warn_rhs_evaluations,
         };
         campaign.fast_load = campaign.fast_path_agrees(&RunSetup {
             spec: base.spec.clone(),
@@ -252,6 +255,31 @@ impl Campaign {
     fn load(&self, overrides: &[Override]) -> Result<Scenario, ScenarioError> {
         let read = |name: &str| self.spec.files.read(name);
         load_str_with(&self.spec.text, &self.spec.origin, overrides, &read)
+    }
+
+    /// One warning per phase whose median work over the ok runs (`stats.solver`, the
+    /// `solver.<phase>.rhs_evaluations` columns) exceeds the nominal scenario's
+    /// `integrator.warn_rhs_evaluations`: the campaign's runs are each that much dearer.
+    pub fn work_warnings(&self, stats: &super::report::CampaignStats) -> Vec<String> {
+        let warn = self.warn_rhs_evaluations as f64;
+        stats
+            .solver
+            .iter()
+            .filter_map(|c| {
+                let median = c.p50?;
+                let phase = c
+                    .name
+                    .strip_prefix(SOLVER_PREFIX)?
+                    .strip_suffix(".rhs_evaluations")?;
+                (median > warn).then(|| {
+                    format!(
+                        "{phase} took a median {median} right-hand-side evaluations per run \
+                         (more than integrator.warn_rhs_evaluations = {warn}); `sarasim run` \
+                         of the nominal scenario names the usual causes"
+                    )
+                })
+            })
+            .collect()
     }
 
     /// The files the scenario named, with their text (or why they could not be read).
