@@ -22,7 +22,8 @@
 //! - [`rigid_body`]: the rigid body in three dimensions (inertial position and velocity,
 //!   attitude quaternion, body rates, full inertia tensor), another implementation of
 //!   [`FlightDynamics`]: entry and stabilisation fly it when the scenario's
-//!   `[dynamics] model` is [`DynamicsModel::SixDof`].
+//!   `[dynamics] model` is [`DynamicsModel::SixDof`], and the coast flies it under its drag
+//!   ([`rigid_body::ballistic::BallisticRigidBody`]).
 //! - [`two_body`]: the platform and the booster as two rigid bodies in the pitch plane
 //!   (separation, restrainer); the springs, the cord and the contact are the phases' loads.
 
@@ -75,7 +76,8 @@ pub enum DynamicsModel {
     #[default]
     Planar,
     /// The rigid body in three dimensions ([`rigid_body::RigidBodyModel`]): entry and
-    /// stabilisation; the other phases fly planar.
+    /// stabilisation, and the coast ([`rigid_body::ballistic::BallisticRigidBody`]); the other
+    /// phases fly planar.
     SixDof,
 }
 

@@ -24,8 +24,10 @@
 //! restrainer integrate alongside their rigid-body dynamics so that their end state sits on
 //! the trajectory.
 
+use crate::aero::Aerodynamics;
 use crate::dynamics::point_mass::Ballistic;
-use crate::dynamics::{FlightDynamics, Loads, planar};
+use crate::dynamics::rigid_body::{self, ballistic::BallisticRigidBody, platform_inertia};
+use crate::dynamics::{DynamicsModel, FlightDynamics, Loads, planar};
 use crate::error::{FailureState, ModelFailure, SimError};
 use crate::history::{History, Summary};
 use crate::ode::{self, Direction, Event, EventAction, EventId, Output, Termination};
@@ -57,6 +59,10 @@ pub struct CoastParams {
     pub max_duration_s: f64,
     /// History sampling interval, s.
     pub output_interval_s: f64,
+    /// Position of the experiment in body axes from the CG, m (x along the symmetry axis to
+    /// the nose; `None`: l_m = [`crate::vehicle::Platform::experiment_distance_m`] on the axis,
+    /// (l_m, 0, 0)). The planar coast reads its distance from the pitch axis, √(x² + z²).
+    pub experiment_position_m: Option<[f64; 3]>,
     /// Start state when the coast runs first (`[coast.initial]`).
     pub initial: Option<FlightState>,
 }
@@ -68,6 +74,7 @@ impl Default for CoastParams {
             entry_altitude_m: DEFAULT_ENTRY_ALTITUDE_M,
             max_duration_s: DEFAULT_MAX_DURATION_S,
             output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
+            experiment_position_m: None,
             initial: None,
         }
     }
@@ -116,33 +123,123 @@ impl EventId for CoastEvent {
     }
 }
 
-/// Runs the coast phase from `start` (the previous phase's end state, or `[coast.initial]`).
+/// The columns the coast adds when it flies in three dimensions (`[dynamics] model =
+/// "six_dof"`), after [`HISTORY_COLUMNS`]: the crossrange, the sideslip β, the total angle of
+/// attack α_t and the roll and yaw body rates (as the six_dof entry names them), and the
+/// tangential part |ω̇ × r|/g0 of the residual at the experiment.
+pub const SPATIAL_COLUMNS: [&str; 6] = [
+    "crossrange_m",
+    "beta_deg",
+    "total_aoa_deg",
+    "roll_rate_rad_s",
+    "yaw_rate_rad_s",
+    "g_tangential",
+];
+
+/// Runs the coast phase from `start` (the previous phase's end state, or `[coast.initial]`),
+/// with the scenario's equations ([`PhaseContext::dynamics`]): the planar [`Ballistic`], or
+/// the rigid body in three dimensions [`BallisticRigidBody`] (torque-free rotation of the
+/// full inertia tensor, the same drag), which hands over its [`crate::state::Motion3d`].
 pub fn run(
     ctx: &PhaseContext<'_>,
     params: &CoastParams,
     start: &FlightState,
 ) -> Result<PhaseResult, SimError> {
+    match ctx.dynamics {
+        DynamicsModel::Planar => {
+            let model = Ballistic::platform(ctx.environment, ctx.platform, params.drag_coefficient);
+            // the distance from the pitch axis (y) of the experiment: l_m on the body axis
+            let l_m = params
+                .experiment_position_m
+                .map_or(ctx.platform.experiment_distance_m, |r| r[0].hypot(r[2]));
+            let residual = |y: &[f64; planar::N]| {
+                let drag = model.drag_m_s2(y);
+                // Free rotation: dω/dt = 0, so the tangential term vanishes.
+                microgravity::residual(l_m, model.kinematics(y).pitch_rate_rad_s, 0.0, drag)
+            };
+            let g_rotation = microgravity::g_m(l_m, start.pitch_rate_rad_s);
+            let rotation = Rotation {
+                g_m: g_rotation,
+                warning: format!(
+                    "the pitch rate alone gives G_m = {g_rotation:.2e} at l_m = {l_m} m (eq 12), \
+                     above 1e-5 g for the whole coast"
+                ),
+            };
+            fly(ctx, params, start, model, residual, rotation)
+        }
+        DynamicsModel::SixDof => {
+            let inertia = platform_inertia(ctx.platform).map_err(|e| SimError::Model {
+                phase: PhaseName::Coast,
+                time_s: start.time_s,
+                reason: ModelFailure::InvalidInertia { why: e.message() },
+                state: FailureState::flight(*start),
+            })?;
+            // the rigid body's aerodynamics are not read in the coast (its force is the drag)
+            let no_aero = Aerodynamics::default();
+            let model = BallisticRigidBody::platform(
+                ctx.environment,
+                ctx.platform,
+                ctx.aero.unwrap_or(&no_aero),
+                inertia,
+                params.drag_coefficient,
+            );
+            let position = params.experiment_position_m.unwrap_or([
+                ctx.platform.experiment_distance_m,
+                0.0,
+                0.0,
+            ]);
+            let residual = |y: &[f64; rigid_body::N]| {
+                microgravity::residual_3d(
+                    position,
+                    model.rate_rad_s(y),
+                    model.angular_acceleration_rad_s2(y),
+                    model.drag_body_m_s2(y),
+                )
+            };
+            let y0 = model.state_of(start);
+            let w0 = model.rate_rad_s(&y0);
+            let g_rotation =
+                microgravity::residual_3d(position, w0, [0.0; 3], [0.0; 3]).centripetal_g;
+            let rotation = Rotation {
+                g_m: g_rotation,
+                warning: format!(
+                    "the body rates at the coast's start {w0:?} rad/s give a centripetal \
+                     {g_rotation:.2e} g at the experiment {position:?} m, above 1e-5 g"
+                ),
+            };
+            fly(ctx, params, start, model, residual, rotation)
+        }
+    }
+}
+
+/// The residual of the start's rotation alone (the summary's `g_m_rotation`) and the warning
+/// when it is above 1e-5 g.
+struct Rotation {
+    g_m: f64,
+    warning: String,
+}
+
+/// The coast with the model `model`, whose residual acceleration at the experiment is
+/// `residual`.
+fn fly<M: FlightDynamics<N> + Copy, const N: usize>(
+    ctx: &PhaseContext<'_>,
+    params: &CoastParams,
+    start: &FlightState,
+    model: M,
+    residual: impl Fn(&[f64; N]) -> microgravity::Residual,
+    rotation: Rotation,
+) -> Result<PhaseResult, SimError> {
     let phase = PhaseName::Coast;
     let start = *start;
-    let model = Ballistic::platform(ctx.environment, ctx.platform, params.drag_coefficient);
-    let l_m = ctx.platform.experiment_distance_m;
-    let omega = start.pitch_rate_rad_s;
-    let g_rotation = microgravity::g_m(l_m, omega);
-    let residual = |y: &[f64; planar::N]| -> (f64, f64, f64) {
-        let drag = model.drag_m_s2(y);
-        // Free rotation: dω/dt = 0, so the tangential term vanishes.
-        let r = microgravity::residual(l_m, model.kinematics(y).pitch_rate_rad_s, 0.0, drag);
-        (r.drag_g, r.centripetal_g, r.total_g)
-    };
-    let rhs = |_t: f64, y: &[f64; planar::N], dy: &mut [f64; planar::N]| {
+    let rhs = |_t: f64, y: &[f64; N], dy: &mut [f64; N]| {
         model.derivatives(y, &Loads::default(), dy);
     };
     let h_entry = params.entry_altitude_m;
-    let apogee = |_t: f64, y: &[f64; planar::N]| model.climb_rate_m_s(y);
-    let entry = |_t: f64, y: &[f64; planar::N]| model.altitude_m(y) - h_entry;
-    let karman = |_t: f64, y: &[f64; planar::N]| model.altitude_m(y) - KARMAN_ALTITUDE_M;
-    let mg4 = |_t: f64, y: &[f64; planar::N]| residual(y).2 - MICROGRAVITY_THRESHOLDS_G[0];
-    let mg5 = |_t: f64, y: &[f64; planar::N]| residual(y).2 - MICROGRAVITY_THRESHOLDS_G[1];
+    let apogee = |_t: f64, y: &[f64; N]| model.climb_rate_m_s(y);
+    let entry = |_t: f64, y: &[f64; N]| model.altitude_m(y) - h_entry;
+    let karman = |_t: f64, y: &[f64; N]| model.altitude_m(y) - KARMAN_ALTITUDE_M;
+    let mg4 = |_t: f64, y: &[f64; N]| residual(y).total_g - MICROGRAVITY_THRESHOLDS_G[0];
+    let mg5 = |_t: f64, y: &[f64; N]| residual(y).total_g - MICROGRAVITY_THRESHOLDS_G[1];
     let events = [
         Event {
             name: CoastEvent::Apogee,
@@ -179,11 +276,18 @@ pub fn run(
     let y0 = model.state_of(&start);
     let t0 = start.time_s;
     let rows = (params.max_duration_s.min(2000.0) / params.output_interval_s) as usize;
-    let mut history = History::with_capacity(&HISTORY_COLUMNS, rows);
-    let observer = |t: f64, y: &[f64; planar::N]| {
-        let (drag_g, g_m, total) = residual(y);
+    let mut columns: Vec<&str> = HISTORY_COLUMNS.to_vec();
+    if M::SPATIAL {
+        columns.extend(SPATIAL_COLUMNS);
+    }
+    let width = columns.len();
+    let mut history = History::with_capacity(&columns, rows);
+    let observer = |t: f64, y: &[f64; N]| {
+        let r = residual(y);
         let k = model.kinematics(y);
-        history.push(&[
+        let air = model.air_data(y);
+        let mut row = [0.0; HISTORY_COLUMNS.len() + SPATIAL_COLUMNS.len()];
+        row[..HISTORY_COLUMNS.len()].copy_from_slice(&[
             t,
             k.altitude_m,
             k.downrange_m,
@@ -192,11 +296,22 @@ pub fn run(
             wrapped_deg(k.pitch_rad),
             wrapped_deg(k.pitch_rad - k.flight_path_rad),
             k.pitch_rate_rad_s,
-            model.air_data(y).density_kg_m3,
-            drag_g,
-            g_m,
-            total,
+            air.density_kg_m3,
+            r.drag_g,
+            r.centripetal_g,
+            r.total_g,
         ]);
+        if M::SPATIAL {
+            row[HISTORY_COLUMNS.len()..].copy_from_slice(&[
+                k.crossrange_m,
+                wrapped_deg(air.beta_rad),
+                air.total_alpha_rad.to_degrees(),
+                k.roll_rate_rad_s,
+                k.yaw_rate_rad_s,
+                r.tangential_g,
+            ]);
+        }
+        history.push(&row[..width]);
     };
     let sol = if model.altitude_m(&y0) <= h_entry && model.climb_rate_m_s(&y0) <= 0.0 {
         warnings.push(format!(
@@ -238,6 +353,8 @@ pub fn run(
             state: FailureState::flight(model.flight_state(sol.t, &sol.y, &start)),
         });
     }
+    // the six_dof hand-over: its Motion3d (the quaternion renormalised), from the state as
+    // integrated
     let end = model.flight_state(sol.t, &sol.y, &start);
     let apogee_hit = sol.events.iter().find(|e| e.name == CoastEvent::Apogee);
     let (apogee_m, time_to_apogee_s) = match apogee_hit {
@@ -250,6 +367,14 @@ pub fn run(
             (f64::NAN, f64::NAN)
         }
     };
+    // the entry speed and path angle: in three dimensions of the whole velocity (the
+    // hand-over's planar fields are its projection on the vertical downrange plane)
+    let (entry_velocity_m_s, entry_flight_path_rad) = if M::SPATIAL {
+        let k = model.kinematics(&sol.y);
+        (k.speed_m_s, k.flight_path_rad)
+    } else {
+        (end.velocity_m_s, end.flight_path_angle_rad)
+    };
     let column = |name: &str| history.column(name).unwrap_or_default();
     let t = column("t_s");
     let g_total = column("g_residual");
@@ -260,12 +385,9 @@ pub fn run(
         "time_above_100km_s",
         microgravity::time_above(&t, &column("altitude_m"), KARMAN_ALTITUDE_M),
     );
-    summary.set("entry_velocity_m_s", end.velocity_m_s);
-    summary.set(
-        "entry_flight_path_deg",
-        end.flight_path_angle_rad.to_degrees(),
-    );
-    summary.set("g_m_rotation", g_rotation);
+    summary.set("entry_velocity_m_s", entry_velocity_m_s);
+    summary.set("entry_flight_path_deg", entry_flight_path_rad.to_degrees());
+    summary.set("g_m_rotation", rotation.g_m);
     summary.set(
         "g_residual_max",
         g_total.iter().copied().fold(f64::NAN, f64::max),
@@ -278,11 +400,8 @@ pub fn run(
         "time_below_1e-5_g_s",
         microgravity::time_below(&t, &g_total, MICROGRAVITY_THRESHOLDS_G[1]),
     );
-    if g_rotation >= MICROGRAVITY_THRESHOLDS_G[1] {
-        warnings.push(format!(
-            "the pitch rate alone gives G_m = {g_rotation:.2e} at l_m = {l_m} m (eq 12), above \
-             1e-5 g for the whole coast"
-        ));
+    if rotation.g_m >= MICROGRAVITY_THRESHOLDS_G[1] {
+        warnings.push(rotation.warning);
     }
     Ok(PhaseResult {
         phase,

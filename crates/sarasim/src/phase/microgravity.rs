@@ -43,7 +43,8 @@ pub struct Residual {
     pub tangential_g: f64,
     /// Drag deceleration / g0.
     pub drag_g: f64,
-    /// Upper bound of the total: √(centripetal² + tangential²) + drag.
+    /// The total: its upper bound √(centripetal² + tangential²) + drag from [`residual`]
+    /// (directions unknown), the vector sum's magnitude from [`residual_3d`].
     pub total_g: f64,
 }
 
@@ -64,6 +65,41 @@ pub fn residual(
         drag_g,
         total_g: centripetal_g.hypot(tangential_g) + drag_g,
     }
+}
+
+/// The residual acceleration in three dimensions at the point `position_m` of the body (body
+/// axes, from the CG, m) of a body turning at `omega_rad_s` with angular acceleration
+/// `omega_dot_rad_s2` (body axes) under the non-gravitational specific force `drag_m_s2`
+/// (body axes, m/s²): the specific force there, relative to free fall,
+/// a = a_d + ω̇ × r + ω × (ω × r), in units of g0. `total_g` is |a|/g0 (the directions are
+/// known, so the sum is the vector's, not [`residual`]'s upper bound); `centripetal_g` is
+/// |ω × (ω × r)|/g0 = |ω|² ρ/g0, ρ the distance of r from the rotation axis (eq 12 for the
+/// pitch rate alone and r on the axis), `tangential_g` |ω̇ × r|/g0 and `drag_g` |a_d|/g0.
+pub fn residual_3d(
+    position_m: [f64; 3],
+    omega_rad_s: [f64; 3],
+    omega_dot_rad_s2: [f64; 3],
+    drag_m_s2: [f64; 3],
+) -> Residual {
+    let norm = |a: [f64; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    let centripetal = cross(omega_rad_s, cross(omega_rad_s, position_m));
+    let tangential = cross(omega_dot_rad_s2, position_m);
+    let total: [f64; 3] = std::array::from_fn(|i| drag_m_s2[i] + tangential[i] + centripetal[i]);
+    Residual {
+        centripetal_g: norm(centripetal) / G0_M_S2,
+        tangential_g: norm(tangential) / G0_M_S2,
+        drag_g: norm(drag_m_s2) / G0_M_S2,
+        total_g: norm(total) / G0_M_S2,
+    }
+}
+
+/// a × b.
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 /// Total time during which the sampled signal `g` (at times `t`, increasing) is below
@@ -143,6 +179,37 @@ mod tests {
         assert!((r.tangential_g - t).abs() < 1e-18);
         assert!((r.drag_g - 1e-5).abs() < 1e-18);
         assert!((r.total_g - ((c * c + t * t).sqrt() + 1e-5)).abs() < 1e-17);
+    }
+
+    /// A pure spin ω about body z and a point at (x, y, z): the centripetal acceleration is
+    /// ω² ρ toward the axis, ρ = √(x² + y²), whatever z; with the drag along −x the total is
+    /// the vector sum.
+    #[test]
+    fn residual_3d_is_the_centripetal_omega_squared_rho_of_a_pure_spin() {
+        let (w, p) = (0.3, [0.2, -0.15, 0.7]);
+        let r = residual_3d(p, [0.0, 0.0, w], [0.0; 3], [0.0; 3]);
+        let rho = 0.2f64.hypot(0.15);
+        assert!((r.centripetal_g - w * w * rho / G0_M_S2).abs() < 1e-16);
+        assert!((r.total_g - r.centripetal_g).abs() < 1e-16);
+        assert!(r.tangential_g.abs() < 1e-300 && r.drag_g.abs() < 1e-300);
+        // drag −d x̂ adds to the centripetal −ω² (x, y, 0)
+        let d = 1e-3;
+        let r = residual_3d(p, [0.0, 0.0, w], [0.0; 3], [-d, 0.0, 0.0]);
+        let (cx, cy) = (-w * w * p[0], -w * w * p[1]);
+        let expected = (cx - d).hypot(cy) / G0_M_S2;
+        assert!((r.total_g - expected).abs() < 1e-16);
+        // the planar limit: pitch rate q about y, r on the axis: eq 12, and the tangential
+        // term of an angular acceleration along y
+        let r = residual_3d(
+            [0.4, 0.0, 0.0],
+            [0.0, 0.0153, 0.0],
+            [0.0, 0.02, 0.0],
+            [0.0; 3],
+        );
+        let planar = residual(0.4, 0.0153, 0.02, 0.0);
+        assert!((r.centripetal_g - g_m(0.4, 0.0153)).abs() < 1e-20);
+        assert!((r.tangential_g - planar.tangential_g).abs() < 1e-20);
+        assert!((r.total_g - planar.total_g).abs() < 1e-18);
     }
 
     #[test]

@@ -22,6 +22,9 @@ pub struct CoastConfig {
     pub max_duration_s: f64,
     /// History sampling interval, s.
     pub output_interval_s: f64,
+    /// Position of the experiment in body axes from the CG, m (x along the symmetry axis to
+    /// the nose; default `[platform] experiment_distance_m` on the axis, [l_m, 0, 0]).
+    pub experiment_position_m: Option<[f64; 3]>,
     /// The start state when the coast runs first.
     pub initial: Option<InitialStateConfig>,
 }
@@ -33,15 +36,37 @@ impl Default for CoastConfig {
             entry_altitude_km: DEFAULT_ENTRY_ALTITUDE_M / 1e3,
             max_duration_s: DEFAULT_MAX_DURATION_S,
             output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
+            experiment_position_m: None,
             initial: None,
         }
     }
 }
 
 impl CoastConfig {
-    /// Checks the table and converts it to SI parameters; `path` is its key path (`coast`).
-    pub fn to_params(&self, path: &str, checks: &mut Checks) -> CoastParams {
+    /// Checks the table and converts it to SI parameters; `path` is its key path (`coast`),
+    /// `platform_length_m` the platform's length (the experiment is inside it).
+    pub fn to_params(
+        &self,
+        path: &str,
+        platform_length_m: f64,
+        checks: &mut Checks,
+    ) -> CoastParams {
         let mut c = checks.at(path);
+        if let Some(r) = self.experiment_position_m {
+            let key = "experiment_position_m";
+            if r.iter().all(|&v| c.finite(key, v)) {
+                let distance = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+                if distance > platform_length_m {
+                    c.push(
+                        key,
+                        format!(
+                            "the experiment must be inside the platform: at most length_m = \
+                             {platform_length_m} m from the CG (got {distance} m)"
+                        ),
+                    );
+                }
+            }
+        }
         // free-molecular flow on a blunt body gives 2-2.7; 10 is no body's
         let cd = mag(10.0, 4.0, "a drag coefficient");
         c.non_negative_within("drag_coefficient", self.drag_coefficient, cd);
@@ -52,6 +77,7 @@ impl CoastConfig {
             entry_altitude_m: self.entry_altitude_km * 1e3,
             max_duration_s: self.max_duration_s,
             output_interval_s: self.output_interval_s,
+            experiment_position_m: self.experiment_position_m,
             initial: self
                 .initial
                 .as_ref()
@@ -68,13 +94,26 @@ mod tests {
     fn defaults_and_units() {
         let c: CoastConfig = toml::from_str("entry_altitude_km = 120").unwrap();
         let mut checks = Checks::new();
-        let p = c.to_params("coast", &mut checks);
+        let p = c.to_params("coast", 1.75, &mut checks);
         assert!(checks.is_ok());
+        assert!(p.experiment_position_m.is_none());
         assert!((p.entry_altitude_m - 120e3).abs() < 1e-9);
         assert!((p.drag_coefficient - 2.0).abs() < 1e-15);
         let c: CoastConfig = toml::from_str("drag_coefficient = -1").unwrap();
         let mut checks = Checks::new();
-        c.to_params("coast", &mut checks);
+        c.to_params("coast", 1.75, &mut checks);
         assert_eq!(checks.issues()[0].path, "coast.drag_coefficient");
+        let c: CoastConfig = toml::from_str("experiment_position_m = [0.3, 0.1, -0.2]").unwrap();
+        let mut checks = Checks::new();
+        let p = c.to_params("coast", 1.75, &mut checks);
+        assert!(checks.is_ok());
+        assert_eq!(
+            p.experiment_position_m.map(|r| r[2].to_bits()),
+            Some((-0.2f64).to_bits())
+        );
+        let c: CoastConfig = toml::from_str("experiment_position_m = [2.0, 0.0, 0.0]").unwrap();
+        let mut checks = Checks::new();
+        c.to_params("coast", 1.75, &mut checks);
+        assert_eq!(checks.issues()[0].path, "coast.experiment_position_m");
     }
 }

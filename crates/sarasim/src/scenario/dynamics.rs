@@ -1,8 +1,8 @@
 //! `[dynamics]`: which equations of motion the phases fly (`model = "planar" | "six_dof"`).
 //!
-//! `six_dof` flies entry and stabilisation as the rigid body in three dimensions
+//! `six_dof` flies the coast, entry and stabilisation as the rigid body in three dimensions
 //! (`dynamics::rigid_body`, with the platform's full inertia tensor: `[platform]`
-//! `roll_inertia_kg_m2` and `inertia_products_kg_m2`); the separation, restrainer, coast and
+//! `roll_inertia_kg_m2` and `inertia_products_kg_m2`); the separation, restrainer and
 //! descent have no 3-D model yet and fly planar, with a warning of the loader at
 //! `dynamics.model`. Keys and defaults: `docs/scenario.md`.
 
@@ -49,7 +49,7 @@ impl DynamicsConfig {
                 checks.warn(
                     format!("{path}.model"),
                     format!(
-                        "six_dof flies entry and stabilization in three dimensions; {} \
+                        "six_dof flies the coast, entry and stabilization in three dimensions; {} \
                          have no 3-D model yet and fly planar (a planar phase after a 3-D one \
                          starts from its pitch-plane projection)",
                         planar_phases.join(", ")

@@ -188,7 +188,6 @@ impl ScenarioFile {
         let planar_phases: Vec<&str> = [
             ("separation", self.separation.is_some()),
             ("restrainer", self.restrainer.is_some()),
-            ("coast", self.coast.is_some()),
             ("descent", self.descent.is_some()),
         ]
         .into_iter()
@@ -232,7 +231,7 @@ impl ScenarioFile {
         let coast = self
             .coast
             .as_ref()
-            .map(|c| PhaseSpec::Coast(c.to_params("coast", checks)));
+            .map(|c| PhaseSpec::Coast(c.to_params("coast", platform.length_m, checks)));
         let entry = self
             .entry
             .as_ref()

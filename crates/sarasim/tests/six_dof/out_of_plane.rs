@@ -12,7 +12,7 @@ use crate::counting_alloc::allocations;
 /// The six_dof hand-over state of `s` (its planar configuration) with the body rolled about
 /// its own axis by `roll_rad` (the same inertial motion: the rates re-expressed in the rolled
 /// axes), or with the body rates `rates` when given.
-fn three_d(
+pub(crate) fn three_d(
     spec: &MissionSpec,
     s: &FlightState,
     roll_rad: f64,

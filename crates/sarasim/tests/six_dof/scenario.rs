@@ -12,7 +12,7 @@ fn load(sets: &[&str]) -> Result<Scenario, sarasim::scenario::ScenarioError> {
 }
 
 #[test]
-fn the_dynamics_model_defaults_to_planar_and_six_dof_warns_of_the_planar_phases() {
+fn the_dynamics_model_defaults_to_planar_and_six_dof_warns_of_the_planar_phases_but_the_coast() {
     let planar = sara(&[]);
     assert_eq!(planar.spec.dynamics, DynamicsModel::Planar);
     assert!(
@@ -28,9 +28,16 @@ fn the_dynamics_model_defaults_to_planar_and_six_dof_warns_of_the_planar_phases(
         .iter()
         .find(|w| w.key_path.as_deref() == Some("dynamics.model"))
         .unwrap_or_else(|| panic!("a warning at dynamics.model: {:?}", six.warnings));
-    for phase in ["separation", "restrainer", "coast", "descent"] {
+    for phase in ["separation", "restrainer", "descent"] {
         assert!(w.message.contains(phase), "{phase} in {}", w.message);
     }
+    // the coast flies in three dimensions
+    assert!(
+        w.message
+            .contains("flies the coast, entry and stabilization in three dimensions; separation, restrainer, descent have"),
+        "{}",
+        w.message
+    );
     // the roll inertia's default: ½ m R² (215 kg, R = 0.5 m)
     assert!((six.spec.platform.roll_inertia_kg_m2 - 26.875).abs() < 1e-12);
     assert!(

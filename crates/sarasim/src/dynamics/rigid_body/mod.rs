@@ -63,6 +63,7 @@
 //!
 //! Nothing here allocates.
 
+pub mod ballistic;
 pub mod math;
 
 pub use math::{InertiaError, InertiaTensor, Mat3, Quaternion, Vec3};
@@ -335,27 +336,51 @@ impl<'a> RigidBodyModel<'a> {
         let rotation = s.attitude.normalized().rotation_matrix();
         let frame = self.local_frame(s.position_m);
         let aero = self.aero_state(y, &rotation, &frame);
-        let m = self.platform.mass_kg;
         let [fd, fc, fu] = loads.force_n;
         let f_loads = add(
             add(scale(frame.downrange, fd), scale(frame.crossrange, fc)),
             scale(frame.up, fu),
         );
         let f = add(mat_vec(&rotation, aero.force_body_n), f_loads);
-        let g = self.environment.gravity.accel_m_s2(frame.altitude_m);
-        let a = sub(scale(f, 1.0 / m), scale(frame.up, g));
-        let q_dot = s.attitude.derivative(s.rate_rad_s).to_array();
         let moment = add(aero.moment_body_n_m, loads.moment_n_m);
-        let w_dot = self.inertia.angular_acceleration(s.rate_rad_s, moment);
-        dy[0..3].copy_from_slice(&s.velocity_m_s);
-        dy[3..6].copy_from_slice(&a);
-        dy[6..10].copy_from_slice(&q_dot);
-        dy[10..13].copy_from_slice(&w_dot);
+        self.rates(&s, &frame, f, moment, dy);
         Evaluation {
             aero,
             rotation,
             frame,
         }
+    }
+
+    /// dy/dt at `y` under the force `force_inertial_n` (inertial axes, N) and the moment
+    /// `moment_body_n_m` (body axes, about the CG, N m) besides gravity, without the model's
+    /// aerodynamics: the equations of the module doc with F = `force_inertial_n`. A force law
+    /// other than the aerodynamics of the entry (the coast's drag,
+    /// [`ballistic::BallisticRigidBody`]) flies the same rigid body through it.
+    pub fn derivatives_under(
+        &self,
+        y: &[f64; N],
+        force_inertial_n: Vec3,
+        moment_body_n_m: Vec3,
+        dy: &mut [f64; N],
+    ) {
+        let s = RigidState::of(y);
+        let frame = self.local_frame(s.position_m);
+        self.rates(&s, &frame, force_inertial_n, moment_body_n_m, dy);
+    }
+
+    /// dy/dt of the state `s` at the local frame `frame` under the force `f` (inertial axes,
+    /// besides gravity) and the body moment `moment`.
+    #[inline]
+    fn rates(&self, s: &RigidState, frame: &LocalFrame, f: Vec3, moment: Vec3, dy: &mut [f64; N]) {
+        let m = self.platform.mass_kg;
+        let g = self.environment.gravity.accel_m_s2(frame.altitude_m);
+        let a = sub(scale(f, 1.0 / m), scale(frame.up, g));
+        let q_dot = s.attitude.derivative(s.rate_rad_s).to_array();
+        let w_dot = self.inertia.angular_acceleration(s.rate_rad_s, moment);
+        dy[0..3].copy_from_slice(&s.velocity_m_s);
+        dy[3..6].copy_from_slice(&a);
+        dy[6..10].copy_from_slice(&q_dot);
+        dy[10..13].copy_from_slice(&w_dot);
     }
 
     /// The angular momentum about the CG in inertial axes, H = R(q) I ω_B, kg m²/s.
@@ -440,8 +465,36 @@ struct Evaluation {
     frame: LocalFrame,
 }
 
+/// The [`Oscillation`] of a body turning at `w` (body axes) in the air velocity `vb` (body
+/// axes) that changes at `a_b` (the inertial acceleration in body axes), of total angle of
+/// attack `total_alpha_rad`.
+pub(crate) fn oscillation_of(vb: Vec3, a_b: Vec3, w: Vec3, total_alpha_rad: f64) -> Oscillation {
+    let v2 = dot(vb, vb);
+    if v2.is_nan() || v2 <= 0.0 {
+        return Oscillation {
+            angle_rad: total_alpha_rad,
+            rate_rad_s: w[1].hypot(w[2]),
+            coning_rate_rad_s: 0.0,
+        };
+    }
+    // the turn rate of the velocity's direction, v̂ × dv̂/dt = v × a / V², body axes
+    let w_rel = sub(w, scale(cross(vb, a_b), 1.0 / v2));
+    let v_hat = scale(vb, 1.0 / v2.sqrt());
+    let sin2 = (vb[1] * vb[1] + vb[2] * vb[2]) / v2;
+    let coning_rate_rad_s = if sin2 > 1e-6 {
+        (dot(v_hat, w_rel) - v_hat[0] * w_rel[0]) / sin2
+    } else {
+        0.0
+    };
+    Oscillation {
+        angle_rad: total_alpha_rad,
+        rate_rad_s: w_rel[1].hypot(w_rel[2]),
+        coning_rate_rad_s,
+    }
+}
+
 /// The angle of `v` above the local horizontal of `frame`, rad in [−π/2, π/2].
-fn flight_path(v: Vec3, frame: &LocalFrame) -> f64 {
+pub(crate) fn flight_path(v: Vec3, frame: &LocalFrame) -> f64 {
     let up = dot(v, frame.up);
     let horizontal = dot(v, frame.downrange).hypot(dot(v, frame.crossrange));
     up.atan2(horizontal)
@@ -508,30 +561,8 @@ impl FlightDynamics<N> for RigidBodyModel<'_> {
         let r = s.attitude.normalized().rotation_matrix();
         let frame = self.local_frame(s.position_m);
         let vb = mat_t_vec(&r, sub(s.velocity_m_s, self.wind_inertial(&frame)));
-        let v2 = dot(vb, vb);
-        let w = s.rate_rad_s;
-        if v2.is_nan() || v2 <= 0.0 {
-            return Oscillation {
-                angle_rad: air.total_alpha_rad,
-                rate_rad_s: w[1].hypot(w[2]),
-                coning_rate_rad_s: 0.0,
-            };
-        }
-        // the turn rate of the velocity's direction, v̂ × dv̂/dt = v × a / V², body axes
         let a_b = mat_t_vec(&r, [dy[3], dy[4], dy[5]]);
-        let w_rel = sub(w, scale(cross(vb, a_b), 1.0 / v2));
-        let v_hat = scale(vb, 1.0 / v2.sqrt());
-        let sin2 = (vb[1] * vb[1] + vb[2] * vb[2]) / v2;
-        let coning_rate_rad_s = if sin2 > 1e-6 {
-            (dot(v_hat, w_rel) - v_hat[0] * w_rel[0]) / sin2
-        } else {
-            0.0
-        };
-        Oscillation {
-            angle_rad: air.total_alpha_rad,
-            rate_rad_s: w_rel[1].hypot(w_rel[2]),
-            coning_rate_rad_s,
-        }
+        oscillation_of(vb, a_b, s.rate_rad_s, air.total_alpha_rad)
     }
 
     fn altitude_m(&self, y: &[f64; N]) -> f64 {
