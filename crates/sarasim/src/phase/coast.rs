@@ -23,6 +23,14 @@
 //! part, [`PointMass`](crate::dynamics::point_mass::PointMass), is what separation and
 //! restrainer integrate alongside their rigid-body dynamics so that their end state sits on
 //! the trajectory.
+//!
+//! Under `[dynamics] model = "six_dof"` the model is [`BallisticRigidBody`]: the rigid body in
+//! three dimensions of [`crate::dynamics::rigid_body`] (torque-free rotation of the full
+//! inertia tensor, the attitude quaternion) under the same drag, in the same inertial frame as
+//! the six_dof entry, which it hands its [`crate::state::Motion3d`]. The residual acceleration
+//! at the experiment (`experiment_position_m`, body axes) is then the vector
+//! a_d + ω̇ × r + ω × (ω × r) of [`microgravity::residual_3d`], whose magnitude drives the same
+//! events and windows; the history adds [`SPATIAL_COLUMNS`].
 
 use crate::aero::Aerodynamics;
 use crate::dynamics::point_mass::Ballistic;
