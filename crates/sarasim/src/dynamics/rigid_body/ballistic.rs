@@ -113,7 +113,7 @@ impl FlightDynamics<N> for BallisticRigidBody<'_> {
     fn derivatives(&self, y: &[f64; N], loads: &Loads, dy: &mut [f64; N]) {
         let m = self.body.platform.mass_kg;
         let mut force = scale(self.drag_inertial_m_s2(y), m);
-        if loads.force_n != [0.0; 3] {
+        if loads.force_n.iter().any(|&f| f != 0.0) {
             let frame = self.body.local_frame([y[0], y[1], y[2]]);
             let [fd, fc, fu] = loads.force_n;
             force = add(
