@@ -4,7 +4,8 @@
 //! - Total flight time: end of the last phase minus the first sample of the first phase, s.
 //! - Microgravity windows: the coast's `time_below_1e-4_g_s` and `time_below_1e-5_g_s` (time
 //!   during which the residual acceleration at the experiment, `g_residual` = rotation (eq 12)
-//!   plus drag, is below 1e-4 g0 and 1e-5 g0; see [`crate::phase::microgravity`]).
+//!   plus drag (their upper bound in the plane, their vector sum in three dimensions), is
+//!   below 1e-4 g0 and 1e-5 g0; see [`crate::phase::microgravity`]).
 //! - Largest rotational microgravity level G_m = l_m ω²/g0 (eq 12) during the coast (its
 //!   `g_m` column, or its `g_m_rotation` summary key).
 //! - Largest axial and lateral load factors and where they occur (phase, mission time): the
