@@ -35,6 +35,7 @@ fn spec(model: SeparationModel, offset_m: f64) -> MissionSpec {
         booster: Some(Booster {
             mass_kg: 178.5,
             pitch_inertia_kg_m2: 51.75,
+            roll_inertia_kg_m2: 22.3125,
             radius_m: 0.5,
             length_m: 1.65,
             cg_from_front_m: 0.825,

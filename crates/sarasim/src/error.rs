@@ -81,6 +81,13 @@ pub enum ModelFailure {
     NoBoosterInStart,
     /// The separation has no spring.
     NoSprings,
+    /// A body's inertia tensor is not physical (the separation in three dimensions).
+    Inertia {
+        /// Which body ("platform" or "booster").
+        body: &'static str,
+        /// Why.
+        reason: &'static str,
+    },
     /// The separation's initial skew x0 is outside [0, 2R].
     OffsetOutOfRange {
         /// x0, m.
@@ -220,6 +227,9 @@ impl fmt::Display for ModelFailure {
                  [restrainer.initial]",
             ),
             Self::NoSprings => f.write_str("separation needs at least one spring"),
+            Self::Inertia { body, reason } => {
+                write!(f, "the {body}'s inertia tensor is not physical: {reason}")
+            }
             Self::OffsetOutOfRange { offset_m, max_m } => {
                 write!(f, "offset x0 = {offset_m} m must be in [0, 2R = {max_m} m]")
             }

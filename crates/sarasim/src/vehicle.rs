@@ -37,6 +37,9 @@ pub struct Booster {
     pub mass_kg: f64,
     /// Pitch moment of inertia about its CG, J_b, kg m².
     pub pitch_inertia_kg_m2: f64,
+    /// Roll moment of inertia about its axis, kg m² (the separation in three dimensions;
+    /// the scenario's default ½ m_b R² is a solid cylinder of the joint radius).
+    pub roll_inertia_kg_m2: f64,
     /// Radius of the joint, m (the paper uses the platform's R).
     pub radius_m: f64,
     /// Length from the front face (the joint) to the aft end, m: the outline the contact
@@ -72,11 +75,13 @@ impl Platform {
 impl Booster {
     /// The SARA booster's last stage of the paper's section 3 (m_b = 178.5 kg, J_b = 51.75
     /// kg m², joint radius 0.5 m), 1.65 m long (the uniform solid cylinder of that mass and
-    /// inertia) with the CG half-way.
+    /// inertia) with the CG half-way, the roll inertia ½ m_b R² = 22.3125 kg m² of a solid
+    /// cylinder.
     pub fn sara() -> Self {
         Self {
             mass_kg: 178.5,
             pitch_inertia_kg_m2: 51.75,
+            roll_inertia_kg_m2: 0.5 * 178.5 * 0.25,
             radius_m: 0.5,
             length_m: 1.65,
             cg_from_front_m: 0.825,

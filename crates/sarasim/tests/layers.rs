@@ -89,11 +89,13 @@ fn the_scenario_never_names_the_campaigns() {
 /// it: the descent's model (the planar body with the crossrange drift appended) and its slow
 /// manifold; the separation's and the restrainer's models, which append the platform's
 /// trajectory (and the cord's torn length) to the two bodies of `dynamics::two_body`, whose
-/// accessors every other file reads the bodies through.
-const PHASE_MODEL_FILES: [&str; 4] = [
+/// accessors every other file reads the bodies through; the separation's model in three
+/// dimensions (the trajectory and the springs' work after `dynamics::two_body_3d`).
+const PHASE_MODEL_FILES: [&str; 5] = [
     "descent/riser.rs",
     "descent/quasi_steady.rs",
     "separation/model.rs",
+    "separation/model3d.rs",
     "restrainer/model.rs",
 ];
 

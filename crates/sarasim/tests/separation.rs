@@ -86,6 +86,7 @@ fn pin_stop_conserves_momentum_and_energy() {
         *s = SpringParams {
             force_scale: 1.0 + 0.05 * ((j as f64) * 1.7).sin(),
             release_delay_s: 1e-3 * (j % 4) as f64,
+            ..SpringParams::default()
         };
     }
     for (p, booster_inertia) in [

@@ -31,6 +31,7 @@ pub mod planar;
 pub mod point_mass;
 pub mod rigid_body;
 pub mod two_body;
+pub mod two_body_3d;
 
 use crate::state::FlightState;
 

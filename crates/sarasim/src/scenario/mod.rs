@@ -185,8 +185,13 @@ impl ScenarioFile {
         }
         // in this order, so that the diagnostics come in the order of the sections
         let environment = self.environment.to_params("environment", checks, read_file);
+        // the separation's pin-stop model flies in three dimensions, its paper model planar
+        let separation_planar = self
+            .separation
+            .as_ref()
+            .is_some_and(|c| c.model == crate::phase::separation::SeparationModel::Paper);
         let planar_phases: Vec<&str> = [
-            ("separation", self.separation.is_some()),
+            ("separation (model = \"paper\")", separation_planar),
             ("restrainer", self.restrainer.is_some()),
             ("descent", self.descent.is_some()),
         ]
@@ -221,6 +226,45 @@ impl ScenarioFile {
                         c.offset_mm
                     ),
                 );
+            }
+            let three_d = dynamics == crate::dynamics::DynamicsModel::SixDof
+                && c.model == crate::phase::separation::SeparationModel::PinStop;
+            if three_d {
+                // the booster's tensor: a located error before a run
+                if let Some(b) = &booster {
+                    if let Err(e) = crate::dynamics::rigid_body::InertiaTensor::axisymmetric(
+                        b.roll_inertia_kg_m2,
+                        b.pitch_inertia_kg_m2,
+                    ) {
+                        checks.push(
+                            "booster.roll_inertia_kg_m2",
+                            format!(
+                                "the separation in three dimensions needs a physical inertia \
+                                 tensor (roll {} kg m², pitch = yaw {} kg m²): {e}",
+                                b.roll_inertia_kg_m2, b.pitch_inertia_kg_m2
+                            ),
+                        );
+                    }
+                }
+            } else {
+                let why = "by the planar separation (it flies in three dimensions under \
+                           dynamics.model = \"six_dof\" with model = \"pin_stop\")";
+                if c.skew_azimuth_deg != 0.0 {
+                    checks.warn("separation.skew_azimuth_deg", format!("is ignored {why}"));
+                }
+                let tilted_table = c
+                    .springs
+                    .as_ref()
+                    .is_some_and(|s| s.iter().any(|e| e.tilt_deg.is_some_and(|t| t != 0.0)));
+                if tilted_table {
+                    checks.warn("separation.springs", format!("tilt_deg is ignored {why}"));
+                }
+                if c.tilts_deg
+                    .as_ref()
+                    .is_some_and(|t| t.iter().any(|t| *t != 0.0))
+                {
+                    checks.warn("separation.tilts_deg", format!("is ignored {why}"));
+                }
             }
             PhaseSpec::Separation(params)
         });

@@ -136,6 +136,9 @@ pub struct BoosterConfig {
     pub mass_kg: f64,
     /// Pitch moment of inertia about its CG, J_b, kg m².
     pub pitch_inertia_kg_m2: f64,
+    /// Roll moment of inertia about its axis, kg m² (the separation under `six_dof`;
+    /// default ½ m_b R², a solid cylinder of the joint radius).
+    pub roll_inertia_kg_m2: Option<f64>,
     /// Radius of the joint, m (default: the platform's `radius_m`, as in the paper).
     pub radius_m: Option<f64>,
     /// Length from the front face to the aft end, m (default: the uniform solid cylinder of
@@ -186,9 +189,17 @@ impl BoosterConfig {
             )
         });
         c.in_range("cg_from_front_m", self.cg_from_front_m, 0.0, length_m);
+        c.positive_at_most(
+            "roll_inertia_kg_m2",
+            self.roll_inertia_kg_m2,
+            MAX_INERTIA_KG_M2,
+        );
         Booster {
             mass_kg,
             pitch_inertia_kg_m2,
+            roll_inertia_kg_m2: self
+                .roll_inertia_kg_m2
+                .unwrap_or(0.5 * mass_kg * radius_m * radius_m),
             radius_m,
             length_m,
             cg_from_front_m: self.cg_from_front_m.unwrap_or(length_m / 2.0),

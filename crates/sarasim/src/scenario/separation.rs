@@ -25,7 +25,13 @@ pub struct SpringConfig {
     pub force_scale: Option<f64>,
     /// Release delay after the start, ms (default 0, or `release_delays_ms[j]`).
     pub release_delay_ms: Option<f64>,
+    /// Tilt of the spring's axis towards the joint circle's tangent, degrees (default 0, or
+    /// `tilts_deg[j]`; six_dof only).
+    pub tilt_deg: Option<f64>,
 }
+
+/// Largest spring axis tilt accepted, degrees (a small misalignment).
+pub const MAX_TILT_DEG: f64 = 10.0;
 
 /// The `[separation]` table, in config units. Every key is optional.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -35,6 +41,9 @@ pub struct SeparationConfig {
     pub model: SeparationModel,
     /// Initial offset x0 of the far edge, mm (Fig 3's abscissa); α0 = asin(x0 / 2R).
     pub offset_mm: f64,
+    /// Azimuth of the skew's hinge on the joint circle, degrees from spring 1 towards the
+    /// body's +y axis (default 0: the pitch plane; six_dof only).
+    pub skew_azimuth_deg: f64,
     /// Number of springs N.
     pub spring_count: usize,
     /// Maximum spring force F_max, N.
@@ -55,6 +64,8 @@ pub struct SeparationConfig {
     pub force_scales: Option<Vec<f64>>,
     /// Per-spring release delays, ms, whole-array form (length N).
     pub release_delays_ms: Option<Vec<f64>>,
+    /// Per-spring axis tilts, degrees, whole-array form (length N; six_dof only).
+    pub tilts_deg: Option<Vec<f64>>,
     /// Per-spring settings, one table per spring (length N).
     pub springs: Option<Vec<SpringConfig>>,
     /// Longest separation before the phase fails, s.
@@ -70,6 +81,7 @@ impl Default for SeparationConfig {
         Self {
             model: SeparationModel::default(),
             offset_mm: 0.0,
+            skew_azimuth_deg: 0.0,
             spring_count: DEFAULT_SPRING_COUNT,
             spring_force_n: DEFAULT_SPRING_FORCE_N,
             spring_compression_mm: DEFAULT_COMPRESSION_M * 1e3,
@@ -79,6 +91,7 @@ impl Default for SeparationConfig {
             booster_cg_to_joint_m: None,
             force_scales: None,
             release_delays_ms: None,
+            tilts_deg: None,
             springs: None,
             max_duration_s: DEFAULT_MAX_DURATION_S,
             output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
@@ -120,6 +133,7 @@ impl SeparationConfig {
         let joint = mag(MAX_VEHICLE_LENGTH_M, 10.0, "a joint radius in m");
         c.positive_within("joint_radius_m", self.joint_radius_m, joint);
         c.non_negative("offset_mm", self.offset_mm);
+        c.in_range("skew_azimuth_deg", self.skew_azimuth_deg, -360.0, 360.0);
         if let Some(r) = self.joint_radius_m {
             if r > 0.0 && self.offset_mm > 2e3 * r {
                 let msg = format!(
@@ -165,6 +179,11 @@ impl SeparationConfig {
         SeparationParams {
             model: self.model,
             offset_m: self.offset_mm * 1e-3,
+            skew_azimuth_rad: if self.skew_azimuth_deg.is_finite() {
+                self.skew_azimuth_deg.to_radians()
+            } else {
+                0.0
+            },
             springs,
             spring_force_n: self.spring_force_n,
             compression_m: self.spring_compression_mm * 1e-3,
@@ -183,9 +202,9 @@ impl SeparationConfig {
         }
     }
 
-    /// The per-spring force scales and release delays, from the table form `springs[j]` or the
-    /// whole-array forms `force_scales[j]`, `release_delays_ms[j]` (both for one spring is an
-    /// error).
+    /// The per-spring force scales, release delays and tilts, from the table form `springs[j]`
+    /// or the whole-array forms `force_scales[j]`, `release_delays_ms[j]`, `tilts_deg[j]`
+    /// (both for one spring is an error).
     fn springs(&self, c: &mut At<'_>) -> Vec<SpringParams> {
         let n = self.spring_count;
         let n_ok = (1..=MAX_SPRINGS).contains(&n);
@@ -195,6 +214,7 @@ impl SeparationConfig {
                 "release_delays_ms",
                 self.release_delays_ms.as_ref().map(Vec::len),
             ),
+            ("tilts_deg", self.tilts_deg.as_ref().map(Vec::len)),
             ("springs", self.springs.as_ref().map(Vec::len)),
         ] {
             if let Some(len) = len.filter(|len| n_ok && *len != n) {
@@ -235,6 +255,19 @@ impl SeparationConfig {
             if let Some((d, key)) = delay {
                 if c.non_negative_within(&key, d, mag(1e6, 1e3, "a spring release delay in ms")) {
                     spring.release_delay_s = d * 1e-3;
+                }
+            }
+            let tilt = pick(
+                c,
+                (
+                    entry.and_then(|e| e.tilt_deg),
+                    format!("springs[{j}].tilt_deg"),
+                ),
+                (at(&self.tilts_deg, j), format!("tilts_deg[{j}]")),
+            );
+            if let Some((d, key)) = tilt {
+                if c.in_range(&key, d, -MAX_TILT_DEG, MAX_TILT_DEG) {
+                    spring.tilt_rad = d.to_radians();
                 }
             }
         }

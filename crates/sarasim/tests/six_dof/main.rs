@@ -17,3 +17,4 @@ mod common;
 mod out_of_plane;
 mod planar_limit;
 mod scenario;
+mod separation;

@@ -77,32 +77,47 @@
 //! `recorder` (history rows), `summary`; [`run`] and [`result`] here.
 
 mod model;
+mod model3d;
 mod params;
 mod recorder;
 mod simulate;
 mod summary;
 
 pub use model::{N, SeparationDynamics, idx};
+pub use model3d::{HISTORY_COLUMNS_3D, N3, SeparationDynamics3d, idx3};
 pub use params::{
     DEFAULT_COMPRESSION_M, DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, DEFAULT_SPRING_COUNT,
     DEFAULT_SPRING_FORCE_N, DEFAULT_STROKE_M, Integrator, SeparationModel, SeparationParams,
     SpringParams,
 };
 pub use recorder::HISTORY_COLUMNS;
-pub use simulate::{CONTACT_TOLERANCE_M, ContactInterval, Outcome, simulate};
-pub use summary::summary;
+pub use simulate::{CONTACT_TOLERANCE_M, ContactInterval, Outcome, SpringJoint, simulate};
+pub use summary::{summary, summary_3d};
 
+use crate::dynamics::DynamicsModel;
 use crate::error::SimError;
 use crate::phase::{PhaseContext, PhaseName, PhaseResult, SolverStats};
 use crate::state::FlightState;
 
-/// Runs the separation phase from `start` (the stack's state, or `[separation.initial]`).
+/// Runs the separation phase from `start` (the stack's state, or `[separation.initial]`):
+/// under `[dynamics] model = "six_dof"` the pin-stop model in three dimensions
+/// ([`SeparationDynamics3d`]), otherwise (and for the paper's model) the planar bodies.
 pub fn run(
     ctx: &PhaseContext<'_>,
     params: &SeparationParams,
     start: &FlightState,
 ) -> Result<PhaseResult, SimError> {
     let start = *start;
+    if ctx.dynamics == DynamicsModel::SixDof && params.model == SeparationModel::PinStop {
+        let model = SeparationDynamics3d::new(ctx, params, &start)?;
+        let outcome = simulate(
+            &model,
+            params,
+            &start,
+            Integrator::Adaptive(*ctx.integrator),
+        )?;
+        return Ok(result_3d(&model, outcome));
+    }
     let model = SeparationDynamics::new(ctx, params, &start)?;
     let outcome = simulate(
         &model,
@@ -121,6 +136,59 @@ pub fn result(
 ) -> PhaseResult {
     let y = &outcome.y_end;
     let summary = summary(model, &outcome);
+    let mut warnings = contact_warnings(&outcome);
+    let v_rel = model.relative_velocity(y);
+    if model.kind == SeparationModel::Paper && outcome.t_end <= outcome.t0 {
+        warnings.push(format!(
+            "paper model: the initial skew alone opens x_p + x_b = R sin α0 = {:.1} mm to the \
+             stroke x_m = {:.1} mm (x0 ≥ 2 x_m), so the separation ends at once with no push",
+            model.paper_xp0 * 1e3,
+            model.x_m * 1e3
+        ));
+    } else if v_rel <= 0.0 {
+        warnings.push(not_opening(v_rel));
+    }
+    let end = model.flight_state(outcome.t_end, y, start);
+    PhaseResult {
+        phase: PhaseName::Separation,
+        history: outcome.history,
+        summary,
+        end,
+        warnings,
+        solver: SolverStats {
+            rhs_evaluations: outcome.rhs_evaluations,
+        },
+    }
+}
+
+/// Builds the phase result of the separation in three dimensions from an outcome.
+pub fn result_3d(model: &SeparationDynamics3d<'_>, outcome: Outcome<N3>) -> PhaseResult {
+    let y = &outcome.y_end;
+    let summary = summary_3d(model, &outcome);
+    let mut warnings = contact_warnings(&outcome);
+    let v_rel = model.relative_velocity(y);
+    if v_rel <= 0.0 {
+        warnings.push(not_opening(v_rel));
+    }
+    let end = model.flight_state(outcome.t_end, y);
+    PhaseResult {
+        phase: PhaseName::Separation,
+        history: outcome.history,
+        summary,
+        end,
+        warnings,
+        solver: SolverStats {
+            rhs_evaluations: outcome.rhs_evaluations,
+        },
+    }
+}
+
+fn not_opening(v_rel: f64) -> String {
+    format!("the bodies are not opening at the end (relative velocity {v_rel:.3} m/s)")
+}
+
+/// The warnings of the contact: a pad through the booster face, passes beyond its rim.
+fn contact_warnings<const M: usize>(outcome: &Outcome<M>) -> Vec<String> {
     let mut warnings = Vec::new();
     if outcome.min_gap_m < -1e-6 {
         warnings.push(format!(
@@ -137,28 +205,5 @@ pub fn result(
             outcome.rim_passes
         ));
     }
-    let v_rel = model.relative_velocity(y);
-    if model.kind == SeparationModel::Paper && outcome.t_end <= outcome.t0 {
-        warnings.push(format!(
-            "paper model: the initial skew alone opens x_p + x_b = R sin α0 = {:.1} mm to the \
-             stroke x_m = {:.1} mm (x0 ≥ 2 x_m), so the separation ends at once with no push",
-            model.paper_xp0 * 1e3,
-            model.x_m * 1e3
-        ));
-    } else if v_rel <= 0.0 {
-        warnings.push(format!(
-            "the bodies are not opening at the end (relative velocity {v_rel:.3} m/s)"
-        ));
-    }
-    let end = model.flight_state(outcome.t_end, y, start);
-    PhaseResult {
-        phase: PhaseName::Separation,
-        history: outcome.history,
-        summary,
-        end,
-        warnings,
-        solver: SolverStats {
-            rhs_evaluations: outcome.rhs_evaluations,
-        },
-    }
+    warnings
 }

@@ -1,12 +1,12 @@
 //! The separation dynamics with its parameters resolved: the springs' geometry and forces
 //! (the loads on the two bodies of [`crate::dynamics::two_body`]), the joint opening.
 
-use super::{SeparationModel, SeparationParams};
+use super::{HISTORY_COLUMNS, SeparationModel, SeparationParams, SpringJoint};
 use crate::dynamics::point_mass::PointMass;
 use crate::dynamics::two_body::{self, HandOver, Track, TwoBodies, rotate, torque};
 use crate::error::{FailureState, ModelFailure, SimError};
 use crate::phase::{PhaseContext, PhaseName};
-use crate::state::FlightState;
+use crate::state::{FlightState, wrapped_deg};
 
 /// Number of state components: the two bodies' [`two_body::N`](crate::dynamics::two_body::N) and 4 for the platform's
 /// trajectory.
@@ -377,5 +377,108 @@ impl<'a> SeparationDynamics<'a> {
     pub(super) fn clearance(&self, y: &[f64; N]) -> f64 {
         let d = (y[idx::XP] - y[idx::XB]).hypot(y[idx::YP] - y[idx::YB]);
         d - self.d_p - self.d_b - (2.0 * self.radius_m + self.x_m)
+    }
+}
+
+impl SpringJoint<N> for SeparationDynamics<'_> {
+    fn spring_count(&self) -> usize {
+        self.y.len()
+    }
+
+    fn release_delay_s(&self, j: usize) -> f64 {
+        self.delay[j]
+    }
+
+    fn pin_stop(&self) -> bool {
+        self.kind == SeparationModel::PinStop
+    }
+
+    fn stroke_m(&self) -> f64 {
+        self.x_m
+    }
+
+    fn booster_face_radius_m(&self) -> f64 {
+        self.booster_radius_m
+    }
+
+    fn initial_state(&self, start: &FlightState) -> [f64; N] {
+        SeparationDynamics::initial_state(self, start)
+    }
+
+    fn gap(&self, j: usize, y: &[f64; N]) -> f64 {
+        SeparationDynamics::gap(self, j, y)
+    }
+
+    fn gap_rate(&self, j: usize, y: &[f64; N]) -> f64 {
+        SeparationDynamics::gap_rate(self, j, y)
+    }
+
+    fn pad_lateral_on_face(&self, j: usize, y: &[f64; N]) -> f64 {
+        SeparationDynamics::pad_lateral_on_face(self, j, y)
+    }
+
+    fn spring_force(&self, j: usize, gap: f64) -> f64 {
+        SeparationDynamics::spring_force(self, j, gap)
+    }
+
+    fn spring_potential(&self, j: usize, gap: f64) -> f64 {
+        SeparationDynamics::spring_potential(self, j, gap)
+    }
+
+    fn relative_displacement(&self, y: &[f64; N]) -> f64 {
+        SeparationDynamics::relative_displacement(self, y)
+    }
+
+    fn clearance(&self, y: &[f64; N]) -> f64 {
+        SeparationDynamics::clearance(self, y)
+    }
+
+    fn derivatives(&self, active: &[bool], y: &[f64; N], dy: &mut [f64; N]) {
+        SeparationDynamics::derivatives(self, active, y, dy);
+    }
+
+    fn columns(&self) -> &'static [&'static str] {
+        &HISTORY_COLUMNS
+    }
+
+    fn axial_positions(&self, y: &[f64; N]) -> (f64, f64) {
+        (two_body::platform(y).cg_m.0, two_body::booster(y).cg_m.0)
+    }
+
+    fn history_row(
+        &self,
+        t: f64,
+        y: &[f64; N],
+        x0: (f64, f64),
+        gap_min_m: f64,
+        springs_in_contact: f64,
+        spring_force_n: f64,
+        row: &mut [f64],
+    ) {
+        let track = self.track(y);
+        let (p, b) = (two_body::platform(y), two_body::booster(y));
+        let (u, w) = (track.horizontal_m_s, track.vertical_m_s);
+        let gamma = w.atan2(u);
+        let pitch = self.axis_angle(y) + p.attitude_rad;
+        row.copy_from_slice(&[
+            t,
+            track.altitude_m,
+            track.downrange_m,
+            u.hypot(w),
+            wrapped_deg(gamma),
+            wrapped_deg(pitch),
+            wrapped_deg(pitch - gamma),
+            p.rate_rad_s,
+            p.cg_m.0 - x0.0,
+            b.cg_m.0 - x0.1,
+            p.velocity_m_s.0,
+            b.velocity_m_s.0,
+            wrapped_deg(p.attitude_rad),
+            wrapped_deg(b.attitude_rad),
+            b.rate_rad_s,
+            gap_min_m,
+            springs_in_contact,
+            spring_force_n,
+        ]);
     }
 }

@@ -38,6 +38,10 @@ pub struct SpringParams {
     pub force_scale: f64,
     /// Delay of its release after the start of the phase, s (0 nominal).
     pub release_delay_s: f64,
+    /// Tilt δ of its force's axis from the booster face's normal towards the joint circle's
+    /// tangent at the spring (positive towards increasing azimuth), rad (0 nominal; the
+    /// separation in three dimensions only: it gives roll).
+    pub tilt_rad: f64,
 }
 
 impl Default for SpringParams {
@@ -45,6 +49,7 @@ impl Default for SpringParams {
         Self {
             force_scale: 1.0,
             release_delay_s: 0.0,
+            tilt_rad: 0.0,
         }
     }
 }
@@ -56,6 +61,10 @@ pub struct SeparationParams {
     pub model: SeparationModel,
     /// Initial offset x0 of the far edge (eq 7, Fig 3), m. α0 = asin(x0 / 2R).
     pub offset_m: f64,
+    /// Azimuth ψ of the skew's hinge on the joint circle, from spring 1 towards the body's
+    /// +y axis, rad (0: the pitch plane, the planar skew; the separation in three dimensions
+    /// only).
+    pub skew_azimuth_rad: f64,
     /// The springs, in order j = 1..N (spring 1 at the hinge, y_1 = −R).
     pub springs: Vec<SpringParams>,
     /// Maximum (initial) spring force F_max, N.
@@ -91,6 +100,7 @@ impl Default for SeparationParams {
         Self {
             model: SeparationModel::default(),
             offset_m: 0.0,
+            skew_azimuth_rad: 0.0,
             springs: vec![SpringParams::default(); DEFAULT_SPRING_COUNT],
             spring_force_n: DEFAULT_SPRING_FORCE_N,
             compression_m: DEFAULT_COMPRESSION_M,

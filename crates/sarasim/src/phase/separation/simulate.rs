@@ -2,10 +2,7 @@
 //! segment, and what it produced ([`Outcome`]).
 
 use super::recorder::SegmentRecorder;
-use super::{
-    HISTORY_COLUMNS, Integrator, N, SeparationDynamics, SeparationModel, SeparationParams,
-};
-use crate::dynamics::two_body;
+use super::{Integrator, N, SeparationParams};
 use crate::error::{FailureState, ModelFailure, SimError};
 use crate::history::History;
 use crate::ode::{self, Direction, Event, EventAction, EventId, Output, Termination};
@@ -34,17 +31,73 @@ pub struct ContactInterval {
     pub gap_end_m: f64,
 }
 
+/// What the event loop needs of a separation model whose state has `M` components: the
+/// springs' gaps and forces, the end tests, the right-hand side and a history row. The
+/// planar bodies ([`SeparationDynamics`](super::SeparationDynamics), `M` = [`N`]) and the
+/// bodies in three dimensions ([`SeparationDynamics3d`](super::SeparationDynamics3d)) fly the
+/// same loop.
+pub trait SpringJoint<const M: usize> {
+    /// Number of springs.
+    fn spring_count(&self) -> usize;
+    /// Release delay of spring j, s.
+    fn release_delay_s(&self, j: usize) -> f64;
+    /// The pin-stop model (one-sided contact, stops, re-contact, the out-of-reach end);
+    /// otherwise the paper's (linear springs, ends at a relative displacement x_m).
+    fn pin_stop(&self) -> bool;
+    /// The pin stroke x_m, m.
+    fn stroke_m(&self) -> f64;
+    /// Radius of the booster face (a pad beyond it cannot touch), m.
+    fn booster_face_radius_m(&self) -> f64;
+    /// The initial state from the stack state `start`.
+    fn initial_state(&self, start: &FlightState) -> [f64; M];
+    /// Local gap x_j of spring j, m.
+    fn gap(&self, j: usize, y: &[f64; M]) -> f64;
+    /// Rate of the gap of spring j, m/s.
+    fn gap_rate(&self, j: usize, y: &[f64; M]) -> f64;
+    /// Distance of pad j from the booster face's centre across the face normal, m (its
+    /// magnitude is compared with the face radius).
+    fn pad_lateral_on_face(&self, j: usize, y: &[f64; M]) -> f64;
+    /// Eq 8: the force of spring j at gap x, N.
+    fn spring_force(&self, j: usize, gap: f64) -> f64;
+    /// Spring potential U_j at gap x, J.
+    fn spring_potential(&self, j: usize, gap: f64) -> f64;
+    /// The platform's CG ahead of the booster's along the separation axis, m.
+    fn relative_displacement(&self, y: &[f64; M]) -> f64;
+    /// The pin-stop end test: positive once no pad can reach the booster face.
+    fn clearance(&self, y: &[f64; M]) -> f64;
+    /// dy/dt with the springs flagged in `active` pushing.
+    fn derivatives(&self, active: &[bool], y: &[f64; M], dy: &mut [f64; M]);
+    /// The history's column names.
+    fn columns(&self) -> &'static [&'static str];
+    /// The platform's and the booster's CG positions along the separation axis, m (the
+    /// history's displacements are counted from their values at the start).
+    fn axial_positions(&self, y: &[f64; M]) -> (f64, f64);
+    /// Writes the history row at (t, y) into `row` (one value per column): `x0` the axial
+    /// positions at the start, the smallest gap, the springs in contact and their force.
+    #[allow(clippy::too_many_arguments)]
+    fn history_row(
+        &self,
+        t: f64,
+        y: &[f64; M],
+        x0: (f64, f64),
+        gap_min_m: f64,
+        springs_in_contact: f64,
+        spring_force_n: f64,
+        row: &mut [f64],
+    );
+}
+
 /// Everything a separation produced, beyond the [`PhaseResult`](crate::phase::PhaseResult).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Outcome {
+pub struct Outcome<const M: usize = N> {
     /// Start time (mission), s.
     pub t0: f64,
     /// State at the start.
-    pub y0: [f64; N],
+    pub y0: [f64; M],
     /// End time: the last loss of contact (pin-stop) or relative displacement x_m (paper), s.
     pub t_end: f64,
     /// State at the end.
-    pub y_end: [f64; N],
+    pub y_end: [f64; M],
     /// Work done by the springs on the bodies (spring energy released), J.
     pub spring_energy_j: f64,
     /// Springs in contact (pushing) at the start.
@@ -70,7 +123,7 @@ pub struct Outcome {
 }
 
 /// A boxed event function of the separation state.
-type EventFn<'a> = Box<dyn Fn(f64, &[f64; N]) -> f64 + 'a>;
+type EventFn<'a, const M: usize> = Box<dyn Fn(f64, &[f64; M]) -> f64 + 'a>;
 
 /// The separation's integrator events.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -104,19 +157,19 @@ impl EventId for SeparationEvent {
 
 /// Integrates one segment with `integrator`.
 #[allow(clippy::too_many_arguments)]
-fn segment<F, O>(
+fn segment<const M: usize, F, O>(
     integrator: Integrator,
     rhs: F,
     t0: f64,
-    y0: [f64; N],
+    y0: [f64; M],
     t_end: f64,
-    events: &[Event<'_, N, SeparationEvent>],
+    events: &[Event<'_, M, SeparationEvent>],
     output: Output,
     observer: O,
-) -> Result<ode::Solution<N, SeparationEvent>, ode::OdeError>
+) -> Result<ode::Solution<M, SeparationEvent>, ode::OdeError>
 where
-    F: FnMut(f64, &[f64; N], &mut [f64; N]),
-    O: FnMut(f64, &[f64; N]),
+    F: FnMut(f64, &[f64; M], &mut [f64; M]),
+    O: FnMut(f64, &[f64; M]),
 {
     match integrator {
         Integrator::Adaptive(options) => {
@@ -134,12 +187,12 @@ where
 /// Runs the separation dynamics of `model` from the stack state `start`: the event loop that
 /// keeps the contact set and restarts the integration at every change, keeping the history
 /// rows of `params.history` (plus a row at every event).
-pub fn simulate(
-    model: &SeparationDynamics<'_>,
+pub fn simulate<const M: usize, D: SpringJoint<M>>(
+    model: &D,
     params: &SeparationParams,
     start: &FlightState,
     integrator: Integrator,
-) -> Result<Outcome, SimError> {
+) -> Result<Outcome<M>, SimError> {
     let phase = PhaseName::Separation;
     let record = params.history.records();
     let n = model.spring_count();
@@ -149,7 +202,7 @@ pub fn simulate(
     let y0 = y;
     let mut t = t0;
 
-    let mut released: Vec<bool> = model.delay.iter().map(|d| *d <= 0.0).collect();
+    let mut released: Vec<bool> = (0..n).map(|j| model.release_delay_s(j) <= 0.0).collect();
     let mut active = vec![false; n];
     // Free springs whose pad went within x_m of the face plane beyond the face's rim: they
     // watch for the gap rising back above x_m before a touch is possible again.
@@ -159,11 +212,11 @@ pub fn simulate(
     let mut on_time = vec![t0; n];
     let mut contacts = Vec::new();
     let mut work = 0.0;
-    let pin_stop = model.kind == SeparationModel::PinStop;
+    let pin_stop = model.pin_stop();
     for j in 0..n {
         if released[j] {
             let g = model.gap(j, &y);
-            active[j] = !pin_stop || g < model.x_m;
+            active[j] = !pin_stop || g < model.stroke_m();
             if active[j] {
                 on_gap[j] = g;
             }
@@ -172,28 +225,28 @@ pub fn simulate(
     let springs_in_contact_start = active.iter().filter(|a| **a).count();
 
     // Event functions that do not depend on the contact set.
-    let x_m = model.x_m;
-    let gap_fns: Vec<EventFn<'_>> = (0..n)
-        .map(|j| Box::new(move |_t: f64, y: &[f64; N]| model.gap(j, y) - x_m) as Box<_>)
+    let x_m = model.stroke_m();
+    let gap_fns: Vec<EventFn<'_, M>> = (0..n)
+        .map(|j| Box::new(move |_t: f64, y: &[f64; M]| model.gap(j, y) - x_m) as Box<_>)
         .collect();
-    let release_fns: Vec<EventFn<'_>> = (0..n)
+    let release_fns: Vec<EventFn<'_, M>> = (0..n)
         .map(|j| {
-            let t_rel = t0 + model.delay[j];
-            Box::new(move |t: f64, _y: &[f64; N]| t - t_rel) as Box<_>
+            let t_rel = t0 + model.release_delay_s(j);
+            Box::new(move |t: f64, _y: &[f64; M]| t - t_rel) as Box<_>
         })
         .collect();
     // Paper model: x_p + x_b of eq 7 (x_p(0) = R sin α0, x_b(0) = 0) is X_p − X_b here.
-    let paper_end = move |_t: f64, y: &[f64; N]| model.relative_displacement(y) - x_m;
-    let clearance = |_t: f64, y: &[f64; N]| model.clearance(y);
+    let paper_end = move |_t: f64, y: &[f64; M]| model.relative_displacement(y) - x_m;
+    let clearance = |_t: f64, y: &[f64; M]| model.clearance(y);
 
     let rows = params.history.expected_rows(params.max_duration_s.min(5.0));
-    let mut history = History::with_capacity(&HISTORY_COLUMNS, rows);
+    let mut history = History::with_capacity(model.columns(), rows);
     let mut min_gap = f64::INFINITY;
     // Last loss of contact (pin-stop): time, state, history length.
-    let mut last_free: Option<(f64, [f64; N], usize)> = None;
+    let mut last_free: Option<(f64, [f64; M], usize)> = None;
     let mut segments = 0;
     let mut rhs_evaluations = 0;
-    let mut events: Vec<Event<'_, N, SeparationEvent>> = Vec::with_capacity(2 * n + 2);
+    let mut events: Vec<Event<'_, M, SeparationEvent>> = Vec::with_capacity(2 * n + 2);
 
     loop {
         segments += 1;
@@ -260,15 +313,12 @@ pub fn simulate(
             });
         }
         let active_now = &active;
-        let rhs = |_t: f64, y: &[f64; N], dy: &mut [f64; N]| model.derivatives(active_now, y, dy);
+        let rhs = |_t: f64, y: &[f64; M], dy: &mut [f64; M]| model.derivatives(active_now, y, dy);
         let mut sampler = SegmentRecorder {
             model,
             released: &released,
             active: active_now,
-            x0: (
-                two_body::platform(&y0).cg_m.0,
-                two_body::booster(&y0).cg_m.0,
-            ),
+            x0: model.axial_positions(&y0),
             history: &mut history,
             min_gap: &mut min_gap,
         };
@@ -288,7 +338,7 @@ pub fn simulate(
             t_limit,
             &events,
             output,
-            |t, y: &[f64; N]| sampler.sample(t, y),
+            |t, y: &[f64; M]| sampler.sample(t, y),
         )
         .map_err(|source| SimError::Integration { phase, source })?;
         rhs_evaluations += sol.stats.rhs_evaluations;
@@ -306,7 +356,7 @@ pub fn simulate(
                     t_limit,
                     &events,
                     Output::from(params.history),
-                    |t, y: &[f64; N]| sampler.sample(t, y),
+                    |t, y: &[f64; M]| sampler.sample(t, y),
                 )
                 .map_err(|source| SimError::Integration { phase, source })?;
                 rhs_evaluations += sol.stats.rhs_evaluations;
@@ -350,7 +400,7 @@ pub fn simulate(
         // Update the release and contact sets at (t, y).
         let (mut went_on, mut went_off) = (false, false);
         for j in 0..n {
-            if !released[j] && t >= t0 + model.delay[j] - 1e-12 {
+            if !released[j] && t >= t0 + model.release_delay_s(j) - 1e-12 {
                 released[j] = true;
                 if !pin_stop {
                     active[j] = true;
@@ -386,7 +436,7 @@ pub fn simulate(
             // A pad beyond the rim of the booster face cannot touch it.
             let want = if want
                 && !active[j]
-                && model.pad_lateral_on_face(j, &y).abs() > model.booster_radius_m
+                && model.pad_lateral_on_face(j, &y).abs() > model.booster_face_radius_m()
             {
                 outside[j] = true;
                 rim_passes += 1;
@@ -423,7 +473,7 @@ pub fn simulate(
     let (t_end, y_end, len) = last_free.unwrap_or((t, y, history.len()));
     if record && len < history.len() {
         // Drop the look-ahead samples: the phase ends at the last loss of contact.
-        let mut trimmed = History::with_capacity(&HISTORY_COLUMNS, len);
+        let mut trimmed = History::with_capacity(model.columns(), len);
         for row in history.rows().take(len) {
             trimmed.push(row);
         }
