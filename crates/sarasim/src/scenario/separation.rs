@@ -359,6 +359,40 @@ mod tests {
     }
 
     #[test]
+    fn the_three_dimensional_keys_convert_and_name_their_bad_values() {
+        let mut c = Checks::new();
+        let p = parse(
+            "spring_count = 3\nskew_azimuth_deg = 45\ntilts_deg = [1.0, 0.0, -2.0]\n\
+             springs = [{}, {tilt_deg = 0.5}, {}]",
+        )
+        .to_params("separation", &mut c);
+        let issues: Vec<_> = c.issues().iter().map(|i| i.path.as_str()).collect();
+        assert_eq!(
+            issues,
+            ["separation.springs[1].tilt_deg"],
+            "both forms for spring 2"
+        );
+        assert!((p.skew_azimuth_rad - 45f64.to_radians()).abs() < 1e-15);
+        assert!((p.springs[0].tilt_rad - 1f64.to_radians()).abs() < 1e-15);
+        assert!((p.springs[2].tilt_rad + 2f64.to_radians()).abs() < 1e-15);
+
+        let mut c = Checks::new();
+        parse("spring_count = 2\nskew_azimuth_deg = 400\nsprings = [{tilt_deg = 30}, {}]")
+            .to_params("separation", &mut c);
+        let paths: Vec<_> = c.issues().iter().map(|i| i.path.as_str()).collect();
+        assert_eq!(
+            paths,
+            [
+                "separation.skew_azimuth_deg",
+                "separation.springs[0].tilt_deg"
+            ]
+        );
+        let mut c = Checks::new();
+        parse("spring_count = 2\ntilts_deg = [1.0]").to_params("separation", &mut c);
+        assert_eq!(c.issues()[0].path, "separation.tilts_deg");
+    }
+
+    #[test]
     fn unknown_keys_are_rejected() {
         assert!(toml::from_str::<SeparationConfig>("offset = 3").is_err());
         assert!(toml::from_str::<SeparationConfig>("springs = [{scale = 1}]").is_err());

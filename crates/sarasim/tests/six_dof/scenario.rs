@@ -28,13 +28,27 @@ fn the_dynamics_model_defaults_to_planar_and_six_dof_warns_of_the_planar_phases_
         .iter()
         .find(|w| w.key_path.as_deref() == Some("dynamics.model"))
         .unwrap_or_else(|| panic!("a warning at dynamics.model: {:?}", six.warnings));
-    for phase in ["separation", "restrainer", "descent"] {
+    for phase in ["restrainer", "descent"] {
         assert!(w.message.contains(phase), "{phase} in {}", w.message);
     }
-    // the coast flies in three dimensions
+    // the pin-stop separation and the coast fly in three dimensions, the separation's paper
+    // model planar
     assert!(
+        w.message.contains(
+            "flies the separation (pin-stop), coast, entry and stabilization in three \
+             dimensions; restrainer, descent have"
+        ),
+        "{}",
         w.message
-            .contains("flies the coast, entry and stabilization in three dimensions; separation, restrainer, descent have"),
+    );
+    let paper = sara(&["dynamics.model=six_dof", "separation.model=paper"]);
+    let w = paper
+        .warnings
+        .iter()
+        .find(|w| w.key_path.as_deref() == Some("dynamics.model"))
+        .unwrap();
+    assert!(
+        w.message.contains("separation (model = \"paper\")"),
         "{}",
         w.message
     );
@@ -155,4 +169,40 @@ fn an_entry_attitude_override_starts_from_the_planar_configuration() {
     params.initial_aoa_rad = None;
     params.initial_pitch_rate_rad_s = Some(0.2);
     assert!(params.apply_overrides(&end).motion_3d.is_none());
+}
+
+/// The separation's 3-D keys: the booster's roll inertia (default ½ m_b R²) is checked as a
+/// tensor under six_dof, and the skew azimuth and tilts are ignored, with a warning at their
+/// keys, by the planar separation.
+#[test]
+fn the_separations_three_dimensional_keys_are_checked_and_warned_of() {
+    let six = sara(&["dynamics.model=six_dof"]);
+    let b = six.spec.booster.unwrap();
+    assert!((b.roll_inertia_kg_m2 - 0.5 * b.mass_kg * b.radius_m * b.radius_m).abs() < 1e-12);
+    // roll > 2 × pitch: no mass distribution has it
+    let e = load(&["dynamics.model=six_dof", "booster.roll_inertia_kg_m2=200"])
+        .err()
+        .unwrap_or_else(|| panic!("an impossible booster tensor is an error"));
+    assert!(
+        e.diagnostics()
+            .iter()
+            .any(|d| d.key_path.as_deref() == Some("booster.roll_inertia_kg_m2")),
+        "{e:?}"
+    );
+    // planar: the same value is not used, so not an error
+    assert!(load(&["booster.roll_inertia_kg_m2=200"]).is_ok());
+    let planar = sara(&[
+        "separation.skew_azimuth_deg=30",
+        "separation.tilts_deg=[1,0,0,0,0,0,0,0,0,0,0,0]",
+    ]);
+    for key in ["separation.skew_azimuth_deg", "separation.tilts_deg"] {
+        assert!(
+            planar
+                .warnings
+                .iter()
+                .any(|w| w.key_path.as_deref() == Some(key) && w.message.contains("ignored")),
+            "{key}: {:?}",
+            planar.warnings
+        );
+    }
 }
