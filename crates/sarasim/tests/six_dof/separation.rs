@@ -183,7 +183,16 @@ fn the_skew_azimuth_rotates_the_separation_about_its_axis() {
             p0.rate_rad_s
         );
     }
+    let dw = turned
+        .iter()
+        .zip(p0.rate_rad_s)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+        / w.abs();
     let dv = (p90.velocity_m_s[0] - p0.velocity_m_s[0]).abs() / p0.velocity_m_s[0];
+    eprintln!(
+        "ω at 90° turned back vs at 0°: {dw:.1e} of |ω|; v_p {dv:.1e}; end times {:.1e} s",
+        (at90.t_end - at0.t_end).abs()
+    );
     assert!(dv < 1e-9, "{dv:e}");
     assert!((at90.t_end - at0.t_end).abs() < 1e-9, "end times");
 }
