@@ -1,7 +1,8 @@
 //! The flight path over the ground and the attitude in three dimensions:
 //! - `trajectory`: altitude against downrange through every phase;
 //! - `ground_track`: crossrange against downrange (km) through every phase whose history has
-//!   both columns (the six_dof entry and stabilisation, and the descent in either model), the
+//!   both columns (the six_dof separation, entry and stabilisation, and the descent in either
+//!   model), the
 //!   splashdown point marked;
 //! - `aoa_beta`: α (`aoa_deg`) and β (`beta_deg`) against mission time;
 //! - `rosette`: the coning "rosette", β against α on equal axis scales, its start and end
@@ -10,7 +11,8 @@
 //!   `yaw_rate_rad_s`) against mission time.
 //!
 //! The last three are drawn from the phases whose history has the 3-D columns (`beta_deg`,
-//! `roll_rate_rad_s`: entry and stabilisation under `dynamics.model = "six_dof"`); a planar
+//! `roll_rate_rad_s`: entry and stabilisation under `dynamics.model = "six_dof"`, and
+//! `roll_rate_rad_s` also the separation's); a planar
 //! run has none of them, so it gets none of these charts.
 
 use sarasim::mission::MissionResult;

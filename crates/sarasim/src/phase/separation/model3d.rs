@@ -59,8 +59,9 @@ pub mod idx3 {
     pub const WORK: usize = 30;
 }
 
-/// The history columns in three dimensions: the planar ones (their pitch-plane projections),
-/// then the crossrange and the roll and yaw rates.
+/// The history columns in three dimensions: the planar ones (their pitch-plane projections,
+/// but `pitch_rate_rad_s` and `booster_pitch_rate_rad_s` are the body rates q, as in the
+/// six_dof entry's history), then the crossrange and the roll and yaw body rates.
 pub const HISTORY_COLUMNS_3D: [&str; 22] = {
     let mut c = [""; 22];
     let mut k = 0;
@@ -494,14 +495,14 @@ impl SpringJoint<N3> for SeparationDynamics3d<'_> {
             wrapped_deg(gamma),
             wrapped_deg(pitch),
             wrapped_deg(pitch - gamma),
-            p.rate_rad_s[1],
+            p.rate_body_rad_s[1],
             p.cg_m[0] - x0.0,
             bo.cg_m[0] - x0.1,
             p.velocity_m_s[0],
             bo.velocity_m_s[0],
             wrapped_deg(p.pitch_from_axis_rad()),
             wrapped_deg(bo.pitch_from_axis_rad()),
-            bo.rate_rad_s[1],
+            bo.rate_body_rad_s[1],
             gap_min_m,
             springs_in_contact,
             spring_force_n,

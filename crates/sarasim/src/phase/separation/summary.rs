@@ -28,16 +28,16 @@ pub fn summary(model: &SeparationDynamics<'_>, outcome: &Outcome) -> Summary {
     s
 }
 
-/// The separation summary in three dimensions: the planar keys as the pitch-plane
-/// projections (rates about e₂, velocities along the separation axis, tilts in the e₁-e₃
-/// plane; `spring_energy_j` the springs' integrated work), and the platform's roll and yaw
-/// body rates, the booster's roll rate and the platform's crossrange velocity at the end.
+/// The separation summary in three dimensions: the planar keys (the pitch rates as the body
+/// rates q, velocities along the separation axis, tilts in the e₁-e₃ plane;
+/// `spring_energy_j` the springs' integrated work), and the platform's roll and yaw body
+/// rates, the booster's roll rate and the platform's crossrange velocity at the end.
 pub fn summary_3d(model: &SeparationDynamics3d<'_>, outcome: &Outcome<N3>) -> Summary {
     let y = &outcome.y_end;
     let (p, b) = (two_body_3d::platform(y), two_body_3d::booster(y));
     let mut s = Summary::new();
-    s.set("pitch_rate_end_rad_s", p.rate_rad_s[1]);
-    s.set("booster_pitch_rate_end_rad_s", b.rate_rad_s[1]);
+    s.set("pitch_rate_end_rad_s", p.rate_body_rad_s[1]);
+    s.set("booster_pitch_rate_end_rad_s", b.rate_body_rad_s[1]);
     s.set("v_p_m_s", p.velocity_m_s[0]);
     s.set("v_b_m_s", b.velocity_m_s[0]);
     s.set("relative_velocity_m_s", model.relative_velocity(y));
