@@ -335,3 +335,31 @@ fn the_bundled_mission_flies_with_a_three_dimensional_separation() {
     assert!(sep.history.column("roll_rate_rad_s").is_some());
     assert!(sep.summary.get("yaw_rate_end_rad_s").unwrap().abs() > 1e-4);
 }
+
+/// Without a restrainer between them the six_dof coast starts from the separation's 3-D part:
+/// its first row continues the separation's roll and yaw body rates (the tilts' roll).
+#[test]
+fn the_six_dof_coast_continues_the_separations_three_dimensional_motion() {
+    let scenario = sara(&[
+        "dynamics.model=six_dof",
+        "separation.skew_azimuth_deg=30",
+        "separation.tilts_deg=[1,0,0,0,0,0,0,0,0,0,0,-1]",
+    ]);
+    let spec = &scenario.spec;
+    let sep = mission::run_phase(spec, PhaseName::Separation, None).unwrap();
+    // the coast from the separation's end (sara.toml's restrainer skipped)
+    let coast = mission::run_phase(spec, PhaseName::Coast, Some(&sep.end)).unwrap();
+    for (column, key) in [
+        ("roll_rate_rad_s", "roll_rate_end_rad_s"),
+        ("yaw_rate_rad_s", "yaw_rate_end_rad_s"),
+    ] {
+        let end = sep.summary.get(key).unwrap();
+        let first = column_first(&coast.history, column);
+        assert!(end.abs() > 1e-5, "{key} {end}");
+        assert!((first - end).abs() < 1e-12, "{column}: {first} vs {end}");
+    }
+}
+
+fn column_first(h: &History, name: &str) -> f64 {
+    column(h, name)[0]
+}
