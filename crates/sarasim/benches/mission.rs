@@ -4,7 +4,9 @@
 //! The scenario is loaded once outside the timing. Every case runs three times: with the
 //! scenario's integrator (`method = "auto"`: DOP853 for stabilization, DOPRI5 elsewhere), with
 //! DOPRI5 in every phase (suffix `_dopri5`, the baseline) and with DOP853 in every phase
-//! (`_dop853`). Before the benchmarks run, the number of right-hand-side evaluations each phase
+//! (`_dop853`), and with `dynamics.model = "six_dof"` (suffix `_six_dof`: the rigid body in
+//! three dimensions where a phase has it, beside the planar mission in the same run). Before
+//! the benchmarks run, the number of right-hand-side evaluations each phase
 //! reports (`rhs_evaluations` in its summary) and its history length are printed to stderr for
 //! each, with the largest relative difference of the phase summaries against the baseline.
 //! Run briefly: `cargo bench -p sarasim --bench mission -- --warm-up-time 1 --measurement-time 3`.
@@ -35,11 +37,26 @@ fn bench_mission(c: &mut Criterion) {
         s
     };
     let (spec5, spec853) = (everywhere(Method::Dopri5), everywhere(Method::Dop853));
-    let cases = [("", &spec), ("_dopri5", &spec5), ("_dop853", &spec853)];
+    // the same scenario with `dynamics.model = "six_dof"` (the phases without a 3-D model fly
+    // planar): its cost beside the planar mission's, in the same run
+    let six_dof = match "dynamics.model=six_dof".parse() {
+        Ok(o) => match sarasim::scenario::load_str(SCENARIO, "scenarios/sara.toml", &[o]) {
+            Ok(s) => s.spec,
+            Err(e) => panic!("sara.toml under six_dof does not load: {e}"),
+        },
+        Err(e) => panic!("the six_dof override: {e}"),
+    };
+    let cases = [
+        ("", &spec),
+        ("_dopri5", &spec5),
+        ("_dop853", &spec853),
+        ("_six_dof", &six_dof),
+    ];
     let labels = [
         "auto (the scenario's)",
         "Dopri5 everywhere",
         "Dop853 everywhere",
+        "six_dof (auto)",
     ];
     let references: Vec<mission::MissionResult> = cases
         .iter()
@@ -67,6 +84,8 @@ fn bench_mission(c: &mut Criterion) {
     compare_summaries(&references[1], &references[0]);
     eprintln!("DOP853 everywhere vs DOPRI5 everywhere:");
     compare_summaries(&references[1], &references[2]);
+    eprintln!("six_dof vs planar (auto):");
+    compare_summaries(&references[0], &references[3]);
     if std::env::var_os("SARASIM_BENCH_QUICK").is_some() {
         for ((suffix, spec), reference) in cases.iter().zip(&references) {
             quick(spec, &phases, reference, suffix);

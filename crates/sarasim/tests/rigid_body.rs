@@ -638,7 +638,7 @@ fn rolling_an_axisymmetric_body_about_its_axis_leaves_the_inertial_loads_unchang
         (to_i(a.force_body_n), to_i(a.moment_body_n_m), a)
     };
     let (f0, m0, a0) = loads_inertial(&y);
-    assert!(a0.aero_roll_rad.abs() > 0.1, "a sideslipped state");
+    assert!(a0.aero_roll_rad().abs() > 0.1, "a sideslipped state");
     // the normal force lies in the plane of the axis and the air velocity
     let s = RigidState::of(&y);
     let plane_normal = cross(model.axis_inertial(&y), s.velocity_m_s);

@@ -173,8 +173,6 @@ pub struct AeroState {
     pub dynamic_pressure_pa: f64,
     /// Total angle of attack α_t = atan2(√(v² + w²), u), rad in [0, π].
     pub total_alpha_rad: f64,
-    /// Aerodynamic roll angle φ_a = atan2(v, w), rad in (−π, π] (0 with no crossflow).
-    pub aero_roll_rad: f64,
     /// Whether aerodynamic forces act (below the activation altitude, V > 0).
     pub aero_active: bool,
     /// Axial force coefficient C_A(α_t, M).
@@ -185,6 +183,16 @@ pub struct AeroState {
     pub force_body_n: Vec3,
     /// Aerodynamic moment about the CG in body axes, N m (static + damping).
     pub moment_body_n_m: Vec3,
+}
+
+impl AeroState {
+    /// Aerodynamic roll angle φ_a = atan2(v, w) of the body-axis air velocity, rad in
+    /// (−π, π] (0 with no crossflow). Computed on demand: the right-hand side needs only its
+    /// sine and cosine, (v, w)/√(v² + w²).
+    pub fn aero_roll_rad(&self) -> f64 {
+        let vb = self.air_velocity_body_m_s;
+        vb[1].atan2(vb[2])
+    }
 }
 
 /// The rigid-body model of the platform: mass and reference geometry from the platform, the
@@ -217,7 +225,9 @@ impl<'a> RigidBodyModel<'a> {
             EarthShape::Spherical => {
                 let radius = norm(r);
                 let up = scale(r, 1.0 / radius);
-                let rho = r[0].hypot(r[1]);
+                // √ of the sum of squares, not hypot: no overflow is possible at planetary
+                // radii, and hypot's care costs 6 % of a six_dof flight
+                let rho = (r[0] * r[0] + r[1] * r[1]).sqrt();
                 let downrange = if rho > 0.0 {
                     [-r[1] / rho, r[0] / rho, 0.0]
                 } else {
@@ -273,7 +283,7 @@ impl<'a> RigidBodyModel<'a> {
         let (rho, a) = self.environment.atmosphere.density_and_sound_speed(h);
         let mach = if a > 0.0 && a.is_finite() { v / a } else { 0.0 };
         let q = 0.5 * rho * v * v;
-        let cross_flow = vb[1].hypot(vb[2]);
+        let cross_flow = (vb[1] * vb[1] + vb[2] * vb[2]).sqrt();
         let mut out = AeroState {
             air_velocity_body_m_s: vb,
             airspeed_m_s: v,
@@ -281,7 +291,6 @@ impl<'a> RigidBodyModel<'a> {
             mach,
             dynamic_pressure_pa: q,
             total_alpha_rad: cross_flow.atan2(vb[0]),
-            aero_roll_rad: vb[1].atan2(vb[2]),
             ..AeroState::default()
         };
         if h > self.aero.activation_altitude_m || v <= 0.0 {
