@@ -13,8 +13,8 @@
 //!    with its typed `ModelFailure`).
 //! 1. [`ode`]: integrators (Dormand-Prince 5(4) and 8(5,3) with events, fixed-step RK4). No
 //!    physics.
-//! 2. [`atmosphere`], [`gravity`], [`wind`], [`environment`], [`aero`]: environment and
-//!    aerodynamic models.
+//! 2. [`atmosphere`], [`gravity`], [`geodesy`], [`wind`], [`environment`], [`aero`]:
+//!    environment and aerodynamic models, the WGS84 ellipsoid and the sphere's geodesy.
 //! 3. [`vehicle`], [`parachute`]: mass properties, geometry, canopies, plain data;
 //!    [`dispersion`]: what a campaign varies, plain data; [`dynamics`]: the equations of
 //!    motion behind the `FlightDynamics` seam (the planar rigid body, the point mass and the
@@ -38,6 +38,7 @@ pub mod dispersion;
 pub mod dynamics;
 pub mod environment;
 pub mod error;
+pub mod geodesy;
 pub mod gravity;
 pub mod history;
 pub mod mission;
