@@ -152,6 +152,15 @@ pub fn mission_table(summary: &MissionSummary, checks: &[RequirementCheck]) -> S
             );
             line("downrange_splashdown_m", sd.downrange_m, String::new());
             line("crossrange_splashdown_m", sd.crossrange_m, String::new());
+            if let Some((lat, lon)) = sd.latitude_longitude_deg {
+                line("latitude_splashdown_deg", lat, String::new());
+                // to the micro-degree (0.1 m) in words: what a recovery team reads out
+                line(
+                    "longitude_splashdown_deg",
+                    lon,
+                    format!("  ({})", lat_lon_words(lat, lon)),
+                );
+            }
         }
         None => line("velocity_splashdown_m_s", f64::NAN, String::new()),
     }
@@ -230,4 +239,15 @@ mod tests {
         assert_eq!(v[0]["verdict"], "not evaluated");
         assert!(mission_table(&MissionSummary::of(&r), &checks).contains("not evaluated"));
     }
+}
+
+/// Latitude and longitude as `1.664793° S, 43.742726° W` (six decimals of a degree, 0.1 m).
+pub fn lat_lon_words(latitude_deg: f64, longitude_deg: f64) -> String {
+    let ns = if latitude_deg < 0.0 { 'S' } else { 'N' };
+    let ew = if longitude_deg < 0.0 { 'W' } else { 'E' };
+    format!(
+        "{:.6}° {ns}, {:.6}° {ew}",
+        latitude_deg.abs(),
+        longitude_deg.abs()
+    )
 }

@@ -171,24 +171,33 @@ pub const MISSION_COLUMNS: [&str; 10] = [
     "pitch_rate_rad_s",
 ];
 
-/// Writes the whole flight as one CSV table ([`MISSION_COLUMNS`]): every history row of every
-/// phase, in flight order. A phase boundary appears twice, as the last row of one phase and the
-/// first of the next. `t_phase_s` counts from the phase's `mission_time_start_s` (its first
-/// row when the summary lacks it); a column a phase does not record is an empty cell.
+/// Writes the whole flight as one CSV table ([`MISSION_COLUMNS`], then `latitude_deg` and
+/// `longitude_deg` when the flight has a site): every history row of every phase, in flight
+/// order. A phase boundary appears twice, as the last row of one phase and the first of the
+/// next. `t_phase_s` counts from the phase's `mission_time_start_s` (its first row when the
+/// summary lacks it); a column a phase does not record is an empty cell.
 pub fn write_mission_csv<W: Write>(result: &MissionResult, w: W) -> io::Result<()> {
     let mut out = csv::Writer::from_writer(w);
-    out.write_record(MISSION_COLUMNS)
-        .map_err(io::Error::other)?;
-    let mut cells: Vec<String> = Vec::with_capacity(MISSION_COLUMNS.len());
+    let mut columns: Vec<&str> = MISSION_COLUMNS.to_vec();
+    let geo = [
+        sarasim::mission::geo::LATITUDE_COLUMN,
+        sarasim::mission::geo::LONGITUDE_COLUMN,
+    ];
+    if result
+        .phases
+        .iter()
+        .any(|r| r.history.column_index(geo[0]).is_some())
+    {
+        columns.extend(geo);
+    }
+    out.write_record(&columns).map_err(io::Error::other)?;
+    let mut cells: Vec<String> = Vec::with_capacity(columns.len());
     for r in &result.phases {
         let h = &r.history;
         let Some(t) = h.column_index("t_s") else {
             continue;
         };
-        let index: Vec<Option<usize>> = MISSION_COLUMNS[3..]
-            .iter()
-            .map(|c| h.column_index(c))
-            .collect();
+        let index: Vec<Option<usize>> = columns[3..].iter().map(|c| h.column_index(c)).collect();
         let t0 = r
             .summary
             .get(sarasim::mission::MISSION_TIME_START)

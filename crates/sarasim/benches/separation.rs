@@ -19,6 +19,7 @@ fn spec(model: SeparationModel, offset_m: f64) -> MissionSpec {
     MissionSpec {
         dynamics: sarasim::dynamics::DynamicsModel::Planar,
         environment: Environment::default(),
+        site: None,
         platform: Platform {
             mass_kg: 215.0,
             pitch_inertia_kg_m2: 225.0,

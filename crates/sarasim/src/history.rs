@@ -141,6 +141,23 @@ impl History {
         self.len().checked_sub(1).and_then(|i| self.row(i))
     }
 
+    /// Appends `K` columns named `names`, each row's values computed by `values` from the
+    /// row's existing ones.
+    pub fn add_columns<const K: usize>(
+        &mut self,
+        names: [&str; K],
+        mut values: impl FnMut(&[f64]) -> [f64; K],
+    ) {
+        let n = self.columns.len();
+        let mut data = Vec::with_capacity(self.len() * (n + K));
+        for row in self.data.chunks_exact(n.max(1)) {
+            data.extend_from_slice(row);
+            data.extend_from_slice(&values(row));
+        }
+        self.data = data;
+        self.columns.extend(names.iter().map(|c| (*c).to_owned()));
+    }
+
     /// Appends the rows of `other`, whose columns must be the same (returns false, and appends
     /// nothing, when they differ).
     pub fn append(&mut self, other: &History) -> bool {

@@ -216,7 +216,8 @@ fn a_uniform_profile_flies_as_the_constant_wind() {
     // 5 m/s towards the east at every height; heading north, that is crossrange −5
     let csv = "height_m,east_m_s,north_m_s\n0,5,0\n20000,5,0\n";
     let profile = descent(
-        r#"{ model = "profile", file = "w.csv", downrange_azimuth_deg = 0 }"#,
+        r#"{ model = "profile", file = "w.csv" }
+site = { heading_deg = 0 }"#,
         &[("w.csv", csv)],
     );
     let constant = descent(
@@ -249,7 +250,8 @@ fn a_uniform_profile_flies_as_the_constant_wind() {
 #[test]
 fn a_descent_drifts_with_the_measured_sounding() {
     let r = descent(
-        r#"{ model = "profile", file = "oun.txt", format = "wyoming", downrange_azimuth_deg = 45 }"#,
+        r#"{ model = "profile", file = "oun.txt", format = "wyoming" }
+site = { heading_deg = 45 }"#,
         &[("oun.txt", OUN)],
     );
     let levels = parse_wyoming(OUN).unwrap();
@@ -321,6 +323,19 @@ fn profile_keys_are_checked_where_they_are_written() {
         .to_string();
     assert!(
         e.contains("environment.wind.file") && e.contains("required"),
+        "{e}"
+    );
+    // the azimuth's old name says where it went, with the value to write there
+    let text = FIG10.replace(
+        "wind = \"none\"",
+        r#"wind = { model = "profile", file = "w.csv", downrange_azimuth_deg = 30 }"#,
+    );
+    let e = load_str_with(&text, "fig10.toml", &[], &read)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("environment.wind.downrange_azimuth_deg")
+            && e.contains("[environment.site] heading_deg = 30"),
         "{e}"
     );
 }

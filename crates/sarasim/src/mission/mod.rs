@@ -6,6 +6,7 @@
 //! booster comes back near the platform, checked by [`run_with`]).
 
 pub mod booster;
+pub mod geo;
 pub mod requirements;
 pub mod summary;
 
@@ -127,6 +128,10 @@ impl PhaseSpec {
 pub struct MissionSpec {
     /// Atmosphere, gravity, Earth shape, wind.
     pub environment: Environment,
+    /// Where the flight starts on the Earth and the heading of its trajectory plane
+    /// (`[environment.site]` with latitude and longitude): with one, every history gets
+    /// `latitude_deg` and `longitude_deg` ([`geo`]) and the summary the splashdown's.
+    pub site: Option<crate::geodesy::sphere::Site>,
     /// The equations of motion of the phases that offer a choice (`[dynamics] model`).
     pub dynamics: crate::dynamics::DynamicsModel,
     /// The platform.
@@ -510,6 +515,9 @@ pub fn run_partial(
             .unwrap_or(f64::NAN);
         r.summary.set(MISSION_TIME_START, t_start);
         r.summary.set(MISSION_TIME_END, r.end.time_s);
+        if let Some(site) = &spec.site {
+            geo::locate(&mut r, site, spec.environment.earth_radius_m);
+        }
         if let Some(from) = start.as_ref() {
             if let (Some(b), None) = (from.booster.as_ref(), r.end.booster.as_ref()) {
                 let horizon = r.end.time_s - from.time_s;

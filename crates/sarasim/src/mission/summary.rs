@@ -78,6 +78,9 @@ pub struct Splashdown {
     pub downrange_m: f64,
     /// Distance normal to the trajectory plane (wind drift), m.
     pub crossrange_m: f64,
+    /// Latitude and longitude of the splashdown point, deg, when the scenario places the
+    /// flight (`[environment.site]`; the descent's `latitude_end_deg`, `longitude_end_deg`).
+    pub latitude_longitude_deg: Option<(f64, f64)>,
 }
 
 /// The figures of merit of a mission. Fields are `None` when the phase they come from did not
@@ -161,6 +164,10 @@ impl MissionSummary {
                     .unwrap_or(f64::NAN),
                 downrange_m: d.end.downrange_m,
                 crossrange_m: d.end.crossrange_m,
+                latitude_longitude_deg: d
+                    .summary
+                    .get(super::geo::LATITUDE_END_KEY)
+                    .zip(d.summary.get(super::geo::LONGITUDE_END_KEY)),
             }),
         }
     }
@@ -172,7 +179,8 @@ impl MissionSummary {
     /// `aoa_at_deployment_deg`, `aoa_amplitude_at_deployment_deg`,
     /// `velocity_at_deployment_m_s`, `altitude_at_deployment_m`, `velocity_splashdown_m_s`,
     /// `vertical_speed_splashdown_m_s`, `horizontal_speed_splashdown_m_s`,
-    /// `downrange_splashdown_m`, `crossrange_splashdown_m`. The phases where the extrema occur
+    /// `downrange_splashdown_m`, `crossrange_splashdown_m` (and, for a flight with a site,
+    /// `latitude_splashdown_deg`, `longitude_splashdown_deg`). The phases where the extrema occur
     /// are in the struct's fields.
     pub fn to_summary(&self) -> Summary {
         let nan = f64::NAN;
@@ -223,6 +231,11 @@ impl MissionSummary {
             "crossrange_splashdown_m",
             sd.map_or(nan, |s| s.crossrange_m),
         );
+        // only for a flight on the map, so that the keys of one without a site stay as they were
+        if let Some((lat, lon)) = sd.and_then(|s| s.latitude_longitude_deg) {
+            s.set("latitude_splashdown_deg", lat);
+            s.set("longitude_splashdown_deg", lon);
+        }
         s
     }
 }

@@ -14,6 +14,7 @@ use serde::de::{self, MapAccess, Visitor};
 use super::Checks;
 use crate::atmosphere::{AtmosphereModel, Exponential, Us1976};
 use crate::environment::Environment;
+use crate::geodesy::sphere::Site;
 use crate::gravity::{EARTH_RADIUS_M, EarthShape, G0_M_S2, Gravity};
 use crate::wind::{Wind, WindProfile, profile};
 use std::sync::Arc;
@@ -35,6 +36,57 @@ pub struct EnvironmentConfig {
     pub earth_shape: EarthShape,
     /// Wind (default `"none"`).
     pub wind: WindConfig,
+    /// Where the flight starts and the heading of its trajectory plane (default: no site,
+    /// heading north).
+    pub site: SiteConfig,
+}
+
+/// `[environment.site]`: the start point (downrange 0, crossrange 0) on the Earth and the
+/// azimuth of the trajectory plane there. Every key is optional; latitude and longitude come
+/// together, and without them the flight has no geodetic outputs.
+#[derive(Clone, Debug, Deserialize, PartialEq, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct SiteConfig {
+    /// Latitude of the start point, deg, in [−90, 90].
+    pub latitude_deg: Option<f64>,
+    /// Longitude of the start point, deg east, in [−180, 180].
+    pub longitude_deg: Option<f64>,
+    /// Azimuth of the downrange direction, clockwise from north, deg, in [−360, 360]
+    /// (default 0: the trajectory heads north). A wind profile's east and north components
+    /// are resolved against it.
+    pub heading_deg: Option<f64>,
+}
+
+impl SiteConfig {
+    /// The heading, rad (0 when not given).
+    pub fn heading_rad(&self) -> f64 {
+        self.heading_deg.unwrap_or(0.0).to_radians()
+    }
+
+    /// Checks the table and converts it to a [`Site`] when it places the flight (latitude and
+    /// longitude given); `path` is `environment.site`.
+    pub fn to_params(&self, path: &str, checks: &mut Checks) -> Option<Site> {
+        let mut c = checks.at(path);
+        c.in_range("latitude_deg", self.latitude_deg, -90.0, 90.0);
+        c.in_range("longitude_deg", self.longitude_deg, -180.0, 180.0);
+        c.in_range("heading_deg", self.heading_deg, -360.0, 360.0);
+        match (self.latitude_deg, self.longitude_deg) {
+            (Some(lat), Some(lon)) => Some(Site {
+                latitude_rad: lat.to_radians(),
+                longitude_rad: lon.to_radians(),
+                heading_rad: self.heading_rad(),
+            }),
+            (Some(_), None) => {
+                c.push("longitude_deg", "is required with latitude_deg");
+                None
+            }
+            (None, Some(_)) => {
+                c.push("latitude_deg", "is required with longitude_deg");
+                None
+            }
+            (None, None) => None,
+        }
+    }
 }
 
 /// `environment.gravity`.
@@ -169,8 +221,8 @@ pub struct WindTable {
     pub member: Option<i64>,
     /// Profile: the file's format (default `csv`).
     pub format: Option<WindFileFormat>,
-    /// Profile: azimuth of the downrange direction, clockwise from north, deg (default 0:
-    /// the trajectory heads north). The file's winds are resolved against it.
+    /// Replaced by `environment.site.heading_deg` (the one name of the trajectory plane's
+    /// azimuth); read only to say so.
     pub downrange_azimuth_deg: Option<f64>,
     /// Profile: factor on every speed (default 1; a campaign disperses it).
     pub scale: Option<f64>,
@@ -266,7 +318,12 @@ impl EnvironmentConfig {
             gravity,
             shape: self.earth_shape,
             earth_radius_m,
-            wind: self.wind.0.to_params(&c.key("wind"), c.checks(), read_file),
+            wind: self.wind.0.to_params(
+                &c.key("wind"),
+                c.checks(),
+                read_file,
+                self.site.heading_rad(),
+            ),
         }
     }
 }
@@ -321,23 +378,32 @@ impl AtmosphereTable {
 
 impl WindTable {
     /// Checks and converts to a [`Wind`]; `path` is `environment.wind`; a profile's file is
-    /// read through `read_file`.
+    /// read through `read_file` and resolved against the trajectory plane's heading
+    /// `heading_rad` (clockwise from north, `environment.site.heading_deg`).
     pub fn to_params(
         &self,
         path: &str,
         checks: &mut Checks,
         read_file: &dyn Fn(&str) -> Result<String, String>,
+        heading_rad: f64,
     ) -> Wind {
         let mut c = checks.at(path);
+        if let Some(azimuth) = self.downrange_azimuth_deg {
+            c.push(
+                "downrange_azimuth_deg",
+                format!(
+                    "has moved: the trajectory plane's azimuth is `environment.site.heading_deg` \
+                     (write `[environment.site] heading_deg = {azimuth}`); it orients the wind \
+                     profile and, with latitude_deg and longitude_deg, places the flight on the \
+                     map"
+                ),
+            );
+        }
         let profile_keys = [
             ("file", self.file.is_some()),
             ("files", self.files.is_some()),
             ("member", self.member.is_some()),
             ("format", self.format.is_some()),
-            (
-                "downrange_azimuth_deg",
-                self.downrange_azimuth_deg.is_some(),
-            ),
             ("scale", self.scale.is_some()),
             ("rotation_deg", self.rotation_deg.is_some()),
         ];
@@ -442,13 +508,6 @@ impl WindTable {
                 Wind::power_law(speed, height, exponent, direction_rad, top_height_m)
             }
             WindKind::Profile => {
-                let azimuth = self.downrange_azimuth_deg.unwrap_or(0.0);
-                c.in_range(
-                    "downrange_azimuth_deg",
-                    self.downrange_azimuth_deg,
-                    -360.0,
-                    360.0,
-                );
                 let scale = self.scale.unwrap_or(1.0);
                 c.in_range("scale", self.scale, 0.0, 10.0);
                 let rotation = self.rotation_deg.unwrap_or(0.0);
@@ -501,7 +560,7 @@ impl WindTable {
                 match parsed {
                     Ok(levels) => Wind::Profile(Arc::new(WindProfile::new(
                         &levels,
-                        azimuth.to_radians(),
+                        heading_rad,
                         scale,
                         rotation.to_radians(),
                     ))),
@@ -566,6 +625,7 @@ mod tests {
             "environment.wind",
             &mut c,
             &super::super::aero::no_file_access,
+            0.0,
         );
         let paths: Vec<_> = c.issues().iter().map(|i| i.path.as_str()).collect();
         assert_eq!(
@@ -588,6 +648,7 @@ mod tests {
             "environment.wind",
             &mut c,
             &super::super::aero::no_file_access,
+            0.0,
         );
         assert!(c.is_ok());
         let v = w.velocity_m_s(10.0);

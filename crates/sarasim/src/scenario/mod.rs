@@ -190,6 +190,7 @@ impl ScenarioFile {
             .separation
             .as_ref()
             .is_some_and(|c| c.model == crate::phase::separation::SeparationModel::Paper);
+        let site = self.environment.site.to_params("environment.site", checks);
         let planar_phases: Vec<&str> = [
             ("separation (model = \"paper\")", separation_planar),
             ("restrainer", self.restrainer.is_some()),
@@ -292,6 +293,7 @@ impl ScenarioFile {
         });
         let mut spec = MissionSpec {
             environment,
+            site,
             dynamics,
             integrator,
             aero,
