@@ -125,6 +125,7 @@ fn info(c: &Campaign) -> CampaignInfo {
         shard: "1/1".into(),
         inputs: c.inputs().to_vec(),
         requirements: c.requirements().iter().map(Into::into).collect(),
+        site: c.site(),
     }
 }
 

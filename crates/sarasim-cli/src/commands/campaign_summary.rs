@@ -142,6 +142,9 @@ pub fn summary_text(stats: &CampaignStats, figures: Figures) -> String {
             }
         }
     }
+    if let Some(l) = &stats.landing {
+        landing_text(&mut s, l);
+    }
     let columns: Vec<&ColumnStats> = match figures {
         Figures::None => Vec::new(),
         Figures::All => stats.inputs.iter().chain(&stats.outputs).collect(),
@@ -224,6 +227,30 @@ pub fn summary_text(stats: &CampaignStats, figures: Figures) -> String {
         }
     }
     s
+}
+
+/// The landing block: the mean landing point and the 1, 2, 3 σ ellipses (semi-axes, the
+/// major axis's azimuth from north, the bivariate-normal probability inside).
+fn landing_text(s: &mut String, l: &sarasim::campaign::landing::LandingDispersion) {
+    let _ = writeln!(
+        s,
+        "\nlanding: {} points, mean at {} ({:.6}, {:.6})",
+        l.count,
+        crate::mission_report::lat_lon_words(l.centre_latitude_deg, l.centre_longitude_deg),
+        l.centre_latitude_deg,
+        l.centre_longitude_deg
+    );
+    for e in &l.ellipses {
+        let _ = writeln!(
+            s,
+            "  {}σ ellipse ({:.1} %): semi-axes {:.0} × {:.0} m, major axis at {:.1}° from north",
+            e.sigma,
+            100.0 * e.probability,
+            e.semi_major_m,
+            e.semi_minor_m,
+            e.major_axis_azimuth_deg
+        );
+    }
 }
 
 /// The summary `sarasim montecarlo` prints by default: counts, requirements, key figures.
@@ -314,6 +341,7 @@ mod tests {
                 shard: "1/1".into(),
                 inputs: vec!["descent.parachutes[1].cd".into()],
                 requirements: vec![],
+                site: None,
             },
             runs: RunCounts {
                 total: 1000,
@@ -378,6 +406,7 @@ mod tests {
                 "solver.descent.rhs_evaluations",
                 [1e3, 10.0, 980.0, 1020.0, 975.0, 1030.0],
             )],
+            landing: None,
         }
     }
 

@@ -240,6 +240,7 @@ pub fn campaign_info(source: &ScenarioSource, campaign: &Campaign, shard: Shard)
             .iter()
             .map(RequirementInfo::from)
             .collect(),
+        site: campaign.site(),
     }
 }
 

@@ -10,9 +10,11 @@
 //!   partial-file lines of an interrupted campaign.
 //! - [`requirements`]: requirement verdicts from the summary scalars.
 //! - [`report`]: the campaign's identity and its `stats.json` document.
+//! - [`landing`]: the landing points on the map and their 1, 2, 3 σ ellipses.
 //! - [`sweep`]: a grid of runs over varied keys (`sarasim sweep`, `sarasim.sweep`).
 
 pub use crate::dispersion;
+pub mod landing;
 pub mod report;
 pub mod requirements;
 pub mod results;

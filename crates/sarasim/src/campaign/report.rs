@@ -4,11 +4,13 @@
 //! seed, N, input keys, requirement limits) so that shards of different campaigns are not
 //! merged. [`campaign_stats`] is a pure function of that identity and the [`ResultTable`]: over
 //! the rows with status ok, [`describe`] of every input and output, and for each requirement the
-//! fraction of runs meeting it with its 95 % Wilson interval. A merged or resumed table thus
+//! fraction of runs meeting it with its 95 % Wilson interval, and for a campaign with a site
+//! the landing ellipses ([`super::landing`]). A merged or resumed table thus
 //! yields the same document, byte for byte, as one uninterrupted run.
 
 use serde::{Deserialize, Serialize};
 
+use super::landing::{LandingDispersion, SiteInfo, landing_dispersion};
 use super::requirements::RequirementCheck;
 use super::results::{ResultTable, RunStatus};
 use super::stats::{describe, wilson};
@@ -40,6 +42,10 @@ pub struct CampaignInfo {
     pub inputs: Vec<String>,
     /// The requirement checks.
     pub requirements: Vec<RequirementInfo>,
+    /// Where the flights start (`[environment.site]` with latitude and longitude); absent
+    /// for a campaign off the map.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub site: Option<SiteInfo>,
 }
 
 /// A file a scenario names, as recorded in the campaign identity.
@@ -122,6 +128,11 @@ impl CampaignInfo {
             "requirements",
             format!("{:?}", self.requirements),
             format!("{:?}", other.requirements),
+        );
+        cmp(
+            "site",
+            format!("{:?}", self.site),
+            format!("{:?}", other.site),
         );
         d
     }
@@ -228,6 +239,10 @@ pub struct CampaignStats {
     pub solver: Vec<ColumnStats>,
     /// Probability of meeting each requirement.
     pub requirements: Vec<RequirementStats>,
+    /// The landing points' centre and 1, 2, 3 σ ellipses on the map, for a campaign with a
+    /// site (and at least three landings).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub landing: Option<LandingDispersion>,
 }
 
 /// The statistics of `table`, a result of the campaign `info`.
@@ -296,5 +311,9 @@ pub fn campaign_stats(info: &CampaignInfo, table: &ResultTable) -> CampaignStats
         outputs,
         solver,
         requirements,
+        landing: info
+            .site
+            .as_ref()
+            .and_then(|site| landing_dispersion(site, table)),
     }
 }

@@ -176,6 +176,7 @@ pub struct Campaign {
     fast_load: bool,
     /// The nominal scenario's `integrator.warn_rhs_evaluations`.
     warn_rhs_evaluations: usize,
+    site: Option<super::landing::SiteInfo>,
 }
 
 /// What one run flies: the mission specification with its draws applied, and the `[mission]`
@@ -218,6 +219,10 @@ impl Campaign {
             integer_inputs,
             fast_load: false,
             warn_rhs_evaluations: base.spec.integrator.warn_rhs_evaluations,
+            site: base
+                .spec
+                .site
+                .map(|s| super::landing::SiteInfo::new(&s, base.spec.environment.earth_radius_m)),
         };
         campaign.fast_load = campaign.fast_path_agrees(&RunSetup {
             spec: base.spec.clone(),
@@ -280,6 +285,11 @@ impl Campaign {
                 })
             })
             .collect()
+    }
+
+    /// Where the nominal scenario's flights start, when it places them on the map.
+    pub fn site(&self) -> Option<super::landing::SiteInfo> {
+        self.site
     }
 
     /// The files the scenario named, with their text (or why they could not be read).
