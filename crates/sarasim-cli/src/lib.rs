@@ -12,6 +12,7 @@
 //! - [`output`]: files: atomic writes (temp file in the same directory, then rename);
 //!   [`outdir`]: an output directory owned by one run (lock, manifest, no stale files).
 //! - [`commands`]: `run` and `sweep`.
+//! - [`geo_export`]: landing maps and ground tracks as GeoJSON and KML.
 //! - [`figures`]: the paper's figures from the bundled presets (`sarasim figures`).
 //! - [`plots`]: mission histories → charts; [`mission_report`]: the mission summary,
 //!   requirement checks and plot files of `run`.
@@ -21,6 +22,7 @@ pub mod cli;
 pub mod commands;
 pub mod error;
 pub mod figures;
+pub mod geo_export;
 pub mod input;
 pub mod mission_report;
 pub mod outdir;

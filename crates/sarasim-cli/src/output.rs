@@ -10,6 +10,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use sarasim::mission::MissionResult;
 
 use crate::error::CliError;
+use crate::geo_export;
 use crate::outdir::OutDir;
 use crate::report::{self, Provenance};
 
@@ -68,19 +69,27 @@ pub fn write_run_outputs(
 }
 
 /// The names [`write_run_outputs_with`] writes, in its order: one `<phase>.csv` per phase,
-/// `mission.csv`, `summary.json`.
+/// `mission.csv`, for a flight with a site `track.geojson` and `track.kml`, `summary.json`.
 pub fn run_output_names(result: &MissionResult) -> Vec<String> {
     let mut names: Vec<String> = result
         .phases
         .iter()
         .map(|r| format!("{}.csv", r.phase))
         .collect();
-    names.extend(["mission.csv".to_owned(), "summary.json".to_owned()]);
+    names.push("mission.csv".to_owned());
+    if !geo_export::ground_track(result).is_empty() {
+        names.extend([
+            geo_export::TRACK_GEOJSON.to_owned(),
+            geo_export::TRACK_KML.to_owned(),
+        ]);
+    }
+    names.push("summary.json".to_owned());
     names
 }
 
-/// Writes `doc` as `DIR/summary.json`, one `DIR/<phase>.csv` per phase and the whole flight's
-/// common columns as `DIR/mission.csv` ([`report::write_mission_csv`]); returns the paths
+/// Writes `doc` as `DIR/summary.json`, one `DIR/<phase>.csv` per phase, the whole flight's
+/// common columns as `DIR/mission.csv` ([`report::write_mission_csv`]) and, for a flight
+/// with a site, its ground track as `DIR/track.geojson` and `DIR/track.kml`; returns the paths
 /// written ([`run_output_names`]). The summary comes last, so that it never describes
 /// histories not yet written.
 pub fn write_run_outputs_with(
@@ -95,6 +104,15 @@ pub fn write_run_outputs_with(
         })?);
     }
     written.push(out.write("mission.csv", |w| report::write_mission_csv(result, w))?);
+    let track = geo_export::ground_track(result);
+    if !track.is_empty() {
+        let geojson = geo_export::track_geojson(&track);
+        written.push(out.write(geo_export::TRACK_GEOJSON, |w| {
+            w.write_all(geojson.as_bytes())
+        })?);
+        let kml = geo_export::track_kml("sarasim: ground track", &track);
+        written.push(out.write(geo_export::TRACK_KML, |w| w.write_all(kml.as_bytes()))?);
+    }
     written.push(write_summary(out, doc)?);
     Ok(written)
 }

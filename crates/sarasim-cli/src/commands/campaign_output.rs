@@ -36,8 +36,9 @@ pub const STATS_JSON: &str = "stats.json";
 /// and, with the feature `parquet`, `runs.parquet`.
 pub const DATA_FILES: usize = if cfg!(feature = "parquet") { 3 } else { 2 };
 
-/// Writes `DIR/runs.csv`, `DIR/stats.json`, with the feature `parquet` `DIR/runs.parquet`, and
-/// the plots in `formats`; returns the paths written (the [`DATA_FILES`] data files first).
+/// Writes `DIR/runs.csv`, `DIR/stats.json`, with the feature `parquet` `DIR/runs.parquet`, for
+/// a campaign with a site the landing maps ([`write_maps`]), and the plots in `formats`;
+/// returns the paths written (the [`DATA_FILES`] data files first).
 pub fn write_campaign(
     out: &OutDir,
     table: &ResultTable,
@@ -60,8 +61,49 @@ pub fn write_campaign(
         })?;
         written.push(out.write(RUNS_PARQUET, |w| w.write_all(&bytes))?);
     }
+    written.extend(write_maps(out, table, stats)?);
     written.extend(write_plots(out, table, stats, formats)?);
     Ok(written)
+}
+
+/// For a campaign with a site, writes the landing map as `DIR/landing.geojson` and
+/// `DIR/landing.kml` (every landing point, the mean one, the 1, 2, 3 σ ellipses); returns the
+/// paths written (none without a site).
+pub fn write_maps(
+    out: &OutDir,
+    table: &ResultTable,
+    stats: &CampaignStats,
+) -> Result<Vec<PathBuf>, CliError> {
+    use crate::geo_export::{LANDING_GEOJSON, LANDING_KML, landing_geojson, landing_kml};
+    let Some(site) = &stats.campaign.site else {
+        return Ok(Vec::new());
+    };
+    let points = sarasim::campaign::landing::landing_points(site, table);
+    let landing = stats.landing.as_ref();
+    let geojson = landing_geojson(&points, landing, site.earth_radius_m);
+    let title = format!("sarasim: landing points of {}", stats.campaign.scenario);
+    let kml = landing_kml(&title, &points, landing, site.earth_radius_m);
+    Ok(vec![
+        out.write(LANDING_GEOJSON, |w| w.write_all(geojson.as_bytes()))?,
+        out.write(LANDING_KML, |w| w.write_all(kml.as_bytes()))?,
+    ])
+}
+
+/// What a campaign wrote, for its closing note: the data and map files by name, the plots
+/// counted (`wrote DIR/runs.csv, DIR/stats.json and 12 plots in DIR/plots`).
+pub fn written_note(dir: &std::path::Path, written: &[PathBuf]) -> String {
+    let plots = dir.join("plots");
+    let (in_plots, files): (Vec<&PathBuf>, Vec<&PathBuf>) =
+        written.iter().partition(|p| p.starts_with(&plots));
+    let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
+    let mut note = format!("wrote {}", names.join(", "));
+    if !in_plots.is_empty() {
+        let _ = std::fmt::Write::write_fmt(
+            &mut note,
+            format_args!(" and {} plots in {}", in_plots.len(), plots.display()),
+        );
+    }
+    note
 }
 
 /// `stats.json`'s text (pretty JSON and a final newline).

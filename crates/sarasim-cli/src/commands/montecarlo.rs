@@ -29,7 +29,7 @@ use sarasim::campaign::{
 use sarasim::phase::PhaseName;
 use sarasim::scenario::Override;
 
-use crate::commands::campaign_output::{DATA_FILES, stats_json, write_campaign};
+use crate::commands::campaign_output::{stats_json, write_campaign, written_note};
 use crate::commands::campaign_progress::{Interrupt, Progress, resume_command};
 use crate::commands::campaign_summary::{Figures, summary_text};
 use crate::commands::print_stdout;
@@ -600,19 +600,7 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
         let written = write_campaign(out, &table, &stats, args.plots)?;
         out.remove(PARTIAL)?;
         out.finish()?;
-        note(&format!(
-            "wrote {}",
-            written
-                .iter()
-                .take(DATA_FILES)
-                .map(|p| p.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-                + &match written.len().saturating_sub(DATA_FILES) {
-                    0 => String::new(),
-                    n => format!(" and {n} plots in {}", dir.join("plots").display()),
-                }
-        ));
+        note(&written_note(&dir, &written));
     }
     let failed = stats.runs.total - stats.runs.ok;
     if failed > 0 {

@@ -100,36 +100,56 @@ pub struct LandingDispersion {
     pub covariance_m2: [f64; 3],
 }
 
-/// The landing points (latitude, longitude, deg) of the ok runs of `table` with a finite
-/// splashdown, mapped through `site`.
-pub fn landing_points_deg(site: &SiteInfo, table: &ResultTable) -> Vec<(f64, f64)> {
+/// One run's landing point on the map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LandingPoint {
+    /// The run index.
+    pub index: u64,
+    /// Latitude, deg.
+    pub latitude_deg: f64,
+    /// Longitude, deg east, in (−180, 180].
+    pub longitude_deg: f64,
+}
+
+/// The landing points of the ok runs of `table` with a finite splashdown, mapped through
+/// `site`, in run order.
+pub fn landing_points(site: &SiteInfo, table: &ResultTable) -> Vec<LandingPoint> {
     let frame = site.frame();
     ground_points(table)
         .into_iter()
-        .map(|(x, y)| {
+        .map(|(index, x, y)| {
             let (lat, lon) = frame.latitude_longitude(x, y);
-            (lat.to_degrees(), lon.to_degrees())
+            LandingPoint {
+                index,
+                latitude_deg: lat.to_degrees(),
+                longitude_deg: lon.to_degrees(),
+            }
         })
         .collect()
 }
 
-fn ground_points(table: &ResultTable) -> Vec<(f64, f64)> {
-    let (Some(x), Some(y)) = (
-        table.ok_column(LANDING_COLUMNS[0]),
-        table.ok_column(LANDING_COLUMNS[1]),
-    ) else {
+/// (run index, downrange, crossrange) of the ok runs with a finite splashdown.
+fn ground_points(table: &ResultTable) -> Vec<(u64, f64, f64)> {
+    let col = |name: &str| table.outputs.iter().position(|c| c == name);
+    let (Some(x), Some(y)) = (col(LANDING_COLUMNS[0]), col(LANDING_COLUMNS[1])) else {
         return Vec::new();
     };
-    x.into_iter()
-        .zip(y)
-        .filter(|(a, b)| a.is_finite() && b.is_finite())
+    table
+        .rows
+        .iter()
+        .filter(|r| r.status.is_ok())
+        .map(|r| (r.index, r.outputs[x], r.outputs[y]))
+        .filter(|(_, a, b)| a.is_finite() && b.is_finite())
         .collect()
 }
 
 /// The dispersion of the landing points of `table` for flights from `site`; `None` with fewer
 /// than three points.
 pub fn landing_dispersion(site: &SiteInfo, table: &ResultTable) -> Option<LandingDispersion> {
-    let points = ground_points(table);
+    let points: Vec<(f64, f64)> = ground_points(table)
+        .into_iter()
+        .map(|(_, x, y)| (x, y))
+        .collect();
     if points.len() < 3 {
         return None;
     }
