@@ -205,6 +205,17 @@ pub fn write_plots(
     plots::write_all(out, "plots", &plots::mission_plots(result), formats)
 }
 
+/// Latitude and longitude as `1.664793° S, 43.742726° W` (six decimals of a degree, 0.1 m).
+pub fn lat_lon_words(latitude_deg: f64, longitude_deg: f64) -> String {
+    let ns = if latitude_deg < 0.0 { 'S' } else { 'N' };
+    let ew = if longitude_deg < 0.0 { 'W' } else { 'E' };
+    format!(
+        "{:.6}° {ns}, {:.6}° {ew}",
+        latitude_deg.abs(),
+        longitude_deg.abs()
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -239,15 +250,4 @@ mod tests {
         assert_eq!(v[0]["verdict"], "not evaluated");
         assert!(mission_table(&MissionSummary::of(&r), &checks).contains("not evaluated"));
     }
-}
-
-/// Latitude and longitude as `1.664793° S, 43.742726° W` (six decimals of a degree, 0.1 m).
-pub fn lat_lon_words(latitude_deg: f64, longitude_deg: f64) -> String {
-    let ns = if latitude_deg < 0.0 { 'S' } else { 'N' };
-    let ew = if longitude_deg < 0.0 { 'W' } else { 'E' };
-    format!(
-        "{:.6}° {ns}, {:.6}° {ew}",
-        latitude_deg.abs(),
-        longitude_deg.abs()
-    )
 }

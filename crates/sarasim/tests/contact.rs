@@ -170,6 +170,7 @@ fn head_on_impact_resolves_both_corners_and_keeps_the_conservation_laws() {
 fn spec(params: RestrainerParams) -> MissionSpec {
     MissionSpec {
         dynamics: sarasim::dynamics::DynamicsModel::Planar,
+        site: None,
         environment: Environment {
             atmosphere: AtmosphereModel::Vacuum,
             ..Environment::default()

@@ -16,6 +16,7 @@ use sarasim::vehicle::{Booster, Platform};
 fn spec(params: RestrainerParams) -> MissionSpec {
     MissionSpec {
         dynamics: sarasim::dynamics::DynamicsModel::Planar,
+        site: None,
         environment: Environment {
             atmosphere: AtmosphereModel::Vacuum,
             ..Environment::default()

@@ -18,6 +18,7 @@ use sarasim::vehicle::{Booster, Platform};
 fn spec(params: SeparationParams) -> MissionSpec {
     MissionSpec {
         dynamics: sarasim::dynamics::DynamicsModel::Planar,
+        site: None,
         environment: Environment {
             atmosphere: AtmosphereModel::Vacuum,
             ..Environment::default()

@@ -11,7 +11,8 @@
 //!   with its 95 % Wilson interval) marked; none for a constant column;
 //! - `landing`: the splashdown points (downrange, crossrange from the start, km)
 //!   with their 95 % dispersion ellipse from the sample covariance (k = √χ²₂(0.95) = 2.4477),
-//!   its centre, semi-axes and orientation written in the legend;
+//!   its centre, semi-axes and orientation written in the legend; for a campaign with a site,
+//!   on the map instead (latitude against longitude, deg) with the 1, 2, 3 σ ellipses;
 //! - `g_m_vs_offset`: G_m of the coast against the drawn separation offset.
 
 use std::path::PathBuf;
@@ -248,7 +249,9 @@ pub fn campaign_plots(table: &ResultTable, stats: &CampaignStats) -> Vec<NamedPl
         };
         add(format!("hist_{}", name.replace('.', "_")), chart);
     }
-    if let (Some(x), Some(y)) = (
+    if let (Some(site), Some(l)) = (&stats.campaign.site, &stats.landing) {
+        add("landing".to_owned(), landing_map(site, l, table));
+    } else if let (Some(x), Some(y)) = (
         col("mission.downrange_splashdown_m"),
         col("mission.crossrange_splashdown_m"),
     ) {
@@ -294,6 +297,51 @@ pub fn campaign_plots(table: &ResultTable, stats: &CampaignStats) -> Vec<NamedPl
         }
     }
     out
+}
+
+/// The landing points of a campaign with a site on the map, latitude against longitude (deg),
+/// with the mean point and the 1, 2, 3 σ ellipses drawn as their outlines.
+fn landing_map(
+    site: &sarasim::campaign::landing::SiteInfo,
+    l: &sarasim::campaign::landing::LandingDispersion,
+    table: &ResultTable,
+) -> Chart {
+    let points: Vec<(f64, f64)> = sarasim::campaign::landing::landing_points(site, table)
+        .iter()
+        .map(|p| (p.longitude_deg, p.latitude_deg))
+        .collect();
+    let mut c = Chart::new("Landing points", "longitude (deg)", "latitude (deg)")
+        .series(Series::styled("runs", points, SeriesStyle::Markers));
+    for e in &l.ellipses {
+        let ring: Vec<(f64, f64)> = l
+            .ring(
+                e,
+                site.earth_radius_m,
+                sarasim::campaign::landing::RING_VERTICES,
+            )
+            .into_iter()
+            .map(|(lat, lon)| (lon, lat))
+            .collect();
+        c = c.series(Series::line(
+            format!(
+                "{}σ ({:.1} %): {} × {} km, axis {:.1}° from north",
+                e.sigma,
+                100.0 * e.probability,
+                short(e.semi_major_m / 1000.0),
+                short(e.semi_minor_m / 1000.0),
+                e.major_axis_azimuth_deg
+            ),
+            ring,
+        ));
+    }
+    c.series(Series::styled(
+        format!(
+            "mean ({})",
+            crate::mission_report::lat_lon_words(l.centre_latitude_deg, l.centre_longitude_deg)
+        ),
+        vec![(l.centre_longitude_deg, l.centre_latitude_deg)],
+        SeriesStyle::Markers,
+    ))
 }
 
 /// Draws the plots that the table's columns allow into `DIR/plots/`, in `formats`.

@@ -600,7 +600,7 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
         let written = write_campaign(out, &table, &stats, args.plots)?;
         out.remove(PARTIAL)?;
         out.finish()?;
-        note(&written_note(&dir, &written));
+        note(&written_note(dir, &written));
     }
     let failed = stats.runs.total - stats.runs.ok;
     if failed > 0 {

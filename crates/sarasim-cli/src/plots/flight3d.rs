@@ -2,8 +2,8 @@
 //! - `trajectory`: altitude against downrange through every phase;
 //! - `ground_track`: crossrange against downrange (km) through every phase whose history has
 //!   both columns (the six_dof separation, entry and stabilisation, and the descent in either
-//!   model), the
-//!   splashdown point marked;
+//!   model), the splashdown point marked; for a flight with a site, latitude against
+//!   longitude (deg) through every phase instead;
 //! - `aoa_beta`: α (`aoa_deg`) and β (`beta_deg`) against mission time;
 //! - `rosette`: the coning "rosette", β against α on equal axis scales, its start and end
 //!   marked;
@@ -16,6 +16,9 @@
 //! run has none of them, so it gets none of these charts.
 
 use sarasim::mission::MissionResult;
+use sarasim::mission::geo::{
+    LATITUDE_COLUMN, LATITUDE_END_KEY, LONGITUDE_COLUMN, LONGITUDE_END_KEY,
+};
 use sarasim::phase::{PhaseName, PhaseResult};
 use sarasim_plot::{Chart, Colour, Series, SeriesStyle};
 
@@ -64,8 +67,12 @@ pub fn trajectory(result: &MissionResult) -> Chart {
 
 /// Crossrange against downrange (km) through every phase with both columns, coloured by
 /// phase, with the splashdown point (the descent's end state) marked. The y axis spans at
-/// least [`MIN_CROSSRANGE_SPAN_KM`] about the track.
+/// least [`MIN_CROSSRANGE_SPAN_KM`] about the track. A flight with a site (histories with
+/// `latitude_deg`) is drawn on the map instead: latitude against longitude, deg.
 pub fn ground_track(result: &MissionResult) -> Chart {
+    if with_column(result, LATITUDE_COLUMN).next().is_some() {
+        return ground_track_on_the_map(result);
+    }
     let mut c = Chart::new("Ground track", "downrange (km)", "crossrange (km)");
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for p in with_column(result, "crossrange_m") {
@@ -102,6 +109,35 @@ pub fn ground_track(result: &MissionResult) -> Chart {
         c = c.y_range(
             mid - 0.5 * MIN_CROSSRANGE_SPAN_KM,
             mid + 0.5 * MIN_CROSSRANGE_SPAN_KM,
+        );
+    }
+    c
+}
+
+/// Latitude against longitude (deg) through every phase with the columns, the splashdown
+/// (the descent's end point) marked and named in degrees.
+fn ground_track_on_the_map(result: &MissionResult) -> Chart {
+    let mut c = Chart::new("Ground track", "longitude (deg)", "latitude (deg)");
+    for p in with_column(result, LATITUDE_COLUMN) {
+        let pts = pairs(p, LONGITUDE_COLUMN, LATITUDE_COLUMN, 1.0);
+        if !pts.is_empty() {
+            c = c.series(Series::line(p.phase.as_str(), pts).with_colour(phase_colour(p.phase)));
+        }
+    }
+    let end = result.phase(PhaseName::Descent).and_then(|d| {
+        d.summary
+            .get(LATITUDE_END_KEY)
+            .zip(d.summary.get(LONGITUDE_END_KEY))
+    });
+    if let Some((lat, lon)) = end {
+        let name = crate::mission_report::lat_lon_words(lat, lon);
+        c = c.series(
+            Series::styled(
+                format!("splashdown ({name})"),
+                vec![(lon, lat)],
+                SeriesStyle::Markers,
+            )
+            .with_colour(Colour::Black),
         );
     }
     c

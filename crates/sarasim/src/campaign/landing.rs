@@ -332,7 +332,7 @@ mod tests {
         // correlation with crossrange (crossrange grows to the west, against east)
         let l = landing_dispersion(&site(0.0), &table(&pts)).unwrap();
         let az = l.ellipses[0].major_axis_azimuth_deg;
-        assert!(az > 170.0 || az < 10.0, "{az}");
+        assert!(!(10.0..=170.0).contains(&az), "{az}");
     }
 
     #[test]

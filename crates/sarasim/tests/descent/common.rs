@@ -65,6 +65,7 @@ pub fn spec(
 ) -> MissionSpec {
     MissionSpec {
         dynamics: sarasim::dynamics::DynamicsModel::Planar,
+        site: None,
         environment: Environment {
             atmosphere,
             gravity,

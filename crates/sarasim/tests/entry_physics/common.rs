@@ -73,6 +73,7 @@ pub fn aero(axial: f64, damping: f64) -> Aerodynamics {
 pub fn spec(mass_kg: f64, axial: f64, damping: f64) -> MissionSpec {
     MissionSpec {
         dynamics: sarasim::dynamics::DynamicsModel::Planar,
+        site: None,
         environment: Environment {
             atmosphere: exponential_atmosphere(),
             gravity: Gravity::Constant { g_m_s2: 0.0 },
