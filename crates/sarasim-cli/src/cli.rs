@@ -151,7 +151,10 @@ provenance object: sarasim version, scenario path and SHA-256, overrides) and DI
 column names carry units: t_s, altitude_m, ...; angles in degrees wrapped to (-180, 180], \
 rates in rad/s), and DIR/mission.csv (the whole flight in one table: t_s, phase, t_phase_s, \
 altitude_m, downrange_m, velocity_m_s, flight_path_deg, pitch_deg, aoa_deg, \
-pitch_rate_rad_s). Every column and summary key is explained in docs/outputs.md; in a phase's \
+pitch_rate_rad_s). With [environment.site] (latitude_deg, longitude_deg, heading_deg) every \
+history adds latitude_deg and longitude_deg, the summary the splashdown's \
+(latitude_splashdown_deg, longitude_splashdown_deg, also printed), and DIR/track.geojson and \
+DIR/track.kml hold the ground track. Every column and summary key is explained in docs/outputs.md; in a phase's \
 summary, times count from the phase's start except mission_time_start_s and \
 mission_time_end_s. Files are replaced atomically. It also writes the mission plots (altitude, \
 speed, angle of attack, pitch rate, loads, residual acceleration, descent speed and an overview) \

@@ -63,7 +63,12 @@ scalar as phase.key, the mission's end state, requirement verdicts req.<name>, s
 DIR/stats.json (mean, std, min, max, percentiles 1/5/50/95/99 of every input and output, and \
 for each [requirements] limit the probability of meeting it with a 95 % Wilson interval, over \
 the ok runs) and plots in DIR/plots/ (histograms of the main outputs, the landing points with \
-their 95 % ellipse, G_m against the separation offset; SVG and PNG, or as --plots says).
+their 95 % ellipse, G_m against the separation offset; SVG and PNG, or as --plots says). \
+For a scenario with [environment.site] (latitude_deg, longitude_deg, heading_deg) it also \
+writes DIR/landing.geojson and DIR/landing.kml (the landing points, their mean and the 1, 2, \
+3 σ ellipses, for GIS and Google Earth), stats.json gets the ellipses (centre latitude and \
+longitude, semi-axes in m, azimuth of the major axis) and they are printed after the \
+requirements.
 
 It prints, within 100 columns: the run counts, each requirement's probability with its 95 % \
 interval, then the key figures (mean, σ, p1, p99, min, max) of the requirements' outputs and of \
