@@ -11,7 +11,7 @@
 //! bivariate normal the k-σ ellipse holds the probability 1 − exp(−k²/2) (Abramowitz & Stegun
 //! 26.3.21): 39.3 %, 86.5 %, 98.9 % at k = 1, 2, 3 — not the 68/95/99.7 % of one dimension.
 //!
-//! An ellipse's outline ([`LandingEllipse::ring`]) is sampled at n points counter-clockwise
+//! An ellipse's outline ([`LandingDispersion::ring`]) is sampled at n points counter-clockwise
 //! seen from above (east → north), projected back from the tangent plane onto the sphere, and
 //! closed (the first point repeated): the exterior ring GeoJSON (RFC 7946 §3.1.6) wants.
 
