@@ -22,6 +22,7 @@ fn spec(params: SeparationParams) -> MissionSpec {
     platform.inertia_products_kg_m2 = [1.5, -2.0, 0.8];
     MissionSpec {
         dynamics: DynamicsModel::SixDof,
+        site: None,
         environment: Environment {
             atmosphere: AtmosphereModel::Vacuum,
             ..Environment::default()
