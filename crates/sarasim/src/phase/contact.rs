@@ -123,32 +123,69 @@ pub struct Contact {
     pub restitution: f64,
 }
 
-/// The inverse of [`two_body::rotate`].
+/// A body's pose with the sine and cosine of its attitude, taken once for all the corners and
+/// sides that use them.
+struct Pose {
+    body: Body,
+    sin_cos: (f64, f64),
+}
+
+impl Pose {
+    #[inline]
+    fn new(body: Body) -> Self {
+        Self {
+            sin_cos: body.attitude_rad.sin_cos(),
+            body,
+        }
+    }
+
+    /// The frame offset of the body point (a, b) from the CG: [`two_body::rotate`]'s
+    /// expression with the attitude's sine and cosine given.
+    #[inline]
+    fn offset(&self, a: f64, b: f64) -> (f64, f64) {
+        let (s, c) = self.sin_cos;
+        (a * c + b * s, -a * s + b * c)
+    }
+
+    /// The body coordinates of the frame point q: the inverse of [`Pose::offset`] about the CG.
+    #[inline]
+    fn unrot(&self, q: (f64, f64)) -> (f64, f64) {
+        let (x, y) = (q.0 - self.body.cg_m.0, q.1 - self.body.cg_m.1);
+        let (s, c) = self.sin_cos;
+        (x * c - y * s, x * s + y * c)
+    }
+}
+
+/// The signed distances of the body point (a, b) from the four side lines of `outline`.
 #[inline]
-fn unrot(x: f64, y: f64, alpha: f64) -> (f64, f64) {
-    let (s, c) = alpha.sin_cos();
-    (x * c - y * s, x * s + y * c)
+fn side_distances((a, b): (f64, f64), outline: &Outline) -> [f64; 4] {
+    [
+        a - outline.fore_m,
+        -outline.aft_m - a,
+        b - outline.radius_m,
+        -outline.radius_m - b,
+    ]
 }
 
 /// The signed distances of the frame point q from the four side lines of `outline` at `pose`,
 /// each with the side's outward normal (frame components).
-fn sides(q: (f64, f64), outline: &Outline, pose: &Body) -> [(f64, (f64, f64)); 4] {
-    let (a, b) = unrot(q.0 - pose.cg_m.0, q.1 - pose.cg_m.1, pose.attitude_rad);
-    let (s, c) = pose.attitude_rad.sin_cos();
+fn sides(q: (f64, f64), outline: &Outline, pose: &Pose) -> [(f64, (f64, f64)); 4] {
+    let d = side_distances(pose.unrot(q), outline);
+    let (s, c) = pose.sin_cos;
     // rotate(·, ·, α) of the body axes: a → (cos α, −sin α), b → (sin α, cos α)
     let ea = (c, -s);
     let eb = (s, c);
     [
-        (a - outline.fore_m, ea),
-        (-outline.aft_m - a, (-ea.0, -ea.1)),
-        (b - outline.radius_m, eb),
-        (-outline.radius_m - b, (-eb.0, -eb.1)),
+        (d[0], ea),
+        (d[1], (-ea.0, -ea.1)),
+        (d[2], eb),
+        (d[3], (-eb.0, -eb.1)),
     ]
 }
 
-/// The penetration of q into `outline`: the largest side distance, and that side's normal.
-fn penetration(q: (f64, f64), outline: &Outline, pose: &Body) -> (f64, (f64, f64)) {
-    let all = sides(q, outline, pose);
+/// The penetration among four sides: the first of the largest side distances, and that
+/// side's normal.
+fn penetration(all: &[(f64, (f64, f64)); 4]) -> (f64, (f64, f64)) {
     let mut best = all[0];
     for s in &all[1..] {
         if s.0 > best.0 {
@@ -175,36 +212,79 @@ struct PairState {
 }
 
 impl Contact {
-    fn pair(&self, k: usize, y: &[f64]) -> PairState {
-        let (p, b) = (two_body::platform(y), two_body::booster(y));
+    /// Both bodies' poses at `y`, each with its attitude's sine and cosine.
+    fn poses(y: &[f64]) -> (Pose, Pose) {
+        (
+            Pose::new(two_body::platform(y)),
+            Pose::new(two_body::booster(y)),
+        )
+    }
+
+    /// Pair `k`'s touching corner in the frame, with the outline and pose it may enter.
+    #[inline]
+    fn corner<'p>(
+        &self,
+        k: usize,
+        p: &'p Pose,
+        b: &'p Pose,
+    ) -> ((f64, f64), &Outline, &'p Pose, bool) {
         let platform_touches = k < 4;
         let (own, own_pose, other, other_pose) = if platform_touches {
-            (&self.platform, &p, &self.booster, &b)
+            (&self.platform, p, &self.booster, b)
         } else {
-            (&self.booster, &b, &self.platform, &p)
+            (&self.booster, b, &self.platform, p)
         };
         let (ca, cb) = own.corners()[k % 4];
         let r = own_pose.offset(ca, cb);
-        let point = (own_pose.cg_m.0 + r.0, own_pose.cg_m.1 + r.1);
-        let (depth, normal) = penetration(point, other, other_pose);
+        let cg = own_pose.body.cg_m;
+        (
+            (cg.0 + r.0, cg.1 + r.1),
+            other,
+            other_pose,
+            platform_touches,
+        )
+    }
+
+    fn pair(&self, k: usize, y: &[f64]) -> PairState {
+        let (p, b) = Self::poses(y);
+        let (point, other, other_pose, platform_touches) = self.corner(k, &p, &b);
+        let sides = sides(point, other, other_pose);
+        let (depth, normal) = penetration(&sides);
         PairState {
             depth,
             normal,
             point,
             platform_touches,
-            sides: sides(point, other, other_pose),
+            sides,
         }
+    }
+
+    /// Pair `k`'s penetration with the poses given: [`penetration`]'s value without the
+    /// normals.
+    #[inline]
+    fn depth_at(&self, k: usize, p: &Pose, b: &Pose) -> f64 {
+        let (point, other, other_pose, _) = self.corner(k, p, b);
+        let d = side_distances(other_pose.unrot(point), other);
+        let mut best = d[0];
+        for v in &d[1..] {
+            if *v > best {
+                best = *v;
+            }
+        }
+        best
     }
 
     /// Penetration of pair `k` (positive: apart), m: the event function of a contact.
     pub fn depth(&self, k: usize, y: &[f64]) -> f64 {
-        self.pair(k, y).depth
+        let (p, b) = Self::poses(y);
+        self.depth_at(k, &p, &b)
     }
 
     /// The smallest penetration over all pairs, m (negative: the outlines overlap).
     pub fn min_depth(&self, y: &[f64]) -> f64 {
+        let (p, b) = Self::poses(y);
         (0..PAIRS)
-            .map(|k| self.depth(k, y))
+            .map(|k| self.depth_at(k, &p, &b))
             .fold(f64::INFINITY, f64::min)
     }
 
