@@ -247,10 +247,18 @@ impl MissionSpec {
 
     /// Switches off the history sampling of the phases whose summaries do not read it (entry,
     /// stabilisation: every summary value is located inside the integration steps; descent with
-    /// `history = "every_step"`: its statistics follow every step with or without rows).
+    /// `history = "every_step"`: its statistics follow every step with or without rows; the
+    /// restrainer: only its first row, the phase's start; the coast: its rows with only the
+    /// columns the summaries read).
     /// Campaigns, which keep only the summaries, run this way: the results are the same, the
     /// work and memory less.
     pub fn summaries_only(&mut self) {
+        if let Some(r) = self.restrainer_mut() {
+            r.record_history = false;
+        }
+        if let Some(c) = self.coast_mut() {
+            c.record_history = false;
+        }
         if let Some(e) = self.entry_mut() {
             e.history = HistoryMode::None;
         }

@@ -67,6 +67,11 @@ pub struct CoastParams {
     pub max_duration_s: f64,
     /// History sampling interval, s.
     pub output_interval_s: f64,
+    /// Whether the history has all its columns (default true). false: the rows, at the same
+    /// times, hold only the columns that the phase's and the mission's summaries read (`t_s`,
+    /// `altitude_m`, `g_m`, `g_residual`), so both summaries are the same. A campaign, which
+    /// keeps only the summaries, flies so.
+    pub record_history: bool,
     /// Position of the experiment in body axes from the CG, m (x along the symmetry axis to
     /// the nose; `None`: l_m = [`crate::vehicle::Platform::experiment_distance_m`] on the axis,
     /// (l_m, 0, 0)). The planar coast reads its distance from the pitch axis, √(x² + z²).
@@ -82,11 +87,16 @@ impl Default for CoastParams {
             entry_altitude_m: DEFAULT_ENTRY_ALTITUDE_M,
             max_duration_s: DEFAULT_MAX_DURATION_S,
             output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
+            record_history: true,
             experiment_position_m: None,
             initial: None,
         }
     }
 }
+
+/// The history columns the coast's and the mission's summaries read: all the rows hold when
+/// the history is not kept ([`CoastParams::record_history`]).
+const SUMMARY_COLUMNS: [&str; 4] = ["t_s", "altitude_m", "g_m", "g_residual"];
 
 /// Column names of the coast history.
 pub const HISTORY_COLUMNS: [&str; 12] = [
@@ -289,10 +299,19 @@ fn fly<M: FlightDynamics<N> + Copy, const N: usize>(
         columns.extend(SPATIAL_COLUMNS);
     }
     let width = columns.len();
-    let mut history = History::with_capacity(&columns, rows);
+    let record = params.record_history;
+    let mut history = if record {
+        History::with_capacity(&columns, rows)
+    } else {
+        History::with_capacity(&SUMMARY_COLUMNS, rows)
+    };
     let observer = |t: f64, y: &[f64; N]| {
         let r = residual(y);
         let k = model.kinematics(y);
+        if !record {
+            history.push(&[t, k.altitude_m, r.centripetal_g, r.total_g]);
+            return;
+        }
         let air = model.air_data(y);
         let mut row = [0.0; HISTORY_COLUMNS.len() + SPATIAL_COLUMNS.len()];
         row[..HISTORY_COLUMNS.len()].copy_from_slice(&[

@@ -77,6 +77,7 @@ impl CoastConfig {
             entry_altitude_m: self.entry_altitude_km * 1e3,
             max_duration_s: self.max_duration_s,
             output_interval_s: self.output_interval_s,
+            record_history: true,
             experiment_position_m: self.experiment_position_m,
             initial: self
                 .initial

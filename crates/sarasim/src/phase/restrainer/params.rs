@@ -87,6 +87,10 @@ pub struct RestrainerParams {
     pub max_duration_s: f64,
     /// History sampling interval, s.
     pub output_interval_s: f64,
+    /// Whether the history rows are written (default true). The phase's summary does not read
+    /// them: false keeps only the first row (the phase's start, which the mission summary
+    /// reads) and flies the same phase to the same summaries, as a campaign does.
+    pub record_history: bool,
     /// Start state when the restrainer runs first.
     pub initial: Option<RestrainerInitial>,
     /// Axial distance from the platform's CG back to the joint plane, m, when the separation
@@ -115,6 +119,7 @@ impl Default for RestrainerParams {
             restitution: contact::DEFAULT_RESTITUTION,
             max_duration_s: DEFAULT_MAX_DURATION_S,
             output_interval_s: DEFAULT_OUTPUT_INTERVAL_S,
+            record_history: true,
             initial: None,
             platform_cg_to_joint_m: None,
             booster_cg_to_joint_m: None,

@@ -377,7 +377,11 @@ pub fn simulate(
                 if tether {
                     min_depth = min_depth.min(c.min_depth(y));
                 }
-                if history.last().is_some_and(|r| r[0] >= t) {
+                // without a history, only the first row (the phase's start)
+                if history
+                    .last()
+                    .is_some_and(|r| r[0] >= t || !params.record_history)
+                {
                     return;
                 }
                 let l = model.loads(reg, y);
