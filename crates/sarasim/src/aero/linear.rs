@@ -77,10 +77,11 @@ impl Linear {
                 // First point with Mach > mach; 1 <= k <= n - 1 here. A linear scan: tables
                 // are short and the Mach number changes slowly along a trajectory, so this
                 // predicts better than a binary search.
-                let mut k = 1;
-                while k < n - 1 && t[k].0 <= mach {
-                    k += 1;
-                }
+                let interior = &t[1..n - 1];
+                let k = 1 + interior
+                    .iter()
+                    .position(|p| p.0 > mach)
+                    .unwrap_or(interior.len());
                 let ((m0, c0), (m1, c1)) = (t[k - 1], t[k]);
                 c0 + (c1 - c0) * (mach - m0) / (m1 - m0)
             }
@@ -177,6 +178,8 @@ mod tests {
         assert!((m.axial_zero_alpha(2.0) - 0.85).abs() < 1e-12);
         assert!((m.axial_zero_alpha(6.5) - 0.85).abs() < 1e-12);
         assert!((m.axial_zero_alpha(25.0) - 0.9).abs() < 1e-15);
+        // at an interior node, exactly that node's value
+        assert_eq!(m.axial_zero_alpha(3.0).to_bits(), 0.8_f64.to_bits());
         assert!((m.axial_zero_alpha(f64::NAN) - 0.55).abs() < 1e-15);
         let one = Linear {
             axial_vs_mach: vec![(3.0, 0.7)],
