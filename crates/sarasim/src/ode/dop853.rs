@@ -345,7 +345,7 @@ where
         ];
         for (j, d) in D.iter().enumerate() {
             let mut s = 0.0;
-            for (dj, kj) in d.iter().zip(stages) {
+            for (dj, kj) in d.iter().zip(&stages) {
                 s += dj * kj;
             }
             r[4 + j][i] = h * s;
