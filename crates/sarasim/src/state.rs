@@ -61,6 +61,25 @@ pub struct Motion3d {
     pub body_rate_rad_s: [f64; 3],
     /// Velocity component along the crossrange axis, m/s (the planar fields carry the rest).
     pub crossrange_velocity_m_s: f64,
+    /// The booster in three dimensions, while it is tracked (the separation's and the
+    /// restrainer's ends under six_dof); its planar part is in [`FlightState::booster`].
+    pub booster: Option<Booster3d>,
+}
+
+/// The booster's three-dimensional part of a hand-over state (beside the planar
+/// [`BoosterState`]): what the restrainer in three dimensions starts from.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Booster3d {
+    /// The rotation from the booster's body axes to the local-horizontal axes (downrange,
+    /// crossrange, up), unit quaternion, scalar first (as [`Motion3d::attitude_local`]).
+    pub attitude_local: [f64; 4],
+    /// The booster's body rates (p, q, r), rad/s.
+    pub body_rate_rad_s: [f64; 3],
+    /// Platform CG minus booster CG along the crossrange axis, m (the planar
+    /// [`BoosterState`] carries the components in the pitch plane).
+    pub cg_offset_crossrange_m: f64,
+    /// Rate of `cg_offset_crossrange_m`, m/s.
+    pub cg_rate_crossrange_m_s: f64,
 }
 
 /// State of the platform at a phase boundary.

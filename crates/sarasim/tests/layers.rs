@@ -90,13 +90,15 @@ fn the_scenario_never_names_the_campaigns() {
 /// manifold; the separation's and the restrainer's models, which append the platform's
 /// trajectory (and the cord's torn length) to the two bodies of `dynamics::two_body`, whose
 /// accessors every other file reads the bodies through; the separation's model in three
-/// dimensions (the trajectory and the springs' work after `dynamics::two_body_3d`).
-const PHASE_MODEL_FILES: [&str; 5] = [
+/// dimensions (the trajectory and the springs' work after `dynamics::two_body_3d`) and the
+/// restrainer's (the torn length, the trajectory and the cord's work after it).
+const PHASE_MODEL_FILES: [&str; 6] = [
     "descent/riser.rs",
     "descent/quasi_steady.rs",
     "separation/model.rs",
     "separation/model3d.rs",
     "restrainer/model.rs",
+    "restrainer/model3d.rs",
 ];
 
 #[test]

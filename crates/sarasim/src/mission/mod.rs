@@ -29,6 +29,9 @@ use crate::vehicle::{Booster, Platform};
 
 /// One phase of a mission with its parameters: the elements of [`MissionSpec::phases`].
 /// Adding a phase is one variant here; the compiler then lists every match to extend.
+// Built once per run, never per step: the stabilisation's start states make its variant the
+// largest, and boxing it would change the public API for no measurable gain.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum PhaseSpec {
     /// Spring separation (SEPAR).

@@ -2,11 +2,11 @@
 //!
 //! `six_dof` flies the coast, entry and stabilisation as the rigid body in three dimensions
 //! (`dynamics::rigid_body`, with the platform's full inertia tensor: `[platform]`
-//! `roll_inertia_kg_m2` and `inertia_products_kg_m2`) and the separation's pin-stop model as
-//! two rigid bodies in three dimensions (`dynamics::two_body_3d`, with the booster's
-//! `roll_inertia_kg_m2`); the separation's paper model, the restrainer and the descent have
-//! no 3-D model yet and fly planar, with a warning of the loader at `dynamics.model`. Keys
-//! and defaults: `docs/scenario.md`.
+//! `roll_inertia_kg_m2` and `inertia_products_kg_m2`), the separation's pin-stop model and the
+//! restrainer's tether as two rigid bodies in three dimensions (`dynamics::two_body_3d`, with
+//! the booster's `roll_inertia_kg_m2`); the separation's and the restrainer's paper models and
+//! the descent have no 3-D model yet and fly planar, with a warning of the loader at
+//! `dynamics.model`. Keys and defaults: `docs/scenario.md`.
 
 use serde::Deserialize;
 
@@ -51,8 +51,8 @@ impl DynamicsConfig {
                 checks.warn(
                     format!("{path}.model"),
                     format!(
-                        "six_dof flies the separation (pin-stop), coast, entry and stabilization \
-                         in three dimensions; {} \
+                        "six_dof flies the separation (pin-stop), restrainer (tether), coast, \
+                         entry and stabilization in three dimensions; {} \
                          have no 3-D model yet and fly planar (a planar phase after a 3-D one \
                          starts from its pitch-plane projection)",
                         planar_phases.join(", ")

@@ -185,15 +185,20 @@ impl ScenarioFile {
         }
         // in this order, so that the diagnostics come in the order of the sections
         let environment = self.environment.to_params("environment", checks, read_file);
+        let site = self.environment.site.to_params("environment.site", checks);
         // the separation's pin-stop model flies in three dimensions, its paper model planar
         let separation_planar = self
             .separation
             .as_ref()
             .is_some_and(|c| c.model == crate::phase::separation::SeparationModel::Paper);
-        let site = self.environment.site.to_params("environment.site", checks);
+        // so does the restrainer's tether, its paper model planar
+        let restrainer_planar = self
+            .restrainer
+            .as_ref()
+            .is_some_and(|c| c.model == crate::phase::restrainer::RestrainerModel::Paper);
         let planar_phases: Vec<&str> = [
             ("separation (model = \"paper\")", separation_planar),
-            ("restrainer", self.restrainer.is_some()),
+            ("restrainer (model = \"paper\")", restrainer_planar),
             ("descent", self.descent.is_some()),
         ]
         .into_iter()

@@ -279,6 +279,7 @@ fn the_coast_hands_its_crossrange_and_out_of_plane_motion_to_the_six_dof_entry()
         attitude_local,
         body_rate_rad_s,
         crossrange_velocity_m_s,
+        ..
     }) = end.motion_3d
     else {
         panic!("the six_dof coast hands over a 3-D part");

@@ -41,6 +41,7 @@ pub(crate) fn three_d(
         body_rate_rad_s: rates
             .unwrap_or_else(|| mat_t_vec(&roll.rotation_matrix(), m.body_rate_rad_s)),
         crossrange_velocity_m_s: m.crossrange_velocity_m_s,
+        booster: m.booster,
     });
     out
 }

@@ -28,16 +28,25 @@ fn the_dynamics_model_defaults_to_planar_and_six_dof_warns_of_the_planar_phases_
         .iter()
         .find(|w| w.key_path.as_deref() == Some("dynamics.model"))
         .unwrap_or_else(|| panic!("a warning at dynamics.model: {:?}", six.warnings));
-    for phase in ["restrainer", "descent"] {
-        assert!(w.message.contains(phase), "{phase} in {}", w.message);
-    }
-    // the pin-stop separation and the coast fly in three dimensions, the separation's paper
-    // model planar
+    // the pin-stop separation, the tether restrainer and the coast fly in three dimensions,
+    // the separation's and the restrainer's paper models planar
     assert!(
         w.message.contains(
-            "flies the separation (pin-stop), coast, entry and stabilization in three \
-             dimensions; restrainer, descent have"
+            "flies the separation (pin-stop), restrainer (tether), coast, entry and \
+             stabilization in three dimensions; descent have"
         ),
+        "{}",
+        w.message
+    );
+    let paper = sara(&["dynamics.model=six_dof", "restrainer.model=paper"]);
+    let w = paper
+        .warnings
+        .iter()
+        .find(|w| w.key_path.as_deref() == Some("dynamics.model"))
+        .unwrap();
+    assert!(
+        w.message
+            .contains("restrainer (model = \"paper\"), descent"),
         "{}",
         w.message
     );

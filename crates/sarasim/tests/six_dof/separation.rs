@@ -307,9 +307,9 @@ fn six_dof_separation_in_the_pitch_plane_equals_the_planar_one() {
     }
 }
 
-/// The whole bundled mission flies with a 3-D separation (the restrainer after it still
-/// planar, from its pitch-plane projection), and the planar-fallback warning no longer names
-/// the pin-stop separation.
+/// The whole bundled mission flies with a 3-D separation (and the restrainer after it in
+/// three dimensions, from its 3-D end), and the planar-fallback warning no longer names the
+/// pin-stop separation.
 #[test]
 fn the_bundled_mission_flies_with_a_three_dimensional_separation() {
     let scenario = sara(&[

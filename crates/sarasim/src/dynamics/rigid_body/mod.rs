@@ -693,6 +693,7 @@ impl FlightDynamics<N> for RigidBodyModel<'_> {
                 attitude_local: local.to_array(),
                 body_rate_rad_s: s.rate_rad_s,
                 crossrange_velocity_m_s: v_c,
+                booster: None,
             }),
             ..*template
         }

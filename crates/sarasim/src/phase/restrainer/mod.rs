@@ -37,17 +37,23 @@
 //! contacts); [`run`] (the summary and the end state) here.
 
 mod model;
+mod model3d;
 mod params;
 mod simulate;
+mod simulate3d;
 
 pub use model::{CordLoads, N, Regime, RestrainerDynamics, idx, setup};
+pub use model3d::{CordLoads3d, HISTORY_COLUMNS_3D, N3, RestrainerDynamics3d, idx3, setup_3d};
 pub use params::{
     DEFAULT_FORCE_N, DEFAULT_MAX_DURATION_S, DEFAULT_OUTPUT_INTERVAL_S, DEFAULT_STIFFNESS_N_M,
     DEFAULT_TEAR_LENGTH_M, RelativeInitial, RestrainerInitial, RestrainerModel, RestrainerParams,
 };
 pub use simulate::simulate;
+pub use simulate3d::{Outcome3d, simulate_3d};
 
+use crate::dynamics::DynamicsModel;
 use crate::dynamics::two_body;
+use crate::dynamics::two_body_3d;
 use crate::error::SimError;
 use crate::history::{History, Summary};
 use crate::phase::contact::{self};
@@ -123,12 +129,17 @@ pub struct Outcome {
 }
 
 /// Runs the restrainer phase from `start` (the separation's end state), or from
-/// `[restrainer.initial]` when `start` is `None`.
+/// `[restrainer.initial]` when `start` is `None`: under `[dynamics] model = "six_dof"` the
+/// tether in three dimensions ([`RestrainerDynamics3d`]), otherwise (and for the paper's
+/// model) the planar bodies.
 pub fn run(
     ctx: &PhaseContext<'_>,
     params: &RestrainerParams,
     start: Option<&FlightState>,
 ) -> Result<PhaseResult, SimError> {
+    if ctx.dynamics == DynamicsModel::SixDof && params.model == RestrainerModel::Tether {
+        return run_3d(ctx, params, start);
+    }
     let phase = PhaseName::Restrainer;
     let (model, y0, trajectory, mated) = setup(ctx, params, start)?;
     let l_m = ctx.platform.experiment_distance_m;
@@ -156,27 +167,19 @@ pub fn run(
             overlap * 1e3
         ));
     }
-    match outcome.end_reason {
-        EndReason::Stall => warnings.push(format!(
+    warnings.extend(end_warning(
+        outcome.end_reason,
+        outcome.release_time_s.is_some(),
+        params,
+        model.torn_length_m(y),
+    ));
+    if outcome.end_reason == EndReason::Stall {
+        warnings.push(format!(
             "the cord stopped tearing after {:.3} m of {} m: the relative motion was absorbed \
              before release, and the platform and booster now drift together",
             model.torn_length_m(y),
             model.tear_length_m
-        )),
-        EndReason::MaxDuration if outcome.release_time_s.is_some() => warnings.push(format!(
-            "the cord was torn through, but the booster was still within reach of the platform \
-             (CG distance below the sum of the bodies' bounding radii, or closing) at the end \
-             of restrainer.max_duration_s = {} s; the coast does not model it",
-            params.max_duration_s
-        )),
-        EndReason::MaxDuration => warnings.push(format!(
-            "the cord was not released within restrainer.max_duration_s = {} s (torn {:.3} m \
-             of {} m): the platform stays tethered to the booster",
-            params.max_duration_s,
-            model.torn_length_m(y),
-            model.tear_length_m
-        )),
-        _ => {}
+        ));
     }
     if outcome.min_depth_m < -1e-6 - overlap {
         warnings.push(format!(
@@ -219,6 +222,91 @@ pub fn run(
         history: outcome.history,
         summary,
         end,
+        warnings,
+        solver: SolverStats {
+            rhs_evaluations: outcome.rhs_evaluations,
+        },
+    })
+}
+
+/// The warning of a phase that ran out of time (`released`: the cord was torn through).
+fn end_warning(
+    reason: EndReason,
+    released: bool,
+    params: &RestrainerParams,
+    torn_m: f64,
+) -> Option<String> {
+    match reason {
+        EndReason::MaxDuration if released => Some(format!(
+            "the cord was torn through, but the booster was still within reach of the platform \
+             (CG distance below the sum of the bodies' bounding radii, or closing) at the end \
+             of restrainer.max_duration_s = {} s; the coast does not model it",
+            params.max_duration_s
+        )),
+        EndReason::MaxDuration => Some(format!(
+            "the cord was not released within restrainer.max_duration_s = {} s (torn {:.3} m \
+             of {} m): the platform stays tethered to the booster",
+            params.max_duration_s, torn_m, params.tear_length_m
+        )),
+        _ => None,
+    }
+}
+
+/// The restrainer in three dimensions (tether model, `[dynamics] model = "six_dof"`): the
+/// planar summary keys (the pitch rates the body rates q; no impacts: the contact between
+/// the bodies is not modelled in 3-D), the cord's work and the end's roll and yaw rates.
+fn run_3d(
+    ctx: &PhaseContext<'_>,
+    params: &RestrainerParams,
+    start: Option<&FlightState>,
+) -> Result<PhaseResult, SimError> {
+    let (model, y0, trajectory, mated) = setup_3d(ctx, params, start)?;
+    let outcome = simulate_3d(
+        &model,
+        params,
+        ctx.integrator,
+        y0,
+        trajectory.time_s,
+        ctx.platform.experiment_distance_m,
+    )?;
+    let y = &outcome.y_end;
+    let mut warnings: Vec<String> = end_warning(
+        outcome.end_reason,
+        outcome.release_time_s.is_some(),
+        params,
+        model.torn_length_m(y),
+    )
+    .into_iter()
+    .collect();
+    if outcome.min_base_opening_m < -1e-6 {
+        warnings.push(format!(
+            "the platform's base went {:.3} mm behind the booster's front face while the two \
+             were side by side: the contact between the bodies is not modelled in three \
+             dimensions (the planar restrainer's is)",
+            -outcome.min_base_opening_m * 1e3
+        ));
+    }
+    let (p, b) = (two_body_3d::platform(y), two_body_3d::booster(y));
+    let mut summary = Summary::new();
+    summary.set("pitch_rate_end_rad_s", p.rate_body_rad_s[1]);
+    summary.set("min_abs_pitch_rate_rad_s", outcome.omega_p_min_rad_s);
+    summary.set("torn_length_m", model.torn_length_m(y));
+    summary.set("duration_s", outcome.t_end - outcome.t0);
+    summary.set("altitude_end_m", model.track(y).altitude_m);
+    summary.set(
+        "release_time_s",
+        outcome.release_time_s.map_or(f64::NAN, |t| t - outcome.t0),
+    );
+    summary.set("cord_work_j", model.work_j(y));
+    summary.set("roll_rate_end_rad_s", p.rate_body_rad_s[0]);
+    summary.set("yaw_rate_end_rad_s", p.rate_body_rad_s[2]);
+    summary.set("booster_roll_rate_end_rad_s", b.rate_body_rad_s[0]);
+    summary.set("crossrange_velocity_end_m_s", model.crossrange(y).1);
+    Ok(PhaseResult {
+        phase: PhaseName::Restrainer,
+        history: outcome.history,
+        summary,
+        end: model.flight_state(outcome.t_end, y, mated),
         warnings,
         solver: SolverStats {
             rhs_evaluations: outcome.rhs_evaluations,

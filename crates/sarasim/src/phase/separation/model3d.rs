@@ -37,7 +37,7 @@ use crate::dynamics::two_body::Track;
 use crate::dynamics::two_body_3d::{self, Body3d, TwoBodies3d, idx as bidx};
 use crate::error::{FailureState, ModelFailure, SimError};
 use crate::phase::{PhaseContext, PhaseName};
-use crate::state::{BoosterState, FlightState, Motion3d, wrapped_deg};
+use crate::state::{Booster3d, BoosterState, FlightState, Motion3d, wrapped_deg};
 
 /// Number of state components: the two bodies' 26, 4 for the platform's trajectory, 1 for
 /// the springs' work.
@@ -295,7 +295,7 @@ impl<'a> SeparationDynamics3d<'a> {
     /// The rotation S → local horizontal (downrange, crossrange, up) with the separation
     /// axis at `beta` above the horizontal: e₁ = (cos β, 0, sin β), e₂ = −ĉ,
     /// e₃ = (sin β, 0, −cos β).
-    fn frame_to_local(beta: f64) -> Quaternion {
+    pub fn frame_to_local(beta: f64) -> Quaternion {
         let (sb, cb) = beta.sin_cos();
         Quaternion::from_rotation_matrix(&[[cb, 0.0, sb], [0.0, -1.0, 0.0], [sb, 0.0, -cb]])
     }
@@ -372,6 +372,12 @@ impl<'a> SeparationDynamics3d<'a> {
                 attitude_local: local.to_array(),
                 body_rate_rad_s: p.rate_body_rad_s,
                 crossrange_velocity_m_s,
+                booster: Some(Booster3d {
+                    attitude_local: (to_local * bo.attitude).normalized().to_array(),
+                    body_rate_rad_s: bo.rate_body_rad_s,
+                    cg_offset_crossrange_m: -d[1],
+                    cg_rate_crossrange_m_s: -v[1],
+                }),
             }),
         }
     }
