@@ -7,6 +7,7 @@
 //! - [`planar_limit`]: in the pitch plane the six_dof flight is the planar one;
 //! - [`out_of_plane`]: a rolled start (β ≠ 0, the same physical motion), a tumble above the
 //!   atmosphere (|H| and the body-cone rate), coning below it; no allocation per step;
+//! - [`restrainer`]: the tether in three dimensions: conservation, planar limit, hand-over;
 //! - [`scenario`]: the `[dynamics]` key and the platform's inertia through the loader.
 
 #[path = "../common/counting_alloc.rs"]
@@ -16,5 +17,6 @@ mod coast;
 mod common;
 mod out_of_plane;
 mod planar_limit;
+mod restrainer;
 mod scenario;
 mod separation;
