@@ -26,6 +26,10 @@
 //!   the integration, so no step crosses a kink. The phase also ends (with a warning) after
 //!   `max_duration_s` without release.
 //!
+//! - Under `[dynamics] model = "six_dof"` the tether flies in three dimensions
+//!   ([`RestrainerDynamics3d`], [`simulate_3d`]): both bodies rigid with full inertia
+//!   tensors, the cord between body-fixed points, the same law and events, no body contact.
+//!
 //! The torque of the tether comes from the lever of A about the platform's CG (d_A sin of the
 //! angle between the platform axis and the cord) — not from the cord length l_R as in eq 11;
 //! `docs/models.md` discusses the difference.
@@ -34,7 +38,8 @@
 //!
 //! Layout: `params` (the public parameters), `model` (the cord's loads on the two bodies, the
 //! set-up of the initial state), `simulate` (the event loop over the cord's regimes and the
-//! contacts); [`run`] (the summary and the end state) here.
+//! contacts), `model3d` and `simulate3d` (the same in three dimensions); [`run`] (the summary
+//! and the end state) here.
 
 mod model;
 mod model3d;
