@@ -171,16 +171,13 @@ fn the_roll_and_crossrange_carry_through_the_restrainer_to_the_coast() {
             "{column_name}: {first} vs {end}"
         );
     }
-    let cross = column(&restr.history, "crossrange_m");
     let v_c = restr.summary.get("crossrange_velocity_end_m_s").unwrap();
     assert!(v_c.abs() > 1e-6, "crossrange velocity {v_c}");
-    let end = cross[cross.len() - 1];
+    let end = restr.end.crossrange_m;
     assert!(end.abs() > 1e-6, "crossrange {end}");
     let first = column(&coast.history, "crossrange_m")[0];
-    assert!(
-        (first - end).abs() < 1e-6 + 0.1 * v_c.abs(),
-        "{first} vs {end}"
-    );
+    println!("crossrange {end} m, velocity {v_c} m/s; the coast's first row {first} m");
+    assert!((first - end).abs() < 1e-9, "{first} vs {end}");
     let m = restr.end.motion_3d.expect("a 3-D end");
     assert!((m.crossrange_velocity_m_s - v_c).abs() < 1e-15);
 }
