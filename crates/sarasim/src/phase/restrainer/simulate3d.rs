@@ -214,7 +214,11 @@ pub fn simulate_3d(
             let (q, q_dot) = model.pitch_rate_and_derivative(reg, y);
             omega_min = omega_min.min(q.abs());
             min_opening = min_opening.min(model.base_opening(y));
-            if history.last().is_some_and(|r| r[0] >= t) {
+            // without a history, only the first row (the phase's start), as the planar loop
+            if history
+                .last()
+                .is_some_and(|r| r[0] >= t || !params.record_history)
+            {
                 return;
             }
             let track = model.track(y);
