@@ -22,8 +22,9 @@
 //! - [`rigid_body`]: the rigid body in three dimensions (inertial position and velocity,
 //!   attitude quaternion, body rates, full inertia tensor), another implementation of
 //!   [`FlightDynamics`]: entry and stabilisation fly it when the scenario's
-//!   `[dynamics] model` is [`DynamicsModel::SixDof`], and the coast flies it under its drag
-//!   ([`rigid_body::ballistic::BallisticRigidBody`]).
+//!   `[dynamics] model` is [`DynamicsModel::SixDof`], the coast flies it under its drag
+//!   ([`rigid_body::ballistic::BallisticRigidBody`]) and the descent under the risers' loads
+//!   (through [`rigid_body::RigidBodyModel::derivatives_under`]).
 //! - [`two_body`]: the platform and the booster as two rigid bodies in the pitch plane
 //!   (separation, restrainer); the springs, the cord and the contact are the phases' loads.
 
@@ -76,9 +77,11 @@ pub enum DynamicsModel {
     /// The rigid body in the pitch plane ([`planar::PlanarModel`]), the paper's equations.
     #[default]
     Planar,
-    /// The rigid body in three dimensions ([`rigid_body::RigidBodyModel`]): entry and
-    /// stabilisation, and the coast ([`rigid_body::ballistic::BallisticRigidBody`]); the other
-    /// phases fly planar.
+    /// The rigid body in three dimensions ([`rigid_body::RigidBodyModel`]): entry,
+    /// stabilisation and descent, and the coast
+    /// ([`rigid_body::ballistic::BallisticRigidBody`]); the separation and the restrainer as
+    /// two rigid bodies in three dimensions in their pin-stop and tether models, planar in
+    /// their paper models.
     SixDof,
 }
 

@@ -33,8 +33,9 @@ use crate::vehicle::{Booster, Platform};
 pub struct PhaseContext<'a> {
     /// Atmosphere, gravity, Earth shape, wind.
     pub environment: &'a Environment,
-    /// The equations of motion of the phases that offer a choice (coast, entry,
-    /// stabilisation); the others fly planar.
+    /// The equations of motion of the phases that offer a choice (separation's pin-stop
+    /// model, restrainer's tether, coast, entry, stabilisation, descent); the others fly
+    /// planar.
     pub dynamics: DynamicsModel,
     /// The platform.
     pub platform: &'a Platform,

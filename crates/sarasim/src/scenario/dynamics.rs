@@ -4,9 +4,10 @@
 //! (`dynamics::rigid_body`, with the platform's full inertia tensor: `[platform]`
 //! `roll_inertia_kg_m2` and `inertia_products_kg_m2`), the separation's pin-stop model and the
 //! restrainer's tether as two rigid bodies in three dimensions (`dynamics::two_body_3d`, with
-//! the booster's `roll_inertia_kg_m2`); the separation's and the restrainer's paper models and
-//! the descent have no 3-D model yet and fly planar, with a warning of the loader at
-//! `dynamics.model`. Keys and defaults: `docs/scenario.md`.
+//! the booster's `roll_inertia_kg_m2`), and the descent as the rigid body under the risers'
+//! loads (flown by the full model to the ground: its quasi-steady settled model is planar);
+//! the separation's and the restrainer's paper models have no 3-D model and fly planar, with
+//! a warning of the loader at `dynamics.model`. Keys and defaults: `docs/scenario.md`.
 
 use serde::Deserialize;
 
@@ -52,7 +53,7 @@ impl DynamicsConfig {
                     format!("{path}.model"),
                     format!(
                         "six_dof flies the separation (pin-stop), restrainer (tether), coast, \
-                         entry and stabilization in three dimensions; {} \
+                         entry, stabilization and descent in three dimensions; {} \
                          have no 3-D model yet and fly planar (a planar phase after a 3-D one \
                          starts from its pitch-plane projection)",
                         planar_phases.join(", ")

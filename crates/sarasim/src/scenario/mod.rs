@@ -199,7 +199,6 @@ impl ScenarioFile {
         let planar_phases: Vec<&str> = [
             ("separation (model = \"paper\")", separation_planar),
             ("restrainer (model = \"paper\")", restrainer_planar),
-            ("descent", self.descent.is_some()),
         ]
         .into_iter()
         .filter_map(|(name, present)| present.then_some(name))

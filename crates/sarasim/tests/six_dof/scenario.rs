@@ -12,7 +12,7 @@ fn load(sets: &[&str]) -> Result<Scenario, sarasim::scenario::ScenarioError> {
 }
 
 #[test]
-fn the_dynamics_model_defaults_to_planar_and_six_dof_warns_of_the_planar_phases_but_the_coast() {
+fn the_dynamics_model_defaults_to_planar_and_six_dof_warns_of_the_planar_paper_models() {
     let planar = sara(&[]);
     assert_eq!(planar.spec.dynamics, DynamicsModel::Planar);
     assert!(
@@ -21,22 +21,15 @@ fn the_dynamics_model_defaults_to_planar_and_six_dof_warns_of_the_planar_phases_
             .iter()
             .any(|w| w.key_path.as_deref() == Some("dynamics.model"))
     );
+    // every phase of the bundled scenario flies in three dimensions: no warning
     let six = sara(&["dynamics.model=six_dof"]);
     assert_eq!(six.spec.dynamics, DynamicsModel::SixDof);
-    let w = six
-        .warnings
-        .iter()
-        .find(|w| w.key_path.as_deref() == Some("dynamics.model"))
-        .unwrap_or_else(|| panic!("a warning at dynamics.model: {:?}", six.warnings));
-    // the pin-stop separation, the tether restrainer and the coast fly in three dimensions,
-    // the separation's and the restrainer's paper models planar
     assert!(
-        w.message.contains(
-            "flies the separation (pin-stop), restrainer (tether), coast, entry and \
-             stabilization in three dimensions; descent have"
-        ),
-        "{}",
-        w.message
+        !six.warnings
+            .iter()
+            .any(|w| w.key_path.as_deref() == Some("dynamics.model")),
+        "{:?}",
+        six.warnings
     );
     let paper = sara(&["dynamics.model=six_dof", "restrainer.model=paper"]);
     let w = paper
@@ -44,9 +37,14 @@ fn the_dynamics_model_defaults_to_planar_and_six_dof_warns_of_the_planar_phases_
         .iter()
         .find(|w| w.key_path.as_deref() == Some("dynamics.model"))
         .unwrap();
+    // the pin-stop separation, the tether restrainer, the coast, entry, stabilisation and
+    // descent fly in three dimensions, the separation's and the restrainer's paper models
+    // planar
     assert!(
-        w.message
-            .contains("restrainer (model = \"paper\"), descent"),
+        w.message.contains(
+            "flies the separation (pin-stop), restrainer (tether), coast, entry, \
+             stabilization and descent in three dimensions; restrainer (model = \"paper\") have"
+        ),
         "{}",
         w.message
     );
@@ -110,9 +108,9 @@ fn a_bad_model_and_an_impossible_inertia_are_located_errors() {
 }
 
 #[test]
-fn the_sara_scenario_flies_entry_and_stabilization_in_six_dof_into_a_planar_descent() {
-    // six_dof entry and stabilisation hand their 3-D part on; the descent (planar) starts from
-    // the pitch-plane projection and its end has no 3-D part
+fn the_sara_scenario_flies_entry_stabilization_and_descent_in_six_dof() {
+    // six_dof entry and stabilisation hand their 3-D part on to the descent in three
+    // dimensions, which ends with its own
     let scenario = sara(&["dynamics.model=six_dof"]);
     let phases = [
         PhaseName::Entry,
@@ -130,8 +128,9 @@ fn the_sara_scenario_flies_entry_and_stabilization_in_six_dof_into_a_planar_desc
         .phase(PhaseName::Descent)
         .unwrap_or_else(|| panic!("descent ran"));
     assert!(entry.end.motion_3d.is_some() && stab.end.motion_3d.is_some());
-    assert!(descent.end.motion_3d.is_none());
+    assert!(descent.end.motion_3d.is_some());
     assert!(entry.history.column_index("beta_deg").is_some());
+    assert!(descent.history.column_index("swing_deg").is_some());
     assert!(descent.end.altitude_m.abs() < 1.0);
     // the boundary: the stabilisation starts where the entry ended
     let last = entry

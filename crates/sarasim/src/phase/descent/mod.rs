@@ -57,11 +57,13 @@
 //! [`run`] fires the due triggers, plans a segment, flies it with the full or the
 //! quasi-steady model, and repeats to the ground.
 
+mod body;
 mod canopy;
 mod params;
 mod quasi_steady;
 mod recorder;
 mod riser;
+mod riser3d;
 mod settle;
 mod summary;
 mod triggers;
@@ -71,19 +73,23 @@ pub use params::{
     Trigger,
 };
 
+use body::{DescentBody, from_planar_state, planar_state};
 use canopy::{Attached, ChuteRun};
 use quasi_steady::{
     QUASI_HISTORY_SPACING_S, QUASI_MAX_STEP_S, QUASI_STEADY_LIMIT, SETTLE_TOLERANCE_MAX,
     SETTLE_TOLERANCE_MIN, Shape,
 };
 use recorder::DescentRecorder;
-use riser::{At, DescentDynamics, RhsParts, same_state};
+use riser::{At, DescentDynamics, same_state};
 pub use riser::{CROSS, CROSS_V, STATE_LEN};
+use riser3d::DescentDynamics3d;
 use settle::{SWING_CENTER_ZERO_RAD, SettleWatch};
 use triggers::{DescentEvent, EPS_ALTITUDE_M, EPS_TIME_S, Levels, Now, TriggerFunctions, fire_due};
 
 use crate::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
 use crate::atmosphere::Atmosphere;
+use crate::dynamics::DynamicsModel;
+use crate::dynamics::rigid_body::platform_inertia;
 use crate::environment::Environment;
 use crate::error::{FailureState, ModelFailure, SimError};
 use crate::history::HistoryMode;
@@ -118,17 +124,60 @@ pub fn run(
     let no_aero = no_aerodynamics();
     let aero = platform_aerodynamics(params, phase_ctx.aero, &mut warnings);
     let platform = phase_ctx.platform;
-    let model = DescentDynamics::new(
-        phase_ctx.environment,
-        platform,
-        aero.unwrap_or(&no_aero),
-        aero.is_some(),
-        params.ground_altitude_m,
-    );
+    let aero_on = aero.is_some();
+    let aero = aero.unwrap_or(&no_aero);
+    match phase_ctx.dynamics {
+        DynamicsModel::Planar => {
+            let model = DescentDynamics::new(
+                phase_ctx.environment,
+                platform,
+                aero,
+                aero_on,
+                params.ground_altitude_m,
+            );
+            fly(phase_ctx, params, &start, &model, warnings)
+        }
+        DynamicsModel::SixDof => {
+            let inertia = platform_inertia(platform).map_err(|e| {
+                model_error(
+                    start.time_s,
+                    ModelFailure::InvalidInertia { why: e.message() },
+                    &start,
+                )
+            })?;
+            let model = DescentDynamics3d::new(
+                phase_ctx.environment,
+                platform,
+                aero,
+                inertia,
+                params.ground_altitude_m,
+            );
+            if params.settled_model == SettledModel::QuasiSteady {
+                warnings.push(
+                    "descent: under six_dof the settled descent is flown by the full rigid body \
+                     to the ground (the quasi-steady model is planar)"
+                        .to_string(),
+                );
+            }
+            fly(phase_ctx, params, &start, &model, warnings)
+        }
+    }
+}
+
+/// Flies the descent with the model `model` from `start` (checked).
+fn fly<const N: usize, M: DescentBody<N>>(
+    phase_ctx: &PhaseContext<'_>,
+    params: &DescentParams,
+    start: &FlightState,
+    model: &M,
+    warnings: Vec<String>,
+) -> Result<PhaseResult, SimError> {
+    let start = *start;
+    let platform = phase_ctx.platform;
     let ctx = Context {
         environment: phase_ctx.environment,
         params,
-        model: &model,
+        model,
         options: integrator_options(*phase_ctx.integrator, params),
         start,
     };
@@ -253,15 +302,15 @@ fn integrator_options(mut options: ode::Options, params: &DescentParams) -> ode:
 }
 
 /// What a descent run reads and does not change.
-struct Context<'a> {
+struct Context<'a, M> {
     environment: &'a Environment,
     params: &'a DescentParams,
-    model: &'a DescentDynamics<'a>,
+    model: &'a M,
     options: ode::Options,
     start: FlightState,
 }
 
-impl Context<'_> {
+impl<M> Context<'_, M> {
     /// The settling tolerance κ ([`SETTLE_TOLERANCE_MIN`]).
     fn kappa(&self) -> f64 {
         (100.0 * self.options.rtol).clamp(SETTLE_TOLERANCE_MIN, SETTLE_TOLERANCE_MAX)
@@ -294,9 +343,9 @@ struct Plan {
 }
 
 /// The run's progress: time and state, the parachutes, the recorder, the counters.
-struct Flight {
+struct Flight<const N: usize> {
     t: f64,
-    y: [f64; STATE_LEN],
+    y: [f64; N],
     runs: Vec<ChuteRun>,
     rec: DescentRecorder,
     stats: ode::Stats,
@@ -307,10 +356,10 @@ struct Flight {
     quasi_time_s: f64,
 }
 
-impl Flight {
+impl<const N: usize> Flight<N> {
     /// The start of the run: every parachute stowed (risers attached at the base,
     /// `base_behind_cg_m` behind the CG, unless the attachment says otherwise).
-    fn start(ctx: &Context, base_behind_cg_m: f64) -> Self {
+    fn start<M: DescentBody<N>>(ctx: &Context<M>, base_behind_cg_m: f64) -> Self {
         let (params, start) = (ctx.params, &ctx.start);
         let base_behind = base_behind_cg_m.max(0.0);
         Self {
@@ -327,6 +376,7 @@ impl Flight {
                 params.max_duration_s,
                 start.time_s,
                 (start.downrange_m, start.crossrange_m),
+                M::SPATIAL,
             ),
             stats: ode::Stats::default(),
             settle_entries: Vec::new(),
@@ -339,7 +389,7 @@ impl Flight {
     /// Fires every trigger that holds now; a new configuration is integrated by the full
     /// model. Returns whether the next segment's first sample is a new one (the run's first,
     /// or the loads jumped).
-    fn fire_triggers(&mut self, ctx: &Context) -> bool {
+    fn fire_triggers<M: DescentBody<N>>(&mut self, ctx: &Context<M>) -> bool {
         let (airspeed, _) = ctx.model.air_angles(&self.y);
         let motion = ctx.model.motion(&self.y);
         let rho = ctx.environment.atmosphere.density_kg_m3(motion.altitude_m);
@@ -354,7 +404,7 @@ impl Flight {
     }
 
     /// The next segment's canopies, levels and integrator settings.
-    fn plan_segment(&mut self, ctx: &Context) -> Plan {
+    fn plan_segment<M: DescentBody<N>>(&mut self, ctx: &Context<M>) -> Plan {
         let t = self.t;
         let attached = Attached::at(&self.runs, t, ctx.options.h_max);
         let mut levels = Levels::pending(&ctx.params.parachutes, &self.runs, ctx.start.time_s);
@@ -389,18 +439,19 @@ impl Flight {
     }
 
     /// Whether the quasi-steady model may take over in this configuration: it is the chosen
-    /// settled model and every attached canopy is open.
-    fn may_settle(&self, ctx: &Context, attached: &Attached) -> bool {
+    /// settled model, the model has its slow manifold and every attached canopy is open.
+    fn may_settle<M: DescentBody<N>>(&self, ctx: &Context<M>, attached: &Attached) -> bool {
         ctx.params.settled_model == SettledModel::QuasiSteady
+            && ctx.model.has_slow_manifold()
             && attached.seg.n > 0
             && attached.all_open
     }
 
     /// Counts the segment that ended with `termination`; true at the ground. Fails when the
     /// time budget ran out or the configuration changes without end.
-    fn segment_ended(
+    fn segment_ended<M: DescentBody<N>>(
         &mut self,
-        ctx: &Context,
+        ctx: &Context<M>,
         termination: Termination<DescentEvent>,
     ) -> Result<bool, SimError> {
         self.segments += 1;
@@ -432,9 +483,13 @@ impl Flight {
     /// when the quasi-steady model may take over, for the settle check; and the centre of the
     /// swing for the settle watch's ω: the settled angle of attack of a configuration with
     /// every canopy open (a symmetric system's is 0 to Newton's tolerance, taken as 0), else 0.
-    fn settle_reference(&self, ctx: &Context, plan: &Plan) -> (Option<Shape>, f64) {
+    fn settle_reference<M: DescentBody<N>>(
+        &self,
+        ctx: &Context<M>,
+        plan: &Plan,
+    ) -> (Option<Shape>, f64) {
         let (model, seg) = (ctx.model, &plan.attached.seg);
-        let learn = || model.learn_shape(self.t, &self.y, seg, model.air_angles(&self.y).1);
+        let learn = || model.settled_shape(self.t, &self.y, seg, model.air_angles(&self.y).1);
         let shape = self.may_settle(ctx, &plan.attached).then(learn);
         let center = if seg.n > 0 && plan.attached.all_open {
             let a_eq = shape.map_or_else(|| learn().alpha_rad, |s| s.alpha_rad);
@@ -452,9 +507,9 @@ impl Flight {
     /// Integrates a segment with the full model, from a configuration change (`jump`: its
     /// first sample is a new one) to the next event; the settle event hands over to the
     /// quasi-steady model.
-    fn fly_full(
+    fn fly_full<M: DescentBody<N>>(
         &mut self,
-        ctx: &Context,
+        ctx: &Context<M>,
         plan: &Plan,
         jump: bool,
     ) -> Result<Termination<DescentEvent>, SimError> {
@@ -468,15 +523,15 @@ impl Flight {
         // the history sample all want them at each step end), and the parts of the latest
         // right-hand-side evaluation (DOPRI5 evaluates its last stage at the step end point:
         // the step-end sample reuses it).
-        let last_angles: Cell<Option<At<(f64, f64)>>> = Cell::new(None);
-        let last_rhs: Cell<Option<At<RhsParts>>> = Cell::new(None);
-        let air_angles = |y: &[f64; STATE_LEN]| {
+        let last_angles: Cell<Option<At<(f64, f64), N>>> = Cell::new(None);
+        let last_rhs: Cell<Option<At<M::Parts, N>>> = Cell::new(None);
+        let air_angles = |y: &[f64; N]| {
             // keyed on the state alone (t = 0): the angles do not depend on time
             At::get(&last_angles, 0.0, y).unwrap_or_else(|| {
                 // At a step end the last right-hand side was evaluated at this state (FSAL):
                 // its wind and airspeed are the ones air_angles would compute.
                 let value = match last_rhs.get().filter(|a| same_state(&a.y, y)) {
-                    Some(a) => model.air_angles_in(y, a.value.wind, a.value.air.airspeed_m_s),
+                    Some(a) => model.air_angles_in(y, &a.value),
                     None => model.air_angles(y),
                 };
                 last_angles.set(Some(At {
@@ -487,8 +542,8 @@ impl Flight {
                 value
             })
         };
-        let altitude = |y: &[f64; STATE_LEN]| model.altitude_m(y);
-        let airspeed = |y: &[f64; STATE_LEN]| air_angles(y).0;
+        let altitude = |y: &[f64; N]| model.altitude_m(y);
+        let airspeed = |y: &[f64; N]| air_angles(y).0;
         let triggers = TriggerFunctions {
             levels: plan.levels,
             ground_m: ctx.params.ground_altitude_m,
@@ -497,7 +552,7 @@ impl Flight {
             airspeed: &airspeed,
         };
         let trigger_fns = triggers.functions();
-        let quasi_fn = |_t: f64, y: &[f64; STATE_LEN]| match &seg_shape {
+        let quasi_fn = |_t: f64, y: &[f64; N]| match &seg_shape {
             Some(shape) => model.settle_metric(y, air_angles(y), shape, kappa) - 1.0,
             None => 1.0,
         };
@@ -509,12 +564,12 @@ impl Flight {
             )],
         );
         let mut first = true;
-        let rhs = |t: f64, y: &[f64; STATE_LEN], dy: &mut [f64; STATE_LEN]| {
+        let rhs = |t: f64, y: &[f64; N], dy: &mut [f64; N]| {
             let value = model.derivatives(t, y, seg, dy);
             last_rhs.set(Some(At { t, y: *y, value }));
         };
         let rec = &mut self.rec;
-        let observer = |ts: f64, ys: &[f64; STATE_LEN], fill: bool| {
+        let observer = |ts: f64, ys: &[f64; N], fill: bool| {
             // The first sample of a segment repeats the last of the previous one unless the
             // configuration jumped there.
             if !fill && std::mem::take(&mut first) && !jump {
@@ -530,7 +585,7 @@ impl Flight {
             rec.sample(ts, &model.motion(ys), &e, seg, false, fill);
         };
         let fill_rows = record && matches!(output, Output::EveryStep);
-        let alpha_of = |y: &[f64; STATE_LEN]| air_angles(y).1;
+        let alpha_of = |y: &[f64; N]| air_angles(y).1;
         let mut watch = SettleWatch::new(
             observer,
             alpha_of,
@@ -552,7 +607,7 @@ impl Flight {
         .map_err(integration_error)?;
         add_stats(&mut self.stats, &sol.stats);
         let stats = &mut self.stats;
-        let retake = |t: f64, y: &[f64; STATE_LEN], dy: &mut [f64; STATE_LEN]| {
+        let retake = |t: f64, y: &[f64; N], dy: &mut [f64; N]| {
             stats.rhs_evaluations += 1;
             model.derivatives(t, y, seg, dy);
         };
@@ -568,11 +623,7 @@ impl Flight {
         } = sol.termination
         {
             let alpha0 = seg_shape.map_or(0.0, |s| s.alpha_rad);
-            let shape = model.learn_shape(self.t, &self.y, seg, alpha0);
-            // The shape learnt here is the settle check's to O(κ): take over only if its
-            // manifold is valid too (else the full model goes on; its settle event cannot
-            // fire again before the state has left the manifold).
-            if model.slow(model.altitude_m(&self.y), &shape).metric < QUASI_STEADY_LIMIT {
+            if let Some(shape) = model.quasi_entry(self.t, &self.y, seg, alpha0) {
                 self.mode = Mode::QuasiSteady(shape);
             }
         }
@@ -582,17 +633,25 @@ impl Flight {
     /// Integrates a segment on the slow manifold of `shape` down to the next event: a trigger,
     /// the end of the manifold's validity, its floor above a singular wind layer, or the
     /// wind profile's top (after which it goes on with the same shape).
-    fn fly_quasi_steady(
+    fn fly_quasi_steady<M: DescentBody<N>>(
         &mut self,
-        ctx: &Context,
+        ctx: &Context<M>,
         plan: &Plan,
         shape: Shape,
     ) -> Result<Termination<DescentEvent>, SimError> {
-        let model = ctx.model;
+        // Only the planar model has a slow manifold ([`Self::may_settle`]): a state of
+        // another layout never gets here, and would go on with its full model.
+        let (Some(model), Some(y)) = (ctx.model.slow_model(), planar_state(&self.y)) else {
+            self.mode = Mode::Full;
+            return Ok(Termination::Event {
+                index: usize::MAX,
+                name: DescentEvent::QuasiSteadyInvalid,
+            });
+        };
         let seg = &plan.attached.seg;
         let ground = ctx.params.ground_altitude_m;
-        let h_now = model.altitude_m(&self.y);
-        let z0 = model.slow_state(&self.y);
+        let h_now = model.altitude_m(&y);
+        let z0 = model.slow_state(&y);
         let full = |z: &[f64; 3]| model.reconstruct(z, &shape);
         let altitude = |z: &[f64; 3]| model.slow_altitude_m(z);
         let airspeed = |z: &[f64; 3]| model.air_angles(&full(z)).0;
@@ -681,7 +740,10 @@ impl Flight {
         .map_err(integration_error)?;
         add_stats(&mut self.stats, &sol.stats);
         self.t = sol.t;
-        self.y = full(&sol.y);
+        let Some(y_end) = from_planar_state(&full(&sol.y)) else {
+            unreachable!("the planar state's layout is this flight's (checked above)")
+        };
+        self.y = y_end;
         self.quasi_time_s += self.t - t_start;
         // The model goes on below the wind's top with the same shape; whatever else stopped
         // it, the full model takes over (a trigger changes the configuration, the manifold's

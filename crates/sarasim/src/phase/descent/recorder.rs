@@ -29,6 +29,20 @@ const BASE_COLUMNS: [&str; 17] = [
     "quasi_steady",
 ];
 
+/// The columns the descent adds when it flies in three dimensions (`[dynamics] model =
+/// "six_dof"`), after the tensions: the sideslip β, the total angle of attack α_t and the roll
+/// and yaw body rates (as the other phases in three dimensions name them), and the swing: the
+/// body axis's angle from the downward vertical and its azimuth from downrange towards
+/// crossrange.
+pub(super) const SPATIAL_COLUMNS: [&str; 6] = [
+    "beta_deg",
+    "total_aoa_deg",
+    "roll_rate_rad_s",
+    "yaw_rate_rad_s",
+    "swing_deg",
+    "swing_azimuth_deg",
+];
+
 /// History rows and running maxima.
 pub(super) struct DescentRecorder {
     pub(super) record: bool,
@@ -44,17 +58,22 @@ pub(super) struct DescentRecorder {
 impl DescentRecorder {
     /// A recorder for the parachutes `chutes` with the sampling `mode` (room for the rows of
     /// up to `max_duration_s`, at most 2000 s, at an interval), from the start state's time
-    /// `t0` and position (`x0`, `y0`) (downrange, crossrange).
+    /// `t0` and position (`x0`, `y0`) (downrange, crossrange), with the [`SPATIAL_COLUMNS`]
+    /// when `spatial`.
     pub(super) fn new(
         chutes: &[ParachuteSpec],
         mode: HistoryMode,
         max_duration_s: f64,
         t0: f64,
         (x0, y0): (f64, f64),
+        spatial: bool,
     ) -> Self {
         let mut columns: Vec<String> = BASE_COLUMNS.iter().map(|s| s.to_string()).collect();
         for c in chutes {
             columns.push(format!("tension_{}_n", c.name));
+        }
+        if spatial {
+            columns.extend(SPATIAL_COLUMNS.iter().map(|s| s.to_string()));
         }
         let record = mode != HistoryMode::None;
         let expected_rows = if record {
@@ -109,7 +128,7 @@ impl DescentRecorder {
         if !self.record {
             return;
         }
-        let mut row = [0.0; BASE_COLUMNS.len() + MAX_PARACHUTES];
+        let mut row = [0.0; BASE_COLUMNS.len() + MAX_PARACHUTES + SPATIAL_COLUMNS.len()];
         let dx = m.downrange_m - self.x0;
         let dyc = m.crossrange_m - self.y0;
         let va = e.d.airspeed_m_s;
@@ -132,6 +151,15 @@ impl DescentRecorder {
         row[16] = if quasi { 1.0 } else { 0.0 };
         for k in 0..seg.n {
             row[BASE_COLUMNS.len() + seg.index[k]] = e.tension[k];
+        }
+        if let Some(s) = &m.spatial {
+            let at = self.ncols - SPATIAL_COLUMNS.len();
+            row[at] = wrapped_deg(e.beta_rad);
+            row[at + 1] = e.total_alpha_rad.to_degrees();
+            row[at + 2] = s.roll_rate_rad_s;
+            row[at + 3] = s.yaw_rate_rad_s;
+            row[at + 4] = s.swing_rad.to_degrees();
+            row[at + 5] = wrapped_deg(s.swing_azimuth_rad);
         }
         self.history.push(&row[..self.ncols]);
     }

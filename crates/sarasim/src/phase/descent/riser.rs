@@ -41,6 +41,21 @@ pub(super) struct Motion {
     pub(super) pitch_rad: f64,
     /// Pitch rate, rad/s.
     pub(super) pitch_rate_rad_s: f64,
+    /// The three-dimensional part (the rigid body in three dimensions; `None` in the plane).
+    pub(super) spatial: Option<Spatial>,
+}
+
+/// What the rigid body in three dimensions adds to [`Motion`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct Spatial {
+    /// Roll and yaw body rates (p, r), rad/s.
+    pub(super) roll_rate_rad_s: f64,
+    pub(super) yaw_rate_rad_s: f64,
+    /// The swing: the angle of the body axis (nose direction) from the local downward
+    /// vertical, rad in [0, π], and the azimuth of the nose's horizontal displacement from
+    /// downrange towards crossrange, rad in (−π, π] (0 where the swing is 0).
+    pub(super) swing_rad: f64,
+    pub(super) swing_azimuth_rad: f64,
 }
 
 impl Motion {
@@ -63,10 +78,16 @@ impl Motion {
         self.velocity_m_s[2]
     }
 
-    /// Inertial flight-path angle in the pitch plane above the horizontal, rad.
+    /// Inertial flight-path angle above the horizontal, rad: in the pitch plane (the
+    /// downrange and up components) for the planar model, above the horizontal velocity (in
+    /// [−π/2, π/2], as the other phases in three dimensions) for the rigid body in three
+    /// dimensions.
     #[inline]
     pub(super) fn flight_path_rad(&self) -> f64 {
-        self.velocity_m_s[2].atan2(self.velocity_m_s[0])
+        match self.spatial {
+            None => self.velocity_m_s[2].atan2(self.velocity_m_s[0]),
+            Some(_) => self.velocity_m_s[2].atan2(self.horizontal_speed_m_s()),
+        }
     }
 }
 
@@ -98,20 +119,16 @@ pub(super) struct RhsParts {
 
 /// A value computed at one (t, y), for reuse by a later call at the same point (bit-equal).
 #[derive(Clone, Copy, Debug)]
-pub(super) struct At<T: Copy> {
+pub(super) struct At<T: Copy, const N: usize> {
     pub(super) t: f64,
-    pub(super) y: [f64; STATE_LEN],
+    pub(super) y: [f64; N],
     pub(super) value: T,
 }
 
-impl<T: Copy> At<T> {
+impl<T: Copy, const N: usize> At<T, N> {
     /// The value if it was computed at exactly (t, y).
     #[inline]
-    pub(super) fn get(
-        cell: &std::cell::Cell<Option<Self>>,
-        t: f64,
-        y: &[f64; STATE_LEN],
-    ) -> Option<T> {
+    pub(super) fn get(cell: &std::cell::Cell<Option<Self>>, t: f64, y: &[f64; N]) -> Option<T> {
         cell.get()
             .filter(|a| a.t.to_bits() == t.to_bits() && same_state(&a.y, y))
             .map(|a| a.value)
@@ -120,7 +137,7 @@ impl<T: Copy> At<T> {
 
 /// Bit-equal states.
 #[inline]
-pub(super) fn same_state(a: &[f64; STATE_LEN], b: &[f64; STATE_LEN]) -> bool {
+pub(super) fn same_state<const N: usize>(a: &[f64; N], b: &[f64; N]) -> bool {
     a.iter().zip(b).all(|(p, q)| p.to_bits() == q.to_bits())
 }
 
@@ -144,6 +161,10 @@ pub(super) struct Eval {
     /// Canopy drag sum and added-mass sum, N and kg.
     pub(super) canopy_drag_n: f64,
     pub(super) added_mass_kg: f64,
+    /// Sideslip β = asin(v/V) and total angle of attack α_t of the CG's air velocity in body
+    /// axes, rad (the rigid body in three dimensions; 0 in the plane).
+    pub(super) beta_rad: f64,
+    pub(super) total_alpha_rad: f64,
 }
 
 /// The descent model: the planar platform plus the parachutes of a segment.
@@ -226,6 +247,7 @@ impl DescentDynamics<'_> {
             velocity_m_s: [y[idx::U], y[CROSS_V], y[idx::W]],
             pitch_rad: y[idx::THETA],
             pitch_rate_rad_s: y[idx::OMEGA],
+            spatial: None,
         }
     }
 

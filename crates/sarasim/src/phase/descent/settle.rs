@@ -1,16 +1,15 @@
 //! The settle watch: the last entry of the angle of attack into the settled band, located
 //! inside the steps of a full-model segment.
 
-use super::STATE_LEN;
 use crate::ode::{self, sign};
 use crate::phase::extremum::{self, RATE_STEP_FRACTION};
 
 /// A falling crossing of g = α² − α_s² bracketed inside one accepted step, to be located later.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Crossing {
+pub(super) struct Crossing<const N: usize> {
     /// The step: its start, start state and signed size ([`ode::Step::h`]), to take it again.
     pub(super) t_old: f64,
-    pub(super) y_old: [f64; STATE_LEN],
+    pub(super) y_old: [f64; N],
     pub(super) h: f64,
     /// The bracket [t_lo, t_end] with g(t_lo) ≥ 0 > g(t_end) (or g(t_end) = 0): the step's
     /// start, or the top of an excursion above the band inside the step; the step's end (a
@@ -18,7 +17,7 @@ pub(super) struct Crossing {
     pub(super) t_lo: f64,
     pub(super) g_lo: f64,
     pub(super) t_end: f64,
-    pub(super) y_end: [f64; STATE_LEN],
+    pub(super) y_end: [f64; N],
     pub(super) g_end: f64,
 }
 
@@ -106,7 +105,7 @@ pub(super) const SEARCH_TOL_FRACTION: f64 = 1e-6;
 ///   crossing seen at step ends, the root an `EventAction::Record` event would give (bit for
 ///   bit, except in a step cut by a `Stop` root, where the bracket ends at that root: the
 ///   same root to the event tolerance), without a root search at every half-swing.
-pub(super) struct SettleWatch<S, A> {
+pub(super) struct SettleWatch<S, A, const N: usize> {
     pub(super) sample: S,
     /// α at a state, and α_s² and α_s.
     pub(super) alpha: A,
@@ -116,7 +115,7 @@ pub(super) struct SettleWatch<S, A> {
     /// step the integrator gave none for), g, the last non-zero sign of g, the state and the
     /// step size that led there.
     pub(super) alpha_prev: f64,
-    pub(super) f_prev: Option<[f64; STATE_LEN]>,
+    pub(super) f_prev: Option<[f64; N]>,
     pub(super) h_prev: f64,
     /// α̇ at the last step end if it was computed (for the next step), and the one the
     /// current step computes at its end.
@@ -124,8 +123,8 @@ pub(super) struct SettleWatch<S, A> {
     pub(super) rate_next: Option<f64>,
     pub(super) g_prev: f64,
     pub(super) sign_prev: i8,
-    pub(super) y_prev: [f64; STATE_LEN],
-    pub(super) last: Option<Crossing>,
+    pub(super) y_prev: [f64; N],
+    pub(super) last: Option<Crossing<N>>,
     /// The last crossing of α through [`Self::center`] (linear between step ends) and the
     /// swing's angular frequency π / (time between the last two), rad/s.
     pub(super) zero_prev: Option<f64>,
@@ -138,15 +137,15 @@ pub(super) struct SettleWatch<S, A> {
     pub(super) center: f64,
 }
 
-impl<S, A> SettleWatch<S, A>
+impl<S, A, const N: usize> SettleWatch<S, A, N>
 where
-    A: Fn(&[f64; STATE_LEN]) -> f64,
+    A: Fn(&[f64; N]) -> f64,
 {
     pub(super) fn new(
         sample: S,
         alpha: A,
         settle: f64,
-        y0: &[f64; STATE_LEN],
+        y0: &[f64; N],
         fill_rows: bool,
         center: f64,
     ) -> Self {
@@ -174,7 +173,7 @@ where
         }
     }
 
-    pub(super) fn g(&self, y: &[f64; STATE_LEN]) -> f64 {
+    pub(super) fn g(&self, y: &[f64; N]) -> f64 {
         let a = (self.alpha)(y);
         a * a - self.settle2
     }
@@ -188,7 +187,7 @@ where
         tol: f64,
     ) -> Result<Option<f64>, ode::OdeError>
     where
-        F: FnMut(f64, &[f64; STATE_LEN], &mut [f64; STATE_LEN]),
+        F: FnMut(f64, &[f64; N], &mut [f64; N]),
     {
         let Some(c) = self.last else {
             return Ok(None);
@@ -219,7 +218,7 @@ where
 
     /// dα/dt at `y` (where α = `a`) by a forward difference along dy/dt = `f`, with a step
     /// of [`RATE_STEP_FRACTION`] × `h`.
-    pub(super) fn rate(&self, y: &[f64; STATE_LEN], a: f64, f: &[f64; STATE_LEN], h: f64) -> f64 {
+    pub(super) fn rate(&self, y: &[f64; N], a: f64, f: &[f64; N], h: f64) -> f64 {
         let eps = RATE_STEP_FRACTION * h.abs();
         let mut yp = *y;
         for (yi, fi) in yp.iter_mut().zip(f) {
@@ -231,12 +230,7 @@ where
     /// Whether |α| may come within the margin of α_s inside `step` (ends both inside the
     /// band, α = `a1` at its end), and where the predicted extreme is (offset from the step
     /// start).
-    pub(super) fn may_leave(
-        &mut self,
-        step: &ode::Step<'_, STATE_LEN>,
-        a1: f64,
-        dt: f64,
-    ) -> (bool, f64) {
+    pub(super) fn may_leave(&mut self, step: &ode::Step<'_, N>, a1: f64, dt: f64) -> (bool, f64) {
         let a0 = self.alpha_prev;
         let phase = self.omega.map_or(PREDICTOR_MAX_PHASE, |w| w * dt);
         let reach = (0.5 * phase.min(std::f64::consts::PI)).cos() * (1.0 - EXAMINE_MARGIN);
@@ -273,19 +267,19 @@ where
     }
 }
 
-impl<S, A> ode::Observer<STATE_LEN> for SettleWatch<S, A>
+impl<S, A, const N: usize> ode::Observer<N> for SettleWatch<S, A, N>
 where
-    S: FnMut(f64, &[f64; STATE_LEN], bool),
-    A: Fn(&[f64; STATE_LEN]) -> f64,
+    S: FnMut(f64, &[f64; N], bool),
+    A: Fn(&[f64; N]) -> f64,
 {
     const STEPS: bool = true;
 
     #[inline]
-    fn sample(&mut self, t: f64, y: &[f64; STATE_LEN]) {
+    fn sample(&mut self, t: f64, y: &[f64; N]) {
         (self.sample)(t, y, false)
     }
 
-    fn step(&mut self, step: &ode::Step<'_, STATE_LEN>) {
+    fn step(&mut self, step: &ode::Step<'_, N>) {
         let a = (self.alpha)(step.y_new);
         let g = a * a - self.settle2;
         let s_new = sign(g);
