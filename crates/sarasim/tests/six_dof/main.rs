@@ -15,6 +15,7 @@ mod counting_alloc;
 
 mod coast;
 mod common;
+mod descent;
 mod out_of_plane;
 mod planar_limit;
 mod restrainer;

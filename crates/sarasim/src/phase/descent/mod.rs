@@ -152,13 +152,9 @@ pub fn run(
                 inertia,
                 params.ground_altitude_m,
             );
-            if params.settled_model == SettledModel::QuasiSteady {
-                warnings.push(
-                    "descent: under six_dof the settled descent is flown by the full rigid body \
-                     to the ground (the quasi-steady model is planar)"
-                        .to_string(),
-                );
-            }
+            // The quasi-steady model is planar: the rigid body in three dimensions flies the
+            // settled descent with its full model to the ground (docs/models.md, Descent in
+            // three dimensions, gives the cost).
             fly(phase_ctx, params, &start, &model, warnings)
         }
     }
