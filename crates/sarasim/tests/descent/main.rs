@@ -10,9 +10,12 @@
 //!
 //! - [`physics`]: the checks above against closed forms;
 //! - [`paper`]: the paper's Fig 10 case and its numbers;
-//! - [`campaign`]: the quasi-steady descent against the full model over dispersed runs.
+//! - [`campaign`]: the quasi-steady descent against the full model over dispersed runs;
+//! - [`six_dof`]: the descent in three dimensions: the riser pendulum in two orthogonal planes and
+//!   a conical swing, torque-free free fall without air and canopies.
 
 mod campaign;
 mod common;
 mod paper;
 mod physics;
+mod six_dof;

@@ -48,7 +48,7 @@ fn with(extra: &[&'static str]) -> Vec<&'static str> {
 #[test]
 fn the_descent_in_six_dof_equals_the_planar_descent_in_the_pitch_plane() {
     // No crosswind (a wind along downrange), the start in the pitch plane, the same (full)
-    // settled model on both sides: the rigid body in three dimensions flies the planar
+    // settled model on both sides, with and without added mass: the rigid body in three dimensions flies the planar
     // descent. Both integrate at 1e-12; they take different steps (13 against 8 components in
     // the error norm), so they differ by the integrators' error.
     for sets in [
@@ -56,6 +56,13 @@ fn the_descent_in_six_dof_equals_the_planar_descent_in_the_pitch_plane() {
         with(&[
             "environment.wind={ model = \"power_law\", reference_speed_m_s = 8, \
              reference_height_m = 10, direction_deg = 0 }",
+        ]),
+        // the canopies' added mass (the linear system of the tensions) and risers attached
+        // off the axis (the attachment point's planar (d, e) in body axes)
+        with(&[
+            "descent.added_mass=\"lamb\"",
+            "descent.parachutes[0].attachment_lateral_m=0.05",
+            "descent.parachutes[1].attachment_lateral_m=-0.03",
         ]),
     ] {
         let planar = descent(&sets, DynamicsModel::Planar);
