@@ -155,6 +155,33 @@ fn the_sara_scenario_flies_entry_stabilization_and_descent_in_six_dof() {
             first[j]
         );
     }
+    // and the descent where the stabilisation ended: its 3-D attitude, rates and crossrange
+    let last = stab.history.last().map(<[f64]>::to_vec).unwrap_or_default();
+    let first = descent
+        .history
+        .row(0)
+        .map(<[f64]>::to_vec)
+        .unwrap_or_default();
+    for col in [
+        "t_s",
+        "altitude_m",
+        "crossrange_m",
+        "aoa_deg",
+        "total_aoa_deg",
+        "beta_deg",
+        "pitch_rate_rad_s",
+        "roll_rate_rad_s",
+        "yaw_rate_rad_s",
+    ] {
+        let i = stab.history.column_index(col).unwrap_or(usize::MAX);
+        let j = descent.history.column_index(col).unwrap_or(usize::MAX);
+        assert!(
+            (last[i] - first[j]).abs() < 1e-9,
+            "{col} jumps into the descent: {} vs {}",
+            last[i],
+            first[j]
+        );
+    }
 }
 
 #[test]

@@ -47,12 +47,19 @@
 //! found before it starts, and the full model flies the surface layer. docs/models.md
 //! (Descent) has the derivations.
 //!
+//! Under `[dynamics] model = "six_dof"` the same driver flies the rigid body in three
+//! dimensions under the risers (`riser3d`: the attachment points body-fixed 3-vectors, the 3-D
+//! wind, the added-mass system with the full inertia tensor; no crossrange point mass), with
+//! the full model to the ground (the slow manifold is the planar body's). docs/models.md
+//! (Descent in three dimensions).
+//!
 //! Units SI, angles in radians; history columns and summary keys carry their units.
 //!
 //! Layout: `params` (the public parameters), `canopy` (each parachute's inflation schedule and
 //! status; the attached canopies of a segment), `triggers` (trigger conditions, their firing
-//! in cascades, the levels a segment waits for, the event list of both models), `riser` (the
-//! right-hand side: risers and added mass), `quasi_steady` (the slow manifold), `settle` (the
+//! in cascades, the levels a segment waits for, the event list of both models), `body` (what
+//! the driver reads of a model, `DescentBody<N>`), `riser` (the planar right-hand side: risers
+//! and added mass), `riser3d` (the same on the rigid body in three dimensions), `quasi_steady` (the slow manifold), `settle` (the
 //! settle watch of a full-model segment), `recorder` (history rows, peak loads), `summary`.
 //! [`run`] fires the due triggers, plans a segment, flies it with the full or the
 //! quasi-steady model, and repeats to the ground.
