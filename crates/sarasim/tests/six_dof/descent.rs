@@ -168,7 +168,9 @@ fn the_descent_turned_about_the_vertical_is_the_same_descent_turned() {
     // Still air over the spherical Earth, and a constant wind turned with the start over the
     // flat Earth (where a wind of fixed components is the same field everywhere): the whole
     // solution turns about the vertical through the start, the landing offset by ψ.
-    let cases: [(&[&str], fn(f64) -> String); 2] = [
+    // (the case's settings, its wind for a turn ψ)
+    type Case<'a> = (&'a [&'a str], fn(f64) -> String);
+    let cases: [Case; 2] = [
         (&[], |_| String::new()),
         (&["environment.earth_shape=\"flat\""], |psi| {
             format!(
