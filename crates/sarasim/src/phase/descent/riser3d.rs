@@ -313,3 +313,127 @@ impl DescentDynamics3d<'_> {
         (out, e)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::rigid_body::{Quaternion, platform_inertia};
+    use crate::phase::descent::canopy::Active;
+
+    /// sara.toml with `sets` applied.
+    fn sara(sets: &[&str]) -> crate::scenario::Scenario {
+        let overrides: Vec<crate::scenario::Override> =
+            sets.iter().filter_map(|s| s.parse().ok()).collect();
+        assert_eq!(overrides.len(), sets.len(), "{sets:?}");
+        match crate::scenario::load_str(
+            include_str!("../../../../../scenarios/sara.toml"),
+            "scenarios/sara.toml",
+            &overrides,
+        ) {
+            Ok(s) => s,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// The tensions of the 3-D added-mass system satisfy its definition: with the rates the
+    /// right-hand side gives (dv/dt, dω/dt from all the loads), each riser carries
+    /// T_i = D_i + ṁ_a,i V_a,i + m_a,i ê_i · a_i, a_i = a + ω̇ × r_i + ω × (ω × r_i) the
+    /// attachment point's acceleration, at tumbling states off the pitch plane (all three
+    /// rates, sideslip, a crosswind, products of inertia), two canopies, one inflating.
+    #[test]
+    fn added_mass_tensions_satisfy_the_attachment_point_equations_in_three_dimensions() {
+        let wind = "environment.wind={ model = \"power_law\", reference_speed_m_s = 9, reference_height_m = 10, direction_deg = 70 }";
+        let spec = sara(&[wind, "platform.inertia_products_kg_m2=[1.5, -2.0, 0.8]"]).spec;
+        let p = &spec.platform;
+        let aero = spec
+            .aero
+            .clone()
+            .unwrap_or_else(|| panic!("sara has [aero]"));
+        let inertia = platform_inertia(p).unwrap_or_else(|e| panic!("{e}"));
+        let model = DescentDynamics3d::new(&spec.environment, p, &aero, inertia, 0.0);
+        let mut seg = Segment {
+            n: 2,
+            added_mass: true,
+            ..Segment::default()
+        };
+        seg.chutes[0] = Active {
+            r_axial_m: -0.9,
+            r_normal_m: 0.05,
+            area0_m2: 2.2,
+            area1_m2: 2.2,
+            t_cut: f64::INFINITY,
+            added_volume_m3: 1.2,
+            ..Active::default()
+        };
+        seg.chutes[1] = Active {
+            r_axial_m: -1.0,
+            r_normal_m: -0.02,
+            area0_m2: 32.0,
+            area1_m2: 32.0,
+            fill1_s: 2.0,
+            exponent: 2.0,
+            t_cut: f64::INFINITY,
+            added_volume_m3: 60.0,
+            ..Active::default()
+        };
+        let mut checked = 0;
+        for i in 0..40 {
+            let k = i as f64;
+            let h = 200.0 + 120.0 * k;
+            let re = spec.environment.earth_radius_m;
+            let (sl, cl) = (1e-4 * k).sin_cos();
+            let q = Quaternion::from_axis_angle(
+                [0.3 + 0.1 * (k).sin(), -0.7, 0.2 * (1.3 * k).cos()],
+                0.4 + 0.05 * k,
+            )
+            .normalized()
+            .to_array();
+            let y = [
+                (re + h) * cl,
+                (re + h) * sl,
+                30.0 * k,
+                -12.0 - 1.5 * k,
+                4.0 * (0.7 * k).sin(),
+                3.0 * (0.4 * k).cos(),
+                q[0],
+                q[1],
+                q[2],
+                q[3],
+                0.3 * (0.9 * k).sin(),
+                0.5 * (1.1 * k).cos(),
+                -0.4 * (0.6 * k).sin(),
+            ];
+            let t = 0.05 * k;
+            let mut dy = [0.0; N];
+            let parts = model.derivatives(t, &y, &seg, &mut dy);
+            let (_, e) = model.risers::<true>(t, &y, &seg, &parts);
+            if e.tension[..2].iter().any(|&tk| tk <= 0.0) {
+                continue; // clamped: the equations hold only for taut risers
+            }
+            checked += 1;
+            let s = RigidState::of(&y);
+            let w = s.rate_rad_s;
+            let a_b = mat_t_vec(&parts.rotation, [dy[3], dy[4], dy[5]]);
+            let w_dot = [dy[10], dy[11], dy[12]];
+            let rho = parts.aero.density_kg_m3;
+            for (j, ch) in seg.chutes[..2].iter().enumerate() {
+                let r = [ch.r_axial_m, 0.0, -ch.r_normal_m];
+                let va = add(parts.aero.air_velocity_body_m_s, cross(w, r));
+                let v = norm(va);
+                let e_hat = scale(va, 1.0 / v);
+                let (area, rate) = ch.area(t);
+                let f = area / ch.area0_m2;
+                let ma = ch.added_volume_m3 * rho * f * f.sqrt();
+                let ma_rate = ch.added_volume_m3 * rho * 1.5 * f.sqrt() * rate / ch.area0_m2;
+                let a_att = add(add(a_b, cross(w_dot, r)), cross(w, cross(w, r)));
+                let expected = 0.5 * rho * v * v * area + ma_rate * v + ma * dot(e_hat, a_att);
+                let got = e.tension[j];
+                assert!(
+                    (got - expected).abs() <= 1e-10 * expected.abs().max(1.0),
+                    "state {i}, riser {j}: T = {got} against {expected}"
+                );
+            }
+        }
+        assert!(checked >= 20, "only {checked} states with taut risers");
+    }
+}
