@@ -9,7 +9,7 @@ use common::{SARA_MC, ok, sarasim, scratch};
 use std::path::Path;
 use std::process::Output;
 
-use sarasim::campaign::results::row_to_line;
+use sarasim::campaign::results::row_lines;
 use sarasim::campaign::{Campaign, CampaignSpec};
 use sarasim::phase::PhaseName;
 
@@ -106,7 +106,8 @@ fn merge_refuses_missing_shards_and_other_campaigns() {
     ok(&sarasim(&["merge", &s(&a), &s(&c), "--out", &out]));
 }
 
-/// The rows a run of this campaign writes, computed through the library.
+/// The rows a run of this campaign writes, computed through the library: each its column
+/// list's line and its own.
 fn library_rows(indices: &[u64]) -> Vec<String> {
     let c = Campaign::new(CampaignSpec {
         text: read(Path::new(SARA_MC)),
@@ -120,7 +121,7 @@ fn library_rows(indices: &[u64]) -> Vec<String> {
     .unwrap();
     c.run_indices(indices, Default::default())
         .iter()
-        .map(row_to_line)
+        .map(row_lines)
         .collect()
 }
 
@@ -191,17 +192,21 @@ fn a_changed_digit_in_the_partial_file_is_detected_and_that_run_flown_again() {
     ok(&mc(&whole, &[]));
     let header = header(&whole);
     let lines = library_rows(&[3, 5]);
-    let (sum, body) = lines[0].split_once(' ').unwrap();
+    let (columns, row_line) = lines[0].split_once('\n').unwrap();
+    assert!(
+        columns.contains("\"columns\":[\"separation.pitch_rate_end_rad_s\""),
+        "{columns}"
+    );
+    let (sum, body) = row_line.split_once(' ').unwrap();
     let mut row: serde_json::Value = serde_json::from_str(body).unwrap();
-    assert_eq!(row["outputs"][0][0], "separation.pitch_rate_end_rad_s");
-    let value = row["outputs"][0][1].as_str().unwrap().to_owned();
+    let value = row["outputs"][0].as_str().unwrap().to_owned();
     // One digit changed, the check sum left as it was.
     let pos = value.rfind(|c: char| c.is_ascii_digit()).unwrap();
     let digit = value.as_bytes()[pos] - b'0';
     let mut changed = value.clone();
     changed.replace_range(pos..=pos, &((digit + 1) % 10).to_string());
-    row["outputs"][0][1] = changed.into();
-    let doctored = format!("{sum} {row}");
+    row["outputs"][0] = changed.into();
+    let doctored = format!("{columns}\n{sum} {row}");
     let doctored_dir = dir.join("doctored");
     interrupted(
         &doctored_dir,

@@ -61,7 +61,7 @@ fn a_run_is_a_function_of_seed_and_index_alone() {
     let all = c.run_shard(sarasim::campaign::shard::Shard::WHOLE, Hooks::default());
     // Running index 7 alone, or as part of another index list, gives the same row (compared
     // as text: NaN verdicts are not == themselves).
-    let line = sarasim::campaign::results::row_to_line;
+    let line = sarasim::campaign::results::row_lines;
     let alone = c.run_indices(&[7], Hooks::default());
     assert_eq!(line(&alone[0]), line(&all[7]));
     let mixed = c.run_indices(&[9, 7, 0], Hooks::default());
@@ -228,10 +228,15 @@ fn progress_and_row_hooks_see_every_run() {
     let bits = |r: &sarasim::campaign::RunRow| -> Vec<(String, u64)> {
         r.outputs
             .iter()
-            .map(|(k, v)| (k.clone(), v.to_bits()))
+            .map(|(k, v)| (k.to_owned(), v.to_bits()))
             .collect()
     };
     assert!(rows.windows(2).all(|w| bits(&w[0]) == bits(&w[1])));
+    // and they share one list of column names
+    assert!(
+        rows.windows(2)
+            .all(|w| std::sync::Arc::ptr_eq(w[0].outputs.columns(), w[1].outputs.columns()))
+    );
 }
 
 #[test]
@@ -356,7 +361,7 @@ fn a_campaign_row_is_the_full_run_of_its_draw() {
             .outputs
             .iter()
             .find(|(k, _)| *k == key)
-            .map(|(_, v)| *v)
+            .map(|(_, v)| v)
             .unwrap_or_else(|| panic!("{key} missing from the row"));
         assert_eq!(got.to_bits(), value.to_bits(), "{key}: {got} vs {value}");
     }

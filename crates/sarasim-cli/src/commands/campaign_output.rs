@@ -15,6 +15,7 @@
 //!   on the map instead (latitude against longitude, deg) with the 1, 2, 3 σ ellipses;
 //! - `g_m_vs_offset`: G_m of the coast against the drawn separation offset.
 
+use std::io::Write as _;
 use std::path::PathBuf;
 
 use sarasim::campaign::report::RequirementStats;
@@ -46,8 +47,12 @@ pub fn write_campaign(
     stats: &CampaignStats,
     formats: PlotFormats,
 ) -> Result<Vec<PathBuf>, CliError> {
-    let csv = table.to_csv();
-    let runs = out.write(RUNS_CSV, |w| w.write_all(csv.as_bytes()))?;
+    // row by row: at a million runs the text is gigabytes
+    let runs = out.write(RUNS_CSV, |w| {
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, w);
+        table.write_csv(&mut w)?;
+        w.flush()
+    })?;
     let json = stats_json(stats)?;
     let stats_path = out.write(STATS_JSON, |w| w.write_all(json.as_bytes()))?;
     let mut written = vec![runs, stats_path];

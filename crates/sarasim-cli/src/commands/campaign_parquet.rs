@@ -148,7 +148,7 @@ mod tests {
     use parquet::file::reader::{FileReader, SerializedFileReader};
     use parquet::record::Field;
     use sarasim::campaign::results::FailureKind;
-    use sarasim::campaign::{RunRow, RunStatus};
+    use sarasim::campaign::{RunOutputs, RunRow, RunStatus};
 
     /// Reads `bytes` back (through a file: the reader wants a `ChunkReader`): the column names
     /// and the rows' fields.
@@ -180,7 +180,7 @@ mod tests {
         RunRow {
             index,
             inputs: vec![input],
-            outputs: outputs.iter().map(|(k, v)| ((*k).to_owned(), *v)).collect(),
+            outputs: RunOutputs::from_pairs(outputs.iter().map(|(k, v)| ((*k).to_owned(), *v))),
             status: RunStatus::Ok,
         }
     }
@@ -200,7 +200,7 @@ mod tests {
             RunRow {
                 index: 1,
                 inputs: vec![f64::NAN],
-                outputs: vec![],
+                outputs: RunOutputs::default(),
                 status: RunStatus::Failed {
                     kind: FailureKind::Load,
                     message: "`platform.mass_kg`: must be positive, \"got\" −1 kg".to_owned(),

@@ -10,8 +10,8 @@
 //! indices, and writes the same `runs.csv` and `stats.json` as an uninterrupted run; the
 //! partial file is removed at the end. A partial file of another campaign is an error.
 
-use std::fs::{self, File, OpenOptions};
-use std::io::{BufWriter, Write};
+use std::fs::{File, OpenOptions};
+use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::sync::Mutex;
@@ -20,7 +20,7 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 use sarasim::campaign::report::{FileHash, RequirementInfo};
-use sarasim::campaign::results::{row_from_line, row_to_line};
+use sarasim::campaign::results::{PartialLines, PartialReader};
 use sarasim::campaign::runner::Files;
 use sarasim::campaign::shard::Shard;
 use sarasim::campaign::{
@@ -258,6 +258,8 @@ fn campaign_error(e: CampaignError) -> CliError {
 /// could not keep.
 struct PartialWriter<'s, W: Write> {
     w: BufWriter<W>,
+    lines: PartialLines,
+    line: String,
     pending: usize,
     last_flush: Instant,
     error: Option<std::io::Error>,
@@ -268,6 +270,8 @@ impl<'s, W: Write> PartialWriter<'s, W> {
     fn new(w: W, stop: &'s AtomicBool) -> Self {
         PartialWriter {
             w: BufWriter::new(w),
+            lines: PartialLines::default(),
+            line: String::new(),
             pending: 0,
             last_flush: Instant::now(),
             error: None,
@@ -279,9 +283,9 @@ impl<'s, W: Write> PartialWriter<'s, W> {
         if self.error.is_some() {
             return;
         }
-        let mut line = row_to_line(row);
-        line.push('\n');
-        let r = self.w.write_all(line.as_bytes()).and_then(|()| {
+        self.line.clear();
+        self.lines.push_row(row, &mut self.line);
+        let r = self.w.write_all(self.line.as_bytes()).and_then(|()| {
             self.pending += 1;
             if self.pending >= FLUSH_ROWS || self.last_flush.elapsed() >= FLUSH_INTERVAL {
                 self.pending = 0;
@@ -374,8 +378,8 @@ pub fn read_partial(
     info: &CampaignInfo,
     range: &std::ops::Range<u64>,
 ) -> Result<Option<Vec<RunRow>>, CliError> {
-    let bytes = match fs::read(path) {
-        Ok(b) => b,
+    let file = match File::open(path) {
+        Ok(f) => f,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => {
             return Err(CliError::Output(format!(
@@ -384,24 +388,30 @@ pub fn read_partial(
             )));
         }
     };
-    // Only complete lines count: drop whatever follows the last line break.
-    let end = bytes.iter().rposition(|b| *b == b'\n').map_or(0, |i| i + 1);
-    let text = String::from_utf8_lossy(&bytes[..end]);
-    let mut lines = text.lines();
+    // Read line by line (at a million runs the file is gigabytes); only complete lines count:
+    // whatever follows the last line break is dropped.
+    let mut reader = BufReader::with_capacity(1 << 16, file);
+    let mut line: Vec<u8> = Vec::new();
+    let read_error =
+        |e: std::io::Error| CliError::Output(format!("cannot read `{}`: {e}", path.display()));
+    let mut next_line = |line: &mut Vec<u8>| -> Result<bool, CliError> {
+        line.clear();
+        let n = reader.read_until(b'\n', line).map_err(read_error)?;
+        Ok(n > 0 && line.last() == Some(&b'\n'))
+    };
     #[derive(serde::Deserialize)]
     struct Header {
         campaign: CampaignInfo,
     }
-    let header: Option<Header> = lines.next().and_then(|l| serde_json::from_str(l).ok());
-    let Some(header) = header else {
-        if end == 0 {
+    if !next_line(&mut line)? {
+        if line.is_empty() {
             // Interrupted before even the header was written.
             return Ok(Some(Vec::new()));
         }
-        return Err(CliError::Input(format!(
-            "`{}` is not a partial campaign file; remove it to start afresh",
-            path.display()
-        )));
+        return Err(not_partial(path));
+    }
+    let Ok(header) = serde_json::from_slice::<Header>(&line) else {
+        return Err(not_partial(path));
     };
     if header.campaign.shard != info.shard || !header.campaign.same_campaign(info) {
         let mut diff = info.differences(&header.campaign);
@@ -418,12 +428,28 @@ pub fn read_partial(
         )));
     }
     let mut seen = std::collections::HashSet::new();
-    let rows = lines
-        .filter_map(row_from_line)
-        .filter(|r| range.contains(&r.index) && r.inputs.len() == info.inputs.len())
-        .filter(|r| seen.insert(r.index))
-        .collect();
+    let mut lines = PartialReader::default();
+    let mut rows = Vec::new();
+    while next_line(&mut line)? {
+        let Ok(text) = std::str::from_utf8(&line) else {
+            continue;
+        };
+        if let Some(r) = lines.read_line(text.trim_end_matches('\n'))
+            && range.contains(&r.index)
+            && r.inputs.len() == info.inputs.len()
+            && seen.insert(r.index)
+        {
+            rows.push(r);
+        }
+    }
     Ok(Some(rows))
+}
+
+fn not_partial(path: &Path) -> CliError {
+    CliError::Input(format!(
+        "`{}` is not a partial campaign file; remove it to start afresh",
+        path.display()
+    ))
 }
 
 fn header_line(info: &CampaignInfo) -> Result<String, CliError> {
@@ -516,12 +542,17 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<(), CliError> {
             ));
         }
         let header = header_line(&info)?;
-        let mut body = header;
-        for r in &done {
-            body.push_str(&row_to_line(r));
-            body.push('\n');
-        }
-        out.write(PARTIAL, |w| w.write_all(body.as_bytes()))?;
+        out.write(PARTIAL, |w| {
+            w.write_all(header.as_bytes())?;
+            let mut lines = PartialLines::default();
+            let mut text = String::new();
+            for r in &done {
+                text.clear();
+                lines.push_row(r, &mut text);
+                w.write_all(text.as_bytes())?;
+            }
+            Ok(())
+        })?;
         let file = OpenOptions::new()
             .append(true)
             .open(path)

@@ -28,5 +28,5 @@ pub mod sweep;
 mod dispersion_tests;
 
 pub use report::{CampaignInfo, CampaignStats, campaign_stats};
-pub use results::{ResultTable, RunRow, RunStatus};
+pub use results::{Columns, ResultTable, RunOutputs, RunRow, RunStatus};
 pub use runner::{Campaign, CampaignError, CampaignSpec, Hooks};

@@ -14,6 +14,7 @@
 
 use serde::Serialize;
 
+use super::results::RunOutputs;
 use crate::mission::requirements::check_outputs_with;
 use crate::mission::{Requirements, Sense};
 use crate::phase::PhaseName;
@@ -57,10 +58,7 @@ pub fn checks(requirements: &Requirements) -> Vec<RequirementCheck> {
 
 /// Checks that every limit of `requirements` names an output column of `row`'s phases, for
 /// the phases that ran in it (a row with no output of a phase does not tell).
-pub fn check_row_outputs(
-    requirements: &Requirements,
-    outputs: &[(String, f64)],
-) -> Result<(), String> {
+pub fn check_row_outputs(requirements: &Requirements, outputs: &RunOutputs) -> Result<(), String> {
     check_outputs_with(requirements, |phase: PhaseName| {
         let prefix = format!("{phase}.");
         let keys: Vec<String> = outputs
@@ -110,15 +108,17 @@ mod tests {
             }],
             ..Requirements::default()
         };
-        let row = vec![
+        let pairs = [
             ("descent.opening_load_main_n".to_owned(), 2.0),
             ("mission.max_g_m".to_owned(), 1e-6),
         ];
+        let row = RunOutputs::from_pairs(pairs.clone());
         let e = check_row_outputs(&req, &row).unwrap_err();
         assert!(e.contains("requirements.limits[0].output"), "{e}");
         assert!(e.contains("`opening_load_mian_n`"), "{e}");
         assert!(e.contains("its keys: opening_load_main_n"), "{e}");
         // A row where the descent did not run (a failed run, or --phase) does not tell.
-        assert!(check_row_outputs(&req, &row[1..]).is_ok());
+        let without_descent = RunOutputs::from_pairs(pairs[1..].to_vec());
+        assert!(check_row_outputs(&req, &without_descent).is_ok());
     }
 }

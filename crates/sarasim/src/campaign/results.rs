@@ -17,8 +17,10 @@
 //! column order is chosen so that merging shards gives the same order as one run over all
 //! indices (see [`union_columns`]).
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::fmt::Write as _;
+use std::io::{self, Write};
+use std::sync::Arc;
 
 use crate::phase::PhaseName;
 
@@ -101,6 +103,77 @@ impl RunStatus {
     }
 }
 
+/// The names of a run's output columns, in the run's order. Runs whose outputs have the same
+/// names in the same order share one list (a campaign's runs mostly do), so a campaign keeps
+/// each name once, not once per run: at a million runs of ~130 outputs the names alone would
+/// otherwise take gigabytes.
+pub type Columns = Arc<[String]>;
+
+/// A run's outputs: its values, and the (shared) list of their column names.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunOutputs {
+    columns: Columns,
+    values: Vec<f64>,
+}
+
+impl Default for RunOutputs {
+    fn default() -> Self {
+        RunOutputs {
+            columns: Arc::from(Vec::new()),
+            values: Vec::new(),
+        }
+    }
+}
+
+impl RunOutputs {
+    /// The values `values` of the columns `columns`; `None` when the lengths differ.
+    pub fn new(columns: Columns, values: Vec<f64>) -> Option<Self> {
+        (columns.len() == values.len()).then_some(RunOutputs { columns, values })
+    }
+
+    /// The outputs of `(name, value)` pairs, in their order, with a list of names of their own.
+    pub fn from_pairs(pairs: impl IntoIterator<Item = (String, f64)>) -> Self {
+        let (names, values): (Vec<String>, Vec<f64>) = pairs.into_iter().unzip();
+        RunOutputs {
+            columns: Arc::from(names),
+            values,
+        }
+    }
+
+    /// The column names.
+    pub fn columns(&self) -> &Columns {
+        &self.columns
+    }
+
+    /// The values, one per column.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// Number of outputs.
+    pub fn len(&self) -> usize {
+        self.values.len()
+    }
+
+    /// True when the run has no outputs (it failed).
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+
+    /// `(name, value)` pairs in the run's order.
+    pub fn iter(&self) -> impl Iterator<Item = (&str, f64)> + '_ {
+        self.columns
+            .iter()
+            .map(String::as_str)
+            .zip(self.values.iter().copied())
+    }
+
+    /// The value of column `name`, if the run has it.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.iter().find(|(k, _)| *k == name).map(|(_, v)| v)
+    }
+}
+
 /// One run's results.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunRow {
@@ -109,7 +182,7 @@ pub struct RunRow {
     /// The drawn inputs, one per input column (NaN when the draw failed).
     pub inputs: Vec<f64>,
     /// Output columns and values, in the run's own order.
-    pub outputs: Vec<(String, f64)>,
+    pub outputs: RunOutputs,
     /// How the run ended.
     pub status: RunStatus,
 }
@@ -195,26 +268,51 @@ pub enum TableError {
 
 impl ResultTable {
     /// The table of `rows` (any order; sorted by index here) with input columns `inputs`.
+    ///
+    /// Each row is converted as it is taken, so the rows and the table are not both held in
+    /// full; a row whose column list is the table's gives its values vector as it is.
     pub fn from_rows(inputs: &[String], mut rows: Vec<RunRow>) -> Self {
         rows.sort_by_key(|r| r.index);
-        let outputs = union_columns(
-            rows.iter()
-                .map(|r| r.outputs.iter().map(|(k, _)| k.as_str())),
-        );
-        let position: std::collections::HashMap<&str, usize> = outputs
+        // The distinct column lists in order of first use: their union is the union over
+        // every row's list (a list met again adds nothing).
+        let key = |c: &Columns| Arc::as_ptr(c).cast::<String>() as usize;
+        let mut seen: HashSet<usize> = HashSet::new();
+        let lists: Vec<Columns> = rows
+            .iter()
+            .map(|r| r.outputs.columns())
+            .filter(|c| seen.insert(key(c)))
+            .cloned()
+            .collect();
+        let outputs = union_columns(lists.iter().map(|c| c.iter().map(String::as_str)));
+        let position: HashMap<&str, usize> = outputs
             .iter()
             .enumerate()
             .map(|(i, c)| (c.as_str(), i))
             .collect();
+        // Where each list's columns go in the table's (None: the table's own list).
+        let maps: HashMap<usize, Option<Vec<usize>>> = lists
+            .iter()
+            .map(|c| {
+                let same = c.len() == outputs.len() && c.iter().zip(&outputs).all(|(a, b)| a == b);
+                let map = (!same).then(|| c.iter().map(|k| position[k.as_str()]).collect());
+                (key(c), map)
+            })
+            .collect();
+        drop(lists);
         let rows = rows
             .into_iter()
             .map(|r| {
-                let mut values = vec![f64::NAN; outputs.len()];
-                for (k, v) in &r.outputs {
-                    if let Some(&j) = position.get(k.as_str()) {
-                        values[j] = *v;
+                let map = &maps[&key(r.outputs.columns())];
+                let values = match map {
+                    None => r.outputs.values,
+                    Some(map) => {
+                        let mut values = vec![f64::NAN; outputs.len()];
+                        for (&j, v) in map.iter().zip(&r.outputs.values) {
+                            values[j] = *v;
+                        }
+                        values
                     }
-                }
+                };
                 let mut inputs_row = r.inputs;
                 inputs_row.resize(inputs.len(), f64::NAN);
                 TableRow {
@@ -252,14 +350,24 @@ impl ResultTable {
 
     /// The CSV text (header line, one line per row, `\n` line ends).
     pub fn to_csv(&self) -> String {
-        let mut s = String::with_capacity(64 + self.rows.len() * 16 * (self.outputs.len() + 4));
+        let mut bytes = Vec::with_capacity(64 + self.rows.len() * 16 * (self.outputs.len() + 4));
+        // writing to a vector cannot fail, and the text is UTF-8 (numbers and the fields)
+        let _ = self.write_csv(&mut bytes);
+        String::from_utf8(bytes).unwrap_or_default()
+    }
+
+    /// Writes [`ResultTable::to_csv`]'s text to `w` row by row, without building it in memory.
+    pub fn write_csv<W: Write>(&self, w: &mut W) -> io::Result<()> {
+        let mut s = String::with_capacity(64 + 24 * (self.inputs.len() + self.outputs.len()));
         s.push_str("index");
         for c in self.inputs.iter().chain(&self.outputs) {
             s.push(',');
             push_field(&mut s, c);
         }
         s.push_str(",status,error\n");
+        w.write_all(s.as_bytes())?;
         for r in &self.rows {
+            s.clear();
             let _ = write!(s, "{}", r.index);
             for v in r.inputs.iter().chain(&r.outputs) {
                 s.push(',');
@@ -270,8 +378,9 @@ impl ResultTable {
             s.push(',');
             push_field(&mut s, r.status.message());
             s.push('\n');
+            w.write_all(s.as_bytes())?;
         }
-        s
+        Ok(())
     }
 
     /// Parses a CSV text written by [`ResultTable::to_csv`]; `n_inputs` says how many columns
@@ -519,63 +628,132 @@ pub fn line_checksum(bytes: &[u8]) -> u64 {
         .fold(OFFSET, |h, b| (h ^ u64::from(*b)).wrapping_mul(PRIME))
 }
 
-/// One [`RunRow`] as one line of a partial file, without the line end: 16 hex digits of
-/// [`line_checksum`] of the rest, a space, and the row as JSON (numbers as shortest
-/// round-trip strings so that they parse back bit for bit).
-pub fn row_to_line(row: &RunRow) -> String {
-    let body = row_json(row);
-    format!("{:016x} {body}", line_checksum(body.as_bytes()))
+/// The lines of a partial file for a sequence of rows, each line 16 hex digits of
+/// [`line_checksum`] of the rest, a space, and a JSON object, numbers as shortest round-trip
+/// strings so that they parse back bit for bit. A run's column list is written once, on a line
+/// of its own (`{"columns_id": K, "columns": [names]}`), before the first row that uses it;
+/// a row line names it by its id (`{"index", "inputs", "columns_id", "outputs": [values],
+/// "status", "error"}`), so the file holds each name once, not once per run. An id means the
+/// list on the nearest line above that defines it (a resumed campaign appends with ids of its
+/// own after the lines it rewrote).
+#[derive(Debug, Default)]
+pub struct PartialLines {
+    /// The id of each column list written so far, by the list's address (the lists are kept
+    /// alive in `lists`, so an address is never reused for another list).
+    ids: HashMap<usize, u64>,
+    lists: Vec<Columns>,
 }
 
-fn row_json(row: &RunRow) -> String {
-    let num = |v: f64| {
-        let mut s = String::new();
-        push_number(&mut s, v);
-        s
-    };
-    let value = serde_json::json!({
-        "index": row.index,
-        "inputs": row.inputs.iter().map(|v| num(*v)).collect::<Vec<_>>(),
-        "outputs": row.outputs.iter().map(|(k, v)| (k.as_str(), num(*v))).collect::<Vec<_>>(),
-        "status": row.status.as_str(),
-        "error": row.status.message(),
-    });
-    value.to_string()
-}
-
-/// Parses a line written by [`row_to_line`]; `None` when it is not one (cut short, or changed
-/// since: its check sum does not match).
-pub fn row_from_line(line: &str) -> Option<RunRow> {
-    let (sum, body) = line.split_once(' ')?;
-    if sum.len() != 16 || u64::from_str_radix(sum, 16).ok()? != line_checksum(body.as_bytes()) {
-        return None;
+impl PartialLines {
+    /// Appends `row`'s line (after its column list's, if that is new) to `out`, each line
+    /// ending in `\n`.
+    pub fn push_row(&mut self, row: &RunRow, out: &mut String) {
+        let columns = row.outputs.columns();
+        let id = if row.outputs.is_empty() {
+            None
+        } else {
+            let address = Arc::as_ptr(columns).cast::<String>() as usize;
+            Some(match self.ids.get(&address) {
+                Some(&id) => id,
+                None => {
+                    let id = self.lists.len() as u64;
+                    self.ids.insert(address, id);
+                    self.lists.push(Arc::clone(columns));
+                    let body = serde_json::json!({ "columns_id": id, "columns": &**columns });
+                    push_line(out, &body.to_string());
+                    id
+                }
+            })
+        };
+        let mut body = String::with_capacity(64 + 24 * (row.inputs.len() + row.outputs.len()));
+        let _ = write!(body, "{{\"index\":{},\"inputs\":[", row.index);
+        push_numbers(&mut body, &row.inputs);
+        body.push_str("],");
+        if let Some(id) = id {
+            let _ = write!(body, "\"columns_id\":{id},");
+        }
+        body.push_str("\"outputs\":[");
+        push_numbers(&mut body, row.outputs.values());
+        let _ = write!(
+            body,
+            "],\"status\":{},\"error\":{}}}",
+            serde_json::Value::from(row.status.as_str()),
+            serde_json::Value::from(row.status.message())
+        );
+        push_line(out, &body);
     }
-    let v: serde_json::Value = serde_json::from_str(body).ok()?;
-    let index = v.get("index")?.as_u64()?;
-    let inputs = v
-        .get("inputs")?
-        .as_array()?
-        .iter()
-        .map(|x| parse_number(x.as_str()?))
-        .collect::<Option<Vec<f64>>>()?;
-    let outputs = v
-        .get("outputs")?
-        .as_array()?
-        .iter()
-        .map(|pair| {
-            let pair = pair.as_array()?;
-            let key = pair.first()?.as_str()?.to_owned();
-            let value = parse_number(pair.get(1)?.as_str()?)?;
-            Some((key, value))
+}
+
+/// The lines of `row` in a partial file of its own (its column list's line, if it has
+/// outputs, then its own), without the last line end.
+pub fn row_lines(row: &RunRow) -> String {
+    let mut text = String::new();
+    PartialLines::default().push_row(row, &mut text);
+    text.pop();
+    text
+}
+
+/// `body` with its check sum in front and a line end, appended to `out`.
+fn push_line(out: &mut String, body: &str) {
+    let _ = writeln!(out, "{:016x} {body}", line_checksum(body.as_bytes()));
+}
+
+/// The values as JSON strings (shortest round trip, empty for NaN), comma-separated.
+fn push_numbers(s: &mut String, values: &[f64]) {
+    for (i, v) in values.iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        s.push('"');
+        push_number(s, *v);
+        s.push('"');
+    }
+}
+
+/// Reads back the lines [`PartialLines`] wrote, in order.
+#[derive(Debug, Default)]
+pub struct PartialReader {
+    lists: HashMap<u64, Columns>,
+}
+
+impl PartialReader {
+    /// The row on `line`; `None` for a column-list line (which is remembered) and for a line
+    /// that is not one of [`PartialLines`]' (cut short, changed since: its check sum does not
+    /// match; or a row whose column list was never written).
+    pub fn read_line(&mut self, line: &str) -> Option<RunRow> {
+        let (sum, body) = line.split_once(' ')?;
+        if sum.len() != 16 || u64::from_str_radix(sum, 16).ok()? != line_checksum(body.as_bytes()) {
+            return None;
+        }
+        let v: serde_json::Value = serde_json::from_str(body).ok()?;
+        let strings = |key: &str| -> Option<Vec<&str>> {
+            v.get(key)?.as_array()?.iter().map(|x| x.as_str()).collect()
+        };
+        if let Some(names) = strings("columns") {
+            let id = v.get("columns_id")?.as_u64()?;
+            let list: Columns = names.into_iter().map(str::to_owned).collect();
+            self.lists.insert(id, list);
+            return None;
+        }
+        let numbers = |key: &str| -> Option<Vec<f64>> {
+            strings(key)?.into_iter().map(parse_number).collect()
+        };
+        let index = v.get("index")?.as_u64()?;
+        let inputs = numbers("inputs")?;
+        let values = numbers("outputs")?;
+        let outputs = match v.get("columns_id") {
+            Some(id) => RunOutputs::new(Arc::clone(self.lists.get(&id.as_u64()?)?), values)?,
+            None if values.is_empty() => RunOutputs::default(),
+            None => return None,
+        };
+        let status = RunStatus::parse(v.get("status")?.as_str()?, v.get("error")?.as_str()?)?;
+        Some(RunRow {
+            index,
+            inputs,
+            outputs,
+            status,
         })
-        .collect::<Option<Vec<_>>>()?;
-    let status = RunStatus::parse(v.get("status")?.as_str()?, v.get("error")?.as_str()?)?;
-    Some(RunRow {
-        index,
-        inputs,
-        outputs,
-        status,
-    })
+    }
 }
 
 #[cfg(test)]
@@ -586,7 +764,7 @@ mod tests {
         RunRow {
             index,
             inputs: vec![index as f64 * 0.1],
-            outputs: outputs.iter().map(|(k, v)| ((*k).to_owned(), *v)).collect(),
+            outputs: RunOutputs::from_pairs(outputs.iter().map(|(k, v)| ((*k).to_owned(), *v))),
             status: RunStatus::Ok,
         }
     }
@@ -597,7 +775,7 @@ mod tests {
             RunRow {
                 index: 1,
                 inputs: vec![f64::NAN],
-                outputs: vec![],
+                outputs: RunOutputs::default(),
                 status: RunStatus::Failed {
                     kind: FailureKind::Load,
                     message: "`platform.mass_kg`: must be positive, \"got\" -1".to_owned(),
@@ -681,42 +859,109 @@ mod tests {
         assert!(e.to_string().contains("outside"), "{e}");
     }
 
+    /// The lines of `rows`, written in order.
+    fn partial_text(rows: &[RunRow]) -> String {
+        let mut lines = PartialLines::default();
+        let mut text = String::new();
+        for r in rows {
+            lines.push_row(r, &mut text);
+        }
+        text
+    }
+
     #[test]
     fn partial_lines_round_trip_and_reject_truncation() {
-        for r in rows() {
-            let line = row_to_line(&r);
-            let back = row_from_line(&line).unwrap();
+        let text = partial_text(&rows());
+        let mut reader = PartialReader::default();
+        let back: Vec<RunRow> = text.lines().filter_map(|l| reader.read_line(l)).collect();
+        assert_eq!(back.len(), rows().len());
+        for (back, r) in back.iter().zip(&rows()) {
             assert_eq!(back.index, r.index);
             assert_eq!(back.status, r.status);
             assert_eq!(back.outputs.len(), r.outputs.len());
-            for ((k1, v1), (k2, v2)) in back.outputs.iter().zip(&r.outputs) {
+            for ((k1, v1), (k2, v2)) in back.outputs.iter().zip(r.outputs.iter()) {
                 assert_eq!(k1, k2);
                 assert_eq!(v1.to_bits(), v2.to_bits());
             }
-            assert!(row_from_line(&line[..line.len() - 1]).is_none());
         }
+        for line in text.lines() {
+            let mut reader = PartialReader::default();
+            assert!(reader.read_line(&line[..line.len() - 1]).is_none());
+        }
+        // a row whose column list was never read is not taken
+        let row_line = text.lines().nth(1).unwrap();
+        assert!(row_line.contains("\"index\":0"), "{row_line}");
+        assert!(PartialReader::default().read_line(row_line).is_none());
+    }
+
+    #[test]
+    fn runs_sharing_a_column_list_write_it_once() {
+        let columns: Columns = Arc::from(vec!["coast.apogee_m".to_owned(), "req.x".to_owned()]);
+        let shared = |index: u64, a: f64| RunRow {
+            index,
+            inputs: vec![a],
+            outputs: RunOutputs::new(Arc::clone(&columns), vec![a, 1.0]).unwrap(),
+            status: RunStatus::Ok,
+        };
+        let runs: Vec<RunRow> = (0..50).map(|i| shared(i, i as f64 * 0.37)).collect();
+        let text = partial_text(&runs);
+        assert_eq!(text.matches("coast.apogee_m").count(), 1, "{text}");
+        assert_eq!(text.lines().count(), 51);
+        let mut reader = PartialReader::default();
+        let back: Vec<RunRow> = text.lines().filter_map(|l| reader.read_line(l)).collect();
+        assert_eq!(back, runs);
+        // read back, the runs share one list again, and the table takes their values as they are
+        assert!(
+            back.windows(2)
+                .all(|w| Arc::ptr_eq(w[0].outputs.columns(), w[1].outputs.columns()))
+        );
+        let table = ResultTable::from_rows(&["k".to_owned()], back);
+        assert_eq!(table.outputs, ["coast.apogee_m", "req.x"]);
+        assert_eq!(
+            table.rows[7].outputs[0].to_bits(),
+            (7.0_f64 * 0.37).to_bits()
+        );
+        // and the CSV is the one of rows with lists of their own
+        let own: Vec<RunRow> = runs
+            .iter()
+            .map(|r| RunRow {
+                outputs: RunOutputs::from_pairs(r.outputs.iter().map(|(k, v)| (k.to_owned(), v))),
+                ..r.clone()
+            })
+            .collect();
+        assert_eq!(
+            table.to_csv(),
+            ResultTable::from_rows(&["k".to_owned()], own).to_csv()
+        );
     }
 
     #[test]
     fn a_changed_digit_in_a_partial_line_is_detected() {
         let r = row(3, &[("coast.apogee_m", 123_456.789), ("separation.b", 2.0)]);
-        let line = row_to_line(&r);
-        assert!(row_from_line(&line).is_some());
+        let text = partial_text(std::slice::from_ref(&r));
+        let (columns, line) = text.split_once('\n').unwrap();
+        let line = line.trim_end();
+        let read = |l: &str| {
+            let mut reader = PartialReader::default();
+            assert!(reader.read_line(columns).is_none());
+            reader.read_line(l)
+        };
+        assert!(read(line).is_some());
         // Every digit of the row, changed to each other digit, in turn.
         let body_start = line.find(' ').unwrap() + 1;
         let mut tried = 0;
         for (i, c) in line.char_indices().skip(body_start) {
             let Some(d) = c.to_digit(10) else { continue };
             for e in (0..10).filter(|e| *e != d) {
-                let mut changed = line.clone();
+                let mut changed = line.to_owned();
                 changed.replace_range(i..i + 1, &e.to_string());
-                assert!(row_from_line(&changed).is_none(), "{changed}");
+                assert!(read(&changed).is_none(), "{changed}");
                 tried += 1;
             }
         }
         assert!(tried > 100, "{tried}");
         // A line without its sum (an older partial file) is not taken either.
-        assert!(row_from_line(&line[body_start..]).is_none());
+        assert!(read(&line[body_start..]).is_none());
     }
 
     #[test]

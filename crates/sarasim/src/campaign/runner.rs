@@ -27,7 +27,7 @@ use std::sync::{Arc, Mutex};
 use rayon::prelude::*;
 
 use super::requirements::{RequirementCheck, checks};
-use super::results::{FailureKind, RunRow, RunStatus, one_line};
+use super::results::{Columns, FailureKind, RunOutputs, RunRow, RunStatus, one_line};
 use super::rng::run_rng;
 use super::shard::Shard;
 use crate::dispersion::{Dispersion, DispersionError, expand_keys, sample};
@@ -177,6 +177,11 @@ pub struct Campaign {
     /// The nominal scenario's `integrator.warn_rhs_evaluations`.
     warn_rhs_evaluations: usize,
     site: Option<super::landing::SiteInfo>,
+    /// The requirement verdicts' column names, in [`Campaign::requirements`]' order.
+    requirement_columns: Vec<String>,
+    /// The distinct output column lists of the runs so far: runs with the same outputs share
+    /// one list ([`Columns`]).
+    column_lists: Mutex<Vec<Columns>>,
 }
 
 /// What one run flies: the mission specification with its draws applied, and the `[mission]`
@@ -208,8 +213,11 @@ impl Campaign {
                     .unwrap_or(false)
             })
             .collect();
+        let requirements = checks(&base.requirements);
         let mut campaign = Campaign {
-            requirements: checks(&base.requirements),
+            requirement_columns: requirements.iter().map(RequirementCheck::column).collect(),
+            column_lists: Mutex::new(Vec::new()),
+            requirements,
             limits: base.requirements.clone(),
             spec,
             phases,
@@ -502,7 +510,7 @@ impl Campaign {
         RunRow {
             index,
             inputs,
-            outputs: Vec::new(),
+            outputs: RunOutputs::default(),
             status: RunStatus::Failed {
                 kind,
                 message: one_line(&message),
@@ -514,24 +522,29 @@ impl Campaign {
     /// ([`MissionSummary::to_summary`]) as `mission.key`, and the requirement verdicts of
     /// [`evaluate`] as `req.<name>` (1 met, 0 violated, NaN not evaluated), then the
     /// integrator's work as `solver.phase.key` (solver diagnostics, apart from the physics).
-    fn outputs(&self, result: &MissionResult) -> Vec<(String, f64)> {
+    /// The names are matched against the column lists of earlier runs without being built:
+    /// a run whose outputs another run already had shares that run's list.
+    fn outputs(&self, result: &MissionResult) -> RunOutputs {
         let mission = MissionSummary::of(result).to_summary();
-        let mut out: Vec<(String, f64)> = Vec::with_capacity(
-            result.phases.iter().map(|p| p.summary.len()).sum::<usize>()
-                + mission.len()
-                + self.requirements.len()
-                + result.phases.len(),
-        );
+        let n = result.phases.iter().map(|p| p.summary.len()).sum::<usize>()
+            + mission.len()
+            + self.requirements.len()
+            + result.phases.len();
+        // each name as the concatenation of three parts
+        let mut names: Vec<[&str; 3]> = Vec::with_capacity(n);
+        let mut values: Vec<f64> = Vec::with_capacity(n);
         for p in &result.phases {
             for e in p.summary.entries() {
-                out.push((format!("{}.{}", p.phase, e.key), e.value));
+                names.push([p.phase.as_str(), ".", &e.key]);
+                values.push(e.value);
             }
         }
         for e in mission.entries() {
-            out.push((format!("mission.{}", e.key), e.value));
+            names.push(["mission.", &e.key, ""]);
+            values.push(e.value);
         }
         let verdicts = evaluate(&self.limits, result);
-        for c in &self.requirements {
+        for (c, column) in self.requirements.iter().zip(&self.requirement_columns) {
             let v = match verdicts
                 .iter()
                 .find(|v| v.name == c.name)
@@ -541,15 +554,44 @@ impl Campaign {
                 Some(Verdict::Violated) => 0.0,
                 Some(Verdict::NotEvaluated) | None => f64::NAN,
             };
-            out.push((c.column(), v));
+            names.push([column, "", ""]);
+            values.push(v);
         }
         for p in &result.phases {
-            out.push((
-                format!("{SOLVER_PREFIX}{}.rhs_evaluations", p.phase),
-                p.solver.rhs_evaluations as f64,
-            ));
+            names.push([SOLVER_PREFIX, p.phase.as_str(), ".rhs_evaluations"]);
+            values.push(p.solver.rhs_evaluations as f64);
         }
-        out
+        let columns = self.column_list(&names);
+        RunOutputs::new(columns, values).unwrap_or_default()
+    }
+
+    /// The shared column list whose names are `names` (each the concatenation of its parts),
+    /// added to the campaign's lists when no earlier run had it.
+    fn column_list(&self, names: &[[&str; 3]]) -> Columns {
+        let matches = |list: &Columns| {
+            list.len() == names.len()
+                && list.iter().zip(names).all(|(have, parts)| {
+                    let mut rest = have.as_str();
+                    for p in parts {
+                        match rest.strip_prefix(p) {
+                            Some(r) => rest = r,
+                            None => return false,
+                        }
+                    }
+                    rest.is_empty()
+                })
+        };
+        // a poisoned lock (a panic while another run held it) only loses the sharing
+        let mut lists = match self.column_lists.lock() {
+            Ok(l) => l,
+            Err(poisoned) => poisoned.into_inner(),
+        };
+        if let Some(list) = lists.iter().find(|l| matches(l)) {
+            return Arc::clone(list);
+        }
+        let list: Columns = names.iter().map(|p| p.concat()).collect();
+        lists.push(Arc::clone(&list));
+        list
     }
 }
 

@@ -66,9 +66,13 @@ fn a_full_disk_stops_the_campaign_at_once_keeping_the_whole_rows_written() {
         .filter(|l| l.ends_with('\n'))
         .collect();
     assert!(!complete.is_empty());
-    for line in complete {
-        assert!(row_from_line(line.trim_end()).is_some(), "{line}");
-    }
+    let mut reader = PartialReader::default();
+    let rows_read = complete
+        .iter()
+        .filter(|line| reader.read_line(line.trim_end()).is_some())
+        .count();
+    // every complete line is a row, or the column list the rows after it name (written once)
+    assert_eq!(rows_read + 1, complete.len(), "{text}");
 }
 
 #[test]
