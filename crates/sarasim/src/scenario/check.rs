@@ -87,6 +87,18 @@ impl Checks {
         &self.issues
     }
 
+    /// True when a value of the table `path` (or `path` itself) was rejected: a check that
+    /// derives from that table's values (an inertia tensor from its mass and moments) is then
+    /// left out, so that one wrong value gives one error, not a second one about what follows
+    /// from it.
+    pub fn rejected_under(&self, path: &str) -> bool {
+        self.issues.iter().any(|i| {
+            i.path
+                .strip_prefix(path)
+                .is_some_and(|rest| rest.is_empty() || rest.starts_with(['.', '[']))
+        })
+    }
+
     /// Consumes the checker: `Ok(value)` when nothing was rejected, else the issues.
     pub fn finish<T>(self, value: T) -> Result<T, Vec<Issue>> {
         if self.issues.is_empty() {

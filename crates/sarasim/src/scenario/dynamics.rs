@@ -36,7 +36,9 @@ impl DynamicsConfig {
         checks: &mut Checks,
     ) -> DynamicsModel {
         if self.model == DynamicsModel::SixDof {
-            if let Err(e) = platform_inertia(platform) {
+            if checks.rejected_under("platform") {
+                // the tensor comes from those values: their own errors say what is wrong
+            } else if let Err(e) = platform_inertia(platform) {
                 checks.push(
                     "platform.roll_inertia_kg_m2",
                     format!(

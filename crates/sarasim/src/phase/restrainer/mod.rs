@@ -258,8 +258,9 @@ fn end_warning(
 }
 
 /// The restrainer in three dimensions (tether model, `[dynamics] model = "six_dof"`): the
-/// planar summary keys (the pitch rates the body rates q; no impacts: the contact between
-/// the bodies is not modelled in 3-D), the cord's work and the end's roll and yaw rates.
+/// planar summary keys (the pitch rates the body rates q; the impacts 0 where the bodies never
+/// overlapped and NaN where they did, since the contact between the bodies is not modelled in
+/// 3-D), the cord's work and the end's roll and yaw rates.
 fn run_3d(
     ctx: &PhaseContext<'_>,
     params: &RestrainerParams,
@@ -283,7 +284,8 @@ fn run_3d(
     )
     .into_iter()
     .collect();
-    if outcome.min_base_opening_m < -1e-6 {
+    let overlapped = outcome.min_base_opening_m < -1e-6;
+    if overlapped {
         warnings.push(format!(
             "the platform's base went {:.3} mm behind the booster's front face while the two \
              were side by side: the contact between the bodies is not modelled in three \
@@ -302,6 +304,12 @@ fn run_3d(
         "release_time_s",
         outcome.release_time_s.map_or(f64::NAN, |t| t - outcome.t0),
     );
+    // No contact is modelled in 3-D: where the bodies never overlapped there was no impact
+    // (the count the planar restrainer gives then too); where they did, the count is unknown.
+    let no_impact = if overlapped { f64::NAN } else { 0.0 };
+    summary.set("impacts", no_impact);
+    summary.set("max_impact_speed_m_s", no_impact);
+    summary.set("impact_energy_loss_j", no_impact);
     summary.set("cord_work_j", model.work_j(y));
     summary.set("roll_rate_end_rad_s", p.rate_body_rad_s[0]);
     summary.set("yaw_rate_end_rad_s", p.rate_body_rad_s[2]);
