@@ -364,3 +364,199 @@ fn the_six_dof_coast_continues_the_separations_three_dimensional_motion() {
 fn column_first(h: &History, name: &str) -> f64 {
     column(h, name)[0]
 }
+
+/// Run 7 of `sarasim montecarlo scenarios/sara-mc.toml --runs 24 --seed 2026 --phase
+/// separation --set dynamics.model=six_dof` (issue #17): its drawn separation and platform
+/// values, as `--replay 7` prints them.
+const MC_2026_RUN_7: [&str; 28] = [
+    "dynamics.model=six_dof",
+    "separation.springs[0].force_scale=1.0230247539475237",
+    "separation.springs[1].force_scale=0.9967151038427682",
+    "separation.springs[2].force_scale=1.005858639925315",
+    "separation.springs[3].force_scale=0.9695339525761802",
+    "separation.springs[4].force_scale=0.9925459667274659",
+    "separation.springs[5].force_scale=1.048811248604628",
+    "separation.springs[6].force_scale=0.9937401215629184",
+    "separation.springs[7].force_scale=0.9758889853194606",
+    "separation.springs[8].force_scale=0.9984704729530283",
+    "separation.springs[9].force_scale=1.016380910845187",
+    "separation.springs[10].force_scale=1.031590161378239",
+    "separation.springs[11].force_scale=1.0150054238504196",
+    "separation.springs[0].release_delay_ms=4.465805756672353",
+    "separation.springs[1].release_delay_ms=3.35300209667506",
+    "separation.springs[2].release_delay_ms=3.3652542998274204",
+    "separation.springs[3].release_delay_ms=4.161442043839932",
+    "separation.springs[4].release_delay_ms=3.1108167839733225",
+    "separation.springs[5].release_delay_ms=2.3096096430789714",
+    "separation.springs[6].release_delay_ms=1.4855200419682115",
+    "separation.springs[7].release_delay_ms=0.6303122188627657",
+    "separation.springs[8].release_delay_ms=2.866866649427515",
+    "separation.springs[9].release_delay_ms=2.032685967495522",
+    "separation.springs[10].release_delay_ms=5.361453841173945",
+    "separation.springs[11].release_delay_ms=1.926187000232063",
+    "separation.offset_mm=32.53976900882221",
+    "platform.mass_kg=215.50875995577022",
+    "platform.pitch_inertia_kg_m2=216.01172454023353",
+];
+
+/// Issue #17: the six_dof separation of campaign run 7 ends, and as the planar one does.
+/// Every spring was released late (0.6-5.4 ms); the skew puts the pads near the hinge up to
+/// R α0²/8 = 66 µm outside the rim of the booster face (as wide as the joint), and a release
+/// took them for pads passing beyond the rim: 10 of the 12 springs never pushed (0.04 J of
+/// spring work, 0.027 m/s), and the bodies were still within reach after 30 s.
+#[test]
+fn campaign_run_7_separates_in_three_dimensions_as_in_the_plane() {
+    let spec = sara(&MC_2026_RUN_7).spec;
+    let six = fly(&spec, DynamicsModel::SixDof, &[PhaseName::Separation]);
+    let planar = fly(&spec, DynamicsModel::Planar, &[PhaseName::Separation]);
+    let get = |r: &PhaseResult, key: &str| r.summary.get(key).unwrap();
+    let (s, p) = (&six[0], &planar[0]);
+    let dv = relative(
+        get(s, "relative_velocity_m_s"),
+        get(p, "relative_velocity_m_s"),
+        1e-12,
+    );
+    let de = relative(get(s, "kinetic_energy_j"), get(s, "spring_energy_j"), 1e-12);
+    eprintln!(
+        "run 7: v_rel {:.6} m/s six_dof, {:.6} planar ({dv:.1e}), springs touched {} and {}, \
+         KE − W {de:.1e} of W, duration {:.4} s",
+        get(s, "relative_velocity_m_s"),
+        get(p, "relative_velocity_m_s"),
+        get(s, "springs_touched"),
+        get(p, "springs_touched"),
+        get(s, "duration_s"),
+    );
+    assert!(dv < 1e-3, "relative velocity {dv:e}");
+    assert!(de < 1e-6, "KE vs spring work {de:e}");
+    assert!((get(s, "springs_touched") - get(p, "springs_touched")).abs() < 0.5);
+    assert!(
+        s.warnings.iter().all(|w| !w.contains("rim")),
+        "{:?}",
+        s.warnings
+    );
+}
+
+/// A release delay common to every spring holds the joint closed a little longer and changes
+/// nothing else: the bodies do not move before it, so the separation is the undelayed one
+/// shifted in time (in the plane and in three dimensions, with the skew out of the plane).
+#[test]
+fn a_common_release_delay_only_shifts_the_separation_in_time() {
+    for (name, azimuth_deg) in [("skew about spring 1", 0.0), ("skew at 40°", 40.0)] {
+        let mut delayed = skewed(35.0, azimuth_deg);
+        for s in &mut delayed.springs {
+            s.release_delay_s = 2e-3;
+        }
+        let (undelayed, delayed) = (spec(skewed(35.0, azimuth_deg)), spec(delayed));
+        let (model, now) = outcome(&undelayed);
+        let (_, later) = outcome(&delayed);
+        let (v0, v1) = (
+            model.relative_velocity(&now.y_end),
+            model.relative_velocity(&later.y_end),
+        );
+        let (w0, w1) = (
+            two_body_3d::platform(&now.y_end).rate_body_rad_s,
+            two_body_3d::platform(&later.y_end).rate_body_rad_s,
+        );
+        let dv = (v1 / v0 - 1.0).abs();
+        let dw = norm([w1[0] - w0[0], w1[1] - w0[1], w1[2] - w0[2]]) / norm(w0);
+        let dt = (later.t_end - now.t_end - 2e-3).abs();
+        eprintln!(
+            "{name}: v_rel {v0:.6} → {v1:.6} m/s ({dv:.1e}), ω_p {dw:.1e}, duration {dt:.1e} s, \
+             springs touched {} → {}",
+            now.springs_touched, later.springs_touched
+        );
+        assert!(dv < 1e-9, "{name}: v_rel {dv:e}");
+        assert!(dw < 1e-9, "{name}: ω_p {dw:e}");
+        assert!(dt < 1e-9, "{name}: duration {dt:e}");
+        assert_eq!(now.springs_touched, later.springs_touched, "{name}");
+        assert_eq!(later.rim_passes, 0, "{name}");
+    }
+}
+
+/// A small deterministic generator (xorshift64) for the dispersed separations below.
+struct Draws(u64);
+
+impl Draws {
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn normal(&mut self) -> f64 {
+        let (a, b) = (self.uniform().max(1e-300), self.uniform());
+        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+    }
+
+    /// Normal (mean, sigma) truncated to [lo, hi] by rejection.
+    fn truncated(&mut self, mean: f64, sigma: f64, lo: f64, hi: f64) -> f64 {
+        loop {
+            let x = mean + sigma * self.normal();
+            if (lo..=hi).contains(&x) {
+                return x;
+            }
+        }
+    }
+}
+
+/// 200 separations dispersed as scenarios/sara-mc.toml disperses them (force scales ±5 %
+/// uniform, release delays 3 ± 1 ms truncated to 0-8 ms, x0 = 35 ± 5 mm, platform mass
+/// ± 2 kg), flown six_dof and planar from sara.toml at its own tolerances: every six_dof one
+/// ends; no pad is taken for one beyond the booster face's rim, in either model; the kinetic
+/// energy equals the springs' work (integrated, and Σ ΔU_j: no tilts); and the relative
+/// velocity is the planar one to 1e-3 (the springs dispersed differently on the two sides
+/// of the pitch plane make the 3-D motion differ a little; a spring lost would cost ~4 %).
+#[test]
+fn dispersed_six_dof_separations_end_and_keep_the_planar_relative_velocity() {
+    let base = sara(&[]).spec;
+    let start = stack();
+    let mut draws = Draws(0x9e37_79b9_7f4a_7c15);
+    let (mut dv, mut de, mut du) = (0.0f64, 0.0f64, 0.0f64);
+    let mut touched = (usize::MAX, 0);
+    for run in 0..200 {
+        let mut spec = base.clone();
+        spec.platform.mass_kg += 2.0 * draws.normal();
+        let mut p = spec.separation().unwrap().clone();
+        p.history = HistoryMode::None;
+        for s in &mut p.springs {
+            s.force_scale = 1.0 + 0.1 * (draws.uniform() - 0.5);
+            s.release_delay_s = 1e-3 * draws.truncated(3.0, 1.0, 0.0, 8.0);
+        }
+        p.offset_m = 1e-3 * draws.truncated(35.0, 5.0, 0.0, 70.0);
+        let ctx = spec.context();
+        let integrator = Integrator::Adaptive(spec.integrator);
+        let model = SeparationDynamics3d::new(&ctx, &p, &start).unwrap();
+        let six = separation::simulate(&model, &p, &start, integrator)
+            .unwrap_or_else(|e| panic!("run {run}: {e}"));
+        let planar_model = separation::SeparationDynamics::new(&ctx, &p, &start).unwrap();
+        let planar = separation::simulate(&planar_model, &p, &start, integrator)
+            .unwrap_or_else(|e| panic!("run {run} planar: {e}"));
+        assert_eq!(six.rim_passes, 0, "run {run}: {:?}", six.contacts);
+        assert_eq!(
+            planar.rim_passes, 0,
+            "run {run} planar: {:?}",
+            planar.contacts
+        );
+        let (v6, vp) = (
+            model.relative_velocity(&six.y_end),
+            planar_model.relative_velocity(&planar.y_end),
+        );
+        let work = model.work_j(&six.y_end);
+        let ke = model.bodies.kinetic_energy(&six.y_end);
+        dv = dv.max((v6 / vp - 1.0).abs());
+        de = de.max((ke / work - 1.0).abs());
+        du = du.max((six.spring_energy_j / work - 1.0).abs());
+        touched = (
+            touched.0.min(six.springs_touched),
+            touched.1.max(six.springs_touched),
+        );
+    }
+    eprintln!(
+        "200 dispersed: v_rel six_dof/planar − 1 ≤ {dv:.1e}, KE/W − 1 ≤ {de:.1e}, \
+         ΣΔU/W − 1 ≤ {du:.1e}, springs touched {touched:?}"
+    );
+    assert!(dv < 1e-3, "relative velocity {dv:e}");
+    assert!(de < 1e-7, "kinetic energy vs work {de:e}");
+    assert!(du < 1e-7, "ΣΔU vs work {du:e}");
+}

@@ -400,7 +400,8 @@ pub fn simulate<const M: usize, D: SpringJoint<M>>(
         // Update the release and contact sets at (t, y).
         let (mut went_on, mut went_off) = (false, false);
         for j in 0..n {
-            if !released[j] && t >= t0 + model.release_delay_s(j) - 1e-12 {
+            let just_released = !released[j] && t >= t0 + model.release_delay_s(j) - 1e-12;
+            if just_released {
                 released[j] = true;
                 if !pin_stop {
                     active[j] = true;
@@ -433,9 +434,14 @@ pub fn simulate<const M: usize, D: SpringJoint<M>>(
                 }
                 continue;
             }
-            // A pad beyond the rim of the booster face cannot touch it.
+            // A pad coming back from free flight beyond the rim of the booster face cannot
+            // touch it. A spring released within its stroke is not such a pad: its pin has
+            // been held on the face since the start, where the springs within their stroke
+            // push wherever the skew puts their pads (up to R α0²/8 beyond the rim of a face
+            // as wide as the joint), and a pin in contact keeps pushing as it slides.
             let want = if want
                 && !active[j]
+                && !just_released
                 && model.pad_lateral_on_face(j, &y).abs() > model.booster_face_radius_m()
             {
                 outside[j] = true;
