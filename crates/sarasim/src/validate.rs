@@ -26,6 +26,7 @@ mod engine;
 pub mod figures;
 mod paper;
 mod phases;
+mod phases3d;
 pub mod rigid_body;
 
 use std::fmt;
@@ -164,6 +165,7 @@ pub fn run() -> Report {
     atmosphere::checks(&mut checks);
     phases::checks(&mut checks);
     rigid_body::checks(&mut checks);
+    phases3d::checks(&mut checks);
     paper::checks(&mut checks);
     Report { checks }
 }
