@@ -32,6 +32,7 @@ fn spec(model: SeparationModel, offset_m: f64) -> MissionSpec {
             experiment_distance_m: 0.4,
             roll_inertia_kg_m2: 26.875,
             inertia_products_kg_m2: [0.0; 3],
+            cg_offset_m: [0.0; 2],
         },
         booster: Some(Booster {
             mass_kg: 178.5,

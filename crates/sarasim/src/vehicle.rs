@@ -28,6 +28,10 @@ pub struct Platform {
     /// Products of inertia (I_xy, I_xz, I_yz) = (∫xy dm, ∫xz dm, ∫yz dm) in body axes, kg m²
     /// (the rigid body in three dimensions; default zero, an axisymmetric body).
     pub inertia_products_kg_m2: [f64; 3],
+    /// The CG's lateral offset from the symmetry axis (y, z) in body axes, m (the rigid body
+    /// in three dimensions: the aerodynamic force, which acts on the axis, then has a moment
+    /// about the CG; default zero, the CG on the axis).
+    pub cg_offset_m: [f64; 2],
 }
 
 /// The last booster stage, from which the platform separates.
@@ -68,6 +72,7 @@ impl Platform {
             experiment_distance_m: 0.4,
             roll_inertia_kg_m2: 0.5 * 215.0 * 0.25,
             inertia_products_kg_m2: [0.0; 3],
+            cg_offset_m: [0.0; 2],
         }
     }
 }

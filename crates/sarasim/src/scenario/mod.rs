@@ -206,6 +206,18 @@ impl ScenarioFile {
         let dynamics = self
             .dynamics
             .to_params("dynamics", &platform, &planar_phases, checks);
+        if dynamics == crate::dynamics::DynamicsModel::Planar
+            && platform.cg_offset_m.iter().any(|&v| v != 0.0)
+        {
+            checks.push(
+                "platform.cg_offset_m",
+                format!(
+                    "a CG off the axis ({:?} m) needs [dynamics] model = \"six_dof\": the planar \
+                     model keeps the CG on the axis",
+                    platform.cg_offset_m
+                ),
+            );
+        }
         let integrator = self.integrator.to_params("integrator", checks);
         let aero = self.aero.as_ref().map(|c| {
             let ctx = aero::AeroContext::from_platform(&platform);
@@ -252,6 +264,13 @@ impl ScenarioFile {
                     }
                 }
             } else {
+                if c.roll_rate_rad_s != 0.0 {
+                    checks.push(
+                        "separation.roll_rate_rad_s",
+                        "a roll rate at release needs [dynamics] model = \"six_dof\" (and the \
+                         separation's model = \"pin_stop\"): the planar separation has no roll",
+                    );
+                }
                 let why = "by the planar separation (it flies in three dimensions under \
                            dynamics.model = \"six_dof\" with model = \"pin_stop\")";
                 if c.skew_azimuth_deg != 0.0 {

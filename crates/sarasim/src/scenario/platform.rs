@@ -46,6 +46,9 @@ pub struct PlatformConfig {
     /// Products of inertia [I_xy, I_xz, I_yz] = [∫xy dm, ∫xz dm, ∫yz dm] in body axes, kg m²
     /// (the six_dof model; default [0, 0, 0]).
     pub inertia_products_kg_m2: Option<[f64; 3]>,
+    /// The CG's lateral offset from the symmetry axis [y, z] in body axes, m (the six_dof
+    /// model; default [0, 0]).
+    pub cg_offset_m: Option<[f64; 2]>,
 }
 
 impl PlatformConfig {
@@ -73,6 +76,18 @@ impl PlatformConfig {
         }
         c.positive_at_most("radius_m", self.radius_m, MAX_VEHICLE_LENGTH_M);
         c.positive_at_most("length_m", length, MAX_VEHICLE_LENGTH_M);
+        if let Some([y, z]) = self.cg_offset_m {
+            if c.finite("cg_offset_m", y) && c.finite("cg_offset_m", z) {
+                let r = self.radius_m;
+                if y.hypot(z) >= r {
+                    let msg = format!(
+                        "the CG must lie inside the body: its distance from the axis                          √(y² + z²) = {} m must be below radius_m = {r} m",
+                        y.hypot(z)
+                    );
+                    c.push("cg_offset_m", msg);
+                }
+            }
+        }
         c.positive_at_most(
             "reference_length_m",
             self.reference_length_m,
@@ -124,6 +139,7 @@ impl PlatformConfig {
                 .roll_inertia_kg_m2
                 .unwrap_or(0.5 * self.mass_kg * self.radius_m * self.radius_m),
             inertia_products_kg_m2: self.inertia_products_kg_m2.unwrap_or([0.0; 3]),
+            cg_offset_m: self.cg_offset_m.unwrap_or([0.0; 2]),
         }
     }
 }
@@ -224,6 +240,7 @@ mod tests {
             experiment_distance_m: None,
             roll_inertia_kg_m2: None,
             inertia_products_kg_m2: None,
+            cg_offset_m: None,
         }
     }
 

@@ -3,6 +3,8 @@
 //! Lengths of the spring system in mm, delays in ms, as the key names say; converted to SI in
 //! [`SeparationConfig::to_params`]. Defaults are the paper's SARA values.
 
+use std::f64::consts::PI;
+
 use serde::Deserialize;
 
 use super::platform::MAX_VEHICLE_LENGTH_M;
@@ -44,6 +46,9 @@ pub struct SeparationConfig {
     /// Azimuth of the skew's hinge on the joint circle, degrees from spring 1 towards the
     /// body's +y axis (default 0: the pitch plane; six_dof only).
     pub skew_azimuth_deg: f64,
+    /// Roll rate of the stack (platform and booster together, about the common axis) at
+    /// release, rad/s (default 0; six_dof only).
+    pub roll_rate_rad_s: f64,
     /// Number of springs N.
     pub spring_count: usize,
     /// Maximum spring force F_max, N.
@@ -82,6 +87,7 @@ impl Default for SeparationConfig {
             model: SeparationModel::default(),
             offset_mm: 0.0,
             skew_azimuth_deg: 0.0,
+            roll_rate_rad_s: 0.0,
             spring_count: DEFAULT_SPRING_COUNT,
             spring_force_n: DEFAULT_SPRING_FORCE_N,
             spring_compression_mm: DEFAULT_COMPRESSION_M * 1e3,
@@ -134,6 +140,13 @@ impl SeparationConfig {
         c.positive_within("joint_radius_m", self.joint_radius_m, joint);
         c.non_negative("offset_mm", self.offset_mm);
         c.in_range("skew_azimuth_deg", self.skew_azimuth_deg, -360.0, 360.0);
+        // 10 rev/s is no spin-stabilised platform's (spin-up motors give a few rev/s at most)
+        c.in_range(
+            "roll_rate_rad_s",
+            self.roll_rate_rad_s,
+            -20.0 * PI,
+            20.0 * PI,
+        );
         if let Some(r) = self.joint_radius_m {
             if r > 0.0 && self.offset_mm > 2e3 * r {
                 let msg = format!(
@@ -181,6 +194,11 @@ impl SeparationConfig {
             offset_m: self.offset_mm * 1e-3,
             skew_azimuth_rad: if self.skew_azimuth_deg.is_finite() {
                 self.skew_azimuth_deg.to_radians()
+            } else {
+                0.0
+            },
+            roll_rate_rad_s: if self.roll_rate_rad_s.is_finite() {
+                self.roll_rate_rad_s
             } else {
                 0.0
             },

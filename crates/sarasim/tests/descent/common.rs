@@ -36,6 +36,7 @@ pub fn platform() -> Platform {
         experiment_distance_m: 0.4,
         roll_inertia_kg_m2: 26.875,
         inertia_products_kg_m2: [0.0; 3],
+        cg_offset_m: [0.0; 2],
     }
 }
 

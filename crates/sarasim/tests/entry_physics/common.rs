@@ -47,6 +47,7 @@ pub fn platform(mass_kg: f64) -> Platform {
         experiment_distance_m: 0.4,
         roll_inertia_kg_m2: 26.875,
         inertia_products_kg_m2: [0.0; 3],
+        cg_offset_m: [0.0; 2],
     }
 }
 

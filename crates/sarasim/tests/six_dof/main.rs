@@ -8,6 +8,7 @@
 //! - [`out_of_plane`]: a rolled start (β ≠ 0, the same physical motion), a tumble above the
 //!   atmosphere (|H| and the body-cone rate), coning below it; no allocation per step;
 //! - [`restrainer`]: the tether in three dimensions: conservation, planar limit, hand-over;
+//! - [`dispersions`]: the CG off the axis (trim), the roll rate at release;
 //! - [`scenario`]: the `[dynamics]` key and the platform's inertia through the loader.
 
 #[path = "../common/counting_alloc.rs"]
@@ -16,6 +17,7 @@ mod counting_alloc;
 mod coast;
 mod common;
 mod descent;
+mod dispersions;
 mod out_of_plane;
 mod planar_limit;
 mod restrainer;

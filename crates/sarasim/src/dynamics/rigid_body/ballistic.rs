@@ -7,7 +7,11 @@
 //! - dr/dt = v
 //! - dv/dt = a_d + F_loads/m − g(h) û, a_d = −½ ρ(h) |v| v C_D S / m
 //! - dq/dt = ½ q ⊗ (0, ω_B)
-//! - I dω_B/dt = M_loads − ω_B × (I ω_B)   (torque-free without added loads)
+//! - I dω_B/dt = M_loads + M_d − ω_B × (I ω_B)   (torque-free without added loads)
+//!
+//! M_d, the drag's moment, is zero with the CG on the axis; with the CG off it by
+//! `Platform::cg_offset_m` the drag acts on the axis and M_d = r × m a_d,B
+//! ([`super::offset_moment`]).
 //!
 //! The drag acts along the inertial velocity at every altitude (no wind and no activation
 //! altitude above the atmosphere, as in the planar coast), with C_D on the platform's
@@ -91,11 +95,26 @@ impl<'a> BallisticRigidBody<'a> {
         RigidState::of(y).rate_rad_s
     }
 
-    /// The torque-free angular acceleration dω_B/dt = −I⁻¹ (ω_B × I ω_B) at `y`, rad/s².
+    /// The angular acceleration dω_B/dt = I⁻¹ (M_d − ω_B × I ω_B) at `y`, rad/s²: torque-free
+    /// (M_d = 0) with the CG on the axis, else under the drag's moment
+    /// ([`Self::drag_moment_n_m`]).
     pub fn angular_acceleration_rad_s2(&self, y: &[f64; N]) -> Vec3 {
         self.body
             .inertia
-            .angular_acceleration(RigidState::of(y).rate_rad_s, [0.0; 3])
+            .angular_acceleration(RigidState::of(y).rate_rad_s, self.drag_moment_n_m(y))
+    }
+
+    /// The drag's moment about the CG in body axes, N m: zero with the CG on the axis, else
+    /// r × m a_d,B with the drag acting on the axis at the CG's station
+    /// ([`super::offset_moment`], `Platform::cg_offset_m`).
+    #[inline]
+    pub fn drag_moment_n_m(&self, y: &[f64; N]) -> Vec3 {
+        let offset = self.body.platform.cg_offset_m;
+        if offset[0] == 0.0 && offset[1] == 0.0 {
+            return [0.0; 3];
+        }
+        let force = scale(self.drag_body_m_s2(y), self.body.platform.mass_kg);
+        super::offset_moment(offset, force)
     }
 
     /// The inertial velocity in body axes at `y` (the air velocity: no wind), m/s.
@@ -124,7 +143,13 @@ impl FlightDynamics<N> for BallisticRigidBody<'_> {
                 ),
             );
         }
-        self.body.derivatives_under(y, force, loads.moment_n_m, dy);
+        let offset = self.body.platform.cg_offset_m;
+        let moment = if offset[0] == 0.0 && offset[1] == 0.0 {
+            loads.moment_n_m
+        } else {
+            add(loads.moment_n_m, self.drag_moment_n_m(y))
+        };
+        self.body.derivatives_under(y, force, moment, dy);
     }
 
     /// Air data of the inertial velocity; the axial load factor is the drag's, |a_d|/g0; α

@@ -45,7 +45,12 @@
 //! - M_B = q̄ S l (0, C_m cos φ_a, −C_m sin φ_a) + q̄ S l (C_mq + C_mα̇) (l/V) (0, q, r)
 //!
 //! the damping acting on both transverse rates with the one coefficient of an axisymmetric
-//! body, in the paper's rate convention (eq 19). No roll moment is modelled. In the planar
+//! body, in the paper's rate convention (eq 19). No roll moment is modelled for a CG on the
+//! axis. With the CG off it by `Platform::cg_offset_m` = (y_c, z_c) the force still acts on
+//! the axis (C_m is the moment about the axis point at the CG's station), so M_B gains
+//! r × F_B with r = (0, −y_c, −z_c) ([`offset_moment`]): the axial force pitches and yaws
+//! the body (trim where C_m(α_t) l = −z_c C_A(α_t) for an offset along z) and the normal
+//! force rolls it. The inertia tensor is the one given, about the CG. In the planar
 //! attitude (v = 0, p = r = 0) these are the planar model's force and moment exactly
 //! (α = atan2(w, u); for α < 0, φ_a = π and the odd C_N, C_m change sign), which the tests pin.
 //! Aerodynamic forces act below [`Aerodynamics::activation_altitude_m`], as in the planar
@@ -143,6 +148,15 @@ fn local_to_inertial(frame: &LocalFrame) -> Quaternion {
 pub fn normalize_attitude(y: &mut [f64; N]) {
     let q = Quaternion::from_array([y[6], y[7], y[8], y[9]]).normalized();
     y[6..10].copy_from_slice(&q.to_array());
+}
+
+/// The moment about the CG of a force `force_body_n` (body axes, N) acting on the symmetry
+/// axis at the CG's station, when the CG sits `cg_offset_m` = (y_c, z_c) off the axis: the
+/// arm is r = (0, −y_c, −z_c), M = r × F = (z_c F_y − y_c F_z, −z_c F_x, y_c F_x), N m.
+#[inline]
+pub fn offset_moment(cg_offset_m: [f64; 2], force_body_n: Vec3) -> Vec3 {
+    let [oy, oz] = cg_offset_m;
+    cross([0.0, -oy, -oz], force_body_n)
 }
 
 /// The local-horizontal frame at a position (see the module doc).
@@ -320,6 +334,11 @@ impl<'a> RigidBodyModel<'a> {
             qsl * (c.moment * cos_roll + damping * s.rate_rad_s[1]),
             qsl * (-c.moment * sin_roll + damping * s.rate_rad_s[2]),
         ];
+        let offset = self.platform.cg_offset_m;
+        if offset[0] != 0.0 || offset[1] != 0.0 {
+            let arm = offset_moment(offset, out.force_body_n);
+            out.moment_body_n_m = add(out.moment_body_n_m, arm);
+        }
         out
     }
 

@@ -22,6 +22,11 @@
 //! of the pad, so the work is integrated as a state, dW/dt = Σ F_j d_j·(v_P,platform −
 //! v_P,booster), and the kinetic energy equals W.
 //!
+//! A roll rate at release p₀ (`roll_rate_rad_s`) starts both bodies turning together about
+//! the common axis e₁: ω = p₀ e₁ for each, each CG moving at ω × r, so that no point of one
+//! body moves relative to the other; momentum and angular momentum then keep their (nonzero)
+//! start values and the kinetic energy gained equals W.
+//!
 //! The stops, touches, releases, the look-ahead and the end are the planar model's event loop
 //! ([`simulate`](super::simulate)), and the platform's trajectory over the Earth is carried
 //! as there (the spring force's components in the pitch plane); the crossrange motion is
@@ -29,7 +34,7 @@
 
 use super::{HISTORY_COLUMNS, SeparationParams, SpringJoint};
 use crate::dynamics::point_mass::PointMass;
-use crate::dynamics::rigid_body::math::{add, cross, dot, mat_vec, norm, scale, sub};
+use crate::dynamics::rigid_body::math::{add, cross, dot, mat_t_vec, mat_vec, norm, scale, sub};
 use crate::dynamics::rigid_body::{
     InertiaError, InertiaTensor, Quaternion, Vec3, platform_inertia,
 };
@@ -107,6 +112,8 @@ pub struct SeparationDynamics3d<'a> {
     pub alpha0: f64,
     /// Azimuth ψ of the skew's hinge on the joint circle, rad.
     pub skew_azimuth_rad: f64,
+    /// Roll rate of the stack at release about the common axis e₁, rad/s.
+    pub roll_rate_rad_s: f64,
     /// Platform trajectory model.
     pub trajectory: PointMass<'a>,
     /// Angle of the separation axis above the local horizontal at the start, rad.
@@ -199,6 +206,7 @@ impl<'a> SeparationDynamics3d<'a> {
             delay: params.springs.iter().map(|s| s.release_delay_s).collect(),
             alpha0: (params.offset_m / (2.0 * r)).asin(),
             skew_azimuth_rad: params.skew_azimuth_rad,
+            roll_rate_rad_s: params.roll_rate_rad_s,
             trajectory: PointMass::platform(
                 ctx.environment,
                 ctx.platform,
@@ -233,6 +241,21 @@ impl<'a> SeparationDynamics3d<'a> {
             Quaternion::IDENTITY,
             [0.0; 3],
         );
+        if self.roll_rate_rad_s != 0.0 {
+            // the stack turning as one about e₁: ω = p e₁ for both, each CG at ω × r, so no
+            // point of one body moves relative to the other
+            let spin = [self.roll_rate_rad_s, 0.0, 0.0];
+            let w_p = mat_t_vec(&q.rotation_matrix(), spin);
+            two_body_3d::set_body(&mut y, bidx::RP, cg, cross(spin, cg), q, w_p);
+            two_body_3d::set_body(
+                &mut y,
+                bidx::RB,
+                booster,
+                cross(spin, booster),
+                Quaternion::IDENTITY,
+                spin,
+            );
+        }
         y
     }
 

@@ -65,6 +65,9 @@ pub struct SeparationParams {
     /// +y axis, rad (0: the pitch plane, the planar skew; the separation in three dimensions
     /// only).
     pub skew_azimuth_rad: f64,
+    /// Roll rate of the stack at release about the common axis, rad/s: both bodies spin
+    /// together at the start (the separation in three dimensions only; default 0).
+    pub roll_rate_rad_s: f64,
     /// The springs, in order j = 1..N (spring 1 at the hinge, y_1 = −R).
     pub springs: Vec<SpringParams>,
     /// Maximum (initial) spring force F_max, N.
@@ -101,6 +104,7 @@ impl Default for SeparationParams {
             model: SeparationModel::default(),
             offset_m: 0.0,
             skew_azimuth_rad: 0.0,
+            roll_rate_rad_s: 0.0,
             springs: vec![SpringParams::default(); DEFAULT_SPRING_COUNT],
             spring_force_n: DEFAULT_SPRING_FORCE_N,
             compression_m: DEFAULT_COMPRESSION_M,
