@@ -257,3 +257,30 @@ fn a_roll_rate_at_release_is_conserved_and_carried_into_the_coast() {
     );
     assert!(drift < 1e-9, "roll rate drifts by {drift:e}");
 }
+
+/// Springs released late (every one 1 ms after the start, the skew in the pitch plane) push as
+/// the planar ones do: the pads near the hinge, which the skew carries a fraction of a
+/// millimetre beyond the booster face's rim, still touch it (they never did before the rim
+/// allowance: one spring of seven pushed, at half the relative velocity).
+#[test]
+fn springs_released_late_push_as_in_the_planar_separation() {
+    let mut sets = vec![
+        "integrator.rtol=1e-13".to_string(),
+        "integrator.atol=1e-13".to_string(),
+    ];
+    sets.extend((0..12).map(|j| format!("separation.springs[{j}].release_delay_ms=1")));
+    let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+    let spec = sara(&sets).spec;
+    let planar = fly(&spec, DynamicsModel::Planar, &[PhaseName::Separation]);
+    let six = fly(&spec, DynamicsModel::SixDof, &[PhaseName::Separation]);
+    let (p, s) = (&planar[0].summary, &six[0].summary);
+    for key in [
+        "relative_velocity_m_s",
+        "springs_touched",
+        "spring_energy_j",
+    ] {
+        let (a, b) = (p.get(key).unwrap(), s.get(key).unwrap());
+        eprintln!("{key}: planar {a}, six_dof {b}");
+        assert!(relative(a, b, 1e-12) < 1e-8, "{key}: {a} vs {b}");
+    }
+}

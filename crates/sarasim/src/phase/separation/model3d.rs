@@ -128,6 +128,10 @@ pub struct SeparationDynamics3d<'a> {
     pub cg0_e2_m: f64,
 }
 
+/// How far beyond the booster face's rim a pad still touches the face, m: a pad's own size
+/// (1 mm), above the skew's sub-millimetre carry of the rim pads (see `booster_face_radius_m`).
+pub const RIM_ALLOWANCE_M: f64 = 1e-3;
+
 impl<'a> SeparationDynamics3d<'a> {
     /// Resolves the parameters against the platform and booster of `ctx`.
     pub fn new(
@@ -423,8 +427,13 @@ impl SpringJoint<N3> for SeparationDynamics3d<'_> {
         self.x_m
     }
 
+    /// The face's radius for the rim test (a pad beyond it cannot touch), widened by
+    /// [`RIM_ALLOWANCE_M`]: with the booster's radius equal to the joint's (the default) the
+    /// pads sit on the rim, and the skew's turn about the hinge tangent carries those near the
+    /// hinge up to R (1 − cos α0)-order distances (0.08 mm at x0 = 39 mm) beyond its circle, so
+    /// that a spring released late (a release delay) would never touch.
     fn booster_face_radius_m(&self) -> f64 {
-        self.booster_radius_m
+        self.booster_radius_m + RIM_ALLOWANCE_M
     }
 
     fn initial_state(&self, start: &FlightState) -> [f64; N3] {
