@@ -8,7 +8,9 @@
 //!   apogee, lateral and axial loads, angle of attack at deployment, splashdown speed and
 //!   downrange) and of every other output a requirement bounds, each with its 1st and 99th
 //!   percentiles and every requirement on it (the limit, and the probability of meeting it
-//!   with its 95 % Wilson interval) marked; none for a constant column;
+//!   with its 95 % Wilson interval) marked; none for a constant column; a six_dof campaign
+//!   adds the coning amplitude at the entry's end, the time below 1e-5 g at the experiment
+//!   and the roll rate after separation;
 //! - `landing`: the splashdown points (downrange, crossrange from the start, km)
 //!   with their 95 % dispersion ellipse from the sample covariance (k = √χ²₂(0.95) = 2.4477),
 //!   its centre, semi-axes and orientation written in the legend; for a campaign with a site,
@@ -140,6 +142,28 @@ const HISTOGRAMS: [(&str, &str); 8] = [
     ("mission.downrange_splashdown_m", "landing downrange (m)"),
 ];
 
+/// The outputs of a six_dof campaign (one whose table has the separation's 3-D columns),
+/// histogrammed besides [`HISTOGRAMS`] (where, under six_dof, the amplitude is the total angle
+/// of attack α_t's and the lateral load the total |C_N(α_t)| q S/(m g0)): the coning amplitude
+/// at the entry's end, the microgravity window at the experiment and the spin after separation.
+const SIX_DOF_HISTOGRAMS: [(&str, &str); 3] = [
+    (
+        "entry.aoa_amplitude_end_deg",
+        "coning (total angle of attack) amplitude at the entry's end (deg)",
+    ),
+    (
+        "mission.time_below_1e-5_g_s",
+        "coast time below 1e-5 g at the experiment (s)",
+    ),
+    (
+        "separation.roll_rate_end_rad_s",
+        "platform roll rate after separation (rad/s)",
+    ),
+];
+
+/// The column that marks a six_dof campaign: the separation in three dimensions writes it.
+const SIX_DOF_MARKER: &str = "separation.roll_rate_end_rad_s";
+
 /// χ²(2 dof) 95 % quantile, square-rooted: the 95 % ellipse of a bivariate normal.
 const K_95_2D: f64 = 2.447_746_830_680_816;
 
@@ -235,8 +259,10 @@ pub fn campaign_plots(table: &ResultTable, stats: &CampaignStats) -> Vec<NamedPl
     };
     let col = |name: &str| table.ok_column(name);
     // the main outputs, then every other output a requirement bounds
+    let six_dof = table.ok_column(SIX_DOF_MARKER).is_some();
     let mut columns: Vec<(String, String)> = HISTOGRAMS
         .iter()
+        .chain(SIX_DOF_HISTOGRAMS.iter().filter(|_| six_dof))
         .map(|(n, l)| ((*n).to_owned(), (*l).to_owned()))
         .collect();
     for r in &stats.requirements {
