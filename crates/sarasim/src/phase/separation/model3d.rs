@@ -428,7 +428,7 @@ impl SpringJoint<N3> for SeparationDynamics3d<'_> {
     }
 
     /// The face's radius for the rim test (a pad beyond it cannot touch), widened by
-    /// [`RIM_ALLOWANCE_M`]: with the booster's radius equal to the joint's (the default) the
+    /// `RIM_ALLOWANCE_M`: with the booster's radius equal to the joint's (the default) the
     /// pads sit on the rim, and the skew's turn about the hinge tangent carries those near the
     /// hinge up to R (1 − cos α0)-order distances (0.08 mm at x0 = 39 mm) beyond its circle, so
     /// that a spring released late (a release delay) would never touch.
