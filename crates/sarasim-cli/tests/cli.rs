@@ -163,7 +163,7 @@ length_m = 1.75
 [environment]
 atmosphere = "vacuum"
 gravity = "constant"
-earth_shape = "flat"
+earth = "flat"
 
 [coast]
 entry_altitude_km = 100.0

@@ -144,7 +144,7 @@ fn main() -> Result<(), String> {
     run_case(
         "Variant: flat Earth, constant gravity (the paper's eqs 13-15)",
         &[
-            ("environment.earth_shape", "flat"),
+            ("environment.earth", "flat"),
             ("environment.gravity", "constant"),
         ],
     )?;

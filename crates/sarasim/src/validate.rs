@@ -28,6 +28,7 @@ mod paper;
 mod phases;
 mod phases3d;
 pub mod rigid_body;
+pub mod rotating;
 
 use std::fmt;
 
@@ -166,6 +167,7 @@ pub fn run() -> Report {
     phases::checks(&mut checks);
     rigid_body::checks(&mut checks);
     phases3d::checks(&mut checks);
+    rotating::checks(&mut checks);
     paper::checks(&mut checks);
     Report { checks }
 }

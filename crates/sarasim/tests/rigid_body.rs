@@ -36,6 +36,7 @@ fn environment(atmosphere: AtmosphereModel, gravity: Gravity, shape: EarthShape)
         shape,
         earth_radius_m: 6_371_000.0,
         wind: Wind::None,
+        rotating: None,
     }
 }
 

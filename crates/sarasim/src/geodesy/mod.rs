@@ -117,6 +117,33 @@ impl Ellipsoid {
         ]
     }
 
+    /// The geodetic latitude's sine and cosine and the height (m) of a point at distance
+    /// `w_m` from the polar axis and `z_m` along it (north positive): Bowring's formula with
+    /// two fixed passes ([`Ellipsoid::to_geodetic`]'s, written with the sines and cosines of
+    /// the parametric latitude instead of its angle, so without trigonometric calls), then
+    /// the height from the latitude. Not defined at the Earth's centre.
+    #[inline]
+    pub fn latitude_height(&self, w_m: f64, z_m: f64) -> (f64, f64, f64) {
+        let (a, f, e2) = (self.a_m, self.flattening, self.e2());
+        let b = self.b_m();
+        let ep2b = e2 / (1.0 - e2) * b;
+        let e2a = e2 * a;
+        // tan β = z / ((1 − f) w), then tan β = (1 − f) tan φ
+        let (mut sb, mut cb) = (z_m, (1.0 - f) * w_m);
+        let (mut sp, mut cp) = (0.0, 1.0);
+        for _ in 0..2 {
+            let l = 1.0 / (sb * sb + cb * cb).sqrt();
+            let (s, c) = (sb * l, cb * l);
+            let num = z_m + ep2b * s * s * s;
+            let den = w_m - e2a * c * c * c;
+            let l = 1.0 / (num * num + den * den).sqrt();
+            (sp, cp) = (num * l, den * l);
+            (sb, cb) = ((1.0 - f) * sp, cp);
+        }
+        let h = w_m * cp + z_m * sp - a * (1.0 - e2 * sp * sp).sqrt();
+        (sp, cp, h)
+    }
+
     /// The geodetic position of Earth-fixed coordinates (m): Bowring's latitude iterated to
     /// convergence (at most 8 passes; two reach rounding at flight heights), the height from
     /// the latitude (module header). On the Z axis the longitude is 0.

@@ -257,3 +257,29 @@ fn sphere_and_ellipsoid_distances_differ_by_the_radius_of_curvature() {
     assert!((error_m(m) + 556.4).abs() < 0.5, "{}", error_m(m));
     assert!((error_m(n) - 112.6).abs() < 0.5, "{}", error_m(n));
 }
+
+#[test]
+fn the_trig_free_latitude_and_height_match_the_iterated_conversion() {
+    // Bowring with two fixed passes, without trigonometric calls, against to_geodetic (iterated
+    // to convergence) from 1 km below the ellipsoid to 2000 km up, pole to pole
+    for i in 0..=36 {
+        let lat = (-90.0 + 5.0 * i as f64).to_radians();
+        for h in [-1000.0, 0.0, 1.0, 10e3, 120e3, 500e3, 2e6] {
+            let p = Geodetic {
+                latitude_rad: lat,
+                longitude_rad: 0.3,
+                height_m: h,
+            };
+            let r = WGS84.to_ecef(p);
+            let g = WGS84.to_geodetic(r);
+            let (sp, cp, height) = WGS84.latitude_height(r[0].hypot(r[1]), r[2]);
+            assert!(
+                (height - g.height_m).abs() < 1e-8,
+                "{lat} {h}: {height} vs {}",
+                g.height_m
+            );
+            assert!((height - h).abs() < 1e-8, "{lat} {h}: {height}");
+            assert!((sp.atan2(cp) - g.latitude_rad).abs() < 1e-14, "{lat} {h}");
+        }
+    }
+}

@@ -527,7 +527,7 @@ pub fn run_partial(
         r.summary.set(MISSION_TIME_START, t_start);
         r.summary.set(MISSION_TIME_END, r.end.time_s);
         if let Some(site) = &spec.site {
-            geo::locate(&mut r, site, spec.environment.earth_radius_m);
+            geo::locate(&mut r, site, &spec.environment);
         }
         if let Some(from) = start.as_ref() {
             if let (Some(b), None) = (from.booster.as_ref(), r.end.booster.as_ref()) {

@@ -13,9 +13,9 @@ use serde::de::{self, MapAccess, Visitor};
 
 use super::Checks;
 use crate::atmosphere::{AtmosphereModel, Exponential, Us1976};
-use crate::environment::Environment;
+use crate::environment::{Environment, RotatingEarth};
 use crate::geodesy::sphere::Site;
-use crate::gravity::{EARTH_RADIUS_M, EarthShape, G0_M_S2, Gravity};
+use crate::gravity::{EARTH_RADIUS_M, EarthModel, EarthShape, G0_M_S2, Gravity};
 use crate::wind::{Wind, WindProfile, profile};
 use std::sync::Arc;
 
@@ -32,8 +32,11 @@ pub struct EnvironmentConfig {
     pub g0_m_s2: Option<f64>,
     /// Earth radius for gravity and the spherical kinematics, km (default 6371).
     pub earth_radius_km: Option<f64>,
-    /// Spherical or flat Earth kinematics (default `"spherical"`).
-    pub earth_shape: EarthShape,
+    /// The Earth: `"spherical"` (non-rotating sphere, the default), `"flat"` or
+    /// `"wgs84_rotating"` (the rotating ellipsoid with J2; six_dof only, needs the site).
+    pub earth: EarthModel,
+    /// Replaced by `earth` (the one name of the Earth model); read only to say so.
+    pub earth_shape: Option<EarthModel>,
     /// Wind (default `"none"`).
     pub wind: WindConfig,
     /// Where the flight starts and the heading of its trajectory plane (default: no site,
@@ -310,13 +313,48 @@ impl EnvironmentConfig {
             },
             GravityKind::Constant => Gravity::Constant { g_m_s2: g0 },
         };
+        if let Some(shape) = self.earth_shape {
+            let name = match shape {
+                EarthModel::Spherical => "spherical",
+                EarthModel::Flat => "flat",
+                EarthModel::Wgs84Rotating => "wgs84_rotating",
+            };
+            c.push(
+                "earth_shape",
+                format!("has been renamed: write `earth = \"{name}\"` in [environment]"),
+            );
+        }
+        let rotating = match self.earth {
+            EarthModel::Wgs84Rotating => match (self.site.latitude_deg, self.site.longitude_deg) {
+                (Some(lat), Some(lon)) if lat.abs() <= 90.0 && lon.abs() <= 180.0 => {
+                    Some(RotatingEarth::wgs84(&Site {
+                        latitude_rad: lat.to_radians(),
+                        longitude_rad: lon.to_radians(),
+                        heading_rad: self.site.heading_rad(),
+                    }))
+                }
+                _ => {
+                    c.push(
+                        "earth",
+                        "\"wgs84_rotating\" needs the site on the Earth: [environment.site] \
+                         latitude_deg and longitude_deg (and heading_deg, default 0: north)",
+                    );
+                    None
+                }
+            },
+            EarthModel::Spherical | EarthModel::Flat => None,
+        };
         Environment {
             atmosphere: self
                 .atmosphere
                 .0
                 .to_params(&c.key("atmosphere"), c.checks()),
             gravity,
-            shape: self.earth_shape,
+            shape: match self.earth {
+                EarthModel::Flat => EarthShape::Flat,
+                EarthModel::Spherical | EarthModel::Wgs84Rotating => EarthShape::Spherical,
+            },
+            rotating,
             earth_radius_m,
             wind: self.wind.0.to_params(
                 &c.key("wind"),

@@ -218,6 +218,7 @@ impl ScenarioFile {
                 ),
             );
         }
+        earth_needs_six_dof(&environment, dynamics, &planar_phases, checks);
         let integrator = self.integrator.to_params("integrator", checks);
         let aero = self.aero.as_ref().map(|c| {
             let ctx = aero::AeroContext::from_platform(&platform);
@@ -329,5 +330,36 @@ impl ScenarioFile {
         };
         spec.resolve_shared_inputs();
         spec
+    }
+}
+
+/// The rotating WGS84 Earth is flown by the rigid body only: under the planar model it is an
+/// error (the planar phases would fly the sphere), under six_dof a warning names the phases
+/// that still fly the non-rotating sphere.
+fn earth_needs_six_dof(
+    environment: &crate::environment::Environment,
+    dynamics: crate::dynamics::DynamicsModel,
+    planar_phases: &[&str],
+    checks: &mut Checks,
+) {
+    if environment.rotating.is_none() {
+        return;
+    }
+    if dynamics != crate::dynamics::DynamicsModel::SixDof {
+        checks.push(
+            "environment.earth",
+            "\"wgs84_rotating\" is flown by the rigid body: it needs [dynamics] model = \
+             \"six_dof\" (the planar model knows only the non-rotating sphere and the flat Earth)",
+        );
+    } else if !planar_phases.is_empty() {
+        checks.warn(
+            "environment.earth",
+            format!(
+                "\"wgs84_rotating\": {} fly planar over the non-rotating sphere of \
+                 environment.earth_radius_km (gravity environment.gravity), from the \
+                 hand-over state's downrange, crossrange, height and Earth-relative velocity",
+                planar_phases.join(", ")
+            ),
+        );
     }
 }

@@ -118,10 +118,11 @@ fn free_space() -> Environment {
         shape: EarthShape::Flat,
         earth_radius_m: crate::gravity::EARTH_RADIUS_M,
         wind: Wind::None,
+        rotating: None,
     }
 }
 
-fn tight() -> Options {
+pub(super) fn tight() -> Options {
     Options {
         rtol: 1e-12,
         atol: 1e-12,
@@ -499,7 +500,7 @@ fn epicyclic() -> Result<Measured, String> {
 }
 
 /// Flies `model` from `start` down to 20 km: the time, the hand-over state and α there.
-fn to_20_km<const M: usize>(
+pub(super) fn to_20_km<const M: usize>(
     model: &impl FlightDynamics<M>,
     start: &FlightState,
 ) -> Result<(f64, FlightState, f64), String> {
@@ -535,6 +536,7 @@ fn planar_limit() -> Result<Measured, String> {
         shape: EarthShape::Spherical,
         earth_radius_m: crate::gravity::EARTH_RADIUS_M,
         wind: Wind::None,
+        rotating: None,
     };
     let p = Platform::sara();
     let aero = Aerodynamics {

@@ -81,6 +81,7 @@ pub fn spec(mass_kg: f64, axial: f64, damping: f64) -> MissionSpec {
             shape: EarthShape::Flat,
             earth_radius_m: 6_371_000.0,
             wind: Wind::None,
+            rotating: None,
         },
         platform: platform(mass_kg),
         booster: None,

@@ -21,5 +21,6 @@ mod dispersions;
 mod out_of_plane;
 mod planar_limit;
 mod restrainer;
+mod rotating;
 mod scenario;
 mod separation;

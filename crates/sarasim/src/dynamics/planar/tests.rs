@@ -17,6 +17,7 @@ fn environment(atmosphere: AtmosphereModel, g: f64, shape: EarthShape) -> Enviro
         shape,
         earth_radius_m: R_E,
         wind: Wind::None,
+        rotating: None,
     }
 }
 

@@ -76,8 +76,8 @@ pub use math::{InertiaError, InertiaTensor, Mat3, Quaternion, Vec3};
 use crate::aero::Aerodynamics;
 use crate::atmosphere::Atmosphere;
 use crate::dynamics::{AirData, FlightDynamics, Kinematics, Loads, Oscillation};
-use crate::environment::Environment;
-use crate::gravity::{EarthShape, G0_M_S2};
+use crate::environment::{Environment, RotatingEarth};
+use crate::gravity::{EarthShape, G0_M_S2, j2_acceleration_m_s2};
 use crate::state::{FlightState, Motion3d};
 use crate::vehicle::Platform;
 use math::{add, cross, dot, mat_t_vec, mat_vec, norm, scale, sub};
@@ -229,6 +229,9 @@ impl<'a> RigidBodyModel<'a> {
     /// The local-horizontal frame and altitude at the inertial position `r`.
     #[inline]
     pub fn local_frame(&self, r: Vec3) -> LocalFrame {
+        if let Some(earth) = &self.environment.rotating {
+            return rotating_local_frame(earth, r);
+        }
         match self.environment.shape {
             EarthShape::Flat => LocalFrame {
                 up: [0.0, 0.0, 1.0],
@@ -260,8 +263,8 @@ impl<'a> RigidBodyModel<'a> {
     /// Downrange and crossrange distances along the surface at the inertial position `r`, m.
     pub fn surface_position_m(&self, r: Vec3) -> (f64, f64) {
         match self.environment.shape {
-            EarthShape::Flat => (r[0], r[1]),
-            EarthShape::Spherical => {
+            EarthShape::Flat if self.environment.rotating.is_none() => (r[0], r[1]),
+            EarthShape::Flat | EarthShape::Spherical => {
                 let re = self.environment.earth_radius_m;
                 (re * r[1].atan2(r[0]), re * r[2].atan2(r[0].hypot(r[1])))
             }
@@ -400,12 +403,46 @@ impl<'a> RigidBodyModel<'a> {
     /// besides gravity) and the body moment `moment`.
     #[inline]
     fn rates(&self, s: &RigidState, frame: &LocalFrame, f: Vec3, moment: Vec3, dy: &mut [f64; N]) {
+        if let Some(earth) = &self.environment.rotating {
+            return self.rotating_rates(earth, s, f, moment, dy);
+        }
         let m = self.platform.mass_kg;
         let g = self.environment.gravity.accel_m_s2(frame.altitude_m);
         let a = sub(scale(f, 1.0 / m), scale(frame.up, g));
         let q_dot = s.attitude.derivative(s.rate_rad_s).to_array();
         let w_dot = self.inertia.angular_acceleration(s.rate_rad_s, moment);
         dy[0..3].copy_from_slice(&s.velocity_m_s);
+        dy[3..6].copy_from_slice(&a);
+        dy[6..10].copy_from_slice(&q_dot);
+        dy[10..13].copy_from_slice(&w_dot);
+    }
+
+    /// [`Self::rates`] over the rotating Earth, the state in the Earth-fixed frame M (module
+    /// doc, "The rotating Earth").
+    #[inline]
+    fn rotating_rates(
+        &self,
+        earth: &RotatingEarth,
+        s: &RigidState,
+        f: Vec3,
+        moment: Vec3,
+        dy: &mut [f64; N],
+    ) {
+        let m = self.platform.mass_kg;
+        let (r, v, omega) = (s.position_m, s.velocity_m_s, earth.omega);
+        let g = j2_acceleration_m_s2(r, earth.pole, earth.gm_m3_s2, earth.ellipsoid.a_m, earth.j2);
+        let coriolis = scale(cross(omega, v), -2.0);
+        let centrifugal = scale(cross(omega, cross(omega, r)), -1.0);
+        let a = add(add(scale(f, 1.0 / m), g), add(coriolis, centrifugal));
+        // the body's rate relative to M: ω_B − R(q)ᵀ Ω
+        let attitude = s.attitude.normalized();
+        let omega_body = mat_t_vec(&attitude.rotation_matrix(), omega);
+        let q_dot = s
+            .attitude
+            .derivative(sub(s.rate_rad_s, omega_body))
+            .to_array();
+        let w_dot = self.inertia.angular_acceleration(s.rate_rad_s, moment);
+        dy[0..3].copy_from_slice(&v);
         dy[3..6].copy_from_slice(&a);
         dy[6..10].copy_from_slice(&q_dot);
         dy[10..13].copy_from_slice(&w_dot);
@@ -483,6 +520,29 @@ impl<'a> RigidBodyModel<'a> {
         let v_air = mat_vec(&e.rotation, e.aero.air_velocity_body_m_s);
         d.flight_path_rad = flight_path(v_air, &e.frame);
         d
+    }
+}
+
+/// The local-horizontal frame at `r` (M axes) over the rotating ellipsoid: û the ellipsoid's
+/// normal, d̂ the spherical model's downrange direction (−sin λ, cos λ, 0) made horizontal
+/// (its part along û removed, normalised), ĉ = û × d̂, the altitude the geodetic height.
+#[inline]
+fn rotating_local_frame(earth: &RotatingEarth, r: Vec3) -> LocalFrame {
+    let (sp, cp, h, rho_hat) = earth.latitude_height(r);
+    let up = add(scale(rho_hat, cp), scale(earth.pole, sp));
+    let rho = (r[0] * r[0] + r[1] * r[1]).sqrt();
+    let d0 = if rho > 0.0 {
+        [-r[1] / rho, r[0] / rho, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let d = sub(d0, scale(up, dot(d0, up)));
+    let downrange = scale(d, 1.0 / norm(d));
+    LocalFrame {
+        up,
+        downrange,
+        crossrange: cross(up, downrange),
+        altitude_m: h,
     }
 }
 
@@ -637,10 +697,11 @@ impl FlightDynamics<N> for RigidBodyModel<'_> {
     /// pitch above the horizontal in that plane, pitching at its pitch rate, y_B = −ĉ (no
     /// roll, no yaw, no sideslip).
     fn state_of(&self, s: &FlightState) -> [f64; N] {
-        let position = match self.environment.shape {
-            EarthShape::Flat => [s.downrange_m, s.crossrange_m, s.altitude_m],
-            EarthShape::Spherical => {
-                let re = self.environment.earth_radius_m;
+        let re = self.environment.earth_radius_m;
+        let position = match (&self.environment.rotating, self.environment.shape) {
+            (Some(earth), _) => earth.position_m(s.downrange_m, s.crossrange_m, s.altitude_m, re),
+            (None, EarthShape::Flat) => [s.downrange_m, s.crossrange_m, s.altitude_m],
+            (None, EarthShape::Spherical) => {
                 let (lambda, phi) = (s.downrange_m / re, s.crossrange_m / re);
                 let r = re + s.altitude_m;
                 let (sl, cl) = lambda.sin_cos();

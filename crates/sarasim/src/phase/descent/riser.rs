@@ -646,7 +646,7 @@ mod tests {
         let wind = "environment.wind={ model = \"power_law\", reference_speed_m_s = 8, reference_height_m = 10, direction_deg = 30 }";
         let cases: [&[&str]; 4] = [
             &[],
-            &["environment.earth_shape=\"flat\"", wind],
+            &["environment.earth=\"flat\"", wind],
             &[wind, "environment.gravity=\"constant\""],
             &["descent.platform_aero=false"],
         ];
