@@ -1,6 +1,6 @@
 //! Geodesy: the WGS84 ellipsoid, geodetic ↔ Earth-fixed (ECEF) ↔ inertial coordinates, the
 //! local east-north-up frame with heading and flight-path angle, and the direct problem on the
-//! sphere ([`sphere`]). Pure functions, SI units, radians.
+//! sphere ([`sphere`]) and on the ellipsoid ([`vincenty`]). Pure functions, SI units, radians.
 //!
 //! - WGS84's defining constants: a = 6 378 137 m, 1/f = 298.257 223 563,
 //!   GM = 3.986 004 418 × 10¹⁴ m³/s², ω_E = 7.292 115 × 10⁻⁵ rad/s (NIMA TR8350.2, 3rd ed.,
@@ -23,6 +23,7 @@
 //!   horizon: γ_paper = −γ).
 
 pub mod sphere;
+pub mod vincenty;
 
 /// A 3-vector in metres (ECEF or inertial axes).
 pub type Vec3 = [f64; 3];

@@ -21,12 +21,19 @@
 //! rotation from body to inertial axes: v_I = R(q) v_B. The body rate ω_B = (p, q, r) is the
 //! angular velocity of B relative to I in body components (p the roll rate about the axis).
 //!
-//! The state is inertial so that the rotating oblate Earth is a change of frame, not a
-//! rewrite: with an Earth-fixed frame E turning at ω_E about Z (I and E coincide at the
-//! mission's start), the equations below stay as they are; the air-relative velocity becomes
-//! v_I − Ω × r − wind, gravity is evaluated at the Earth-fixed position R_z(−ω_E t) r (J2 is
-//! axisymmetric about Z, so its components are the same in I), and the geodetic position is
-//! read from that rotated vector. Nothing in the state or in Euler's equations changes.
+//! Over the rotating Earth ([`crate::environment::RotatingEarth`], `environment.earth =
+//! "wgs84_rotating"`) the frame I above is fixed to the Earth (the frame M, X through the site
+//! on the ellipsoid, Y along its heading) and the state is Earth-relative: r and v in M, q the
+//! attitude body → M, ω_B still the body's inertial rate. The right-hand side stays autonomous
+//! (no rotation angle ω_E t is needed) and the air mass is at rest in the frame. The local
+//! frame's û is the ellipsoid's normal and the altitude the geodetic height (Bowring,
+//! [`crate::geodesy::Ellipsoid::latitude_height`]); d̂ is the spherical d̂ made horizontal.
+//! The equations below gain the frame's terms, with Ω = ω_E k̂ (k̂ the pole in M):
+//! - dv/dt = (R(q) F_B + F_loads)/m + g_J2(r) − 2 Ω × v − Ω × (Ω × r)
+//! - dq/dt = ½ q ⊗ (0, ω_B − R(q)ᵀ Ω)
+//!
+//! g_J2 the point mass and J2 ([`crate::gravity::j2_acceleration_m_s2`]); Euler's equations
+//! are unchanged.
 //!
 //! # Equations
 //!
