@@ -161,17 +161,25 @@ impl RotatingEarth {
         (sp, cp, h, rho_hat)
     }
 
-    /// The geodetic position of a position in M (the full conversion,
-    /// [`Ellipsoid::to_geodetic`]).
+    /// The geodetic position of a position in M ([`Ellipsoid::latitude_height`] on its ECEF
+    /// coordinates; the longitude atan2(Y, X), 0 on the axis).
     pub fn geodetic(&self, r: Vec3) -> Geodetic {
-        self.ellipsoid.to_geodetic(self.to_ecef(r))
+        let e = self.to_ecef(r);
+        let w = (e[0] * e[0] + e[1] * e[1]).sqrt();
+        let (sp, cp, height_m) = self.ellipsoid.latitude_height(w, e[2]);
+        Geodetic {
+            latitude_rad: sp.atan2(cp),
+            longitude_rad: if w > 0.0 { e[1].atan2(e[0]) } else { 0.0 },
+            height_m,
+        }
     }
 
     /// The position in M at `downrange_m` and `crossrange_m` (R λ and R φ, `radius_m` = R)
     /// and height `height_m` above the ellipsoid: on the ray of those angles, at the distance
-    /// from the centre whose height is `height_m` (Newton on the height, whose derivative
-    /// along the ray is the cosine of the angle between the ray and the normal, > 0.99999;
-    /// four passes reach rounding).
+    /// from the centre whose height is `height_m` (Newton on the height from the ellipsoid's
+    /// radius on the ray plus the height; the height's derivative along the ray is the cosine
+    /// of the angle between the ray and the normal, > 0.99999, so three passes reach
+    /// rounding).
     pub fn position_m(
         &self,
         downrange_m: f64,
@@ -182,8 +190,13 @@ impl RotatingEarth {
         let (sl, cl) = (downrange_m / radius_m).sin_cos();
         let (sp, cp) = (crossrange_m / radius_m).sin_cos();
         let u = [cp * cl, cp * sl, sp];
-        let mut s = self.ellipsoid.a_m + height_m;
-        for _ in 0..4 {
+        // the ellipsoid's radius on the ray (geocentric latitude ψ, sin ψ = u · k̂) plus the
+        // height: off by h (1 − cos δ), δ ≤ 0.2° the normal's tilt from the ray
+        let (a, b) = (self.ellipsoid.a_m, self.ellipsoid.b_m());
+        let s_psi = u[0] * self.pole[0] + u[1] * self.pole[1] + u[2] * self.pole[2];
+        let c2 = 1.0 - s_psi * s_psi;
+        let mut s = a * b / (b * b * c2 + a * a * s_psi * s_psi).sqrt() + height_m;
+        for _ in 0..3 {
             let (_, _, h, _) = self.latitude_height([s * u[0], s * u[1], s * u[2]]);
             s += height_m - h;
         }
@@ -240,6 +253,10 @@ mod tests {
             let r = e.position_m(d, c, h, EARTH_RADIUS_M);
             let g = e.geodetic(r);
             assert!((g.height_m - h).abs() < 1e-8, "{} vs {h}", g.height_m);
+            let full = e.ellipsoid.to_geodetic(e.to_ecef(r));
+            assert!((full.height_m - h).abs() < 1e-8, "{} vs {h}", full.height_m);
+            assert!((full.latitude_rad - g.latitude_rad).abs() < 1e-14);
+            assert!((full.longitude_rad - g.longitude_rad).abs() < 1e-15);
             let (_, _, fast, _) = e.latitude_height(r);
             assert!((fast - g.height_m).abs() < 1e-8);
             let lambda = r[1].atan2(r[0]) * EARTH_RADIUS_M;

@@ -381,7 +381,7 @@ impl<'a> RigidBodyModel<'a> {
         );
         let f = add(mat_vec(&rotation, aero.force_body_n), f_loads);
         let moment = add(aero.moment_body_n_m, loads.moment_n_m);
-        self.rates(&s, &frame, f, moment, dy);
+        self.rates(&s, &frame, f, moment, Some(&rotation), dy);
         Evaluation {
             aero,
             rotation,
@@ -403,15 +403,24 @@ impl<'a> RigidBodyModel<'a> {
     ) {
         let s = RigidState::of(y);
         let frame = self.local_frame(s.position_m);
-        self.rates(&s, &frame, force_inertial_n, moment_body_n_m, dy);
+        self.rates(&s, &frame, force_inertial_n, moment_body_n_m, None, dy);
     }
 
     /// dy/dt of the state `s` at the local frame `frame` under the force `f` (inertial axes,
-    /// besides gravity) and the body moment `moment`.
+    /// besides gravity) and the body moment `moment`; `rotation` is R(q/|q|) when the caller
+    /// has it (the rotating Earth's terms need it).
     #[inline]
-    fn rates(&self, s: &RigidState, frame: &LocalFrame, f: Vec3, moment: Vec3, dy: &mut [f64; N]) {
+    fn rates(
+        &self,
+        s: &RigidState,
+        frame: &LocalFrame,
+        f: Vec3,
+        moment: Vec3,
+        rotation: Option<&Mat3>,
+        dy: &mut [f64; N],
+    ) {
         if let Some(earth) = &self.environment.rotating {
-            return self.rotating_rates(earth, s, f, moment, dy);
+            return self.rotating_rates(earth, s, f, moment, rotation, dy);
         }
         let m = self.platform.mass_kg;
         let g = self.environment.gravity.accel_m_s2(frame.altitude_m);
@@ -433,6 +442,7 @@ impl<'a> RigidBodyModel<'a> {
         s: &RigidState,
         f: Vec3,
         moment: Vec3,
+        rotation: Option<&Mat3>,
         dy: &mut [f64; N],
     ) {
         let m = self.platform.mass_kg;
@@ -442,8 +452,10 @@ impl<'a> RigidBodyModel<'a> {
         let centrifugal = scale(cross(omega, cross(omega, r)), -1.0);
         let a = add(add(scale(f, 1.0 / m), g), add(coriolis, centrifugal));
         // the body's rate relative to M: ω_B − R(q)ᵀ Ω
-        let attitude = s.attitude.normalized();
-        let omega_body = mat_t_vec(&attitude.rotation_matrix(), omega);
+        let omega_body = match rotation {
+            Some(rotation) => mat_t_vec(rotation, omega),
+            None => mat_t_vec(&s.attitude.normalized().rotation_matrix(), omega),
+        };
         let q_dot = s
             .attitude
             .derivative(sub(s.rate_rad_s, omega_body))
@@ -537,9 +549,9 @@ impl<'a> RigidBodyModel<'a> {
 fn rotating_local_frame(earth: &RotatingEarth, r: Vec3) -> LocalFrame {
     let (sp, cp, h, rho_hat) = earth.latitude_height(r);
     let up = add(scale(rho_hat, cp), scale(earth.pole, sp));
-    let rho = (r[0] * r[0] + r[1] * r[1]).sqrt();
-    let d0 = if rho > 0.0 {
-        [-r[1] / rho, r[0] / rho, 0.0]
+    // (−sin λ, cos λ, 0) up to its length, which the normalisation below removes
+    let d0 = if r[0] != 0.0 || r[1] != 0.0 {
+        [-r[1], r[0], 0.0]
     } else {
         [0.0, 1.0, 0.0]
     };
