@@ -35,8 +35,11 @@ pub struct Measured {
     pub tolerance_value: f64,
 }
 
+/// A check's computation.
+type Measurement = fn() -> Result<Measured, String>;
+
 pub(super) fn checks(out: &mut Vec<Check>) {
-    let rows: [(&'static str, &str, &str, fn() -> Result<Measured, String>); 4] = [
+    let rows: [(&'static str, &str, &str, Measurement); 4] = [
         (
             "rotating.sphere_limit",
             "rigid body over the rotating-Earth equations with Ω = 0, J2 = 0 on the sphere (f = 0, a = 6371 km, GM = g0 a²) against the spherical model: entry from 80 km to 20 km",

@@ -5,7 +5,6 @@
 
 use crate::common::*;
 use sarasim::environment::RotatingEarth;
-use sarasim::geodesy::WGS84_OMEGA_RAD_S;
 use sarasim::validate::rotating::{
     alcantara, eastward_drop, free_flight_errors, jacobi_drift, still_sphere,
 };
@@ -78,7 +77,7 @@ fn with_no_rotation_no_j2_on_the_sphere_the_mission_is_the_spherical_one() {
             compared += 1;
             if at_extremum(&e.key) {
                 worst_extremum = worst_extremum.max(d);
-            } else if !(d <= worst.0) {
+            } else if d > worst.0 || d.is_nan() {
                 worst = (d, format!("{}.{}: {} vs {other}", pa.phase, e.key, e.value));
             }
         }
@@ -128,8 +127,6 @@ fn a_body_dropped_at_the_equator_lands_east_by_a_third_of_omega_g_t_cubed() {
         (t - 4.5222).abs() < 1e-3 && (got - 0.02198).abs() < 2e-5,
         "{t} s, {got} m"
     );
-    // the deflection is ω's: proportional to it (the first-order term is linear in ω)
-    assert!(WGS84_OMEGA_RAD_S > 0.0);
 }
 
 #[test]
