@@ -172,7 +172,7 @@ fn the_descent_turned_about_the_vertical_is_the_same_descent_turned() {
     type Case<'a> = (&'a [&'a str], fn(f64) -> String);
     let cases: [Case; 2] = [
         (&[], |_| String::new()),
-        (&["environment.earth_shape=\"flat\""], |psi| {
+        (&["environment.earth=\"flat\""], |psi| {
             format!(
                 "environment.wind={{ model = \"constant\", speed_m_s = 6, direction_deg = {} }}",
                 30.0 + psi.to_degrees()
