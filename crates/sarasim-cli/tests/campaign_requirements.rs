@@ -291,7 +291,12 @@ fn ctrl_c_stops_the_campaign_keeps_its_runs_and_says_how_to_resume() {
     assert!(e.contains("interrupted: "), "{e}");
     assert!(e.contains("to resume, run the same command again"), "{e}");
     assert!(e.contains("montecarlo"), "the command is printed: {e}");
-    let kept = read(&partial).lines().count() - 1;
+    // the header, the column lists' lines, then one line per run kept
+    let kept = read(&partial)
+        .lines()
+        .skip(1)
+        .filter(|l| !l.contains("\"columns\":"))
+        .count();
     assert!((50..20000).contains(&kept), "{kept}");
     assert!(!out.join("runs.csv").exists());
     // Resuming with a smaller campaign is another campaign; the same command goes on.

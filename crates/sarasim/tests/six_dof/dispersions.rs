@@ -57,6 +57,7 @@ fn a_cg_off_the_axis_trims_the_body_where_the_static_moments_balance() {
         shape: EarthShape::Flat,
         earth_radius_m: sarasim::gravity::EARTH_RADIUS_M,
         wind: Wind::None,
+        rotating: None,
     };
     let (cn_alpha, cm_alpha, c_a) = (1.25, -0.26, 1.3);
     let aero = Aerodynamics {
