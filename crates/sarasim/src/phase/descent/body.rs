@@ -2,7 +2,8 @@
 //! segments, settle watch, recorder, summary) and the two bodies it flies, the planar body
 //! with the crossrange drift ([`DescentDynamics`], `[dynamics] model = "planar"`) and the
 //! rigid body in three dimensions ([`DescentDynamics3d`], `"six_dof"`). Both carry the same
-//! risers and added mass; only the planar one has the slow manifold of the quasi-steady model.
+//! risers and added mass and the same slow manifold of the quasi-steady model (the rigid
+//! body's in the vertical plane of its swing, `settled3d`).
 
 use super::quasi_steady::{QUASI_STEADY_LIMIT, Shape};
 use super::riser::{DescentDynamics, Eval, Motion, RhsParts, STATE_LEN, Segment};
@@ -54,19 +55,14 @@ pub(super) trait DescentBody<const N: usize> {
     /// The shape the quasi-steady model takes over with at (t, y), if its manifold is valid
     /// there.
     fn quasi_entry(&self, t: f64, y: &[f64; N], seg: &Segment, alpha0: f64) -> Option<Shape>;
-    /// The planar model of the slow manifold, for a planar state.
+    /// The planar model of the slow manifold (its expansion parameters, validity floor).
     fn slow_model(&self) -> Option<&DescentDynamics<'_>>;
-}
-
-/// The planar state of a descent state of `N` components (when `N` is the planar layout's).
-pub(super) fn planar_state<const N: usize>(y: &[f64; N]) -> Option<[f64; STATE_LEN]> {
-    y.as_slice().try_into().ok()
-}
-
-/// The descent state of `N` components of a planar state (`None` unless `N` is the planar
-/// layout's).
-pub(super) fn from_planar_state<const N: usize>(y: &[f64; STATE_LEN]) -> Option<[f64; N]> {
-    y.as_slice().try_into().ok()
+    /// The slow model's state z = [x, h, y] (downrange, altitude, crossrange) at `y`.
+    fn slow_state(&self, y: &[f64; N]) -> [f64; 3];
+    /// The model's state on the slow manifold of `shape` at z.
+    fn on_manifold(&self, z: &[f64; 3], shape: &Shape) -> [f64; N];
+    /// dz/dt on the slow manifold of `shape`, taken no lower than `floor_m`.
+    fn slow_derivatives(&self, z: &[f64; 3], shape: &Shape, floor_m: f64, dz: &mut [f64; 3]);
 }
 
 impl DescentBody<STATE_LEN> for DescentDynamics<'_> {
@@ -154,6 +150,15 @@ impl DescentBody<STATE_LEN> for DescentDynamics<'_> {
     fn slow_model(&self) -> Option<&DescentDynamics<'_>> {
         Some(self)
     }
+    fn slow_state(&self, y: &[f64; STATE_LEN]) -> [f64; 3] {
+        DescentDynamics::slow_state(self, y)
+    }
+    fn on_manifold(&self, z: &[f64; 3], shape: &Shape) -> [f64; STATE_LEN] {
+        self.reconstruct(z, shape)
+    }
+    fn slow_derivatives(&self, z: &[f64; 3], shape: &Shape, floor_m: f64, dz: &mut [f64; 3]) {
+        DescentDynamics::slow_derivatives(self, z, shape, floor_m, dz);
+    }
 }
 
 impl DescentBody<{ rigid_body::N }> for DescentDynamics3d<'_> {
@@ -211,27 +216,39 @@ impl DescentBody<{ rigid_body::N }> for DescentDynamics3d<'_> {
         DescentDynamics3d::sample_eval(self, t, y, seg, parts)
     }
     fn has_slow_manifold(&self) -> bool {
-        false
+        true
     }
-    /// No slow manifold: the swing's centre is the axis (α = 0, a symmetric system's; an
-    /// offset attachment's trim only makes the settle watch's frequency estimate wait for
-    /// zero crossings of α, see `settle`).
-    fn settled_shape(&self, _t: f64, _y: &[f64; rigid_body::N], _s: &Segment, _a: f64) -> Shape {
-        Shape::default()
+    fn settled_shape(&self, t: f64, y: &[f64; rigid_body::N], seg: &Segment, alpha0: f64) -> Shape {
+        DescentDynamics3d::settled_shape(self, t, y, seg, alpha0)
     }
-    fn settle_metric(&self, _y: &[f64; rigid_body::N], _a: (f64, f64), _s: &Shape, _k: f64) -> f64 {
-        f64::INFINITY
+    fn settle_metric(
+        &self,
+        y: &[f64; rigid_body::N],
+        angles: (f64, f64),
+        shape: &Shape,
+        kappa: f64,
+    ) -> f64 {
+        DescentDynamics3d::settle_metric(self, y, angles, shape, kappa)
     }
     fn quasi_entry(
         &self,
-        _t: f64,
-        _y: &[f64; rigid_body::N],
-        _s: &Segment,
-        _a: f64,
+        t: f64,
+        y: &[f64; rigid_body::N],
+        seg: &Segment,
+        alpha0: f64,
     ) -> Option<Shape> {
-        None
+        DescentDynamics3d::quasi_entry(self, t, y, seg, alpha0)
     }
     fn slow_model(&self) -> Option<&DescentDynamics<'_>> {
-        None
+        Some(&self.manifold)
+    }
+    fn slow_state(&self, y: &[f64; rigid_body::N]) -> [f64; 3] {
+        DescentDynamics3d::slow_state(self, y)
+    }
+    fn on_manifold(&self, z: &[f64; 3], shape: &Shape) -> [f64; rigid_body::N] {
+        DescentDynamics3d::on_manifold(self, z, shape)
+    }
+    fn slow_derivatives(&self, z: &[f64; 3], shape: &Shape, floor_m: f64, dz: &mut [f64; 3]) {
+        DescentDynamics3d::slow_derivatives(self, z, shape, floor_m, dz);
     }
 }

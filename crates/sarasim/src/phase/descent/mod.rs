@@ -49,9 +49,9 @@
 //!
 //! Under `[dynamics] model = "six_dof"` the same driver flies the rigid body in three
 //! dimensions under the risers (`riser3d`: the attachment points body-fixed 3-vectors, the 3-D
-//! wind, the added-mass system with the full inertia tensor; no crossrange point mass), with
-//! the full model to the ground (the slow manifold is the planar body's). docs/models.md
-//! (Descent in three dimensions).
+//! wind, the added-mass system with the full inertia tensor; no crossrange point mass); its
+//! settled model is the planar body's slow manifold in the vertical plane of the body's swing
+//! (`settled3d`). docs/models.md (Descent in three dimensions).
 //!
 //! Units SI, angles in radians; history columns and summary keys carry their units.
 //!
@@ -59,8 +59,10 @@
 //! status; the attached canopies of a segment), `triggers` (trigger conditions, their firing
 //! in cascades, the levels a segment waits for, the event list of both models), `body` (what
 //! the driver reads of a model, `DescentBody<N>`), `riser` (the planar right-hand side: risers
-//! and added mass), `riser3d` (the same on the rigid body in three dimensions), `quasi_steady` (the slow manifold), `settle` (the
-//! settle watch of a full-model segment), `recorder` (history rows, peak loads), `summary`.
+//! and added mass), `riser3d` (the same on the rigid body in three dimensions), `quasi_steady`
+//! (the slow manifold), `settled3d` (the slow manifold of the rigid body in three dimensions),
+//! `settle` (the settle watch of a full-model segment), `recorder` (history rows, peak loads),
+//! `summary`.
 //! [`run`] fires the due triggers, plans a segment, flies it with the full or the
 //! quasi-steady model, and repeats to the ground.
 
@@ -72,6 +74,7 @@ mod recorder;
 mod riser;
 mod riser3d;
 mod settle;
+mod settled3d;
 mod summary;
 mod triggers;
 
@@ -80,7 +83,7 @@ pub use params::{
     Trigger,
 };
 
-use body::{DescentBody, from_planar_state, planar_state};
+use body::DescentBody;
 use canopy::{Attached, ChuteRun};
 use quasi_steady::{
     QUASI_HISTORY_SPACING_S, QUASI_MAX_STEP_S, QUASI_STEADY_LIMIT, SETTLE_TOLERANCE_MAX,
@@ -156,12 +159,10 @@ pub fn run(
                 phase_ctx.environment,
                 platform,
                 aero,
+                aero_on,
                 inertia,
                 params.ground_altitude_m,
             );
-            // The quasi-steady model is planar: the rigid body in three dimensions flies the
-            // settled descent with its full model to the ground (docs/models.md, Descent in
-            // three dimensions, gives the cost).
             fly(phase_ctx, params, &start, &model, warnings)
         }
     }
@@ -642,9 +643,10 @@ impl<const N: usize> Flight<N> {
         plan: &Plan,
         shape: Shape,
     ) -> Result<Termination<DescentEvent>, SimError> {
-        // Only the planar model has a slow manifold ([`Self::may_settle`]): a state of
-        // another layout never gets here, and would go on with its full model.
-        let (Some(model), Some(y)) = (ctx.model.slow_model(), planar_state(&self.y)) else {
+        let body = ctx.model;
+        // Every model of the driver has a slow manifold ([`Self::may_settle`]); one without
+        // would go on with its full model.
+        let Some(model) = body.slow_model() else {
             self.mode = Mode::Full;
             return Ok(Termination::Event {
                 index: usize::MAX,
@@ -653,11 +655,11 @@ impl<const N: usize> Flight<N> {
         };
         let seg = &plan.attached.seg;
         let ground = ctx.params.ground_altitude_m;
-        let h_now = model.altitude_m(&y);
-        let z0 = model.slow_state(&y);
-        let full = |z: &[f64; 3]| model.reconstruct(z, &shape);
+        let h_now = body.altitude_m(&self.y);
+        let z0 = body.slow_state(&self.y);
+        let full = |z: &[f64; 3]| body.on_manifold(z, &shape);
         let altitude = |z: &[f64; 3]| model.slow_altitude_m(z);
-        let airspeed = |z: &[f64; 3]| model.air_angles(&full(z)).0;
+        let airspeed = |z: &[f64; 3]| body.air_angles(&full(z)).0;
         let triggers = TriggerFunctions {
             levels: plan.levels,
             ground_m: ground,
@@ -710,7 +712,7 @@ impl<const N: usize> Flight<N> {
         );
         let mut first = true;
         let rhs = |_t: f64, z: &[f64; 3], dz: &mut [f64; 3]| {
-            model.slow_derivatives(z, &shape, floor, dz);
+            body.slow_derivatives(z, &shape, floor, dz);
         };
         let rec = &mut self.rec;
         let observer = |ts: f64, zs: &[f64; 3]| {
@@ -718,8 +720,8 @@ impl<const N: usize> Flight<N> {
                 return;
             }
             let ys = full(zs);
-            let e = model.evaluate(ts, &ys, seg);
-            rec.sample(ts, &model.motion(&ys), &e, seg, true, false);
+            let e = body.evaluate(ts, &ys, seg);
+            rec.sample(ts, &body.motion(&ys), &e, seg, true, false);
         };
         let t_start = self.t;
         // The slow manifold's steps are tens of seconds long: a recorded history gets a row
@@ -743,10 +745,7 @@ impl<const N: usize> Flight<N> {
         .map_err(integration_error)?;
         add_stats(&mut self.stats, &sol.stats);
         self.t = sol.t;
-        let Some(y_end) = from_planar_state(&full(&sol.y)) else {
-            unreachable!("the planar state's layout is this flight's (checked above)")
-        };
-        self.y = y_end;
+        self.y = full(&sol.y);
         self.quasi_time_s += self.t - t_start;
         // The model goes on below the wind's top with the same shape; whatever else stopped
         // it, the full model takes over (a trigger changes the configuration, the manifold's

@@ -42,6 +42,10 @@ pub(super) struct Shape {
     pub(super) alpha_rad: f64,
     /// Σ k V_c of the attached canopies (× ρ: their added mass), m³.
     pub(super) added_volume_m3: f64,
+    /// The vertical plane the manifold lies in, (sin χ, cos χ) of its azimuth χ from
+    /// downrange towards crossrange, for the rigid body in three dimensions (the plane of its
+    /// swing); `None` for the planar body (χ = 0: the wind's components as they are).
+    pub(super) plane: Option<[f64; 2]>,
 }
 
 /// The first-order slow manifold at one altitude.
@@ -53,6 +57,21 @@ pub(super) struct Slow {
     pub(super) theta: f64,
     /// Largest expansion parameter (see [`QUASI_STEADY_LIMIT`]).
     pub(super) metric: f64,
+}
+
+/// The horizontal vector `v` (downrange, crossrange) in the axes of the vertical plane
+/// `plane` = (sin χ, cos χ): along it and across it.
+#[inline]
+pub(super) fn into_plane(plane: [f64; 2], v: [f64; 2]) -> [f64; 2] {
+    let [s, c] = plane;
+    [c * v[0] + s * v[1], c * v[1] - s * v[0]]
+}
+
+/// The vector `v` (along the plane `plane`, across it) back in downrange and crossrange.
+#[inline]
+pub(super) fn out_of_plane(plane: [f64; 2], v: [f64; 2]) -> [f64; 2] {
+    let [s, c] = plane;
+    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
 }
 
 impl DescentDynamics<'_> {
@@ -122,7 +141,20 @@ impl DescentDynamics<'_> {
         seg: &Segment,
         alpha0: f64,
     ) -> Shape {
-        let speed = self.air_angles(y).0.max(1e-6);
+        self.learn_shape_at(t, y, seg, self.air_angles(y).0, alpha0)
+    }
+
+    /// [`Self::learn_shape`] at the airspeed `speed` (the shape depends on the state only
+    /// through its position and airspeed).
+    pub(super) fn learn_shape_at(
+        &self,
+        t: f64,
+        y: &[f64; STATE_LEN],
+        seg: &Segment,
+        speed: f64,
+        alpha0: f64,
+    ) -> Shape {
+        let speed = speed.max(1e-6);
         let alpha = self.equilibrium_alpha(t, y, seg, speed, alpha0);
         let e = self.evaluate(t, &self.hanging_state(y, speed, alpha), seg);
         let q = 0.5 * e.density * speed * speed;
@@ -133,13 +165,16 @@ impl DescentDynamics<'_> {
             psi_rad: wrap_angle(e.d.flight_path_rad - neg_f),
             alpha_rad: alpha,
             added_volume_m3: seg.chutes[..seg.n].iter().map(|c| c.added_volume_m3).sum(),
+            plane: None,
         }
     }
 
     /// The slow manifold at altitude `h` for `shape` (docs/models.md, Descent: quasi-steady
     /// model): air-relative speed V = V_t (1 + ε), V_t = √(2 m g/(ρ A)),
     /// ε = (m + m_a)/m · V_t² (d ln V_t/dh)/(2g); the force tilts from the vertical by the slow
-    /// horizontal acceleration a = (dw/dh) ḣ; crossrange v = w_y − (m + m_a) a_y V / D.
+    /// horizontal acceleration a = (dw/dh) ḣ; crossrange v = w_y − (m + m_a) a_y V / D. With a
+    /// plane ([`Shape::plane`]) the wind is taken in its axes, and u, v are the velocity
+    /// along and across it.
     pub(super) fn slow(&self, h: f64, shape: &Shape) -> Slow {
         let env = self.planar.environment;
         let ground = self.planar.ground_altitude_m;
@@ -173,6 +208,15 @@ impl DescentDynamics<'_> {
         let (singular, ([dwx, dwy], [d2wx, d2wy])) = match env.wind.shear(h - ground) {
             Some(s) => (false, s),
             None => (true, ([0.0; 2], [0.0; 2])),
+        };
+        // In the plane of azimuth χ: the wind's components along it and across it.
+        let (w0, [dwx, dwy], [d2wx, d2wy]) = match shape.plane {
+            Some(p) => (
+                into_plane(p, w0),
+                into_plane(p, [dwx, dwy]),
+                into_plane(p, [d2wx, d2wy]),
+            ),
+            None => (w0, [dwx, dwy], [d2wx, d2wy]),
         };
         // First pass: ḣ ≈ −V cos ψ-ish; the slow horizontal accelerations.
         let w_est = -v;

@@ -20,7 +20,7 @@
 //! along ŷ and this is the planar system of [`super`]. Tensions are clamped at 0.
 
 use super::MAX_PARACHUTES;
-use super::riser::{Eval, Motion, Segment, Spatial, solve_in_place};
+use super::riser::{DescentDynamics, Eval, Motion, Segment, Spatial, solve_in_place};
 use crate::aero::Aerodynamics;
 use crate::dynamics::FlightDynamics;
 use crate::dynamics::rigid_body::math::{add, cross, dot, mat_t_vec, mat_vec, norm, scale, sub};
@@ -54,16 +54,20 @@ struct RiserLoads {
 pub(super) struct DescentDynamics3d<'a> {
     pub(super) body: RigidBodyModel<'a>,
     pub(super) mass_kg: f64,
+    /// The planar body of the same platform: its slow manifold is the settled model's
+    /// (`settled3d`).
+    pub(super) manifold: DescentDynamics<'a>,
 }
 
 impl<'a> DescentDynamics3d<'a> {
     /// The model of `platform` (inertia tensor `inertia`) in `environment` with the
-    /// aerodynamics `aero` (a model with no force when the platform's are off), ending at
-    /// `ground_altitude_m`.
+    /// aerodynamics `aero` (none when `aero_on` is false: then `aero` is a model with no
+    /// force), ending at `ground_altitude_m`.
     pub(super) fn new(
         environment: &'a Environment,
         platform: &'a Platform,
         aero: &'a Aerodynamics,
+        aero_on: bool,
         inertia: InertiaTensor,
         ground_altitude_m: f64,
     ) -> Self {
@@ -76,6 +80,7 @@ impl<'a> DescentDynamics3d<'a> {
                 ground_altitude_m,
             },
             mass_kg: platform.mass_kg,
+            manifold: DescentDynamics::new(environment, platform, aero, aero_on, ground_altitude_m),
         }
     }
 }
@@ -350,7 +355,7 @@ mod tests {
             .clone()
             .unwrap_or_else(|| panic!("sara has [aero]"));
         let inertia = platform_inertia(p).unwrap_or_else(|e| panic!("{e}"));
-        let model = DescentDynamics3d::new(&spec.environment, p, &aero, inertia, 0.0);
+        let model = DescentDynamics3d::new(&spec.environment, p, &aero, true, inertia, 0.0);
         let mut seg = Segment {
             n: 2,
             added_mass: true,
