@@ -1,7 +1,7 @@
 //! The descent in three dimensions (`[dynamics] model = "six_dof"`): the rigid body under the
 //! risers' loads. Its planar limit, its symmetry under a rotation about the vertical, the
-//! drift in a crosswind, torque-free motion without air and canopies, the pendulum's swing in
-//! two planes, no allocation per step.
+//! drift in a crosswind, each with the full and the settled (slow-manifold) model; the settled
+//! model against the full one; no allocation per step.
 
 use sarasim::dynamics::rigid_body::Quaternion;
 use sarasim::state::Motion3d;
@@ -45,18 +45,38 @@ fn with(extra: &[&'static str]) -> Vec<&'static str> {
     v
 }
 
+/// The settled models: the full one, and the quasi-steady (the slow manifold, in the 3-D body's
+/// swing plane under six_dof).
+const SETTLED: [&str; 2] = [
+    "descent.settled_model=\"full\"",
+    "descent.settled_model=\"quasi_steady\"",
+];
+
+/// `sets` with the settled model `settled` in place of the full one.
+fn settled_with(sets: &[&'static str], settled: &'static str) -> Vec<&'static str> {
+    sets.iter()
+        .map(|s| if *s == TIGHT[0] { settled } else { s })
+        .collect()
+}
+
 #[test]
 fn the_descent_in_six_dof_equals_the_planar_descent_in_the_pitch_plane() {
-    // No crosswind (a wind along downrange), the start in the pitch plane, the same (full)
-    // settled model on both sides, with and without added mass: the rigid body in three dimensions flies the planar
-    // descent. Both integrate at 1e-12; they take different steps (13 against 8 components in
-    // the error norm), so they differ by the integrators' error.
+    // No crosswind (a wind along downrange), the start in the pitch plane, the same settled
+    // model on both sides (the full one, and the slow manifold in the body's swing plane), with
+    // and without added mass: the rigid body in three dimensions flies the planar descent.
+    // Both integrate at 1e-12; they take different steps (13 against 8 components in the
+    // error norm), so they differ by the integrators' error. One exception: under the
+    // power-law wind the switch to the slow manifold (the settle check's event, on the
+    // decaying swing) is caught at 59.99 s in three dimensions and at 61.13 s in the plane,
+    // the integrators' steps seeing the check dip below its threshold at different swings;
+    // what the switch drops (the transient's last κ = 1e-5 of V) then differs, by 5e-9 of the
+    // splashdown time and 9e-9 of the drift: that case's summary is compared to 2e-8 (without
+    // the time on the manifold) and its histories (different rows) are not compared.
+    let power_law = "environment.wind={ model = \"power_law\", reference_speed_m_s = 8, \
+                     reference_height_m = 10, direction_deg = 0 }";
     for sets in [
         with(&[]),
-        with(&[
-            "environment.wind={ model = \"power_law\", reference_speed_m_s = 8, \
-             reference_height_m = 10, direction_deg = 0 }",
-        ]),
+        with(&[power_law]),
         // the canopies' added mass (the linear system of the tensions) and risers attached
         // off the axis (the attachment point's planar (d, e) in body axes)
         with(&[
@@ -64,15 +84,29 @@ fn the_descent_in_six_dof_equals_the_planar_descent_in_the_pitch_plane() {
             "descent.parachutes[0].attachment_lateral_m=0.05",
             "descent.parachutes[1].attachment_lateral_m=-0.03",
         ]),
-    ] {
+    ]
+    .iter()
+    .flat_map(|sets| SETTLED.map(|m| settled_with(sets, m)))
+    {
         let planar = descent(&sets, DynamicsModel::Planar);
         let six = descent(&sets, DynamicsModel::SixDof);
+        let switch_apart = sets.contains(&SETTLED[1]) && sets.contains(&power_law);
+        if sets.contains(&SETTLED[1]) && !sets.contains(&"descent.added_mass=\"lamb\"") {
+            // the slow manifold flies most of the descent on both sides (with the added mass
+            // and the opposite offsets neither body settles: the full model to the ground)
+            for r in [&planar, &six] {
+                assert!(value(r, "quasi_steady_time_s") > 300.0);
+            }
+        }
         let mut worst = (0.0f64, String::new());
         for e in planar.summary.entries() {
             let (key, a) = (e.key.as_str(), e.value);
             let b = value(&six, key);
             assert_eq!(a.is_nan(), b.is_nan(), "{key}: {a} vs {b}");
-            if a.is_nan() || key.starts_with("drift_crossrange") {
+            if a.is_nan()
+                || key.starts_with("drift_crossrange")
+                || (switch_apart && key == "quasi_steady_time_s")
+            {
                 continue;
             }
             // distances and times against their own size, small values against 1 (m, s)
@@ -83,12 +117,15 @@ fn the_descent_in_six_dof_equals_the_planar_descent_in_the_pitch_plane() {
         }
         eprintln!("{sets:?}: summary {:.2e} ({})", worst.0, worst.1);
         assert!(
-            worst.0 < 1e-9,
+            worst.0 < if switch_apart { 2e-8 } else { 1e-9 },
             "summary {} differs by {:e}",
             worst.1,
             worst.0
         );
         assert!(value(&six, "drift_crossrange_m").abs() < 1e-9);
+        if switch_apart {
+            continue;
+        }
         assert_eq!(planar.history.len(), six.history.len(), "rows");
         let mut worst = (0.0f64, String::new());
         for name in planar.history.columns() {
@@ -179,9 +216,12 @@ fn the_descent_turned_about_the_vertical_is_the_same_descent_turned() {
             )
         }),
     ];
-    for (extra, wind) in cases {
+    for ((extra, wind), settled) in cases.iter().flat_map(|c| SETTLED.map(|m| (*c, m))) {
         let run = |psi: f64| {
-            let mut sets: Vec<String> = TIGHT.iter().map(|s| s.to_string()).collect();
+            let mut sets: Vec<String> = settled_with(&TIGHT, settled)
+                .iter()
+                .map(|s| s.to_string())
+                .collect();
             sets.extend(extra.iter().map(|s| s.to_string()));
             let w = wind(psi);
             if !w.is_empty() {
@@ -223,7 +263,7 @@ fn the_descent_turned_about_the_vertical_is_the_same_descent_turned() {
                 value(&turned, "drift_crossrange_m"),
             );
             let err = (ex - tx).hypot(ey - ty) / dx.hypot(dy).max(1.0);
-            eprintln!("{extra:?} ψ = {psi_deg}°: landing offset {err:.2e} of the drift");
+            eprintln!("{extra:?} {settled} ψ = {psi_deg}°: landing offset {err:.2e} of the drift");
             assert!(
                 err < 1e-9,
                 "landing ({tx}, {ty}) vs the turned ({ex}, {ey})"
@@ -244,9 +284,17 @@ fn in_a_crosswind_the_platform_drifts_with_the_air() {
     // A constant wind blowing towards 60° from downrange: under the main canopy the platform's
     // horizontal velocity settles on the wind vector (the air-relative velocity vertical), with
     // the wind's crossrange component in the crossrange velocity (no point mass: the body's).
+    // With either settled model (on the manifold the horizontal velocity is the wind's).
     let sets =
         with(&["environment.wind={ model = \"constant\", speed_m_s = 7, direction_deg = 60 }"]);
-    let six = descent(&sets, DynamicsModel::SixDof);
+    for settled in SETTLED {
+        crosswind_drift(&settled_with(&sets, settled));
+    }
+}
+
+/// The crosswind drift of [`in_a_crosswind_the_platform_drifts_with_the_air`] with `sets`.
+fn crosswind_drift(sets: &[&str]) {
+    let six = descent(sets, DynamicsModel::SixDof);
     let end = six.end;
     let m = end
         .motion_3d
@@ -270,6 +318,58 @@ fn in_a_crosswind_the_platform_drifts_with_the_air() {
     let swing = column(&six.history, "swing_deg");
     let last = swing.last().copied().unwrap_or(f64::NAN);
     assert!(last < 0.1, "swing at splashdown {last}°");
+}
+
+#[test]
+fn the_settled_model_in_six_dof_matches_the_full_model() {
+    // As the planar descent's check (tests/descent/paper.rs): the slow manifold in the body's
+    // swing plane replaces the settled rigid body in three dimensions and gives the same
+    // splashdown (speed 1e-5, time 1e-5, drift 2e-4 + 1 cm), in still air and under a
+    // power-law wind with shear blowing across the pitch plane (60° from downrange), symmetric
+    // and (in still air) with a lateral riser offset (a gliding, trimmed system). The trimmed
+    // system under the crosswind shear does not pass the settle check (the full model flies
+    // it to the ground), unlike the planar one under a shear in its plane.
+    let still = "environment.wind={ model = \"none\" }";
+    let shear = "environment.wind={ model = \"power_law\", reference_speed_m_s = 5, \
+                 reference_height_m = 10, direction_deg = 60 }";
+    for (wind, lateral) in [(still, "0"), (still, "0.1"), (shear, "0")] {
+        {
+            let a0 = format!("descent.parachutes[0].attachment_lateral_m={lateral}");
+            let a1 = format!("descent.parachutes[1].attachment_lateral_m={lateral}");
+            let run = |settled: &str| {
+                let sets = [
+                    settled,
+                    "descent.rtol=1e-8",
+                    "descent.atol=1e-8",
+                    "descent.history=\"none\"",
+                    wind,
+                    &a0,
+                    &a1,
+                ];
+                descent(&sets, DynamicsModel::SixDof)
+            };
+            let (full, quasi) = (run(SETTLED[0]), run(SETTLED[1]));
+            assert!(value(&quasi, "quasi_steady_time_s") > 300.0);
+            assert!(value(&full, "quasi_steady_time_s").abs() < 1e-12);
+            eprintln!(
+                "{wind} lateral {lateral}: RHS evaluations full {} settled {}",
+                full.solver.rhs_evaluations, quasi.solver.rhs_evaluations
+            );
+            for (k, rel, abs) in [
+                ("velocity_splashdown_m_s", 1e-5, 0.0),
+                ("time_splashdown_s", 1e-5, 0.0),
+                ("drift_downrange_m", 2e-4, 0.01),
+                ("drift_crossrange_m", 2e-4, 0.01),
+            ] {
+                let (a, b) = (value(&full, k), value(&quasi, k));
+                eprintln!("  {k}: full {a} settled {b} ({:.1e})", (a - b).abs());
+                assert!(
+                    (a - b).abs() <= rel * a.abs() + abs,
+                    "{wind} lateral {lateral}: {k} full {a} settled {b}"
+                );
+            }
+        }
+    }
 }
 
 #[test]
