@@ -144,6 +144,23 @@ impl DescentDynamics<'_> {
         self.learn_shape_at(t, y, seg, self.air_angles(y).0, alpha0)
     }
 
+    /// [`Self::learn_shape`] at the slow model's position z = [x, h, y] and the airspeed
+    /// `speed`.
+    pub(super) fn learn_shape_at_position(
+        &self,
+        t: f64,
+        z: &[f64; 3],
+        seg: &Segment,
+        speed: f64,
+        alpha0: f64,
+    ) -> Shape {
+        let mut y = [0.0; STATE_LEN];
+        y[idx::X] = z[0];
+        y[idx::H] = z[1];
+        y[CROSS] = z[2];
+        self.learn_shape_at(t, &y, seg, speed, alpha0)
+    }
+
     /// [`Self::learn_shape`] at the airspeed `speed` (the shape depends on the state only
     /// through its position and airspeed).
     pub(super) fn learn_shape_at(

@@ -11,7 +11,7 @@
 use super::quasi_steady::{
     QUASI_STEADY_ENTRY, QUASI_STEADY_LIMIT, Shape, into_plane, out_of_plane,
 };
-use super::riser::{STATE_LEN, Segment};
+use super::riser::Segment;
 use super::riser3d::DescentDynamics3d;
 use crate::dynamics::rigid_body::math::{dot, norm};
 use crate::dynamics::rigid_body::{self, LocalFrame, Mat3, Quaternion, RigidState};
@@ -50,17 +50,15 @@ impl DescentDynamics3d<'_> {
     /// in the state's plane.
     pub(super) fn settled_shape(&self, t: f64, y: &[f64; N], seg: &Segment, alpha0: f64) -> Shape {
         let z = self.slow_state(y);
-        let mut yp = [0.0; STATE_LEN];
-        yp[0] = z[0];
-        yp[1] = z[1];
-        yp[super::CROSS] = z[2];
         let speed = self.air_angles(y).0;
         let s = RigidState::of(y);
         let rotation = s.attitude.normalized().rotation_matrix();
         let frame = self.body.local_frame(s.position_m);
         Shape {
             plane: Some(plane_of(&rotation, &frame)),
-            ..self.manifold.learn_shape_at(t, &yp, seg, speed, alpha0)
+            ..self
+                .manifold
+                .learn_shape_at_position(t, &z, seg, speed, alpha0)
         }
     }
 
