@@ -249,7 +249,10 @@ impl ScenarioFile {
                 && c.model == crate::phase::separation::SeparationModel::PinStop;
             if three_d {
                 // the booster's tensor: a located error before a run
-                if let Some(b) = booster.as_ref().filter(|_| !checks.rejected_under("booster")) {
+                if let Some(b) = booster
+                    .as_ref()
+                    .filter(|_| !checks.rejected_under("booster"))
+                {
                     if let Err(e) = crate::dynamics::rigid_body::InertiaTensor::axisymmetric(
                         b.roll_inertia_kg_m2,
                         b.pitch_inertia_kg_m2,
