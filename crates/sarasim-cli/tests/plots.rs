@@ -415,6 +415,8 @@ fn six_dof_runs_get_the_3d_plots_and_every_run_a_ground_track() {
     ok(&sarasim(&[
         "run",
         SARA,
+        "--set",
+        "dynamics.model=planar",
         "--out",
         &planar.display().to_string(),
         "--plots",

@@ -271,10 +271,13 @@ fn a_booster_outline_without_a_default_is_an_error_only_where_a_phase_uses_it() 
     // J_b/m_b = 0.2 m² < R²/4 = 0.25 m²: no solid cylinder has this inertia, so the length has
     // no default; the separation's springs and the restrainer's contact need the outline
     let sara_flat = SARA.replace("length_m = 1.65\n", "");
+    // (planar: the 3-D separation's booster roll inertia, ½ m R² = 50 kg m² by default, is
+    // no mass distribution's beside this pitch inertia; that check is not this test's)
     let flat = [
         "booster.mass_kg=100",
         "booster.pitch_inertia_kg_m2=20",
         "booster.radius_m=1",
+        "dynamics.model=planar",
     ];
     let e = load_err(&sara_flat, &flat);
     assert!(
@@ -284,7 +287,7 @@ fn a_booster_outline_without_a_default_is_an_error_only_where_a_phase_uses_it() 
     let s = load_str(
         &sara_flat,
         "sara.toml",
-        &overrides(&[flat[0], flat[1], flat[2], "booster.length_m=3"]),
+        &overrides(&[flat[0], flat[1], flat[2], flat[3], "booster.length_m=3"]),
     )
     .unwrap();
     assert!((s.spec.booster.unwrap().length_m - 3.0).abs() < 1e-15);

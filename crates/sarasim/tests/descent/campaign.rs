@@ -85,6 +85,9 @@ fn quasi_steady_splashdown_of_campaign_run_4847_matches_the_full_model() {
             .iter()
             .map(|(k, v)| sarasim::scenario::Override::new(k, v).unwrap())
             .collect();
+        // the planar descent's slow manifold against its full model (tests/six_dof/descent.rs
+        // has the 3-D one's)
+        o.push(sarasim::scenario::Override::new("dynamics.model", "\"planar\"").unwrap());
         o.push(sarasim::scenario::Override::new("descent.settled_model", model).unwrap());
         o.push(sarasim::scenario::Override::new("descent.history", "\"none\"").unwrap());
         let sara = |name: &str| match name {
@@ -169,6 +172,7 @@ sigma = 100.0
             text: text.clone(),
             origin: "descent-campaign.toml".to_owned(),
             overrides: [
+                "dynamics.model=\"planar\"".to_owned(),
                 format!("descent.settled_model=\"{model}\""),
                 "descent.history=\"none\"".to_owned(),
                 "descent.rtol=1e-7".to_owned(),

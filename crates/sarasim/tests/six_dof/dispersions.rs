@@ -145,7 +145,10 @@ fn the_cg_offset_is_checked_and_refused_under_the_planar_model() {
     let planar = sarasim::scenario::load_str(
         include_str!("../../../../scenarios/sara.toml"),
         "scenarios/sara.toml",
-        &["platform.cg_offset_m=[0, 0.01]".parse().unwrap()],
+        &[
+            "dynamics.model=planar".parse().unwrap(),
+            "platform.cg_offset_m=[0, 0.01]".parse().unwrap(),
+        ],
     );
     let e = planar
         .expect_err("a CG off the axis under planar")
@@ -173,7 +176,10 @@ fn the_cg_offset_is_checked_and_refused_under_the_planar_model() {
     let spin = sarasim::scenario::load_str(
         include_str!("../../../../scenarios/sara.toml"),
         "scenarios/sara.toml",
-        &["separation.roll_rate_rad_s=1.5".parse().unwrap()],
+        &[
+            "dynamics.model=planar".parse().unwrap(),
+            "separation.roll_rate_rad_s=1.5".parse().unwrap(),
+        ],
     );
     let e = spin.expect_err("a roll rate under planar").to_string();
     assert!(

@@ -155,7 +155,9 @@ fn the_old_key_and_a_planar_flight_over_the_rotating_earth_are_input_errors() {
     );
     let mut sets = vec!["environment.earth=\"wgs84_rotating\""];
     sets.extend(SITE);
-    let e = load(&sets).unwrap_err().to_string();
+    let e = load(&[&sets[..], &["dynamics.model=planar"]].concat())
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("environment.earth") && e.contains("six_dof"),
         "{e}"

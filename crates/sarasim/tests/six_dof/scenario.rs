@@ -13,7 +13,10 @@ fn load(sets: &[&str]) -> Result<Scenario, sarasim::scenario::ScenarioError> {
 
 #[test]
 fn the_dynamics_model_defaults_to_planar_and_six_dof_warns_of_the_planar_paper_models() {
-    let planar = sara(&[]);
+    // without a [dynamics] table a scenario flies planar
+    assert_eq!(DynamicsModel::default(), DynamicsModel::Planar);
+    assert_eq!(sara(&[]).spec.dynamics, DynamicsModel::default());
+    let planar = sara(&["dynamics.model=planar"]);
     assert_eq!(planar.spec.dynamics, DynamicsModel::Planar);
     assert!(
         !planar
@@ -98,7 +101,7 @@ fn a_bad_model_and_an_impossible_inertia_are_located_errors() {
         "{e:?}"
     );
     assert!(
-        load(&impossible[..1]).is_ok(),
+        load(&[impossible[0], "dynamics.model=planar"]).is_ok(),
         "planar does not read the roll inertia"
     );
     let e = load(&["platform.roll_inertia_kg_m2=-1"])
@@ -225,8 +228,9 @@ fn the_separations_three_dimensional_keys_are_checked_and_warned_of() {
         "{e:?}"
     );
     // planar: the same value is not used, so not an error
-    assert!(load(&["booster.roll_inertia_kg_m2=200"]).is_ok());
+    assert!(load(&["booster.roll_inertia_kg_m2=200", "dynamics.model=planar"]).is_ok());
     let planar = sara(&[
+        "dynamics.model=planar",
         "separation.skew_azimuth_deg=30",
         "separation.tilts_deg=[1,0,0,0,0,0,0,0,0,0,0,0]",
     ]);
