@@ -13,9 +13,9 @@ fn load(sets: &[&str]) -> Result<Scenario, sarasim::scenario::ScenarioError> {
 
 #[test]
 fn the_dynamics_model_defaults_to_planar_and_six_dof_warns_of_the_planar_paper_models() {
-    // without a [dynamics] table a scenario flies planar
+    // without a [dynamics] table a scenario flies planar; sara.toml chooses six_dof
     assert_eq!(DynamicsModel::default(), DynamicsModel::Planar);
-    assert_eq!(sara(&[]).spec.dynamics, DynamicsModel::default());
+    assert_eq!(sara(&[]).spec.dynamics, DynamicsModel::SixDof);
     let planar = sara(&["dynamics.model=planar"]);
     assert_eq!(planar.spec.dynamics, DynamicsModel::Planar);
     assert!(
