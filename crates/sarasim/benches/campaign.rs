@@ -1,5 +1,6 @@
-//! Monte Carlo throughput on scenarios/sara-mc.toml: one dispersed run (draw, load the scenario
-//! with the drawn overrides, fly) of the full mission and of the descent alone, and the cost
+//! Monte Carlo throughput on scenarios/sara-mc.toml (flown planar, `dynamics.model = "planar"`,
+//! except `full_mission_six_dof`, the scenario as shipped): one dispersed run (draw, load the
+//! scenario with the drawn overrides, fly) of the full mission and of the descent alone, and the cost
 //! of the draw + load by itself (and of a plain `load_str` for comparison), and the full
 //! mission flown with its histories (`full_mission_with_histories`, the baseline: what
 //! campaigns did before they kept the summaries only). Criterion reports runs per second of ONE thread; a campaign
@@ -25,11 +26,17 @@ fn files() -> Files {
     Files::from_texts(&[("sara.toml", SARA)])
 }
 
-fn campaign(phases: &[PhaseName]) -> Campaign {
+/// The campaign of sara-mc.toml over `phases` with `dynamics.model = model` (the scenario flies
+/// six_dof; the cases without a suffix fly planar, as the measurements before it did).
+fn campaign_of(phases: &[PhaseName], model: &str) -> Campaign {
+    let o = match format!("dynamics.model={model}").parse() {
+        Ok(o) => o,
+        Err(e) => panic!("the {model} override: {e}"),
+    };
     Campaign::new(CampaignSpec {
         text: SARA_MC.to_owned(),
         origin: "sara-mc.toml".to_owned(),
-        overrides: vec![],
+        overrides: vec![o],
         phases: phases.to_vec(),
         seed: 1,
         runs: u64::MAX,
@@ -38,16 +45,21 @@ fn campaign(phases: &[PhaseName]) -> Campaign {
     .expect("sara-mc.toml loads")
 }
 
+fn campaign(phases: &[PhaseName]) -> Campaign {
+    campaign_of(phases, "planar")
+}
+
 fn runs(c: &mut Criterion) {
     let mut g = c.benchmark_group("campaign");
     g.throughput(Throughput::Elements(1));
     g.sample_size(20);
-    for (name, phases) in [
-        ("full_mission", &[][..]),
-        ("descent", &[PhaseName::Descent][..]),
-        ("entry", &[PhaseName::Entry][..]),
+    for (name, phases, model) in [
+        ("full_mission", &[][..], "planar"),
+        ("full_mission_six_dof", &[][..], "six_dof"),
+        ("descent", &[PhaseName::Descent][..], "planar"),
+        ("entry", &[PhaseName::Entry][..], "planar"),
     ] {
-        let camp = campaign(phases);
+        let camp = campaign_of(phases, model);
         let next = AtomicU64::new(0);
         g.bench_function(name, |b| {
             b.iter(|| {
@@ -83,8 +95,16 @@ fn runs(c: &mut Criterion) {
     });
     let files = files();
     let read = |name: &str| files.read(name);
+    let planar: sarasim::scenario::Override = match "dynamics.model=planar".parse() {
+        Ok(o) => o,
+        Err(e) => panic!("the planar override: {e}"),
+    };
     g.bench_function("load_str", |b| {
-        b.iter(|| black_box(load_str_with(SARA_MC, "sara-mc.toml", &[], &read).expect("loads")))
+        b.iter(|| {
+            black_box(
+                load_str_with(SARA_MC, "sara-mc.toml", &[planar.clone()], &read).expect("loads"),
+            )
+        })
     });
     g.finish();
 }

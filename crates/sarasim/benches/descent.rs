@@ -1,7 +1,8 @@
 //! One descent to splashdown: the paper's §8 case (TRAJDIN) exactly as
 //! `sarasim run scenarios/sara.toml --phase descent` runs it, from the scenario's
 //! `[descent.initial]` deployment state (6 km, 135 m/s, α0 = 10°; drag chute from 6 km, main
-//! at 4.5 km; US76, spherical Earth, DOP853 at rtol = atol = 5e-5). Measured with the summary only, with
+//! at 4.5 km; US76, spherical Earth, DOP853 at rtol = atol = 5e-5), flown planar
+//! (`dynamics.model = "planar"`; the scenario flies six_dof). Measured with the summary only, with
 //! every step recorded, and with the `--set` variants users switch to (Knacke inflation, a
 //! power-law wind, canopy added mass). The scenario is loaded outside the timing; each case's
 //! right-hand-side evaluation count is printed first.
@@ -27,9 +28,9 @@ const SCENARIO: &str = include_str!("../../../scenarios/sara.toml");
 fn spec(sets: &[&str]) -> MissionSpec {
     // Experiments: `SARASIM_BENCH_SET='a=1;b=2'` adds overrides to every case.
     let extra = std::env::var("SARASIM_BENCH_SET").unwrap_or_default();
-    let overrides: Vec<Override> = sets
-        .iter()
-        .copied()
+    // planar, as the measurements before sara.toml flew six_dof (a case may say otherwise)
+    let overrides: Vec<Override> = std::iter::once("dynamics.model=planar")
+        .chain(sets.iter().copied())
         .chain(extra.split(';').filter(|s| !s.trim().is_empty()))
         .map(|s| match s.parse() {
             Ok(o) => o,

@@ -1,4 +1,4 @@
-//! One ENTRY + STAB run of `scenarios/sara.toml` (96 km → 50 km → 6 km, US76, linear
+//! One ENTRY + STAB run of `scenarios/sara.toml` flown planar (96 km → 50 km → 6 km, US76, linear
 //! aerodynamics, default 0.02 s history), as a full mission call: integration, the
 //! energy-amplitude and envelope bookkeeping in the observer, and the history.
 //! Run briefly: `cargo bench -p sarasim --bench entry -- --warm-up-time 1 --measurement-time 3`.
@@ -14,7 +14,12 @@ use std::hint::black_box;
 const SCENARIO: &str = include_str!("../../../scenarios/sara.toml");
 
 fn bench_entry(c: &mut Criterion) {
-    let spec = match sarasim::scenario::load_str(SCENARIO, "scenarios/sara.toml", &[]) {
+    // planar, as the measurements before sara.toml flew six_dof
+    let planar = match "dynamics.model=planar".parse() {
+        Ok(o) => o,
+        Err(e) => panic!("the planar override: {e}"),
+    };
+    let spec = match sarasim::scenario::load_str(SCENARIO, "scenarios/sara.toml", &[planar]) {
         Ok(s) => s.spec,
         Err(e) => panic!("scenarios/sara.toml does not load: {e}"),
     };

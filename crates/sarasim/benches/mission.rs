@@ -1,11 +1,14 @@
 //! The full SARA mission of `scenarios/sara.toml` (separation → restrainer → coast → entry →
 //! stabilization → descent, every history recorded) through `mission::run`, and each phase on
 //! its own from the end state of the phase before it (computed once, outside the timing).
-//! The scenario is loaded once outside the timing. Every case runs three times: with the
-//! scenario's integrator (`method = "auto"`: DOP853 for stabilization, DOPRI5 elsewhere), with
-//! DOPRI5 in every phase (suffix `_dopri5`, the baseline) and with DOP853 in every phase
-//! (`_dop853`), and with `dynamics.model = "six_dof"` (suffix `_six_dof`: the rigid body in
-//! three dimensions where a phase has it, beside the planar mission in the same run). Before
+//! The scenario is loaded once outside the timing. The cases without a suffix fly it with
+//! `dynamics.model = "planar"`: with the scenario's integrator (`method = "auto"`: DOP853 for
+//! stabilization, DOPRI5 elsewhere), with DOPRI5 in every phase (suffix `_dopri5`, the
+//! baseline) and with DOP853 in every phase (`_dop853`); the suffix `_six_dof` is the scenario
+//! as shipped (`dynamics.model = "six_dof"`, the rigid body in three dimensions in every
+//! phase), beside the planar mission in the same run; `_six_dof_site` and `_rotating` fly it
+//! from the Alcântara site over the spherical and over the rotating WGS84 Earth (whole
+//! mission only), the rotating Earth's cost beside the sphere's in the same run. Before
 //! the benchmarks run, the number of right-hand-side evaluations each phase
 //! reports (`rhs_evaluations` in its summary) and its history length are printed to stderr for
 //! each, with the largest relative difference of the phase summaries against the baseline.
@@ -22,10 +25,23 @@ use std::hint::black_box;
 const SCENARIO: &str = include_str!("../../../scenarios/sara.toml");
 
 fn bench_mission(c: &mut Criterion) {
-    let spec = match sarasim::scenario::load_str(SCENARIO, "scenarios/sara.toml", &[]) {
-        Ok(s) => s.spec,
-        Err(e) => panic!("scenarios/sara.toml does not load: {e}"),
+    // sara.toml flies six_dof; the planar cases say `dynamics.model = "planar"`
+    let load_with = |model: &str, extra: &[&str]| {
+        let model = format!("dynamics.model={model}");
+        let overrides: Vec<sarasim::scenario::Override> = std::iter::once(model.as_str())
+            .chain(extra.iter().copied())
+            .map(|s| match s.parse() {
+                Ok(o) => o,
+                Err(e) => panic!("the override {s}: {e}"),
+            })
+            .collect();
+        match sarasim::scenario::load_str(SCENARIO, "scenarios/sara.toml", &overrides) {
+            Ok(s) => s.spec,
+            Err(e) => panic!("scenarios/sara.toml with {model} {extra:?} does not load: {e}"),
+        }
     };
+    let load = |model: &str| load_with(model, &[]);
+    let spec = load("planar");
     let phases = spec.configured_phases();
     // one method in every phase: what `integrator.method = "dopri5"` / `"dop853"` give
     let everywhere = |method| {
@@ -37,26 +53,37 @@ fn bench_mission(c: &mut Criterion) {
         s
     };
     let (spec5, spec853) = (everywhere(Method::Dopri5), everywhere(Method::Dop853));
-    // the same scenario with `dynamics.model = "six_dof"` (the phases without a 3-D model fly
-    // planar): its cost beside the planar mission's, in the same run
-    let six_dof = match "dynamics.model=six_dof".parse() {
-        Ok(o) => match sarasim::scenario::load_str(SCENARIO, "scenarios/sara.toml", &[o]) {
-            Ok(s) => s.spec,
-            Err(e) => panic!("sara.toml under six_dof does not load: {e}"),
-        },
-        Err(e) => panic!("the six_dof override: {e}"),
+    // the scenario as shipped, `dynamics.model = "six_dof"`: its cost beside the planar
+    // mission's, in the same run
+    let six_dof = load("six_dof");
+    // six_dof from the Alcântara site (sara-alcantara-rotating.toml's) over the spherical Earth
+    // and over the rotating WGS84 Earth with J2: the cost of the rotating Earth, in the same run
+    const SITE: [&str; 3] = [
+        "environment.site.latitude_deg=-2.339444",
+        "environment.site.longitude_deg=-44.4175",
+        "environment.site.heading_deg=45",
+    ];
+    let site = load_with("six_dof", &SITE);
+    let rotating = {
+        let mut sets = SITE.to_vec();
+        sets.push("environment.earth=\"wgs84_rotating\"");
+        load_with("six_dof", &sets)
     };
     let cases = [
         ("", &spec),
         ("_dopri5", &spec5),
         ("_dop853", &spec853),
         ("_six_dof", &six_dof),
+        ("_six_dof_site", &site),
+        ("_rotating", &rotating),
     ];
     let labels = [
-        "auto (the scenario's)",
+        "planar, auto (the scenario's integrator)",
         "Dopri5 everywhere",
         "Dop853 everywhere",
         "six_dof (auto)",
+        "six_dof at the Alcântara site, spherical Earth",
+        "six_dof at the Alcântara site, rotating WGS84 Earth",
     ];
     let references: Vec<mission::MissionResult> = cases
         .iter()
@@ -86,6 +113,8 @@ fn bench_mission(c: &mut Criterion) {
     compare_summaries(&references[1], &references[2]);
     eprintln!("six_dof vs planar (auto):");
     compare_summaries(&references[0], &references[3]);
+    eprintln!("rotating vs spherical (six_dof at the site):");
+    compare_summaries(&references[4], &references[5]);
     if std::env::var_os("SARASIM_BENCH_QUICK").is_some() {
         for ((suffix, spec), reference) in cases.iter().zip(&references) {
             quick(spec, &phases, reference, suffix);
@@ -101,6 +130,10 @@ fn bench_mission(c: &mut Criterion) {
             })
         });
         // each phase from the end state the previous phase handed over in the reference run
+        // (the site cases: the whole mission only)
+        if suffix.starts_with("_six_dof_site") || suffix.starts_with("_rotating") {
+            continue;
+        }
         let mut previous = None;
         for r in &reference.phases {
             let phase = r.phase;

@@ -36,6 +36,7 @@ fn with_no_rotation_no_j2_on_the_sphere_the_mission_is_the_spherical_one() {
         "stabilization.rtol=1e-13",
         "stabilization.atol=1e-13",
         "descent.rtol=1e-13",
+        "descent.atol=1e-13",
     ];
     let spherical = alcantara_six_dof(&tight).spec;
     let mut still = spherical.clone();
@@ -51,14 +52,11 @@ fn with_no_rotation_no_j2_on_the_sphere_the_mission_is_the_spherical_one() {
         |k: &str| k.contains("time_max") || k.contains("_at_max") || k.contains("altitude_max");
     let (mut worst, mut worst_extremum) = ((0.0f64, String::new()), 0.0f64);
     let mut compared = 0;
-    // the six_dof descent (the rigid body under its risers, merged after this check was
-    // written) differs by more: 6.6e-5 of its 3 m still-air drift, 4.6e-8 of the splashdown
-    // speed, not yet explained; the phases up to the stabilisation's end are compared
+    // every phase to splashdown, the descent too (at its own atol of 1e-13: at sara.toml's
+    // descent atol of 5e-5 the two runs differ by that integrator's error, 6.6e-5 of the 3 m
+    // still-air drift)
     for (pa, pb) in a.phases.iter().zip(&b.phases) {
         assert_eq!(pa.phase, pb.phase);
-        if pa.phase == PhaseName::Descent {
-            continue;
-        }
         for e in pa.summary.entries() {
             let other = pb.summary.get(&e.key).unwrap_or(f64::NAN);
             // the entry's start amplitude is discontinuous there: above the activation

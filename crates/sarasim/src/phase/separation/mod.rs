@@ -43,9 +43,10 @@
 //!   updated and the integration restarts, so no step crosses a force discontinuity.
 //!   The phase ends at the last loss of contact after which no spring can touch any more: once
 //!   every spring is released and free, the free flight is integrated ahead (re-contact events
-//!   armed) until the distance of the CGs, less d_p + d_b, exceeds 2R + x_m and grows, beyond
-//!   which no pad can come within x_m of the face. A re-contact on the way resumes the
-//!   dynamics; otherwise the end state is the one at the last loss of contact.
+//!   armed) until the distance of the CGs, less d_p + d_b, exceeds R + R_b + x_m (R_b the
+//!   booster face's radius) and grows, beyond which no pad can come within x_m of the face. A
+//!   re-contact on the way resumes the dynamics; otherwise the end state is the one at the last
+//!   loss of contact.
 //! - [`SeparationModel::Paper`]: the paper's numbers. Forces along x only, eq 8 linear for every
 //!   released spring the whole time (no stop, no one-sided contact: a spring extended beyond
 //!   x_max pulls), gap from eq 9 in one frame, x_j = (x_p − x_b) + y_j sin(α_p − α_b) with

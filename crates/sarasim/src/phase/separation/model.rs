@@ -373,10 +373,18 @@ impl<'a> SeparationDynamics<'a> {
         (vp.0 - vf.0) * a.0 + (vp.1 - vf.1) * a.1 + (p.0 - f.0) * da.0 + (p.1 - f.1) * da.1
     }
 
-    /// Clearance function of the pin-stop end test: CG distance − d_p − d_b − (2R + x_m).
+    /// Clearance function of the pin-stop end test: CG distance − (d_p + R) − (d_b + R_b) − x_m
+    /// ([`super::simulate::reach_clearance`]).
     pub(super) fn clearance(&self, y: &[f64; N]) -> f64 {
         let d = (y[idx::XP] - y[idx::XB]).hypot(y[idx::YP] - y[idx::YB]);
-        d - self.d_p - self.d_b - (2.0 * self.radius_m + self.x_m)
+        super::simulate::reach_clearance(
+            d,
+            self.d_p,
+            self.d_b,
+            self.radius_m,
+            self.booster_radius_m,
+            self.x_m,
+        )
     }
 }
 

@@ -478,7 +478,14 @@ impl SpringJoint<N3> for SeparationDynamics3d<'_> {
             two_body_3d::platform(y).cg_m,
             two_body_3d::booster(y).cg_m,
         ));
-        d - self.d_p - self.d_b - (2.0 * self.radius_m + self.x_m)
+        super::simulate::reach_clearance(
+            d,
+            self.d_p,
+            self.d_b,
+            self.radius_m,
+            self.booster_radius_m,
+            self.x_m,
+        )
     }
 
     fn derivatives(&self, active: &[bool], y: &[f64; N3], dy: &mut [f64; N3]) {

@@ -157,6 +157,22 @@ impl EventId for SeparationEvent {
 
 /// Integrates one segment with `integrator`.
 #[allow(clippy::too_many_arguments)]
+/// The pin-stop end test's clearance from the CG distance `d_m`: d − (d_p + R) − (d_b + R_b)
+/// − x_m, with R the joint radius, R_b the booster face's radius and x_m the stroke. A pad
+/// lies within √(d_p² + R²) ≤ d_p + R of the platform's CG and a point of the face disc within
+/// √(d_b² + R_b²) ≤ d_b + R_b of the booster's, so once this is positive no pad is within a
+/// stroke of the face, whatever the bodies' attitudes.
+pub(super) fn reach_clearance(
+    d_m: f64,
+    d_p: f64,
+    d_b: f64,
+    joint_radius_m: f64,
+    booster_radius_m: f64,
+    x_m: f64,
+) -> f64 {
+    d_m - (d_p + joint_radius_m) - (d_b + booster_radius_m) - x_m
+}
+
 fn segment<const M: usize, F, O>(
     integrator: Integrator,
     rhs: F,
@@ -506,4 +522,55 @@ pub fn simulate<const M: usize, D: SpringJoint<M>>(
         rhs_evaluations,
         history,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::reach_clearance;
+
+    /// Positive clearance means no pad within a stroke of the face: checked over a grid of
+    /// planar attitudes and positions with a booster face wider than the joint (where a bound
+    /// of 2R instead of R + R_b is not one: a pad 12 mm above the face's rim at R_b = 2 m, the
+    /// platform turned away, has 2R-clearance 0.42 m).
+    #[test]
+    fn positive_clearance_leaves_every_pad_out_of_a_stroke() {
+        let (d_p, d_b, r, r_b, x_m) = (0.5, 1.0, 0.5, 2.0, 0.025);
+        let rot = |a: f64, x: f64, y: f64| {
+            let (s, c) = a.sin_cos();
+            (c * x - s * y, s * x + c * y)
+        };
+        let mut positive = 0;
+        // booster CG at the origin, its face the segment x = d_b, |y| <= r_b
+        for i in 0..60 {
+            for j in 0..60 {
+                for k in 0..36 {
+                    let cg = (-1.0 + 0.1 * i as f64, -3.0 + 0.1 * j as f64);
+                    let a = std::f64::consts::TAU * k as f64 / 36.0;
+                    let c = reach_clearance(cg.0.hypot(cg.1), d_p, d_b, r, r_b, x_m);
+                    if c <= 0.0 {
+                        continue;
+                    }
+                    positive += 1;
+                    for pad_y in [-r, r] {
+                        let (px, py) = rot(a, -d_p, pad_y);
+                        let pad = (cg.0 + px, cg.1 + py);
+                        // distance from the pad to the face segment
+                        let fy = pad.1.clamp(-r_b, r_b);
+                        let dist = (pad.0 - d_b).hypot(pad.1 - fy);
+                        assert!(
+                            dist > x_m,
+                            "pad {pad:?} within {dist} m of the face, clearance {c}"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(positive > 1000, "{positive} states clear");
+        // the constructed case: pad (d_b + x_m/2, r_b − 1e-3), the platform's CG beyond it along
+        // the ray from the booster's CG
+        let pad = (d_b + 0.5 * x_m, r_b - 1e-3);
+        let d = pad.0.hypot(pad.1) + d_p.hypot(r);
+        assert!(reach_clearance(d, d_p, d_b, r, r_b, x_m) < 0.0);
+        assert!(d - d_p - d_b - (2.0 * r + x_m) > 0.4);
+    }
 }
