@@ -433,6 +433,19 @@ impl<'a> RigidBodyModel<'a> {
         dy[10..13].copy_from_slice(&w_dot);
     }
 
+    /// Over the rotating Earth, the acceleration of the CG that the fields give besides the
+    /// applied forces, in the Earth-fixed frame M, m/s²: g_J2(r) − 2 Ω × v − Ω × (Ω × r), the
+    /// terms of [`Self::rates`] there (module doc, "The rotating Earth"); `None` over the
+    /// non-rotating Earth, where it is −g(h) û.
+    pub fn rotating_field_m_s2(&self, s: &RigidState) -> Option<Vec3> {
+        let earth = self.environment.rotating.as_ref()?;
+        let (r, v, omega) = (s.position_m, s.velocity_m_s, earth.omega);
+        let g = j2_acceleration_m_s2(r, earth.pole, earth.gm_m3_s2, earth.ellipsoid.a_m, earth.j2);
+        let coriolis = scale(cross(omega, v), -2.0);
+        let centrifugal = scale(cross(omega, cross(omega, r)), -1.0);
+        Some(add(g, add(coriolis, centrifugal)))
+    }
+
     /// [`Self::rates`] over the rotating Earth, the state in the Earth-fixed frame M (module
     /// doc, "The rotating Earth").
     #[inline]

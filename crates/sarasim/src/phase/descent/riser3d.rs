@@ -272,9 +272,17 @@ impl DescentDynamics3d<'_> {
                 let ma_rate = full * 1.5 * f.sqrt() * area_rate / ch.area0_m2;
                 ma_sum += ma[k];
                 let (f_ext, w_dot_ext) = *ext.get_or_insert_with(|| {
-                    // weight in body axes: −g û rotated into the body
-                    let g = self.body.environment.gravity.accel_m_s2(p.frame.altitude_m);
-                    let weight = mat_t_vec(&p.rotation, scale(p.frame.up, -m * g));
+                    // the fields' force in body axes: the weight −m g û, and over the
+                    // rotating Earth m (g_J2 − 2 Ω × v − Ω × (Ω × r)), the attachment points'
+                    // accelerations being relative to the Earth-fixed air
+                    let field = match self.body.rotating_field_m_s2(&s) {
+                        Some(a) => scale(a, m),
+                        None => {
+                            let g = self.body.environment.gravity.accel_m_s2(p.frame.altitude_m);
+                            scale(p.frame.up, -m * g)
+                        }
+                    };
+                    let weight = mat_t_vec(&p.rotation, field);
                     let gyro = cross(w, inertia.apply(w));
                     (
                         add(p.aero.force_body_n, weight),
@@ -347,8 +355,24 @@ mod tests {
     /// rates, sideslip, a crosswind, products of inertia), two canopies, one inflating.
     #[test]
     fn added_mass_tensions_satisfy_the_attachment_point_equations_in_three_dimensions() {
+        added_mass_tensions_satisfy_the_attachment_point_equations(false);
+    }
+
+    /// The same over the rotating WGS84 Earth at Alcântara: the attachment points accelerate
+    /// under J2 gravity, Coriolis and centrifugal terms (a weight −g û alone misses them by
+    /// ~3e-3 g).
+    #[test]
+    fn added_mass_tensions_satisfy_the_attachment_point_equations_over_the_rotating_earth() {
+        added_mass_tensions_satisfy_the_attachment_point_equations(true);
+    }
+
+    fn added_mass_tensions_satisfy_the_attachment_point_equations(rotating: bool) {
         let wind = "environment.wind={ model = \"power_law\", reference_speed_m_s = 9, reference_height_m = 10, direction_deg = 70 }";
-        let spec = sara(&[wind, "platform.inertia_products_kg_m2=[1.5, -2.0, 0.8]"]).spec;
+        let mut spec = sara(&[wind, "platform.inertia_products_kg_m2=[1.5, -2.0, 0.8]"]).spec;
+        if rotating {
+            let site = crate::validate::rotating::alcantara();
+            spec.environment.rotating = Some(crate::environment::RotatingEarth::wgs84(&site));
+        }
         let p = &spec.platform;
         let aero = spec
             .aero
@@ -385,7 +409,12 @@ mod tests {
         for i in 0..40 {
             let k = i as f64;
             let h = 200.0 + 120.0 * k;
-            let re = spec.environment.earth_radius_m;
+            // the start point's radius (over WGS84 the equatorial radius: Alcântara is 2.3°
+            // south)
+            let re = match &spec.environment.rotating {
+                Some(earth) => earth.ellipsoid.a_m,
+                None => spec.environment.earth_radius_m,
+            };
             let (sl, cl) = (1e-4 * k).sin_cos();
             let q = Quaternion::from_axis_angle(
                 [0.3 + 0.1 * (k).sin(), -0.7, 0.2 * (1.3 * k).cos()],
