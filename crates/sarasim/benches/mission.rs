@@ -8,7 +8,8 @@
 //! as shipped (`dynamics.model = "six_dof"`, the rigid body in three dimensions in every
 //! phase), beside the planar mission in the same run; `_six_dof_site` and `_rotating` fly it
 //! from the Alcântara site over the spherical and over the rotating WGS84 Earth (whole
-//! mission only), the rotating Earth's cost beside the sphere's in the same run. Before
+//! mission only; `SARASIM_BENCH_SITE_PHASES=1` adds their phases), the rotating Earth's cost
+//! beside the sphere's in the same run. Before
 //! the benchmarks run, the number of right-hand-side evaluations each phase
 //! reports (`rhs_evaluations` in its summary) and its history length are printed to stderr for
 //! each, with the largest relative difference of the phase summaries against the baseline.
@@ -96,7 +97,7 @@ fn bench_mission(c: &mut Criterion) {
         eprintln!("{label}:");
         let mut total = 0.0;
         for r in &reference.phases {
-            let n = r.summary.get("rhs_evaluations").unwrap_or(f64::NAN);
+            let n = r.solver.rhs_evaluations as f64;
             total += n;
             eprintln!(
                 "{:>14}: {:>6} RHS evaluations, {:>5} history rows",
@@ -130,8 +131,10 @@ fn bench_mission(c: &mut Criterion) {
             })
         });
         // each phase from the end state the previous phase handed over in the reference run
-        // (the site cases: the whole mission only)
-        if suffix.starts_with("_six_dof_site") || suffix.starts_with("_rotating") {
+        // (the site cases: the whole mission only, unless SARASIM_BENCH_SITE_PHASES is set)
+        if std::env::var_os("SARASIM_BENCH_SITE_PHASES").is_none()
+            && (suffix.starts_with("_six_dof_site") || suffix.starts_with("_rotating"))
+        {
             continue;
         }
         let mut previous = None;
