@@ -14,7 +14,7 @@
 
 use std::fmt::Write as _;
 
-use sarasim::campaign::landing::{LandingDispersion, LandingPoint, RING_VERTICES};
+use sarasim::campaign::landing::{LandingDispersion, LandingPoint, RING_VERTICES, SiteInfo};
 use serde_json::{Value, json};
 
 /// The campaign's landing map, GeoJSON.
@@ -46,17 +46,18 @@ fn ellipse_name(sigma: f64, probability: f64) -> String {
 }
 
 /// The landing map as GeoJSON text: one point per landing (`run`: its index), the mean landing
-/// point and the 1, 2, 3 σ ellipses (their numbers as properties), on a sphere of `radius_m`.
+/// point and the 1, 2, 3 σ ellipses (their numbers as properties), their outlines on the Earth
+/// of `site` ([`LandingDispersion::ring`]).
 pub fn landing_geojson(
     points: &[LandingPoint],
     dispersion: Option<&LandingDispersion>,
-    radius_m: f64,
+    site: &SiteInfo,
 ) -> String {
     let mut features: Vec<Value> = Vec::new();
     if let Some(d) = dispersion {
         for e in &d.ellipses {
             let ring: Vec<Value> = d
-                .ring(e, radius_m, RING_VERTICES)
+                .ring(e, site, RING_VERTICES)
                 .into_iter()
                 .map(|(lat, lon)| position(lat, lon))
                 .collect();
@@ -131,12 +132,12 @@ pub fn landing_kml(
     title: &str,
     points: &[LandingPoint],
     dispersion: Option<&LandingDispersion>,
-    radius_m: f64,
+    site: &SiteInfo,
 ) -> String {
     let mut body = String::new();
     if let Some(d) = dispersion {
         for e in &d.ellipses {
-            let ring = d.ring(e, radius_m, RING_VERTICES);
+            let ring = d.ring(e, site, RING_VERTICES);
             let _ = writeln!(
                 body,
                 "<Placemark><name>{}</name><description>semi-axes {:.0} m × {:.0} m, major axis at \

@@ -88,9 +88,9 @@ pub fn write_maps(
     };
     let points = sarasim::campaign::landing::landing_points(site, table);
     let landing = stats.landing.as_ref();
-    let geojson = landing_geojson(&points, landing, site.earth_radius_m);
+    let geojson = landing_geojson(&points, landing, site);
     let title = format!("sarasim: landing points of {}", stats.campaign.scenario);
-    let kml = landing_kml(&title, &points, landing, site.earth_radius_m);
+    let kml = landing_kml(&title, &points, landing, site);
     Ok(vec![
         out.write(LANDING_GEOJSON, |w| w.write_all(geojson.as_bytes()))?,
         out.write(LANDING_KML, |w| w.write_all(kml.as_bytes()))?,
@@ -345,11 +345,7 @@ fn landing_map(
         .series(Series::styled("runs", points, SeriesStyle::Markers));
     for e in &l.ellipses {
         let ring: Vec<(f64, f64)> = l
-            .ring(
-                e,
-                site.earth_radius_m,
-                sarasim::campaign::landing::RING_VERTICES,
-            )
+            .ring(e, site, sarasim::campaign::landing::RING_VERTICES)
             .into_iter()
             .map(|(lat, lon)| (lon, lat))
             .collect();

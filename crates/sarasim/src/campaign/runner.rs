@@ -230,7 +230,7 @@ impl Campaign {
             site: base
                 .spec
                 .site
-                .map(|s| super::landing::SiteInfo::new(&s, base.spec.environment.earth_radius_m)),
+                .map(|s| super::landing::SiteInfo::new(&s, &base.spec.environment)),
         };
         campaign.fast_load = campaign.fast_path_agrees(&RunSetup {
             spec: base.spec.clone(),
