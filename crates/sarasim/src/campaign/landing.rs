@@ -23,8 +23,9 @@
 //! by the remaining mean offset removes the rounding. Against the azimuthal-equidistant offsets
 //! (geodesic distance s at its azimuth) the projection shortens a distance s by about
 //! s³/(6ρ²), ρ the normal section's radius of curvature: covariances within (d/a)² relative
-//! (2.5e-6 at d = 10 km), where the sphere's mapping of the ground coordinates is off by
-//! |R/ρ − 1| in distance (2e-3 in σ_NN's square root at 60° N for R = 6371 km; tested).
+//! (1.5e-6 at d = 7.8 km; measured 2.6e-7 on points placed by Vincenty's direct problem at
+//! 60° N), where the sphere's mapping of the same runs' ground coordinates is off by
+//! |R/ρ − 1| in distance (2.8e-3 of the larger variance there for R = 6371 km).
 //!
 //! **Ellipse.** The sample covariance Σ = [[σ_EE, σ_EN], [σ_EN, σ_NN]] (n − 1) of (E, N) gives
 //! the k-σ ellipse: semi-axes k √λ with λ₁,₂ = (σ_EE + σ_NN)/2 ± √(((σ_EE − σ_NN)/2)² + σ_EN²),
@@ -40,7 +41,9 @@
 //! the root of the ellipsoid's equation nearest 0, then its latitude and longitude by
 //! [`crate::geodesy::Ellipsoid::to_geodetic`], its height, ~1e-9 m, dropped), and closed (the
 //! first point repeated): the exterior ring GeoJSON (RFC 7946 §3.1.6) wants. So every vertex's
-//! (E, N) about the centre is on its ellipse to rounding.
+//! (E, N) about the centre is on its ellipse to rounding (5e-13 relative in the Mahalanobis
+//! distance, a 3σ outline of 200 km included), where projecting along each vertex's own normal
+//! would be off by about d²/(2R²).
 
 use serde::{Deserialize, Serialize};
 
