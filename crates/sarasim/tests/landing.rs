@@ -138,7 +138,9 @@ fn on_the_sphere_the_runs_points_are_the_spheres_mapping_of_their_ground_coordin
         worst = worst
             .max((p.latitude_deg - lat).abs())
             .max((p.longitude_deg - lon).abs());
-        same += usize::from(p.latitude_deg == lat && p.longitude_deg == lon);
+        same += usize::from(
+            p.latitude_deg.to_bits() == lat.to_bits() && p.longitude_deg.to_bits() == lon.to_bits(),
+        );
     }
     // 1e-12° is 0.1 µm; measured 7.1e-15° (the site's round trip through degrees in the
     // campaign's record), so the sphere's ellipses stay computed from the ground coordinates
