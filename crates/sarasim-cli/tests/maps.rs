@@ -222,3 +222,66 @@ fn a_run_with_a_site_writes_its_ground_track_and_one_without_writes_no_maps() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn over_the_rotating_earth_the_map_shows_the_runs_own_landing_points() {
+    let rotating = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/sara-alcantara-rotating.toml"
+    );
+    let dir = scratch("maps-mc-rotating");
+    let out = dir.display().to_string();
+    ok(&sarasim(&[
+        "montecarlo",
+        rotating,
+        "--runs",
+        "8",
+        "--seed",
+        "5",
+        "--plots",
+        "none",
+        "--out",
+        &out,
+    ]));
+    let stats = json(&dir.join("stats.json"));
+    assert_eq!(stats["campaign"]["site"]["earth"], "wgs84");
+    // each run's splashdown as runs.csv has it (the run's summary) and as the map has it
+    let csv = read(&dir.join("runs.csv"));
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|c| *c == name).unwrap();
+    let (i, j, k) = (
+        col("index"),
+        col("mission.latitude_splashdown_deg"),
+        col("mission.longitude_splashdown_deg"),
+    );
+    let runs: Vec<(u64, f64, f64)> = lines
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (
+                f[i].parse().unwrap(),
+                f[j].parse().unwrap(),
+                f[k].parse().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(runs.len(), 8);
+    let doc = json(&dir.join("landing.geojson"));
+    assert_schema_valid(&doc);
+    let mapped: Vec<&Value> = doc["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|f| f["properties"]["run"].is_u64())
+        .collect();
+    assert_eq!(mapped.len(), runs.len());
+    for (f, (index, lat, lon)) in mapped.iter().zip(&runs) {
+        assert_eq!(f["properties"]["run"].as_u64(), Some(*index));
+        let (x, y) = pair(&f["geometry"]["coordinates"]);
+        // the files round to 1e-7° (1 cm)
+        assert!(
+            (x - lon).abs() <= 0.51e-7 && (y - lat).abs() <= 0.51e-7,
+            "run {index}: ({y}, {x}) on the map, ({lat}, {lon}) in runs.csv"
+        );
+    }
+}
