@@ -33,7 +33,9 @@
 //! - dq/dt = ½ q ⊗ (0, ω_B − R(q)ᵀ Ω)
 //!
 //! g_J2 the point mass and J2 ([`crate::gravity::j2_acceleration_m_s2`]); Euler's equations
-//! are unchanged.
+//! are unchanged. The air turns with M, so what the air sees of the rotation, the
+//! aerodynamic damping's (q, r) and the descent's riser attachment velocity ω × r, is the
+//! rate relative to M, ω_B − R(q)ᵀ Ω ([`RigidBodyModel::air_relative_rate_rad_s`]).
 //!
 //! # Equations
 //!
@@ -339,10 +341,11 @@ impl<'a> RigidBodyModel<'a> {
             -qs * c.normal * cos_roll,
         ];
         let qsl = qs * l;
+        let w = self.air_relative_rate_rad_s(s.rate_rad_s, r);
         out.moment_body_n_m = [
             0.0,
-            qsl * (c.moment * cos_roll + damping * s.rate_rad_s[1]),
-            qsl * (-c.moment * sin_roll + damping * s.rate_rad_s[2]),
+            qsl * (c.moment * cos_roll + damping * w[1]),
+            qsl * (-c.moment * sin_roll + damping * w[2]),
         ];
         let offset = self.platform.cg_offset_m;
         if offset[0] != 0.0 || offset[1] != 0.0 {
@@ -350,6 +353,17 @@ impl<'a> RigidBodyModel<'a> {
             out.moment_body_n_m = add(out.moment_body_n_m, arm);
         }
         out
+    }
+
+    /// The body's rate relative to the air, rad/s, body axes, of the body rate `rate_rad_s`
+    /// at the attitude whose rotation matrix is `rotation`: over the rotating Earth the air
+    /// turns with the frame M, so ω_B − R(q)ᵀ Ω; otherwise ω_B itself.
+    #[inline]
+    pub fn air_relative_rate_rad_s(&self, rate_rad_s: Vec3, rotation: &Mat3) -> Vec3 {
+        match &self.environment.rotating {
+            Some(earth) => sub(rate_rad_s, mat_t_vec(rotation, earth.omega)),
+            None => rate_rad_s,
+        }
     }
 
     /// The aerodynamic state at `y`.

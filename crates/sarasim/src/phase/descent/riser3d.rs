@@ -9,7 +9,8 @@
 //! in the pitch plane). With the CG's air-relative velocity in body axes v_B (the rigid body's,
 //! [`AeroState::air_velocity_body_m_s`]: the 3-D wind from any direction) and the body rate ω,
 //!   v_a,i = v_B + ω × r_i,   ê_i = v_a,i / |v_a,i|,   F_i = −T_i ê_i,   M_i = r_i × F_i,
-//! all in body axes. Without added mass T_i = D_i = ½ ρ |v_a,i|² (C_D S)_i(t). With it the
+//! all in body axes (over the rotating Earth ω in v_a,i is the rate relative to the air, ω −
+//! R(q)ᵀ Ω: [`RigidBodyModel::air_relative_rate_rad_s`]). Without added mass T_i = D_i = ½ ρ |v_a,i|² (C_D S)_i(t). With it the
 //! attachment point's acceleration a_i = a + ω̇ × r_i + ω × (ω × r_i), with a and ω̇ from all
 //! the loads (m a = F_ext − Σ T_j ê_j, I ω̇ = M_ext − Σ T_j c_j − ω × I ω, c_j = r_j × ê_j),
 //! in T_i = D_i + ṁ_a,i V_a,i + m_a,i ê_i · a_i gives the linear system
@@ -237,6 +238,8 @@ impl DescentDynamics3d<'_> {
         }
         let s = RigidState::of(y);
         let w = s.rate_rad_s;
+        // the attachment points move through the air at the body's rate relative to it
+        let w_air = self.body.air_relative_rate_rad_s(w, &p.rotation);
         let vb = p.aero.air_velocity_body_m_s;
         let m = self.mass_kg;
         let inertia = &self.body.inertia;
@@ -250,7 +253,7 @@ impl DescentDynamics3d<'_> {
         for k in 0..n {
             let ch = &seg.chutes[k];
             let r = [ch.r_axial_m, 0.0, -ch.r_normal_m];
-            let va = add(vb, cross(w, r));
+            let va = add(vb, cross(w_air, r));
             let va2 = dot(va, va);
             let (area, area_rate) = ch.area(t);
             if FULL {
