@@ -137,7 +137,7 @@ fn relative(a: f64, b: f64, floor: f64) -> f64 {
 }
 
 /// sara.toml with `sets` (key, TOML value) applied.
-fn sara(sets: &[(&str, &str)]) -> Result<MissionSpec, String> {
+pub(super) fn sara(sets: &[(&str, &str)]) -> Result<MissionSpec, String> {
     let overrides = sets
         .iter()
         .map(|(k, v)| Override::new(k, v))
@@ -362,9 +362,9 @@ fn restrainer_planar_limit() -> Result<Measured, String> {
     })
 }
 
-fn column(h: &History, name: &str) -> Result<Vec<f64>, String> {
+pub(super) fn column(h: &History, name: &str) -> Result<Vec<f64>, String> {
     h.column(name)
-        .ok_or_else(|| format!("the coast's history has no {name}"))
+        .ok_or_else(|| format!("the phase's history has no {name}"))
 }
 
 /// sara.toml's `[coast.initial]` with the body rates `rates` in its planar attitude.

@@ -8,14 +8,16 @@ use super::{Check, Kind, row};
 
 use crate::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
 use crate::atmosphere::{AtmosphereModel, Us1976};
-use crate::dynamics::Loads;
-use crate::dynamics::rigid_body::math::{add, cross, dot, norm, scale, sub};
+use crate::dynamics::rigid_body::math::{add, cross, dot, mat_t_vec, norm, scale, sub};
 use crate::dynamics::rigid_body::{InertiaTensor, N, Quaternion, RigidBodyModel, RigidState, Vec3};
+use crate::dynamics::{FlightDynamics, Loads};
 use crate::environment::{Environment, RotatingEarth};
 use crate::geodesy::sphere::Site;
 use crate::geodesy::{Ellipsoid, WGS84_OMEGA_RAD_S};
 use crate::gravity::{G0_M_S2, Gravity, j2_acceleration_m_s2, j2_potential_j_kg};
+use crate::mission;
 use crate::ode::{self, Output};
+use crate::phase::PhaseName;
 use crate::state::{FlightState, wrap_angle};
 use crate::vehicle::Platform;
 
@@ -39,7 +41,7 @@ pub struct Measured {
 type Measurement = fn() -> Result<Measured, String>;
 
 pub(super) fn checks(out: &mut Vec<Check>) {
-    let rows: [(&'static str, &str, &str, Measurement); 4] = [
+    let rows: [(&'static str, &str, &str, Measurement); 6] = [
         (
             "rotating.sphere_limit",
             "rigid body over the rotating-Earth equations with Ω = 0, J2 = 0 on the sphere (f = 0, a = 6371 km, GM = g0 a²) against the spherical model: entry from 80 km to 20 km",
@@ -63,6 +65,18 @@ pub(super) fn checks(out: &mut Vec<Check>) {
             "Jacobi integral C = ½|v|² − ½|Ω×r|² + U_J2(r) along a 600 s vacuum arc over WGS84 (100 km, 2 km/s, 40° N)",
             "C constant",
             jacobi_integral,
+        ),
+        (
+            "rotating.coriolis_projectile",
+            "vacuum projectile over WGS84 (J2, centrifugal) from 45° N, 300 m/s at 45° elevation towards the east, 40 s: half the difference of the positions flown with +ω_E and −ω_E",
+            "−Ω×v₀ t² − (1/3) Ω×g t³ and its gravity-gradient term (first order in ω_E)",
+            coriolis_projectile_row,
+        ),
+        (
+            "rotating.descent_symmetry",
+            "sara.toml's no-wind descent (six_dof, the full model, 6 km to the ground under the drag and main parachutes) from 45° N heading north, with +ω_E, 0 and −ω_E: landings symmetric about the heading plane, offset across it by Coriolis",
+            "first-order drift of a point mass under drag along the computed fall: dv/dt = −2(Ω×v)·ẑ − (D/mV) v + G_zz z",
+            descent_coriolis_row,
         ),
     ];
     for (id, claim, reference, check) in rows {
@@ -272,6 +286,25 @@ fn free_flight() -> Result<Measured, String> {
     })
 }
 
+/// The effective gravity g_J2(r) − Ω × (Ω × r) of `earth` at `r` (M axes), m/s²: what a body
+/// at rest in the Earth-fixed frame accelerates with.
+pub fn effective_gravity_m_s2(earth: &RotatingEarth, r: Vec3) -> Vec3 {
+    add(
+        j2_acceleration_m_s2(r, earth.pole, earth.gm_m3_s2, earth.ellipsoid.a_m, earth.j2),
+        scale(cross(earth.omega, cross(earth.omega, r)), -1.0),
+    )
+}
+
+/// `earth` turning at `omega_rad_s` about its pole instead (Ω = ω k̂; 0 stops it, a negative
+/// rate turns it the other way), everything else kept.
+pub fn spinning(earth: RotatingEarth, omega_rad_s: f64) -> RotatingEarth {
+    RotatingEarth {
+        omega_rad_s,
+        omega: scale(earth.pole, omega_rad_s),
+        ..earth
+    }
+}
+
 /// The eastward deflection (m) of a body dropped from rest `height_m` above the site
 /// `(latitude, 0)` on WGS84 after t = √(2h/g), and the first-order reference (1/3) ω g t³ cos φ
 /// with g the effective gravity's magnitude at the start; the deflection is measured along
@@ -288,16 +321,7 @@ pub fn eastward_drop(latitude_rad: f64, height_m: f64) -> Result<(f64, f64, f64)
     let aero = Aerodynamics::default();
     let m = model(&env, &p, &aero);
     let r0 = earth.position_m(0.0, 0.0, height_m, env.earth_radius_m);
-    let g = add(
-        j2_acceleration_m_s2(
-            r0,
-            earth.pole,
-            earth.gm_m3_s2,
-            earth.ellipsoid.a_m,
-            earth.j2,
-        ),
-        scale(cross(earth.omega, cross(earth.omega, r0)), -1.0),
-    );
+    let g = effective_gravity_m_s2(&earth, r0);
     let g_mag = norm(g);
     let plumb = scale(g, -1.0 / g_mag);
     let east = cross(earth.pole, plumb);
@@ -394,3 +418,381 @@ fn jacobi_integral() -> Result<Measured, String> {
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
+
+/// The odd part in Ω of a vacuum projectile's flight over WGS84 (J2, centrifugal, Coriolis)
+/// against the closed form of first order in Ω and its gravity-gradient term; every vector
+/// in the launch point's (east, north, up) axes, m.
+#[derive(Clone, Copy, Debug)]
+pub struct ProjectileDrift {
+    /// δ = (r₊ − r₋)/2 at t: half the difference of the positions flown with the Earth
+    /// turning at +ω_E and at −ω_E (the centrifugal term, even in Ω, cancels).
+    pub simulated_m: Vec3,
+    /// δ₀ = −Ω × v₀ t² − (1/3) Ω × g t³ (g the effective gravity at the launch point).
+    pub first_order_m: Vec3,
+    /// δ₁ = −[G(Ω × v₀) + Ω × (G v₀)] t⁴/12 − [G(Ω × g) + Ω × (G g)] t⁵/60, G the effective
+    /// gravity's gradient at the launch point.
+    pub gradient_m: Vec3,
+    /// The bound on what δ₀ + δ₁ leaves out, relative to |δ₀|: (ω t)² (third order in Ω) +
+    /// (‖G‖ t²)² (second order in G) + 3 (|x|/|r₀|) |δ₁|/|δ₀| (G's change along the
+    /// displacement x).
+    pub neglected: f64,
+    /// The flight time t, s.
+    pub time_s: f64,
+}
+
+/// [`ProjectileDrift`] of a projectile launched from the ground at `latitude_rad` (longitude
+/// 0) at `speed_m_s` and `elevation_rad` above the horizon towards the azimuth `azimuth_rad`
+/// (from north towards east), after `t_s`.
+///
+/// In the Earth-fixed frame r̈ = g_e(r) − 2 Ω × ṙ, g_e = g_J2 − Ω × (Ω × r). Flown with +Ω
+/// and −Ω from the same start, the half-difference δ is odd in Ω and the half-sum even, so
+/// δ̈ = G δ − 2 Ω × ṙ_even + O(Ω³). With ṙ_even = v₀ + g t + G(v₀ t²/2 + g t³/6) + O(G²)
+/// (the linearised field g_e(r₀ + x) = g + G x), two integrations from δ = δ̇ = 0 give δ₀
+/// (Taylor, Classical Mechanics, §9.8) and δ₁.
+pub fn coriolis_projectile(
+    latitude_rad: f64,
+    speed_m_s: f64,
+    elevation_rad: f64,
+    azimuth_rad: f64,
+    t_s: f64,
+) -> Result<ProjectileDrift, String> {
+    let site = Site {
+        latitude_rad,
+        longitude_rad: 0.0,
+        heading_rad: azimuth_rad,
+    };
+    let earth = RotatingEarth::wgs84(&site);
+    // the start point, its up, the launch velocity and the end point
+    let flown = |earth: RotatingEarth| -> Result<[Vec3; 4], String> {
+        let env = vacuum_over(earth);
+        let p = Platform::sara();
+        let aero = Aerodynamics::default();
+        let m = model(&env, &p, &aero);
+        let r0 = earth.position_m(0.0, 0.0, 0.0, env.earth_radius_m);
+        let f = m.local_frame(r0);
+        let (se, ce) = elevation_rad.sin_cos();
+        let v0 = add(
+            scale(f.downrange, speed_m_s * ce),
+            scale(f.up, speed_m_s * se),
+        );
+        let y0 = RigidState {
+            position_m: r0,
+            velocity_m_s: v0,
+            attitude: Quaternion::IDENTITY,
+            rate_rad_s: [0.0; 3],
+        }
+        .to_array();
+        let y = fly(&m, y0, t_s, t_s, |_, _| {})?;
+        Ok([r0, f.up, v0, RigidState::of(&y).position_m])
+    };
+    let omega = earth.omega_rad_s;
+    let [r0, up, v0, r_plus] = flown(earth)?;
+    let [.., r_minus] = flown(spinning(earth, -omega))?;
+    let delta = scale(sub(r_plus, r_minus), 0.5);
+    let w = earth.omega;
+    let g = effective_gravity_m_s2(&earth, r0);
+    // G v by central differences of g_e over ±10 m along v: the truncation (10 m/|r₀|)² and
+    // the rounding ε |g|/(20 m |G|) are both below 1e-11 of G
+    let gradient = |v: Vec3| {
+        let h = 10.0 / norm(v);
+        let a = effective_gravity_m_s2(&earth, add(r0, scale(v, h)));
+        let b = effective_gravity_m_s2(&earth, sub(r0, scale(v, h)));
+        scale(sub(a, b), 0.5 / h)
+    };
+    let t = t_s;
+    let first = add(
+        scale(cross(w, v0), -t * t),
+        scale(cross(w, g), -t.powi(3) / 3.0),
+    );
+    let second = add(
+        scale(
+            add(gradient(cross(w, v0)), cross(w, gradient(v0))),
+            -t.powi(4) / 12.0,
+        ),
+        scale(
+            add(gradient(cross(w, g)), cross(w, gradient(g))),
+            -t.powi(5) / 60.0,
+        ),
+    );
+    let g_norm = 2.0 * earth.gm_m3_s2 / norm(r0).powi(3);
+    let neglected = (omega * t).powi(2)
+        + (g_norm * t * t).powi(2)
+        + 3.0 * norm(sub(r_plus, r0)) / norm(r0) * norm(second) / norm(first);
+    // (east, north, up) at the launch point: east = k̂ × û made unit, north = û × east
+    let east = cross(earth.pole, up);
+    let east = scale(east, 1.0 / norm(east));
+    let north = cross(up, east);
+    let enu = |v: Vec3| [dot(v, east), dot(v, north), dot(v, up)];
+    Ok(ProjectileDrift {
+        simulated_m: enu(delta),
+        first_order_m: enu(first),
+        gradient_m: enu(second),
+        neglected,
+        time_s: t,
+    })
+}
+
+/// The Coriolis row: 300 m/s at 45° elevation towards the east from 45° N, 40 s (the shell
+/// lands after 43 s).
+fn coriolis_projectile_row() -> Result<Measured, String> {
+    let d = coriolis_projectile(
+        45f64.to_radians(),
+        300.0,
+        45f64.to_radians(),
+        90f64.to_radians(),
+        40.0,
+    )?;
+    let first = norm(d.first_order_m);
+    let off_first = norm(sub(d.simulated_m, d.first_order_m)) / first;
+    let err = norm(sub(sub(d.simulated_m, d.first_order_m), d.gradient_m)) / first;
+    let tol = d.neglected + INTEGRATION;
+    let enu = |v: Vec3| format!("({:.4}, {:.4}, {:.4}) m", v[0], v[1], v[2]);
+    Ok(Measured {
+        reference: format!(
+            "δ₀ = {} (E, N, U), + gradient term δ₁ = {}",
+            enu(d.first_order_m),
+            enu(d.gradient_m)
+        ),
+        value: format!(
+            "{}: {off_first:.2e} of |δ₀| from δ₀, {err:.1e} from δ₀ + δ₁",
+            enu(d.simulated_m)
+        ),
+        tolerance: format!(
+            "{tol:.1e} of |δ₀| (neglected: (ω t)², (‖G‖t²)², G's change along the path; + {INTEGRATION:.0e} integration)"
+        ),
+        error: err,
+        tolerance_value: tol,
+    })
+}
+
+/// The integration's share of a Coriolis tolerance, relative to the deflection: the
+/// positions (6.4e6 m from the centre) at rtol 1e-12 carry ~1e-5 m, 1e-7 of a 25 m
+/// deflection.
+const INTEGRATION: f64 = 1e-6;
+
+/// The no-wind descent of sara.toml (six_dof, from its `[descent.initial]`: 6 km, 135 m/s
+/// straight down at α = 10°, at rest relative to the Earth, the drag parachute, the main at
+/// 4.5 km, the full model to the ground) over the rotating WGS84 Earth from a site heading
+/// north, flown with the Earth turning at +ω_E, 0 and −ω_E. Distances across the heading plane (the site's meridian
+/// plane) are the landing point's Z in the frame M, positive west.
+#[derive(Clone, Copy, Debug)]
+pub struct DescentDrift {
+    /// The landing crossrange (R φ of the frame M, positive west) with +ω_E, 0 and −ω_E, m.
+    pub crossrange_m: [f64; 3],
+    /// The landing point's distance from the heading plane (Z in M, positive west) with
+    /// +ω_E, 0 and −ω_E, m.
+    pub across_m: [f64; 3],
+    /// The landing downrange with +ω_E, 0 and −ω_E, m.
+    pub downrange_m: [f64; 3],
+    /// The distance from the heading plane predicted to first order in Ω along the +ω_E
+    /// fall ([`descent_coriolis`]), m.
+    pub predicted_m: f64,
+    /// The same with every other history row (0.02 s): the quadrature's error is below the
+    /// difference from [`Self::predicted_m`] (second order), m.
+    pub predicted_coarse_m: f64,
+    /// The part of [`Self::predicted_m`] driven by the horizontal velocity (2 ω sin φ v_n), m.
+    pub horizontal_term_m: f64,
+    /// The part of [`Self::predicted_m`] from gravity's tilt across the plane, m.
+    pub tilt_term_m: f64,
+    /// The bound on what the point mass leaves out, m: the canopies pull at the risers'
+    /// attachment d behind the CG, whose velocity across the plane differs from the CG's by
+    /// d dβ/dt while the body's lean β across the plane changes, so the CG's landing point
+    /// moves by at most d max|β| (β ≈ v_z/V, its largest value along the fall).
+    pub lean_bound_m: f64,
+    /// The terminal-speed formula's drift −∫ 2 ω cos φ w²/g dt along the fall (as a
+    /// distance west), m.
+    pub terminal_formula_m: f64,
+    /// The descent's duration with +ω_E, s.
+    pub time_s: f64,
+}
+
+/// [`DescentDrift`] from a site at `latitude_deg` (longitude 0).
+///
+/// The prediction is the first-order perturbation in Ω of a point mass whose air force
+/// −D(V) V̂ is along its velocity, along the computed fall. With the fall in the meridian
+/// plane and ẑ the plane's normal (west), the Coriolis acceleration −2 Ω × v has the part
+/// f = −2 (Ω × v)·ẑ across it (eastward 2 ω (w cos φ + v_n sin φ), w the descent rate, v_n
+/// the northward speed); a velocity v_z ẑ across the plane, perpendicular to V, turns the
+/// force by −(D/V) v_z ẑ (its size changes to second order); and the effective gravity at a
+/// distance Z from the plane has the part G_zz Z across it (G_zz = ∂g_z/∂z, the tilt of the
+/// plumb line). So
+///   dv_z/dt = f − λ(t) v_z + G_zz Z,   dZ/dt = v_z,   λ = D/(m V) (= g/w at terminal speed).
+/// λ is the phase's `load_g` g₀/airspeed from the history rows (every 0.01 s); over each step
+/// f is its exact mean, −2 (Ω × Δr)·ẑ/Δt from the positions of the rows' ends, λ the mean
+/// of its ends, integrated exactly (exponentials). At terminal speed the steady state is
+/// v_z = −2 ω cos φ w²/g, the terminal-speed formula.
+pub fn descent_coriolis(latitude_deg: f64) -> Result<DescentDrift, String> {
+    let latitude = latitude_deg.to_string();
+    let spec = super::phases3d::sara(&[
+        ("dynamics.model", "\"six_dof\""),
+        ("environment.earth", "\"wgs84_rotating\""),
+        ("environment.site.latitude_deg", &latitude),
+        ("environment.site.longitude_deg", "0"),
+        ("environment.site.heading_deg", "0"),
+        ("descent.settled_model", "\"full\""),
+        ("descent.rtol", "1e-10"),
+        ("descent.atol", "1e-10"),
+        ("descent.history", "\"interval\""),
+        ("descent.output_interval_s", "0.01"),
+    ])?;
+    let earth = spec
+        .environment
+        .rotating
+        .ok_or("sara.toml over wgs84_rotating has no rotating Earth")?;
+    let radius = spec.environment.earth_radius_m;
+    let omega = earth.omega_rad_s;
+    let descent = spec.descent().ok_or("sara.toml has no [descent]")?;
+    let initial = descent
+        .initial
+        .ok_or("sara.toml has no [descent.initial]")?;
+    // the risers' attachments behind the CG (at the base unless given)
+    let base = spec.platform.length_m - spec.platform.cg_from_nose_m;
+    let arm = descent
+        .parachutes
+        .iter()
+        .map(|c| c.attachment.behind_cg_m.unwrap_or(base))
+        .fold(0.0, f64::max);
+    let run = |w: f64| {
+        let mut s = spec.clone();
+        let turning = spinning(earth, w);
+        s.environment.rotating = Some(turning);
+        // the start at rest relative to the Earth (its inertial rate R(q)ᵀ Ω), through the
+        // rigid body's own conversions
+        let (p, aero) = (Platform::sara(), Aerodynamics::default());
+        let m = model(&s.environment, &p, &aero);
+        let mut y = m.state_of(&initial);
+        let q = RigidState::of(&y).attitude.normalized();
+        y[10..13].copy_from_slice(&mat_t_vec(&q.rotation_matrix(), turning.omega));
+        let start = m.flight_state(initial.time_s, &y, &initial);
+        mission::run_phase(&s, PhaseName::Descent, Some(&start)).map_err(|e| e.to_string())
+    };
+    let flights = [run(omega)?, run(0.0)?, run(-omega)?];
+    let h = &flights[0].history;
+    let col = |name| super::phases3d::column(h, name);
+    let (t, alt, x, y) = (
+        col("t_s")?,
+        col("altitude_m")?,
+        col("downrange_m")?,
+        col("crossrange_m")?,
+    );
+    let (load, speed) = (col("load_g")?, col("airspeed_m_s")?);
+    let r: Vec<Vec3> = (0..t.len())
+        .map(|k| earth.position_m(x[k], y[k], alt[k], radius))
+        .collect();
+    let lambda: Vec<f64> = load
+        .iter()
+        .zip(&speed)
+        .map(|(n, v)| n * G0_M_S2 / v)
+        .collect();
+    let site = earth.position_m(0.0, 0.0, 0.0, radius);
+    let up = {
+        let env = vacuum_over(earth);
+        let (p, aero) = (Platform::sara(), Aerodynamics::default());
+        model(&env, &p, &aero).local_frame(site).up
+    };
+    // G_zz by central differences over ±10 m (as the projectile's gradient)
+    let g_zz = {
+        let dz = [0.0, 0.0, 10.0];
+        let a = effective_gravity_m_s2(&earth, add(site, dz))[2];
+        let b = effective_gravity_m_s2(&earth, sub(site, dz))[2];
+        (a - b) / 20.0
+    };
+    // the weights of the vertical and horizontal parts of the Coriolis forcing and of the tilt
+    let drift = |stride: usize, vertical: f64, horizontal: f64, tilt: f64| {
+        let (mut v, mut z, mut lean) = (0.0, 0.0, 0.0f64);
+        let rows: Vec<usize> = (0..t.len()).step_by(stride).chain([t.len() - 1]).collect();
+        for k in rows.windows(2) {
+            let (a, b) = (k[0], k[1]);
+            let dt = t[b] - t[a];
+            if dt <= 0.0 {
+                continue;
+            }
+            let l = 0.5 * (lambda[a] + lambda[b]);
+            let step = sub(r[b], r[a]);
+            let rise = scale(up, dot(step, up));
+            let coriolis = |d: Vec3| -2.0 * cross(earth.omega, d)[2] / dt;
+            let force = vertical * coriolis(rise)
+                + horizontal * coriolis(sub(step, rise))
+                + tilt * g_zz * z;
+            // ∫₀^dt e^(−l s) ds and ∫₀^dt (1 − e^(−l s))/l ds
+            let ld = l * dt;
+            let (e1, e2) = if ld < 1e-4 {
+                (dt * (1.0 - ld / 2.0), dt * dt * (0.5 - ld / 6.0))
+            } else {
+                (-(-ld).exp_m1() / l, (ld + (-ld).exp_m1()) / (l * l))
+            };
+            z += v * e1 + force * e2;
+            v = v * (-ld).exp() + force * e1;
+            lean = lean.max((v / speed[b]).abs());
+        }
+        (z, lean)
+    };
+    let g = norm(effective_gravity_m_s2(&earth, site));
+    let cos_lat = latitude_deg.to_radians().cos();
+    let terminal: f64 = t
+        .windows(2)
+        .zip(alt.windows(2))
+        .filter(|(t, _)| t[1] > t[0])
+        .map(|(t, h)| 2.0 * omega * cos_lat * (h[0] - h[1]).powi(2) / ((t[1] - t[0]) * g))
+        .sum();
+    let end = |i: usize| &flights[i].end;
+    let across = |i: usize| {
+        let e = end(i);
+        earth.position_m(e.downrange_m, e.crossrange_m, e.altitude_m, radius)[2]
+    };
+    let (full, lean) = drift(1, 1.0, 1.0, 1.0);
+    Ok(DescentDrift {
+        crossrange_m: [0, 1, 2].map(|i| end(i).crossrange_m),
+        across_m: [0, 1, 2].map(across),
+        downrange_m: [0, 1, 2].map(|i| end(i).downrange_m),
+        predicted_m: full,
+        predicted_coarse_m: drift(2, 1.0, 1.0, 1.0).0,
+        horizontal_term_m: full - drift(1, 1.0, 0.0, 1.0).0,
+        tilt_term_m: full - drift(1, 1.0, 1.0, 0.0).0,
+        lean_bound_m: arm * lean,
+        terminal_formula_m: -terminal,
+        time_s: t[t.len() - 1] - t[0],
+    })
+}
+
+/// The descent row: sara.toml's no-wind descent from 45° N heading north.
+fn descent_coriolis_row() -> Result<Measured, String> {
+    let d = descent_coriolis(45.0)?;
+    let [plus, still, minus] = d.crossrange_m;
+    // the mirror symmetry about the heading plane: −ω_E's flight is +ω_E's mirrored, and
+    // without rotation the flight stays in the plane; both to rounding
+    let asymmetry = (0.5 * (plus + minus)).abs().max(still.abs());
+    if asymmetry.is_nan() || asymmetry > SYMMETRY_M {
+        return Err(format!(
+            "landings not symmetric about the heading plane: crossrange {plus} m (+ω_E), {still} m (0), {minus} m (−ω_E)"
+        ));
+    }
+    let z = 0.5 * (d.across_m[0] - d.across_m[2]);
+    let err = rel(z, d.predicted_m);
+    let quadrature = (d.predicted_m - d.predicted_coarse_m).abs();
+    let tol = (d.lean_bound_m + quadrature) / d.predicted_m.abs();
+    Ok(Measured {
+        reference: format!(
+            "{:.4} mm west of the plane (terminal-speed formula: {:.1} mm)",
+            d.predicted_m * 1e3,
+            d.terminal_formula_m * 1e3
+        ),
+        value: format!(
+            "{:.4} mm ({err:.1e}); crossrange {:.4} m, mirrored to {:.0e} m, {still:.0e} m with Ω = 0",
+            z * 1e3,
+            plus,
+            (0.5 * (plus + minus)).abs()
+        ),
+        tolerance: format!(
+            "{tol:.1e} (the lean of the body across the plane times its riser arm, {:.3} mm; the quadrature, {:.3} mm)",
+            d.lean_bound_m * 1e3,
+            quadrature * 1e3
+        ),
+        error: err,
+        tolerance_value: tol,
+    })
+}
+
+/// The largest landing crossrange the mirror symmetry allows, m: the runs' rounding (the
+/// frame's pole is in the heading plane to 1e-17).
+const SYMMETRY_M: f64 = 1e-9;

@@ -1,12 +1,14 @@
 //! The rotating WGS84 Earth with J2 (`environment.earth = "wgs84_rotating"`): its limit on the
 //! still sphere for the whole six_dof mission, a free body against its inertial straight line,
-//! the eastward deflection of a dropped body, the Jacobi integral, the scenario key's errors
-//! and the landing point's geodetic latitude and longitude.
+//! the eastward deflection of a dropped body, the Jacobi integral, a projectile's Coriolis
+//! deflection, the symmetry of a no-wind descent about the heading plane and its Coriolis
+//! offset, the scenario key's errors and the landing point's geodetic latitude and longitude.
 
 use crate::common::*;
 use sarasim::environment::RotatingEarth;
 use sarasim::validate::rotating::{
-    alcantara, eastward_drop, free_flight_errors, jacobi_drift, still_sphere,
+    alcantara, coriolis_projectile, descent_coriolis, eastward_drop, free_flight_errors,
+    jacobi_drift, still_sphere,
 };
 
 const SITE: [&str; 3] = [
@@ -229,4 +231,83 @@ fn the_landing_point_is_geodetic_and_coriolis_moves_it() {
     assert!(y_s.abs() < 1e-6, "{y_s}");
     assert!((200.0..5000.0).contains(&y_r.abs()), "{y_r}");
     assert!((x_r - x_s).abs() < 5e3, "{x_r} vs {x_s}");
+}
+
+fn norm(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+fn minus(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+#[test]
+fn a_projectile_is_deflected_by_the_first_order_coriolis_terms_and_their_gradient_term() {
+    // 300 m/s at 45° towards the east from 45° N, 40 s (the shell lands after 43 s): the
+    // half-difference of the flights with +ω_E and −ω_E, 17.5 m south, 17.5 m up and 6.7 m
+    // west, against −Ω×v₀ t² − (1/3) Ω×g t³ and its gravity-gradient term δ₁
+    let d = coriolis_projectile(
+        45f64.to_radians(),
+        300.0,
+        45f64.to_radians(),
+        90f64.to_radians(),
+        40.0,
+    )
+    .unwrap();
+    let first = norm(d.first_order_m);
+    assert!((25.0..27.0).contains(&first), "{first}");
+    let [e, n, u] = d.simulated_m;
+    assert!(e < -6.0 && n < -17.0 && u > 17.0, "{:?}", d.simulated_m);
+    // the closed form alone is off by the gradient term, 3.4e-4 of |δ₀|
+    let off_first = norm(minus(d.simulated_m, d.first_order_m)) / first;
+    let gradient = norm(d.gradient_m) / first;
+    assert!((2e-4..6e-4).contains(&gradient), "{gradient:e}");
+    assert!(
+        (off_first / gradient - 1.0).abs() < 0.05,
+        "{off_first:e} vs {gradient:e}"
+    );
+    // with it, within what both leave out: (ω t)², (‖G‖t²)² and G's change along the path
+    // (3.4e-5 together) and the integration (1e-6); measured 3.1e-6
+    let residual = norm(minus(minus(d.simulated_m, d.first_order_m), d.gradient_m)) / first;
+    assert!(d.neglected < 5e-5, "{:e}", d.neglected);
+    assert!(
+        residual < d.neglected + 1e-6,
+        "{residual:e} against {:e}",
+        d.neglected
+    );
+    // and a flight with a Coriolis term of twice the size would be far outside
+    assert!(off_first < 1e-3);
+}
+
+#[test]
+fn a_no_wind_descent_lands_symmetric_about_the_heading_plane_within_the_coriolis_offset() {
+    // sara.toml's descent (the full model) from 45° N heading north: without rotation it
+    // stays in the heading plane, with −ω_E it is the mirror image of the flight with +ω_E,
+    // and the offset is the point mass's first-order Coriolis drift along the computed fall
+    let d = descent_coriolis(45.0).unwrap();
+    let [plus, still, minus] = d.crossrange_m;
+    eprintln!("{d:?}");
+    assert!(still.abs() < 1e-9, "{still}");
+    assert!((plus + minus).abs() < 2e-9, "{plus} vs {minus}");
+    assert!((d.downrange_m[0] - d.downrange_m[2]).abs() < 1e-9 * d.downrange_m[0].abs());
+    // east, about 1.16 m over the 419 s fall (the crossrange axis points west)
+    let z = 0.5 * (d.across_m[0] - d.across_m[2]);
+    assert!((-1.2..-1.1).contains(&z), "{z}");
+    assert!((400.0..440.0).contains(&d.time_s), "{}", d.time_s);
+    // the quadrature converged (0.01 s rows against 0.02 s: 9e-6 m)
+    assert!((d.predicted_m - d.predicted_coarse_m).abs() < 2e-5);
+    // measured 7.9e-5 m (6.8e-5 of the drift) against the bound d max|β| = 0.43 mm
+    let residual = (z - d.predicted_m).abs();
+    assert!(d.lean_bound_m < 1e-3, "{}", d.lean_bound_m);
+    assert!(
+        residual < d.lean_bound_m + (d.predicted_m - d.predicted_coarse_m).abs(),
+        "{z} against {} (bound {})",
+        d.predicted_m,
+        d.lean_bound_m
+    );
+    // the terms: the horizontal velocity's 0.09 mm, the plumb line's tilt across the plane
+    // 0.67 mm; the terminal-speed formula ignores the deceleration under the drag parachute
+    // (1.44 m)
+    assert!(d.horizontal_term_m.abs() < 1e-3 && d.tilt_term_m.abs() < 2e-3);
+    assert!((d.terminal_formula_m / d.predicted_m - 1.0).abs() > 0.1);
 }
