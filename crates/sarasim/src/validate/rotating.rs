@@ -773,15 +773,15 @@ fn descent_coriolis_row() -> Result<Measured, String> {
     let tol = (d.lean_bound_m + quadrature) / d.predicted_m.abs();
     Ok(Measured {
         reference: format!(
-            "{:.4} mm west of the plane (terminal-speed formula: {:.1} mm)",
-            d.predicted_m * 1e3,
-            d.terminal_formula_m * 1e3
+            "{:.4} mm east of the plane (the terminal-speed formula: {:.1} mm); crossrange 0 with Ω = 0, opposite with ±ω_E",
+            -d.predicted_m * 1e3,
+            -d.terminal_formula_m * 1e3
         ),
         value: format!(
-            "{:.4} mm ({err:.1e}); crossrange {:.4} m, mirrored to {:.0e} m, {still:.0e} m with Ω = 0",
-            z * 1e3,
-            plus,
-            (0.5 * (plus + minus)).abs()
+            "{:.4} mm ({err:.1e}); crossrange {plus:.4} m and {minus:.4} m (sum {:.0e} m), {:.0e} m with Ω = 0",
+            -z * 1e3,
+            plus + minus,
+            still.abs()
         ),
         tolerance: format!(
             "{tol:.1e} (the lean of the body across the plane times its riser arm, {:.3} mm; the quadrature, {:.3} mm)",
