@@ -295,6 +295,16 @@ pub fn effective_gravity_m_s2(earth: &RotatingEarth, r: Vec3) -> Vec3 {
     )
 }
 
+/// G v, the effective gravity's gradient G at `r` applied to `v` (m/s² per m of `v`), by
+/// central differences over ±10 m along `v`: the truncation (10 m/|r|)² and the rounding
+/// ε |g|/(20 m |G|) are both below 1e-11 of G.
+fn gravity_gradient(earth: &RotatingEarth, r: Vec3, v: Vec3) -> Vec3 {
+    let h = 10.0 / norm(v);
+    let a = effective_gravity_m_s2(earth, add(r, scale(v, h)));
+    let b = effective_gravity_m_s2(earth, sub(r, scale(v, h)));
+    scale(sub(a, b), 0.5 / h)
+}
+
 /// `earth` turning at `omega_rad_s` about its pole instead (Ω = ω k̂; 0 stops it, a negative
 /// rate turns it the other way), everything else kept.
 pub fn spinning(earth: RotatingEarth, omega_rad_s: f64) -> RotatingEarth {
@@ -491,14 +501,7 @@ pub fn coriolis_projectile(
     let delta = scale(sub(r_plus, r_minus), 0.5);
     let w = earth.omega;
     let g = effective_gravity_m_s2(&earth, r0);
-    // G v by central differences of g_e over ±10 m along v: the truncation (10 m/|r₀|)² and
-    // the rounding ε |g|/(20 m |G|) are both below 1e-11 of G
-    let gradient = |v: Vec3| {
-        let h = 10.0 / norm(v);
-        let a = effective_gravity_m_s2(&earth, add(r0, scale(v, h)));
-        let b = effective_gravity_m_s2(&earth, sub(r0, scale(v, h)));
-        scale(sub(a, b), 0.5 / h)
-    };
+    let gradient = |v: Vec3| gravity_gradient(&earth, r0, v);
     let t = t_s;
     let first = add(
         scale(cross(w, v0), -t * t),
@@ -676,6 +679,9 @@ pub fn descent_coriolis(latitude_deg: f64) -> Result<DescentDrift, String> {
         col("crossrange_m")?,
     );
     let (load, speed) = (col("load_g")?, col("airspeed_m_s")?);
+    if t.len() < 2 {
+        return Err("the descent's history has fewer than two rows".into());
+    }
     let r: Vec<Vec3> = (0..t.len())
         .map(|k| earth.position_m(x[k], y[k], alt[k], radius))
         .collect();
@@ -690,13 +696,7 @@ pub fn descent_coriolis(latitude_deg: f64) -> Result<DescentDrift, String> {
         let (p, aero) = (Platform::sara(), Aerodynamics::default());
         model(&env, &p, &aero).local_frame(site).up
     };
-    // G_zz by central differences over ±10 m (as the projectile's gradient)
-    let g_zz = {
-        let dz = [0.0, 0.0, 10.0];
-        let a = effective_gravity_m_s2(&earth, add(site, dz))[2];
-        let b = effective_gravity_m_s2(&earth, sub(site, dz))[2];
-        (a - b) / 20.0
-    };
+    let g_zz = gravity_gradient(&earth, site, [0.0, 0.0, 1.0])[2];
     // the weights of the vertical and horizontal parts of the Coriolis forcing and of the tilt
     let drift = |stride: usize, vertical: f64, horizontal: f64, tilt: f64| {
         let (mut v, mut z, mut lean) = (0.0, 0.0, 0.0f64);
@@ -771,6 +771,9 @@ fn descent_coriolis_row() -> Result<Measured, String> {
     let err = rel(z, d.predicted_m);
     let quadrature = (d.predicted_m - d.predicted_coarse_m).abs();
     let tol = (d.lean_bound_m + quadrature) / d.predicted_m.abs();
+    if !tol.is_finite() {
+        return Err(format!("no finite tolerance from the fall: {tol}"));
+    }
     Ok(Measured {
         reference: format!(
             "{:.4} mm east of the plane (the terminal-speed formula: {:.1} mm); crossrange 0 with Ω = 0, opposite with ±ω_E",
