@@ -102,7 +102,13 @@ fn runs(c: &mut Criterion) {
     g.bench_function("load_str", |b| {
         b.iter(|| {
             black_box(
-                load_str_with(SARA_MC, "sara-mc.toml", &[planar.clone()], &read).expect("loads"),
+                load_str_with(
+                    SARA_MC,
+                    "sara-mc.toml",
+                    std::slice::from_ref(&planar),
+                    &read,
+                )
+                .expect("loads"),
             )
         })
     });

@@ -449,7 +449,7 @@ impl<'a> RigidBodyModel<'a> {
 
     /// Over the rotating Earth, the acceleration of the CG that the fields give besides the
     /// applied forces, in the Earth-fixed frame M, m/s²: g_J2(r) − 2 Ω × v − Ω × (Ω × r), the
-    /// terms of [`Self::rates`] there (module doc, "The rotating Earth"); `None` over the
+    /// terms of the equations of motion there (module doc, "The rotating Earth"); `None` over the
     /// non-rotating Earth, where it is −g(h) û.
     pub fn rotating_field_m_s2(&self, s: &RigidState) -> Option<Vec3> {
         let earth = self.environment.rotating.as_ref()?;

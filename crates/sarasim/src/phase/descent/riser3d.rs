@@ -453,9 +453,12 @@ mod tests {
             let a_b = mat_t_vec(&parts.rotation, [dy[3], dy[4], dy[5]]);
             let w_dot = [dy[10], dy[11], dy[12]];
             let rho = parts.aero.density_kg_m3;
+            // the attachments move through the air at the rate relative to it (ω itself over
+            // the non-rotating Earth)
+            let w_air = model.body.air_relative_rate_rad_s(w, &parts.rotation);
             for (j, ch) in seg.chutes[..2].iter().enumerate() {
                 let r = [ch.r_axial_m, 0.0, -ch.r_normal_m];
-                let va = add(parts.aero.air_velocity_body_m_s, cross(w, r));
+                let va = add(parts.aero.air_velocity_body_m_s, cross(w_air, r));
                 let v = norm(va);
                 let e_hat = scale(va, 1.0 / v);
                 let (area, rate) = ch.area(t);

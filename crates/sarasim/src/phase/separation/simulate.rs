@@ -155,8 +155,6 @@ impl EventId for SeparationEvent {
     }
 }
 
-/// Integrates one segment with `integrator`.
-#[allow(clippy::too_many_arguments)]
 /// The pin-stop end test's clearance from the CG distance `d_m`: d − (d_p + R) − (d_b + R_b)
 /// − x_m, with R the joint radius, R_b the booster face's radius and x_m the stroke. A pad
 /// lies within √(d_p² + R²) ≤ d_p + R of the platform's CG and a point of the face disc within
@@ -173,6 +171,8 @@ pub(super) fn reach_clearance(
     d_m - (d_p + joint_radius_m) - (d_b + booster_radius_m) - x_m
 }
 
+/// Integrates one segment with `integrator`.
+#[allow(clippy::too_many_arguments)]
 fn segment<const M: usize, F, O>(
     integrator: Integrator,
     rhs: F,
