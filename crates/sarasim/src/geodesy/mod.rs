@@ -129,18 +129,18 @@ impl Ellipsoid {
         let b = self.b_m();
         let ep2b = e2 / (1.0 - e2) * b;
         let e2a = e2 * a;
-        // tan β = z / ((1 − f) w), then tan β = (1 − f) tan φ
-        let (mut sb, mut cb) = (z_m, (1.0 - f) * w_m);
-        let (mut sp, mut cp) = (0.0, 1.0);
-        for _ in 0..2 {
+        // one Bowring pass from (sin β, cos β) up to a common factor: tan φ = num/den
+        let pass = |sb: f64, cb: f64| {
             let l = 1.0 / (sb * sb + cb * cb).sqrt();
             let (s, c) = (sb * l, cb * l);
-            let num = z_m + ep2b * s * s * s;
-            let den = w_m - e2a * c * c * c;
-            let l = 1.0 / (num * num + den * den).sqrt();
-            (sp, cp) = (num * l, den * l);
-            (sb, cb) = ((1.0 - f) * sp, cp);
-        }
+            (z_m + ep2b * s * s * s, w_m - e2a * c * c * c)
+        };
+        // tan β = z / ((1 − f) w), then tan β = (1 − f) tan φ: the second pass starts from
+        // ((1 − f) num, den), which it normalises itself, so the first pass's φ is not
+        let (num, den) = pass(z_m, (1.0 - f) * w_m);
+        let (num, den) = pass((1.0 - f) * num, den);
+        let l = 1.0 / (num * num + den * den).sqrt();
+        let (sp, cp) = (num * l, den * l);
         let h = w_m * cp + z_m * sp - a * (1.0 - e2 * sp * sp).sqrt();
         (sp, cp, h)
     }
