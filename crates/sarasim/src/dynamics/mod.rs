@@ -216,6 +216,21 @@ pub trait FlightDynamics<const N: usize> {
         }
     }
 
+    /// [`Self::air_data_and_derivatives`], then [`Self::angle_of_attack_rate_rad_s`] and
+    /// [`Self::oscillation`] at the same point (a recorder's full point): a model overrides
+    /// it to compute what the three share (the local frame, the attitude's matrix) once.
+    fn air_data_and_oscillation(
+        &self,
+        y: &[f64; N],
+        loads: &Loads,
+        dy: &mut [f64; N],
+    ) -> (AirData, f64, Oscillation) {
+        let d = self.air_data_and_derivatives(y, loads, dy);
+        let alpha_rate_rad_s = self.angle_of_attack_rate_rad_s(y, dy);
+        let o = self.oscillation(y, dy, &d, alpha_rate_rad_s);
+        (d, alpha_rate_rad_s, o)
+    }
+
     /// Altitude above the surface at `y`, m (the phases' end events).
     fn altitude_m(&self, y: &[f64; N]) -> f64;
 

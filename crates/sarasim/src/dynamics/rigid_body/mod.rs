@@ -508,6 +508,35 @@ impl<'a> RigidBodyModel<'a> {
         dot(x_b, frame.up).atan2(dot(x_b, frame.downrange))
     }
 
+    /// [`FlightDynamics::angle_of_attack_rate_rad_s`] of the state `s` with R(q/|q|) = `r`
+    /// at the local frame `frame`.
+    fn alpha_rate_at(&self, s: &RigidState, r: &Mat3, frame: &LocalFrame, dy: &[f64; N]) -> f64 {
+        let vb = mat_t_vec(r, sub(s.velocity_m_s, self.wind_inertial(frame)));
+        let a = [dy[3], dy[4], dy[5]];
+        let vb_dot = sub(mat_t_vec(r, a), cross(s.rate_rad_s, vb));
+        let den = vb[0] * vb[0] + vb[2] * vb[2];
+        if den > 0.0 {
+            (vb[0] * vb_dot[2] - vb[2] * vb_dot[0]) / den
+        } else {
+            0.0
+        }
+    }
+
+    /// [`FlightDynamics::oscillation`] of the state `s` with R(q/|q|) = `r` at the local
+    /// frame `frame`, of total angle of attack `total_alpha_rad`.
+    fn oscillation_at(
+        &self,
+        s: &RigidState,
+        r: &Mat3,
+        frame: &LocalFrame,
+        dy: &[f64; N],
+        total_alpha_rad: f64,
+    ) -> Oscillation {
+        let vb = mat_t_vec(r, sub(s.velocity_m_s, self.wind_inertial(frame)));
+        let a_b = mat_t_vec(r, [dy[3], dy[4], dy[5]]);
+        oscillation_of(vb, a_b, s.rate_rad_s, total_alpha_rad)
+    }
+
     fn air_data_of(&self, frame: &LocalFrame, a: &AeroState) -> AirData {
         let vb = a.air_velocity_body_m_s;
         let v = a.airspeed_m_s;
@@ -656,15 +685,7 @@ impl FlightDynamics<N> for RigidBodyModel<'_> {
         let s = RigidState::of(y);
         let r = s.attitude.normalized().rotation_matrix();
         let frame = self.local_frame(s.position_m);
-        let vb = mat_t_vec(&r, sub(s.velocity_m_s, self.wind_inertial(&frame)));
-        let a = [dy[3], dy[4], dy[5]];
-        let vb_dot = sub(mat_t_vec(&r, a), cross(s.rate_rad_s, vb));
-        let den = vb[0] * vb[0] + vb[2] * vb[2];
-        if den > 0.0 {
-            (vb[0] * vb_dot[2] - vb[2] * vb_dot[0]) / den
-        } else {
-            0.0
-        }
+        self.alpha_rate_at(&s, &r, &frame, dy)
     }
 
     /// α_t, the transverse rate relative to the air velocity's direction and the coning rate
@@ -680,9 +701,22 @@ impl FlightDynamics<N> for RigidBodyModel<'_> {
         let s = RigidState::of(y);
         let r = s.attitude.normalized().rotation_matrix();
         let frame = self.local_frame(s.position_m);
-        let vb = mat_t_vec(&r, sub(s.velocity_m_s, self.wind_inertial(&frame)));
-        let a_b = mat_t_vec(&r, [dy[3], dy[4], dy[5]]);
-        oscillation_of(vb, a_b, s.rate_rad_s, air.total_alpha_rad)
+        self.oscillation_at(&s, &r, &frame, dy, air.total_alpha_rad)
+    }
+
+    /// The three from one local frame and one rotation matrix (those of the evaluation).
+    fn air_data_and_oscillation(
+        &self,
+        y: &[f64; N],
+        loads: &Loads,
+        dy: &mut [f64; N],
+    ) -> (AirData, f64, Oscillation) {
+        let e = self.evaluate(y, loads, dy);
+        let d = self.air_data_full(&e);
+        let s = RigidState::of(y);
+        let alpha_rate_rad_s = self.alpha_rate_at(&s, &e.rotation, &e.frame, dy);
+        let o = self.oscillation_at(&s, &e.rotation, &e.frame, dy, d.total_alpha_rad);
+        (d, alpha_rate_rad_s, o)
     }
 
     fn altitude_m(&self, y: &[f64; N]) -> f64 {

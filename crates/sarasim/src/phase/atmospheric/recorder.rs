@@ -206,19 +206,18 @@ impl<M: FlightDynamics<N>, const N: usize> Evaluator<'_, M, N> {
         let aero = self.aero;
         // the state derivative (for α̇, the amplitude and the rates) of full points only
         let mut dy = [0.0; N];
-        let d = if full {
-            model.air_data_and_derivatives(y, &Loads::default(), &mut dy)
+        let (d, rates) = if full {
+            let (d, alpha_rate, o) = model.air_data_and_oscillation(y, &Loads::default(), &mut dy);
+            (d, Some((alpha_rate, o)))
         } else {
-            model.air_data(y)
+            (model.air_data(y), None)
         };
         let aero_on = d.altitude_m <= aero.activation_altitude_m;
         let q = if aero_on { d.dynamic_pressure_pa } else { 0.0 };
         let s_ref = p.reference_area_m2;
         let l = p.reference_length_m;
         let j = p.pitch_inertia_kg_m2;
-        let (alpha_rate, amplitude, coning_rate) = if full {
-            let alpha_rate = model.angle_of_attack_rate_rad_s(y, &dy);
-            let o = model.oscillation(y, &dy, &d, alpha_rate);
+        let (alpha_rate, amplitude, coning_rate) = if let Some((alpha_rate, o)) = rates {
             let a = energy_amplitude_rad(aero, o.angle_rad, o.rate_rad_s, q * s_ref * l, d.mach, j);
             (alpha_rate, a, o.coning_rate_rad_s)
         } else {
