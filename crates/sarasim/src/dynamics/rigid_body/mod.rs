@@ -402,6 +402,10 @@ impl<'a> RigidBodyModel<'a> {
         dy: &mut [f64; N],
     ) {
         let s = RigidState::of(y);
+        if let Some(earth) = &self.environment.rotating {
+            // the rotating Earth's rates read no local frame
+            return self.rotating_rates(earth, &s, force_inertial_n, moment_body_n_m, None, dy);
+        }
         let frame = self.local_frame(s.position_m);
         self.rates(&s, &frame, force_inertial_n, moment_body_n_m, None, dy);
     }
