@@ -152,8 +152,7 @@ impl RotatingEarth {
         let rho = [r[0] - z * k[0], r[1] - z * k[1], r[2] - z * k[2]];
         let w = (rho[0] * rho[0] + rho[1] * rho[1] + rho[2] * rho[2]).sqrt();
         let rho_hat = if w > 0.0 {
-            let l = 1.0 / w;
-            [rho[0] * l, rho[1] * l, rho[2] * l]
+            [rho[0] / w, rho[1] / w, rho[2] / w]
         } else {
             // on the axis: any direction perpendicular to the pole
             unit([k[1] - k[2], k[2] - k[0], k[0] - k[1]])
