@@ -63,11 +63,34 @@ pub(super) fn checks(out: &mut Vec<Check>) {
             quaternion_norm,
         ),
     ];
+    push_rows(out, SECTION, rows);
+}
+
+/// A check's computation.
+pub(super) type Measurement = fn() -> Result<Measured, String>;
+
+/// What a check measured: the reference and computed values as text, the error and the
+/// tolerance it is held to.
+pub(super) struct Measured {
+    pub(super) reference: String,
+    pub(super) value: String,
+    pub(super) tolerance: String,
+    pub(super) error: f64,
+    pub(super) tolerance_value: f64,
+}
+
+/// Runs each check of `rows` (id, claim, reference, computation) and pushes its analytic row
+/// in `section`, or the row of its error.
+pub(super) fn push_rows<const K: usize>(
+    out: &mut Vec<Check>,
+    section: &'static str,
+    rows: [(&'static str, &str, &str, Measurement); K],
+) {
     for (id, claim, reference, check) in rows {
         out.push(match check() {
             Ok(m) => row::analytic(
                 id,
-                SECTION,
+                section,
                 claim,
                 m.reference,
                 m.value,
@@ -75,22 +98,9 @@ pub(super) fn checks(out: &mut Vec<Check>) {
                 m.error,
                 m.tolerance_value,
             ),
-            Err(e) => row::error(id, Kind::Analytic, SECTION, claim, reference, e),
+            Err(e) => row::error(id, Kind::Analytic, section, claim, reference, e),
         });
     }
-}
-
-/// A check's computation.
-type Measurement = fn() -> Result<Measured, String>;
-
-/// What a check measured: the reference and computed values as text, the error and the
-/// tolerance it is held to.
-struct Measured {
-    reference: String,
-    value: String,
-    tolerance: String,
-    error: f64,
-    tolerance_value: f64,
 }
 
 /// A [`Measured`] from the reference, the value, the tolerance's text, the error and the

@@ -3,8 +3,8 @@
 //! frame against its straight inertial line, the eastward deflection of a dropped body and the
 //! Jacobi integral of a vacuum arc. `tests/six_dof/rotating.rs` pins the same and the mission.
 
-use super::rigid_body::{tight, to_20_km};
-use super::{Check, Kind, row};
+use super::Check;
+use super::rigid_body::{Measured, Measurement, push_rows, tight, to_20_km};
 
 use crate::aero::{Aerodynamics, Linear, PitchDamping, StaticModel};
 use crate::atmosphere::{AtmosphereModel, Us1976};
@@ -22,23 +22,6 @@ use crate::state::{FlightState, wrap_angle};
 use crate::vehicle::Platform;
 
 const SECTION: &str = "The rotating Earth";
-
-/// What a check measured (as in the rigid body's checks).
-pub struct Measured {
-    /// The reference, as text.
-    pub reference: String,
-    /// The computed value, as text.
-    pub value: String,
-    /// The tolerance, as text.
-    pub tolerance: String,
-    /// The error.
-    pub error: f64,
-    /// The tolerance.
-    pub tolerance_value: f64,
-}
-
-/// A check's computation.
-type Measurement = fn() -> Result<Measured, String>;
 
 pub(super) fn checks(out: &mut Vec<Check>) {
     let rows: [(&'static str, &str, &str, Measurement); 6] = [
@@ -79,21 +62,7 @@ pub(super) fn checks(out: &mut Vec<Check>) {
             descent_coriolis_row,
         ),
     ];
-    for (id, claim, reference, check) in rows {
-        out.push(match check() {
-            Ok(m) => row::analytic(
-                id,
-                SECTION,
-                claim,
-                m.reference,
-                m.value,
-                m.tolerance,
-                m.error,
-                m.tolerance_value,
-            ),
-            Err(e) => row::error(id, Kind::Analytic, SECTION, claim, reference, e),
-        });
-    }
+    push_rows(out, SECTION, rows);
 }
 
 /// The Alcântara site of the example scenario, heading north-east.
